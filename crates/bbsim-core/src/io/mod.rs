@@ -1,0 +1,6 @@
+//! Reading and writing model files.
+
+pub mod model_file;
+pub mod toml_reader;
+
+pub use model_file::{load_model, parse_model};

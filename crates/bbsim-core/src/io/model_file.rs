@@ -1,0 +1,515 @@
+//! The model file: versioned TOML (`version = 1`), quantities as SI numbers or strings with
+//! units. See `docs/model-file.md` for the format.
+
+use std::path::Path;
+
+use toml_edit::Document;
+
+use super::toml_reader::{Ctx, Field, Table};
+use crate::error::{ModelError, ModelErrors};
+use crate::model::rotor::{
+    Disk, Interpolation, LinearSupport, Material, PointMass, Rotor, RotorKind, ShaftDamping, ShaftElement, ShearCoefficient,
+};
+use crate::model::{Model, SpinDirection, Station};
+use crate::units::Dim;
+
+/// The model-file versions this build reads.
+pub const SUPPORTED_VERSIONS: &[i64] = &[1];
+
+/// Reads and validates a model file.
+pub fn load_model(path: &Path) -> Result<Model, ModelErrors> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| ModelErrors {
+        file: Some(file.clone()),
+        errors: vec![ModelError { path: String::new(), value: None, expected: format!("cannot read the file: {e}"), line: None }],
+    })?;
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    parse_model(&text, &stem).map_err(|mut e| {
+        e.file = Some(file);
+        e
+    })
+}
+
+/// Parses and validates model-file text. `default_name` names the model if the file does not.
+pub fn parse_model(text: &str, default_name: &str) -> Result<Model, ModelErrors> {
+    let doc = Document::parse(text).map_err(|e| {
+        let ctx = Ctx::new(text);
+        let line = e.span().map(|s| ctx.line_col(s.start));
+        ModelErrors {
+            file: None,
+            errors: vec![ModelError { path: String::new(), value: None, expected: format!("not valid TOML: {}", e.message()), line }],
+        }
+    })?;
+    let ctx = Ctx::new(text);
+    let model = read_model(&ctx, Table::root(&ctx, doc.as_table()), default_name);
+    match model {
+        Some(m) if !ctx.has_errors() => Ok(m),
+        _ => Err(ModelErrors { file: None, errors: ctx.into_errors() }),
+    }
+}
+
+fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Model> {
+    // version first: a file of an unknown version is not read further
+    match root.get("version") {
+        None => {
+            root.missing("version", "`version = 1` as the first line");
+            return None;
+        }
+        Some(f) => match f.index() {
+            Some(v) if SUPPORTED_VERSIONS.contains(&(v as i64)) => {}
+            Some(_) => {
+                f.error(format!("unsupported model-file version; this bbsim reads version {:?}", SUPPORTED_VERSIONS));
+                return None;
+            }
+            None => return None,
+        },
+    }
+    let name = root.get("name").and_then(|f| f.string()).unwrap_or(default_name).to_string();
+    let description = root.get("description").and_then(|f| f.string()).unwrap_or("").to_string();
+
+    // [rotor]
+    let mut kind = RotorKind::Flexible;
+    let mut spin = SpinDirection::Ccw;
+    let mut z0 = 0.0;
+    let mut shear_coefficient = ShearCoefficient::Cowper;
+    if let Some(t) = root.get("rotor").and_then(|f| f.table()) {
+        kind = t.get("kind").and_then(|f| f.choice(&[("flexible", RotorKind::Flexible), ("rigid", RotorKind::Rigid)])).unwrap_or(kind);
+        spin = t
+            .get("spin_direction")
+            .and_then(|f| f.choice(&[("ccw", SpinDirection::Ccw), ("cw", SpinDirection::Cw)]))
+            .unwrap_or(spin);
+        z0 = t.quantity_or("z0", Dim::LENGTH, 0.0).unwrap_or(0.0);
+        if let Some(f) = t.get("shear_coefficient") {
+            shear_coefficient = read_shear_coefficient(&f).unwrap_or(shear_coefficient);
+        }
+        t.finish();
+    }
+
+    // [environment]
+    let mut gravity = [0.0, -9.81, 0.0];
+    if let Some(t) = root.get("environment").and_then(|f| f.table()) {
+        if let Some(f) = t.get("gravity") {
+            match f.quantities(Dim::ACCELERATION) {
+                Some(g) if g.len() == 3 => gravity = [g[0], g[1], g[2]],
+                Some(_) => f.error("expected three components [gx, gy, gz], e.g. [0, \"-9.81 m/s^2\", 0]"),
+                None => {}
+            }
+        }
+        t.finish();
+    }
+
+    let materials = read_materials(&root);
+    let elements = read_shaft(&root, &materials, shear_coefficient);
+    let mut rotor = Rotor { kind, z0, elements: elements.unwrap_or_default(), ..Rotor::default() };
+    let node_z = rotor.node_positions();
+    let nodes = NodeLocator { z: &node_z };
+
+    rotor.disks = read_list(&root, "disks", |t| read_disk(t, &materials, &nodes));
+    rotor.point_masses = read_list(&root, "point_masses", |t| read_point_mass(t, &nodes));
+    rotor.supports = read_list(&root, "supports", |t| read_support(t, &nodes));
+    unique_names(ctx, &root, "supports", rotor.supports.iter().map(|s| s.name.as_str()));
+    if let Some(t) = root.get("shaft_damping").and_then(|f| f.table()) {
+        rotor.damping = read_damping(&t).unwrap_or_default();
+        t.finish();
+    }
+    let stations = read_list(&root, "stations", |t| read_station(t, &nodes));
+    unique_names(ctx, &root, "stations", stations.iter().map(|s| s.name.as_str()));
+
+    if rotor.elements.is_empty() && rotor.disks.is_empty() && !ctx.has_errors() {
+        root.missing("shaft", "at least one [[shaft]] element (or a disk, for a rigid rotor)");
+    }
+    if rotor.elements.is_empty() && kind == RotorKind::Flexible && !rotor.disks.is_empty() && !ctx.has_errors() {
+        root.error("a rotor without [[shaft]] elements must be `kind = \"rigid\"` in [rotor]");
+    }
+    root.finish();
+    Some(Model { name, description, rotor, spin_direction: spin, gravity, stations })
+}
+
+fn read_shear_coefficient(f: &Field<'_>) -> Option<ShearCoefficient> {
+    if f.string().is_some() || f.written().starts_with('"') {
+        f.choice(&[("cowper", ShearCoefficient::Cowper), ("hutchinson", ShearCoefficient::Hutchinson)])
+    } else {
+        let k = f.positive(Dim::NONE)?;
+        Some(ShearCoefficient::Fixed(k))
+    }
+}
+
+/// Reads each table of the array `key` with `read`, keeping those that read without error.
+fn read_list<'a, T>(root: &Table<'a>, key: &'static str, mut read: impl FnMut(&Table<'a>) -> Option<T>) -> Vec<T> {
+    let Some(f) = root.get(key) else { return Vec::new() };
+    let Some(tables) = f.tables() else { return Vec::new() };
+    let mut out = Vec::new();
+    for t in tables {
+        if let Some(v) = read(&t) {
+            out.push(v);
+        }
+        t.finish();
+    }
+    out
+}
+
+fn unique_names<'n>(ctx: &Ctx<'_>, root: &Table<'_>, key: &'static str, names: impl Iterator<Item = &'n str>) {
+    let names: Vec<&str> = names.collect();
+    for (i, n) in names.iter().enumerate() {
+        if names[..i].contains(n) {
+            let _ = ctx;
+            root.key_error(key, format!("the name \"{n}\" is used twice; names must be unique"));
+        }
+    }
+}
+
+/// Resolves `node = N` or `z = "…"` against the shaft's nodes.
+struct NodeLocator<'z> {
+    z: &'z [f64],
+}
+
+impl NodeLocator<'_> {
+    fn read(&self, t: &Table<'_>) -> Option<usize> {
+        match (t.get("node"), t.get("z")) {
+            (Some(_), Some(_)) => {
+                t.key_error("z", "give either `node` or `z`, not both");
+                None
+            }
+            (Some(f), None) => {
+                let n = f.index()?;
+                if n < self.z.len() {
+                    Some(n)
+                } else {
+                    f.error(format!("expected a node index from 0 to {} (the shaft has {} nodes)", self.z.len() - 1, self.z.len()));
+                    None
+                }
+            }
+            (None, Some(f)) => {
+                let z = f.quantity(Dim::LENGTH)?;
+                let (i, zi) = self
+                    .z
+                    .iter()
+                    .enumerate()
+                    .min_by(|a, b| (a.1 - z).abs().total_cmp(&(b.1 - z).abs()))
+                    .map(|(i, v)| (i, *v))?;
+                if (zi - z).abs() <= 1e-6 {
+                    Some(i)
+                } else {
+                    f.error(format!("no shaft node at this position; the nearest is node {i} at z = {:.6} m", zi));
+                    None
+                }
+            }
+            (None, None) => {
+                t.missing("node", "the node index (`node = 3`) or its axial position (`z = \"120 mm\"`)");
+                None
+            }
+        }
+    }
+}
+
+fn read_materials(root: &Table<'_>) -> Vec<Material> {
+    let ms = read_list(root, "materials", |t| {
+        let name = t.require("name", "a name that shaft elements refer to").and_then(|f| f.string());
+        let e = t.require("youngs_modulus", "Young's modulus, e.g. \"211 GPa\"").and_then(|f| f.positive(Dim::PRESSURE));
+        let rho = t.require("density", "the density, e.g. \"7810 kg/m^3\"").and_then(|f| f.positive(Dim::DENSITY));
+        let g = match (t.get("shear_modulus"), t.get("poisson_ratio")) {
+            (Some(_), Some(_)) => {
+                t.key_error("poisson_ratio", "give either `shear_modulus` or `poisson_ratio`, not both");
+                None
+            }
+            (Some(f), None) => f.positive(Dim::PRESSURE),
+            (None, Some(f)) => {
+                let nu = f.quantity(Dim::NONE)?;
+                if nu > -1.0 && nu < 0.5 {
+                    e.map(|e| e / (2.0 * (1.0 + nu)))
+                } else {
+                    f.error("expected a Poisson ratio between -1 and 0.5");
+                    None
+                }
+            }
+            (None, None) => {
+                t.missing("shear_modulus", "`shear_modulus` (e.g. \"81.2 GPa\") or `poisson_ratio` (e.g. 0.3)");
+                None
+            }
+        };
+        if let (Some(e), Some(g)) = (e, g) {
+            let nu = e / (2.0 * g) - 1.0;
+            if !(nu > -1.0 && nu < 0.5) {
+                t.key_error("shear_modulus", format!("gives a Poisson ratio E/(2G) - 1 = {nu:.3}, outside (-1, 0.5)"));
+                return None;
+            }
+        }
+        Some(Material { name: name?.to_string(), youngs_modulus: e?, shear_modulus: g?, density: rho? })
+    });
+    for (i, m) in ms.iter().enumerate() {
+        if ms[..i].iter().any(|o| o.name == m.name) {
+            root.key_error("materials", format!("the material name \"{}\" is used twice", m.name));
+        }
+    }
+    ms
+}
+
+/// A material reference `material = "steel"` (may be omitted when there is exactly one).
+fn material_ref(t: &Table<'_>, materials: &[Material]) -> Option<Material> {
+    match t.get("material") {
+        Some(f) => {
+            let name = f.string()?;
+            match materials.iter().find(|m| m.name == name) {
+                Some(m) => Some(m.clone()),
+                None => {
+                    let names: Vec<String> = materials.iter().map(|m| format!("\"{}\"", m.name)).collect();
+                    f.error(if names.is_empty() {
+                        "no [[materials]] are defined".to_string()
+                    } else {
+                        format!("unknown material; defined: {}", names.join(", "))
+                    });
+                    None
+                }
+            }
+        }
+        None if materials.len() == 1 => Some(materials[0].clone()),
+        None if materials.is_empty() => {
+            t.missing("material", "a material: define one in [[materials]]");
+            None
+        }
+        None => {
+            t.missing("material", "the material name (several [[materials]] are defined)");
+            None
+        }
+    }
+}
+
+/// A diameter given once (`key`) or at both ends (`key_left`, `key_right`).
+fn diameter_pair(t: &Table<'_>, key: &'static str, left: &'static str, right: &'static str, required: bool) -> Option<(f64, f64)> {
+    let read = |f: Field<'_>| if required { f.positive(Dim::LENGTH) } else { f.non_negative(Dim::LENGTH) };
+    match (t.get(key), t.get(left), t.get(right)) {
+        (Some(f), None, None) => read(f).map(|d| (d, d)),
+        (None, Some(l), Some(r)) => Some((read(l)?, read(r)?)),
+        (None, None, None) if !required => Some((0.0, 0.0)),
+        (None, None, None) => {
+            t.missing(key, &format!("`{key}` for a cylinder, or `{left}` and `{right}` for a cone"));
+            None
+        }
+        (Some(_), _, _) => {
+            t.key_error(key, format!("give either `{key}` or both `{left}` and `{right}`, not both forms"));
+            None
+        }
+        (None, Some(_), None) => {
+            t.missing(right, &format!("`{right}` together with `{left}`"));
+            None
+        }
+        (None, None, Some(_)) => {
+            t.missing(left, &format!("`{left}` together with `{right}`"));
+            None
+        }
+    }
+}
+
+fn read_shaft(root: &Table<'_>, materials: &[Material], shear_coefficient: ShearCoefficient) -> Option<Vec<ShaftElement>> {
+    let groups = read_list(root, "shaft", |t| {
+        let length = t.require("length", "the element length, e.g. \"50 mm\"").and_then(|f| f.positive(Dim::LENGTH));
+        let od = diameter_pair(t, "outer_diameter", "outer_diameter_left", "outer_diameter_right", true);
+        let id = diameter_pair(t, "inner_diameter", "inner_diameter_left", "inner_diameter_right", false);
+        let material = material_ref(t, materials);
+        let n = match t.get("elements") {
+            Some(f) => match f.index() {
+                Some(n) if (1..=1000).contains(&n) => Some(n),
+                Some(_) => {
+                    f.error("expected a number of elements from 1 to 1000");
+                    None
+                }
+                None => None,
+            },
+            None => Some(1),
+        };
+        let shear = t.bool_or("shear", true);
+        let rotary = t.bool_or("rotary_inertia", true);
+        let gyro = t.bool_or("gyroscopic", true);
+        let (length, od, id, material, n) = (length?, od?, id?, material?, n?);
+        let (shear, rotary, gyro) = (shear?, rotary?, gyro?);
+        if id.0 >= od.0 || id.1 >= od.1 {
+            let key = if t.has("inner_diameter") { "inner_diameter" } else { "inner_diameter_left" };
+            t.key_error(key, "the inner diameter must be smaller than the outer diameter");
+            return None;
+        }
+        // subdivide into n equal elements, tapering linearly
+        let els: Vec<ShaftElement> = (0..n)
+            .map(|j| {
+                let (a, b) = (j as f64 / n as f64, (j + 1) as f64 / n as f64);
+                let lerp = |p: (f64, f64), s: f64| p.0 + (p.1 - p.0) * s;
+                ShaftElement {
+                    length: length / n as f64,
+                    outer_diameter_left: lerp(od, a),
+                    outer_diameter_right: lerp(od, b),
+                    inner_diameter_left: lerp(id, a),
+                    inner_diameter_right: lerp(id, b),
+                    material: material.clone(),
+                    shear,
+                    rotary_inertia: rotary,
+                    gyroscopic: gyro,
+                    shear_coefficient,
+                }
+            })
+            .collect::<Vec<_>>();
+        Some(els)
+    });
+    Some(groups.into_iter().flatten().collect())
+}
+
+fn read_disk(t: &Table<'_>, materials: &[Material], nodes: &NodeLocator<'_>) -> Option<Disk> {
+    let name = t.get("name").and_then(|f| f.string()).map(str::to_string);
+    let node = nodes.read(t);
+    let by_inertia = t.has("mass") || t.has("polar_inertia") || t.has("diametral_inertia");
+    let by_geometry = t.has("outer_diameter") || t.has("width");
+    let mut disk = if by_inertia && by_geometry {
+        t.error("give a disk either by `mass`, `polar_inertia`, `diametral_inertia` or by `outer_diameter`, `inner_diameter`, `width`, `material`, not both");
+        None
+    } else if by_geometry {
+        let od = t.require("outer_diameter", "the disk's outer diameter").and_then(|f| f.positive(Dim::LENGTH));
+        let id = t.quantity_or("inner_diameter", Dim::LENGTH, 0.0);
+        let w = t.require("width", "the disk's axial width").and_then(|f| f.positive(Dim::LENGTH));
+        let mat = material_ref(t, materials);
+        let (od, id, w, mat) = (od?, id?, w?, mat?);
+        if id < 0.0 || id >= od {
+            t.key_error("inner_diameter", "expected a bore diameter from 0 up to the outer diameter");
+            return None;
+        }
+        Some(Disk::from_geometry(0, mat.density, od, id, w))
+    } else {
+        let m = t.require("mass", "the disk mass, e.g. \"1.2 kg\"").and_then(|f| f.positive(Dim::MASS));
+        let ip = t.require("polar_inertia", "Ip, e.g. \"0.004 kg*m^2\"").and_then(|f| f.non_negative(Dim::INERTIA));
+        let id = t.require("diametral_inertia", "Id, e.g. \"0.002 kg*m^2\"").and_then(|f| f.non_negative(Dim::INERTIA));
+        Some(Disk { name: None, node: 0, mass: m?, polar_inertia: ip?, diametral_inertia: id? })
+    };
+    if let Some(d) = disk.as_mut() {
+        d.node = node?;
+        d.name = name;
+    }
+    disk
+}
+
+fn read_point_mass(t: &Table<'_>, nodes: &NodeLocator<'_>) -> Option<PointMass> {
+    let node = nodes.read(t);
+    let (mx, my) = match (t.get("mass"), t.get("mass_x"), t.get("mass_y")) {
+        (Some(f), None, None) => {
+            let m = f.non_negative(Dim::MASS)?;
+            (m, m)
+        }
+        (None, Some(x), Some(y)) => (x.non_negative(Dim::MASS)?, y.non_negative(Dim::MASS)?),
+        (None, None, None) => {
+            t.missing("mass", "`mass`, or `mass_x` and `mass_y`");
+            return None;
+        }
+        _ => {
+            t.key_error("mass", "give either `mass` or both `mass_x` and `mass_y`");
+            return None;
+        }
+    };
+    Some(PointMass { node: node?, mass_x: mx, mass_y: my })
+}
+
+fn read_support(t: &Table<'_>, nodes: &NodeLocator<'_>) -> Option<LinearSupport> {
+    let node = nodes.read(t);
+    let name = t.get("name").and_then(|f| f.string()).map(str::to_string);
+    let speeds = match t.get("speeds") {
+        Some(f) => {
+            let s = f.quantities(Dim::ANGULAR_SPEED);
+            if let Some(s) = &s {
+                if s.is_empty() || s.windows(2).any(|w| w[1] <= w[0]) {
+                    f.error("expected a non-empty list of strictly increasing speeds");
+                    return None;
+                }
+            }
+            s
+        }
+        None => Some(vec![0.0]),
+    };
+    let interp = match t.get("interpolation") {
+        Some(f) => f.choice(&[("linear", Interpolation::Linear), ("cubic", Interpolation::Cubic)]),
+        None => Some(Interpolation::Linear),
+    };
+    let speeds = speeds?;
+    let n = speeds.len();
+    let coef = |key: &'static str, dim: Dim, default: Option<&Vec<f64>>| -> Option<Vec<f64>> {
+        match t.get(key) {
+            Some(f) => {
+                let v = f.quantity_or_list(dim)?;
+                if v.len() == 1 {
+                    Some(vec![v[0]; n])
+                } else if v.len() == n {
+                    Some(v)
+                } else {
+                    f.error(format!("expected one value or {n} values (one per entry of `speeds`)"));
+                    None
+                }
+            }
+            None => Some(default.cloned().unwrap_or_else(|| vec![0.0; n])),
+        }
+    };
+    let kxx = coef("kxx", Dim::STIFFNESS, None);
+    let kxy = coef("kxy", Dim::STIFFNESS, None);
+    let kyx = coef("kyx", Dim::STIFFNESS, None);
+    let kyy = coef("kyy", Dim::STIFFNESS, kxx.as_ref());
+    let cxx = coef("cxx", Dim::DAMPING, None);
+    let cxy = coef("cxy", Dim::DAMPING, None);
+    let cyx = coef("cyx", Dim::DAMPING, None);
+    let cyy = coef("cyy", Dim::DAMPING, cxx.as_ref());
+    let node = node?;
+    Some(LinearSupport::tabulated(
+        name.unwrap_or_else(|| format!("support@{node}")),
+        node,
+        speeds,
+        [kxx?, kxy?, kyx?, kyy?],
+        [cxx?, cxy?, cyx?, cyy?],
+        interp?,
+    ))
+}
+
+fn read_damping(t: &Table<'_>) -> Option<ShaftDamping> {
+    #[derive(Clone, Copy)]
+    enum K {
+        None,
+        Rayleigh,
+        Modal,
+    }
+    let kind = t.require("type", "\"rayleigh\", \"modal\" or \"none\"")?.choice(&[("none", K::None), ("rayleigh", K::Rayleigh), ("modal", K::Modal)])?;
+    let not_here = |key: &'static str, what: &str| {
+        if t.has(key) {
+            t.key_error(key, format!("`{key}` is not used with type = \"{what}\""));
+        }
+    };
+    match kind {
+        K::None => {
+            not_here("alpha", "none");
+            not_here("beta", "none");
+            not_here("zeta", "none");
+            Some(ShaftDamping::None)
+        }
+        K::Rayleigh => {
+            not_here("zeta", "rayleigh");
+            let alpha = match t.get("alpha") {
+                Some(f) => f.non_negative(Dim::FREQUENCY),
+                None => Some(0.0),
+            };
+            let beta = match t.get("beta") {
+                Some(f) => f.non_negative(Dim::TIME),
+                None => Some(0.0),
+            };
+            Some(ShaftDamping::Rayleigh { alpha: alpha?, beta: beta? })
+        }
+        K::Modal => {
+            not_here("alpha", "modal");
+            not_here("beta", "modal");
+            let f = t.require("zeta", "a damping ratio, or a list of them per mode pair, e.g. 0.01")?;
+            let z = f.quantity_or_list(Dim::NONE)?;
+            if z.is_empty() || z.iter().any(|v| !(0.0..1.0).contains(v)) {
+                f.error("expected damping ratios from 0 to below 1");
+                return None;
+            }
+            Some(ShaftDamping::Modal { zeta: z })
+        }
+    }
+}
+
+fn read_station(t: &Table<'_>, nodes: &NodeLocator<'_>) -> Option<Station> {
+    let name = t.require("name", "a station name such as \"amb1\" or \"bb1\"").and_then(|f| f.string());
+    let node = nodes.read(t);
+    let kind = t.get("kind").and_then(|f| f.string()).unwrap_or("").to_string();
+    let node = node?;
+    Some(Station { name: name?.to_string(), node, z: nodes.z[node], kind })
+}

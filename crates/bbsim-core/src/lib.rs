@@ -1,0 +1,17 @@
+//! bbsim core: rotor models, modal analysis and (in later modules) the delevitation
+//! simulation of an AMB-supported rotor dropping into its backup bearings.
+//!
+//! The library has no CLI, plotting or Python code; I/O of model files is in [`io`].
+
+pub mod analysis;
+pub mod error;
+pub mod io;
+pub mod linalg;
+pub mod model;
+pub mod units;
+
+pub use error::{AnalysisError, ModelError, ModelErrors};
+pub use model::Model;
+
+/// The built-in thesis-rig model (`examples/thesis_rig.toml`).
+pub const THESIS_RIG_TOML: &str = include_str!("../../../examples/thesis_rig.toml");

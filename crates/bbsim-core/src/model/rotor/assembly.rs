@@ -1,0 +1,235 @@
+//! Assembly of the global matrices M, C, K, G (thesis 3.6) and the rigid-rotor reduction.
+//!
+//! Equation of motion, for DOF vector q (x, y, θx, θy per node):
+//!
+//!   M q̈ + (C + C_s(Ω) + Ω G) q̇ + (K + K_s(Ω)) q = f
+//!
+//! with K, C the shaft stiffness and damping, K_s, C_s the linear supports at speed Ω.
+
+use faer::Mat;
+
+use super::{LinearSupport, Rotor, RotorKind, ShaftDamping};
+use crate::error::AnalysisError;
+use crate::linalg::{congruence, symmetric_generalized_eigen};
+
+/// Lateral DOF per node: x, y, θx, θy.
+pub const DOF_PER_NODE: usize = 4;
+
+/// Assembled rotor matrices in generalised coordinates q, with q_phys = T q (T = identity for the
+/// flexible rotor, the rigid-body modes for the rigid rotor).
+#[derive(Debug, Clone)]
+pub struct RotorMatrices {
+    /// Mass M.
+    pub mass: Mat<f64>,
+    /// Shaft stiffness K (without supports).
+    pub stiffness: Mat<f64>,
+    /// Shaft damping C (without supports).
+    pub damping: Mat<f64>,
+    /// Gyroscopic matrix G (multiplied by Ω).
+    pub gyroscopic: Mat<f64>,
+    /// Linear supports, added at each speed.
+    pub supports: Vec<LinearSupport>,
+    /// T: physical DOF from generalised coordinates; `None` for identity.
+    pub basis: Option<Mat<f64>>,
+    /// Axial positions of the nodes, m.
+    pub node_z: Vec<f64>,
+    /// Tᵀ M r for a unit translation r in x and in y (for gravity and other inertial loads).
+    pub translation_load: [Vec<f64>; 2],
+}
+
+fn add_block(target: &mut Mat<f64>, dofs: &[usize], block: &[[f64; 8]; 8]) {
+    for (r, &i) in dofs.iter().enumerate() {
+        for (c, &j) in dofs.iter().enumerate() {
+            target[(i, j)] += block[r][c];
+        }
+    }
+}
+
+impl RotorMatrices {
+    /// Assembles the rotor (and reduces it to rigid-body motion if `rotor.kind` is `Rigid`).
+    pub fn assemble(rotor: &Rotor) -> Result<RotorMatrices, AnalysisError> {
+        let nn = rotor.n_nodes();
+        let n = nn * DOF_PER_NODE;
+        let mut m = Mat::<f64>::zeros(n, n);
+        let mut k = Mat::<f64>::zeros(n, n);
+        let mut g = Mat::<f64>::zeros(n, n);
+        for (e, el) in rotor.elements.iter().enumerate() {
+            let mats = el.matrices();
+            let dofs: Vec<usize> = (4 * e..4 * e + 8).collect();
+            add_block(&mut m, &dofs, &mats.mass);
+            add_block(&mut k, &dofs, &mats.stiffness);
+            add_block(&mut g, &dofs, &mats.gyroscopic);
+        }
+        for d in &rotor.disks {
+            let (dm, dg) = (d.mass_matrix(), d.gyroscopic_matrix());
+            for r in 0..4 {
+                for c in 0..4 {
+                    m[(4 * d.node + r, 4 * d.node + c)] += dm[r][c];
+                    g[(4 * d.node + r, 4 * d.node + c)] += dg[r][c];
+                }
+            }
+        }
+        for p in &rotor.point_masses {
+            m[(4 * p.node, 4 * p.node)] += p.mass_x;
+            m[(4 * p.node + 1, 4 * p.node + 1)] += p.mass_y;
+        }
+        let node_z = rotor.node_positions();
+        let damping = match &rotor.damping {
+            ShaftDamping::None => Mat::zeros(n, n),
+            ShaftDamping::Rayleigh { alpha, beta } => Mat::from_fn(n, n, |i, j| alpha * m[(i, j)] + beta * k[(i, j)]),
+            ShaftDamping::Modal { zeta } => modal_damping(&m, &k, zeta)?,
+        };
+        let unit = |dir: usize| -> Vec<f64> { (0..n).map(|i| (0..nn).map(|j| m[(i, 4 * j + dir)]).sum()).collect() };
+        let translation_load = [unit(0), unit(1)];
+        let full = RotorMatrices { mass: m, stiffness: k, damping, gyroscopic: g, supports: rotor.supports.clone(), basis: None, node_z, translation_load };
+        Ok(match rotor.kind {
+            RotorKind::Flexible => full,
+            RotorKind::Rigid => full.reduce(rigid_body_basis(&full.node_z, rotor.centre_of_mass())),
+        })
+    }
+
+    /// Number of generalised coordinates.
+    pub fn n_dof(&self) -> usize {
+        self.mass.nrows()
+    }
+
+    /// Number of physical DOF (4 per node).
+    pub fn n_physical(&self) -> usize {
+        self.node_z.len() * DOF_PER_NODE
+    }
+
+    /// Projects onto q_phys = T q: M → TᵀMT etc. (composes with an existing basis).
+    pub fn reduce(&self, t: Mat<f64>) -> RotorMatrices {
+        let basis = match &self.basis {
+            Some(b) => b * &t,
+            None => t.clone(),
+        };
+        RotorMatrices {
+            mass: congruence(t.as_ref(), self.mass.as_ref()),
+            stiffness: congruence(t.as_ref(), self.stiffness.as_ref()),
+            damping: congruence(t.as_ref(), self.damping.as_ref()),
+            gyroscopic: congruence(t.as_ref(), self.gyroscopic.as_ref()),
+            supports: self.supports.clone(),
+            basis: Some(basis),
+            node_z: self.node_z.clone(),
+            translation_load: self.translation_load.clone().map(|f| {
+                (0..t.ncols()).map(|j| (0..t.nrows()).map(|i| t[(i, j)] * f[i]).sum()).collect()
+            }),
+        }
+    }
+
+    /// Row `dof` of T (the physical DOF as a combination of generalised coordinates).
+    pub fn basis_row(&self, dof: usize) -> Vec<f64> {
+        match &self.basis {
+            Some(b) => (0..b.ncols()).map(|j| b[(dof, j)]).collect(),
+            None => {
+                let mut r = vec![0.0; self.n_dof()];
+                r[dof] = 1.0;
+                r
+            }
+        }
+    }
+
+    /// Adds Σ Tₙᵀ S(Ω) Tₙ over supports to `target`, S the support stiffness or damping.
+    fn add_supports(&self, target: &mut Mat<f64>, speed: f64, stiffness: bool) {
+        for s in &self.supports {
+            let kk = if stiffness { s.stiffness(speed) } else { s.damping(speed) };
+            if kk.iter().flatten().all(|v| *v == 0.0) {
+                continue;
+            }
+            match &self.basis {
+                None => {
+                    let base = 4 * s.node;
+                    for r in 0..2 {
+                        for c in 0..2 {
+                            target[(base + r, base + c)] += kk[r][c];
+                        }
+                    }
+                }
+                Some(_) => {
+                    let tx = self.basis_row(4 * s.node);
+                    let ty = self.basis_row(4 * s.node + 1);
+                    let rows = [&tx, &ty];
+                    let n = self.n_dof();
+                    for i in 0..n {
+                        for j in 0..n {
+                            let mut v = 0.0;
+                            for r in 0..2 {
+                                for c in 0..2 {
+                                    v += rows[r][i] * kk[r][c] * rows[c][j];
+                                }
+                            }
+                            target[(i, j)] += v;
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Gravity load vector f = Tᵀ M r, r the rigid translation (gx, gy) at every node (the exact
+    /// consistent load of a uniform acceleration field), in generalised coordinates.
+    pub fn gravity_load(&self, g: [f64; 3]) -> Vec<f64> {
+        self.translation_load[0].iter().zip(&self.translation_load[1]).map(|(fx, fy)| g[0] * fx + g[1] * fy).collect()
+    }
+
+    /// Total stiffness K + K_s(Ω).
+    pub fn stiffness_at(&self, speed: f64) -> Mat<f64> {
+        let mut k = self.stiffness.clone();
+        self.add_supports(&mut k, speed, true);
+        k
+    }
+
+    /// Total non-gyroscopic damping C + C_s(Ω).
+    pub fn damping_at(&self, speed: f64) -> Mat<f64> {
+        let mut c = self.damping.clone();
+        self.add_supports(&mut c, speed, false);
+        c
+    }
+}
+
+/// T for rigid-body motion about the centre of mass z_c: x = x_c + θy (z − z_c),
+/// y = y_c − θx (z − z_c), rotations equal at every node.
+pub fn rigid_body_basis(node_z: &[f64], zc: f64) -> Mat<f64> {
+    let n = node_z.len() * DOF_PER_NODE;
+    let mut t = Mat::<f64>::zeros(n, 4);
+    for (i, &z) in node_z.iter().enumerate() {
+        let d = z - zc;
+        t[(4 * i, 0)] = 1.0;
+        t[(4 * i, 3)] = d;
+        t[(4 * i + 1, 1)] = 1.0;
+        t[(4 * i + 1, 2)] = -d;
+        t[(4 * i + 2, 2)] = 1.0;
+        t[(4 * i + 3, 3)] = 1.0;
+    }
+    t
+}
+
+/// C = M Φ diag(2 ζᵢ ωᵢ) Φᵀ M over the free–free shaft modes (Φᵀ M Φ = I).
+fn modal_damping(m: &Mat<f64>, k: &Mat<f64>, zeta: &[f64]) -> Result<Mat<f64>, AnalysisError> {
+    let n = m.nrows();
+    let (w2, phi) = symmetric_generalized_eigen(k.as_ref(), m.as_ref())?;
+    let wmax = w2.last().copied().unwrap_or(0.0).max(0.0);
+    // rigid-body modes: ω² below 1e-10 of the largest
+    let mut c = Mat::<f64>::zeros(n, n);
+    let mp = m * &phi; // M Φ
+    let mut flexible = 0usize;
+    for (i, &w2i) in w2.iter().enumerate() {
+        if w2i <= 1e-10 * wmax {
+            continue;
+        }
+        let z = zeta.get(flexible / 2).or(zeta.last()).copied().unwrap_or(0.0);
+        flexible += 1;
+        let d = 2.0 * z * w2i.sqrt();
+        for r in 0..n {
+            let a = mp[(r, i)] * d;
+            if a == 0.0 {
+                continue;
+            }
+            for s in 0..n {
+                c[(r, s)] += a * mp[(s, i)];
+            }
+        }
+    }
+    Ok(c)
+}

@@ -1,0 +1,416 @@
+//! Physical quantities written as strings with units (`"30 mm"`, `"211 GPa"`, `"5000 rpm"`).
+//!
+//! A quantity is a number followed by a unit expression: unit symbols with optional SI prefixes,
+//! joined by `*`, `·` or a space (product) and `/` (quotient, binding the next symbol only), each
+//! with an optional integer power (`m^3`, `m3`, `m²`). Everything is converted to SI. The radian is
+//! dimensionless; cycle-counting units (`Hz`, `rpm`, `r/min`, `rev`) are converted to radians when
+//! the expected quantity is an angle or an angular speed, and counted as plain cycles otherwise
+//! (`"10 kHz"` as a sampling rate is 1e4 1/s, as a spin speed 2π·1e4 rad/s).
+
+use std::fmt;
+
+/// Dimension exponents over (length, mass, time, current).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Dim {
+    pub length: i8,
+    pub mass: i8,
+    pub time: i8,
+    pub current: i8,
+    /// True for angles and angular speeds: cycles count 2π rad.
+    pub angular: bool,
+}
+
+const fn dim(length: i8, mass: i8, time: i8, current: i8) -> Dim {
+    Dim { length, mass, time, current, angular: false }
+}
+
+impl Dim {
+    pub const NONE: Dim = dim(0, 0, 0, 0);
+    pub const LENGTH: Dim = dim(1, 0, 0, 0);
+    pub const AREA: Dim = dim(2, 0, 0, 0);
+    pub const MASS: Dim = dim(0, 1, 0, 0);
+    pub const TIME: Dim = dim(0, 0, 1, 0);
+    pub const FREQUENCY: Dim = dim(0, 0, -1, 0);
+    pub const ANGLE: Dim = Dim { angular: true, ..Dim::NONE };
+    pub const ANGULAR_SPEED: Dim = Dim { angular: true, ..Dim::FREQUENCY };
+    pub const PRESSURE: Dim = dim(-1, 1, -2, 0);
+    pub const DENSITY: Dim = dim(-3, 1, 0, 0);
+    pub const FORCE: Dim = dim(1, 1, -2, 0);
+    pub const TORQUE: Dim = dim(2, 1, -2, 0);
+    pub const STIFFNESS: Dim = dim(0, 1, -2, 0);
+    pub const DAMPING: Dim = dim(0, 1, -1, 0);
+    pub const INERTIA: Dim = dim(2, 1, 0, 0);
+    /// Unbalance m·e.
+    pub const MASS_LENGTH: Dim = dim(1, 1, 0, 0);
+    pub const ACCELERATION: Dim = dim(1, 0, -2, 0);
+    pub const CURRENT: Dim = dim(0, 0, 0, 1);
+
+    fn same_exponents(&self, o: &Dim) -> bool {
+        self.length == o.length && self.mass == o.mass && self.time == o.time && self.current == o.current
+    }
+
+    fn pow(self, p: i8) -> Dim {
+        dim(self.length * p, self.mass * p, self.time * p, self.current * p)
+    }
+
+    fn mul(self, o: Dim) -> Dim {
+        dim(self.length + o.length, self.mass + o.mass, self.time + o.time, self.current + o.current)
+    }
+
+    /// A human name of the quantity, for error messages.
+    pub fn describe(&self) -> &'static str {
+        let table: [(Dim, &str); 18] = [
+            (Dim::NONE, if self.angular { "an angle" } else { "a plain number" }),
+            (Dim::LENGTH, "a length"),
+            (Dim::AREA, "an area"),
+            (Dim::MASS, "a mass"),
+            (Dim::TIME, "a time"),
+            (Dim::FREQUENCY, if self.angular { "an angular speed" } else { "a frequency" }),
+            (Dim::PRESSURE, "a pressure or modulus"),
+            (Dim::DENSITY, "a density"),
+            (Dim::FORCE, "a force"),
+            (Dim::TORQUE, "a torque"),
+            (Dim::STIFFNESS, "a stiffness"),
+            (Dim::DAMPING, "a damping coefficient"),
+            (Dim::INERTIA, "a moment of inertia"),
+            (Dim::MASS_LENGTH, "an unbalance (mass times length)"),
+            (Dim::ACCELERATION, "an acceleration"),
+            (Dim::CURRENT, "a current"),
+            (dim(-2, 0, 0, 0), "an inverse area"),
+            (dim(0, 0, -2, 0), "an angular acceleration"),
+        ];
+        table.iter().find(|(d, _)| d.same_exponents(self)).map(|(_, s)| *s).unwrap_or("a quantity")
+    }
+
+    /// An example of a valid value, for error messages.
+    pub fn example(&self) -> &'static str {
+        let table: [(Dim, &str); 15] = [
+            (Dim::NONE, if self.angular { "\"30 deg\"" } else { "0.3" }),
+            (Dim::LENGTH, "\"30 mm\""),
+            (Dim::AREA, "\"1e-4 m^2\""),
+            (Dim::MASS, "\"1.2 kg\""),
+            (Dim::TIME, "\"1 s\""),
+            (Dim::FREQUENCY, if self.angular { "\"5000 rpm\"" } else { "\"10 kHz\"" }),
+            (Dim::PRESSURE, "\"211 GPa\""),
+            (Dim::DENSITY, "\"7810 kg/m^3\""),
+            (Dim::FORCE, "\"100 N\""),
+            (Dim::TORQUE, "\"0.1 N*m\""),
+            (Dim::STIFFNESS, "\"1e7 N/m\""),
+            (Dim::DAMPING, "\"500 N*s/m\""),
+            (Dim::INERTIA, "\"0.01 kg*m^2\""),
+            (Dim::MASS_LENGTH, "\"163 g*mm\""),
+            (Dim::ACCELERATION, "\"9.81 m/s^2\""),
+        ];
+        table.iter().find(|(d, _)| d.same_exponents(self)).map(|(_, s)| *s).unwrap_or("a number in SI units")
+    }
+
+    /// The SI unit, for messages and column names.
+    pub fn si_unit(&self) -> String {
+        if self.same_exponents(&Dim::FREQUENCY) && self.angular {
+            return "rad/s".into();
+        }
+        if self.same_exponents(&Dim::NONE) {
+            return if self.angular { "rad".into() } else { "1".into() };
+        }
+        let mut num = Vec::new();
+        let mut den = Vec::new();
+        for (e, s) in [(self.mass, "kg"), (self.length, "m"), (self.time, "s"), (self.current, "A")] {
+            let part = |p: i8| if p == 1 { s.to_string() } else { format!("{s}^{p}") };
+            if e > 0 {
+                num.push(part(e));
+            } else if e < 0 {
+                den.push(part(-e));
+            }
+        }
+        let n = if num.is_empty() { "1".to_string() } else { num.join("*") };
+        if den.is_empty() { n } else { format!("{n}/{}", den.join("/")) }
+    }
+}
+
+/// Why a quantity string could not be read.
+#[derive(Debug, Clone, PartialEq)]
+pub enum UnitError {
+    /// The text does not start with a number.
+    NoNumber,
+    /// A unit symbol is not known.
+    UnknownUnit(String),
+    /// The unit is known but measures something else.
+    WrongDimension { found: &'static str },
+    /// The number is NaN or infinite.
+    NotFinite,
+}
+
+impl fmt::Display for UnitError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            UnitError::NoNumber => write!(f, "it does not start with a number"),
+            UnitError::UnknownUnit(u) => write!(f, "unknown unit `{u}`"),
+            UnitError::WrongDimension { found } => write!(f, "its unit measures {found}"),
+            UnitError::NotFinite => write!(f, "it is not a finite number"),
+        }
+    }
+}
+
+/// A unit symbol: SI factor, dimension, and whether it counts cycles (`Hz`, `rpm`).
+struct Unit {
+    factor: f64,
+    dim: Dim,
+    cycles: bool,
+}
+
+/// Symbols that take SI prefixes.
+const PREFIXABLE: &[(&str, f64, Dim)] = &[
+    ("m", 1.0, Dim::LENGTH),
+    ("g", 1e-3, Dim::MASS),
+    ("s", 1.0, Dim::TIME),
+    ("N", 1.0, Dim::FORCE),
+    ("Pa", 1.0, Dim::PRESSURE),
+    ("A", 1.0, Dim::CURRENT),
+    ("J", 1.0, Dim::TORQUE),
+    ("W", 1.0, dim(2, 1, -3, 0)),
+    ("V", 1.0, dim(2, 1, -3, -1)),
+    ("H", 1.0, dim(2, 1, -2, -2)),
+    ("Ohm", 1.0, dim(2, 1, -3, -2)),
+    ("T", 1.0, dim(0, 1, -2, -1)),
+    ("Wb", 1.0, dim(2, 1, -2, -1)),
+];
+
+/// Symbols without prefixes (checked first, so `min` is a minute, not a milli-inch).
+fn plain_unit(sym: &str) -> Option<Unit> {
+    use std::f64::consts::PI;
+    let u = |factor: f64, dim: Dim| Some(Unit { factor, dim, cycles: false });
+    let c = |factor: f64, dim: Dim| Some(Unit { factor, dim, cycles: true });
+    match sym {
+        "rad" => u(1.0, Dim::NONE),
+        "deg" | "°" => u(PI / 180.0, Dim::NONE),
+        "rev" | "r" | "cycle" => c(1.0, Dim::NONE),
+        "rpm" => c(1.0 / 60.0, Dim::FREQUENCY),
+        "min" => u(60.0, Dim::TIME),
+        "h" => u(3600.0, Dim::TIME),
+        "Hz" => c(1.0, Dim::FREQUENCY),
+        "kHz" => c(1e3, Dim::FREQUENCY),
+        "MHz" => c(1e6, Dim::FREQUENCY),
+        "t" => u(1000.0, Dim::MASS),
+        "bar" => u(1e5, Dim::PRESSURE),
+        "in" => u(0.0254, Dim::LENGTH),
+        "ft" => u(0.3048, Dim::LENGTH),
+        "lb" => u(0.45359237, Dim::MASS),
+        "lbf" => u(4.4482216152605, Dim::FORCE),
+        "psi" => u(6894.757293168, Dim::PRESSURE),
+        "%" => u(0.01, Dim::NONE),
+        _ => None,
+    }
+}
+
+fn lookup_unit(sym: &str) -> Option<Unit> {
+    if let Some(u) = plain_unit(sym) {
+        return Some(u);
+    }
+    for &(s, f, d) in PREFIXABLE {
+        if sym == s {
+            return Some(Unit { factor: f, dim: d, cycles: false });
+        }
+    }
+    const PREFIXES: &[(&str, f64)] = &[
+        ("G", 1e9),
+        ("M", 1e6),
+        ("k", 1e3),
+        ("c", 1e-2),
+        ("m", 1e-3),
+        ("u", 1e-6),
+        ("µ", 1e-6),
+        ("μ", 1e-6),
+        ("n", 1e-9),
+    ];
+    for &(p, pf) in PREFIXES {
+        if let Some(rest) = sym.strip_prefix(p) {
+            for &(s, f, d) in PREFIXABLE {
+                if rest == s {
+                    return Some(Unit { factor: pf * f, dim: d, cycles: false });
+                }
+            }
+        }
+    }
+    None
+}
+
+/// Splits a unit term like `m^3`, `m3`, `m²` into symbol and power.
+fn split_power(term: &str) -> (&str, Option<i8>) {
+    if let Some((s, p)) = term.split_once("**").or_else(|| term.split_once('^')) {
+        return (s, p.trim().parse().ok().or(Some(i8::MIN)));
+    }
+    for (sup, p) in [("²", 2), ("³", 3), ("⁴", 4)] {
+        if let Some(s) = term.strip_suffix(sup) {
+            return (s, Some(p));
+        }
+    }
+    // Trailing digits: `m3`, `s2` (but not a plain symbol).
+    let digits = term.bytes().rev().take_while(|b| b.is_ascii_digit()).count();
+    if digits > 0 && digits < term.len() {
+        let (s, p) = term.split_at(term.len() - digits);
+        return (s, p.parse().ok());
+    }
+    (term, None)
+}
+
+/// Parses a unit expression into its SI factor for the expected dimension.
+fn parse_unit_expr(expr: &str, expected: Dim) -> Result<(f64, Dim), UnitError> {
+    use std::f64::consts::PI;
+    let mut factor = 1.0;
+    let mut total = Dim::NONE;
+    // r/min is a common way to write rpm; normalise it before splitting at '/'.
+    let expr = expr.replace("r/min", "rpm").replace("rev/min", "rpm");
+    let mut sign: i8 = 1;
+    let mut token = String::new();
+    let flush = |token: &mut String, sign: i8, factor: &mut f64, total: &mut Dim| -> Result<(), UnitError> {
+        if token.is_empty() {
+            return Ok(());
+        }
+        let (sym, p) = split_power(token);
+        let p = p.unwrap_or(1);
+        if p == i8::MIN {
+            return Err(UnitError::UnknownUnit(token.clone()));
+        }
+        let unit = if sym == "1" {
+            Unit { factor: 1.0, dim: Dim::NONE, cycles: false }
+        } else {
+            lookup_unit(sym).ok_or_else(|| UnitError::UnknownUnit(sym.to_string()))?
+        };
+        let cycle = if unit.cycles && expected.angular { 2.0 * PI } else { 1.0 };
+        let e = p * sign;
+        *factor *= (unit.factor * cycle).powi(e as i32);
+        *total = total.mul(unit.dim.pow(e));
+        token.clear();
+        Ok(())
+    };
+    for ch in expr.chars() {
+        match ch {
+            // A separator ends a symbol; a product after a quotient is a factor again
+            // (left to right: N/m*s = N*s/m). Blanks around '/' are ignored.
+            '*' | '·' => {
+                flush(&mut token, sign, &mut factor, &mut total)?;
+                sign = 1;
+            }
+            ' ' | '\t' => {
+                if !token.is_empty() {
+                    flush(&mut token, sign, &mut factor, &mut total)?;
+                    sign = 1;
+                }
+            }
+            '/' => {
+                flush(&mut token, sign, &mut factor, &mut total)?;
+                sign = -1;
+            }
+            _ => token.push(ch),
+        }
+    }
+    flush(&mut token, sign, &mut factor, &mut total)?;
+    Ok((factor, total))
+}
+
+/// Parses `"30 mm"` (or `"30mm"`, `"-9.81 m/s^2"`, `"0.3"`) as a quantity of dimension `expected`,
+/// returning its value in SI units.
+pub fn parse_quantity(text: &str, expected: Dim) -> Result<f64, UnitError> {
+    let s = text.trim();
+    let end = number_prefix_len(s);
+    if end == 0 {
+        return Err(UnitError::NoNumber);
+    }
+    let number: f64 = s[..end].parse().map_err(|_| UnitError::NoNumber)?;
+    if !number.is_finite() {
+        return Err(UnitError::NotFinite);
+    }
+    let unit = s[end..].trim();
+    if unit.is_empty() {
+        return Ok(number);
+    }
+    let (factor, d) = parse_unit_expr(unit, expected)?;
+    if !d.same_exponents(&expected) {
+        return Err(UnitError::WrongDimension { found: Dim { angular: expected.angular, ..d }.describe() });
+    }
+    let v = number * factor;
+    if v.is_finite() { Ok(v) } else { Err(UnitError::NotFinite) }
+}
+
+/// Length of the leading floating-point literal of `s` (sign, digits, point, exponent).
+fn number_prefix_len(s: &str) -> usize {
+    let b = s.as_bytes();
+    let mut i = 0;
+    if i < b.len() && (b[i] == b'+' || b[i] == b'-') {
+        i += 1;
+    }
+    let start_digits = i;
+    while i < b.len() && (b[i].is_ascii_digit() || b[i] == b'.' || b[i] == b'_') {
+        i += 1;
+    }
+    if i == start_digits {
+        return 0;
+    }
+    if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
+        let mut j = i + 1;
+        if j < b.len() && (b[j] == b'+' || b[j] == b'-') {
+            j += 1;
+        }
+        let k = j;
+        while j < b.len() && b[j].is_ascii_digit() {
+            j += 1;
+        }
+        if j > k {
+            i = j;
+        }
+    }
+    i
+}
+
+/// rad/s per rpm.
+pub const RPM: f64 = std::f64::consts::PI / 30.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-12 * b.abs().max(1e-300)
+    }
+
+    #[test]
+    fn common_quantities() {
+        assert!(close(parse_quantity("30 mm", Dim::LENGTH).unwrap(), 0.03));
+        assert!(close(parse_quantity("290 µm", Dim::LENGTH).unwrap(), 290e-6));
+        assert!(close(parse_quantity("290 um", Dim::LENGTH).unwrap(), 290e-6));
+        assert!(close(parse_quantity("211 GPa", Dim::PRESSURE).unwrap(), 211e9));
+        assert!(close(parse_quantity("7810 kg/m^3", Dim::DENSITY).unwrap(), 7810.0));
+        assert!(close(parse_quantity("7.81 g/cm3", Dim::DENSITY).unwrap(), 7810.0));
+        assert!(close(parse_quantity("163 g*mm", Dim::MASS_LENGTH).unwrap(), 163e-6));
+        assert!(close(parse_quantity("5e7 N/m", Dim::STIFFNESS).unwrap(), 5e7));
+        assert!(close(parse_quantity("500 N*s/m", Dim::DAMPING).unwrap(), 500.0));
+        assert!(close(parse_quantity("500 N s/m", Dim::DAMPING).unwrap(), 500.0));
+        assert!(close(parse_quantity("-9.81 m/s^2", Dim::ACCELERATION).unwrap(), -9.81));
+        assert!(close(parse_quantity("0.01 kg*m²", Dim::INERTIA).unwrap(), 0.01));
+        assert!(close(parse_quantity("2 N/mm", Dim::STIFFNESS).unwrap(), 2000.0));
+        assert!(close(parse_quantity("1.5", Dim::LENGTH).unwrap(), 1.5));
+        assert!(close(parse_quantity("7810 kg / m^3", Dim::DENSITY).unwrap(), 7810.0));
+    }
+
+    #[test]
+    fn speeds_and_cycles() {
+        use std::f64::consts::PI;
+        assert!(close(parse_quantity("5000 rpm", Dim::ANGULAR_SPEED).unwrap(), 5000.0 * PI / 30.0));
+        assert!(close(parse_quantity("4119 r/min", Dim::ANGULAR_SPEED).unwrap(), 4119.0 * PI / 30.0));
+        assert!(close(parse_quantity("500 rad/s", Dim::ANGULAR_SPEED).unwrap(), 500.0));
+        assert!(close(parse_quantity("50 Hz", Dim::ANGULAR_SPEED).unwrap(), 100.0 * PI));
+        assert!(close(parse_quantity("10 kHz", Dim::FREQUENCY).unwrap(), 1e4));
+        assert!(close(parse_quantity("90 deg", Dim::ANGLE).unwrap(), PI / 2.0));
+        assert!(close(parse_quantity("1 rev", Dim::ANGLE).unwrap(), 2.0 * PI));
+    }
+
+    #[test]
+    fn errors() {
+        assert_eq!(parse_quantity("mm", Dim::LENGTH), Err(UnitError::NoNumber));
+        assert_eq!(parse_quantity("3 furlong", Dim::LENGTH), Err(UnitError::UnknownUnit("furlong".into())));
+        assert_eq!(
+            parse_quantity("3 kg", Dim::LENGTH),
+            Err(UnitError::WrongDimension { found: "a mass" })
+        );
+    }
+}
