@@ -8,7 +8,7 @@ use toml_edit::Document;
 use super::toml_reader::{Ctx, Field, Table};
 use crate::error::{ModelError, ModelErrors};
 use crate::model::rotor::{
-    Disk, Interpolation, LinearSupport, Material, PointMass, Rotor, RotorKind, ShaftDamping, ShaftElement, ShearCoefficient,
+    Disk, Extrapolation, Interpolation, LinearSupport, Material, PointMass, Rotor, RotorKind, ShaftDamping, ShaftElement, ShearCoefficient,
 };
 use crate::model::{Model, SpinDirection, Station};
 use crate::units::Dim;
@@ -320,8 +320,10 @@ fn read_shaft(root: &Table<'_>, materials: &[Material], shear_coefficient: Shear
         let shear = t.bool_or("shear", true);
         let rotary = t.bool_or("rotary_inertia", true);
         let gyro = t.bool_or("gyroscopic", true);
+        let alpha = t.quantity_or("rayleigh_alpha", Dim::FREQUENCY, 0.0);
+        let beta = t.quantity_or("rayleigh_beta", Dim::TIME, 0.0);
         let (length, od, id, material, n) = (length?, od?, id?, material?, n?);
-        let (shear, rotary, gyro) = (shear?, rotary?, gyro?);
+        let (shear, rotary, gyro, damping_alpha, damping_beta) = (shear?, rotary?, gyro?, alpha?, beta?);
         if id.0 >= od.0 || id.1 >= od.1 {
             let key = if t.has("inner_diameter") { "inner_diameter" } else { "inner_diameter_left" };
             t.key_error(key, "the inner diameter must be smaller than the outer diameter");
@@ -343,6 +345,8 @@ fn read_shaft(root: &Table<'_>, materials: &[Material], shear_coefficient: Shear
                     rotary_inertia: rotary,
                     gyroscopic: gyro,
                     shear_coefficient,
+                    damping_alpha,
+                    damping_beta,
                 }
             })
             .collect::<Vec<_>>();
@@ -420,8 +424,12 @@ fn read_support(t: &Table<'_>, nodes: &NodeLocator<'_>) -> Option<LinearSupport>
         None => Some(vec![0.0]),
     };
     let interp = match t.get("interpolation") {
-        Some(f) => f.choice(&[("linear", Interpolation::Linear), ("cubic", Interpolation::Cubic)]),
+        Some(f) => f.choice(&[("linear", Interpolation::Linear), ("pchip", Interpolation::Pchip)]),
         None => Some(Interpolation::Linear),
+    };
+    let extrap = match t.get("extrapolation") {
+        Some(f) => f.choice(&[("hold", Extrapolation::Hold), ("linear", Extrapolation::Linear)]),
+        None => Some(Extrapolation::Hold),
     };
     let speeds = speeds?;
     let n = speeds.len();
@@ -457,6 +465,7 @@ fn read_support(t: &Table<'_>, nodes: &NodeLocator<'_>) -> Option<LinearSupport>
         [kxx?, kxy?, kyx?, kyy?],
         [cxx?, cxy?, cyx?, cyy?],
         interp?,
+        extrap?,
     ))
 }
 

@@ -53,12 +53,17 @@ impl RotorMatrices {
         let mut m = Mat::<f64>::zeros(n, n);
         let mut k = Mat::<f64>::zeros(n, n);
         let mut g = Mat::<f64>::zeros(n, n);
+        let mut c_el = Mat::<f64>::zeros(n, n);
         for (e, el) in rotor.elements.iter().enumerate() {
             let mats = el.matrices();
             let dofs: Vec<usize> = (4 * e..4 * e + 8).collect();
             add_block(&mut m, &dofs, &mats.mass);
             add_block(&mut k, &dofs, &mats.stiffness);
             add_block(&mut g, &dofs, &mats.gyroscopic);
+            if el.damping_alpha != 0.0 || el.damping_beta != 0.0 {
+                let ce: [[f64; 8]; 8] = std::array::from_fn(|r| std::array::from_fn(|c| el.damping_alpha * mats.mass[r][c] + el.damping_beta * mats.stiffness[r][c]));
+                add_block(&mut c_el, &dofs, &ce);
+            }
         }
         for d in &rotor.disks {
             let (dm, dg) = (d.mass_matrix(), d.gyroscopic_matrix());
@@ -74,11 +79,12 @@ impl RotorMatrices {
             m[(4 * p.node + 1, 4 * p.node + 1)] += p.mass_y;
         }
         let node_z = rotor.node_positions();
-        let damping = match &rotor.damping {
+        let rotor_damping = match &rotor.damping {
             ShaftDamping::None => Mat::zeros(n, n),
             ShaftDamping::Rayleigh { alpha, beta } => Mat::from_fn(n, n, |i, j| alpha * m[(i, j)] + beta * k[(i, j)]),
             ShaftDamping::Modal { zeta } => modal_damping(&m, &k, zeta)?,
         };
+        let damping = rotor_damping + c_el;
         let unit = |dir: usize| -> Vec<f64> { (0..n).map(|i| (0..nn).map(|j| m[(i, 4 * j + dir)]).sum()).collect() };
         let translation_load = [unit(0), unit(1)];
         let full = RotorMatrices { mass: m, stiffness: k, damping, gyroscopic: g, supports: rotor.supports.clone(), basis: None, node_z, translation_load };

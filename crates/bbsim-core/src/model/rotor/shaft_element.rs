@@ -5,9 +5,11 @@
 //! (dx/dz = θy). Bending in the x–z plane uses (x, θy); in the y–z plane (y, −θx).
 //!
 //! The matrices are integrated with the Timoshenko shape functions of constant shear parameter
-//! Φ = 12 E I / (κ G A L²) over the element, with the section area A(z) and second moment I(z)
-//! of the actual (cylindrical or conical) geometry, by Gauss–Legendre quadrature that is exact
-//! for the polynomial integrands. For a cylinder this is the closed form of Friswell et al.,
+//! Φ = 12 E I_m / (κ G A_m L²) (mid-length section, κ from the mean diameters) over the element,
+//! with the section area A(z) and second moment I(z) of the actual (cylindrical or conical)
+//! geometry, by Gauss–Legendre quadrature that is exact for the polynomial integrands. This is
+//! the conical element of Genta & Gugliotta (1988) used by ROSS (checked entry by entry against
+//! ROSS in `tests/ross_import.rs`); for a cylinder it is the closed form of Friswell et al.,
 //! *Dynamics of Rotating Machines*, eq. (5.110)–(5.117).
 
 use super::material::Material;
@@ -19,6 +21,9 @@ pub enum ShearCoefficient {
     Cowper,
     /// Hutchinson (2001): κ = 6(1+ν)²(1+m²)² / ((7+12ν+4ν²)(1+m²)² + 4(5+6ν+2ν²)m²).
     Hutchinson,
+    /// The variant ROSS 3.1 calls "hutchinson": as Hutchinson but with (1+ν) for (1+ν)² in the
+    /// numerator. Used to reproduce imported ROSS rotors exactly.
+    HutchinsonRoss,
     /// A fixed value.
     Fixed(f64),
 }
@@ -33,6 +38,9 @@ impl ShearCoefficient {
             ShearCoefficient::Hutchinson => {
                 6.0 * (1.0 + nu) * (1.0 + nu) * a
                     / ((7.0 + 12.0 * nu + 4.0 * nu * nu) * a + 4.0 * (5.0 + 6.0 * nu + 2.0 * nu * nu) * m2)
+            }
+            ShearCoefficient::HutchinsonRoss => {
+                6.0 * (1.0 + nu) * a / ((7.0 + 12.0 * nu + 4.0 * nu * nu) * a + 4.0 * (5.0 + 6.0 * nu + 2.0 * nu * nu) * m2)
             }
             ShearCoefficient::Fixed(k) => k,
         }
@@ -62,6 +70,10 @@ pub struct ShaftElement {
     pub gyroscopic: bool,
     /// Shear coefficient κ. Default Cowper.
     pub shear_coefficient: ShearCoefficient,
+    /// Element Rayleigh damping C_e = α M_e + β K_e: α in 1/s. Default 0.
+    pub damping_alpha: f64,
+    /// Element Rayleigh damping β, s. Default 0.
+    pub damping_beta: f64,
 }
 
 /// Element matrices over the 8 DOF (x₁, y₁, θx₁, θy₁, x₂, y₂, θx₂, θy₂).
@@ -103,6 +115,8 @@ impl ShaftElement {
             rotary_inertia: true,
             gyroscopic: true,
             shear_coefficient: ShearCoefficient::Cowper,
+            damping_alpha: 0.0,
+            damping_beta: 0.0,
         }
     }
 
@@ -161,7 +175,7 @@ impl ShaftElement {
     /// Shape functions (ξ = z/L, Φ the shear parameter, D = 1 + Φ):
     /// N = [1 − 3ξ² + 2ξ³ + Φ(1−ξ), L(ξ − 2ξ² + ξ³ + Φ(ξ−ξ²)/2), 3ξ² − 2ξ³ + Φξ, L(−ξ² + ξ³ − Φ(ξ−ξ²)/2)] / D,
     /// Ψ = [6(ξ² − ξ)/L, 1 − 4ξ + 3ξ² + Φ(1−ξ), 6(ξ − ξ²)/L, −2ξ + 3ξ² + Φξ] / D.
-    /// Strain energy ½∫ E I Ψ'² + κ G A (w' − Ψ)² dz with κGA = 12 E I_m /(Φ L²) (I_m at mid-length).
+    /// Strain energy ½∫ E I Ψ'² + κ G A (w' − Ψ)² dz, κ and Φ from the mid-length section.
     pub fn planar_matrices(&self) -> ([[f64; 4]; 4], [[f64; 4]; 4], [[f64; 4]; 4]) {
         let l = self.length;
         let phi = self.shear_parameter();
@@ -172,8 +186,13 @@ impl ShaftElement {
             let (od, id) = self.diameters_at(0.5);
             section(od, id)
         };
-        // κGA consistent with Φ (so that a cylinder gives the closed form exactly).
-        let kga = if phi > 0.0 { 12.0 * e * i_mid / (phi * l * l) } else { 0.0 };
+        // κG consistent with Φ at mid-length: Φ = 12 E I_m / (κ G A_m L²); the shear stiffness
+        // κ G A(z) then follows the section (Genta & Gugliotta 1988, as ROSS).
+        let a_mid = {
+            let (od, id) = self.diameters_at(0.5);
+            section(od, id).0
+        };
+        let kg = if phi > 0.0 { 12.0 * e * i_mid / (phi * l * l * a_mid) } else { 0.0 };
         let mut mt = [[0.0; 4]; 4];
         let mut mr = [[0.0; 4]; 4];
         let mut k = [[0.0; 4]; 4];
@@ -214,7 +233,7 @@ impl ShaftElement {
                     mr[r][c] += wl * rho * i * psi[r] * psi[c];
                     k[r][c] += wl * e * i * dpsi[r] * dpsi[c];
                     if phi > 0.0 {
-                        k[r][c] += wl * kga * (dn[r] - psi[r]) * (dn[c] - psi[c]);
+                        k[r][c] += wl * kg * a * (dn[r] - psi[r]) * (dn[c] - psi[c]);
                     }
                 }
             }

@@ -4,11 +4,20 @@
 /// How coefficients between table speeds are found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Interpolation {
-    /// Piecewise linear; outside the table the end values are held.
+    /// Piecewise linear.
     Linear,
-    /// Natural cubic spline through the points (as `scipy.interpolate.interp1d(kind="cubic")`
-    /// is used by ROSS for four or more points); outside the table the end values are held.
-    Cubic,
+    /// Monotone piecewise cubic Hermite (PCHIP, Fritsch–Carlson with scipy's end slopes, as
+    /// ROSS's default): no overshoot between points.
+    Pchip,
+}
+
+/// What happens outside the table's speed range.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Extrapolation {
+    /// Hold the end values (the bbsim default: a table says nothing beyond its ends).
+    Hold,
+    /// Continue with the end slope (ROSS's behaviour).
+    Linear,
 }
 
 /// One tabulated coefficient against speed.
@@ -16,101 +25,97 @@ pub enum Interpolation {
 pub struct Table1 {
     /// Values at the table speeds.
     pub values: Vec<f64>,
-    /// Second derivatives at the knots (cubic spline), empty for linear interpolation.
-    second: Vec<f64>,
+    /// Slopes at the knots (dv/dΩ) of the interpolant.
+    slopes: Vec<f64>,
 }
 
 impl Table1 {
-    fn new(speeds: &[f64], values: Vec<f64>, interp: Interpolation) -> Self {
-        let second = if interp == Interpolation::Cubic && speeds.len() >= 3 {
-            not_a_knot_second_derivatives(speeds, &values)
+    fn new(x: &[f64], values: Vec<f64>, interp: Interpolation) -> Self {
+        let n = x.len();
+        let secant = |k: usize| (values[k + 1] - values[k]) / (x[k + 1] - x[k]);
+        let slopes = if n < 2 {
+            vec![0.0; n]
+        } else if interp == Interpolation::Linear || n == 2 {
+            // slope of the adjacent segment (used only for extrapolation)
+            let mut d: Vec<f64> = (0..n - 1).map(secant).collect();
+            d.push(d[n - 2]);
+            d
         } else {
-            Vec::new()
+            pchip_slopes(x, &values)
         };
-        Table1 { values, second }
+        Table1 { values, slopes }
     }
 
-    fn eval(&self, speeds: &[f64], s: f64) -> f64 {
-        let n = speeds.len();
-        if n == 1 || s <= speeds[0] {
-            return self.values[0];
+    fn eval(&self, x: &[f64], s: f64, interp: Interpolation, extrap: Extrapolation) -> f64 {
+        let n = x.len();
+        let y = &self.values;
+        if n == 1 {
+            return y[0];
         }
-        if s >= speeds[n - 1] {
-            return self.values[n - 1];
+        if s <= x[0] {
+            return match extrap {
+                Extrapolation::Hold => y[0],
+                Extrapolation::Linear => y[0] + (s - x[0]) * self.slopes[0],
+            };
         }
-        let i = match speeds.binary_search_by(|p| p.total_cmp(&s)) {
-            Ok(i) => return self.values[i],
+        if s >= x[n - 1] {
+            return match extrap {
+                Extrapolation::Hold => y[n - 1],
+                Extrapolation::Linear => {
+                    // linear tables continue the last segment; PCHIP its end derivative
+                    let d = if interp == Interpolation::Linear || n == 2 { self.slopes[n - 2] } else { self.slopes[n - 1] };
+                    y[n - 1] + (s - x[n - 1]) * d
+                }
+            };
+        }
+        let k = match x.binary_search_by(|p| p.total_cmp(&s)) {
+            Ok(i) => return y[i],
             Err(i) => i - 1,
         };
-        let (x0, x1) = (speeds[i], speeds[i + 1]);
-        let h = x1 - x0;
-        let (a, b) = ((x1 - s) / h, (s - x0) / h);
-        let lin = a * self.values[i] + b * self.values[i + 1];
-        if self.second.is_empty() {
-            lin
-        } else {
-            lin + ((a * a * a - a) * self.second[i] + (b * b * b - b) * self.second[i + 1]) * h * h / 6.0
+        let h = x[k + 1] - x[k];
+        let t = (s - x[k]) / h;
+        if interp == Interpolation::Linear || n == 2 {
+            return y[k] + t * (y[k + 1] - y[k]);
         }
+        let (t2, t3) = (t * t, t * t * t);
+        (2.0 * t3 - 3.0 * t2 + 1.0) * y[k]
+            + (t3 - 2.0 * t2 + t) * h * self.slopes[k]
+            + (-2.0 * t3 + 3.0 * t2) * y[k + 1]
+            + (t3 - t2) * h * self.slopes[k + 1]
     }
 }
 
-/// Second derivatives of the not-a-knot cubic spline (scipy's `interp1d(kind="cubic")` default
-/// boundary condition), solved as a tridiagonal-plus-corners system by dense elimination.
-fn not_a_knot_second_derivatives(x: &[f64], y: &[f64]) -> Vec<f64> {
+/// PCHIP knot slopes as scipy's `PchipInterpolator` (weighted harmonic mean inside, one-sided
+/// three-point formula with shape guard at the ends); n ≥ 3.
+fn pchip_slopes(x: &[f64], y: &[f64]) -> Vec<f64> {
     let n = x.len();
-    if n == 3 {
-        // Not-a-knot with three points is the interpolating parabola: constant second derivative.
-        let d0 = (y[1] - y[0]) / (x[1] - x[0]);
-        let d1 = (y[2] - y[1]) / (x[2] - x[1]);
-        let m = 2.0 * (d1 - d0) / (x[2] - x[0]);
-        return vec![m; 3];
-    }
-    let h: Vec<f64> = (0..n - 1).map(|i| x[i + 1] - x[i]).collect();
-    let mut a = vec![vec![0.0; n]; n];
-    let mut r = vec![0.0; n];
-    // Not-a-knot: third derivative continuous at x[1] and x[n-2].
-    a[0][0] = h[1];
-    a[0][1] = -(h[0] + h[1]);
-    a[0][2] = h[0];
-    a[n - 1][n - 3] = h[n - 2];
-    a[n - 1][n - 2] = -(h[n - 3] + h[n - 2]);
-    a[n - 1][n - 1] = h[n - 3];
-    for i in 1..n - 1 {
-        a[i][i - 1] = h[i - 1];
-        a[i][i] = 2.0 * (h[i - 1] + h[i]);
-        a[i][i + 1] = h[i];
-        r[i] = 6.0 * ((y[i + 1] - y[i]) / h[i] - (y[i] - y[i - 1]) / h[i - 1]);
-    }
-    solve_dense(a, r)
-}
-
-/// Gaussian elimination with partial pivoting on a small dense system.
-fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
-    let n = b.len();
-    for c in 0..n {
-        let p = (c..n).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs())).unwrap_or(c);
-        a.swap(c, p);
-        b.swap(c, p);
-        let d = a[c][c];
-        if d == 0.0 {
-            continue;
-        }
-        for r in c + 1..n {
-            let f = a[r][c] / d;
-            if f != 0.0 {
-                for k in c..n {
-                    a[r][k] -= f * a[c][k];
-                }
-                b[r] -= f * b[c];
-            }
+    let h: Vec<f64> = (0..n - 1).map(|k| x[k + 1] - x[k]).collect();
+    let m: Vec<f64> = (0..n - 1).map(|k| (y[k + 1] - y[k]) / h[k]).collect();
+    let mut d = vec![0.0; n];
+    for k in 1..n - 1 {
+        if m[k - 1] == 0.0 || m[k] == 0.0 || m[k - 1].signum() != m[k].signum() {
+            d[k] = 0.0;
+        } else {
+            let w1 = 2.0 * h[k] + h[k - 1];
+            let w2 = h[k] + 2.0 * h[k - 1];
+            d[k] = (w1 + w2) / (w1 / m[k - 1] + w2 / m[k]);
         }
     }
-    let mut x = vec![0.0; n];
-    for r in (0..n).rev() {
-        let s: f64 = (r + 1..n).map(|k| a[r][k] * x[k]).sum();
-        x[r] = if a[r][r] != 0.0 { (b[r] - s) / a[r][r] } else { 0.0 };
-    }
-    x
+    // numpy's sign: −1, 0 or +1
+    let sgn = |v: f64| if v > 0.0 { 1 } else if v < 0.0 { -1 } else { 0 };
+    let edge = |h0: f64, h1: f64, m0: f64, m1: f64| {
+        let d = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1);
+        if sgn(d) != sgn(m0) {
+            0.0
+        } else if sgn(m0) != sgn(m1) && d.abs() > 3.0 * m0.abs() {
+            3.0 * m0
+        } else {
+            d
+        }
+    };
+    d[0] = edge(h[0], h[1], m[0], m[1]);
+    d[n - 1] = edge(h[n - 2], h[n - 3], m[n - 2], m[n - 3]);
+    d
 }
 
 /// Index of each coefficient in [`SupportCoefficients`] arrays: xx, xy, yx, yy.
@@ -131,6 +136,8 @@ pub struct LinearSupport {
     pub speeds: Vec<f64>,
     /// Interpolation between table speeds.
     pub interpolation: Interpolation,
+    /// Behaviour outside the table.
+    pub extrapolation: Extrapolation,
     /// Stiffness kxx, kxy, kyx, kyy, N/m.
     k: [Table1; 4],
     /// Damping cxx, cxy, cyx, cyy, N·s/m.
@@ -140,7 +147,7 @@ pub struct LinearSupport {
 impl LinearSupport {
     /// A support with constant coefficients `k = [kxx, kxy, kyx, kyy]`, `c` likewise.
     pub fn constant(name: impl Into<String>, node: usize, k: [f64; 4], c: [f64; 4]) -> Self {
-        Self::tabulated(name, node, vec![0.0], k.map(|v| vec![v]), c.map(|v| vec![v]), Interpolation::Linear)
+        Self::tabulated(name, node, vec![0.0], k.map(|v| vec![v]), c.map(|v| vec![v]), Interpolation::Linear, Extrapolation::Hold)
     }
 
     /// A support with coefficients tabulated at `speeds` (rad/s, increasing).
@@ -151,21 +158,22 @@ impl LinearSupport {
         k: [Vec<f64>; 4],
         c: [Vec<f64>; 4],
         interpolation: Interpolation,
+        extrapolation: Extrapolation,
     ) -> Self {
         let k = k.map(|v| Table1::new(&speeds, v, interpolation));
         let c = c.map(|v| Table1::new(&speeds, v, interpolation));
-        LinearSupport { name: name.into(), node, speeds, interpolation, k, c }
+        LinearSupport { name: name.into(), node, speeds, interpolation, extrapolation, k, c }
     }
 
     /// Stiffness [[kxx, kxy], [kyx, kyy]] at speed Ω (rad/s), N/m.
     pub fn stiffness(&self, speed: f64) -> [[f64; 2]; 2] {
-        let v = |i: usize| self.k[i].eval(&self.speeds, speed);
+        let v = |i: usize| self.k[i].eval(&self.speeds, speed, self.interpolation, self.extrapolation);
         [[v(XX), v(XY)], [v(YX), v(YY)]]
     }
 
     /// Damping [[cxx, cxy], [cyx, cyy]] at speed Ω (rad/s), N·s/m.
     pub fn damping(&self, speed: f64) -> [[f64; 2]; 2] {
-        let v = |i: usize| self.c[i].eval(&self.speeds, speed);
+        let v = |i: usize| self.c[i].eval(&self.speeds, speed, self.interpolation, self.extrapolation);
         [[v(XX), v(XY)], [v(YX), v(YY)]]
     }
 
@@ -189,31 +197,40 @@ impl LinearSupport {
 mod tests {
     use super::*;
 
+    fn support(values: Vec<f64>, interp: Interpolation, extrap: Extrapolation) -> LinearSupport {
+        let n = values.len();
+        let speeds: Vec<f64> = (0..n).map(|i| 100.0 * i as f64).collect();
+        LinearSupport::tabulated("b", 0, speeds, [values, vec![0.0; n], vec![0.0; n], vec![2.0; n]], [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]], interp, extrap)
+    }
+
     #[test]
-    fn linear_table_interpolates_and_holds_ends() {
-        let s = LinearSupport::tabulated(
-            "b",
-            0,
-            vec![0.0, 100.0, 200.0],
-            [vec![1.0, 3.0, 7.0], vec![0.0; 3], vec![0.0; 3], vec![2.0, 2.0, 2.0]],
-            [vec![0.0; 3], vec![0.0; 3], vec![0.0; 3], vec![0.0; 3]],
-            Interpolation::Linear,
-        );
+    fn linear_table_interpolates_and_holds_or_extends_ends() {
+        let s = support(vec![1.0, 3.0, 7.0], Interpolation::Linear, Extrapolation::Hold);
         assert_eq!(s.stiffness(50.0)[0][0], 2.0);
         assert_eq!(s.stiffness(150.0)[0][0], 5.0);
         assert_eq!(s.stiffness(-5.0)[0][0], 1.0);
         assert_eq!(s.stiffness(1e9)[0][0], 7.0);
+        let s = support(vec![1.0, 3.0, 7.0], Interpolation::Linear, Extrapolation::Linear);
+        assert_eq!(s.stiffness(-50.0)[0][0], 0.0);
+        assert_eq!(s.stiffness(250.0)[0][0], 9.0);
     }
 
     #[test]
-    fn cubic_spline_reproduces_a_cubic() {
-        // Not-a-knot splines are exact for cubic polynomials.
-        let f = |x: f64| 1.0 + 2.0 * x - 0.5 * x * x + 0.1 * x * x * x;
-        let xs = vec![0.0, 1.0, 2.5, 3.0, 4.5, 6.0];
-        let ys: Vec<f64> = xs.iter().map(|&x| f(x)).collect();
-        let t = Table1::new(&xs, ys, Interpolation::Cubic);
-        for x in [0.3, 1.7, 2.9, 4.0, 5.9] {
-            assert!((t.eval(&xs, x) - f(x)).abs() < 1e-12, "x = {x}");
+    fn pchip_is_monotone_and_exact_at_knots() {
+        let vals = vec![1.0, 1.2, 5.0, 5.1, 9.0];
+        let s = support(vals.clone(), Interpolation::Pchip, Extrapolation::Hold);
+        for (i, v) in vals.iter().enumerate() {
+            assert!((s.stiffness(100.0 * i as f64)[0][0] - v).abs() < 1e-15);
         }
+        let mut prev = s.stiffness(0.0)[0][0];
+        for i in 1..=400 {
+            let v = s.stiffness(i as f64)[0][0];
+            assert!(v >= prev - 1e-12, "PCHIP must not overshoot a monotone table");
+            prev = v;
+        }
+        // reproduces a straight line exactly
+        let s = support(vec![0.0, 2.0, 4.0, 6.0], Interpolation::Pchip, Extrapolation::Linear);
+        assert!((s.stiffness(137.0)[0][0] - 2.74).abs() < 1e-12);
+        assert!((s.stiffness(400.0)[0][0] - 8.0).abs() < 1e-12);
     }
 }
