@@ -98,3 +98,56 @@ pub fn congruence(t: MatRef<'_, f64>, a: MatRef<'_, f64>) -> Mat<f64> {
 pub fn mat_from<const R: usize, const C: usize>(a: &[[f64; C]; R]) -> Mat<f64> {
     Mat::from_fn(R, C, |i, j| a[i][j])
 }
+
+/// Balances a square matrix in place by a diagonal similarity A ← D⁻¹ A D with D a power of
+/// two per row (Parlett & Reinsch 1969, the scaling step of LAPACK's `gebal`), so that each
+/// row and column have comparable norms; returns D. Eigenvalues are unchanged, eigenvectors
+/// of the original are x = D y.
+pub fn balance(a: &mut Mat<f64>) -> Vec<f64> {
+    let n = a.nrows();
+    let mut d = vec![1.0; n];
+    const RADIX: f64 = 2.0;
+    loop {
+        let mut done = true;
+        for i in 0..n {
+            let mut c = 0.0;
+            let mut r = 0.0;
+            for j in 0..n {
+                if j != i {
+                    c += a[(j, i)].abs();
+                    r += a[(i, j)].abs();
+                }
+            }
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let s = c + r;
+            let mut f = 1.0;
+            let mut cc = c;
+            let mut rr = r;
+            while cc < rr / RADIX {
+                cc *= RADIX;
+                rr /= RADIX;
+                f *= RADIX;
+            }
+            while cc >= rr * RADIX {
+                cc /= RADIX;
+                rr *= RADIX;
+                f /= RADIX;
+            }
+            if (cc + rr) < 0.95 * s {
+                done = false;
+                d[i] *= f;
+                for j in 0..n {
+                    a[(i, j)] /= f;
+                }
+                for j in 0..n {
+                    a[(j, i)] *= f;
+                }
+            }
+        }
+        if done {
+            return d;
+        }
+    }
+}

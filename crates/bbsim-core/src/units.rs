@@ -49,12 +49,13 @@ impl Dim {
         self.length == o.length && self.mass == o.mass && self.time == o.time && self.current == o.current
     }
 
+    // Saturating: absurd powers (`"3 W^100"`) must give a dimension error, not an overflow panic.
     fn pow(self, p: i8) -> Dim {
-        dim(self.length * p, self.mass * p, self.time * p, self.current * p)
+        dim(self.length.saturating_mul(p), self.mass.saturating_mul(p), self.time.saturating_mul(p), self.current.saturating_mul(p))
     }
 
     fn mul(self, o: Dim) -> Dim {
-        dim(self.length + o.length, self.mass + o.mass, self.time + o.time, self.current + o.current)
+        dim(self.length.saturating_add(o.length), self.mass.saturating_add(o.mass), self.time.saturating_add(o.time), self.current.saturating_add(o.current))
     }
 
     /// A human name of the quantity, for error messages.

@@ -108,8 +108,8 @@ pub struct ModalResult {
 pub struct ModalAnalysis {
     system: RotorMatrices,
     settings: ModalSettings,
-    /// Real shift σ of the state-space eigenproblem, 1/s.
-    shift: f64,
+    /// Scale of the largest frequency, √max(Kᵢᵢ/Mᵢᵢ), rad/s (for the rigid-body threshold).
+    omega_max: f64,
 }
 
 impl ModalAnalysis {
@@ -135,8 +135,7 @@ impl ModalAnalysis {
         let n = system.n_dof();
         let k = system.stiffness_at(settings.reference_speed);
         let ratio = (0..n).map(|i| k[(i, i)].abs() / system.mass[(i, i)]).fold(0.0f64, f64::max);
-        let shift = -(1e-8 * ratio).sqrt().max(1e-6);
-        Ok(ModalAnalysis { system, settings, shift })
+        Ok(ModalAnalysis { system, settings, omega_max: ratio.sqrt() })
     }
 
     /// Size of the eigenproblem (generalised coordinates).
@@ -146,11 +145,10 @@ impl ModalAnalysis {
 
     /// Modes at spin speed Ω (rad/s).
     ///
-    /// Solved in shifted inverse form for accuracy: with λ = σ + s, K' = K + σC + σ²M and
-    /// C' = C + 2σM (C including ΩG and the supports), the eigenvalues of
-    /// [[−K'⁻¹C', −K'⁻¹M], [I, 0]] are 1/s. The absolute error of λ is then about ε|λ|²/|σ|
-    /// instead of ε‖M⁻¹K‖, so low modes keep full accuracy on fine meshes; σ < 0 also makes K'
-    /// regular for a free rotor.
+    /// The state matrix A = [[0, I], [−M⁻¹K, −M⁻¹C]] (C including ΩG and the supports) is
+    /// balanced by a diagonal similarity (Parlett–Reinsch, powers of two, as LAPACK's `gebal`)
+    /// before the eigen-solve: unbalanced, the low modes of a fine mesh lose digits to the
+    /// large entries of M⁻¹K. Checked against 40-digit arithmetic and ROSS in the tests.
     pub fn at_speed(&self, speed: f64) -> Result<ModalResult, AnalysisError> {
         use faer::linalg::solvers::Solve;
         let sys = &self.system;
@@ -162,44 +160,38 @@ impl ModalAnalysis {
                 c[(i, j)] += speed * sys.gyroscopic[(i, j)];
             }
         }
-        let m = &sys.mass;
-        let sigma = self.shift;
-        let kp = Mat::from_fn(n, n, |i, j| k[(i, j)] + sigma * c[(i, j)] + sigma * sigma * m[(i, j)]);
-        let cp = Mat::from_fn(n, n, |i, j| c[(i, j)] + 2.0 * sigma * m[(i, j)]);
-        let lu = kp.partial_piv_lu();
-        let mut kc = cp;
-        let mut km = m.clone();
-        lu.solve_in_place(kc.as_mut());
-        lu.solve_in_place(km.as_mut());
+        let llt = sys.mass.llt(faer::Side::Lower).map_err(|_| {
+            let dof = (0..n).find(|&i| sys.mass[(i, i)] <= 0.0).unwrap_or(0);
+            AnalysisError::SingularMass { dof, node: dof / 4 }
+        })?;
+        let mut mk = k;
+        let mut mc = c;
+        llt.solve_in_place(mk.as_mut());
+        llt.solve_in_place(mc.as_mut());
         let mut a = Mat::<f64>::zeros(2 * n, 2 * n);
         for i in 0..n {
-            a[(n + i, i)] = 1.0;
+            a[(i, n + i)] = 1.0;
             for j in 0..n {
-                a[(i, j)] = -kc[(i, j)];
-                a[(i, n + j)] = -km[(i, j)];
+                a[(n + i, j)] = -mk[(i, j)];
+                a[(n + i, n + j)] = -mc[(i, j)];
             }
         }
         if (0..2 * n).any(|i| (0..2 * n).any(|j| !a[(i, j)].is_finite())) {
-            return Err(AnalysisError::Invalid(format!("the shifted stiffness matrix is singular at speed {speed} rad/s")));
+            return Err(AnalysisError::Invalid(format!("the state matrix is not finite at speed {speed} rad/s")));
         }
+        let d = crate::linalg::balance(&mut a);
         let evd = a.eigen().map_err(|_| AnalysisError::EigenNoConvergence { what: "state-space eigenproblem" })?;
-        let mu = evd.S().column_vector();
+        let s = evd.S().column_vector();
         let u = evd.U();
-        let mu_max = (0..2 * n).map(|i| mu[i].norm()).fold(0.0f64, f64::max);
 
-        // rigid-body modes of a free rotor come out at |λ| ~ √ε·ω_max = 1e-4|σ|; only as many as the
+        // rigid-body modes of a free rotor come out at |λ| ~ √ε·ω_max; only as many as the
         // supports leave free are accepted as such
         let free = self.free_rigid_dofs(speed);
-        let zero_tol = 1e-2 * sigma.abs();
+        let zero_tol = 1e-5 * self.omega_max;
         let mut candidates: Vec<(f64, usize)> = Vec::new();
         let mut lams: Vec<Option<c64>> = Vec::with_capacity(2 * n);
         for i in 0..2 * n {
-            // μ = 0 would be an infinite eigenvalue (massless DOF): not a mode
-            if mu[i].norm() <= 1e-14 * mu_max {
-                lams.push(None);
-                continue;
-            }
-            let lam = c64::new(sigma, 0.0) + c64::new(1.0, 0.0) / mu[i];
+            let lam = s[i];
             if lam.norm() <= zero_tol {
                 candidates.push((lam.norm(), i));
             }
@@ -213,7 +205,8 @@ impl ModalAnalysis {
             if rigid_idx.contains(&i) || lam.im < 0.0 {
                 continue;
             }
-            let q: Vec<c64> = (0..n).map(|r| u[(r, i)]).collect();
+            // undo the balancing: x = D y
+            let q: Vec<c64> = (0..n).map(|r| u[(r, i)] * d[r]).collect();
             modes.push(self.make_mode(lam, &q, speed));
         }
         for _ in 0..rigid_idx.len().div_ceil(2) {

@@ -106,14 +106,12 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
 
     rotor.disks = read_list(&root, "disks", |t| read_disk(t, &materials, &nodes));
     rotor.point_masses = read_list(&root, "point_masses", |t| read_point_mass(t, &nodes));
-    rotor.supports = read_list(&root, "supports", |t| read_support(t, &nodes));
-    unique_names(ctx, &root, "supports", rotor.supports.iter().map(|s| s.name.as_str()));
+    rotor.supports = read_list(&root, "supports", unique_names(|s: &LinearSupport| s.name.clone(), |t| read_support(t, &nodes)));
     if let Some(t) = root.get("shaft_damping").and_then(|f| f.table()) {
         rotor.damping = read_damping(&t).unwrap_or_default();
         t.finish();
     }
-    let stations = read_list(&root, "stations", |t| read_station(t, &nodes));
-    unique_names(ctx, &root, "stations", stations.iter().map(|s| s.name.as_str()));
+    let stations = read_list(&root, "stations", unique_names(|s: &Station| s.name.clone(), |t| read_station(t, &nodes)));
 
     if rotor.elements.is_empty() && rotor.disks.is_empty() && !ctx.has_errors() {
         root.missing("shaft", "at least one [[shaft]] element (or a disk, for a rigid rotor)");
@@ -126,8 +124,12 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
 }
 
 fn read_shear_coefficient(f: &Field<'_>) -> Option<ShearCoefficient> {
-    if f.string().is_some() || f.written().starts_with('"') {
-        f.choice(&[("cowper", ShearCoefficient::Cowper), ("hutchinson", ShearCoefficient::Hutchinson)])
+    if f.is_str() {
+        f.choice(&[
+            ("cowper", ShearCoefficient::Cowper),
+            ("hutchinson", ShearCoefficient::Hutchinson),
+            ("hutchinson-ross", ShearCoefficient::HutchinsonRoss),
+        ])
     } else {
         let k = f.positive(Dim::NONE)?;
         Some(ShearCoefficient::Fixed(k))
@@ -148,13 +150,19 @@ fn read_list<'a, T>(root: &Table<'a>, key: &'static str, mut read: impl FnMut(&T
     out
 }
 
-fn unique_names<'n>(ctx: &Ctx<'_>, root: &Table<'_>, key: &'static str, names: impl Iterator<Item = &'n str>) {
-    let names: Vec<&str> = names.collect();
-    for (i, n) in names.iter().enumerate() {
-        if names[..i].contains(n) {
-            let _ = ctx;
-            root.key_error(key, format!("the name \"{n}\" is used twice; names must be unique"));
+/// Wraps an entry reader so that a name used twice is reported at the entry that repeats it
+/// (`stations[3].name`, with its line and value).
+fn unique_names<'a, T>(name: impl Fn(&T) -> String, mut read: impl FnMut(&Table<'a>) -> Option<T>) -> impl FnMut(&Table<'a>) -> Option<T> {
+    let mut seen: Vec<String> = Vec::new();
+    move |t| {
+        let v = read(t)?;
+        let n = name(&v);
+        if seen.contains(&n) {
+            t.key_error("name", format!("the name \"{n}\" is used twice; names must be unique"));
+            return None;
         }
+        seen.push(n);
+        Some(v)
     }
 }
 
@@ -203,7 +211,7 @@ impl NodeLocator<'_> {
 }
 
 fn read_materials(root: &Table<'_>) -> Vec<Material> {
-    let ms = read_list(root, "materials", |t| {
+    read_list(root, "materials", unique_names(|m: &Material| m.name.clone(), |t| {
         let name = t.require("name", "a name that shaft elements refer to").and_then(|f| f.string());
         let e = t.require("youngs_modulus", "Young's modulus, e.g. \"211 GPa\"").and_then(|f| f.positive(Dim::PRESSURE));
         let rho = t.require("density", "the density, e.g. \"7810 kg/m^3\"").and_then(|f| f.positive(Dim::DENSITY));
@@ -235,13 +243,7 @@ fn read_materials(root: &Table<'_>) -> Vec<Material> {
             }
         }
         Some(Material { name: name?.to_string(), youngs_modulus: e?, shear_modulus: g?, density: rho? })
-    });
-    for (i, m) in ms.iter().enumerate() {
-        if ms[..i].iter().any(|o| o.name == m.name) {
-            root.key_error("materials", format!("the material name \"{}\" is used twice", m.name));
-        }
-    }
-    ms
+    }))
 }
 
 /// A material reference `material = "steel"` (may be omitted when there is exactly one).
@@ -320,10 +322,15 @@ fn read_shaft(root: &Table<'_>, materials: &[Material], shear_coefficient: Shear
         let shear = t.bool_or("shear", true);
         let rotary = t.bool_or("rotary_inertia", true);
         let gyro = t.bool_or("gyroscopic", true);
+        let shear_coefficient = match t.get("shear_coefficient") {
+            Some(f) => read_shear_coefficient(&f),
+            None => Some(shear_coefficient),
+        };
         let alpha = t.quantity_or("rayleigh_alpha", Dim::FREQUENCY, 0.0);
         let beta = t.quantity_or("rayleigh_beta", Dim::TIME, 0.0);
         let (length, od, id, material, n) = (length?, od?, id?, material?, n?);
         let (shear, rotary, gyro, damping_alpha, damping_beta) = (shear?, rotary?, gyro?, alpha?, beta?);
+        let shear_coefficient = shear_coefficient?;
         if id.0 >= od.0 || id.1 >= od.1 {
             let key = if t.has("inner_diameter") { "inner_diameter" } else { "inner_diameter_left" };
             t.key_error(key, "the inner diameter must be smaller than the outer diameter");

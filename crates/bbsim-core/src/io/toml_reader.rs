@@ -146,6 +146,11 @@ impl<'a> Field<'a> {
         }
     }
 
+    /// Whether the value is a string (records nothing).
+    pub fn is_str(&self) -> bool {
+        matches!(self.value(), Some(Value::String(_)))
+    }
+
     pub fn string(&self) -> Option<&'a str> {
         match self.value() {
             Some(Value::String(s)) => Some(s.value().as_str()),

@@ -1,0 +1,423 @@
+//! Import of rotors saved by ROSS (`ross-rotordynamics`, `Rotor.save("rotor.toml")`).
+//!
+//! The ROSS file has one table per element, `"<Class>_<tag>"`, in SI units (format and formulas:
+//! `tools/ross/ROSS_NOTES.md`). The import writes a bbsim model file (TOML text) so that the
+//! result is an ordinary, editable model; everything that cannot be converted is listed by
+//! element name in [`RossImport::not_converted`], nothing is dropped silently.
+//!
+//! Mapping: ShaftElement → `[[shaft]]` (same Timoshenko/Genta–Gugliotta element, same flags and
+//! shear coefficient); DiskElement → `[[disks]]`; PointMass on a shaft node → `[[point_masses]]`;
+//! BearingElement, SealElement (and the coefficient tables of BallBearingElement,
+//! RollerBearingElement, magnetic bearings) → `[[supports]]` with their tables against speed
+//! (ROSS evaluates both its `speed` and `frequency` axes at the rotor speed in `run_modal`),
+//! PCHIP or linear with ROSS's linear extrapolation; rotor `alpha`/`beta` → `[shaft_damping]`.
+//! ROSS's axial and torsional DOF have no counterpart (bbsim is lateral, 4 DOF per node).
+
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+use toml_edit::{Document, Item, Table, Value};
+
+/// Result of an import.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RossImport {
+    /// The bbsim model file.
+    pub model_toml: String,
+    /// Elements or properties that were not converted, each with the element name and why.
+    pub not_converted: Vec<String>,
+    /// Conversions worth knowing about (approximations, ignored cosmetic keys).
+    pub notes: Vec<String>,
+    /// ROSS version that wrote the file.
+    pub ross_version: Option<String>,
+}
+
+/// Why a file could not be imported at all.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RossImportError {
+    #[error("not valid TOML: {0}")]
+    Toml(String),
+    #[error("{element}: {message}")]
+    Element { element: String, message: String },
+    #[error("the file has no ShaftElement: not a ROSS rotor file")]
+    NoShaft,
+}
+
+fn err(element: &str, message: impl Into<String>) -> RossImportError {
+    RossImportError::Element { element: element.to_string(), message: message.into() }
+}
+
+/// Shortest round-trip text of a float (valid TOML).
+fn num(v: f64) -> String {
+    let s = format!("{v:?}");
+    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") { s } else { format!("{s}.0") }
+}
+
+fn quote(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if c.is_control() => {
+                let _ = write!(out, "\\u{:04X}", c as u32);
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+struct Elem<'a> {
+    key: String,
+    class: String,
+    table: &'a Table,
+}
+
+impl Elem<'_> {
+    fn f64(&self, key: &str) -> Result<f64, RossImportError> {
+        self.opt_f64(key)?.ok_or_else(|| err(&self.key, format!("missing `{key}`")))
+    }
+
+    fn opt_f64(&self, key: &str) -> Result<Option<f64>, RossImportError> {
+        match self.table.get(key) {
+            None => Ok(None),
+            Some(i) => match i.as_float().or_else(|| i.as_integer().map(|v| v as f64)) {
+                Some(v) if v.is_finite() => Ok(Some(v)),
+                _ => Err(err(&self.key, format!("`{key}` is not a finite number"))),
+            },
+        }
+    }
+
+    fn node(&self, key: &str) -> Result<usize, RossImportError> {
+        match self.table.get(key).and_then(Item::as_integer) {
+            Some(n) if n >= 0 => Ok(n as usize),
+            _ => Err(err(&self.key, format!("`{key}` must be a non-negative integer node number"))),
+        }
+    }
+
+    fn bool_or(&self, key: &str, default: bool) -> bool {
+        self.table.get(key).and_then(Item::as_bool).unwrap_or(default)
+    }
+
+    fn str(&self, key: &str) -> Option<&str> {
+        self.table.get(key).and_then(Item::as_str)
+    }
+
+    fn tag(&self) -> String {
+        self.str("tag").map(str::to_string).unwrap_or_else(|| self.key.splitn(2, '_').nth(1).unwrap_or("").to_string())
+    }
+
+    /// A list of numbers (ROSS writes coefficients and axes as lists); `None` when absent.
+    fn list(&self, key: &str) -> Result<Option<Vec<f64>>, RossImportError> {
+        let Some(item) = self.table.get(key) else { return Ok(None) };
+        let arr = match item.as_array() {
+            Some(a) => a,
+            None => return self.opt_f64(key).map(|v| v.map(|x| vec![x])),
+        };
+        let mut out = Vec::with_capacity(arr.len());
+        for v in arr.iter() {
+            match v {
+                Value::Float(f) if f.value().is_finite() => out.push(*f.value()),
+                Value::Integer(i) => out.push(*i.value() as f64),
+                Value::Array(_) => return Err(err(&self.key, format!("`{key}` is a 2-D table (speed × frequency)"))),
+                _ => return Err(err(&self.key, format!("`{key}` must be a list of finite numbers"))),
+            }
+        }
+        Ok(Some(out))
+    }
+}
+
+#[derive(Clone, PartialEq)]
+struct Mat {
+    name: String,
+    e: f64,
+    g: f64,
+    rho: f64,
+}
+
+/// Converts the text of a ROSS rotor file.
+pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImportError> {
+    let doc = Document::parse(text).map_err(|e| RossImportError::Toml(e.message().to_string()))?;
+    let root = doc.as_table();
+    let ross_version = root.get("ross_version").and_then(Item::as_str).map(str::to_string);
+    let mut not_converted = Vec::new();
+    let mut notes = Vec::new();
+
+    let mut elems: Vec<Elem<'_>> = Vec::new();
+    for (key, item) in root.iter() {
+        if key == "ross_version" || key == "parameters" || key.starts_with('_') {
+            continue;
+        }
+        let Some(table) = item.as_table() else {
+            notes.push(format!("top-level key `{key}` is not an element table; ignored"));
+            continue;
+        };
+        let class = key.split('_').next().unwrap_or("").to_string();
+        elems.push(Elem { key: key.to_string(), class, table });
+    }
+
+    // --- shaft ---
+    let mut shafts: Vec<&Elem<'_>> = elems.iter().filter(|e| e.class == "ShaftElement").collect();
+    if shafts.is_empty() {
+        return Err(RossImportError::NoShaft);
+    }
+    let mut with_n = Vec::new();
+    for s in &shafts {
+        with_n.push((s.node("n")?, *s));
+    }
+    with_n.sort_by_key(|(n, _)| *n);
+    for (i, (n, s)) in with_n.iter().enumerate() {
+        if *n != i {
+            // an element of another class in the shaft line (a coupling) breaks the chain
+            if let Some(o) = elems.iter().find(|e| e.class != "ShaftElement" && e.table.contains_key("L") && e.node("n").ok() == Some(i)) {
+                return Err(err(&o.key, format!("element class {} sits in the shaft line at n = {i} and is not supported; the rotor cannot be converted", o.class)));
+            }
+            return Err(err(&s.key, format!("shaft elements must be numbered 0, 1, 2, … in a chain; found n = {n} where {i} was expected (parallel or missing elements are not supported)")));
+        }
+    }
+    shafts = with_n.into_iter().map(|(_, s)| s).collect();
+    let n_shaft_nodes = shafts.len() + 1;
+
+    let mut materials: Vec<Mat> = Vec::new();
+    let mut shaft_text = String::new();
+    let mut any_element_damping = false;
+    for s in &shafts {
+        let mt = s.table.get("material").and_then(Item::as_table).ok_or_else(|| err(&s.key, "missing the `material` sub-table"))?;
+        let me = Elem { key: format!("{}.material", s.key), class: String::new(), table: mt };
+        let base = me.str("name").unwrap_or("material").to_string();
+        let mat = Mat { name: base.clone(), e: me.f64("E")?, g: me.f64("G_s")?, rho: me.f64("rho")? };
+        let name = match materials.iter().find(|m| m.e == mat.e && m.g == mat.g && m.rho == mat.rho && m.name.starts_with(&base)) {
+            Some(m) => m.name.clone(),
+            None => {
+                let mut name = base.clone();
+                let mut k = 2;
+                while materials.iter().any(|m| m.name == name) {
+                    name = format!("{base}_{k}");
+                    k += 1;
+                }
+                materials.push(Mat { name: name.clone(), ..mat });
+                name
+            }
+        };
+        let (l, idl, odl, idr, odr) = (s.f64("L")?, s.f64("idl")?, s.f64("odl")?, s.opt_f64("idr")?, s.opt_f64("odr")?);
+        let (idr, odr) = (idr.unwrap_or(idl), odr.unwrap_or(odl));
+        let _ = writeln!(shaft_text, "\n[[shaft]]  # {}", s.tag());
+        let _ = writeln!(shaft_text, "length = {}", num(l));
+        if idl == idr && odl == odr {
+            let _ = writeln!(shaft_text, "outer_diameter = {}", num(odl));
+            if idl != 0.0 {
+                let _ = writeln!(shaft_text, "inner_diameter = {}", num(idl));
+            }
+        } else {
+            let _ = writeln!(shaft_text, "outer_diameter_left = {}\nouter_diameter_right = {}", num(odl), num(odr));
+            let _ = writeln!(shaft_text, "inner_diameter_left = {}\ninner_diameter_right = {}", num(idl), num(idr));
+        }
+        let _ = writeln!(shaft_text, "material = {}", quote(&name));
+        for (ross, ours) in [("shear_effects", "shear"), ("rotary_inertia", "rotary_inertia"), ("gyroscopic", "gyroscopic")] {
+            if !s.bool_or(ross, true) {
+                let _ = writeln!(shaft_text, "{ours} = false");
+            }
+        }
+        match s.str("shear_method_calc").unwrap_or("cowper") {
+            "cowper" => {}
+            "hutchinson" => {
+                let _ = writeln!(shaft_text, "shear_coefficient = \"hutchinson-ross\"  # ROSS 3.1's Hutchinson variant");
+            }
+            other => not_converted.push(format!("{}: shear_method_calc = \"{other}\" is unknown; Cowper used", s.tag())),
+        }
+        let (a, b) = (s.opt_f64("alpha")?.unwrap_or(0.0), s.opt_f64("beta")?.unwrap_or(0.0));
+        if a != 0.0 || b != 0.0 {
+            any_element_damping = true;
+            let _ = writeln!(shaft_text, "rayleigh_alpha = {}  # 1/s\nrayleigh_beta = {}  # s", num(a), num(b));
+        }
+        for key in ["axial_force", "torque"] {
+            let v = s.opt_f64(key)?.unwrap_or(0.0);
+            if v != 0.0 {
+                not_converted.push(format!("{}: {key} = {v} (its stiffening of the lateral modes is not modelled)", s.tag()));
+            }
+        }
+    }
+
+    // --- disks, point masses, bearings ---
+    let mut disk_text = String::new();
+    let mut pm_text = String::new();
+    let mut sup_text = String::new();
+    for e in &elems {
+        match e.class.as_str() {
+            "ShaftElement" => {}
+            "DiskElement" => {
+                let n = e.node("n")?;
+                if n >= n_shaft_nodes {
+                    not_converted.push(format!("{}: disk on off-shaft node {n}", e.tag()));
+                    continue;
+                }
+                let _ = writeln!(disk_text, "\n[[disks]]\nname = {}\nnode = {n}", quote(&e.tag()));
+                let _ = writeln!(disk_text, "mass = {}  # kg\npolar_inertia = {}  # kg*m^2\ndiametral_inertia = {}  # kg*m^2", num(e.f64("m")?), num(e.f64("Ip")?), num(e.f64("Id")?));
+            }
+            "PointMass" => {
+                let n = e.node("n")?;
+                let m = e.opt_f64("m")?;
+                let mx = e.opt_f64("mx")?.or(m).unwrap_or(0.0);
+                let my = e.opt_f64("my")?.or(m).unwrap_or(0.0);
+                if n >= n_shaft_nodes {
+                    not_converted.push(format!("{}: point mass on off-shaft node {n} (bbsim has no off-shaft nodes yet)", e.tag()));
+                    continue;
+                }
+                let _ = writeln!(pm_text, "\n[[point_masses]]  # {}\nnode = {n}\nmass_x = {}  # kg\nmass_y = {}  # kg", e.tag(), num(mx), num(my));
+                if e.opt_f64("mz")?.unwrap_or(0.0) != mx {
+                    notes.push(format!("{}: axial mass mz ignored (no axial DOF)", e.tag()));
+                }
+            }
+            "BearingElement" | "SealElement" | "BallBearingElement" | "RollerBearingElement" => {
+                match bearing(e, n_shaft_nodes, &mut notes)? {
+                    Ok(t) => sup_text.push_str(&t),
+                    Err(why) => not_converted.push(why),
+                }
+            }
+            other => not_converted.push(format!("{}: element class {other} is not supported", e.key)),
+        }
+    }
+
+    // --- rotor-level damping ---
+    let mut damping_text = String::new();
+    if let Some(p) = root.get("parameters").and_then(Item::as_table) {
+        let pe = Elem { key: "parameters".into(), class: String::new(), table: p };
+        let (a, b) = (pe.opt_f64("alpha")?.unwrap_or(0.0), pe.opt_f64("beta")?.unwrap_or(0.0));
+        if p.contains_key("modal_damping_ratio") {
+            not_converted.push("parameters: modal_damping_ratio (ROSS's modal damping of the assembled rotor) is not converted".into());
+        }
+        if a != 0.0 || b != 0.0 {
+            if any_element_damping {
+                // ROSS uses the element damping and ignores the rotor-level alpha/beta then
+                notes.push("parameters: rotor alpha/beta ignored because shaft elements have their own (as ROSS does)".into());
+            } else {
+                let _ = writeln!(damping_text, "\n[shaft_damping]  # C = alpha*M + beta*K of shaft, disks and point masses\ntype = \"rayleigh\"\nalpha = {}  # 1/s\nbeta = {}  # s", num(a), num(b));
+            }
+        }
+        if pe.opt_f64("default_damping_ratio")?.unwrap_or(0.0) != 0.0 {
+            notes.push("parameters: default_damping_ratio is not used by bbsim's modal analysis".into());
+        }
+    }
+
+    let mut out = String::new();
+    let _ = writeln!(out, "# bbsim model imported from the ROSS file {source_name}");
+    if let Some(v) = &ross_version {
+        let _ = writeln!(out, "# written by ROSS {v}");
+    }
+    let _ = writeln!(out, "# All values in SI units (m, kg, kg*m^2, Pa, kg/m^3, N/m, N*s/m, rad/s).");
+    for n in &not_converted {
+        let _ = writeln!(out, "# NOT CONVERTED: {n}");
+    }
+    let _ = writeln!(out, "version = 1\nname = {}", quote(source_name.trim_end_matches(".toml")));
+    let _ = writeln!(out, "description = {}", quote(&format!("Imported from ROSS ({source_name})")));
+    for m in &materials {
+        let _ = writeln!(out, "\n[[materials]]\nname = {}\nyoungs_modulus = {}  # Pa\nshear_modulus = {}  # Pa\ndensity = {}  # kg/m^3", quote(&m.name), num(m.e), num(m.g), num(m.rho));
+    }
+    out.push_str(&shaft_text);
+    out.push_str(&disk_text);
+    out.push_str(&pm_text);
+    out.push_str(&sup_text);
+    out.push_str(&damping_text);
+    Ok(RossImport { model_toml: out, not_converted, notes, ross_version })
+}
+
+/// A bearing or seal as `[[supports]]` text, or why it cannot be converted.
+fn bearing(e: &Elem<'_>, n_shaft_nodes: usize, notes: &mut Vec<String>) -> Result<Result<String, String>, RossImportError> {
+    let tag = e.tag();
+    let n = e.node("n")?;
+    if e.table.contains_key("n_link") {
+        return Ok(Err(format!("{tag}: bearing linking node {n} to node {} (off-shaft supports are not modelled yet)", e.table.get("n_link").map(|v| v.to_string().trim().to_string()).unwrap_or_default())));
+    }
+    if n >= n_shaft_nodes {
+        return Ok(Err(format!("{tag}: bearing on off-shaft node {n}")));
+    }
+    let (speed, freq) = (e.list("speed"), e.list("frequency"));
+    let axis = match (speed, freq) {
+        (Ok(Some(_)), Ok(Some(_))) => return Ok(Err(format!("{tag}: 2-D coefficient table (speed × frequency)"))),
+        (Ok(s), Ok(f)) => s.or(f),
+        (Err(x), _) | (_, Err(x)) => return Ok(Err(x.to_string())),
+    };
+    let mut coef: BTreeMap<&str, Vec<f64>> = BTreeMap::new();
+    for key in ["kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy", "kzz", "czz", "mxx", "mxy", "myx", "myy", "mzz"] {
+        match e.list(key) {
+            Ok(Some(v)) => {
+                coef.insert(key, v);
+            }
+            Ok(None) => {}
+            Err(x) => return Ok(Err(x.to_string())),
+        }
+    }
+    let len = axis.as_ref().map(|a| a.len()).unwrap_or(1);
+    for (k, v) in &coef {
+        if v.len() != len && v.len() != 1 {
+            return Ok(Err(format!("{tag}: `{k}` has {} values for {len} table points", v.len())));
+        }
+    }
+    let nonzero = |k: &str| coef.get(k).is_some_and(|v| v.iter().any(|x| *x != 0.0));
+    for k in ["mxx", "mxy", "myx", "myy"] {
+        if nonzero(k) {
+            return Ok(Err(format!("{tag}: added-mass coefficient {k} (bearing mass matrices are not modelled)")));
+        }
+    }
+    for k in ["kzz", "czz", "mzz"] {
+        if nonzero(k) {
+            notes.push(format!("{tag}: axial coefficient {k} ignored (no axial DOF)"));
+        }
+    }
+    let scale = e.opt_f64("scale_factor")?;
+    let _ = scale; // ROSS uses scale_factor only to draw the element
+    let mut t = String::new();
+    let _ = writeln!(t, "\n[[supports]]  # ROSS {}\nname = {}\nnode = {n}", e.class, quote(&tag));
+    let list = |v: &[f64]| format!("[{}]", v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", "));
+    if let Some(ax) = &axis {
+        if ax.len() > 1 {
+            if ax.windows(2).any(|w| w[1] <= w[0]) {
+                return Ok(Err(format!("{tag}: table speeds are not strictly increasing")));
+            }
+            let interp = match e.str("interpolation").unwrap_or("pchip") {
+                "linear" => "linear",
+                _ if ax.len() == 2 => "linear",
+                "pchip" => "pchip",
+                other => return Ok(Err(format!("{tag}: interpolation \"{other}\" is not supported"))),
+            };
+            let _ = writeln!(t, "speeds = {}  # rad/s\ninterpolation = \"{interp}\"\nextrapolation = \"linear\"  # as ROSS", list(ax));
+        }
+    }
+    let default_k = coef.get("kxx").cloned();
+    let default_c = coef.get("cxx").cloned();
+    for key in ["kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy"] {
+        let v = match coef.get(key) {
+            Some(v) => v.clone(),
+            None => match key {
+                "kyy" => default_k.clone().unwrap_or_else(|| vec![0.0]),
+                "cyy" => default_c.clone().unwrap_or_else(|| vec![0.0]),
+                _ => vec![0.0],
+            },
+        };
+        if v.iter().all(|x| *x == 0.0) && !matches!(key, "kxx" | "cxx") {
+            continue;
+        }
+        let unit = if key.starts_with('k') { "N/m" } else { "N*s/m" };
+        if v.len() == 1 {
+            let _ = writeln!(t, "{key} = {}  # {unit}", num(v[0]));
+        } else {
+            let _ = writeln!(t, "{key} = {}  # {unit}", list(&v));
+        }
+    }
+    let extra: Vec<&str> = e
+        .table
+        .iter()
+        .map(|(k, _)| k)
+        .filter(|k| {
+            !matches!(
+                *k,
+                "n" | "tag" | "color" | "scale_factor" | "speed" | "frequency" | "interpolation" | "seal_leakage" | "radial_clearance"
+            ) && !coef.contains_key(k)
+        })
+        .collect();
+    if !extra.is_empty() {
+        notes.push(format!("{tag}: converted as its coefficient table; model parameters not used: {}", extra.join(", ")));
+    }
+    Ok(Ok(t))
+}
