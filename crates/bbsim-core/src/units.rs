@@ -237,7 +237,7 @@ fn lookup_unit(sym: &str) -> Option<Unit> {
 
 /// Splits a unit term like `m^3`, `m3`, `m²` into symbol and power.
 fn split_power(term: &str) -> (&str, Option<i8>) {
-    if let Some((s, p)) = term.split_once("**").or_else(|| term.split_once('^')) {
+    if let Some((s, p)) = term.split_once('^') {
         return (s, p.trim().parse().ok().or(Some(i8::MIN)));
     }
     for (sup, p) in [("²", 2), ("³", 3), ("⁴", 4)] {
@@ -260,7 +260,7 @@ fn parse_unit_expr(expr: &str, expected: Dim) -> Result<(f64, Dim), UnitError> {
     let mut factor = 1.0;
     let mut total = Dim::NONE;
     // r/min is a common way to write rpm; normalise it before splitting at '/'.
-    let expr = expr.replace("r/min", "rpm").replace("rev/min", "rpm");
+    let expr = expr.replace("r/min", "rpm").replace("rev/min", "rpm").replace("**", "^");
     let mut sign: i8 = 1;
     let mut token = String::new();
     let flush = |token: &mut String, sign: i8, factor: &mut f64, total: &mut Dim| -> Result<(), UnitError> {
@@ -391,6 +391,7 @@ mod tests {
         assert!(close(parse_quantity("2 N/mm", Dim::STIFFNESS).unwrap(), 2000.0));
         assert!(close(parse_quantity("1.5", Dim::LENGTH).unwrap(), 1.5));
         assert!(close(parse_quantity("7810 kg / m^3", Dim::DENSITY).unwrap(), 7810.0));
+        assert!(close(parse_quantity("7810 kg/m**3", Dim::DENSITY).unwrap(), 7810.0));
     }
 
     #[test]

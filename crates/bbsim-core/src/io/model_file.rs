@@ -99,10 +99,13 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
     }
 
     let materials = read_materials(&root);
+    let errors_before_shaft = ctx.error_count();
     let elements = read_shaft(&root, &materials, shear_coefficient);
     let mut rotor = Rotor { kind, z0, elements: elements.unwrap_or_default(), ..Rotor::default() };
     let node_z = rotor.node_positions();
-    let nodes = NodeLocator { z: &node_z };
+    // if [[shaft]] had errors, elements are missing and node numbers shifted:
+    // node references are not checked (that would only give misleading errors)
+    let nodes = NodeLocator { z: &node_z, checked: ctx.error_count() == errors_before_shaft };
 
     rotor.disks = read_list(&root, "disks", |t| read_disk(t, &materials, &nodes));
     rotor.point_masses = read_list(&root, "point_masses", |t| read_point_mass(t, &nodes));
@@ -155,24 +158,36 @@ fn read_list<'a, T>(root: &Table<'a>, key: &'static str, mut read: impl FnMut(&T
 fn unique_names<'a, T>(name: impl Fn(&T) -> String, mut read: impl FnMut(&Table<'a>) -> Option<T>) -> impl FnMut(&Table<'a>) -> Option<T> {
     let mut seen: Vec<String> = Vec::new();
     move |t| {
-        let v = read(t)?;
-        let n = name(&v);
-        if seen.contains(&n) {
-            t.key_error("name", format!("the name \"{n}\" is used twice; names must be unique"));
-            return None;
+        let v = read(t);
+        // the name as written (so that entries with other errors count too), else the default
+        let n = match t.get("name") {
+            Some(f) if f.is_str() => f.string().map(str::to_string),
+            _ => v.as_ref().map(&name),
+        };
+        if let Some(n) = n {
+            if seen.contains(&n) {
+                t.key_error("name", format!("the name \"{n}\" is used twice; names must be unique"));
+                return None;
+            }
+            seen.push(n);
         }
-        seen.push(n);
-        Some(v)
+        v
     }
 }
 
 /// Resolves `node = N` or `z = "…"` against the shaft's nodes.
 struct NodeLocator<'z> {
     z: &'z [f64],
+    /// False when the shaft had errors: references are then dropped without a message.
+    checked: bool,
 }
 
 impl NodeLocator<'_> {
     fn read(&self, t: &Table<'_>) -> Option<usize> {
+        if !self.checked {
+            let _ = (t.get("node"), t.get("z"));
+            return None;
+        }
         match (t.get("node"), t.get("z")) {
             (Some(_), Some(_)) => {
                 t.key_error("z", "give either `node` or `z`, not both");
@@ -212,38 +227,46 @@ impl NodeLocator<'_> {
 
 fn read_materials(root: &Table<'_>) -> Vec<Material> {
     read_list(root, "materials", unique_names(|m: &Material| m.name.clone(), |t| {
-        let name = t.require("name", "a name that shaft elements refer to").and_then(|f| f.string());
-        let e = t.require("youngs_modulus", "Young's modulus, e.g. \"211 GPa\"").and_then(|f| f.positive(Dim::PRESSURE));
-        let rho = t.require("density", "the density, e.g. \"7810 kg/m^3\"").and_then(|f| f.positive(Dim::DENSITY));
-        let g = match (t.get("shear_modulus"), t.get("poisson_ratio")) {
-            (Some(_), Some(_)) => {
-                t.key_error("poisson_ratio", "give either `shear_modulus` or `poisson_ratio`, not both");
+        // an invalid material stays in the list (NaN properties) so that the elements and disks
+        // that use it give no misleading "unknown material" errors; no model is built from it
+        let name = t.get("name").filter(|f| f.is_str()).and_then(|f| f.string()).map(str::to_string);
+        let nan = |name| Material { name, youngs_modulus: f64::NAN, shear_modulus: f64::NAN, density: f64::NAN };
+        read_material(t).or_else(|| name.map(nan))
+    }))
+}
+
+fn read_material(t: &Table<'_>) -> Option<Material> {
+    let name = t.require("name", "a name that shaft elements refer to").and_then(|f| f.string());
+    let e = t.require("youngs_modulus", "Young's modulus, e.g. \"211 GPa\"").and_then(|f| f.positive(Dim::PRESSURE));
+    let rho = t.require("density", "the density, e.g. \"7810 kg/m^3\"").and_then(|f| f.positive(Dim::DENSITY));
+    let g = match (t.get("shear_modulus"), t.get("poisson_ratio")) {
+        (Some(_), Some(_)) => {
+            t.key_error("poisson_ratio", "give either `shear_modulus` or `poisson_ratio`, not both");
+            None
+        }
+        (Some(f), None) => f.positive(Dim::PRESSURE),
+        (None, Some(f)) => {
+            let nu = f.quantity(Dim::NONE)?;
+            if nu > -1.0 && nu < 0.5 {
+                e.map(|e| e / (2.0 * (1.0 + nu)))
+            } else {
+                f.error("expected a Poisson ratio between -1 and 0.5");
                 None
-            }
-            (Some(f), None) => f.positive(Dim::PRESSURE),
-            (None, Some(f)) => {
-                let nu = f.quantity(Dim::NONE)?;
-                if nu > -1.0 && nu < 0.5 {
-                    e.map(|e| e / (2.0 * (1.0 + nu)))
-                } else {
-                    f.error("expected a Poisson ratio between -1 and 0.5");
-                    None
-                }
-            }
-            (None, None) => {
-                t.missing("shear_modulus", "`shear_modulus` (e.g. \"81.2 GPa\") or `poisson_ratio` (e.g. 0.3)");
-                None
-            }
-        };
-        if let (Some(e), Some(g)) = (e, g) {
-            let nu = e / (2.0 * g) - 1.0;
-            if !(nu > -1.0 && nu < 0.5) {
-                t.key_error("shear_modulus", format!("gives a Poisson ratio E/(2G) - 1 = {nu:.3}, outside (-1, 0.5)"));
-                return None;
             }
         }
-        Some(Material { name: name?.to_string(), youngs_modulus: e?, shear_modulus: g?, density: rho? })
-    }))
+        (None, None) => {
+            t.missing("shear_modulus", "`shear_modulus` (e.g. \"81.2 GPa\") or `poisson_ratio` (e.g. 0.3)");
+            None
+        }
+    };
+    if let (Some(e), Some(g)) = (e, g) {
+        let nu = e / (2.0 * g) - 1.0;
+        if !(nu > -1.0 && nu < 0.5) {
+            t.key_error("shear_modulus", format!("gives a Poisson ratio E/(2G) - 1 = {nu:.3}, outside (-1, 0.5)"));
+            return None;
+        }
+    }
+    Some(Material { name: name?.to_string(), youngs_modulus: e?, shear_modulus: g?, density: rho? })
 }
 
 /// A material reference `material = "steel"` (may be omitted when there is exactly one).
@@ -326,13 +349,13 @@ fn read_shaft(root: &Table<'_>, materials: &[Material], shear_coefficient: Shear
             Some(f) => read_shear_coefficient(&f),
             None => Some(shear_coefficient),
         };
-        let alpha = t.quantity_or("rayleigh_alpha", Dim::FREQUENCY, 0.0);
-        let beta = t.quantity_or("rayleigh_beta", Dim::TIME, 0.0);
+        let alpha = t.get("rayleigh_alpha").map_or(Some(0.0), |f| f.non_negative(Dim::FREQUENCY));
+        let beta = t.get("rayleigh_beta").map_or(Some(0.0), |f| f.non_negative(Dim::TIME));
         let (length, od, id, material, n) = (length?, od?, id?, material?, n?);
         let (shear, rotary, gyro, damping_alpha, damping_beta) = (shear?, rotary?, gyro?, alpha?, beta?);
         let shear_coefficient = shear_coefficient?;
         if id.0 >= od.0 || id.1 >= od.1 {
-            let key = if t.has("inner_diameter") { "inner_diameter" } else { "inner_diameter_left" };
+            let key = if t.has("inner_diameter") { "inner_diameter" } else if id.0 >= od.0 { "inner_diameter_left" } else { "inner_diameter_right" };
             t.key_error(key, "the inner diameter must be smaller than the outer diameter");
             return None;
         }
@@ -368,6 +391,9 @@ fn read_disk(t: &Table<'_>, materials: &[Material], nodes: &NodeLocator<'_>) -> 
     let by_inertia = t.has("mass") || t.has("polar_inertia") || t.has("diametral_inertia");
     let by_geometry = t.has("outer_diameter") || t.has("width");
     let mut disk = if by_inertia && by_geometry {
+        for key in ["mass", "polar_inertia", "diametral_inertia", "outer_diameter", "inner_diameter", "width", "material"] {
+            let _ = t.get(key);
+        }
         t.error("give a disk either by `mass`, `polar_inertia`, `diametral_inertia` or by `outer_diameter`, `inner_diameter`, `width`, `material`, not both");
         None
     } else if by_geometry {
@@ -423,10 +449,9 @@ fn read_support(t: &Table<'_>, nodes: &NodeLocator<'_>) -> Option<LinearSupport>
             if let Some(s) = &s {
                 if s.is_empty() || s.windows(2).any(|w| w[1] <= w[0]) {
                     f.error("expected a non-empty list of strictly increasing speeds");
-                    return None;
                 }
             }
-            s
+            s.filter(|s| !s.is_empty() && s.windows(2).all(|w| w[1] > w[0]))
         }
         None => Some(vec![0.0]),
     };
@@ -438,10 +463,11 @@ fn read_support(t: &Table<'_>, nodes: &NodeLocator<'_>) -> Option<LinearSupport>
         Some(f) => f.choice(&[("hold", Extrapolation::Hold), ("linear", Extrapolation::Linear)]),
         None => Some(Extrapolation::Hold),
     };
-    let speeds = speeds?;
-    let n = speeds.len();
+    // without valid speeds the coefficients are only marked as known
+    let n = speeds.as_ref().map_or(0, |s| s.len());
     let coef = |key: &'static str, dim: Dim, default: Option<&Vec<f64>>| -> Option<Vec<f64>> {
         match t.get(key) {
+            _ if n == 0 => None,
             Some(f) => {
                 let v = f.quantity_or_list(dim)?;
                 if v.len() == 1 {
@@ -464,7 +490,7 @@ fn read_support(t: &Table<'_>, nodes: &NodeLocator<'_>) -> Option<LinearSupport>
     let cxy = coef("cxy", Dim::DAMPING, None);
     let cyx = coef("cyx", Dim::DAMPING, None);
     let cyy = coef("cyy", Dim::DAMPING, cxx.as_ref());
-    let node = node?;
+    let (node, speeds) = (node?, speeds?);
     Some(LinearSupport::tabulated(
         name.unwrap_or_else(|| format!("support@{node}")),
         node,
@@ -483,7 +509,11 @@ fn read_damping(t: &Table<'_>) -> Option<ShaftDamping> {
         Rayleigh,
         Modal,
     }
-    let kind = t.require("type", "\"rayleigh\", \"modal\" or \"none\"")?.choice(&[("none", K::None), ("rayleigh", K::Rayleigh), ("modal", K::Modal)])?;
+    let kind = t.require("type", "\"rayleigh\", \"modal\" or \"none\"").and_then(|f| f.choice(&[("none", K::None), ("rayleigh", K::Rayleigh), ("modal", K::Modal)]));
+    let Some(kind) = kind else {
+        let _ = (t.get("alpha"), t.get("beta"), t.get("zeta"));
+        return None;
+    };
     let not_here = |key: &'static str, what: &str| {
         if t.has(key) {
             t.key_error(key, format!("`{key}` is not used with type = \"{what}\""));

@@ -48,6 +48,11 @@ impl<'s> Ctx<'s> {
         !self.errors.borrow().is_empty()
     }
 
+    /// Number of problems recorded so far.
+    pub fn error_count(&self) -> usize {
+        self.errors.borrow().len()
+    }
+
     pub fn into_errors(self) -> Vec<ModelError> {
         self.errors.into_inner()
     }

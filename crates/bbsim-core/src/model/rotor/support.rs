@@ -165,14 +165,17 @@ impl LinearSupport {
         LinearSupport { name: name.into(), node, speeds, interpolation, extrapolation, k, c }
     }
 
-    /// Stiffness [[kxx, kxy], [kyx, kyy]] at speed Ω (rad/s), N/m.
+    /// Stiffness [[kxx, kxy], [kyx, kyy]] at speed Ω (rad/s), N/m. Tables are looked up at
+    /// |Ω|: they give the coefficients for the model's own spin direction.
     pub fn stiffness(&self, speed: f64) -> [[f64; 2]; 2] {
+        let speed = speed.abs();
         let v = |i: usize| self.k[i].eval(&self.speeds, speed, self.interpolation, self.extrapolation);
         [[v(XX), v(XY)], [v(YX), v(YY)]]
     }
 
-    /// Damping [[cxx, cxy], [cyx, cyy]] at speed Ω (rad/s), N·s/m.
+    /// Damping [[cxx, cxy], [cyx, cyy]] at speed Ω (rad/s), N·s/m, looked up at |Ω|.
     pub fn damping(&self, speed: f64) -> [[f64; 2]; 2] {
+        let speed = speed.abs();
         let v = |i: usize| self.c[i].eval(&self.speeds, speed, self.interpolation, self.extrapolation);
         [[v(XX), v(XY)], [v(YX), v(YY)]]
     }
@@ -199,20 +202,23 @@ mod tests {
 
     fn support(values: Vec<f64>, interp: Interpolation, extrap: Extrapolation) -> LinearSupport {
         let n = values.len();
-        let speeds: Vec<f64> = (0..n).map(|i| 100.0 * i as f64).collect();
+        let speeds: Vec<f64> = (0..n).map(|i| 100.0 * (i + 1) as f64).collect();
         LinearSupport::tabulated("b", 0, speeds, [values, vec![0.0; n], vec![0.0; n], vec![2.0; n]], [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]], interp, extrap)
     }
 
     #[test]
     fn linear_table_interpolates_and_holds_or_extends_ends() {
+        // table at 100, 200, 300 rad/s
         let s = support(vec![1.0, 3.0, 7.0], Interpolation::Linear, Extrapolation::Hold);
-        assert_eq!(s.stiffness(50.0)[0][0], 2.0);
-        assert_eq!(s.stiffness(150.0)[0][0], 5.0);
-        assert_eq!(s.stiffness(-5.0)[0][0], 1.0);
+        assert_eq!(s.stiffness(150.0)[0][0], 2.0);
+        assert_eq!(s.stiffness(250.0)[0][0], 5.0);
+        assert_eq!(s.stiffness(50.0)[0][0], 1.0);
         assert_eq!(s.stiffness(1e9)[0][0], 7.0);
+        // looked up at |Ω|
+        assert_eq!(s.stiffness(-250.0)[0][0], 5.0);
         let s = support(vec![1.0, 3.0, 7.0], Interpolation::Linear, Extrapolation::Linear);
-        assert_eq!(s.stiffness(-50.0)[0][0], 0.0);
-        assert_eq!(s.stiffness(250.0)[0][0], 9.0);
+        assert_eq!(s.stiffness(50.0)[0][0], 0.0);
+        assert_eq!(s.stiffness(350.0)[0][0], 9.0);
     }
 
     #[test]
@@ -220,17 +226,17 @@ mod tests {
         let vals = vec![1.0, 1.2, 5.0, 5.1, 9.0];
         let s = support(vals.clone(), Interpolation::Pchip, Extrapolation::Hold);
         for (i, v) in vals.iter().enumerate() {
-            assert!((s.stiffness(100.0 * i as f64)[0][0] - v).abs() < 1e-15);
+            assert!((s.stiffness(100.0 * (i + 1) as f64)[0][0] - v).abs() < 1e-15);
         }
-        let mut prev = s.stiffness(0.0)[0][0];
-        for i in 1..=400 {
+        let mut prev = s.stiffness(100.0)[0][0];
+        for i in 101..=500 {
             let v = s.stiffness(i as f64)[0][0];
             assert!(v >= prev - 1e-12, "PCHIP must not overshoot a monotone table");
             prev = v;
         }
         // reproduces a straight line exactly
         let s = support(vec![0.0, 2.0, 4.0, 6.0], Interpolation::Pchip, Extrapolation::Linear);
-        assert!((s.stiffness(137.0)[0][0] - 2.74).abs() < 1e-12);
-        assert!((s.stiffness(400.0)[0][0] - 8.0).abs() < 1e-12);
+        assert!((s.stiffness(237.0)[0][0] - 2.74).abs() < 1e-12);
+        assert!((s.stiffness(500.0)[0][0] - 8.0).abs() < 1e-12);
     }
 }

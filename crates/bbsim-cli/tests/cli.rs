@@ -1,0 +1,151 @@
+//! End-to-end tests of the `bbsim` binary.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn bbsim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_bbsim")).args(args).output().expect("run bbsim")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("bbsim-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn fixture(rel: &str) -> String {
+    format!("{}/../bbsim-core/tests/fixtures/{rel}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn check_builtin_thesis_rig() {
+    let o = bbsim(&["check"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(s.contains("valid") && s.contains("stations") && s.contains("bb1"), "{s}");
+}
+
+#[test]
+fn modes_json_follows_the_documented_schema() {
+    let o = bbsim(&["modes", "--speed", "0", "--speed", "4119", "--speed", "500 rad/s", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let speeds = doc["speeds"].as_array().unwrap();
+    assert_eq!(speeds.len(), 3);
+    assert!((speeds[1]["speed_rad_s"].as_f64().unwrap() - 4119.0 * std::f64::consts::PI / 30.0).abs() < 1e-9);
+    assert_eq!(speeds[2]["speed_rad_s"].as_f64().unwrap(), 500.0);
+    for sp in speeds {
+        let modes = sp["modes"].as_array().unwrap();
+        assert!(!modes.is_empty());
+        let mut prev = 0.0;
+        for m in modes {
+            for key in ["natural_frequency_rad_s", "damped_frequency_rad_s", "natural_frequency_hz", "damping_ratio", "log_dec", "whirl"] {
+                assert!(m.get(key).is_some(), "missing {key}");
+            }
+            let wn = m["natural_frequency_rad_s"].as_f64().unwrap();
+            assert!(wn >= prev, "sorted by natural frequency");
+            prev = wn;
+            assert!((m["natural_frequency_hz"].as_f64().unwrap() * 2.0 * std::f64::consts::PI - wn).abs() < 1e-9 * wn.max(1.0));
+            let w = m["whirl"].as_str().unwrap();
+            assert!(["forward", "backward", "none"].contains(&w));
+            if sp["speed_rad_s"].as_f64().unwrap() == 0.0 {
+                assert_eq!(w, "none", "no whirl direction at rest");
+            }
+        }
+    }
+}
+
+#[test]
+fn free_free_rotor_lists_marked_rigid_body_modes() {
+    let d = tmp("freefree");
+    let model = d.join("ff.toml");
+    std::fs::write(
+        &model,
+        "version = 1\n[[materials]]\nname = \"steel\"\nyoungs_modulus = \"211 GPa\"\npoisson_ratio = 0.3\ndensity = \"7810 kg/m^3\"\n[[shaft]]\nlength = \"1 m\"\nouter_diameter = \"40 mm\"\nelements = 20\n",
+    )
+    .unwrap();
+    let o = bbsim(&["modes", model.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let modes = doc["speeds"][0]["modes"].as_array().unwrap();
+    let rigid: Vec<_> = modes.iter().filter(|m| m["rigid_body"].as_bool().unwrap()).collect();
+    assert_eq!(rigid.len(), 4);
+    for m in rigid {
+        assert_eq!(m["natural_frequency_rad_s"].as_f64().unwrap(), 0.0);
+        assert!(m["damping_ratio"].is_null() && m["log_dec"].is_null());
+    }
+    assert!(!stdout(&o).contains("NaN"));
+}
+
+#[test]
+fn campbell_writes_csv_png_svg_and_lists_critical_speeds() {
+    let d = tmp("campbell");
+    let o = bbsim(&["campbell", "--from", "0", "--to", "10000 rpm", "--steps", "11", "--out", d.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in ["campbell.csv", "critical_speeds.csv", "campbell.png", "campbell.svg"] {
+        let p = d.join(f);
+        assert!(p.exists() && std::fs::metadata(&p).unwrap().len() > 100, "{f}");
+    }
+    let csv = std::fs::read_to_string(d.join("campbell.csv")).unwrap();
+    assert!(csv.starts_with("speed_rpm,speed_rad_s,mode,whirl,"));
+    assert_eq!(csv.lines().filter(|l| l.starts_with("0,")).count(), 12, "12 modes at speed 0");
+    let png = std::fs::read(d.join("campbell.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    assert!(stdout(&o).contains("critical speeds") || stdout(&o).contains("no critical speeds"));
+}
+
+#[test]
+fn import_ross_then_modes_reproduces_ross() {
+    let d = tmp("ross");
+    let out = d.join("cyl.toml");
+    let o = bbsim(&["import-ross", &fixture("ross/cylindrical.toml"), "-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // refuses to overwrite without --force
+    let again = bbsim(&["import-ross", &fixture("ross/cylindrical.toml"), "-o", out.to_str().unwrap()]);
+    assert!(!again.status.success() && stderr(&again).contains("--force"));
+    let o = bbsim(&["modes", out.to_str().unwrap(), "--speed", "0", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let wn = doc["speeds"][0]["modes"][0]["natural_frequency_rad_s"].as_f64().unwrap();
+    // ROSS 3.1.0 run_modal(0): first lateral mode 82.65303733567342 rad/s
+    assert!((wn - 82.65303733567342).abs() < 1e-6, "{wn}");
+}
+
+#[test]
+fn import_ross_reports_what_it_could_not_convert() {
+    let d = tmp("ross-linked");
+    let out = d.join("l.toml");
+    let o = bbsim(&["import-ross", &fixture("ross/linked_support.toml"), "-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("NOT converted") && stderr(&o).contains("Point Mass 0"), "{}", stderr(&o));
+}
+
+#[test]
+fn bad_model_file_fails_with_path_value_and_line() {
+    let d = tmp("bad");
+    let model = d.join("bad.toml");
+    std::fs::write(&model, "version = 1\n[[materials]]\nname = \"steel\"\nyoungs_modulus = \"211 GPa\"\npoisson_ratio = 0.3\ndensity = \"7810 kg/m^3\"\n[[shaft]]\nlength = \"1 m\"\nouter_diameter = \"-50 mm\"\n").unwrap();
+    let o = bbsim(&["check", model.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("bad.toml:9:18") && e.contains("shaft[0].outer_diameter = \"-50 mm\"") && e.contains("positive length"), "{e}");
+}
+
+#[test]
+fn bad_speed_argument_is_explained() {
+    let o = bbsim(&["modes", "--speed", "fast"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("speed \"fast\""), "{}", stderr(&o));
+    let o = bbsim(&["campbell", "--to", "5 kg", "--out", tmp("badspeed").to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("5 kg"), "{}", stderr(&o));
+}
