@@ -302,10 +302,18 @@ impl Rect {
 }
 
 /// Liang–Barsky: the part of segment a–b inside r, with flags (start clipped, end clipped).
+/// A clipped end is computed on its edge from the nearer end of the segment, which keeps it
+/// accurate when the other end is very far away.
 fn clip(a: P, b: P, r: &Rect) -> Option<(P, P, bool, bool)> {
+    // with both ends this far (pixels) the segment's position near the plot is lost in rounding
+    const FAR: f64 = 1e15;
+    if a.0.abs().max(a.1.abs()) > FAR && b.0.abs().max(b.1.abs()) > FAR {
+        return None;
+    }
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    for (p, q) in [(-dx, a.0 - r.x0), (dx, r.x1 - a.0), (-dy, a.1 - r.y0), (dy, r.y1 - a.1)] {
+    let (mut e0, mut e1) = (None, None);
+    for (i, (p, q)) in [(-dx, a.0 - r.x0), (dx, r.x1 - a.0), (-dy, a.1 - r.y0), (dy, r.y1 - a.1)].into_iter().enumerate() {
         if p == 0.0 {
             if q < 0.0 {
                 return None;
@@ -316,19 +324,44 @@ fn clip(a: P, b: P, r: &Rect) -> Option<(P, P, bool, bool)> {
                 if t > t1 {
                     return None;
                 }
-                t0 = t0.max(t);
+                if t > t0 {
+                    (t0, e0) = (t, Some(i));
+                }
             } else {
                 if t < t0 {
                     return None;
                 }
-                t1 = t1.min(t);
+                if t < t1 {
+                    (t1, e1) = (t, Some(i));
+                }
             }
         }
     }
     if !(t0 <= t1) {
         return None;
     }
-    Some(((a.0 + t0 * dx, a.1 + t0 * dy), (a.0 + t1 * dx, a.1 + t1 * dy), t0 > 0.0, t1 < 1.0))
+    let on_edge = |e: Option<usize>, t: f64, end: P| -> P {
+        let Some(i) = e else { return end };
+        let base = if t < 0.5 { a } else { b };
+        let p = match i {
+            0 | 1 => {
+                let c = if i == 0 { r.x0 } else { r.x1 };
+                (c, base.1 + (c - base.0) * (dy / dx))
+            }
+            _ => {
+                let c = if i == 2 { r.y0 } else { r.y1 };
+                (base.0 + (c - base.1) * (dx / dy), c)
+            }
+        };
+        (p.0.clamp(r.x0, r.x1), p.1.clamp(r.y0, r.y1))
+    };
+    Some((on_edge(e0, t0, a), on_edge(e1, t1, b), e0.is_some(), e1.is_some()))
+}
+
+/// A run of pixel points that a line would not show (a single point, or all within a pixel):
+/// it gets a marker instead.
+fn collapsed(px: &[P]) -> bool {
+    px.iter().all(|p| (p.0 - px[0].0).abs() < 1.0 && (p.1 - px[0].1).abs() < 1.0)
 }
 
 /// Maximal runs of consecutive finite points.
@@ -679,7 +712,7 @@ fn equalize(xr: (f64, f64), yr: (f64, f64), pw: f64, ph: f64) -> ((f64, f64), (f
 fn layout<DB: DrawingBackend>(cv: &Canvas<DB>, plot: &LinePlot, legend_w: f64) -> Frame {
     let s = cv.s;
     let (bx, by) = base_ranges(plot);
-    let top = MARGIN * s + if plot.title.is_empty() { 0.0 } else { cv.text_h(TITLE_SIZE) + 1.5 * GAP * s };
+    let top = MARGIN * s + if plot.title.is_empty() { 0.5 * cv.text_h(TICK_SIZE) } else { cv.text_h(TITLE_SIZE) + 1.5 * GAP * s };
     let xlab_h = if plot.x_label.is_empty() { 0.0 } else { cv.text_h(LABEL_SIZE) + GAP * s };
     let bottom = cv.h - MARGIN * s - xlab_h - cv.text_h(TICK_SIZE) - (TICK_LEN + 4.0) * s;
     let ylab_w = if plot.y_label.is_empty() { 0.0 } else { cv.text_h(LABEL_SIZE) + GAP * s };
@@ -740,7 +773,7 @@ impl Obstacles {
                 if se.line != LineStyle::None {
                     add_line(&px);
                 }
-                if se.markers || (se.line != LineStyle::None && px.len() == 1) {
+                if se.markers || (se.line != LineStyle::None && collapsed(&px)) {
                     points.extend(px.iter().filter(|p| f.r.contains(**p)).map(|&p| (p, (MARKER_R + 1.5) * s)));
                 }
             }
@@ -827,8 +860,9 @@ fn render<DB: DrawingBackend>(plot: &LinePlot, area: &DrawingArea<DB, Shift>, s:
     for se in &plot.series {
         for run in finite_runs(&se.points) {
             // an isolated point of a line would not show: mark it
-            if se.markers || (se.line != LineStyle::None && run.len() == 1) {
-                for p in run.iter().map(|&p| f.map(p)).filter(|p| r.contains(*p)) {
+            let px: Vec<P> = run.iter().map(|&p| f.map(p)).collect();
+            if se.markers || (se.line != LineStyle::None && collapsed(&px)) {
+                for &p in px.iter().filter(|p| r.contains(**p)) {
                     cv.marker(p, se.color.rgba(1.0))?;
                 }
             }
@@ -1097,5 +1131,9 @@ pub(crate) mod tests {
         let pl = clip_polyline(&[(-5.0, 5.0), (5.0, 5.0), (5.0, 15.0), (8.0, 15.0), (8.0, 5.0)], &r);
         assert_eq!(pl, vec![vec![(0.0, 5.0), (5.0, 5.0), (5.0, 10.0)], vec![(8.0, 10.0), (8.0, 5.0)]]);
         assert!(clip((20.0, 0.0), (30.0, 5.0), &r).is_none());
+        // far-away ends do not spoil the visible part
+        let (a, b, sa, sb) = clip((5.0, 5.0), (1e300, -1e300), &r).unwrap();
+        assert_eq!((a, sa, sb), ((5.0, 5.0), false, true));
+        assert!((b.0 - 10.0).abs() < 1e-9 && (b.1 - 0.0).abs() < 1e-9, "{b:?}");
     }
 }
