@@ -262,3 +262,29 @@ fn modal_reduction_matches_full_problem() {
     }
 }
 
+
+/// Shaft damping at rest on a free–free shaft: modal ζ gives exactly ζ on every flexible mode;
+/// Rayleigh C = αM + βK gives ζᵢ = α/(2ωᵢ) + βωᵢ/2 (C is diagonal in the undamped modes).
+#[test]
+fn shaft_damping_gives_the_closed_form_damping_ratios() {
+    use bbsim_core::model::rotor::ShaftDamping;
+    let base = uniform_beam(30, 1.0, 0.03, material(211e9, 0.3, 7810.0), true);
+    let settings = ModalSettings { num_modes: 10, reduction: Reduction::Full, ..ModalSettings::default() };
+    let modal = Rotor { damping: ShaftDamping::Modal { zeta: vec![0.02, 0.03] }, ..base.clone() };
+    let res = ModalAnalysis::new(&RotorMatrices::assemble(&modal).unwrap(), settings.clone()).unwrap().at_speed(0.0).unwrap();
+    let flex: Vec<_> = res.modes.iter().filter(|m| !m.rigid_body).collect();
+    assert_eq!(flex.len(), 6);
+    for (i, m) in flex.iter().enumerate() {
+        let expected = if i < 2 { 0.02 } else { 0.03 }; // first pair 0.02, then the last value
+        assert!((m.damping_ratio.unwrap() - expected).abs() < 1e-9, "mode {i}: ζ {:?}", m.damping_ratio);
+    }
+    let (alpha, beta) = (2.0, 2e-5);
+    let rayleigh = Rotor { damping: ShaftDamping::Rayleigh { alpha, beta }, ..base };
+    let res = ModalAnalysis::new(&RotorMatrices::assemble(&rayleigh).unwrap(), settings).unwrap().at_speed(0.0).unwrap();
+    for m in res.modes.iter().filter(|m| !m.rigid_body && !m.overdamped) {
+        let w = m.natural_frequency;
+        let expected = alpha / (2.0 * w) + beta * w / 2.0;
+        // ζ to 1e-8 absolute: round-off of Re λ in the eigen-solve (1.1e-11 seen at ζ ≈ 0.01)
+        assert!((m.damping_ratio.unwrap() - expected).abs() < 1e-8, "ω {w}: ζ {:?} vs {expected}", m.damping_ratio);
+    }
+}

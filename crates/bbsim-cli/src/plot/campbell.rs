@@ -64,7 +64,10 @@ pub fn campbell_plot(campbell: &Campbell, critical: &[CriticalSpeed], order: f64
     let branches = campbell.branches();
 
     let max_speed = campbell.results.iter().map(|r| r.speed.abs()).filter(|s| s.is_finite()).fold(0.0, f64::max);
+    let min_speed = campbell.results.iter().map(|r| r.speed.abs()).filter(|s| s.is_finite()).fold(f64::INFINITY, f64::min);
     let x_end = if max_speed > 0.0 { rpm(max_speed) } else { 1.0 };
+    // a sweep that starts above zero is shown from its first speed
+    let x_start = if min_speed.is_finite() && rpm(min_speed) < x_end { rpm(min_speed) } else { 0.0 };
     let show_line = order.is_finite() && order > 0.0;
     let line_top = if show_line { order * x_end / 60.0 } else { 0.0 };
 
@@ -92,7 +95,7 @@ pub fn campbell_plot(campbell: &Campbell, critical: &[CriticalSpeed], order: f64
         all_top
     };
     let y_top = if top > 0.0 { 1.08 * top } else { 1.0 };
-    plot.x_range = Some((0.0, x_end));
+    plot.x_range = Some((x_start, x_end));
     plot.y_range = Some((0.0, y_top));
 
     // branches

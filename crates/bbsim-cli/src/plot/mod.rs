@@ -141,6 +141,7 @@ impl Series {
         self.line = LineStyle::Dotted;
         self
     }
+    #[allow(dead_code)] // for the coming time-series plots
     pub fn with_markers(mut self) -> Series {
         self.markers = true;
         self
@@ -337,7 +338,7 @@ fn clip(a: P, b: P, r: &Rect) -> Option<(P, P, bool, bool)> {
             }
         }
     }
-    if !(t0 <= t1) {
+    if t0.is_nan() || t1.is_nan() || t0 > t1 {
         return None;
     }
     let on_edge = |e: Option<usize>, t: f64, end: P| -> P {
@@ -456,13 +457,13 @@ fn auto_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
 /// "Nice" ticks (1, 2, 5 × 10ⁿ) in [lo, hi], about `target` of them; and the step.
 fn nice_ticks(lo: f64, hi: f64, target: usize) -> (Vec<f64>, f64) {
     let raw = (hi - lo) / target.max(1) as f64;
-    if !(raw > 0.0) || !raw.is_finite() {
+    if raw.is_nan() || raw <= 0.0 || !raw.is_finite() {
         return (vec![], 1.0);
     }
     let mag = 10f64.powf(raw.log10().floor());
     let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw * (1.0 - 1e-9)).unwrap_or(10.0 * mag);
     let (k0, k1) = ((lo / step - 1e-9).ceil(), (hi / step + 1e-9).floor());
-    if !(k1 - k0 < 1000.0) || !k0.is_finite() {
+    if !k0.is_finite() || !k1.is_finite() || k1 - k0 >= 1000.0 {
         return (vec![], step);
     }
     let ticks = (0..=(k1 - k0).max(-1.0) as i64).map(|i| (k0 + i as f64) * step).map(|v| if v.abs() < step * 1e-9 { 0.0 } else { v }).collect();
@@ -644,8 +645,8 @@ impl<DB: DrawingBackend> Canvas<'_, DB> {
         let r = match style {
             LineStyle::None => Ok(()),
             LineStyle::Solid => self.area.draw(&PathElement::new(ip, st)),
-            LineStyle::Dashed => self.area.draw(&DashedPathElement::new(ip.into_iter(), (9.0 * s) as i32, (6.0 * s) as i32, st)),
-            LineStyle::Dotted => self.area.draw(&DashedPathElement::new(ip.into_iter(), (2.0 * s) as i32, (4.0 * s) as i32, st)),
+            LineStyle::Dashed => self.area.draw(&DashedPathElement::new(ip, (9.0 * s) as i32, (6.0 * s) as i32, st)),
+            LineStyle::Dotted => self.area.draw(&DashedPathElement::new(ip, (2.0 * s) as i32, (4.0 * s) as i32, st)),
         };
         r.map_err(draw_err)
     }
@@ -868,7 +869,7 @@ fn render<DB: DrawingBackend>(plot: &LinePlot, area: &DrawingArea<DB, Shift>, s:
             }
         }
     }
-    cv.rect(r, ink, false, 1.2)?;
+    cv.rect(r, ink, false, 1.5)?;
 
     // ticks and labels
     let tick_y = r.y1 + (TICK_LEN + 4.0) * s + 0.5 * cv.text_h(TICK_SIZE) - 0.1 * TICK_SIZE * s;
