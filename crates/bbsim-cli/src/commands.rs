@@ -8,7 +8,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use bbsim_core::analysis::{Campbell, ModalAnalysis, ModalResult, ModalSettings, Reduction, Whirl};
 use bbsim_core::io::{load_model, parse_model};
-use bbsim_core::model::rotor::{Disk, LinearSupport, Material, Rotor, RotorKind, RotorMatrices, ShaftElement};
+use bbsim_core::model::rotor::{Attachment, Disk, LinearSupport, Material, Rotor, RotorKind, RotorMatrices, ShaftElement};
 use bbsim_core::model::SpinDirection;
 use bbsim_core::units::{parse_quantity, Dim, RPM};
 use bbsim_core::Model;
@@ -74,7 +74,18 @@ pub fn check(model_path: Option<&Path>) -> Result<()> {
         let k = s.stiffness(0.0);
         let c = s.damping(0.0);
         let table = if s.is_speed_dependent() { format!(", table of {} speeds", s.speeds.len()) } else { String::new() };
-        println!("    {:<12} node {:>3} (z {:>7.1} mm)  kxx {:.3e} kyy {:.3e} N/m  cxx {:.3e} cyy {:.3e} N·s/m{table}", s.name, s.node, z[s.node] * 1e3, k[0][0], k[1][1], c[0][0], c[1][1]);
+        let at = match s.at {
+            Attachment::Node(n) => format!("node {n:>3} (z {:>7.1} mm)", z[n] * 1e3),
+            Attachment::Pedestal(p) => format!("pedestal {}", r.pedestals[p].name),
+        };
+        let to = s.to.map(|p| format!(" → pedestal {}", r.pedestals[p].name)).unwrap_or_default();
+        println!("    {:<12} {at}{to}  kxx {:.3e} kyy {:.3e} N/m  cxx {:.3e} cyy {:.3e} N·s/m{table}", s.name, k[0][0], k[1][1], c[0][0], c[1][1]);
+    }
+    if !r.pedestals.is_empty() {
+        println!("  pedestals    {}", r.pedestals.len());
+        for p in &r.pedestals {
+            println!("    {:<12} mass x {:.4} kg, y {:.4} kg", p.name, p.mass_x, p.mass_y);
+        }
     }
     println!("  stations     {}", model.stations.len());
     for s in &model.stations {
@@ -248,13 +259,14 @@ pub fn import_ross(ross: &Path, output: &Path, force: bool) -> Result<()> {
     }
     std::fs::write(output, &imported.model_toml).with_context(|| format!("writing {}", output.display()))?;
     println!(
-        "converted {} (ROSS {}) → {}: {} shaft elements, {} disks, {} point masses, {} supports, {:.3} kg",
+        "converted {} (ROSS {}) → {}: {} shaft elements, {} disks, {} point masses, {} pedestals, {} supports, {:.3} kg",
         ross.display(),
         imported.ross_version.as_deref().unwrap_or("?"),
         output.display(),
         model.rotor.elements.len(),
         model.rotor.disks.len(),
         model.rotor.point_masses.len(),
+        model.rotor.pedestals.len(),
         model.rotor.supports.len(),
         model.rotor.total_mass()
     );

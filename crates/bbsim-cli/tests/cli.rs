@@ -122,11 +122,16 @@ fn import_ross_then_modes_reproduces_ross() {
 
 #[test]
 fn import_ross_reports_what_it_could_not_convert() {
-    let d = tmp("ross-linked");
-    let out = d.join("l.toml");
-    let o = bbsim(&["import-ross", &fixture("ross/linked_support.toml"), "-o", out.to_str().unwrap()]);
+    let d = tmp("ross-gear");
+    let src = d.join("with_gear.toml");
+    let mut text = std::fs::read_to_string(fixture("ross/cylindrical.toml")).unwrap();
+    text.push_str("\n[\"GearElement_Gear 0\"]\nn = 2\nm = 5.0\n");
+    std::fs::write(&src, text).unwrap();
+    let out = d.join("g.toml");
+    let o = bbsim(&["import-ross", src.to_str().unwrap(), "-o", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stderr(&o).contains("NOT converted") && stderr(&o).contains("Point Mass 0"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("NOT converted") && stderr(&o).contains("GearElement_Gear 0"), "{}", stderr(&o));
+    assert!(std::fs::read_to_string(&out).unwrap().contains("# NOT CONVERTED: GearElement_Gear 0"));
 }
 
 #[test]

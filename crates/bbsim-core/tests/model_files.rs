@@ -82,8 +82,8 @@ fn cylinder_basic() {
     assert!(el.shear && el.rotary_inertia && el.gyroscopic);
 
     let [left, right] = &m.rotor.supports[..] else { panic!("two supports") };
-    assert_eq!((left.name.as_str(), left.node), ("left", 0));
-    assert_eq!((right.name.as_str(), right.node), ("support@5", 5));
+    assert_eq!((left.name.as_str(), left.node()), ("left", Some(0)));
+    assert_eq!((right.name.as_str(), right.node()), ("support@5", Some(5)));
     assert_eq!(left.stiffness(0.0), [[1e6, 0.0], [0.0, 8e5]]);
     assert_eq!(right.stiffness(1234.0), [[1e6, 0.0], [0.0, 1e6]], "kyy defaults to kxx");
     assert_eq!(right.damping(0.0), [[0.0; 2]; 2]);
@@ -134,7 +134,7 @@ fn conical_hollow() {
         + 7850.0 * frustum_volume(0.05, 0.03, 0.03, 0.0, 0.0);
     assert_close("total mass", r.total_mass(), mass, 1e-12);
     // supports and stations by z
-    assert_eq!(r.supports.iter().map(|s| s.node).collect::<Vec<_>>(), vec![0, 6]);
+    assert_eq!(r.supports.iter().map(|s| s.node()).collect::<Vec<_>>(), vec![Some(0), Some(6)]);
     assert_eq!(r.supports[1].damping(0.0), [[200.0, 0.0], [0.0, 200.0]]);
     assert_eq!(m.station("cone_tip").unwrap().node, 4);
     assert_eq!(m.station("cone_tip").unwrap().kind, "backup_bearing");
@@ -490,7 +490,7 @@ fn thesis_rig() {
     assert!(amb1 - bb1 < 0.15 && bb2 - amb2 < 0.15, "each BB sits close to its AMB");
     assert!(s1 != amb1 && s2 != amb2);
     // the linear AMB supports sit at the AMB stations
-    let support_nodes: Vec<usize> = m.rotor.supports.iter().map(|s| s.node).collect();
+    let support_nodes: Vec<usize> = m.rotor.supports.iter().filter_map(|s| s.node()).collect();
     assert_eq!(support_nodes, vec![m.station("amb1").unwrap().node, m.station("amb2").unwrap().node]);
 
     // modes: rigid-body modes on the AMBs in the tens of Hz, below 7000 r/min (116.7 Hz);
@@ -590,4 +590,25 @@ fn docs_unit_examples_parse() {
         }
     }
     assert!(checked > 30);
+}
+
+/// Pedestals and supports between a node, a pedestal and the ground.
+#[test]
+fn pedestals_and_linked_supports() {
+    use bbsim_core::model::rotor::Attachment;
+    let m = good("pedestals.toml");
+    let r = &m.rotor;
+    assert_eq!(r.pedestals.len(), 2);
+    assert_eq!((r.pedestals[1].mass_x, r.pedestals[1].mass_y), (4.0, 5.0));
+    let ends: Vec<(Attachment, Option<usize>)> = r.supports.iter().map(|s| (s.at, s.to)).collect();
+    assert_eq!(
+        ends,
+        vec![(Attachment::Node(0), Some(0)), (Attachment::Pedestal(0), None), (Attachment::Node(4), Some(1)), (Attachment::Pedestal(1), None)]
+    );
+    // pedestal masses are not rotor mass
+    let shaft = 7810.0 * std::f64::consts::PI * 0.02f64.powi(2) * 0.4;
+    assert!((r.total_mass() - shaft).abs() < 1e-9 * shaft);
+    let bad = "version = 1\n[[materials]]\nname = \"s\"\nyoungs_modulus = 2e11\npoisson_ratio = 0.3\ndensity = 7800\n[[shaft]]\nlength = 1\nouter_diameter = 0.05\n[[supports]]\nnode = 0\nto = \"nowhere\"\nkxx = 1e6\n";
+    let e = parse_model(bad, "bad").unwrap_err().to_string();
+    assert!(e.contains("supports[0].to = \"nowhere\": no [[pedestals]] are defined"), "{e}");
 }

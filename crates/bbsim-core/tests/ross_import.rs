@@ -80,15 +80,13 @@ fn element_damping_matches_ross() {
 }
 
 #[test]
-fn linked_supports_and_off_shaft_masses_are_reported_by_name() {
+fn linked_supports_and_off_shaft_masses_match_ross() {
+    // bearings linking the shaft to off-shaft point masses, which sit on supports to ground
+    check("linked_support");
     let r = import_ross(&fixture("linked_support.toml"), "linked_support.toml").unwrap();
-    let all = r.not_converted.join("\n");
-    for name in ["Point Mass 0", "Point Mass 1"] {
-        assert!(all.contains(name), "{name} not reported: {all}");
-    }
-    assert!(r.not_converted.iter().any(|s| s.contains("linking node")), "{all}");
-    // the report is also written into the model file
-    assert!(r.model_toml.contains("# NOT CONVERTED: Point Mass 0"));
+    let m = parse_model(&r.model_toml, "l").unwrap();
+    assert_eq!(m.rotor.pedestals.len(), 2);
+    assert_eq!(m.rotor.supports.len(), 4);
 }
 
 #[test]

@@ -288,3 +288,36 @@ fn shaft_damping_gives_the_closed_form_damping_ratios() {
         assert!((m.damping_ratio.unwrap() - expected).abs() < 1e-8, "ω {w}: ζ {:?} vs {expected}", m.damping_ratio);
     }
 }
+
+/// Pedestals: a rigid rotor (mass m, disk at mid-span) on two supports k₁ to pedestals of mass
+/// m_p, each on k₂ to ground. The translation modes solve det(K − ω²M) = 0 with
+/// M = diag(m, 2m_p), K = [[2k₁, −2k₁], [−2k₁, 2k₁ + 2k₂]].
+#[test]
+fn pedestal_translation_modes() {
+    use bbsim_core::model::rotor::{Attachment, Pedestal};
+    let (k1, k2, mp) = (3e6, 1e7, 4.0);
+    let (mut rotor, ..) = rigid_rotor(RotorKind::Rigid);
+    let m = rotor.total_mass();
+    rotor.pedestals = vec![
+        Pedestal { name: "left".into(), mass_x: mp, mass_y: mp },
+        Pedestal { name: "right".into(), mass_x: mp, mass_y: mp },
+    ];
+    rotor.supports = vec![
+        LinearSupport::constant("b1", 0, [k1, 0.0, 0.0, k1], [0.0; 4]).between(Attachment::Node(0), Some(0)),
+        LinearSupport::constant("b2", 0, [k1, 0.0, 0.0, k1], [0.0; 4]).between(Attachment::Node(2), Some(1)),
+        LinearSupport::constant("g1", 0, [k2, 0.0, 0.0, k2], [0.0; 4]).between(Attachment::Pedestal(0), None),
+        LinearSupport::constant("g2", 0, [k2, 0.0, 0.0, k2], [0.0; 4]).between(Attachment::Pedestal(1), None),
+    ];
+    // det = (2k₁ − mω²)(2k₁ + 2k₂ − 2m_pω²) − 4k₁² = 0, a quadratic in ω²
+    let (a, b, c) = (2.0 * m * mp, -(2.0 * k1 * 2.0 * mp + m * (2.0 * k1 + 2.0 * k2)), 4.0 * k1 * k2);
+    let disc = (b * b - 4.0 * a * c).sqrt();
+    let expected = [((-b - disc) / (2.0 * a)).sqrt(), ((-b + disc) / (2.0 * a)).sqrt()];
+    // (the flexible pedestal path is checked against ROSS by the linked_support fixture)
+    let mats = RotorMatrices::assemble(&rotor).unwrap();
+    assert_eq!(mats.n_dof(), 4 + 2 * 2);
+    let res = ModalAnalysis::new(&mats, ModalSettings::default()).unwrap().at_speed(0.0).unwrap();
+    for w in expected {
+        let n = res.modes.iter().filter(|md| rel(md.natural_frequency, w) < 1e-9).count();
+        assert_eq!(n, 2, "translation pair at {w} rad/s not found in {:?}", res.modes.iter().map(|m| m.natural_frequency).collect::<Vec<_>>());
+    }
+}

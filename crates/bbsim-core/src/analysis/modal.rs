@@ -12,7 +12,7 @@ use faer::{c64, Mat};
 
 use crate::error::AnalysisError;
 use crate::linalg::symmetric_generalized_eigen;
-use crate::model::rotor::RotorMatrices;
+use crate::model::rotor::{Attachment, RotorMatrices};
 
 /// Whirl direction of a mode relative to the spin.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -232,20 +232,50 @@ impl ModalAnalysis {
         Ok(ModalResult { speed, modes })
     }
 
-    /// Rigid-body DOF that the supports leave free: 4 − rank(Σ Tₙᵀ K_s,sym Tₙ) with Tₙ the
-    /// rigid-body motion (x, y, θx, θy about mid-length) seen at support node n.
+    /// Rigid-body DOF that the supports leave free: the nullity of Tᵀ K_s,sym T, with T the
+    /// rigid-body motions of the shaft (x, y, θx, θy about mid-length) and the translations of
+    /// each pedestal, and K_s the supports alone (the shaft's own stiffness has these motions in
+    /// its null space exactly).
     fn free_rigid_dofs(&self, speed: f64) -> usize {
-        let z = &self.system.node_z;
+        let sys = &self.system;
+        let z = &sys.node_z;
         let zc = 0.5 * (z[0] + z[z.len() - 1]);
         let len = (z[z.len() - 1] - z[0]).max(1e-3);
-        let mut r = Mat::<f64>::zeros(4, 4);
-        for s in &self.system.supports {
+        let nr = 4 + 2 * sys.n_pedestals;
+        // motion of an attachment's (x, y) for each rigid/pedestal coordinate
+        let rows = |a: Attachment| -> [Vec<f64>; 2] {
+            let mut rx = vec![0.0; nr];
+            let mut ry = vec![0.0; nr];
+            match a {
+                Attachment::Node(n) => {
+                    let d = (z[n] - zc) / len;
+                    rx[0] = 1.0;
+                    rx[3] = d;
+                    ry[1] = 1.0;
+                    ry[2] = -d;
+                }
+                Attachment::Pedestal(p) => {
+                    rx[4 + 2 * p] = 1.0;
+                    ry[4 + 2 * p + 1] = 1.0;
+                }
+            }
+            [rx, ry]
+        };
+        let mut r = Mat::<f64>::zeros(nr, nr);
+        for s in &sys.supports {
             let k = s.stiffness(speed);
             let ks = [[k[0][0], 0.5 * (k[0][1] + k[1][0])], [0.5 * (k[0][1] + k[1][0]), k[1][1]]];
-            let d = (z[s.node] - zc) / len;
-            let t = [[1.0, 0.0, 0.0, d], [0.0, 1.0, -d, 0.0]];
-            for i in 0..4 {
-                for j in 0..4 {
+            let mut t = rows(s.at);
+            if let Some(p) = s.to {
+                let tb = rows(Attachment::Pedestal(p));
+                for axis in 0..2 {
+                    for j in 0..nr {
+                        t[axis][j] -= tb[axis][j];
+                    }
+                }
+            }
+            for i in 0..nr {
+                for j in 0..nr {
                     for a in 0..2 {
                         for b in 0..2 {
                             r[(i, j)] += t[a][i] * ks[a][b] * t[b][j];
@@ -257,7 +287,7 @@ impl ModalAnalysis {
         let Ok((w, _)) = crate::linalg::symmetric_eigen(r.as_ref()) else { return 0 };
         let wmax = w.iter().fold(0.0f64, |a, b| a.max(b.abs()));
         if wmax == 0.0 {
-            return 4;
+            return nr;
         }
         w.iter().filter(|v| v.abs() <= 1e-12 * wmax).count()
     }

@@ -8,7 +8,7 @@ use toml_edit::Document;
 use super::toml_reader::{Ctx, Field, Table};
 use crate::error::{ModelError, ModelErrors};
 use crate::model::rotor::{
-    Disk, Extrapolation, Interpolation, LinearSupport, Material, PointMass, Rotor, RotorKind, ShaftDamping, ShaftElement, ShearCoefficient,
+    Attachment, Disk, Extrapolation, Interpolation, LinearSupport, Pedestal, Material, PointMass, Rotor, RotorKind, ShaftDamping, ShaftElement, ShearCoefficient,
 };
 use crate::model::{Model, SpinDirection, Station};
 use crate::units::Dim;
@@ -109,7 +109,9 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
 
     rotor.disks = read_list(&root, "disks", |t| read_disk(t, &materials, &nodes));
     rotor.point_masses = read_list(&root, "point_masses", |t| read_point_mass(t, &nodes));
-    rotor.supports = read_list(&root, "supports", unique_names(|s: &LinearSupport| s.name.clone(), |t| read_support(t, &nodes)));
+    rotor.pedestals = read_list(&root, "pedestals", unique_names(|p: &Pedestal| p.name.clone(), read_pedestal));
+    let pedestal_names: Vec<String> = rotor.pedestals.iter().map(|p| p.name.clone()).collect();
+    rotor.supports = read_list(&root, "supports", unique_names(|s: &LinearSupport| s.name.clone(), |t| read_support(t, &nodes, &pedestal_names)));
     if let Some(t) = root.get("shaft_damping").and_then(|f| f.table()) {
         rotor.damping = read_damping(&t).unwrap_or_default();
         t.finish();
@@ -422,7 +424,13 @@ fn read_disk(t: &Table<'_>, materials: &[Material], nodes: &NodeLocator<'_>) -> 
 
 fn read_point_mass(t: &Table<'_>, nodes: &NodeLocator<'_>) -> Option<PointMass> {
     let node = nodes.read(t);
-    let (mx, my) = match (t.get("mass"), t.get("mass_x"), t.get("mass_y")) {
+    let (mx, my) = read_masses(t)?;
+    Some(PointMass { node: node?, mass_x: mx, mass_y: my })
+}
+
+/// `mass`, or `mass_x` and `mass_y` (kg, not negative).
+fn read_masses(t: &Table<'_>) -> Option<(f64, f64)> {
+    Some(match (t.get("mass"), t.get("mass_x"), t.get("mass_y")) {
         (Some(f), None, None) => {
             let m = f.non_negative(Dim::MASS)?;
             (m, m)
@@ -436,12 +444,55 @@ fn read_point_mass(t: &Table<'_>, nodes: &NodeLocator<'_>) -> Option<PointMass> 
             t.key_error("mass", "give either `mass` or both `mass_x` and `mass_y`");
             return None;
         }
-    };
-    Some(PointMass { node: node?, mass_x: mx, mass_y: my })
+    })
 }
 
-fn read_support(t: &Table<'_>, nodes: &NodeLocator<'_>) -> Option<LinearSupport> {
-    let node = nodes.read(t);
+/// A pedestal: `name`, `mass` or `mass_x` and `mass_y`.
+fn read_pedestal(t: &Table<'_>) -> Option<Pedestal> {
+    let name = t.require("name", "a pedestal name that supports refer to").and_then(|f| f.string());
+    let masses = read_masses(t);
+    let (mass_x, mass_y) = masses?;
+    if mass_x <= 0.0 || mass_y <= 0.0 {
+        t.key_error("mass", "a pedestal needs a positive mass in x and in y");
+        return None;
+    }
+    Some(Pedestal { name: name?.to_string(), mass_x, mass_y })
+}
+
+/// A pedestal reference by name.
+fn pedestal_ref(f: &Field<'_>, pedestals: &[String]) -> Option<usize> {
+    let name = f.string()?;
+    let found = pedestals.iter().position(|p| p == name);
+    if found.is_none() {
+        let names: Vec<String> = pedestals.iter().map(|p| format!("\"{p}\"")).collect();
+        f.error(if names.is_empty() { "no [[pedestals]] are defined".to_string() } else { format!("unknown pedestal; defined: {}", names.join(", ")) });
+    }
+    found
+}
+
+fn read_support(t: &Table<'_>, nodes: &NodeLocator<'_>, pedestals: &[String]) -> Option<LinearSupport> {
+    // first end: a shaft node (`node` or `z`) or a pedestal; second end: `to` a pedestal, or ground
+    let at = match t.get("pedestal") {
+        Some(f) => {
+            if t.has("node") || t.has("z") {
+                t.key_error("pedestal", "give the first end either as `node`/`z` or as `pedestal`, not both (use `to` for the second end)");
+                None
+            } else {
+                pedestal_ref(&f, pedestals).map(Attachment::Pedestal)
+            }
+        }
+        None => nodes.read(t).map(Attachment::Node),
+    };
+    let to = match t.get("to") {
+        Some(f) => pedestal_ref(&f, pedestals).map(Some),
+        None => Some(None),
+    };
+    if let (Some(Attachment::Pedestal(a)), Some(Some(b))) = (at, to) {
+        if a == b {
+            t.key_error("to", "a support cannot connect a pedestal to itself");
+            return None;
+        }
+    }
     let name = t.get("name").and_then(|f| f.string()).map(str::to_string);
     let speeds = match t.get("speeds") {
         Some(f) => {
@@ -490,16 +541,21 @@ fn read_support(t: &Table<'_>, nodes: &NodeLocator<'_>) -> Option<LinearSupport>
     let cxy = coef("cxy", Dim::DAMPING, None);
     let cyx = coef("cyx", Dim::DAMPING, None);
     let cyy = coef("cyy", Dim::DAMPING, cxx.as_ref());
-    let (node, speeds) = (node?, speeds?);
-    Some(LinearSupport::tabulated(
-        name.unwrap_or_else(|| format!("support@{node}")),
-        node,
+    let (at, to, speeds) = (at?, to?, speeds?);
+    let default_name = match at {
+        Attachment::Node(n) => format!("support@{n}"),
+        Attachment::Pedestal(p) => format!("support@{}", pedestals[p]),
+    };
+    let support = LinearSupport::tabulated(
+        name.unwrap_or(default_name),
+        0,
         speeds,
         [kxx?, kxy?, kyx?, kyy?],
         [cxx?, cxy?, cyx?, cyy?],
         interp?,
         extrap?,
-    ))
+    );
+    Some(support.between(at, to))
 }
 
 fn read_damping(t: &Table<'_>) -> Option<ShaftDamping> {

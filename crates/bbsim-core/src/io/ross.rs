@@ -6,7 +6,9 @@
 //! element name in [`RossImport::not_converted`], nothing is dropped silently.
 //!
 //! Mapping: ShaftElement → `[[shaft]]` (same Timoshenko/Genta–Gugliotta element, same flags and
-//! shear coefficient); DiskElement → `[[disks]]`; PointMass on a shaft node → `[[point_masses]]`;
+//! shear coefficient); DiskElement → `[[disks]]`; PointMass on a shaft node → `[[point_masses]]`,
+//! on an off-shaft node → `[[pedestals]]` (named "node N"), bearings with `n_link` → supports
+//! between their two ends;
 //! BearingElement, SealElement (and the coefficient tables of BallBearingElement,
 //! RollerBearingElement, magnetic bearings) → `[[supports]]` with their tables against speed
 //! (ROSS evaluates both its `speed` and `frequency` axes at the rotor speed in `run_modal`),
@@ -239,6 +241,20 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
         }
     }
 
+    // --- off-shaft nodes: ROSS gives them DOF only through point masses; they become pedestals
+    let mut pedestals: BTreeMap<usize, (f64, f64, Vec<String>)> = BTreeMap::new();
+    for e in elems.iter().filter(|e| e.class == "PointMass") {
+        let n = e.node("n")?;
+        if n >= n_shaft_nodes {
+            let m = e.opt_f64("m")?;
+            let entry = pedestals.entry(n).or_insert((0.0, 0.0, Vec::new()));
+            entry.0 += e.opt_f64("mx")?.or(m).unwrap_or(0.0);
+            entry.1 += e.opt_f64("my")?.or(m).unwrap_or(0.0);
+            entry.2.push(e.tag());
+        }
+    }
+    let pedestal_name = |n: usize| format!("node {n}");
+
     // --- disks, point masses, bearings ---
     let mut disk_text = String::new();
     let mut pm_text = String::new();
@@ -261,8 +277,7 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
                 let mx = e.opt_f64("mx")?.or(m).unwrap_or(0.0);
                 let my = e.opt_f64("my")?.or(m).unwrap_or(0.0);
                 if n >= n_shaft_nodes {
-                    not_converted.push(format!("{}: point mass on off-shaft node {n} (bbsim has no off-shaft nodes yet)", e.tag()));
-                    continue;
+                    continue; // a pedestal, written below
                 }
                 let _ = writeln!(pm_text, "\n[[point_masses]]  # {}\nnode = {n}\nmass_x = {}  # kg\nmass_y = {}  # kg", e.tag(), num(mx), num(my));
                 if e.opt_f64("mz")?.unwrap_or(0.0) != mx {
@@ -270,7 +285,7 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
                 }
             }
             "BearingElement" | "SealElement" | "BallBearingElement" | "RollerBearingElement" => {
-                match bearing(e, n_shaft_nodes, &mut notes)? {
+                match bearing(e, n_shaft_nodes, &pedestals, &mut notes)? {
                     Ok(t) => sup_text.push_str(&t),
                     Err(why) => not_converted.push(why),
                 }
@@ -317,20 +332,41 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     out.push_str(&shaft_text);
     out.push_str(&disk_text);
     out.push_str(&pm_text);
+    for (n, (mx, my, tags)) in &pedestals {
+        let _ = writeln!(out, "\n[[pedestals]]  # ROSS off-shaft node {n}: {}\nname = {}\nmass_x = {}  # kg\nmass_y = {}  # kg", tags.join(", "), quote(&pedestal_name(*n)), num(*mx), num(*my));
+    }
     out.push_str(&sup_text);
     out.push_str(&damping_text);
     Ok(RossImport { model_toml: out, not_converted, notes, ross_version })
 }
 
 /// A bearing or seal as `[[supports]]` text, or why it cannot be converted.
-fn bearing(e: &Elem<'_>, n_shaft_nodes: usize, notes: &mut Vec<String>) -> Result<Result<String, String>, RossImportError> {
+fn bearing(
+    e: &Elem<'_>,
+    n_shaft_nodes: usize,
+    pedestals: &BTreeMap<usize, (f64, f64, Vec<String>)>,
+    notes: &mut Vec<String>,
+) -> Result<Result<String, String>, RossImportError> {
     let tag = e.tag();
     let n = e.node("n")?;
-    if e.table.contains_key("n_link") {
-        return Ok(Err(format!("{tag}: bearing linking node {n} to node {} (off-shaft supports are not modelled yet)", e.table.get("n_link").map(|v| v.to_string().trim().to_string()).unwrap_or_default())));
+    let link = if e.table.contains_key("n_link") { Some(e.node("n_link")?) } else { None };
+    // ends: a shaft node or an off-shaft node (pedestal), then a pedestal or ground
+    let mut ends = String::new();
+    if n < n_shaft_nodes {
+        let _ = writeln!(ends, "node = {n}");
+    } else if pedestals.contains_key(&n) {
+        let _ = writeln!(ends, "pedestal = {}", quote(&format!("node {n}")));
+    } else {
+        return Ok(Err(format!("{tag}: bearing on off-shaft node {n}, which has no point mass")));
     }
-    if n >= n_shaft_nodes {
-        return Ok(Err(format!("{tag}: bearing on off-shaft node {n}")));
+    if let Some(l) = link {
+        if l < n_shaft_nodes {
+            return Ok(Err(format!("{tag}: bearing linking node {n} to shaft node {l} (a shaft-to-shaft link is not modelled)")));
+        }
+        if !pedestals.contains_key(&l) {
+            return Ok(Err(format!("{tag}: bearing linking node {n} to off-shaft node {l}, which has no point mass")));
+        }
+        let _ = writeln!(ends, "to = {}", quote(&format!("node {l}")));
     }
     let (speed, freq) = (e.list("speed"), e.list("frequency"));
     let axis = match (speed, freq) {
@@ -368,7 +404,9 @@ fn bearing(e: &Elem<'_>, n_shaft_nodes: usize, notes: &mut Vec<String>) -> Resul
     let scale = e.opt_f64("scale_factor")?;
     let _ = scale; // ROSS uses scale_factor only to draw the element
     let mut t = String::new();
-    let _ = writeln!(t, "\n[[supports]]  # ROSS {}\nname = {}\nnode = {n}", e.class, quote(&tag));
+    let _ = writeln!(t, "\n[[supports]]  # ROSS {}\nname = {}\n{ends}", e.class, quote(&tag));
+    let t_trim = t.trim_end().to_string();
+    t = t_trim + "\n";
     let list = |v: &[f64]| format!("[{}]", v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", "));
     if let Some(ax) = &axis {
         if ax.len() > 1 {
@@ -412,7 +450,7 @@ fn bearing(e: &Elem<'_>, n_shaft_nodes: usize, notes: &mut Vec<String>) -> Resul
         .filter(|k| {
             !matches!(
                 *k,
-                "n" | "tag" | "color" | "scale_factor" | "speed" | "frequency" | "interpolation" | "seal_leakage" | "radial_clearance"
+                "n" | "n_link" | "tag" | "color" | "scale_factor" | "speed" | "frequency" | "interpolation" | "seal_leakage" | "radial_clearance"
             ) && !coef.contains_key(k)
         })
         .collect();

@@ -8,7 +8,7 @@
 
 use faer::Mat;
 
-use super::{LinearSupport, Rotor, RotorKind, ShaftDamping};
+use super::{Attachment, LinearSupport, Rotor, RotorKind, ShaftDamping};
 use crate::error::AnalysisError;
 use crate::linalg::{congruence, symmetric_generalized_eigen};
 
@@ -31,8 +31,10 @@ pub struct RotorMatrices {
     pub supports: Vec<LinearSupport>,
     /// T: physical DOF from generalised coordinates; `None` for identity.
     pub basis: Option<Mat<f64>>,
-    /// Axial positions of the nodes, m.
+    /// Axial positions of the shaft nodes, m.
     pub node_z: Vec<f64>,
+    /// Number of pedestals (2 DOF each, after the 4 DOF per shaft node).
+    pub n_pedestals: usize,
     /// Tᵀ M r for a unit translation r in x and in y (for gravity and other inertial loads).
     pub translation_load: [Vec<f64>; 2],
 }
@@ -49,11 +51,13 @@ impl RotorMatrices {
     /// Assembles the rotor (and reduces it to rigid-body motion if `rotor.kind` is `Rigid`).
     pub fn assemble(rotor: &Rotor) -> Result<RotorMatrices, AnalysisError> {
         let nn = rotor.n_nodes();
-        let n = nn * DOF_PER_NODE;
-        let mut m = Mat::<f64>::zeros(n, n);
-        let mut k = Mat::<f64>::zeros(n, n);
+        let ns = nn * DOF_PER_NODE;
+        let np = rotor.pedestals.len();
+        let n = ns + 2 * np;
+        let mut m = Mat::<f64>::zeros(ns, ns);
+        let mut k = Mat::<f64>::zeros(ns, ns);
         let mut g = Mat::<f64>::zeros(n, n);
-        let mut c_el = Mat::<f64>::zeros(n, n);
+        let mut c_el = Mat::<f64>::zeros(ns, ns);
         for (e, el) in rotor.elements.iter().enumerate() {
             let mats = el.matrices();
             let dofs: Vec<usize> = (4 * e..4 * e + 8).collect();
@@ -79,19 +83,59 @@ impl RotorMatrices {
             m[(4 * p.node + 1, 4 * p.node + 1)] += p.mass_y;
         }
         let node_z = rotor.node_positions();
+        // shaft damping acts on the rotor only, not on pedestals
         let rotor_damping = match &rotor.damping {
-            ShaftDamping::None => Mat::zeros(n, n),
-            ShaftDamping::Rayleigh { alpha, beta } => Mat::from_fn(n, n, |i, j| alpha * m[(i, j)] + beta * k[(i, j)]),
+            ShaftDamping::None => Mat::zeros(ns, ns),
+            ShaftDamping::Rayleigh { alpha, beta } => Mat::from_fn(ns, ns, |i, j| alpha * m[(i, j)] + beta * k[(i, j)]),
             ShaftDamping::Modal { zeta } => modal_damping(&m, &k, zeta)?,
         };
-        let damping = rotor_damping + c_el;
-        let unit = |dir: usize| -> Vec<f64> { (0..n).map(|i| (0..nn).map(|j| m[(i, 4 * j + dir)]).sum()).collect() };
+        let embed = |a: &Mat<f64>| Mat::from_fn(n, n, |i, j| if i < ns && j < ns { a[(i, j)] } else { 0.0 });
+        let damping = embed(&(rotor_damping + c_el));
+        let mut mass = embed(&m);
+        for (i, p) in rotor.pedestals.iter().enumerate() {
+            mass[(ns + 2 * i, ns + 2 * i)] += p.mass_x;
+            mass[(ns + 2 * i + 1, ns + 2 * i + 1)] += p.mass_y;
+        }
+        let stiffness = embed(&k);
+        let unit = |dir: usize| -> Vec<f64> {
+            let cols: Vec<usize> = (0..nn).map(|j| 4 * j + dir).chain((0..np).map(|p| ns + 2 * p + dir)).collect();
+            (0..n).map(|i| cols.iter().map(|&j| mass[(i, j)]).sum()).collect()
+        };
         let translation_load = [unit(0), unit(1)];
-        let full = RotorMatrices { mass: m, stiffness: k, damping, gyroscopic: g, supports: rotor.supports.clone(), basis: None, node_z, translation_load };
+        let full = RotorMatrices {
+            mass,
+            stiffness,
+            damping,
+            gyroscopic: g,
+            supports: rotor.supports.clone(),
+            basis: None,
+            node_z,
+            n_pedestals: np,
+            translation_load,
+        };
         Ok(match rotor.kind {
             RotorKind::Flexible => full,
-            RotorKind::Rigid => full.reduce(rigid_body_basis(&full.node_z, rotor.centre_of_mass())),
+            RotorKind::Rigid => {
+                let rb = rigid_body_basis(&full.node_z, rotor.centre_of_mass());
+                let t = Mat::from_fn(n, 4 + 2 * np, |i, j| match (i < ns, j < 4) {
+                    (true, true) => rb[(i, j)],
+                    (false, false) => f64::from(i - ns == j - 4),
+                    _ => 0.0,
+                });
+                full.reduce(t)
+            }
         })
+    }
+
+    /// Physical DOF (x, y) of an attachment.
+    pub fn attachment_dofs(&self, a: Attachment) -> [usize; 2] {
+        match a {
+            Attachment::Node(n) => [4 * n, 4 * n + 1],
+            Attachment::Pedestal(p) => {
+                let base = self.node_z.len() * DOF_PER_NODE + 2 * p;
+                [base, base + 1]
+            }
+        }
     }
 
     /// Number of generalised coordinates.
@@ -99,9 +143,9 @@ impl RotorMatrices {
         self.mass.nrows()
     }
 
-    /// Number of physical DOF (4 per node).
+    /// Number of physical DOF (4 per shaft node, 2 per pedestal).
     pub fn n_physical(&self) -> usize {
-        self.node_z.len() * DOF_PER_NODE
+        self.node_z.len() * DOF_PER_NODE + 2 * self.n_pedestals
     }
 
     /// Projects onto q_phys = T q: M → TᵀMT etc. (composes with an existing basis).
@@ -118,6 +162,7 @@ impl RotorMatrices {
             supports: self.supports.clone(),
             basis: Some(basis),
             node_z: self.node_z.clone(),
+            n_pedestals: self.n_pedestals,
             translation_load: self.translation_load.clone().map(|f| {
                 (0..t.ncols()).map(|j| (0..t.nrows()).map(|i| t[(i, j)] * f[i]).sum()).collect()
             }),
@@ -136,38 +181,37 @@ impl RotorMatrices {
         }
     }
 
-    /// Adds Σ Tₙᵀ S(Ω) Tₙ over supports to `target`, S the support stiffness or damping.
+    /// Adds each support's S(Ω) (stiffness or damping) on the relative motion of its two ends,
+    /// [[S, −S], [−S, S]], projected on the generalised coordinates: Σ Tᵀ S T.
     fn add_supports(&self, target: &mut Mat<f64>, speed: f64, stiffness: bool) {
         for s in &self.supports {
             let kk = if stiffness { s.stiffness(speed) } else { s.damping(speed) };
             if kk.iter().flatten().all(|v| *v == 0.0) {
                 continue;
             }
-            match &self.basis {
-                None => {
-                    let base = 4 * s.node;
-                    for r in 0..2 {
-                        for c in 0..2 {
-                            target[(base + r, base + c)] += kk[r][c];
-                        }
+            // relative displacement d = (rows of the first end) − (rows of the second end)
+            let a = self.attachment_dofs(s.at);
+            let b = s.to.map(|p| self.attachment_dofs(Attachment::Pedestal(p)));
+            let rel_row = |axis: usize| -> Vec<f64> {
+                let mut r = self.basis_row(a[axis]);
+                if let Some(b) = b {
+                    for (x, y) in r.iter_mut().zip(self.basis_row(b[axis])) {
+                        *x -= y;
                     }
                 }
-                Some(_) => {
-                    let tx = self.basis_row(4 * s.node);
-                    let ty = self.basis_row(4 * s.node + 1);
-                    let rows = [&tx, &ty];
-                    let n = self.n_dof();
-                    for i in 0..n {
-                        for j in 0..n {
-                            let mut v = 0.0;
-                            for r in 0..2 {
-                                for c in 0..2 {
-                                    v += rows[r][i] * kk[r][c] * rows[c][j];
-                                }
-                            }
-                            target[(i, j)] += v;
+                r
+            };
+            let rows = [rel_row(0), rel_row(1)];
+            let nz: Vec<usize> = (0..self.n_dof()).filter(|&i| rows[0][i] != 0.0 || rows[1][i] != 0.0).collect();
+            for &i in &nz {
+                for &j in &nz {
+                    let mut v = 0.0;
+                    for r in 0..2 {
+                        for c in 0..2 {
+                            v += rows[r][i] * kk[r][c] * rows[c][j];
                         }
                     }
+                    target[(i, j)] += v;
                 }
             }
         }

@@ -13,7 +13,7 @@ pub use disk::Disk;
 pub use material::Material;
 pub use point_mass::PointMass;
 pub use shaft_element::{ElementMatrices, ShaftElement, ShearCoefficient};
-pub use support::{Extrapolation, Interpolation, LinearSupport};
+pub use support::{Attachment, Extrapolation, Interpolation, LinearSupport};
 
 /// Flexible (finite elements) or rigid rotor.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -39,6 +39,18 @@ pub enum ShaftDamping {
     Modal { zeta: Vec<f64> },
 }
 
+/// A mass off the shaft (bearing housing, pedestal, foundation block) with its own x and y
+/// motion, connected to the rotor and to ground by [`LinearSupport`]s.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pedestal {
+    /// Unique name.
+    pub name: String,
+    /// Mass in x, kg.
+    pub mass_x: f64,
+    /// Mass in y, kg.
+    pub mass_y: f64,
+}
+
 /// A rotor model. Node i sits at `z0 + Σ_{j<i} elements[j].length`.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Rotor {
@@ -51,6 +63,8 @@ pub struct Rotor {
     pub disks: Vec<Disk>,
     pub point_masses: Vec<PointMass>,
     pub supports: Vec<LinearSupport>,
+    /// Off-shaft masses; each adds two DOF (x, y) after the shaft DOF.
+    pub pedestals: Vec<Pedestal>,
     pub damping: ShaftDamping,
 }
 

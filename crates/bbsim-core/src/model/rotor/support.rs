@@ -124,14 +124,26 @@ pub const XY: usize = 1;
 pub const YX: usize = 2;
 pub const YY: usize = 3;
 
-/// A linear support (bearing, seal, foundation spring) between a rotor node and ground:
-/// f = −K(Ω)·(x, y) − C(Ω)·(ẋ, ẏ).
+/// Where the first end of a support is attached.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Attachment {
+    /// A shaft node (index).
+    Node(usize),
+    /// A pedestal (index into [`super::Rotor::pedestals`]).
+    Pedestal(usize),
+}
+
+/// A linear support (bearing, seal, foundation spring) between its attachment (a shaft node or
+/// a pedestal) and ground or a pedestal, acting on the relative motion d = u_at − u_to:
+/// f_at = −K(Ω)·d − C(Ω)·ḋ, f_to = −f_at.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinearSupport {
     /// Name (for summaries).
     pub name: String,
-    /// Node index.
-    pub node: usize,
+    /// First end.
+    pub at: Attachment,
+    /// Second end: a pedestal, or ground when `None`. Default ground.
+    pub to: Option<usize>,
     /// Table speeds, rad/s, increasing (one entry for constant coefficients).
     pub speeds: Vec<f64>,
     /// Interpolation between table speeds.
@@ -162,7 +174,20 @@ impl LinearSupport {
     ) -> Self {
         let k = k.map(|v| Table1::new(&speeds, v, interpolation));
         let c = c.map(|v| Table1::new(&speeds, v, interpolation));
-        LinearSupport { name: name.into(), node, speeds, interpolation, extrapolation, k, c }
+        LinearSupport { name: name.into(), at: Attachment::Node(node), to: None, speeds, interpolation, extrapolation, k, c }
+    }
+
+    /// The same support between other ends.
+    pub fn between(self, at: Attachment, to: Option<usize>) -> Self {
+        LinearSupport { at, to, ..self }
+    }
+
+    /// The shaft node it is attached to, if any.
+    pub fn node(&self) -> Option<usize> {
+        match self.at {
+            Attachment::Node(n) => Some(n),
+            Attachment::Pedestal(_) => None,
+        }
     }
 
     /// Stiffness [[kxx, kxy], [kyx, kyy]] at speed Ω (rad/s), N/m. Tables are looked up at
