@@ -8,7 +8,9 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use bbsim_core::analysis::{Campbell, ModalAnalysis, ModalResult, ModalSettings, Reduction, Whirl};
 use bbsim_core::io::{load_model, parse_model};
-use bbsim_core::model::rotor::{Attachment, Disk, LinearSupport, Material, Rotor, RotorKind, RotorMatrices, ShaftElement};
+use bbsim_core::model::rotor::{
+    Attachment, Disk, LinearSupport, Material, Rotor, RotorKind, RotorMatrices, ShaftElement,
+};
 use bbsim_core::model::SpinDirection;
 use bbsim_core::units::{parse_quantity, Dim, RPM};
 use bbsim_core::Model;
@@ -20,7 +22,8 @@ use crate::plot;
 fn load(model: Option<&Path>) -> Result<Model> {
     match model {
         Some(p) => load_model(p).map_err(|e| anyhow::anyhow!("{e}")),
-        None => parse_model(bbsim_core::THESIS_RIG_TOML, "thesis_rig").map_err(|e| anyhow::anyhow!("built-in thesis rig: {e}")),
+        None => parse_model(bbsim_core::THESIS_RIG_TOML, "thesis_rig")
+            .map_err(|e| anyhow::anyhow!("built-in thesis rig: {e}")),
     }
 }
 
@@ -33,7 +36,9 @@ pub fn parse_speed_arg(text: &str) -> Result<f64> {
     let t = text.trim();
     let v = match t.parse::<f64>() {
         Ok(rpm) => rpm * RPM,
-        Err(_) => parse_quantity(t, Dim::ANGULAR_SPEED).map_err(|e| anyhow::anyhow!("speed \"{text}\": {e}; write e.g. \"4775 rpm\", \"500 rad/s\" or a bare number in rpm"))?,
+        Err(_) => parse_quantity(t, Dim::ANGULAR_SPEED).map_err(|e| {
+            anyhow::anyhow!("speed \"{text}\": {e}; write e.g. \"4775 rpm\", \"500 rad/s\" or a bare number in rpm")
+        })?,
     };
     if !v.is_finite() || v < 0.0 {
         bail!("speed \"{text}\": expected a speed that is not negative");
@@ -58,13 +63,36 @@ pub fn check(model_path: Option<&Path>) -> Result<()> {
         RotorKind::Flexible => "flexible (Timoshenko finite elements)",
         RotorKind::Rigid => "rigid",
     };
-    println!("  rotor        {kind}, spin {}", if model.spin_direction == SpinDirection::Cw { "clockwise" } else { "counter-clockwise" });
-    println!("  shaft        {} elements, {} nodes, length {:.1} mm (z = {:.1} … {:.1} mm)", r.elements.len(), r.n_nodes(), r.length() * 1e3, z[0] * 1e3, z[z.len() - 1] * 1e3);
-    println!("  mass         {:.4} kg (shaft {:.4} kg), centre of mass at z = {:.1} mm", r.total_mass(), r.elements.iter().map(|e| e.mass()).sum::<f64>(), r.centre_of_mass() * 1e3);
+    println!(
+        "  rotor        {kind}, spin {}",
+        if model.spin_direction == SpinDirection::Cw { "clockwise" } else { "counter-clockwise" }
+    );
+    println!(
+        "  shaft        {} elements, {} nodes, length {:.1} mm (z = {:.1} … {:.1} mm)",
+        r.elements.len(),
+        r.n_nodes(),
+        r.length() * 1e3,
+        z[0] * 1e3,
+        z[z.len() - 1] * 1e3
+    );
+    println!(
+        "  mass         {:.4} kg (shaft {:.4} kg), centre of mass at z = {:.1} mm",
+        r.total_mass(),
+        r.elements.iter().map(|e| e.mass()).sum::<f64>(),
+        r.centre_of_mass() * 1e3
+    );
     println!("  Ip           {:.6e} kg·m²", r.polar_inertia());
     println!("  disks        {}", r.disks.len());
     for d in &r.disks {
-        println!("    {:<12} node {:>3} (z {:>7.1} mm)  m {:.4} kg  Ip {:.4e}  Id {:.4e} kg·m²", d.name.as_deref().unwrap_or("-"), d.node, z[d.node] * 1e3, d.mass, d.polar_inertia, d.diametral_inertia);
+        println!(
+            "    {:<12} node {:>3} (z {:>7.1} mm)  m {:.4} kg  Ip {:.4e}  Id {:.4e} kg·m²",
+            d.name.as_deref().unwrap_or("-"),
+            d.node,
+            z[d.node] * 1e3,
+            d.mass,
+            d.polar_inertia,
+            d.diametral_inertia
+        );
     }
     if !r.point_masses.is_empty() {
         println!("  point masses {}", r.point_masses.len());
@@ -73,13 +101,17 @@ pub fn check(model_path: Option<&Path>) -> Result<()> {
     for s in &r.supports {
         let k = s.stiffness(0.0);
         let c = s.damping(0.0);
-        let table = if s.is_speed_dependent() { format!(", table of {} speeds", s.speeds.len()) } else { String::new() };
+        let table =
+            if s.is_speed_dependent() { format!(", table of {} speeds", s.speeds.len()) } else { String::new() };
         let at = match s.at {
             Attachment::Node(n) => format!("node {n:>3} (z {:>7.1} mm)", z[n] * 1e3),
             Attachment::Pedestal(p) => format!("pedestal {}", r.pedestals[p].name),
         };
         let to = s.to.map(|p| format!(" → pedestal {}", r.pedestals[p].name)).unwrap_or_default();
-        println!("    {:<12} {at}{to}  kxx {:.3e} kyy {:.3e} N/m  cxx {:.3e} cyy {:.3e} N·s/m{table}", s.name, k[0][0], k[1][1], c[0][0], c[1][1]);
+        println!(
+            "    {:<12} {at}{to}  kxx {:.3e} kyy {:.3e} N/m  cxx {:.3e} cyy {:.3e} N·s/m{table}",
+            s.name, k[0][0], k[1][1], c[0][0], c[1][1]
+        );
     }
     if !r.pedestals.is_empty() {
         println!("  pedestals    {}", r.pedestals.len());
@@ -96,7 +128,12 @@ pub fn check(model_path: Option<&Path>) -> Result<()> {
 }
 
 fn settings(num_modes: usize, shapes: bool, full: bool) -> ModalSettings {
-    ModalSettings { num_modes, shapes, reduction: if full { Reduction::Full } else { Reduction::Auto }, ..ModalSettings::default() }
+    ModalSettings {
+        num_modes,
+        shapes,
+        reduction: if full { Reduction::Full } else { Reduction::Auto },
+        ..ModalSettings::default()
+    }
 }
 
 fn mode_json(m: &bbsim_core::analysis::Mode, z: &[f64]) -> serde_json::Value {
@@ -124,7 +161,14 @@ fn mode_json(m: &bbsim_core::analysis::Mode, z: &[f64]) -> serde_json::Value {
     v
 }
 
-pub fn modes(model_path: Option<&Path>, speeds: &[String], num_modes: usize, shapes: bool, full: bool, json_out: bool) -> Result<()> {
+pub fn modes(
+    model_path: Option<&Path>,
+    speeds: &[String],
+    num_modes: usize,
+    shapes: bool,
+    full: bool,
+    json_out: bool,
+) -> Result<()> {
     let model = load(model_path)?;
     let speeds: Vec<f64> = speeds.iter().map(|s| parse_speed_arg(s)).collect::<Result<_>>()?;
     let mats = RotorMatrices::assemble(&model.rotor).context("assembling the rotor")?;
@@ -133,7 +177,8 @@ pub fn modes(model_path: Option<&Path>, speeds: &[String], num_modes: usize, sha
     let z = model.rotor.node_positions();
     let mut results: Vec<(f64, ModalResult)> = Vec::new();
     for &s in &speeds {
-        results.push((s, analysis.at_speed(sign * s).with_context(|| format!("modal analysis at {:.1} rpm", s / RPM))?));
+        results
+            .push((s, analysis.at_speed(sign * s).with_context(|| format!("modal analysis at {:.1} rpm", s / RPM))?));
     }
     if json_out {
         let doc = json!({
@@ -149,14 +194,33 @@ pub fn modes(model_path: Option<&Path>, speeds: &[String], num_modes: usize, sha
         println!("{}", serde_json::to_string_pretty(&doc)?);
         return Ok(());
     }
-    println!("Modes of {} ({} coordinates{})", model.name, analysis.n_coordinates(), if analysis.n_coordinates() < mats.n_dof() { ", modal reduction" } else { "" });
+    println!(
+        "Modes of {} ({} coordinates{})",
+        model.name,
+        analysis.n_coordinates(),
+        if analysis.n_coordinates() < mats.n_dof() { ", modal reduction" } else { "" }
+    );
     for (s, r) in &results {
-        println!("\nspeed {:.1} rpm ({:.2} rad/s, {})", s / RPM, s, if sign > 0.0 { "counter-clockwise" } else { "clockwise" });
-        println!("  {:>3}  {:>11}  {:>11}  {:>12}  {:>10}  {:>10}  whirl", "#", "f_n [Hz]", "f_d [Hz]", "ω_n [rad/s]", "ζ [-]", "log dec");
+        println!(
+            "\nspeed {:.1} rpm ({:.2} rad/s, {})",
+            s / RPM,
+            s,
+            if sign > 0.0 { "counter-clockwise" } else { "clockwise" }
+        );
+        println!(
+            "  {:>3}  {:>11}  {:>11}  {:>12}  {:>10}  {:>10}  whirl",
+            "#", "f_n [Hz]", "f_d [Hz]", "ω_n [rad/s]", "ζ [-]", "log dec"
+        );
         for (i, m) in r.modes.iter().enumerate() {
             let two_pi = 2.0 * std::f64::consts::PI;
             let opt = |v: Option<f64>| v.map(|x| format!("{x:>10.5}")).unwrap_or_else(|| format!("{:>10}", "-"));
-            let note = if m.rigid_body { "  (rigid-body mode)" } else if m.overdamped { "  (overdamped)" } else { "" };
+            let note = if m.rigid_body {
+                "  (rigid-body mode)"
+            } else if m.overdamped {
+                "  (overdamped)"
+            } else {
+                ""
+            };
             println!(
                 "  {:>3}  {:>11.4}  {:>11.4}  {:>12.3}  {}  {}  {}{note}",
                 i + 1,
@@ -168,10 +232,21 @@ pub fn modes(model_path: Option<&Path>, speeds: &[String], num_modes: usize, sha
                 whirl_str(m.whirl)
             );
             if let Some(sh) = &m.shape {
-                println!("       {:>4} {:>9} {:>8} {:>8} {:>8} {:>8}", "node", "z [mm]", "|x|", "∠x [°]", "|y|", "∠y [°]");
+                println!(
+                    "       {:>4} {:>9} {:>8} {:>8} {:>8} {:>8}",
+                    "node", "z [mm]", "|x|", "∠x [°]", "|y|", "∠y [°]"
+                );
                 for (j, zj) in z.iter().enumerate() {
                     let (x, y) = (sh.x[j], sh.y[j]);
-                    println!("       {:>4} {:>9.1} {:>8.4} {:>8.1} {:>8.4} {:>8.1}", j, zj * 1e3, x.norm(), x.im.atan2(x.re).to_degrees(), y.norm(), y.im.atan2(y.re).to_degrees());
+                    println!(
+                        "       {:>4} {:>9.1} {:>8.4} {:>8.1} {:>8.4} {:>8.1}",
+                        j,
+                        zj * 1e3,
+                        x.norm(),
+                        x.im.atan2(x.re).to_degrees(),
+                        y.norm(),
+                        y.im.atan2(y.re).to_degrees()
+                    );
                 }
             }
         }
@@ -179,7 +254,15 @@ pub fn modes(model_path: Option<&Path>, speeds: &[String], num_modes: usize, sha
     Ok(())
 }
 
-pub fn campbell(model_path: Option<&Path>, from: &str, to: &str, steps: usize, num_modes: usize, order: f64, out: &Path) -> Result<()> {
+pub fn campbell(
+    model_path: Option<&Path>,
+    from: &str,
+    to: &str,
+    steps: usize,
+    num_modes: usize,
+    order: f64,
+    out: &Path,
+) -> Result<()> {
     let model = load(model_path)?;
     let (lo, hi) = (parse_speed_arg(from)?, parse_speed_arg(to)?);
     if steps < 2 {
@@ -228,18 +311,41 @@ pub fn campbell(model_path: Option<&Path>, from: &str, to: &str, steps: usize, n
     std::fs::write(out.join("campbell.csv"), csv)?;
     let mut ccsv = String::from("speed_rpm,speed_rad_s,frequency_hz,whirl,branch,damping_ratio\n");
     for c in &critical {
-        let _ = writeln!(ccsv, "{},{},{},{},{},{}", c.speed / RPM, c.speed, order * c.speed / two_pi, whirl_str(c.whirl), c.branch + 1, c.damping_ratio);
+        let _ = writeln!(
+            ccsv,
+            "{},{},{},{},{},{}",
+            c.speed / RPM,
+            c.speed,
+            order * c.speed / two_pi,
+            whirl_str(c.whirl),
+            c.branch + 1,
+            c.damping_ratio
+        );
     }
     std::fs::write(out.join("critical_speeds.csv"), ccsv)?;
     plot::campbell::write_campbell(&campbell, &critical, order, &out.join("campbell.png"), &out.join("campbell.svg"))?;
 
-    println!("Campbell diagram of {}: {} speeds from {:.0} to {:.0} rpm in {:.2} s", model.name, steps, lo / RPM, hi / RPM, t0.elapsed().as_secs_f64());
+    println!(
+        "Campbell diagram of {}: {} speeds from {:.0} to {:.0} rpm in {:.2} s",
+        model.name,
+        steps,
+        lo / RPM,
+        hi / RPM,
+        t0.elapsed().as_secs_f64()
+    );
     if critical.is_empty() {
         println!("no critical speeds ({order}× line) in the range");
     } else {
         println!("critical speeds ({order}× running speed):");
         for c in &critical {
-            println!("  {:>9.1} rpm  {:>8.2} Hz  {:<8} whirl  branch {}  ζ {:.4}", c.speed / RPM, order * c.speed / two_pi, whirl_str(c.whirl), c.branch + 1, c.damping_ratio);
+            println!(
+                "  {:>9.1} rpm  {:>8.2} Hz  {:<8} whirl  branch {}  ζ {:.4}",
+                c.speed / RPM,
+                order * c.speed / two_pi,
+                whirl_str(c.whirl),
+                c.branch + 1,
+                c.damping_ratio
+            );
         }
     }
     for f in ["campbell.csv", "critical_speeds.csv", "campbell.png", "campbell.svg"] {
@@ -251,9 +357,11 @@ pub fn campbell(model_path: Option<&Path>, from: &str, to: &str, steps: usize, n
 pub fn import_ross(ross: &Path, output: &Path, force: bool) -> Result<()> {
     let text = std::fs::read_to_string(ross).with_context(|| format!("reading {}", ross.display()))?;
     let name = ross.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let imported = bbsim_core::io::ross::import_ross(&text, &name).map_err(|e| anyhow::anyhow!("{}: {e}", ross.display()))?;
+    let imported =
+        bbsim_core::io::ross::import_ross(&text, &name).map_err(|e| anyhow::anyhow!("{}: {e}", ross.display()))?;
     let stem = output.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let model = parse_model(&imported.model_toml, &stem).map_err(|e| anyhow::anyhow!("the converted model does not load (a bbsim bug, please report): {e}"))?;
+    let model = parse_model(&imported.model_toml, &stem)
+        .map_err(|e| anyhow::anyhow!("the converted model does not load (a bbsim bug, please report): {e}"))?;
     if output.exists() && !force {
         bail!("{} exists; pass --force to overwrite it", output.display());
     }
@@ -274,7 +382,11 @@ pub fn import_ross(ross: &Path, output: &Path, force: bool) -> Result<()> {
         println!("note: {n}");
     }
     if !imported.not_converted.is_empty() {
-        eprintln!("warning: {} item(s) NOT converted (also listed at the top of {}):", imported.not_converted.len(), output.display());
+        eprintln!(
+            "warning: {} item(s) NOT converted (also listed at the top of {}):",
+            imported.not_converted.len(),
+            output.display()
+        );
         for n in &imported.not_converted {
             eprintln!("  - {n}");
         }
@@ -289,8 +401,10 @@ fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
     }
     let bar = indicatif::ProgressBar::new(len);
     bar.set_style(
-        indicatif::ProgressStyle::with_template(&format!("{{bar:40}} {{pos}}/{{len}} {what} [{{elapsed_precise}} < {{eta_precise}}]"))
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        indicatif::ProgressStyle::with_template(&format!(
+            "{{bar:40}} {{pos}}/{{len}} {what} [{{elapsed_precise}} < {{eta_precise}}]"
+        ))
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     bar
 }
@@ -301,7 +415,10 @@ fn bench_rotor(n: usize) -> Rotor {
     let node = |f: f64| ((n as f64) * f).round() as usize;
     Rotor {
         elements: vec![el; n],
-        disks: vec![Disk::from_geometry(node(0.35), 7810.0, 0.3, 0.05, 0.06), Disk::from_geometry(node(0.7), 7810.0, 0.25, 0.05, 0.05)],
+        disks: vec![
+            Disk::from_geometry(node(0.35), 7810.0, 0.3, 0.05, 0.06),
+            Disk::from_geometry(node(0.7), 7810.0, 0.25, 0.05, 0.05),
+        ],
         supports: vec![
             LinearSupport::constant("left", node(0.05), [2e7, 0.0, 0.0, 1.5e7], [2e3, 0.0, 0.0, 2e3]),
             LinearSupport::constant("right", node(0.95), [2e7, 0.0, 0.0, 1.5e7], [2e3, 0.0, 0.0, 2e3]),
@@ -345,7 +462,11 @@ pub fn bench(elements: usize, n_speeds: usize, repeat: usize) -> Result<()> {
     }
     let ndof = 4 * (elements + 1);
     let mut out = std::io::stdout().lock();
-    writeln!(out, "bbsim {} bench: {elements}-element rotor ({ndof} DOF), median of {repeat}", env!("CARGO_PKG_VERSION"))?;
+    writeln!(
+        out,
+        "bbsim {} bench: {elements}-element rotor ({ndof} DOF), median of {repeat}",
+        env!("CARGO_PKG_VERSION")
+    )?;
     writeln!(out, "  assembly (M, K, G)                         {:>9.3} ms", median(t_asm) * 1e3)?;
     writeln!(out, "  modal reduction basis ({n_coord} modes)            {:>9.3} ms", median(t_prep) * 1e3)?;
     writeln!(out, "  modes at one speed (reduced)               {:>9.3} ms", median(t_one) * 1e3)?;

@@ -48,13 +48,23 @@ fn modes_json_follows_the_documented_schema() {
         assert!(!modes.is_empty());
         let mut prev = 0.0;
         for m in modes {
-            for key in ["natural_frequency_rad_s", "damped_frequency_rad_s", "natural_frequency_hz", "damping_ratio", "log_dec", "whirl"] {
+            for key in [
+                "natural_frequency_rad_s",
+                "damped_frequency_rad_s",
+                "natural_frequency_hz",
+                "damping_ratio",
+                "log_dec",
+                "whirl",
+            ] {
                 assert!(m.get(key).is_some(), "missing {key}");
             }
             let wn = m["natural_frequency_rad_s"].as_f64().unwrap();
             assert!(wn >= prev, "sorted by natural frequency");
             prev = wn;
-            assert!((m["natural_frequency_hz"].as_f64().unwrap() * 2.0 * std::f64::consts::PI - wn).abs() < 1e-9 * wn.max(1.0));
+            assert!(
+                (m["natural_frequency_hz"].as_f64().unwrap() * 2.0 * std::f64::consts::PI - wn).abs()
+                    < 1e-9 * wn.max(1.0)
+            );
             let w = m["whirl"].as_str().unwrap();
             assert!(["forward", "backward", "none"].contains(&w));
             if sp["speed_rad_s"].as_f64().unwrap() == 0.0 {
@@ -142,7 +152,12 @@ fn bad_model_file_fails_with_path_value_and_line() {
     let o = bbsim(&["check", model.to_str().unwrap()]);
     assert!(!o.status.success());
     let e = stderr(&o);
-    assert!(e.contains("bad.toml:9:18") && e.contains("shaft[0].outer_diameter = \"-50 mm\"") && e.contains("positive length"), "{e}");
+    assert!(
+        e.contains("bad.toml:9:18")
+            && e.contains("shaft[0].outer_diameter = \"-50 mm\"")
+            && e.contains("positive length"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -2,7 +2,6 @@
 
 use faer::{Mat, MatRef, Side};
 
-
 use crate::error::AnalysisError;
 
 /// Mass-normalised solution of the symmetric generalised eigenproblem K φ = ω² M φ
@@ -12,7 +11,10 @@ use crate::error::AnalysisError;
 /// that the absolute error of ω² is about ε·σ rather than ε·ω²_max: the low modes of a finely
 /// meshed shaft keep full relative accuracy. Falls back to the M-Cholesky form when K + σM is
 /// not positive definite (negative stiffness).
-pub fn symmetric_generalized_eigen(k: MatRef<'_, f64>, m: MatRef<'_, f64>) -> Result<(Vec<f64>, Mat<f64>), AnalysisError> {
+pub fn symmetric_generalized_eigen(
+    k: MatRef<'_, f64>,
+    m: MatRef<'_, f64>,
+) -> Result<(Vec<f64>, Mat<f64>), AnalysisError> {
     let n = m.nrows();
     let mass_llt = m.llt(Side::Lower).map_err(|_| {
         let dof = (0..n).find(|&i| m[(i, i)] <= 0.0).unwrap_or(0);
@@ -73,15 +75,17 @@ fn symmetrise(a: &mut Mat<f64>) {
 /// here (relative residuals of 1e-8 instead of 1e-15 on stiffness matrices); the implicit QR
 /// path is forced for every size. `tests/rotor_closed_forms.rs` checks the residual.
 pub fn symmetric_eigen(a: MatRef<'_, f64>) -> Result<(Vec<f64>, Mat<f64>), AnalysisError> {
+    use faer::diag::Diag;
     use faer::dyn_stack::{MemBuffer, MemStack};
     use faer::linalg::evd::{self, ComputeEigenvectors, SelfAdjointEvdParams};
-    use faer::diag::Diag;
     use faer::{Auto, Par};
     let n = a.nrows();
-    let params = SelfAdjointEvdParams { recursion_threshold: usize::MAX, ..<SelfAdjointEvdParams as Auto<f64>>::auto() };
+    let params =
+        SelfAdjointEvdParams { recursion_threshold: usize::MAX, ..<SelfAdjointEvdParams as Auto<f64>>::auto() };
     let mut u = Mat::<f64>::zeros(n, n);
     let mut s = Diag::<f64>::zeros(n);
-    let mut buf = MemBuffer::new(evd::self_adjoint_evd_scratch::<f64>(n, ComputeEigenvectors::Yes, Par::Seq, params.into()));
+    let mut buf =
+        MemBuffer::new(evd::self_adjoint_evd_scratch::<f64>(n, ComputeEigenvectors::Yes, Par::Seq, params.into()));
     evd::self_adjoint_evd(a, s.as_mut(), Some(u.as_mut()), Par::Seq, MemStack::new(&mut buf), params.into())
         .map_err(|_| AnalysisError::EigenNoConvergence { what: "symmetric eigenproblem" })?;
     let w = (0..n).map(|i| s.column_vector()[i]).collect();

@@ -51,11 +51,21 @@ impl Dim {
 
     // Saturating: absurd powers (`"3 W^100"`) must give a dimension error, not an overflow panic.
     fn pow(self, p: i8) -> Dim {
-        dim(self.length.saturating_mul(p), self.mass.saturating_mul(p), self.time.saturating_mul(p), self.current.saturating_mul(p))
+        dim(
+            self.length.saturating_mul(p),
+            self.mass.saturating_mul(p),
+            self.time.saturating_mul(p),
+            self.current.saturating_mul(p),
+        )
     }
 
     fn mul(self, o: Dim) -> Dim {
-        dim(self.length.saturating_add(o.length), self.mass.saturating_add(o.mass), self.time.saturating_add(o.time), self.current.saturating_add(o.current))
+        dim(
+            self.length.saturating_add(o.length),
+            self.mass.saturating_add(o.mass),
+            self.time.saturating_add(o.time),
+            self.current.saturating_add(o.current),
+        )
     }
 
     /// A human name of the quantity, for error messages.
@@ -124,7 +134,11 @@ impl Dim {
             }
         }
         let n = if num.is_empty() { "1".to_string() } else { num.join("*") };
-        if den.is_empty() { n } else { format!("{n}/{}", den.join("/")) }
+        if den.is_empty() {
+            n
+        } else {
+            format!("{n}/{}", den.join("/"))
+        }
     }
 }
 
@@ -330,7 +344,11 @@ pub fn parse_quantity(text: &str, expected: Dim) -> Result<f64, UnitError> {
         return Err(UnitError::WrongDimension { found: Dim { angular: expected.angular, ..d }.describe() });
     }
     let v = number * factor;
-    if v.is_finite() { Ok(v) } else { Err(UnitError::NotFinite) }
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(UnitError::NotFinite)
+    }
 }
 
 /// Length of the leading floating-point literal of `s` (sign, digits, point, exponent).
@@ -410,9 +428,6 @@ mod tests {
     fn errors() {
         assert_eq!(parse_quantity("mm", Dim::LENGTH), Err(UnitError::NoNumber));
         assert_eq!(parse_quantity("3 furlong", Dim::LENGTH), Err(UnitError::UnknownUnit("furlong".into())));
-        assert_eq!(
-            parse_quantity("3 kg", Dim::LENGTH),
-            Err(UnitError::WrongDimension { found: "a mass" })
-        );
+        assert_eq!(parse_quantity("3 kg", Dim::LENGTH), Err(UnitError::WrongDimension { found: "a mass" }));
     }
 }

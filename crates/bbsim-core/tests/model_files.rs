@@ -11,7 +11,9 @@ use std::path::{Path, PathBuf};
 
 use bbsim_core::analysis::{ModalAnalysis, ModalSettings};
 use bbsim_core::io::{load_model, parse_model};
-use bbsim_core::model::rotor::{Extrapolation, Interpolation, RotorKind, RotorMatrices, ShaftDamping, ShearCoefficient};
+use bbsim_core::model::rotor::{
+    Extrapolation, Interpolation, RotorKind, RotorMatrices, ShaftDamping, ShearCoefficient,
+};
 use bbsim_core::model::{Model, SpinDirection};
 
 fn fixtures() -> PathBuf {
@@ -282,16 +284,26 @@ fn every_bad_fixture_fails_with_its_errors() {
         };
         assert_eq!(errs.file.as_deref(), Some(f.display().to_string().as_str()));
         for (line, want) in &expected {
-            let found = errs.errors.iter().any(|e| e.line.map(|l| l.0) == *line && e.to_string().contains(want.as_str()));
+            let found =
+                errs.errors.iter().any(|e| e.line.map(|l| l.0) == *line && e.to_string().contains(want.as_str()));
             if !found {
-                failures.push(format!("{}: no error {} containing `{want}`; got:\n{errs}", f.display(), match line {
-                    Some(l) => format!("on line {l}"),
-                    None => "without a line".to_string(),
-                }));
+                failures.push(format!(
+                    "{}: no error {} containing `{want}`; got:\n{errs}",
+                    f.display(),
+                    match line {
+                        Some(l) => format!("on line {l}"),
+                        None => "without a line".to_string(),
+                    }
+                ));
             }
         }
         if errs.errors.len() != expected.len() {
-            failures.push(format!("{}: expected {} error(s), got {}:\n{errs}", f.display(), expected.len(), errs.errors.len()));
+            failures.push(format!(
+                "{}: expected {} error(s), got {}:\n{errs}",
+                f.display(),
+                expected.len(),
+                errs.errors.len()
+            ));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
@@ -328,7 +340,10 @@ outer_diameter =   "-30 mm"
     let errs = load_model(&path).unwrap_err();
     let shown = errs.to_string();
     assert!(shown.starts_with(&format!("{}: 1 error in the model", path.display())), "{shown}");
-    assert!(shown.contains(&format!("{}:", path.display())) && shown.contains("shaft[1].outer_diameter = \"-30 mm\""), "{shown}");
+    assert!(
+        shown.contains(&format!("{}:", path.display())) && shown.contains("shaft[1].outer_diameter = \"-30 mm\""),
+        "{shown}"
+    );
 
     // a wrong unit shows the value and what was expected
     let errs = parse_model(&text.replace("\"-30 mm\"", "\"30 kg\""), "t").unwrap_err();
@@ -434,7 +449,20 @@ fn no_input_panics() {
     let mut files = toml_files(&fixtures().join("good"));
     files.extend(toml_files(&fixtures().join("bad")));
     files.push(thesis_rig_path());
-    let odd = ["-1", "0", "1e300", "\"\"", "\"x\"", "[]", "{}", "true", "\"-0 mm\"", "\"1 m/s^2\"", "[1, \"2 m\", [3]]", "nan"];
+    let odd = [
+        "-1",
+        "0",
+        "1e300",
+        "\"\"",
+        "\"x\"",
+        "[]",
+        "{}",
+        "true",
+        "\"-0 mm\"",
+        "\"1 m/s^2\"",
+        "[1, \"2 m\", [3]]",
+        "nan",
+    ];
     for f in files {
         let text = std::fs::read_to_string(&f).unwrap();
         let step = if text.len() > 4000 { 13 } else { 1 };
@@ -505,7 +533,17 @@ fn thesis_rig() {
         println!(
             "thesis rig at {:.0} r/min: {}",
             speed * 30.0 / PI,
-            res.modes.iter().take(8).map(|md| format!("{:.1} Hz {} (zeta {:.3})", hz(md.natural_frequency), md.whirl.as_str(), md.damping_ratio.unwrap_or(0.0))).collect::<Vec<_>>().join(", ")
+            res.modes
+                .iter()
+                .take(8)
+                .map(|md| format!(
+                    "{:.1} Hz {} (zeta {:.3})",
+                    hz(md.natural_frequency),
+                    md.whirl.as_str(),
+                    md.damping_ratio.unwrap_or(0.0)
+                ))
+                .collect::<Vec<_>>()
+                .join(", ")
         );
         assert!(res.modes.iter().all(|md| !md.rigid_body), "the AMB supports hold every rigid-body mode");
         assert!(f[..4].iter().all(|v| (20.0..116.7).contains(v)), "rigid-body modes {:?}", &f[..4]);
@@ -542,7 +580,8 @@ fn code_blocks(md: &str) -> Vec<(String, String)> {
 #[test]
 fn docs_examples_are_right() {
     let md = docs();
-    let blocks: Vec<(String, String)> = code_blocks(&md).into_iter().filter(|(_, b)| b.starts_with("version = 1")).collect();
+    let blocks: Vec<(String, String)> =
+        code_blocks(&md).into_iter().filter(|(_, b)| b.starts_with("version = 1")).collect();
     let good: Vec<&String> = blocks.iter().filter(|(i, _)| i == "toml").map(|(_, b)| b).collect();
     let bad: Vec<&String> = blocks.iter().filter(|(i, _)| i.is_empty()).map(|(_, b)| b).collect();
     assert!(!good.is_empty() && bad.len() == 1);
@@ -603,7 +642,12 @@ fn pedestals_and_linked_supports() {
     let ends: Vec<(Attachment, Option<usize>)> = r.supports.iter().map(|s| (s.at, s.to)).collect();
     assert_eq!(
         ends,
-        vec![(Attachment::Node(0), Some(0)), (Attachment::Pedestal(0), None), (Attachment::Node(4), Some(1)), (Attachment::Pedestal(1), None)]
+        vec![
+            (Attachment::Node(0), Some(0)),
+            (Attachment::Pedestal(0), None),
+            (Attachment::Node(4), Some(1)),
+            (Attachment::Pedestal(1), None)
+        ]
     );
     // pedestal masses are not rotor mass
     let shaft = 7810.0 * std::f64::consts::PI * 0.02f64.powi(2) * 0.4;

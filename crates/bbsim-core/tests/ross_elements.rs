@@ -11,7 +11,9 @@ fn matrix(v: &Value) -> Vec<Vec<f64>> {
 
 #[test]
 fn element_matrices_match_ross() {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/ross/element_matrices.json")).unwrap();
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/ross/element_matrices.json"))
+            .unwrap();
     let doc: Value = serde_json::from_str(&text).unwrap();
     let elements = doc["elements"].as_object().unwrap();
     assert_eq!(elements.len(), 5);
@@ -44,7 +46,11 @@ fn element_matrices_match_ross() {
         assert!((el.shear_parameter() - f("phi")).abs() <= 1e-13 * f("phi").max(1e-300), "{name}: phi");
         assert!((el.mass() - f("m")).abs() <= 1e-13 * f("m"), "{name}: mass");
         let mine = el.matrices();
-        for (label, ours, theirs) in [("M", mine.mass, matrix(&e["M"])), ("K", mine.stiffness, matrix(&e["K"])), ("G", mine.gyroscopic, matrix(&e["G"]))] {
+        for (label, ours, theirs) in [
+            ("M", mine.mass, matrix(&e["M"])),
+            ("K", mine.stiffness, matrix(&e["K"])),
+            ("G", mine.gyroscopic, matrix(&e["G"])),
+        ] {
             let scale = theirs.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
             for r in 0..8 {
                 for c in 0..8 {

@@ -19,7 +19,8 @@ fn fixture(name: &str) -> String {
 fn check(name: &str) {
     let imported = import_ross(&fixture(&format!("{name}.toml")), &format!("{name}.toml")).unwrap();
     assert!(imported.not_converted.is_empty(), "{name}: {:?}", imported.not_converted);
-    let model = parse_model(&imported.model_toml, name).unwrap_or_else(|e| panic!("{name}: {e}\n{}", imported.model_toml));
+    let model =
+        parse_model(&imported.model_toml, name).unwrap_or_else(|e| panic!("{name}: {e}\n{}", imported.model_toml));
     let mats = RotorMatrices::assemble(&model.rotor).unwrap();
     let settings = ModalSettings { num_modes: 40, reduction: Reduction::Full, ..ModalSettings::default() };
     let analysis = ModalAnalysis::new(&mats, settings).unwrap();
@@ -35,11 +36,24 @@ fn check(name: &str) {
             let wd = b["wd_rad_s"].as_f64().unwrap();
             let ld = b["log_dec"].as_f64().unwrap();
             let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
-            assert!(rel(a.natural_frequency, wn) < 1e-8, "{name} @ {speed} rad/s, mode {i}: wn {} vs ROSS {wn}", a.natural_frequency);
-            assert!(rel(a.damped_frequency, wd) < 1e-8, "{name} @ {speed} rad/s, mode {i}: wd {} vs ROSS {wd}", a.damped_frequency);
-            assert!((a.log_dec.unwrap() - ld).abs() < 1e-8, "{name} @ {speed} rad/s, mode {i}: log dec {:?} vs ROSS {ld}", a.log_dec);
+            assert!(
+                rel(a.natural_frequency, wn) < 1e-8,
+                "{name} @ {speed} rad/s, mode {i}: wn {} vs ROSS {wn}",
+                a.natural_frequency
+            );
+            assert!(
+                rel(a.damped_frequency, wd) < 1e-8,
+                "{name} @ {speed} rad/s, mode {i}: wd {} vs ROSS {wd}",
+                a.damped_frequency
+            );
+            assert!(
+                (a.log_dec.unwrap() - ld).abs() < 1e-8,
+                "{name} @ {speed} rad/s, mode {i}: log dec {:?} vs ROSS {ld}",
+                a.log_dec
+            );
             // whirl is defined only at speed and for modes not degenerate with a neighbour
-            let isolated = theirs.iter().enumerate().all(|(j, o)| j == i || rel(o["wn_rad_s"].as_f64().unwrap(), wn) > 1e-6);
+            let isolated =
+                theirs.iter().enumerate().all(|(j, o)| j == i || rel(o["wn_rad_s"].as_f64().unwrap(), wn) > 1e-6);
             let ross_whirl = b["whirl"].as_str().unwrap_or("");
             if speed != 0.0 && isolated && (ross_whirl == "Forward" || ross_whirl == "Backward") {
                 let expected = if ross_whirl == "Forward" { Whirl::Forward } else { Whirl::Backward };

@@ -2,7 +2,9 @@
 
 use bbsim_core::analysis::{ModalAnalysis, ModalSettings, Reduction, Whirl};
 use bbsim_core::linalg::symmetric_generalized_eigen;
-use bbsim_core::model::rotor::{Disk, LinearSupport, Material, Rotor, RotorKind, RotorMatrices, ShaftElement, ShearCoefficient};
+use bbsim_core::model::rotor::{
+    Disk, LinearSupport, Material, Rotor, RotorKind, RotorMatrices, ShaftElement, ShearCoefficient,
+};
 use faer::Mat;
 use std::f64::consts::PI;
 
@@ -116,11 +118,19 @@ fn frequencies_converge_with_element_count() {
             .collect();
         for (i, e) in errors.iter().enumerate() {
             for k in 0..3 {
-                assert!(e[k] > 0.0, "timoshenko={timoshenko}, step {i}, mode {k}: must converge from above, error {}", e[k]);
+                assert!(
+                    e[k] > 0.0,
+                    "timoshenko={timoshenko}, step {i}, mode {k}: must converge from above, error {}",
+                    e[k]
+                );
                 // ratios only where the error is well above the round-off floor (~5e-8)
                 if i > 0 && e[k] > 1e-6 {
                     let ratio = errors[i - 1][k] / e[k];
-                    assert!(ratio > min_ratio, "timoshenko={timoshenko}, mode {k}: error ratio {ratio} on doubling from {} elements", 4 << (i - 1));
+                    assert!(
+                        ratio > min_ratio,
+                        "timoshenko={timoshenko}, mode {k}: error ratio {ratio} on doubling from {} elements",
+                        4 << (i - 1)
+                    );
                 }
             }
         }
@@ -199,7 +209,10 @@ fn rigid_rotor_gyroscopic_split() {
             } else if rel(w, bwd) < 1e-8 && mode.whirl == Whirl::Backward {
                 n_bwd += 2;
             } else {
-                panic!("speed {speed}: unexpected mode {w} ({:?}); expected {trans}, {fwd} (fw), {bwd} (bw)", mode.whirl);
+                panic!(
+                    "speed {speed}: unexpected mode {w} ({:?}); expected {trans}, {fwd} (fw), {bwd} (bw)",
+                    mode.whirl
+                );
             }
         }
         assert_eq!(n_trans, 2, "speed {speed}: two translation modes");
@@ -212,7 +225,12 @@ fn rigid_rotor_gyroscopic_split() {
 #[test]
 fn stiff_flexible_rotor_matches_rigid() {
     let build = |kind: RotorKind| {
-        let mat = Material { name: "stiff".into(), youngs_modulus: 211e9 * 5000.0, shear_modulus: 81.2e9 * 5000.0, density: 7810.0 };
+        let mat = Material {
+            name: "stiff".into(),
+            youngs_modulus: 211e9 * 5000.0,
+            shear_modulus: 81.2e9 * 5000.0,
+            density: 7810.0,
+        };
         let el = ShaftElement::cylinder(0.1, 0.05, 0.0, mat);
         let disk = Disk { name: None, node: 2, mass: 10.0, polar_inertia: 0.2, diametral_inertia: 0.12 };
         let k = 2e6;
@@ -223,13 +241,25 @@ fn stiff_flexible_rotor_matches_rigid() {
         Rotor { kind, elements: vec![el; 4], disks: vec![disk], supports, ..Rotor::default() }
     };
     let settings = ModalSettings { num_modes: 4, ..ModalSettings::default() };
-    let f = ModalAnalysis::new(&RotorMatrices::assemble(&build(RotorKind::Flexible)).unwrap(), settings.clone()).unwrap().at_speed(500.0).unwrap();
-    let r = ModalAnalysis::new(&RotorMatrices::assemble(&build(RotorKind::Rigid)).unwrap(), settings).unwrap().at_speed(500.0).unwrap();
+    let f = ModalAnalysis::new(&RotorMatrices::assemble(&build(RotorKind::Flexible)).unwrap(), settings.clone())
+        .unwrap()
+        .at_speed(500.0)
+        .unwrap();
+    let r = ModalAnalysis::new(&RotorMatrices::assemble(&build(RotorKind::Rigid)).unwrap(), settings)
+        .unwrap()
+        .at_speed(500.0)
+        .unwrap();
     assert_eq!(r.modes.len(), 4);
     for (i, (a, b)) in f.modes.iter().zip(&r.modes).enumerate() {
-        assert!(rel(a.natural_frequency, b.natural_frequency) < 1e-4, "{} vs {}", a.natural_frequency, b.natural_frequency);
+        assert!(
+            rel(a.natural_frequency, b.natural_frequency) < 1e-4,
+            "{} vs {}",
+            a.natural_frequency,
+            b.natural_frequency
+        );
         // the translation pair is degenerate (any orbit shape); compare whirl of isolated modes
-        let isolated = r.modes.iter().enumerate().all(|(j, o)| j == i || rel(o.natural_frequency, b.natural_frequency) > 1e-6);
+        let isolated =
+            r.modes.iter().enumerate().all(|(j, o)| j == i || rel(o.natural_frequency, b.natural_frequency) > 1e-6);
         if isolated {
             assert_eq!(a.whirl, b.whirl, "mode {i}");
         }
@@ -246,14 +276,22 @@ fn modal_reduction_matches_full_problem() {
     rotor.supports.push(LinearSupport::constant("a", 5, [1e7, 2e5, -2e5, 8e6], [500.0, 0.0, 0.0, 500.0]));
     rotor.supports.push(LinearSupport::constant("b", 55, [1e7, 0.0, 0.0, 1.2e7], [300.0, 0.0, 0.0, 300.0]));
     let m = RotorMatrices::assemble(&rotor).unwrap();
-    let full = ModalAnalysis::new(&m, ModalSettings { reduction: Reduction::Full, ..ModalSettings::default() }).unwrap();
-    let red = ModalAnalysis::new(&m, ModalSettings { reduction: Reduction::Modal { modes: 60 }, ..ModalSettings::default() }).unwrap();
+    let full =
+        ModalAnalysis::new(&m, ModalSettings { reduction: Reduction::Full, ..ModalSettings::default() }).unwrap();
+    let red =
+        ModalAnalysis::new(&m, ModalSettings { reduction: Reduction::Modal { modes: 60 }, ..ModalSettings::default() })
+            .unwrap();
     assert_eq!(red.n_coordinates(), 60);
     for speed in [0.0, 800.0] {
         let a = full.at_speed(speed).unwrap();
         let b = red.at_speed(speed).unwrap();
         for (x, y) in a.modes.iter().zip(&b.modes) {
-            assert!(rel(y.natural_frequency, x.natural_frequency) < 1e-6, "speed {speed}: {} vs {}", y.natural_frequency, x.natural_frequency);
+            assert!(
+                rel(y.natural_frequency, x.natural_frequency) < 1e-6,
+                "speed {speed}: {} vs {}",
+                y.natural_frequency,
+                x.natural_frequency
+            );
             let (zx, zy) = (x.damping_ratio.unwrap(), y.damping_ratio.unwrap());
             // damping ratios are reported to 1e-6 absolute
             assert!((zx - zy).abs() < 1e-6, "speed {speed}: ζ {zy} vs {zx}");
@@ -261,7 +299,6 @@ fn modal_reduction_matches_full_problem() {
         }
     }
 }
-
 
 /// Shaft damping at rest on a free–free shaft: modal ζ gives exactly ζ on every flexible mode;
 /// Rayleigh C = αM + βK gives ζᵢ = α/(2ωᵢ) + βωᵢ/2 (C is diagonal in the undamped modes).
@@ -271,7 +308,8 @@ fn shaft_damping_gives_the_closed_form_damping_ratios() {
     let base = uniform_beam(30, 1.0, 0.03, material(211e9, 0.3, 7810.0), true);
     let settings = ModalSettings { num_modes: 10, reduction: Reduction::Full, ..ModalSettings::default() };
     let modal = Rotor { damping: ShaftDamping::Modal { zeta: vec![0.02, 0.03] }, ..base.clone() };
-    let res = ModalAnalysis::new(&RotorMatrices::assemble(&modal).unwrap(), settings.clone()).unwrap().at_speed(0.0).unwrap();
+    let res =
+        ModalAnalysis::new(&RotorMatrices::assemble(&modal).unwrap(), settings.clone()).unwrap().at_speed(0.0).unwrap();
     let flex: Vec<_> = res.modes.iter().filter(|m| !m.rigid_body).collect();
     assert_eq!(flex.len(), 6);
     for (i, m) in flex.iter().enumerate() {
@@ -280,7 +318,8 @@ fn shaft_damping_gives_the_closed_form_damping_ratios() {
     }
     let (alpha, beta) = (2.0, 2e-5);
     let rayleigh = Rotor { damping: ShaftDamping::Rayleigh { alpha, beta }, ..base };
-    let res = ModalAnalysis::new(&RotorMatrices::assemble(&rayleigh).unwrap(), settings).unwrap().at_speed(0.0).unwrap();
+    let res =
+        ModalAnalysis::new(&RotorMatrices::assemble(&rayleigh).unwrap(), settings).unwrap().at_speed(0.0).unwrap();
     for m in res.modes.iter().filter(|m| !m.rigid_body && !m.overdamped) {
         let w = m.natural_frequency;
         let expected = alpha / (2.0 * w) + beta * w / 2.0;
@@ -318,6 +357,11 @@ fn pedestal_translation_modes() {
     let res = ModalAnalysis::new(&mats, ModalSettings::default()).unwrap().at_speed(0.0).unwrap();
     for w in expected {
         let n = res.modes.iter().filter(|md| rel(md.natural_frequency, w) < 1e-9).count();
-        assert_eq!(n, 2, "translation pair at {w} rad/s not found in {:?}", res.modes.iter().map(|m| m.natural_frequency).collect::<Vec<_>>());
+        assert_eq!(
+            n,
+            2,
+            "translation pair at {w} rad/s not found in {:?}",
+            res.modes.iter().map(|m| m.natural_frequency).collect::<Vec<_>>()
+        );
     }
 }

@@ -64,7 +64,8 @@ pub fn campbell_plot(campbell: &Campbell, critical: &[CriticalSpeed], order: f64
     let branches = campbell.branches();
 
     let max_speed = campbell.results.iter().map(|r| r.speed.abs()).filter(|s| s.is_finite()).fold(0.0, f64::max);
-    let min_speed = campbell.results.iter().map(|r| r.speed.abs()).filter(|s| s.is_finite()).fold(f64::INFINITY, f64::min);
+    let min_speed =
+        campbell.results.iter().map(|r| r.speed.abs()).filter(|s| s.is_finite()).fold(f64::INFINITY, f64::min);
     let x_end = if max_speed > 0.0 { rpm(max_speed) } else { 1.0 };
     // a sweep that starts above zero is shown from its first speed
     let x_start = if min_speed.is_finite() && rpm(min_speed) < x_end { rpm(min_speed) } else { 0.0 };
@@ -75,7 +76,8 @@ pub fn campbell_plot(campbell: &Campbell, critical: &[CriticalSpeed], order: f64
     let curves: Vec<_> = branches
         .iter()
         .map(|b| {
-            let mut pts: Vec<(f64, f64)> = b.points.iter().map(|p| (rpm(p.0), hz(p.1))).filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+            let mut pts: Vec<(f64, f64)> =
+                b.points.iter().map(|p| (rpm(p.0), hz(p.1))).filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
             let lo = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
             let hi = pts.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
@@ -160,7 +162,10 @@ pub fn campbell_plot(campbell: &Campbell, critical: &[CriticalSpeed], order: f64
                     speeds.push(v);
                 }
             }
-            let at = (group.iter().map(|g| g.0).sum::<f64>() / group.len() as f64, group.iter().map(|g| g.1).sum::<f64>() / group.len() as f64);
+            let at = (
+                group.iter().map(|g| g.0).sum::<f64>() / group.len() as f64,
+                group.iter().map(|g| g.1).sum::<f64>() / group.len() as f64,
+            );
             plot.annotations.push(Annotation { at, text: format!("{}: {} rpm", names.join("/"), speeds.join("/")) });
             shown_critical = true;
             i = j;
@@ -189,7 +194,8 @@ pub fn campbell_plot(campbell: &Campbell, critical: &[CriticalSpeed], order: f64
         plot.series.push(Series::key("critical speed", PlotColor::Black).markers_only());
     }
     if let (Some(first), Some(last)) = (pairs_above.first(), pairs_above.last()) {
-        let which = if first == last { format!("mode {}", first + 1) } else { format!("modes {}–{}", first + 1, last + 1) };
+        let which =
+            if first == last { format!("mode {}", first + 1) } else { format!("modes {}–{}", first + 1, last + 1) };
         let mut note = Series::key(format!("{which} above {} Hz", format_rpm(y_top)), PlotColor::Gray);
         note.line = super::LineStyle::None;
         plot.series.push(note);
@@ -199,7 +205,13 @@ pub fn campbell_plot(campbell: &Campbell, critical: &[CriticalSpeed], order: f64
 
 /// Writes the Campbell diagram ([`campbell_plot`]) as PNG and SVG. `critical` are the
 /// crossings with ω = order·Ω (e.g. `campbell.critical_speeds(order)`).
-pub fn write_campbell(campbell: &Campbell, critical: &[CriticalSpeed], order: f64, png: &Path, svg: &Path) -> anyhow::Result<()> {
+pub fn write_campbell(
+    campbell: &Campbell,
+    critical: &[CriticalSpeed],
+    order: f64,
+    png: &Path,
+    svg: &Path,
+) -> anyhow::Result<()> {
     write_line_plot(&campbell_plot(campbell, critical, order), png, svg)
 }
 
@@ -265,7 +277,19 @@ mod tests {
         let d = test_dir("campbell");
         let (png, svg) = (d.join("campbell.png"), d.join("campbell.svg"));
         write_campbell(&c, &crit, 1.0, &png, &svg).unwrap();
-        check_files(&png, &svg, &["Campbell diagram", "Rotor speed (rpm)", "Damped natural frequency (Hz)", "1× running speed", "forward whirl", "backward whirl", "mode 3"]);
+        check_files(
+            &png,
+            &svg,
+            &[
+                "Campbell diagram",
+                "Rotor speed (rpm)",
+                "Damped natural frequency (Hz)",
+                "1× running speed",
+                "forward whirl",
+                "backward whirl",
+                "mode 3",
+            ],
+        );
         let text = std::fs::read_to_string(&svg).unwrap();
         assert!(text.contains(" rpm\n"), "no critical speed label");
         assert!(text.matches("<polyline").count() > 100, "backward branches are not dashed");
@@ -297,7 +321,11 @@ mod tests {
         let p = campbell_plot(&synthetic(9, 3000.0), &[], 1.0);
         assert!(p.series.iter().any(|s| s.label == "1× running speed"));
         assert!(p.series.iter().any(|s| s.label == "mode 4"));
-        assert!(p.series.iter().any(|s| s.label.starts_with("modes 5–9 above")), "{:?}", p.series.iter().map(|s| &s.label).collect::<Vec<_>>());
+        assert!(
+            p.series.iter().any(|s| s.label.starts_with("modes 5–9 above")),
+            "{:?}",
+            p.series.iter().map(|s| &s.label).collect::<Vec<_>>()
+        );
         assert!(campbell_plot(&synthetic(1, 3000.0), &[], 0.5).series.iter().any(|s| s.label == "0.5× running speed"));
     }
 

@@ -78,7 +78,8 @@ pub enum PlotColor {
     Gray,
 }
 
-const PALETTE: [(u8, u8, u8); 7] = [(0, 114, 178), (213, 94, 0), (0, 158, 115), (204, 121, 167), (86, 180, 233), (230, 159, 0), (240, 228, 66)];
+const PALETTE: [(u8, u8, u8); 7] =
+    [(0, 114, 178), (213, 94, 0), (0, 158, 115), (204, 121, 167), (86, 180, 233), (230, 159, 0), (240, 228, 66)];
 
 impl PlotColor {
     /// Number of distinct palette colours.
@@ -314,7 +315,9 @@ fn clip(a: P, b: P, r: &Rect) -> Option<(P, P, bool, bool)> {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
     let (mut e0, mut e1) = (None, None);
-    for (i, (p, q)) in [(-dx, a.0 - r.x0), (dx, r.x1 - a.0), (-dy, a.1 - r.y0), (dy, r.y1 - a.1)].into_iter().enumerate() {
+    for (i, (p, q)) in
+        [(-dx, a.0 - r.x0), (dx, r.x1 - a.0), (-dy, a.1 - r.y0), (dy, r.y1 - a.1)].into_iter().enumerate()
+    {
         if p == 0.0 {
             if q < 0.0 {
                 return None;
@@ -466,7 +469,10 @@ fn nice_ticks(lo: f64, hi: f64, target: usize) -> (Vec<f64>, f64) {
     if !k0.is_finite() || !k1.is_finite() || k1 - k0 >= 1000.0 {
         return (vec![], step);
     }
-    let ticks = (0..=(k1 - k0).max(-1.0) as i64).map(|i| (k0 + i as f64) * step).map(|v| if v.abs() < step * 1e-9 { 0.0 } else { v }).collect();
+    let ticks = (0..=(k1 - k0).max(-1.0) as i64)
+        .map(|i| (k0 + i as f64) * step)
+        .map(|v| if v.abs() < step * 1e-9 { 0.0 } else { v })
+        .collect();
     (ticks, step)
 }
 
@@ -602,7 +608,8 @@ impl<DB: DrawingBackend> Canvas<'_, DB> {
             HPos::Right => -w,
         } as f32;
         let base = 0.3645 * em; // baseline below the middle of the capitals
-        let to_canvas = |u: f64, v: f64| if rotated { (at.0 + base + v, at.1 - u) } else { (at.0 + u, at.1 + base + v) };
+        let to_canvas =
+            |u: f64, v: f64| if rotated { (at.0 + base + v, at.1 - u) } else { (at.0 + u, at.1 + base + v) };
         let mut pixels: Vec<((i32, i32), f32)> = Vec::new();
         let mut prev = None;
         for c in text.chars() {
@@ -713,7 +720,8 @@ fn equalize(xr: (f64, f64), yr: (f64, f64), pw: f64, ph: f64) -> ((f64, f64), (f
 fn layout<DB: DrawingBackend>(cv: &Canvas<DB>, plot: &LinePlot, legend_w: f64) -> Frame {
     let s = cv.s;
     let (bx, by) = base_ranges(plot);
-    let top = MARGIN * s + if plot.title.is_empty() { 0.5 * cv.text_h(TICK_SIZE) } else { cv.text_h(TITLE_SIZE) + 1.5 * GAP * s };
+    let top = MARGIN * s
+        + if plot.title.is_empty() { 0.5 * cv.text_h(TICK_SIZE) } else { cv.text_h(TITLE_SIZE) + 1.5 * GAP * s };
     let xlab_h = if plot.x_label.is_empty() { 0.0 } else { cv.text_h(LABEL_SIZE) + GAP * s };
     let bottom = cv.h - MARGIN * s - xlab_h - cv.text_h(TICK_SIZE) - (TICK_LEN + 4.0) * s;
     let ylab_w = if plot.y_label.is_empty() { 0.0 } else { cv.text_h(LABEL_SIZE) + GAP * s };
@@ -740,7 +748,13 @@ fn layout<DB: DrawingBackend>(cv: &Canvas<DB>, plot: &LinePlot, legend_w: f64) -
         };
         let yw = ylabels.iter().map(|l| cv.text_w(l, TICK_SIZE)).fold(0.0, f64::max);
         let f = Frame { r, xr, yr, xticks, xlabels, yticks, ylabels };
-        let half = |i: Option<usize>| i.map(|i| 0.5 * cv.text_w(&f.xlabels[i], TICK_SIZE) - (f.map((f.xticks[i], 0.0)).0 - r.x0).min(r.x1 - f.map((f.xticks[i], 0.0)).0)).unwrap_or(0.0);
+        let half = |i: Option<usize>| {
+            i.map(|i| {
+                0.5 * cv.text_w(&f.xlabels[i], TICK_SIZE)
+                    - (f.map((f.xticks[i], 0.0)).0 - r.x0).min(r.x1 - f.map((f.xticks[i], 0.0)).0)
+            })
+            .unwrap_or(0.0)
+        };
         let (fh, lh) = (half((!f.xticks.is_empty()).then_some(0)), half(f.xticks.len().checked_sub(1)));
         let stable = yw <= ytick_w + 0.5 && fh <= first_half + 0.5 && lh <= last_half + 0.5;
         frame = Some(f);
@@ -802,11 +816,13 @@ fn render<DB: DrawingBackend>(plot: &LinePlot, area: &DrawingArea<DB, Shift>, s:
     area.fill(&WHITE).map_err(draw_err)?;
 
     // legend size
-    let entries: Vec<&Series> = if plot.legend { plot.series.iter().filter(|se| !se.label.trim().is_empty()).collect() } else { vec![] };
+    let entries: Vec<&Series> =
+        if plot.legend { plot.series.iter().filter(|se| !se.label.trim().is_empty()).collect() } else { vec![] };
     let pad = 10.0 * s;
     let row_h = LEGEND_SIZE * s * 1.55;
     let text_w = entries.iter().map(|e| cv.text_w(&e.label, LEGEND_SIZE)).fold(0.0, f64::max);
-    let (lw, lh) = (2.0 * pad + LEGEND_SAMPLE * s + GAP * s + text_w, 2.0 * pad + entries.len() as f64 * row_h - 0.3 * row_h);
+    let (lw, lh) =
+        (2.0 * pad + LEGEND_SAMPLE * s + GAP * s + text_w, 2.0 * pad + entries.len() as f64 * row_h - 0.3 * row_h);
 
     // axes, and the legend in a free corner or else outside
     let mut f = layout(&cv, plot, 0.0);
@@ -885,8 +901,22 @@ fn render<DB: DrawingBackend>(plot: &LinePlot, area: &DrawingArea<DB, Shift>, s:
     }
     let black = BLACK.to_rgba();
     let xmid = 0.5 * (r.x0 + r.x1);
-    cv.text(&plot.x_label, LABEL_SIZE, (xmid, cv.h - MARGIN * s - 0.6 * cv.text_h(LABEL_SIZE)), HPos::Center, false, black)?;
-    cv.text(&plot.y_label, LABEL_SIZE, (MARGIN * s + 0.4 * cv.text_h(LABEL_SIZE), 0.5 * (r.y0 + r.y1)), HPos::Center, true, black)?;
+    cv.text(
+        &plot.x_label,
+        LABEL_SIZE,
+        (xmid, cv.h - MARGIN * s - 0.6 * cv.text_h(LABEL_SIZE)),
+        HPos::Center,
+        false,
+        black,
+    )?;
+    cv.text(
+        &plot.y_label,
+        LABEL_SIZE,
+        (MARGIN * s + 0.4 * cv.text_h(LABEL_SIZE), 0.5 * (r.y0 + r.y1)),
+        HPos::Center,
+        true,
+        black,
+    )?;
     cv.text(&plot.title, TITLE_SIZE, (xmid, MARGIN * s + 0.4 * cv.text_h(TITLE_SIZE)), HPos::Center, false, black)?;
 
     // legend
@@ -941,7 +971,9 @@ fn render<DB: DrawingBackend>(plot: &LinePlot, area: &DrawingArea<DB, Shift>, s:
                 score += 500.0 * placed.iter().filter(|o| o.overlaps(&b.grow(2.0 * s))).count() as f64;
                 // a label nearer to another labelled point than to its own reads wrongly
                 let own = dist_to(p, &b);
-                score += 3.0 * anchors.iter().filter(|q| (q.0 - p.0).hypot(q.1 - p.1) > 0.5 && dist_to(**q, &b) < own).count() as f64;
+                score += 3.0
+                    * anchors.iter().filter(|q| (q.0 - p.0).hypot(q.1 - p.1) > 0.5 && dist_to(**q, &b) < own).count()
+                        as f64;
                 if best.is_none_or(|(bs, _, _)| score < bs) {
                     best = Some((score, b, k > 0));
                 }
@@ -1009,9 +1041,22 @@ pub(crate) mod tests {
     fn sample_plot() -> LinePlot {
         let mut p = LinePlot::new("Response at node 3", "Time (s)", "Displacement (µm)");
         let t: Vec<f64> = (0..400).map(|i| i as f64 * 0.001).collect();
-        p.series.push(Series::new("x", t.iter().map(|&t| (t, 30.0 * (80.0 * t).sin())).collect(), PlotColor::Palette(0)));
-        p.series.push(Series::new("y", t.iter().map(|&t| (t, 25.0 * (80.0 * t).cos())).collect(), PlotColor::Palette(1)).dashed());
-        p.series.push(Series::new("samples", t.iter().step_by(40).map(|&t| (t, -10.0 + 200.0 * t)).collect(), PlotColor::Palette(2)).with_markers());
+        p.series.push(Series::new(
+            "x",
+            t.iter().map(|&t| (t, 30.0 * (80.0 * t).sin())).collect(),
+            PlotColor::Palette(0),
+        ));
+        p.series.push(
+            Series::new("y", t.iter().map(|&t| (t, 25.0 * (80.0 * t).cos())).collect(), PlotColor::Palette(1)).dashed(),
+        );
+        p.series.push(
+            Series::new(
+                "samples",
+                t.iter().step_by(40).map(|&t| (t, -10.0 + 200.0 * t)).collect(),
+                PlotColor::Palette(2),
+            )
+            .with_markers(),
+        );
         p
     }
 
@@ -1067,14 +1112,23 @@ pub(crate) mod tests {
             }),
             ("constant", {
                 let mut p = LinePlot::new("Constant", "x (m)", "y (m)");
-                p.series.push(Series::new("c", vec![(0.0, 0.0), (0.0, 0.0), (0.0, 0.0)], PlotColor::Palette(1)).dashed());
+                p.series
+                    .push(Series::new("c", vec![(0.0, 0.0), (0.0, 0.0), (0.0, 0.0)], PlotColor::Palette(1)).dashed());
                 p.series.push(Series::new("d", vec![(5.0, 1e9), (5.0, 1e9)], PlotColor::Palette(2)).dotted());
                 p.equal_axes = true;
                 p
             }),
             ("nan", {
                 let mut p = LinePlot::new("NaN", "x (m)", "y (m)");
-                let pts = vec![(0.0, 1.0), (f64::NAN, 2.0), (2.0, f64::INFINITY), (3.0, 4.0), (4.0, f64::NEG_INFINITY), (5.0, 1.0), (6.0, 2.0)];
+                let pts = vec![
+                    (0.0, 1.0),
+                    (f64::NAN, 2.0),
+                    (2.0, f64::INFINITY),
+                    (3.0, 4.0),
+                    (4.0, f64::NEG_INFINITY),
+                    (5.0, 1.0),
+                    (6.0, 2.0),
+                ];
                 p.series.push(Series::new("nan", pts, PlotColor::Palette(3)).with_markers());
                 p.series.push(Series::new("all nan", vec![(f64::NAN, f64::NAN)], PlotColor::Palette(4)));
                 p.circles.push(((f64::NAN, 0.0), 1.0));
@@ -1086,7 +1140,11 @@ pub(crate) mod tests {
                 let mut p = LinePlot::new("Odd ranges", "x (m)", "y (m)");
                 p.x_range = Some((3.0, 3.0));
                 p.y_range = Some((f64::NAN, 1.0));
-                p.series.push(Series::new("far", vec![(-1e300, 1e300), (1e300, -1e300), (3.0, 0.5)], PlotColor::Palette(0)));
+                p.series.push(Series::new(
+                    "far",
+                    vec![(-1e300, 1e300), (1e300, -1e300), (3.0, 0.5)],
+                    PlotColor::Palette(0),
+                ));
                 p
             }),
             ("tiny and huge", {

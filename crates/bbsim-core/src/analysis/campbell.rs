@@ -42,7 +42,11 @@ impl Campbell {
     }
 
     /// As [`Campbell::compute`], calling `progress(i)` after each speed.
-    pub fn compute_with_progress(analysis: &ModalAnalysis, speeds: &[f64], mut progress: impl FnMut(usize)) -> Result<Campbell, AnalysisError> {
+    pub fn compute_with_progress(
+        analysis: &ModalAnalysis,
+        speeds: &[f64],
+        mut progress: impl FnMut(usize),
+    ) -> Result<Campbell, AnalysisError> {
         let mut results = Vec::with_capacity(speeds.len());
         for (i, &s) in speeds.iter().enumerate() {
             results.push(analysis.at_speed(s)?);
@@ -56,10 +60,11 @@ impl Campbell {
     /// backward branch of the same rank, so branches start at Ω = 0.
     pub fn branches(&self) -> Vec<Branch> {
         let mut out: Vec<Branch> = Vec::new();
-        let mut push = |w: Whirl, idx: usize, p: (f64, f64, f64)| match out.iter_mut().find(|b| b.whirl == w && b.index == idx) {
-            Some(b) => b.points.push(p),
-            None => out.push(Branch { whirl: w, index: idx, points: vec![p] }),
-        };
+        let mut push =
+            |w: Whirl, idx: usize, p: (f64, f64, f64)| match out.iter_mut().find(|b| b.whirl == w && b.index == idx) {
+                Some(b) => b.points.push(p),
+                None => out.push(Branch { whirl: w, index: idx, points: vec![p] }),
+            };
         for r in &self.results {
             let osc: Vec<_> = r.modes.iter().filter(|m| !m.rigid_body && !m.overdamped).collect();
             let at_rest = osc.iter().all(|m| m.whirl == Whirl::None);
@@ -96,7 +101,12 @@ impl Campbell {
                     out.push(CriticalSpeed { speed: s0, whirl: b.whirl, branch: b.index, damping_ratio: z0 });
                 } else if d0 * d1 < 0.0 {
                     let t = d0 / (d0 - d1);
-                    out.push(CriticalSpeed { speed: s0 + t * (s1 - s0), whirl: b.whirl, branch: b.index, damping_ratio: z0 + t * (z1 - z0) });
+                    out.push(CriticalSpeed {
+                        speed: s0 + t * (s1 - s0),
+                        whirl: b.whirl,
+                        branch: b.index,
+                        damping_ratio: z0 + t * (z1 - z0),
+                    });
                 }
             }
         }

@@ -319,12 +319,20 @@ impl ModalAnalysis {
         let wn = lam.norm();
         let overdamped = lam.im <= 1e-12 * wn;
         let zeta = -lam.re / wn;
-        let log_dec = if overdamped || zeta >= 1.0 { None } else { Some(2.0 * std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt()) };
+        let log_dec = if overdamped || zeta >= 1.0 {
+            None
+        } else {
+            Some(2.0 * std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt())
+        };
         let shape = if self.settings.shapes {
             let amax = x.iter().chain(y.iter()).map(|v| v.norm()).fold(0.0f64, f64::max);
             let (xs, ys) = if amax > 0.0 {
                 // rotate so the largest component is real and positive
-                let big = *x.iter().chain(y.iter()).max_by(|a, b| a.norm().total_cmp(&b.norm())).unwrap_or(&c64::new(1.0, 0.0));
+                let big = *x
+                    .iter()
+                    .chain(y.iter())
+                    .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+                    .unwrap_or(&c64::new(1.0, 0.0));
                 let f = big.conj() / (big.norm() * amax);
                 (x.iter().map(|v| *v * f).collect(), y.iter().map(|v| *v * f).collect())
             } else {

@@ -8,7 +8,8 @@ use toml_edit::Document;
 use super::toml_reader::{Ctx, Field, Table};
 use crate::error::{ModelError, ModelErrors};
 use crate::model::rotor::{
-    Attachment, Disk, Extrapolation, Interpolation, LinearSupport, Pedestal, Material, PointMass, Rotor, RotorKind, ShaftDamping, ShaftElement, ShearCoefficient,
+    Attachment, Disk, Extrapolation, Interpolation, LinearSupport, Material, Pedestal, PointMass, Rotor, RotorKind,
+    ShaftDamping, ShaftElement, ShearCoefficient,
 };
 use crate::model::{Model, SpinDirection, Station};
 use crate::units::Dim;
@@ -21,7 +22,12 @@ pub fn load_model(path: &Path) -> Result<Model, ModelErrors> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| ModelErrors {
         file: Some(file.clone()),
-        errors: vec![ModelError { path: String::new(), value: None, expected: format!("cannot read the file: {e}"), line: None }],
+        errors: vec![ModelError {
+            path: String::new(),
+            value: None,
+            expected: format!("cannot read the file: {e}"),
+            line: None,
+        }],
     })?;
     let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     parse_model(&text, &stem).map_err(|mut e| {
@@ -37,7 +43,12 @@ pub fn parse_model(text: &str, default_name: &str) -> Result<Model, ModelErrors>
         let line = e.span().map(|s| ctx.line_col(s.start));
         ModelErrors {
             file: None,
-            errors: vec![ModelError { path: String::new(), value: None, expected: format!("not valid TOML: {}", e.message()), line }],
+            errors: vec![ModelError {
+                path: String::new(),
+                value: None,
+                expected: format!("not valid TOML: {}", e.message()),
+                line,
+            }],
         }
     })?;
     let ctx = Ctx::new(text);
@@ -73,7 +84,10 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
     let mut z0 = 0.0;
     let mut shear_coefficient = ShearCoefficient::Cowper;
     if let Some(t) = root.get("rotor").and_then(|f| f.table()) {
-        kind = t.get("kind").and_then(|f| f.choice(&[("flexible", RotorKind::Flexible), ("rigid", RotorKind::Rigid)])).unwrap_or(kind);
+        kind = t
+            .get("kind")
+            .and_then(|f| f.choice(&[("flexible", RotorKind::Flexible), ("rigid", RotorKind::Rigid)]))
+            .unwrap_or(kind);
         spin = t
             .get("spin_direction")
             .and_then(|f| f.choice(&[("ccw", SpinDirection::Ccw), ("cw", SpinDirection::Cw)]))
@@ -111,12 +125,17 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
     rotor.point_masses = read_list(&root, "point_masses", |t| read_point_mass(t, &nodes));
     rotor.pedestals = read_list(&root, "pedestals", unique_names(|p: &Pedestal| p.name.clone(), read_pedestal));
     let pedestal_names: Vec<String> = rotor.pedestals.iter().map(|p| p.name.clone()).collect();
-    rotor.supports = read_list(&root, "supports", unique_names(|s: &LinearSupport| s.name.clone(), |t| read_support(t, &nodes, &pedestal_names)));
+    rotor.supports = read_list(
+        &root,
+        "supports",
+        unique_names(|s: &LinearSupport| s.name.clone(), |t| read_support(t, &nodes, &pedestal_names)),
+    );
     if let Some(t) = root.get("shaft_damping").and_then(|f| f.table()) {
         rotor.damping = read_damping(&t).unwrap_or_default();
         t.finish();
     }
-    let stations = read_list(&root, "stations", unique_names(|s: &Station| s.name.clone(), |t| read_station(t, &nodes)));
+    let stations =
+        read_list(&root, "stations", unique_names(|s: &Station| s.name.clone(), |t| read_station(t, &nodes)));
 
     if rotor.elements.is_empty() && rotor.disks.is_empty() && !ctx.has_errors() {
         root.missing("shaft", "at least one [[shaft]] element (or a disk, for a rigid rotor)");
@@ -157,7 +176,10 @@ fn read_list<'a, T>(root: &Table<'a>, key: &'static str, mut read: impl FnMut(&T
 
 /// Wraps an entry reader so that a name used twice is reported at the entry that repeats it
 /// (`stations[3].name`, with its line and value).
-fn unique_names<'a, T>(name: impl Fn(&T) -> String, mut read: impl FnMut(&Table<'a>) -> Option<T>) -> impl FnMut(&Table<'a>) -> Option<T> {
+fn unique_names<'a, T>(
+    name: impl Fn(&T) -> String,
+    mut read: impl FnMut(&Table<'a>) -> Option<T>,
+) -> impl FnMut(&Table<'a>) -> Option<T> {
     let mut seen: Vec<String> = Vec::new();
     move |t| {
         let v = read(t);
@@ -200,7 +222,11 @@ impl NodeLocator<'_> {
                 if n < self.z.len() {
                     Some(n)
                 } else {
-                    f.error(format!("expected a node index from 0 to {} (the shaft has {} nodes)", self.z.len() - 1, self.z.len()));
+                    f.error(format!(
+                        "expected a node index from 0 to {} (the shaft has {} nodes)",
+                        self.z.len() - 1,
+                        self.z.len()
+                    ));
                     None
                 }
             }
@@ -228,13 +254,21 @@ impl NodeLocator<'_> {
 }
 
 fn read_materials(root: &Table<'_>) -> Vec<Material> {
-    read_list(root, "materials", unique_names(|m: &Material| m.name.clone(), |t| {
-        // an invalid material stays in the list (NaN properties) so that the elements and disks
-        // that use it give no misleading "unknown material" errors; no model is built from it
-        let name = t.get("name").filter(|f| f.is_str()).and_then(|f| f.string()).map(str::to_string);
-        let nan = |name| Material { name, youngs_modulus: f64::NAN, shear_modulus: f64::NAN, density: f64::NAN };
-        read_material(t).or_else(|| name.map(nan))
-    }))
+    read_list(
+        root,
+        "materials",
+        unique_names(
+            |m: &Material| m.name.clone(),
+            |t| {
+                // an invalid material stays in the list (NaN properties) so that the elements and disks
+                // that use it give no misleading "unknown material" errors; no model is built from it
+                let name = t.get("name").filter(|f| f.is_str()).and_then(|f| f.string()).map(str::to_string);
+                let nan =
+                    |name| Material { name, youngs_modulus: f64::NAN, shear_modulus: f64::NAN, density: f64::NAN };
+                read_material(t).or_else(|| name.map(nan))
+            },
+        ),
+    )
 }
 
 fn read_material(t: &Table<'_>) -> Option<Material> {
@@ -302,7 +336,13 @@ fn material_ref(t: &Table<'_>, materials: &[Material]) -> Option<Material> {
 }
 
 /// A diameter given once (`key`) or at both ends (`key_left`, `key_right`).
-fn diameter_pair(t: &Table<'_>, key: &'static str, left: &'static str, right: &'static str, required: bool) -> Option<(f64, f64)> {
+fn diameter_pair(
+    t: &Table<'_>,
+    key: &'static str,
+    left: &'static str,
+    right: &'static str,
+    required: bool,
+) -> Option<(f64, f64)> {
     let read = |f: Field<'_>| if required { f.positive(Dim::LENGTH) } else { f.non_negative(Dim::LENGTH) };
     match (t.get(key), t.get(left), t.get(right)) {
         (Some(f), None, None) => read(f).map(|d| (d, d)),
@@ -327,7 +367,11 @@ fn diameter_pair(t: &Table<'_>, key: &'static str, left: &'static str, right: &'
     }
 }
 
-fn read_shaft(root: &Table<'_>, materials: &[Material], shear_coefficient: ShearCoefficient) -> Option<Vec<ShaftElement>> {
+fn read_shaft(
+    root: &Table<'_>,
+    materials: &[Material],
+    shear_coefficient: ShearCoefficient,
+) -> Option<Vec<ShaftElement>> {
     let groups = read_list(root, "shaft", |t| {
         let length = t.require("length", "the element length, e.g. \"50 mm\"").and_then(|f| f.positive(Dim::LENGTH));
         let od = diameter_pair(t, "outer_diameter", "outer_diameter_left", "outer_diameter_right", true);
@@ -357,7 +401,13 @@ fn read_shaft(root: &Table<'_>, materials: &[Material], shear_coefficient: Shear
         let (shear, rotary, gyro, damping_alpha, damping_beta) = (shear?, rotary?, gyro?, alpha?, beta?);
         let shear_coefficient = shear_coefficient?;
         if id.0 >= od.0 || id.1 >= od.1 {
-            let key = if t.has("inner_diameter") { "inner_diameter" } else if id.0 >= od.0 { "inner_diameter_left" } else { "inner_diameter_right" };
+            let key = if t.has("inner_diameter") {
+                "inner_diameter"
+            } else if id.0 >= od.0 {
+                "inner_diameter_left"
+            } else {
+                "inner_diameter_right"
+            };
             t.key_error(key, "the inner diameter must be smaller than the outer diameter");
             return None;
         }
@@ -393,7 +443,9 @@ fn read_disk(t: &Table<'_>, materials: &[Material], nodes: &NodeLocator<'_>) -> 
     let by_inertia = t.has("mass") || t.has("polar_inertia") || t.has("diametral_inertia");
     let by_geometry = t.has("outer_diameter") || t.has("width");
     let mut disk = if by_inertia && by_geometry {
-        for key in ["mass", "polar_inertia", "diametral_inertia", "outer_diameter", "inner_diameter", "width", "material"] {
+        for key in
+            ["mass", "polar_inertia", "diametral_inertia", "outer_diameter", "inner_diameter", "width", "material"]
+        {
             let _ = t.get(key);
         }
         t.error("give a disk either by `mass`, `polar_inertia`, `diametral_inertia` or by `outer_diameter`, `inner_diameter`, `width`, `material`, not both");
@@ -465,7 +517,11 @@ fn pedestal_ref(f: &Field<'_>, pedestals: &[String]) -> Option<usize> {
     let found = pedestals.iter().position(|p| p == name);
     if found.is_none() {
         let names: Vec<String> = pedestals.iter().map(|p| format!("\"{p}\"")).collect();
-        f.error(if names.is_empty() { "no [[pedestals]] are defined".to_string() } else { format!("unknown pedestal; defined: {}", names.join(", ")) });
+        f.error(if names.is_empty() {
+            "no [[pedestals]] are defined".to_string()
+        } else {
+            format!("unknown pedestal; defined: {}", names.join(", "))
+        });
     }
     found
 }
@@ -475,7 +531,10 @@ fn read_support(t: &Table<'_>, nodes: &NodeLocator<'_>, pedestals: &[String]) ->
     let at = match t.get("pedestal") {
         Some(f) => {
             if t.has("node") || t.has("z") {
-                t.key_error("pedestal", "give the first end either as `node`/`z` or as `pedestal`, not both (use `to` for the second end)");
+                t.key_error(
+                    "pedestal",
+                    "give the first end either as `node`/`z` or as `pedestal`, not both (use `to` for the second end)",
+                );
                 None
             } else {
                 pedestal_ref(&f, pedestals).map(Attachment::Pedestal)
@@ -565,7 +624,9 @@ fn read_damping(t: &Table<'_>) -> Option<ShaftDamping> {
         Rayleigh,
         Modal,
     }
-    let kind = t.require("type", "\"rayleigh\", \"modal\" or \"none\"").and_then(|f| f.choice(&[("none", K::None), ("rayleigh", K::Rayleigh), ("modal", K::Modal)]));
+    let kind = t
+        .require("type", "\"rayleigh\", \"modal\" or \"none\"")
+        .and_then(|f| f.choice(&[("none", K::None), ("rayleigh", K::Rayleigh), ("modal", K::Modal)]));
     let Some(kind) = kind else {
         let _ = (t.get("alpha"), t.get("beta"), t.get("zeta"));
         return None;

@@ -51,7 +51,11 @@ fn err(element: &str, message: impl Into<String>) -> RossImportError {
 /// Shortest round-trip text of a float (valid TOML).
 fn num(v: f64) -> String {
     let s = format!("{v:?}");
-    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") { s } else { format!("{s}.0") }
+    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
+        s
+    } else {
+        format!("{s}.0")
+    }
 }
 
 fn quote(s: &str) -> String {
@@ -107,7 +111,9 @@ impl Elem<'_> {
     }
 
     fn tag(&self) -> String {
-        self.str("tag").map(str::to_string).unwrap_or_else(|| self.key.splitn(2, '_').nth(1).unwrap_or("").to_string())
+        self.str("tag")
+            .map(str::to_string)
+            .unwrap_or_else(|| self.key.split_once('_').map(|x| x.1).unwrap_or("").to_string())
     }
 
     /// A list of numbers (ROSS writes coefficients and axes as lists); `None` when absent.
@@ -172,7 +178,10 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     for (i, (n, s)) in with_n.iter().enumerate() {
         if *n != i {
             // an element of another class in the shaft line (a coupling) breaks the chain
-            if let Some(o) = elems.iter().find(|e| e.class != "ShaftElement" && e.table.contains_key("L") && e.node("n").ok() == Some(i)) {
+            if let Some(o) = elems
+                .iter()
+                .find(|e| e.class != "ShaftElement" && e.table.contains_key("L") && e.node("n").ok() == Some(i))
+            {
                 return Err(err(&o.key, format!("element class {} sits in the shaft line at n = {i} and is not supported; the rotor cannot be converted", o.class)));
             }
             return Err(err(&s.key, format!("shaft elements must be numbered 0, 1, 2, … in a chain; found n = {n} where {i} was expected (parallel or missing elements are not supported)")));
@@ -185,11 +194,18 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     let mut shaft_text = String::new();
     let mut any_element_damping = false;
     for s in &shafts {
-        let mt = s.table.get("material").and_then(Item::as_table).ok_or_else(|| err(&s.key, "missing the `material` sub-table"))?;
+        let mt = s
+            .table
+            .get("material")
+            .and_then(Item::as_table)
+            .ok_or_else(|| err(&s.key, "missing the `material` sub-table"))?;
         let me = Elem { key: format!("{}.material", s.key), class: String::new(), table: mt };
         let base = me.str("name").unwrap_or("material").to_string();
         let mat = Mat { name: base.clone(), e: me.f64("E")?, g: me.f64("G_s")?, rho: me.f64("rho")? };
-        let name = match materials.iter().find(|m| m.e == mat.e && m.g == mat.g && m.rho == mat.rho && m.name.starts_with(&base)) {
+        let name = match materials
+            .iter()
+            .find(|m| m.e == mat.e && m.g == mat.g && m.rho == mat.rho && m.name.starts_with(&base))
+        {
             Some(m) => m.name.clone(),
             None => {
                 let mut name = base.clone();
@@ -216,7 +232,9 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
             let _ = writeln!(shaft_text, "inner_diameter_left = {}\ninner_diameter_right = {}", num(idl), num(idr));
         }
         let _ = writeln!(shaft_text, "material = {}", quote(&name));
-        for (ross, ours) in [("shear_effects", "shear"), ("rotary_inertia", "rotary_inertia"), ("gyroscopic", "gyroscopic")] {
+        for (ross, ours) in
+            [("shear_effects", "shear"), ("rotary_inertia", "rotary_inertia"), ("gyroscopic", "gyroscopic")]
+        {
             if !s.bool_or(ross, true) {
                 let _ = writeln!(shaft_text, "{ours} = false");
             }
@@ -224,9 +242,12 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
         match s.str("shear_method_calc").unwrap_or("cowper") {
             "cowper" => {}
             "hutchinson" => {
-                let _ = writeln!(shaft_text, "shear_coefficient = \"hutchinson-ross\"  # ROSS 3.1's Hutchinson variant");
+                let _ =
+                    writeln!(shaft_text, "shear_coefficient = \"hutchinson-ross\"  # ROSS 3.1's Hutchinson variant");
             }
-            other => not_converted.push(format!("{}: shear_method_calc = \"{other}\" is unknown; Cowper used", s.tag())),
+            other => {
+                not_converted.push(format!("{}: shear_method_calc = \"{other}\" is unknown; Cowper used", s.tag()))
+            }
         }
         let (a, b) = (s.opt_f64("alpha")?.unwrap_or(0.0), s.opt_f64("beta")?.unwrap_or(0.0));
         if a != 0.0 || b != 0.0 {
@@ -236,7 +257,8 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
         for key in ["axial_force", "torque"] {
             let v = s.opt_f64(key)?.unwrap_or(0.0);
             if v != 0.0 {
-                not_converted.push(format!("{}: {key} = {v} (its stiffening of the lateral modes is not modelled)", s.tag()));
+                not_converted
+                    .push(format!("{}: {key} = {v} (its stiffening of the lateral modes is not modelled)", s.tag()));
             }
         }
     }
@@ -269,7 +291,13 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
                     continue;
                 }
                 let _ = writeln!(disk_text, "\n[[disks]]\nname = {}\nnode = {n}", quote(&e.tag()));
-                let _ = writeln!(disk_text, "mass = {}  # kg\npolar_inertia = {}  # kg*m^2\ndiametral_inertia = {}  # kg*m^2", num(e.f64("m")?), num(e.f64("Ip")?), num(e.f64("Id")?));
+                let _ = writeln!(
+                    disk_text,
+                    "mass = {}  # kg\npolar_inertia = {}  # kg*m^2\ndiametral_inertia = {}  # kg*m^2",
+                    num(e.f64("m")?),
+                    num(e.f64("Ip")?),
+                    num(e.f64("Id")?)
+                );
             }
             "PointMass" => {
                 let n = e.node("n")?;
@@ -279,7 +307,13 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
                 if n >= n_shaft_nodes {
                     continue; // a pedestal, written below
                 }
-                let _ = writeln!(pm_text, "\n[[point_masses]]  # {}\nnode = {n}\nmass_x = {}  # kg\nmass_y = {}  # kg", e.tag(), num(mx), num(my));
+                let _ = writeln!(
+                    pm_text,
+                    "\n[[point_masses]]  # {}\nnode = {n}\nmass_x = {}  # kg\nmass_y = {}  # kg",
+                    e.tag(),
+                    num(mx),
+                    num(my)
+                );
                 if e.opt_f64("mz")?.unwrap_or(0.0) != mx {
                     notes.push(format!("{}: axial mass mz ignored (no axial DOF)", e.tag()));
                 }
@@ -300,12 +334,16 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
         let pe = Elem { key: "parameters".into(), class: String::new(), table: p };
         let (a, b) = (pe.opt_f64("alpha")?.unwrap_or(0.0), pe.opt_f64("beta")?.unwrap_or(0.0));
         if p.contains_key("modal_damping_ratio") {
-            not_converted.push("parameters: modal_damping_ratio (ROSS's modal damping of the assembled rotor) is not converted".into());
+            not_converted.push(
+                "parameters: modal_damping_ratio (ROSS's modal damping of the assembled rotor) is not converted".into(),
+            );
         }
         if a != 0.0 || b != 0.0 {
             if any_element_damping {
                 // ROSS uses the element damping and ignores the rotor-level alpha/beta then
-                notes.push("parameters: rotor alpha/beta ignored because shaft elements have their own (as ROSS does)".into());
+                notes.push(
+                    "parameters: rotor alpha/beta ignored because shaft elements have their own (as ROSS does)".into(),
+                );
             } else {
                 let _ = writeln!(damping_text, "\n[shaft_damping]  # C = alpha*M + beta*K of shaft, disks and point masses\ntype = \"rayleigh\"\nalpha = {}  # 1/s\nbeta = {}  # s", num(a), num(b));
             }
@@ -327,13 +365,27 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     let _ = writeln!(out, "version = 1\nname = {}", quote(source_name.trim_end_matches(".toml")));
     let _ = writeln!(out, "description = {}", quote(&format!("Imported from ROSS ({source_name})")));
     for m in &materials {
-        let _ = writeln!(out, "\n[[materials]]\nname = {}\nyoungs_modulus = {}  # Pa\nshear_modulus = {}  # Pa\ndensity = {}  # kg/m^3", quote(&m.name), num(m.e), num(m.g), num(m.rho));
+        let _ = writeln!(
+            out,
+            "\n[[materials]]\nname = {}\nyoungs_modulus = {}  # Pa\nshear_modulus = {}  # Pa\ndensity = {}  # kg/m^3",
+            quote(&m.name),
+            num(m.e),
+            num(m.g),
+            num(m.rho)
+        );
     }
     out.push_str(&shaft_text);
     out.push_str(&disk_text);
     out.push_str(&pm_text);
     for (n, (mx, my, tags)) in &pedestals {
-        let _ = writeln!(out, "\n[[pedestals]]  # ROSS off-shaft node {n}: {}\nname = {}\nmass_x = {}  # kg\nmass_y = {}  # kg", tags.join(", "), quote(&pedestal_name(*n)), num(*mx), num(*my));
+        let _ = writeln!(
+            out,
+            "\n[[pedestals]]  # ROSS off-shaft node {n}: {}\nname = {}\nmass_x = {}  # kg\nmass_y = {}  # kg",
+            tags.join(", "),
+            quote(&pedestal_name(*n)),
+            num(*mx),
+            num(*my)
+        );
     }
     out.push_str(&sup_text);
     out.push_str(&damping_text);
@@ -361,7 +413,9 @@ fn bearing(
     }
     if let Some(l) = link {
         if l < n_shaft_nodes {
-            return Ok(Err(format!("{tag}: bearing linking node {n} to shaft node {l} (a shaft-to-shaft link is not modelled)")));
+            return Ok(Err(format!(
+                "{tag}: bearing linking node {n} to shaft node {l} (a shaft-to-shaft link is not modelled)"
+            )));
         }
         if !pedestals.contains_key(&l) {
             return Ok(Err(format!("{tag}: bearing linking node {n} to off-shaft node {l}, which has no point mass")));
@@ -375,7 +429,8 @@ fn bearing(
         (Err(x), _) | (_, Err(x)) => return Ok(Err(x.to_string())),
     };
     let mut coef: BTreeMap<&str, Vec<f64>> = BTreeMap::new();
-    for key in ["kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy", "kzz", "czz", "mxx", "mxy", "myx", "myy", "mzz"] {
+    for key in ["kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy", "kzz", "czz", "mxx", "mxy", "myx", "myy", "mzz"]
+    {
         match e.list(key) {
             Ok(Some(v)) => {
                 coef.insert(key, v);
@@ -419,7 +474,11 @@ fn bearing(
                 "pchip" => "pchip",
                 other => return Ok(Err(format!("{tag}: interpolation \"{other}\" is not supported"))),
             };
-            let _ = writeln!(t, "speeds = {}  # rad/s\ninterpolation = \"{interp}\"\nextrapolation = \"linear\"  # as ROSS", list(ax));
+            let _ = writeln!(
+                t,
+                "speeds = {}  # rad/s\ninterpolation = \"{interp}\"\nextrapolation = \"linear\"  # as ROSS",
+                list(ax)
+            );
         }
     }
     let default_k = coef.get("kxx").cloned();
@@ -450,12 +509,23 @@ fn bearing(
         .filter(|k| {
             !matches!(
                 *k,
-                "n" | "n_link" | "tag" | "color" | "scale_factor" | "speed" | "frequency" | "interpolation" | "seal_leakage" | "radial_clearance"
+                "n" | "n_link"
+                    | "tag"
+                    | "color"
+                    | "scale_factor"
+                    | "speed"
+                    | "frequency"
+                    | "interpolation"
+                    | "seal_leakage"
+                    | "radial_clearance"
             ) && !coef.contains_key(k)
         })
         .collect();
     if !extra.is_empty() {
-        notes.push(format!("{tag}: converted as its coefficient table; model parameters not used: {}", extra.join(", ")));
+        notes.push(format!(
+            "{tag}: converted as its coefficient table; model parameters not used: {}",
+            extra.join(", ")
+        ));
     }
     Ok(Ok(t))
 }

@@ -103,7 +103,14 @@ impl<'a> Field<'a> {
 
     /// A quantity of dimension `dim`: a bare number (SI) or a string with units.
     pub fn quantity(&self, dim: Dim) -> Option<f64> {
-        let expected = || format!("expected {} such as {} (a number in {} or a string with units)", dim.describe(), dim.example(), dim.si_unit());
+        let expected = || {
+            format!(
+                "expected {} such as {} (a number in {} or a string with units)",
+                dim.describe(),
+                dim.example(),
+                dim.si_unit()
+            )
+        };
         match self.value() {
             Some(Value::Float(f)) => {
                 let v = *f.value();
@@ -135,7 +142,10 @@ impl<'a> Field<'a> {
         if v > 0.0 {
             Some(v)
         } else {
-            self.error(format!("expected a positive {}", dim.describe().trim_start_matches("a ").trim_start_matches("an ")));
+            self.error(format!(
+                "expected a positive {}",
+                dim.describe().trim_start_matches("a ").trim_start_matches("an ")
+            ));
             None
         }
     }
@@ -245,7 +255,13 @@ impl<'a> Field<'a> {
             Raw::Value(_) => None,
         };
         match t {
-            Some(t) => Some(Table { ctx: self.ctx, path: self.path.clone(), t, span: self.span(), asked: RefCell::new(Vec::new()) }),
+            Some(t) => Some(Table {
+                ctx: self.ctx,
+                path: self.path.clone(),
+                t,
+                span: self.span(),
+                asked: RefCell::new(Vec::new()),
+            }),
             None => {
                 self.error("expected a table");
                 None
@@ -298,7 +314,11 @@ impl<'a> Table<'a> {
     }
 
     fn child_path(&self, key: &str) -> String {
-        if self.path.is_empty() { key.to_string() } else { format!("{}.{key}", self.path) }
+        if self.path.is_empty() {
+            key.to_string()
+        } else {
+            format!("{}.{key}", self.path)
+        }
     }
 
     /// The value at `key`, if present.

@@ -65,7 +65,9 @@ impl RotorMatrices {
             add_block(&mut k, &dofs, &mats.stiffness);
             add_block(&mut g, &dofs, &mats.gyroscopic);
             if el.damping_alpha != 0.0 || el.damping_beta != 0.0 {
-                let ce: [[f64; 8]; 8] = std::array::from_fn(|r| std::array::from_fn(|c| el.damping_alpha * mats.mass[r][c] + el.damping_beta * mats.stiffness[r][c]));
+                let ce: [[f64; 8]; 8] = std::array::from_fn(|r| {
+                    std::array::from_fn(|c| el.damping_alpha * mats.mass[r][c] + el.damping_beta * mats.stiffness[r][c])
+                });
                 add_block(&mut c_el, &dofs, &ce);
             }
         }
@@ -163,9 +165,10 @@ impl RotorMatrices {
             basis: Some(basis),
             node_z: self.node_z.clone(),
             n_pedestals: self.n_pedestals,
-            translation_load: self.translation_load.clone().map(|f| {
-                (0..t.ncols()).map(|j| (0..t.nrows()).map(|i| t[(i, j)] * f[i]).sum()).collect()
-            }),
+            translation_load: self
+                .translation_load
+                .clone()
+                .map(|f| (0..t.ncols()).map(|j| (0..t.nrows()).map(|i| t[(i, j)] * f[i]).sum()).collect()),
         }
     }
 

@@ -95,7 +95,8 @@ impl Rotor {
 
     /// Polar moment of inertia about the spin axis, kg·m².
     pub fn polar_inertia(&self) -> f64 {
-        self.elements.iter().map(|e| e.polar_inertia()).sum::<f64>() + self.disks.iter().map(|d| d.polar_inertia).sum::<f64>()
+        self.elements.iter().map(|e| e.polar_inertia()).sum::<f64>()
+            + self.disks.iter().map(|d| d.polar_inertia).sum::<f64>()
     }
 
     /// Axial position of the centre of mass, m.
@@ -116,7 +117,11 @@ impl Rotor {
             m += pm;
             mz += pm * z[p.node];
         }
-        if m > 0.0 { mz / m } else { self.z0 }
+        if m > 0.0 {
+            mz / m
+        } else {
+            self.z0
+        }
     }
 
     /// Overall length, m.

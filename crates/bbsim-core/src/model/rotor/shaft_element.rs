@@ -40,7 +40,8 @@ impl ShearCoefficient {
                     / ((7.0 + 12.0 * nu + 4.0 * nu * nu) * a + 4.0 * (5.0 + 6.0 * nu + 2.0 * nu * nu) * m2)
             }
             ShearCoefficient::HutchinsonRoss => {
-                6.0 * (1.0 + nu) * a / ((7.0 + 12.0 * nu + 4.0 * nu * nu) * a + 4.0 * (5.0 + 6.0 * nu + 2.0 * nu * nu) * m2)
+                6.0 * (1.0 + nu) * a
+                    / ((7.0 + 12.0 * nu + 4.0 * nu * nu) * a + 4.0 * (5.0 + 6.0 * nu + 2.0 * nu * nu) * m2)
             }
             ShearCoefficient::Fixed(k) => k,
         }
@@ -84,6 +85,9 @@ pub struct ElementMatrices {
     /// Gyroscopic matrix G in M q̈ + Ω G q̇ + K q = f (skew-symmetric).
     pub gyroscopic: [[f64; 8]; 8],
 }
+
+/// A 4×4 planar element matrix.
+pub type Mat4 = [[f64; 4]; 4];
 
 /// 6-point Gauss–Legendre nodes and weights on [0, 1] (exact to degree 11).
 const GAUSS: [(f64, f64); 6] = [
@@ -130,18 +134,28 @@ impl ShaftElement {
 
     /// Mass of the element, kg.
     pub fn mass(&self) -> f64 {
-        GAUSS.iter().map(|&(xi, w)| {
-            let (od, id) = self.diameters_at(xi);
-            w * section(od, id).0
-        }).sum::<f64>() * self.material.density * self.length
+        GAUSS
+            .iter()
+            .map(|&(xi, w)| {
+                let (od, id) = self.diameters_at(xi);
+                w * section(od, id).0
+            })
+            .sum::<f64>()
+            * self.material.density
+            * self.length
     }
 
     /// Polar moment of inertia about the axis, kg·m² (ρ ∫ 2I dz).
     pub fn polar_inertia(&self) -> f64 {
-        GAUSS.iter().map(|&(xi, w)| {
-            let (od, id) = self.diameters_at(xi);
-            w * 2.0 * section(od, id).1
-        }).sum::<f64>() * self.material.density * self.length
+        GAUSS
+            .iter()
+            .map(|&(xi, w)| {
+                let (od, id) = self.diameters_at(xi);
+                w * 2.0 * section(od, id).1
+            })
+            .sum::<f64>()
+            * self.material.density
+            * self.length
     }
 
     /// Axial position of the centre of mass from the left node, m.
@@ -176,7 +190,7 @@ impl ShaftElement {
     /// N = [1 − 3ξ² + 2ξ³ + Φ(1−ξ), L(ξ − 2ξ² + ξ³ + Φ(ξ−ξ²)/2), 3ξ² − 2ξ³ + Φξ, L(−ξ² + ξ³ − Φ(ξ−ξ²)/2)] / D,
     /// Ψ = [6(ξ² − ξ)/L, 1 − 4ξ + 3ξ² + Φ(1−ξ), 6(ξ − ξ²)/L, −2ξ + 3ξ² + Φξ] / D.
     /// Strain energy ½∫ E I Ψ'² + κ G A (w' − Ψ)² dz, κ and Φ from the mid-length section.
-    pub fn planar_matrices(&self) -> ([[f64; 4]; 4], [[f64; 4]; 4], [[f64; 4]; 4]) {
+    pub fn planar_matrices(&self) -> (Mat4, Mat4, Mat4) {
         let l = self.length;
         let phi = self.shear_parameter();
         let d = 1.0 + phi;
@@ -321,7 +335,11 @@ mod tests {
             [6.0 * l, (2.0 - phi) * l * l, -6.0 * l, (4.0 + phi) * l * l],
         ];
         let mf = rho * a * l / (840.0 * d * d);
-        let (m1, m2, m3) = (312.0 + 588.0 * phi + 280.0 * phi * phi, (44.0 + 77.0 * phi + 35.0 * phi * phi) * l, 108.0 + 252.0 * phi + 140.0 * phi * phi);
+        let (m1, m2, m3) = (
+            312.0 + 588.0 * phi + 280.0 * phi * phi,
+            (44.0 + 77.0 * phi + 35.0 * phi * phi) * l,
+            108.0 + 252.0 * phi + 140.0 * phi * phi,
+        );
         let m4 = -(26.0 + 63.0 * phi + 35.0 * phi * phi) * l;
         let m5 = (8.0 + 14.0 * phi + 7.0 * phi * phi) * l * l;
         let m6 = -(6.0 + 14.0 * phi + 7.0 * phi * phi) * l * l;

@@ -63,7 +63,8 @@ impl Table1 {
                 Extrapolation::Hold => y[n - 1],
                 Extrapolation::Linear => {
                     // linear tables continue the last segment; PCHIP its end derivative
-                    let d = if interp == Interpolation::Linear || n == 2 { self.slopes[n - 2] } else { self.slopes[n - 1] };
+                    let d =
+                        if interp == Interpolation::Linear || n == 2 { self.slopes[n - 2] } else { self.slopes[n - 1] };
                     y[n - 1] + (s - x[n - 1]) * d
                 }
             };
@@ -102,7 +103,15 @@ fn pchip_slopes(x: &[f64], y: &[f64]) -> Vec<f64> {
         }
     }
     // numpy's sign: −1, 0 or +1
-    let sgn = |v: f64| if v > 0.0 { 1 } else if v < 0.0 { -1 } else { 0 };
+    let sgn = |v: f64| {
+        if v > 0.0 {
+            1
+        } else if v < 0.0 {
+            -1
+        } else {
+            0
+        }
+    };
     let edge = |h0: f64, h1: f64, m0: f64, m1: f64| {
         let d = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1);
         if sgn(d) != sgn(m0) {
@@ -159,7 +168,15 @@ pub struct LinearSupport {
 impl LinearSupport {
     /// A support with constant coefficients `k = [kxx, kxy, kyx, kyy]`, `c` likewise.
     pub fn constant(name: impl Into<String>, node: usize, k: [f64; 4], c: [f64; 4]) -> Self {
-        Self::tabulated(name, node, vec![0.0], k.map(|v| vec![v]), c.map(|v| vec![v]), Interpolation::Linear, Extrapolation::Hold)
+        Self::tabulated(
+            name,
+            node,
+            vec![0.0],
+            k.map(|v| vec![v]),
+            c.map(|v| vec![v]),
+            Interpolation::Linear,
+            Extrapolation::Hold,
+        )
     }
 
     /// A support with coefficients tabulated at `speeds` (rad/s, increasing).
@@ -174,7 +191,16 @@ impl LinearSupport {
     ) -> Self {
         let k = k.map(|v| Table1::new(&speeds, v, interpolation));
         let c = c.map(|v| Table1::new(&speeds, v, interpolation));
-        LinearSupport { name: name.into(), at: Attachment::Node(node), to: None, speeds, interpolation, extrapolation, k, c }
+        LinearSupport {
+            name: name.into(),
+            at: Attachment::Node(node),
+            to: None,
+            speeds,
+            interpolation,
+            extrapolation,
+            k,
+            c,
+        }
     }
 
     /// The same support between other ends.
@@ -228,7 +254,15 @@ mod tests {
     fn support(values: Vec<f64>, interp: Interpolation, extrap: Extrapolation) -> LinearSupport {
         let n = values.len();
         let speeds: Vec<f64> = (0..n).map(|i| 100.0 * (i + 1) as f64).collect();
-        LinearSupport::tabulated("b", 0, speeds, [values, vec![0.0; n], vec![0.0; n], vec![2.0; n]], [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]], interp, extrap)
+        LinearSupport::tabulated(
+            "b",
+            0,
+            speeds,
+            [values, vec![0.0; n], vec![0.0; n], vec![2.0; n]],
+            [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            interp,
+            extrap,
+        )
     }
 
     #[test]
