@@ -5,6 +5,7 @@
 
 pub mod analysis;
 pub mod error;
+pub mod integrate;
 pub mod io;
 pub mod linalg;
 pub mod model;

@@ -1,0 +1,341 @@
+//! Dormand–Prince 5(4) explicit Runge–Kutta with adaptive steps, dense output and event
+//! location (Hairer, Nørsett & Wanner, *Solving ODEs I*, II.4–II.6; the DOPRI5 code).
+//!
+//! Works in place on buffers it owns; the system writes its derivative into a slice.
+
+/// A first-order system ẏ = f(t, y).
+pub trait OdeSystem {
+    /// Number of states.
+    fn dim(&self) -> usize;
+    /// Writes f(t, y) into `dy`.
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]);
+}
+
+/// Settings of the integrator.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dopri5Settings {
+    /// Relative tolerance. Default 1e-6.
+    pub rtol: f64,
+    /// Absolute tolerance per state (same length as the state). Default: filled by the caller.
+    pub atol: Vec<f64>,
+    /// Largest step, s. Default 1e-3.
+    pub h_max: f64,
+    /// Smallest step before the integration is declared stuck, s. Default 1e-14.
+    pub h_min: f64,
+    /// First trial step, s. Default 1e-6.
+    pub h_initial: f64,
+}
+
+/// Counters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Dopri5Stats {
+    pub accepted: u64,
+    pub rejected: u64,
+    pub rhs_evaluations: u64,
+    pub events: u64,
+}
+
+/// Why a step failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepError {
+    /// The step size fell below `h_min` at time t.
+    StepTooSmall { t: f64 },
+    /// A state or derivative became NaN or infinite at time t (index of the first one).
+    NotFinite { t: f64, index: usize },
+}
+
+/// The integrator state: the current point, the last step for dense output, the stage buffers.
+pub struct Dopri5 {
+    pub settings: Dopri5Settings,
+    pub stats: Dopri5Stats,
+    /// Current time and state.
+    pub t: f64,
+    pub y: Vec<f64>,
+    h: f64,
+    k: [Vec<f64>; 7],
+    y_stage: Vec<f64>,
+    y_new: Vec<f64>,
+    // dense output of the last accepted step [t_old, t_old + h_old]
+    t_old: f64,
+    h_old: f64,
+    rcont: [Vec<f64>; 5],
+    fsal_valid: bool,
+}
+
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+impl Dopri5 {
+    /// An integrator at (t0, y0).
+    pub fn new(settings: Dopri5Settings, t0: f64, y0: &[f64]) -> Self {
+        let n = y0.len();
+        assert_eq!(settings.atol.len(), n, "one absolute tolerance per state");
+        let z = || vec![0.0; n];
+        Dopri5 {
+            h: settings.h_initial,
+            settings,
+            stats: Dopri5Stats::default(),
+            t: t0,
+            y: y0.to_vec(),
+            k: [z(), z(), z(), z(), z(), z(), z()],
+            y_stage: z(),
+            y_new: z(),
+            t_old: t0,
+            h_old: 0.0,
+            rcont: [z(), z(), z(), z(), z()],
+            fsal_valid: false,
+        }
+    }
+
+    /// The current step-size proposal, s.
+    pub fn step_size(&self) -> f64 {
+        self.h
+    }
+
+    /// Restarts from a new point (after an event or a change of the equations).
+    pub fn reset(&mut self, t: f64, y: &[f64]) {
+        self.t = t;
+        self.y.copy_from_slice(y);
+        self.fsal_valid = false;
+    }
+
+    /// Takes one accepted step of at most `t_limit − t`; returns the new time.
+    pub fn step<S: OdeSystem>(&mut self, sys: &mut S, t_limit: f64) -> Result<f64, StepError> {
+        let n = self.y.len();
+        if !self.fsal_valid {
+            sys.rhs(self.t, &self.y, &mut self.k[0]);
+            self.stats.rhs_evaluations += 1;
+            if let Some(i) = self.k[0].iter().position(|v| !v.is_finite()) {
+                return Err(StepError::NotFinite { t: self.t, index: i });
+            }
+            self.fsal_valid = true;
+        }
+        loop {
+            let mut h = self.h.min(self.settings.h_max);
+            let last = self.t + h >= t_limit;
+            if last {
+                h = t_limit - self.t;
+            }
+            if h < self.settings.h_min && !last {
+                return Err(StepError::StepTooSmall { t: self.t });
+            }
+            let t = self.t;
+            let y = &self.y;
+            let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
+            let ys = &mut self.y_stage;
+            for i in 0..n {
+                ys[i] = y[i] + h * A21 * k1[i];
+            }
+            sys.rhs(t + C2 * h, ys, k2);
+            for i in 0..n {
+                ys[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+            }
+            sys.rhs(t + C3 * h, ys, k3);
+            for i in 0..n {
+                ys[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+            }
+            sys.rhs(t + C4 * h, ys, k4);
+            for i in 0..n {
+                ys[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+            }
+            sys.rhs(t + C5 * h, ys, k5);
+            for i in 0..n {
+                ys[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+            }
+            sys.rhs(t + h, ys, k6);
+            let yn = &mut self.y_new;
+            for i in 0..n {
+                yn[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+            }
+            sys.rhs(t + h, yn, k7);
+            self.stats.rhs_evaluations += 6;
+            // error estimate
+            let mut err = 0.0;
+            let mut finite = true;
+            for i in 0..n {
+                let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+                let sc = self.settings.atol[i] + self.settings.rtol * y[i].abs().max(yn[i].abs());
+                let r = e / sc;
+                err += r * r;
+                finite &= yn[i].is_finite() && k7[i].is_finite();
+            }
+            let err = (err / n as f64).sqrt();
+            if !finite || !err.is_finite() {
+                // shrink hard; a true divergence ends in StepTooSmall
+                self.stats.rejected += 1;
+                self.h = h * 0.1;
+                if self.h < self.settings.h_min {
+                    let i = self.y_new.iter().position(|v| !v.is_finite()).unwrap_or(0);
+                    return Err(StepError::NotFinite { t: self.t, index: i });
+                }
+                continue;
+            }
+            let fac = (0.9 * err.powf(-0.2)).clamp(0.2, 5.0);
+            if err <= 1.0 {
+                // dense output coefficients of this step
+                for i in 0..n {
+                    let ydiff = yn[i] - y[i];
+                    let bspl = h * k1[i] - ydiff;
+                    self.rcont[0][i] = y[i];
+                    self.rcont[1][i] = ydiff;
+                    self.rcont[2][i] = bspl;
+                    self.rcont[3][i] = ydiff - h * k7[i] - bspl;
+                    self.rcont[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+                }
+                self.t_old = t;
+                self.h_old = h;
+                self.t = if last { t_limit } else { t + h };
+                std::mem::swap(&mut self.y, &mut self.y_new);
+                self.k.swap(0, 6); // FSAL
+                self.stats.accepted += 1;
+                if !last || fac < 1.0 {
+                    self.h = h * fac;
+                }
+                return Ok(self.t);
+            }
+            self.stats.rejected += 1;
+            self.h = h * fac.min(1.0);
+        }
+    }
+
+    /// The state at time `t` inside the last accepted step (5th-order-accurate dense output).
+    pub fn dense(&self, t: f64, out: &mut [f64]) {
+        let th = if self.h_old > 0.0 { ((t - self.t_old) / self.h_old).clamp(0.0, 1.0) } else { 1.0 };
+        let th1 = 1.0 - th;
+        let r = &self.rcont;
+        for i in 0..out.len() {
+            out[i] = r[0][i] + th * (r[1][i] + th1 * (r[2][i] + th * (r[3][i] + th1 * r[4][i])));
+        }
+    }
+
+    /// Start of the last accepted step.
+    pub fn last_step_start(&self) -> f64 {
+        self.t_old
+    }
+}
+
+/// Finds t in [t0, t1] where `g` changes sign (g(t0)·g(t1) < 0), by the Illinois variant of
+/// regula falsi, to |Δt| ≤ `tol`. `g` is evaluated on the dense output.
+pub fn locate_root(mut g: impl FnMut(f64) -> f64, t0: f64, t1: f64, g0: f64, g1: f64, tol: f64) -> f64 {
+    let (mut a, mut fa, mut b, mut fb) = (t0, g0, t1, g1);
+    for _ in 0..200 {
+        if (b - a).abs() <= tol {
+            break;
+        }
+        let mut c = b - fb * (b - a) / (fb - fa);
+        if !(c.is_finite() && c > a.min(b) && c < a.max(b)) {
+            c = 0.5 * (a + b);
+        }
+        let fc = g(c);
+        if fc == 0.0 {
+            return c;
+        }
+        if fc * fb < 0.0 {
+            a = b;
+            fa = fb;
+        } else {
+            fa *= 0.5; // Illinois: halve the retained end
+        }
+        b = c;
+        fb = fc;
+    }
+    // the end on the positive side of the crossing (the event has happened there)
+    if fb >= 0.0 { b } else { a }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Oscillator {
+        w: f64,
+    }
+    impl OdeSystem for Oscillator {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+            dy[0] = y[1];
+            dy[1] = -self.w * self.w * y[0];
+        }
+    }
+
+    fn run(rtol: f64) -> (f64, Dopri5Stats) {
+        let settings = Dopri5Settings { rtol, atol: vec![rtol * 1e-3; 2], h_max: 1.0, h_min: 1e-14, h_initial: 1e-4 };
+        let mut sys = Oscillator { w: 10.0 };
+        let mut ig = Dopri5::new(settings, 0.0, &[1.0, 0.0]);
+        while ig.t < 3.0 {
+            ig.step(&mut sys, 3.0).unwrap();
+        }
+        ((ig.y[0] - (30.0f64).cos()).abs(), ig.stats)
+    }
+
+    #[test]
+    fn oscillator_error_scales_with_tolerance() {
+        let (e1, s1) = run(1e-6);
+        let (e2, s2) = run(1e-9);
+        assert!(e1 < 1e-4 && e2 < 1e-7, "errors {e1}, {e2}");
+        assert!(e2 < e1 / 100.0);
+        // 5th order: steps grow by about 1000^(1/5) ≈ 4 for 1000× tighter tolerance
+        assert!(s2.accepted > 2 * s1.accepted);
+    }
+
+    #[test]
+    fn dense_output_is_accurate_inside_steps() {
+        let settings = Dopri5Settings { rtol: 1e-8, atol: vec![1e-11; 2], h_max: 1.0, h_min: 1e-14, h_initial: 1e-3 };
+        let mut sys = Oscillator { w: 3.0 };
+        let mut ig = Dopri5::new(settings, 0.0, &[1.0, 0.0]);
+        let mut out = [0.0; 2];
+        let mut worst: f64 = 0.0;
+        while ig.t < 2.0 {
+            let t0 = ig.t;
+            let t1 = ig.step(&mut sys, 2.0).unwrap();
+            for j in 1..10 {
+                let t = t0 + (t1 - t0) * j as f64 / 10.0;
+                ig.dense(t, &mut out);
+                worst = worst.max((out[0] - (3.0 * t).cos()).abs());
+            }
+        }
+        assert!(worst < 1e-7, "dense output error {worst}");
+    }
+
+    #[test]
+    fn root_location() {
+        let r = locate_root(|t| t * t - 2.0, 1.0, 2.0, -1.0, 2.0, 1e-12);
+        assert!((r - 2f64.sqrt()).abs() < 1e-11);
+    }
+}
