@@ -9,6 +9,7 @@ pub mod integrate;
 pub mod io;
 pub mod linalg;
 pub mod model;
+pub mod simulation;
 pub mod units;
 
 pub use error::{AnalysisError, ModelError, ModelErrors};

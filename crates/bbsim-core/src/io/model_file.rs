@@ -11,7 +11,7 @@ use crate::model::rotor::{
     Attachment, Disk, Extrapolation, Interpolation, LinearSupport, Material, Pedestal, PointMass, Rotor, RotorKind,
     ShaftDamping, ShaftElement, ShearCoefficient,
 };
-use crate::model::{Model, SpinDirection, Station};
+use crate::model::{Event, Failure, Model, Solver, SpinDirection, Station, Unbalance};
 use crate::units::Dim;
 
 /// The model-file versions this build reads.
@@ -136,6 +136,24 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
     }
     let stations =
         read_list(&root, "stations", unique_names(|s: &Station| s.name.clone(), |t| read_station(t, &nodes)));
+    let locate = StationLocator { nodes: &nodes, stations: &stations };
+    let unbalance = read_list(&root, "unbalance", |t| read_unbalance(t, &locate));
+    let event = match root.get("event").and_then(|f| f.table()) {
+        Some(t) => {
+            let e = read_event(&t);
+            t.finish();
+            e.unwrap_or_default()
+        }
+        None => Event::default(),
+    };
+    let solver = match root.get("solver").and_then(|f| f.table()) {
+        Some(t) => {
+            let s = read_solver(&t);
+            t.finish();
+            s.unwrap_or_default()
+        }
+        None => Solver::default(),
+    };
 
     if rotor.elements.is_empty() && rotor.disks.is_empty() && !ctx.has_errors() {
         root.missing("shaft", "at least one [[shaft]] element (or a disk, for a rigid rotor)");
@@ -144,7 +162,7 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
         root.error("a rotor without [[shaft]] elements must be `kind = \"rigid\"` in [rotor]");
     }
     root.finish();
-    Some(Model { name, description, rotor, spin_direction: spin, gravity, stations })
+    Some(Model { name, description, rotor, spin_direction: spin, gravity, stations, unbalance, event, solver })
 }
 
 fn read_shear_coefficient(f: &Field<'_>) -> Option<ShearCoefficient> {
@@ -675,4 +693,111 @@ fn read_station(t: &Table<'_>, nodes: &NodeLocator<'_>) -> Option<Station> {
     let kind = t.get("kind").and_then(|f| f.string()).unwrap_or("").to_string();
     let node = node?;
     Some(Station { name: name?.to_string(), node, z: nodes.z[node], kind })
+}
+
+/// Resolves a component's position: `station = "name"`, or `node`/`z` like other entries.
+struct StationLocator<'a> {
+    nodes: &'a NodeLocator<'a>,
+    stations: &'a [Station],
+}
+
+impl StationLocator<'_> {
+    fn read(&self, t: &Table<'_>, key: &'static str) -> Option<usize> {
+        match t.get(key) {
+            Some(f) => {
+                if t.has("node") || t.has("z") {
+                    t.key_error(key, format!("give either `{key}` or `node`/`z`, not both"));
+                    return None;
+                }
+                let name = f.string()?;
+                match self.stations.iter().find(|s| s.name == name) {
+                    Some(s) => Some(s.node),
+                    None => {
+                        let names: Vec<String> = self.stations.iter().map(|s| format!("\"{}\"", s.name)).collect();
+                        f.error(if names.is_empty() {
+                            "no [[stations]] are defined".to_string()
+                        } else {
+                            format!("unknown station; defined: {}", names.join(", "))
+                        });
+                        None
+                    }
+                }
+            }
+            None => self.nodes.read(t),
+        }
+    }
+}
+
+fn read_unbalance(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<Unbalance> {
+    let node = locate.read(t, "station");
+    let magnitude = t.require("magnitude", "the unbalance m·e, e.g. \"163 g*mm\"").and_then(|f| f.non_negative(Dim::MASS_LENGTH));
+    let phase = t.quantity_or("phase", Dim::ANGLE, 0.0);
+    Some(Unbalance { node: node?, magnitude: magnitude?, phase: phase? })
+}
+
+fn read_event(t: &Table<'_>) -> Option<Event> {
+    let d = Event::default();
+    let drop_speed = match t.get("drop_speed") {
+        Some(f) => f.non_negative(Dim::ANGULAR_SPEED),
+        None => Some(d.drop_speed),
+    };
+    let end_time = match t.get("end_time") {
+        Some(f) => f.positive(Dim::TIME),
+        None => Some(d.end_time),
+    };
+    let failure = match (t.get("failure_time"), t.get("never_fail")) {
+        (Some(_), Some(_)) => {
+            t.key_error("never_fail", "give either `failure_time` or `never_fail = true`");
+            None
+        }
+        (Some(f), None) => f.non_negative(Dim::TIME).map(Failure::AtTime),
+        (None, Some(f)) => f.bool().map(|never| if never { Failure::Never } else { d.failure.clone() }),
+        (None, None) => Some(d.failure.clone()),
+    };
+    let initial = match t.get("initial_position") {
+        Some(f) => match f.quantities(Dim::LENGTH) {
+            Some(v) if v.len() == 2 => Some([v[0], v[1]]),
+            Some(_) => {
+                f.error("expected two components [x, y], e.g. [0, \"-100 um\"]");
+                None
+            }
+            None => None,
+        },
+        None => Some(d.initial_position),
+    };
+    let (drop_speed, end_time, failure, initial_position) = (drop_speed?, end_time?, failure?, initial?);
+    if let Failure::AtTime(tf) = failure {
+        if tf >= end_time {
+            t.key_error("failure_time", format!("must be before end_time ({end_time} s)"));
+            return None;
+        }
+    }
+    Some(Event { drop_speed, failure, end_time, initial_position })
+}
+
+fn read_solver(t: &Table<'_>) -> Option<Solver> {
+    let d = Solver::default();
+    let rtol = match t.get("rtol") {
+        Some(f) => f.quantity(Dim::NONE).filter(|v| {
+            let ok = *v > 0.0 && *v <= 1e-2;
+            if !ok {
+                f.error("expected a relative tolerance between 0 (exclusive) and 1e-2");
+            }
+            ok
+        }),
+        None => Some(d.rtol),
+    };
+    let fs = match t.get("sample_rate") {
+        Some(f) => f.positive(Dim::FREQUENCY),
+        None => Some(d.sample_rate),
+    };
+    let fmax = match t.get("max_mode_frequency") {
+        Some(f) => f.positive(Dim::FREQUENCY),
+        None => Some(d.max_mode_frequency),
+    };
+    let hmax = match t.get("max_step") {
+        Some(f) => f.positive(Dim::TIME),
+        None => Some(d.max_step),
+    };
+    Some(Solver { rtol: rtol?, sample_rate: fs?, max_mode_frequency: fmax?, max_step: hmax? })
 }

@@ -1,10 +1,14 @@
 //! The machine description: rotor, stations, environment. Later modules attach AMBs, backup
 //! bearings and events to the named stations.
 
+pub mod event;
 pub mod rotor;
 mod station;
+pub mod unbalance;
 
+pub use event::{Event, Failure, Solver};
 pub use station::Station;
+pub use unbalance::Unbalance;
 
 use rotor::Rotor;
 
@@ -43,6 +47,12 @@ pub struct Model {
     pub gravity: [f64; 3],
     /// Named stations (nodes that components attach to).
     pub stations: Vec<Station>,
+    /// Unbalance planes.
+    pub unbalance: Vec<Unbalance>,
+    /// The delevitation event.
+    pub event: Event,
+    /// Numerical settings of a run.
+    pub solver: Solver,
 }
 
 impl Model {

@@ -1,0 +1,57 @@
+//! The delevitation event (thesis section 7.1): settle levitated, fail, drop.
+
+/// When the AMBs fail.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Failure {
+    /// At a time, s (thesis: after 1 s levitated).
+    AtTime(f64),
+    /// When the rotor centre at a backup bearing reaches a delevitation angle (section 7.2),
+    /// measured counter-clockwise from +x in the bearing plane, not before `not_before` s.
+    AtAngle { bearing: usize, angle: f64, not_before: f64 },
+    /// Never (a levitated run).
+    Never,
+}
+
+/// The event of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Event {
+    /// Rotor speed at the failure, rad/s, in the model's spin direction (magnitude). Default
+    /// 4119 rpm (a thesis study speed, section 7.1).
+    pub drop_speed: f64,
+    /// Failure of the AMBs (all coils off, Table 8 mode 13). Default at 1 s.
+    pub failure: Failure,
+    /// End of the run, s. Default 7 s (1 s levitated + 6 s drop).
+    pub end_time: f64,
+    /// Initial rotor centre (x, y) at every node, m, for a run without AMBs. Default (0, 0).
+    pub initial_position: [f64; 2],
+}
+
+impl Default for Event {
+    fn default() -> Self {
+        Event {
+            drop_speed: 4119.0 * crate::units::RPM,
+            failure: Failure::AtTime(1.0),
+            end_time: 7.0,
+            initial_position: [0.0, 0.0],
+        }
+    }
+}
+
+/// Numerical settings of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solver {
+    /// Relative tolerance of the adaptive integrator. Default 1e-6.
+    pub rtol: f64,
+    /// Sampling rate of the recorded time series, Hz. Default 10 kHz (the thesis rig).
+    pub sample_rate: f64,
+    /// Flexible rotor: keep the modes below this frequency, Hz. Default 3000.
+    pub max_mode_frequency: f64,
+    /// Largest integration step, s. Default 1e-4.
+    pub max_step: f64,
+}
+
+impl Default for Solver {
+    fn default() -> Self {
+        Solver { rtol: 1e-6, sample_rate: 10_000.0, max_mode_frequency: 3000.0, max_step: 1e-4 }
+    }
+}

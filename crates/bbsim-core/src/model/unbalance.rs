@@ -1,0 +1,27 @@
+//! Unbalance planes (thesis section 4.4).
+
+/// An unbalance m·e at a node with a phase relative to the rotor's angle reference.
+///
+/// The force on the rotor with ψ = θ + φ (θ = ∫Ω dt) is the d'Alembert force of the eccentric
+/// mass, −m·d²/dt²[e(cos ψ, sin ψ)] = m·e·(Ω²cos ψ + Ω̇ sin ψ, Ω² sin ψ − Ω̇ cos ψ). (DESIGN.md §3
+/// prints the Ω̇ term with the opposite sign; this form is the one that conserves the momentum
+/// of rotor plus unbalance mass, checked in the tests.)
+#[derive(Debug, Clone, PartialEq)]
+pub struct Unbalance {
+    /// Node index.
+    pub node: usize,
+    /// Magnitude m·e, kg·m (thesis rig: 163 g·mm at bearing 1, 128 g·mm at bearing 2).
+    pub magnitude: f64,
+    /// Phase φ, rad (thesis rig: 29.71° between the two planes).
+    pub phase: f64,
+}
+
+impl Unbalance {
+    /// Force (x, y) on the rotor, N, at rotor angle θ, speed Ω and acceleration Ω̇.
+    #[inline]
+    pub fn force(&self, angle: f64, speed: f64, acceleration: f64) -> [f64; 2] {
+        let (s, c) = (angle + self.phase).sin_cos();
+        let me = self.magnitude;
+        [me * (speed * speed * c + acceleration * s), me * (speed * speed * s - acceleration * c)]
+    }
+}

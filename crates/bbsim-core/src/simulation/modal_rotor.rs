@@ -1,0 +1,160 @@
+//! The rotor reduced for time integration: q_phys = Φ q with Φ the undamped modes of the rotor
+//! on its linear supports (free–free if it has none) below a cutoff frequency, or the four
+//! rigid-body coordinates of a rigid rotor.
+//!
+//!   q̈ = −M⁻¹K q − M⁻¹(C + Ω G) q̇ + M⁻¹Φᵀ f,   M, K, C, G projected on Φ.
+//!
+//! All matrices are premultiplied by M⁻¹ once, so a right-hand side costs a few small
+//! matrix–vector products; forces act at "probes" (nodes where components attach).
+
+use faer::Mat;
+
+use crate::error::AnalysisError;
+use crate::linalg::symmetric_generalized_eigen;
+use crate::model::rotor::RotorMatrices;
+
+/// Reduced rotor matrices, row-major n×n, already multiplied by M⁻¹.
+#[derive(Debug, Clone)]
+pub struct ModalRotor {
+    /// Number of generalised coordinates.
+    pub n: usize,
+    /// M⁻¹K (with the linear supports at the speed the rotor was built for).
+    pub mk: Vec<f64>,
+    /// M⁻¹C (shaft damping and supports).
+    pub mc: Vec<f64>,
+    /// M⁻¹G.
+    pub mg: Vec<f64>,
+    /// M⁻¹Φᵀ M r g: the generalised acceleration of gravity.
+    pub gravity: Vec<f64>,
+    /// Undamped natural frequencies of the kept modes, rad/s (0 for rigid-body modes).
+    pub frequencies: Vec<f64>,
+    /// Physical (x, y) of each probe node as rows of Φ: `probe_rows[p] = [φx, φy]`.
+    pub probe_rows: Vec<[Vec<f64>; 2]>,
+    /// M⁻¹Φᵀ for a unit force in x and in y at each probe.
+    pub probe_forces: Vec<[Vec<f64>; 2]>,
+}
+
+/// Settings of the reduction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReductionSettings {
+    /// Keep modes below this frequency, Hz. Default 3000.
+    pub max_frequency_hz: f64,
+    /// Keep at least this many modes. Default 8.
+    pub min_modes: usize,
+}
+
+impl Default for ReductionSettings {
+    fn default() -> Self {
+        ReductionSettings { max_frequency_hz: 3000.0, min_modes: 8 }
+    }
+}
+
+fn row_major(m: &Mat<f64>) -> Vec<f64> {
+    let n = m.nrows();
+    let mut v = Vec::with_capacity(n * m.ncols());
+    for i in 0..n {
+        for j in 0..m.ncols() {
+            v.push(m[(i, j)]);
+        }
+    }
+    v
+}
+
+impl ModalRotor {
+    /// Reduces assembled rotor matrices (flexible: modal basis; rigid: already 4 coordinates).
+    /// `probes` are the shaft nodes where forces act and positions are read. Linear supports
+    /// are included at `speed` (rad/s).
+    pub fn new(
+        matrices: &RotorMatrices,
+        probes: &[usize],
+        settings: &ReductionSettings,
+        gravity: [f64; 3],
+        speed: f64,
+    ) -> Result<ModalRotor, AnalysisError> {
+        let k_full = matrices.stiffness_at(speed);
+        let n_full = matrices.n_dof();
+        let rigid = matrices.basis.is_some() && n_full <= 4 + 2 * matrices.n_pedestals;
+        let (reduced, frequencies) = if rigid {
+            (matrices.clone(), vec![0.0; n_full])
+        } else {
+            let ksym = Mat::from_fn(n_full, n_full, |i, j| 0.5 * (k_full[(i, j)] + k_full[(j, i)]));
+            let (w2, phi) = symmetric_generalized_eigen(ksym.as_ref(), matrices.mass.as_ref())?;
+            let wmax = 2.0 * std::f64::consts::PI * settings.max_frequency_hz;
+            let keep = w2.iter().filter(|w| **w <= wmax * wmax).count().max(settings.min_modes).min(n_full);
+            let freqs: Vec<f64> = w2[..keep].iter().map(|w| w.max(0.0).sqrt()).collect();
+            (matrices.reduce(phi.subcols(0, keep).to_owned()), freqs)
+        };
+        let n = reduced.n_dof();
+        let llt = reduced
+            .mass
+            .llt(faer::Side::Lower)
+            .map_err(|_| AnalysisError::SingularMass { dof: 0, node: 0 })?;
+        use faer::linalg::solvers::Solve;
+        let solve = |m: Mat<f64>| -> Mat<f64> {
+            let mut x = m;
+            llt.solve_in_place(x.as_mut());
+            x
+        };
+        let mk = solve(reduced.stiffness_at(speed));
+        let mc = solve(reduced.damping_at(speed));
+        let mg = solve(reduced.gyroscopic.clone());
+        let g_load = reduced.gravity_load(gravity);
+        let gravity_acc = solve(Mat::from_fn(n, 1, |i, _| g_load[i]));
+        let mut probe_rows = Vec::new();
+        let mut probe_forces = Vec::new();
+        for &node in probes {
+            let rx = reduced.basis_row(4 * node);
+            let ry = reduced.basis_row(4 * node + 1);
+            let fx = solve(Mat::from_fn(n, 1, |i, _| rx[i]));
+            let fy = solve(Mat::from_fn(n, 1, |i, _| ry[i]));
+            probe_forces.push([(0..n).map(|i| fx[(i, 0)]).collect(), (0..n).map(|i| fy[(i, 0)]).collect()]);
+            probe_rows.push([rx, ry]);
+        }
+        Ok(ModalRotor {
+            n,
+            mk: row_major(&mk),
+            mc: row_major(&mc),
+            mg: row_major(&mg),
+            gravity: (0..n).map(|i| gravity_acc[(i, 0)]).collect(),
+            frequencies,
+            probe_rows,
+            probe_forces,
+        })
+    }
+
+    /// Position (x, y) of probe `p` from the coordinates q.
+    #[inline]
+    pub fn probe_position(&self, p: usize, q: &[f64]) -> [f64; 2] {
+        let [rx, ry] = &self.probe_rows[p];
+        [dot(rx, q), dot(ry, q)]
+    }
+
+    /// Generalised accelerations q̈ for forces already accumulated in `f` (M⁻¹Φᵀf), written
+    /// into `acc`: acc = f + gravity − M⁻¹K q − M⁻¹(C + ΩG) q̇.
+    #[inline]
+    pub fn accelerations(&self, q: &[f64], v: &[f64], spin: f64, acc: &mut [f64]) {
+        let n = self.n;
+        for i in 0..n {
+            let (k, c, g) = (&self.mk[i * n..(i + 1) * n], &self.mc[i * n..(i + 1) * n], &self.mg[i * n..(i + 1) * n]);
+            let mut s = self.gravity[i];
+            for j in 0..n {
+                s -= k[j] * q[j] + (c[j] + spin * g[j]) * v[j];
+            }
+            acc[i] += s;
+        }
+    }
+
+    /// Adds the generalised effect of a force (fx, fy) at probe `p` to `acc`.
+    #[inline]
+    pub fn add_force(&self, p: usize, f: [f64; 2], acc: &mut [f64]) {
+        let [bx, by] = &self.probe_forces[p];
+        for i in 0..self.n {
+            acc[i] += bx[i] * f[0] + by[i] * f[1];
+        }
+    }
+}
+
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
