@@ -4,6 +4,7 @@
 //! The library has no CLI, plotting or Python code; I/O of model files is in [`io`].
 
 pub mod analysis;
+pub mod contact;
 pub mod error;
 pub mod integrate;
 pub mod io;

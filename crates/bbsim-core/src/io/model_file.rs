@@ -11,7 +11,10 @@ use crate::model::rotor::{
     Attachment, Disk, Extrapolation, Interpolation, LinearSupport, Material, Pedestal, PointMass, Rotor, RotorKind,
     ShaftDamping, ShaftElement, ShearCoefficient,
 };
-use crate::model::{Event, Failure, Model, Solver, SpinDirection, Station, Unbalance};
+use crate::model::amb::{AmbModel, AmbParams};
+use crate::model::backup_bearing::BackupBearing;
+use crate::model::drag::{RaceDrag, RotorDrag, Windage};
+use crate::model::{Event, Failure, Model, PlacedAmbModel, Solver, SpinDirection, Station, Unbalance};
 use crate::units::Dim;
 
 /// The model-file versions this build reads.
@@ -138,6 +141,20 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
         read_list(&root, "stations", unique_names(|s: &Station| s.name.clone(), |t| read_station(t, &nodes)));
     let locate = StationLocator { nodes: &nodes, stations: &stations };
     let unbalance = read_list(&root, "unbalance", |t| read_unbalance(t, &locate));
+    let ambs = read_list(&root, "ambs", unique_names(|a: &PlacedAmbModel| a.name.clone(), |t| read_amb(t, &locate)));
+    let backup_bearings = read_list(
+        &root,
+        "backup_bearings",
+        unique_names(|b: &(usize, BackupBearing)| b.1.name.clone(), |t| read_backup_bearing(t, &locate)),
+    );
+    let rotor_drag = match root.get("drag").and_then(|f| f.table()) {
+        Some(t) => {
+            let d = read_drag(&t);
+            t.finish();
+            d.unwrap_or_default()
+        }
+        None => RotorDrag::default(),
+    };
     let event = match root.get("event").and_then(|f| f.table()) {
         Some(t) => {
             let e = read_event(&t);
@@ -162,7 +179,20 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
         root.error("a rotor without [[shaft]] elements must be `kind = \"rigid\"` in [rotor]");
     }
     root.finish();
-    Some(Model { name, description, rotor, spin_direction: spin, gravity, stations, unbalance, event, solver })
+    Some(Model {
+        name,
+        description,
+        rotor,
+        spin_direction: spin,
+        gravity,
+        stations,
+        unbalance,
+        ambs,
+        backup_bearings,
+        rotor_drag,
+        event,
+        solver,
+    })
 }
 
 fn read_shear_coefficient(f: &Field<'_>) -> Option<ShearCoefficient> {
@@ -766,8 +796,8 @@ fn read_event(t: &Table<'_>) -> Option<Event> {
         None => Some(d.initial_position),
     };
     let (drop_speed, end_time, failure, initial_position) = (drop_speed?, end_time?, failure?, initial?);
-    if let Failure::AtTime(tf) = failure {
-        if tf >= end_time {
+    if let (Failure::AtTime(tf), true) = (&failure, t.has("failure_time")) {
+        if *tf >= end_time {
             t.key_error("failure_time", format!("must be before end_time ({end_time} s)"));
             return None;
         }
@@ -800,4 +830,162 @@ fn read_solver(t: &Table<'_>) -> Option<Solver> {
         None => Some(d.max_step),
     };
     Some(Solver { rtol: rtol?, sample_rate: fs?, max_mode_frequency: fmax?, max_step: hmax? })
+}
+
+/// Overrides `field` with the quantity at `key` when present (errors recorded).
+fn set(t: &Table<'_>, key: &'static str, dim: Dim, positive: bool, field: &mut f64) -> bool {
+    match t.get(key) {
+        Some(f) => match if positive { f.positive(dim) } else { f.quantity(dim) } {
+            Some(v) => {
+                *field = v;
+                true
+            }
+            None => false,
+        },
+        None => true,
+    }
+}
+
+/// A station reference: `station = "name"`, or `node`/`z`; by default the station named like
+/// the component.
+fn component_node(t: &Table<'_>, locate: &StationLocator<'_>, key: &'static str, name: Option<&str>) -> Option<usize> {
+    if t.has(key) || t.has("node") || t.has("z") {
+        return locate.read(t, key);
+    }
+    match name.and_then(|n| locate.stations.iter().find(|s| s.name == n)) {
+        Some(s) => Some(s.node),
+        None => {
+            t.missing(key, "the station it sits at (`station = \"bb1\"`), or `node`/`z` (by default the station with the same name)");
+            None
+        }
+    }
+}
+
+fn read_amb(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<PlacedAmbModel> {
+    let name = t.require("name", "a name such as \"amb1\"").and_then(|f| f.string());
+    let actuator = component_node(t, locate, "station", name);
+    let sensor = match t.get("sensor") {
+        Some(f) => {
+            let sname = f.string();
+            sname.and_then(|n| match locate.stations.iter().find(|s| s.name == n) {
+                Some(s) => Some(s.node),
+                None => {
+                    f.error("unknown station for the sensor");
+                    None
+                }
+            })
+        }
+        None => actuator, // collocated when not given
+    };
+    #[derive(Clone, Copy)]
+    enum K {
+        Linear,
+        Controller,
+    }
+    let kind = match t.get("model") {
+        Some(f) => f.choice(&[("linear", K::Linear), ("controller", K::Controller)]),
+        None => Some(K::Controller),
+    };
+    let model = match kind? {
+        K::Linear => {
+            let k = t.require("stiffness", "the AMB stiffness, e.g. \"4e5 N/m\"").and_then(|f| f.quantity(Dim::STIFFNESS));
+            let c = t.quantity_or("damping", Dim::DAMPING, 0.0);
+            AmbModel::Linear { stiffness: k?, damping: c? }
+        }
+        K::Controller => {
+            let mut p = AmbParams::thesis_rig();
+            let mut ok = true;
+            ok &= set(t, "gap", Dim::LENGTH, true, &mut p.gap);
+            ok &= set(t, "turns", Dim::NONE, true, &mut p.turns);
+            ok &= set(t, "pole_area", Dim::AREA, true, &mut p.pole_area);
+            ok &= set(t, "pole_half_angle", Dim::ANGLE, false, &mut p.pole_half_angle);
+            ok &= set(t, "bias_current", Dim::CURRENT, false, &mut p.bias_current);
+            ok &= set(t, "kp", Dim { length: -1, ..Dim::CURRENT }, false, &mut p.kp);
+            ok &= set(t, "ki", Dim { length: -1, time: -1, ..Dim::CURRENT }, false, &mut p.ki);
+            ok &= set(t, "kd", Dim { length: -1, time: 1, ..Dim::CURRENT }, false, &mut p.kd);
+            ok &= set(t, "derivative_time_constant", Dim::TIME, true, &mut p.derivative_time_constant);
+            ok &= set(t, "amplifier_bandwidth", Dim::FREQUENCY, true, &mut p.amplifier_bandwidth);
+            ok &= set(t, "current_limit", Dim::CURRENT, true, &mut p.current_limit);
+            ok &= set(t, "coil_inductance", Dim { length: 2, mass: 1, time: -2, current: -2, angular: false }, true, &mut p.coil_inductance);
+            ok &= set(t, "coil_resistance", Dim { length: 2, mass: 1, time: -3, current: -2, angular: false }, true, &mut p.coil_resistance);
+            ok &= set(t, "sensor_range", Dim::LENGTH, true, &mut p.sensor_range);
+            if !ok {
+                return None;
+            }
+            for e in p.validate() {
+                t.error(e.expected);
+            }
+            AmbModel::Controller(p)
+        }
+    };
+    Some(PlacedAmbModel { name: name?.to_string(), actuator: actuator?, sensor: sensor?, model })
+}
+
+fn read_backup_bearing(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<(usize, BackupBearing)> {
+    let name = t.require("name", "a name such as \"bb1\"").and_then(|f| f.string());
+    let node = component_node(t, locate, "station", name);
+    let mut b = BackupBearing::thesis_rig_bb1();
+    let mut ok = true;
+    ok &= t.require("clearance", "the radial clearance, e.g. \"290 um\"").is_some();
+    ok &= set(t, "clearance", Dim::LENGTH, true, &mut b.clearance);
+    ok &= set(t, "stiffness", Dim::STIFFNESS, true, &mut b.stiffness);
+    ok &= set(t, "damping", Dim::DAMPING, false, &mut b.damping);
+    ok &= set(t, "friction", Dim::NONE, false, &mut b.friction);
+    ok &= set(t, "slip_regularisation", Dim { length: 1, time: -1, ..Dim::NONE }, true, &mut b.slip_regularisation);
+    ok &= set(t, "journal_radius", Dim::LENGTH, true, &mut b.journal_radius);
+    ok &= set(t, "race_radius", Dim::LENGTH, true, &mut b.race_radius);
+    ok &= set(t, "race_inertia", Dim::INERTIA, true, &mut b.race_inertia);
+    b.whirl_slip = t.bool_or("whirl_slip", true).unwrap_or(true);
+    if let Some(f) = t.get("offset") {
+        match f.quantities(Dim::LENGTH) {
+            Some(v) if v.len() == 2 => b.offset = [v[0], v[1]],
+            Some(_) => {
+                f.error("expected two components [x, y]");
+                ok = false;
+            }
+            None => ok = false,
+        }
+    }
+    if let Some(f) = t.get("race_drag") {
+        match f.choice(&[("thesis", 0), ("none", 1), ("locked", 2)]) {
+            Some(0) => b.race_drag = RaceDrag::thesis_polynomial(),
+            Some(1) => b.race_drag = RaceDrag::None,
+            Some(_) => b.race_drag = RaceDrag::Locked,
+            None => ok = false,
+        }
+    }
+    if let Some(h) = t.get("housing").and_then(|f| f.table()) {
+        b.housing.rigid = false;
+        ok &= set(&h, "mass", Dim::MASS, true, &mut b.housing.mass);
+        let mut k = b.housing.stiffness[0];
+        let mut c = b.housing.damping[0];
+        ok &= set(&h, "stiffness", Dim::STIFFNESS, true, &mut k);
+        ok &= set(&h, "damping", Dim::DAMPING, false, &mut c);
+        b.housing.stiffness = [k, k];
+        b.housing.damping = [c, c];
+        h.finish();
+    }
+    if !(0.0..=2.0).contains(&b.friction) {
+        t.key_error("friction", "expected a friction coefficient from 0 to 2");
+        ok = false;
+    }
+    if !ok {
+        return None;
+    }
+    b.name = name?.to_string();
+    Some((node?, b))
+}
+
+fn read_drag(t: &Table<'_>) -> Option<RotorDrag> {
+    let mut d = RotorDrag::default();
+    let mut ok = set(t, "braking_torque", Dim::TORQUE, false, &mut d.braking_torque);
+    if let Some(f) = t.get("windage") {
+        match f.choice(&[("thesis", 0), ("thesis-printed", 1), ("none", 2)]) {
+            Some(0) => d.windage = Windage::thesis_fit(),
+            Some(1) => d.windage = Windage::thesis_printed(),
+            Some(_) => d.windage = Windage::None,
+            None => ok = false,
+        }
+    }
+    ok.then_some(d)
 }

@@ -2,6 +2,9 @@
 //! bearings and events to the named stations.
 
 pub mod event;
+pub mod amb;
+pub mod backup_bearing;
+pub mod drag;
 pub mod rotor;
 mod station;
 pub mod unbalance;
@@ -32,6 +35,19 @@ impl SpinDirection {
     }
 }
 
+/// A radial AMB of the model: actuator and sensor nodes and its model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlacedAmbModel {
+    /// Name (e.g. `amb1`).
+    pub name: String,
+    /// Node of the actuator (where the force acts).
+    pub actuator: usize,
+    /// Node of the position sensor (non-collocated, Figure 15).
+    pub sensor: usize,
+    /// Linear or controller model.
+    pub model: amb::AmbModel,
+}
+
 /// A validated model, in SI units.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Model {
@@ -49,6 +65,12 @@ pub struct Model {
     pub stations: Vec<Station>,
     /// Unbalance planes.
     pub unbalance: Vec<Unbalance>,
+    /// Radial AMBs.
+    pub ambs: Vec<PlacedAmbModel>,
+    /// Backup bearings, each at a node.
+    pub backup_bearings: Vec<(usize, backup_bearing::BackupBearing)>,
+    /// Drag on the rotor spin (braking torque, windage).
+    pub rotor_drag: drag::RotorDrag,
     /// The delevitation event.
     pub event: Event,
     /// Numerical settings of a run.
@@ -56,6 +78,21 @@ pub struct Model {
 }
 
 impl Model {
+    /// The rotor with the AMBs added as linear supports (their linear model, or the
+    /// proportional–derivative equivalent k = ki·kp − ks, c = ki·kd of the controller model),
+    /// for the linear analyses of the levitated machine.
+    pub fn levitated_rotor(&self) -> rotor::Rotor {
+        let mut r = self.rotor.clone();
+        for a in &self.ambs {
+            let (k, c) = match &a.model {
+                amb::AmbModel::Linear { stiffness, damping } => (*stiffness, *damping),
+                amb::AmbModel::Controller(p) => (p.effective_stiffness(), p.effective_damping()),
+            };
+            r.supports.push(rotor::LinearSupport::constant(a.name.clone(), a.actuator, [k, 0.0, 0.0, k], [c, 0.0, 0.0, c]));
+        }
+        r
+    }
+
     /// The station with this name.
     pub fn station(&self, name: &str) -> Option<&Station> {
         self.stations.iter().find(|s| s.name == name)

@@ -2,5 +2,9 @@
 //! friction, inner-race spin-up and rotor coast-down, integrated in time.
 
 mod modal_rotor;
+mod run;
+mod system;
 
 pub use modal_rotor::{ModalRotor, ReductionSettings};
+pub use run::{BearingSummary, RunSummary, SimError, Simulation};
+pub use system::{DropSystem, PlacedAmb, PlacedBearing, BB_STATES};

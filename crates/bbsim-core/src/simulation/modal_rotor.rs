@@ -26,6 +26,8 @@ pub struct ModalRotor {
     pub mg: Vec<f64>,
     /// M⁻¹Φᵀ M r g: the generalised acceleration of gravity.
     pub gravity: Vec<f64>,
+    /// Coordinates of a unit rigid translation of the rotor in x and in y (M⁻¹ΦᵀM r).
+    pub translation: [Vec<f64>; 2],
     /// Undamped natural frequencies of the kept modes, rad/s (0 for rigid-body modes).
     pub frequencies: Vec<f64>,
     /// Physical (x, y) of each probe node as rows of Φ: `probe_rows[p] = [φx, φy]`.
@@ -100,6 +102,14 @@ impl ModalRotor {
         let mg = solve(reduced.gyroscopic.clone());
         let g_load = reduced.gravity_load(gravity);
         let gravity_acc = solve(Mat::from_fn(n, 1, |i, _| g_load[i]));
+        let unit = |dir: usize| -> Vec<f64> {
+            let mut g = [0.0; 3];
+            g[dir] = 1.0;
+            let l = reduced.gravity_load(g);
+            let x = solve(Mat::from_fn(n, 1, |i, _| l[i]));
+            (0..n).map(|i| x[(i, 0)]).collect()
+        };
+        let translation = [unit(0), unit(1)];
         let mut probe_rows = Vec::new();
         let mut probe_forces = Vec::new();
         for &node in probes {
@@ -116,6 +126,7 @@ impl ModalRotor {
             mc: row_major(&mc),
             mg: row_major(&mg),
             gravity: (0..n).map(|i| gravity_acc[(i, 0)]).collect(),
+            translation,
             frequencies,
             probe_rows,
             probe_forces,

@@ -1,0 +1,215 @@
+//! The backup-bearing contact law in vector form (thesis 3.1–3.15, DESIGN.md §3).
+//!
+//! One call evaluates one bearing at one instant: normal force, Coulomb friction with a
+//! regularised sign, and the force and torques on rotor and race. No allocation, no state.
+//!
+//! Frame: `e` is the rotor centre at the BB node relative to the BB (housing) centre, already
+//! minus the housing displacement and the centre offset; s = |e|, n = e/s (outward normal,
+//! rotor towards race), t = z × n = (−n_y, n_x) (positive counter-clockwise), δ = s − c.
+//! The slip velocity of the rotor surface over the race surface at the contact point is
+//!
+//! ```text
+//! v_s = ė·t + Ω·R_rotor − ω_race·R_race
+//! ```
+//!
+//! (the thesis, 3.14, has only the two surface speeds; the whirl term ė·t is on by default and
+//! [`ContactParams::whirl_slip`] drops it). Friction on the rotor is F_t·t with
+//! F_t = −μ·Fn·S(v_s/v_reg) at the contact point: a force F_t·t on the centre plus the torque
+//! F_t·R_rotor on the spin; the race gets −F_t·R_race. The x/y cross-coupling of (3.13) is the
+//! x and y components of this vector force; it is not coded separately. The housing (or ground,
+//! for a rigid housing) receives −[`ContactForces::force_on_rotor`].
+//!
+//! Regularisation ([`smooth_sign`]): S(x) = x·(15 − 10x² + 3x⁴)/8 for |x| < 1, sgn(x) beyond.
+//! It is odd, monotone and twice continuously differentiable, so zero slip does not chatter.
+//! For |v_s| ≥ v_reg the friction is exactly Coulomb, |F_t| = μ·Fn; for |v_s| < v_reg it is
+//! below μ·Fn and passes through zero with slope dF_t/dv_s = −(15/8)·μ·Fn/v_reg (a viscous
+//! sticking law). An integrator sees a sticking time constant of about
+//! m_eq·v_reg/(1.875·μ·Fn), with m_eq the effective mass of the slip coordinate
+//! (1/m_eq = R_rotor²/J_rotor + R_race²/J_race): a smaller v_reg is closer to Coulomb and stiffer.
+
+/// Normal-force law while the surfaces overlap (δ > 0).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum NormalLaw {
+    /// Linear spring–dashpot (Kelvin–Voigt), Fn = K·δ + C·δ̇ (3.1); K in N/m, C in N·s/m.
+    #[default]
+    Linear,
+    /// Hertzian spring with Hunt–Crossley damping, Fn = K·δⁿ + λ·δⁿ·δ̇ = δⁿ·(K + λ·δ̇).
+    /// K is then in N/mⁿ and C is not used. Point contact of a ball: n = 1.5; the
+    /// load–deflection of a whole ball bearing: n ≈ 10/9. λ from a restitution coefficient:
+    /// [`hunt_crossley_lambda`].
+    HuntCrossley {
+        /// Exponent n (> 0), dimensionless.
+        exponent: f64,
+        /// Damping factor λ, N·s/m^(n+1) (units of K per m/s).
+        lambda: f64,
+    },
+}
+
+/// Hunt–Crossley damping factor λ = 3·K·(1 − e)/(2·v₀) for a restitution coefficient e at the
+/// impact speed v₀ (m/s) (Hunt & Crossley 1975; accurate for e close to 1).
+pub fn hunt_crossley_lambda(stiffness: f64, restitution: f64, impact_speed: f64) -> f64 {
+    1.5 * stiffness * (1.0 - restitution) / impact_speed
+}
+
+/// When a contact ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Separation {
+    /// The physical law: a contact pushes, it never pulls. Fn = max(0, law) while δ > 0, so the
+    /// surfaces separate when the force reaches zero (DESIGN.md §3). The default.
+    #[default]
+    ForceZero,
+    /// The law is applied unclamped while δ > 0, so the force may pull until δ returns to zero
+    /// (the half cycle of a linear oscillator). For verification against closed forms only.
+    Penetration,
+}
+
+/// Parameters of the contact law of one backup bearing (normally from
+/// [`BackupBearing::contact_params`](crate::model::backup_bearing::BackupBearing::contact_params)).
+/// Defaults are those of the thesis rig's BB1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactParams {
+    /// Radial clearance c, m. Default 290 µm (thesis §4.2, BB1).
+    pub clearance: f64,
+    /// Contact stiffness K, N/m (N/mⁿ for Hunt–Crossley). Default 1e7 N/m [assumed].
+    pub stiffness: f64,
+    /// Contact damping C, N·s/m (linear law only). Default 1e3 N·s/m [assumed].
+    pub damping: f64,
+    /// Normal-force law. Default [`NormalLaw::Linear`].
+    pub normal_law: NormalLaw,
+    /// Separation criterion. Default [`Separation::ForceZero`] (never tensile).
+    pub separation: Separation,
+    /// Coulomb friction coefficient μ between rotor and inner race, dimensionless.
+    /// Default 0.204 (thesis §4.3).
+    pub friction: f64,
+    /// Slip regularisation speed v_reg, m/s: the friction is exactly μ·Fn for |v_s| ≥ v_reg
+    /// (see [`smooth_sign`]). Default 1e-3 m/s; 0 gives the bare sign function.
+    pub slip_regularisation: f64,
+    /// Include the whirl term ė·t in the slip velocity. Default true; false reproduces (3.14).
+    pub whirl_slip: bool,
+    /// Rotor journal radius R_rotor at the bearing, m. Default 12.21 mm [assumed].
+    pub journal_radius: f64,
+    /// Race contact (bore) radius R_race, m. Default 12.5 mm [assumed].
+    pub race_radius: f64,
+}
+
+impl Default for ContactParams {
+    fn default() -> Self {
+        ContactParams {
+            clearance: 290e-6,
+            stiffness: 1e7,
+            damping: 1e3,
+            normal_law: NormalLaw::Linear,
+            separation: Separation::ForceZero,
+            friction: 0.204,
+            slip_regularisation: 1e-3,
+            whirl_slip: true,
+            journal_radius: 12.21e-3,
+            race_radius: 12.5e-3,
+        }
+    }
+}
+
+/// What the contact law returns for one bearing at one instant (SI units, frame of the module
+/// docs).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactForces {
+    /// Penetration δ = s − c (+ run-out), m; δ ≤ 0 means no contact.
+    pub penetration: f64,
+    /// Penetration rate δ̇ = ė·n (+ run-out rate), m/s.
+    pub penetration_rate: f64,
+    /// Unit normal n = e/s (zero vector when s = 0).
+    pub normal: [f64; 2],
+    /// Normal force Fn, N: ≥ 0 (tensile only with [`Separation::Penetration`]); 0 out of contact.
+    pub normal_force: f64,
+    /// Slip velocity v_s of the rotor surface relative to the race at the contact point, m/s.
+    pub slip_velocity: f64,
+    /// Friction force on the rotor along t, N: F_t = −μ·Fn·S(v_s/v_reg).
+    pub friction_force: f64,
+    /// Total force on the rotor centre, −Fn·n + F_t·t, N (x, y).
+    pub force_on_rotor: [f64; 2],
+    /// Friction torque on the rotor spin about +z, F_t·R_rotor, N·m (3.12, 3.17).
+    pub torque_on_rotor: f64,
+    /// Friction torque on the race about +z, −F_t·R_race, N·m (3.16).
+    pub torque_on_race: f64,
+    /// Whether the surfaces overlap (δ > 0). With the default law the force may still be zero
+    /// when the surfaces separate faster than the spring recovers.
+    pub in_contact: bool,
+}
+
+/// Regularised sign S(v/v_reg): x·(15 − 10x² + 3x⁴)/8 with x = v/v_reg clamped to [−1, 1].
+///
+/// Odd, monotone, C², S(0) = 0, S'(0) = 15/(8·v_reg), and exactly ±1 for |v| ≥ v_reg.
+/// v_reg ≤ 0 gives sgn(v) with sgn(0) = 0. NaN propagates.
+#[inline]
+pub fn smooth_sign(v: f64, v_reg: f64) -> f64 {
+    let x = (v / v_reg.max(f64::MIN_POSITIVE)).clamp(-1.0, 1.0);
+    let x2 = x * x;
+    x * (1.875 + x2 * (-1.25 + 0.375 * x2))
+}
+
+/// The contact law (3.1, 3.11–3.17 in vector form) for rotor centre `e` (m) and velocity
+/// `e_dot` (m/s) relative to the bearing centre, rotor spin `spin` Ω and race speed
+/// `race_speed` ω_race (rad/s, signed, positive counter-clockwise about +z).
+#[inline]
+pub fn contact_forces(p: &ContactParams, e: [f64; 2], e_dot: [f64; 2], spin: f64, race_speed: f64) -> ContactForces {
+    contact_forces_with_runout(p, e, e_dot, spin, race_speed, 0.0, 0.0)
+}
+
+/// [`contact_forces`] with a run-out (non-circularity, §4.7) `runout` r (m) added to the
+/// penetration, δ = s − c + r, and its rate `runout_rate` ṙ (m/s) added to δ̇.
+#[inline]
+pub fn contact_forces_with_runout(
+    p: &ContactParams,
+    e: [f64; 2],
+    e_dot: [f64; 2],
+    spin: f64,
+    race_speed: f64,
+    runout: f64,
+    runout_rate: f64,
+) -> ContactForces {
+    let s = (e[0] * e[0] + e[1] * e[1]).sqrt();
+    // s = 0 (rotor exactly centred): no direction; n = t = 0 keeps every output finite.
+    let inv = if s > 0.0 { 1.0 / s } else { 0.0 };
+    let n = [e[0] * inv, e[1] * inv];
+    let t = [-n[1], n[0]];
+    let delta = s - p.clearance + runout;
+    let delta_dot = e_dot[0] * n[0] + e_dot[1] * n[1] + runout_rate;
+
+    let law = match p.normal_law {
+        NormalLaw::Linear => p.stiffness * delta + p.damping * delta_dot,
+        NormalLaw::HuntCrossley { exponent, lambda } => {
+            delta.max(0.0).powf(exponent) * (p.stiffness + lambda * delta_dot)
+        }
+    };
+    let law = match p.separation {
+        Separation::ForceZero => law.max(0.0),
+        Separation::Penetration => law,
+    };
+    let in_contact = delta > 0.0;
+    let fn_ = if in_contact { law } else { 0.0 };
+
+    let whirl = if p.whirl_slip { e_dot[0] * t[0] + e_dot[1] * t[1] } else { 0.0 };
+    let v_s = whirl + spin * p.journal_radius - race_speed * p.race_radius;
+    let ft = -p.friction * fn_ * smooth_sign(v_s, p.slip_regularisation);
+
+    ContactForces {
+        penetration: delta,
+        penetration_rate: delta_dot,
+        normal: n,
+        normal_force: fn_,
+        slip_velocity: v_s,
+        friction_force: ft,
+        force_on_rotor: [-fn_ * n[0] + ft * t[0], -fn_ * n[1] + ft * t[1]],
+        torque_on_rotor: ft * p.journal_radius,
+        torque_on_race: -ft * p.race_radius,
+        in_contact,
+    }
+}
+
+impl ContactParams {
+    /// [`contact_forces`] with these parameters.
+    #[inline]
+    pub fn evaluate(&self, e: [f64; 2], e_dot: [f64; 2], spin: f64, race_speed: f64) -> ContactForces {
+        contact_forces(self, e, e_dot, spin, race_speed)
+    }
+}

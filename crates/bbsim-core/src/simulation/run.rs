@@ -1,0 +1,384 @@
+//! Driving a drop: levitated settle, failure, drop; contact onsets located as events; samples
+//! at a fixed rate from the dense output; a summary accumulated on the fly (memory stays flat).
+
+use crate::error::AnalysisError;
+use crate::integrate::{locate_root, Dopri5, Dopri5Settings, Dopri5Stats, OdeSystem, StepError};
+use crate::model::rotor::RotorMatrices;
+use crate::model::{Event, Failure, Model, Solver, Unbalance};
+use crate::units::RPM;
+
+use super::system::{DropSystem, PlacedAmb, PlacedBearing, BB_STATES};
+use super::{ModalRotor, ReductionSettings};
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// The model cannot be simulated as given.
+    #[error("{0}")]
+    Setup(String),
+    /// The integration diverged: time and the sub-model whose state failed first.
+    #[error("the simulation diverged at t = {t:.6} s in {submodel}")]
+    Diverged { t: f64, submodel: String },
+}
+
+/// Severity-free summary of one backup bearing over the run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BearingSummary {
+    pub name: String,
+    /// Time of the first contact, s (located as an event), if any.
+    pub first_contact_s: Option<f64>,
+    /// Largest penetration, m.
+    pub max_penetration_m: f64,
+    /// Largest normal contact force, N.
+    pub peak_contact_force_n: f64,
+    /// Fraction of the samples after the failure with the rotor in contact.
+    pub contact_fraction: f64,
+    /// Race speed at the end, rpm, in the rotor's spin direction.
+    pub final_race_speed_rpm: f64,
+}
+
+/// Summary of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    pub simulated_s: f64,
+    /// Time of the AMB failure, s.
+    pub failure_s: Option<f64>,
+    pub initial_speed_rpm: f64,
+    pub final_speed_rpm: f64,
+    pub bearings: Vec<BearingSummary>,
+    pub stats: Dopri5Stats,
+    pub samples: u64,
+}
+
+/// A prepared run.
+pub struct Simulation {
+    pub system: DropSystem,
+    pub event: Event,
+    pub solver: Solver,
+    /// +1 for counter-clockwise spin, −1 for clockwise.
+    pub spin_sign: f64,
+    /// Initial state.
+    pub y0: Vec<f64>,
+    /// Absolute tolerances per state.
+    pub atol: Vec<f64>,
+}
+
+impl Simulation {
+    /// Prepares the model's event: reduces the rotor, places AMBs and backup bearings, sets
+    /// the initial state (centred and levitated, or at `event.initial_position` without AMBs).
+    pub fn new(model: &Model) -> Result<Simulation, SimError> {
+        let setup = |e: AnalysisError| SimError::Setup(format!("rotor: {e}"));
+        let mats = RotorMatrices::assemble(&model.rotor).map_err(setup)?;
+        // probes: every node where something acts or is read
+        let mut probes: Vec<usize> = Vec::new();
+        let mut probe = |node: usize| -> usize {
+            match probes.iter().position(|&p| p == node) {
+                Some(i) => i,
+                None => {
+                    probes.push(node);
+                    probes.len() - 1
+                }
+            }
+        };
+        let bearings: Vec<PlacedBearing> =
+            model.backup_bearings.iter().map(|(node, b)| PlacedBearing::new(b.name.clone(), probe(*node), b.clone())).collect();
+        let ambs: Vec<PlacedAmb> = model
+            .ambs
+            .iter()
+            .map(|a| PlacedAmb { name: a.name.clone(), actuator: probe(a.actuator), sensor: probe(a.sensor), model: a.model.clone() })
+            .collect();
+        let unbalance: Vec<(usize, Unbalance)> = model.unbalance.iter().map(|u| (probe(u.node), u.clone())).collect();
+        if bearings.is_empty() {
+            return Err(SimError::Setup("the model has no [[backup_bearings]]: nothing to drop into".into()));
+        }
+        let spin_sign = model.spin_direction.sign();
+        let spin0 = spin_sign * model.event.drop_speed;
+        let reduction = ReductionSettings { max_frequency_hz: model.solver.max_mode_frequency, ..ReductionSettings::default() };
+        let rotor = ModalRotor::new(&mats, &probes, &reduction, model.gravity, spin0).map_err(setup)?;
+        let n = rotor.n;
+        let system = DropSystem::new(rotor, bearings, ambs, unbalance, model.rotor_drag.clone(), model.rotor.polar_inertia());
+        let dim = system.dim();
+        let mut y0 = vec![0.0; dim];
+        if system.ambs.is_empty() {
+            let [tx, ty] = &system.rotor.translation;
+            for i in 0..n {
+                y0[i] = model.event.initial_position[0] * tx[i] + model.event.initial_position[1] * ty[i];
+            }
+        }
+        y0[2 * n] = spin0;
+        for (a, amb) in system.ambs.iter().enumerate() {
+            let o = system.amb_offset[a];
+            amb.model.write_levitated_state(&mut y0[o..o + amb.model.n_states()]);
+        }
+        // absolute tolerances: rtol times the scale of each state
+        let rtol = model.solver.rtol;
+        let c_ref = system.bearings.iter().map(|b| b.params.clearance).fold(f64::INFINITY, f64::min);
+        let w_ref = 2.0 * std::f64::consts::PI * 1000.0;
+        let spin_ref = model.event.drop_speed.max(1.0);
+        let mut atol = vec![0.0; dim];
+        for i in 0..n {
+            let s = system.rotor.probe_rows.iter().flat_map(|r| [r[0][i].abs(), r[1][i].abs()]).fold(1e-12, f64::max);
+            atol[i] = rtol * c_ref / s;
+            atol[n + i] = rtol * c_ref * w_ref / s;
+        }
+        atol[2 * n] = rtol * spin_ref;
+        atol[2 * n + 1] = rtol;
+        for b in 0..system.bearings.len() {
+            let o = system.bb_offset + BB_STATES * b;
+            atol[o] = rtol * spin_ref;
+            atol[o + 1] = rtol * c_ref;
+            atol[o + 2] = rtol * c_ref;
+            atol[o + 3] = rtol * c_ref * w_ref;
+            atol[o + 4] = rtol * c_ref * w_ref;
+        }
+        for (a, amb) in system.ambs.iter().enumerate() {
+            let o = system.amb_offset[a];
+            for j in 0..amb.model.n_states() {
+                atol[o + j] = rtol * 1e-3;
+            }
+        }
+        Ok(Simulation { system, event: model.event.clone(), solver: model.solver.clone(), spin_sign, y0, atol })
+    }
+
+    /// Names of the sampled channels, with units.
+    pub fn channels(&self) -> Vec<String> {
+        let mut c = vec!["t_s".to_string(), "rotor_speed_rpm".to_string()];
+        for b in &self.system.bearings {
+            let n = &b.name;
+            for s in ["x_m", "y_m", "penetration_m", "normal_force_n", "friction_force_n", "race_speed_rpm", "contact"] {
+                c.push(format!("{n}_{s}"));
+            }
+        }
+        for a in &self.system.ambs {
+            let n = &a.name;
+            for s in ["i_x_upper_a", "i_x_lower_a", "i_y_upper_a", "i_y_lower_a", "force_x_n", "force_y_n"] {
+                c.push(format!("{n}_{s}"));
+            }
+        }
+        c
+    }
+
+    /// Which sub-model a state index belongs to.
+    fn submodel(&self, index: usize) -> String {
+        let s = &self.system;
+        let n = s.rotor.n;
+        if index < 2 * n {
+            return "the rotor".into();
+        }
+        if index < 2 * n + 2 {
+            return "the rotor speed".into();
+        }
+        if index < s.bb_offset + BB_STATES * s.bearings.len() {
+            let b = (index - s.bb_offset) / BB_STATES;
+            let what = if (index - s.bb_offset) % BB_STATES == 0 { "race" } else { "housing" };
+            return format!("backup bearing {} ({what})", s.bearings[b].name);
+        }
+        for (a, &o) in s.amb_offset.iter().enumerate().rev() {
+            if index >= o {
+                return format!("AMB {}", s.ambs[a].name);
+            }
+        }
+        "the model".into()
+    }
+
+    /// Writes the sampled outputs of state `y` at `t` into `out` (length = channels).
+    fn outputs(&mut self, t: f64, y: &[f64], scratch: &mut [f64], out: &mut [f64]) {
+        self.system.rhs(t, y, scratch);
+        let s = &self.system;
+        let sg = self.spin_sign;
+        out[0] = t;
+        out[1] = sg * y[s.spin_index()] / RPM;
+        let mut k = 2;
+        for b in 0..s.bearings.len() {
+            let (e, _) = s.bearing_kinematics(b, y);
+            let cf = &s.last_contacts[b];
+            let race = y[s.bb_offset + BB_STATES * b];
+            let vals = [e[0], e[1], cf.penetration.max(0.0), cf.normal_force, cf.friction_force, sg * race / RPM, f64::from(u8::from(cf.in_contact))];
+            out[k..k + 7].copy_from_slice(&vals);
+            k += 7;
+        }
+        for a in 0..s.ambs.len() {
+            let cur = match &s.ambs[a].model {
+                crate::model::amb::AmbModel::Controller(_) => {
+                    let o = s.amb_offset[a];
+                    crate::model::amb::AmbState::read_from(&y[o..o + crate::model::amb::N_STATES]).currents()
+                }
+                _ => [0.0; 4],
+            };
+            out[k..k + 4].copy_from_slice(&cur);
+            out[k + 4] = s.last_amb_forces[a][0];
+            out[k + 5] = s.last_amb_forces[a][1];
+            k += 6;
+        }
+    }
+
+    /// Runs the event to its end. `sink` receives every sample (one value per channel),
+    /// `progress` (t, rotor speed rpm) now and then. On divergence the samples so far have
+    /// been delivered and the error names the time and the sub-model.
+    pub fn run(&mut self, mut sink: impl FnMut(&[f64]), mut progress: impl FnMut(f64, f64)) -> Result<RunSummary, SimError> {
+        let dim = self.system.dim();
+        let nb = self.system.bearings.len();
+        let settings = Dopri5Settings {
+            rtol: self.solver.rtol,
+            atol: self.atol.clone(),
+            h_max: self.solver.max_step,
+            h_min: 1e-13,
+            h_initial: 1e-6,
+        };
+        let end = self.event.end_time;
+        let fail_at = match self.event.failure {
+            Failure::AtTime(t) => Some(t),
+            Failure::Never => None,
+            Failure::AtAngle { .. } => return Err(SimError::Setup("failure at a delevitation angle is not available yet".into())),
+        };
+        if self.system.ambs.is_empty() {
+            self.system.failed = true; // nothing holds the rotor: the drop starts at once
+        }
+        let mut ig = Dopri5::new(settings, 0.0, &self.y0);
+        let channels = self.channels().len();
+        let mut out = vec![0.0; channels];
+        let mut scratch = vec![0.0; dim];
+        let mut ybuf = vec![0.0; dim];
+        let dt_sample = 1.0 / self.solver.sample_rate;
+        let mut next_sample = 0usize;
+        let mut g_old = vec![0.0; nb];
+        let mut g_new = vec![0.0; nb];
+        self.system.penetrations(&ig.y, &mut g_old);
+
+        let mut summary = RunSummary {
+            simulated_s: 0.0,
+            failure_s: None,
+            initial_speed_rpm: self.spin_sign * self.y0[self.system.spin_index()] / RPM,
+            final_speed_rpm: 0.0,
+            bearings: self
+                .system
+                .bearings
+                .iter()
+                .map(|b| BearingSummary {
+                    name: b.name.clone(),
+                    first_contact_s: None,
+                    max_penetration_m: 0.0,
+                    peak_contact_force_n: 0.0,
+                    contact_fraction: 0.0,
+                    final_race_speed_rpm: 0.0,
+                })
+                .collect(),
+            stats: Dopri5Stats::default(),
+            samples: 0,
+        };
+        let mut contact_samples = vec![0u64; nb];
+        let mut post_failure_samples = 0u64;
+        let mut last_progress = -1.0;
+
+        // emit samples with t_k ≤ t_upto from the current dense output (or the state at t = 0)
+        let mut emit = |sim: &mut Simulation, ig: &Dopri5, upto: f64, next_sample: &mut usize, summary: &mut RunSummary, ybuf: &mut Vec<f64>| {
+            loop {
+                let ts = *next_sample as f64 * dt_sample;
+                if ts > upto + 1e-12 || ts > end + 1e-12 {
+                    break;
+                }
+                if ts >= ig.t - 1e-15 {
+                    ybuf.copy_from_slice(&ig.y);
+                } else {
+                    ig.dense(ts, ybuf);
+                }
+                sim.outputs(ts, ybuf, &mut scratch, &mut out);
+                sink(&out);
+                summary.samples += 1;
+                if sim.system.failed {
+                    post_failure_samples += 1;
+                }
+                for b in 0..nb {
+                    let cf = &sim.system.last_contacts[b];
+                    let s = &mut summary.bearings[b];
+                    s.max_penetration_m = s.max_penetration_m.max(cf.penetration);
+                    s.peak_contact_force_n = s.peak_contact_force_n.max(cf.normal_force);
+                    if cf.in_contact && sim.system.failed {
+                        contact_samples[b] += 1;
+                    }
+                }
+                *next_sample += 1;
+            }
+        };
+        emit(self, &ig, 0.0, &mut next_sample, &mut summary, &mut ybuf);
+
+        while ig.t < end {
+            let limit = match fail_at {
+                Some(tf) if !self.system.failed && tf > ig.t => tf.min(end),
+                _ => end,
+            };
+            let t0 = ig.t;
+            let t1 = match ig.step(&mut self.system, limit) {
+                Ok(t) => t,
+                Err(StepError::NotFinite { t, index }) => return Err(SimError::Diverged { t, submodel: self.submodel(index) }),
+                Err(StepError::StepTooSmall { t }) => {
+                    let worst = ig.y.iter().position(|v| !v.is_finite()).unwrap_or(0);
+                    return Err(SimError::Diverged { t, submodel: self.submodel(worst) });
+                }
+            };
+            // contact onsets: a penetration crossing zero upwards
+            self.system.penetrations(&ig.y, &mut g_new);
+            let mut first: Option<(f64, usize)> = None;
+            for b in 0..nb {
+                if g_old[b] < 0.0 && g_new[b] >= 0.0 {
+                    let sys = &self.system;
+                    let mut yb = vec![0.0; dim];
+                    let mut g = vec![0.0; nb];
+                    let tc = locate_root(
+                        |t| {
+                            ig.dense(t, &mut yb);
+                            sys.penetrations(&yb, &mut g);
+                            g[b]
+                        },
+                        t0,
+                        t1,
+                        g_old[b],
+                        g_new[b],
+                        1e-12_f64.max(1e-9 * (t1 - t0)),
+                    );
+                    if first.is_none_or(|(t, _)| tc < t) {
+                        first = Some((tc, b));
+                    }
+                }
+            }
+            if let Some((tc, b)) = first {
+                emit(self, &ig, tc, &mut next_sample, &mut summary, &mut ybuf);
+                let mut yc = vec![0.0; dim];
+                ig.dense(tc, &mut yc);
+                ig.reset(tc, &yc);
+                ig.stats.events += 1;
+                let s = &mut summary.bearings[b];
+                if s.first_contact_s.is_none() {
+                    s.first_contact_s = Some(tc);
+                }
+                self.system.penetrations(&ig.y, &mut g_old);
+                // the bearing that triggered is at contact now
+                g_old[b] = g_old[b].max(0.0);
+            } else {
+                emit(self, &ig, t1, &mut next_sample, &mut summary, &mut ybuf);
+                g_old.copy_from_slice(&g_new);
+            }
+            if let Some(tf) = fail_at {
+                if !self.system.failed && ig.t >= tf {
+                    self.system.failed = true;
+                    summary.failure_s = Some(ig.t);
+                    let y = ig.y.clone();
+                    ig.reset(ig.t, &y);
+                }
+            }
+            if ig.t - last_progress >= 0.01 {
+                last_progress = ig.t;
+                progress(ig.t, self.spin_sign * ig.y[self.system.spin_index()] / RPM);
+            }
+        }
+        summary.simulated_s = ig.t;
+        summary.final_speed_rpm = self.spin_sign * ig.y[self.system.spin_index()] / RPM;
+        for b in 0..nb {
+            let s = &mut summary.bearings[b];
+            s.contact_fraction = if post_failure_samples > 0 { contact_samples[b] as f64 / post_failure_samples as f64 } else { 0.0 };
+            s.final_race_speed_rpm = self.spin_sign * ig.y[self.system.bb_offset + BB_STATES * b] / RPM;
+        }
+        summary.stats = ig.stats;
+        Ok(summary)
+    }
+}

@@ -1,0 +1,210 @@
+//! The equations of a drop: one flat state vector and its right-hand side, in fixed stages:
+//! 1. read the rotor at the probes, 2. backup-bearing contacts (normal force, friction, race,
+//! housing), 3. AMBs, 4. rotor speed, 5. unbalance, 6. rotor accelerations.
+//!
+//! State layout: q (n), q̇ (n), Ω, θ, then per backup bearing [ω_race, hx, hy, ḣx, ḣy], then
+//! per controller AMB its `AmbState::N_STATES` states.
+
+use crate::contact::{contact_forces, ContactForces, ContactParams};
+use crate::integrate::OdeSystem;
+use crate::model::amb::{AmbModel, AmbSwitches};
+use crate::model::backup_bearing::BackupBearing;
+use crate::model::drag::RotorDrag;
+use crate::model::Unbalance;
+
+use super::ModalRotor;
+
+/// A backup bearing placed on the rotor.
+#[derive(Debug, Clone)]
+pub struct PlacedBearing {
+    pub name: String,
+    /// Probe index of its node.
+    pub probe: usize,
+    pub params: BackupBearing,
+    /// The contact law's parameters (from `params`, prepared once).
+    pub contact: ContactParams,
+}
+
+impl PlacedBearing {
+    pub fn new(name: String, probe: usize, params: BackupBearing) -> Self {
+        let contact = params.contact_params();
+        PlacedBearing { name, probe, params, contact }
+    }
+}
+
+/// An AMB placed on the rotor.
+#[derive(Debug, Clone)]
+pub struct PlacedAmb {
+    pub name: String,
+    /// Probe indices of the actuator and the sensor nodes.
+    pub actuator: usize,
+    pub sensor: usize,
+    pub model: AmbModel,
+}
+
+/// Per-bearing slice offsets.
+pub const BB_STATES: usize = 5;
+
+/// The drop equations.
+pub struct DropSystem {
+    pub rotor: ModalRotor,
+    pub bearings: Vec<PlacedBearing>,
+    pub ambs: Vec<PlacedAmb>,
+    /// Unbalance planes with their probe index.
+    pub unbalance: Vec<(usize, Unbalance)>,
+    pub drag: RotorDrag,
+    /// Polar moment of inertia of the rotor, kg·m².
+    pub polar_inertia: f64,
+    /// Before the failure the motor holds the speed (Ω̇ = 0) and the AMBs work.
+    pub failed: bool,
+    /// Offsets into the state vector.
+    pub bb_offset: usize,
+    pub amb_offset: Vec<usize>,
+    dim: usize,
+    // scratch: the last contact results (for outputs), per bearing
+    pub last_contacts: Vec<ContactForces>,
+    pub last_amb_forces: Vec<[f64; 2]>,
+}
+
+impl DropSystem {
+    pub fn new(
+        rotor: ModalRotor,
+        bearings: Vec<PlacedBearing>,
+        ambs: Vec<PlacedAmb>,
+        unbalance: Vec<(usize, Unbalance)>,
+        drag: RotorDrag,
+        polar_inertia: f64,
+    ) -> Self {
+        let n = rotor.n;
+        let bb_offset = 2 * n + 2;
+        let mut off = bb_offset + BB_STATES * bearings.len();
+        let mut amb_offset = Vec::new();
+        for a in &ambs {
+            amb_offset.push(off);
+            off += a.model.n_states();
+        }
+        let nb = bearings.len();
+        let na = ambs.len();
+        DropSystem {
+            rotor,
+            bearings,
+            ambs,
+            unbalance,
+            drag,
+            polar_inertia,
+            failed: false,
+            bb_offset,
+            amb_offset,
+            dim: off,
+            last_contacts: vec![ContactForces::default(); nb],
+            last_amb_forces: vec![[0.0; 2]; na],
+        }
+    }
+
+    /// Index of Ω in the state.
+    pub fn spin_index(&self) -> usize {
+        2 * self.rotor.n
+    }
+
+    /// Rotor centre at bearing `b` relative to the bearing (housing) centre and offset, and its
+    /// velocity.
+    #[inline]
+    pub fn bearing_kinematics(&self, b: usize, y: &[f64]) -> ([f64; 2], [f64; 2]) {
+        let n = self.rotor.n;
+        let bb = &self.bearings[b];
+        let p = self.rotor.probe_position(bb.probe, &y[..n]);
+        let v = self.rotor.probe_position(bb.probe, &y[n..2 * n]);
+        let o = self.bb_offset + BB_STATES * b;
+        (bb.params.relative_position(p, [y[o + 1], y[o + 2]]), [v[0] - y[o + 3], v[1] - y[o + 4]])
+    }
+
+    /// Penetration of each bearing (event functions: contact starts when one crosses 0).
+    pub fn penetrations(&self, y: &[f64], out: &mut [f64]) {
+        for (b, o) in out.iter_mut().enumerate().take(self.bearings.len()) {
+            let (e, _) = self.bearing_kinematics(b, y);
+            *o = (e[0] * e[0] + e[1] * e[1]).sqrt() - self.bearings[b].params.clearance;
+        }
+    }
+
+    /// Total mechanical energy of the rotor (kinetic + elastic + gravity potential is not
+    /// included) — used by the tests.
+    pub fn spin_energy(&self, y: &[f64]) -> f64 {
+        0.5 * self.polar_inertia * y[self.spin_index()].powi(2)
+    }
+}
+
+impl OdeSystem for DropSystem {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+
+    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        let n = self.rotor.n;
+        let (q, v) = (&y[..n], &y[n..2 * n]);
+        let spin = y[2 * n];
+        let angle = y[2 * n + 1];
+        dy[..n].copy_from_slice(v);
+        let (head, tail) = dy.split_at_mut(2 * n);
+        let acc = &mut head[n..];
+        acc.fill(0.0);
+        let mut spin_torque = 0.0;
+
+        // 2. backup bearings
+        for b in 0..self.bearings.len() {
+            let (e, ev) = self.bearing_kinematics(b, y);
+            let o = self.bb_offset + BB_STATES * b;
+            let race = y[o];
+            let bb = &self.bearings[b];
+            let cf = contact_forces(&bb.contact, e, ev, spin, race);
+            self.rotor.add_force(bb.probe, cf.force_on_rotor, acc);
+            spin_torque += cf.torque_on_rotor;
+            let d = o - 2 * n;
+            tail[d] = if bb.params.race_locked() {
+                0.0
+            } else {
+                (cf.torque_on_race + bb.params.race_drag_torque(race, cf.normal_force).torque) / bb.params.race_inertia
+            };
+            // housing: m ḧ = mount force − (force on rotor)
+            let h = &bb.params.housing;
+            if h.rigid {
+                tail[d + 1..d + 5].fill(0.0);
+            } else {
+                let fm = h.mount_force([y[o + 1], y[o + 2]], [y[o + 3], y[o + 4]]);
+                tail[d + 1] = y[o + 3];
+                tail[d + 2] = y[o + 4];
+                tail[d + 3] = (fm[0] - cf.force_on_rotor[0]) / h.mass;
+                tail[d + 4] = (fm[1] - cf.force_on_rotor[1]) / h.mass;
+            }
+            self.last_contacts[b] = cf;
+        }
+
+        // 3. AMBs
+        let switches = if self.failed { AmbSwitches::ALL_OFF } else { AmbSwitches::ALL_ON };
+        for a in 0..self.ambs.len() {
+            let amb = &self.ambs[a];
+            let o = self.amb_offset[a];
+            let ns = amb.model.n_states();
+            let sensor = self.rotor.probe_position(amb.sensor, q);
+            let sensor_v = self.rotor.probe_position(amb.sensor, v);
+            let act = self.rotor.probe_position(amb.actuator, q);
+            let act_v = self.rotor.probe_position(amb.actuator, v);
+            let f = amb.model.derivatives(&y[o..o + ns], switches, sensor, sensor_v, act, act_v, &mut tail[o - 2 * n..o - 2 * n + ns]);
+            self.rotor.add_force(amb.actuator, f, acc);
+            self.last_amb_forces[a] = f;
+        }
+
+        // 4. rotor speed: the motor holds it until the failure
+        let spin_acc =
+            if self.failed { (spin_torque + self.drag.torque(self.polar_inertia, spin).torque) / self.polar_inertia } else { 0.0 };
+        tail[0] = spin_acc;
+        tail[1] = spin;
+
+        // 5. unbalance
+        for (p, u) in &self.unbalance {
+            self.rotor.add_force(*p, u.force(angle, spin, spin_acc), acc);
+        }
+
+        // 6. rotor
+        self.rotor.accelerations(q, v, spin, acc);
+    }
+}
