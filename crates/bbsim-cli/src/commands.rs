@@ -19,15 +19,33 @@ use serde_json::json;
 use crate::plot;
 
 /// The model file, or the built-in thesis rig.
-fn load(model: Option<&Path>) -> Result<Model> {
-    match model {
-        Some(p) => load_model(p).map_err(|e| anyhow::anyhow!("{e}")),
-        None => parse_model(bbsim_core::THESIS_RIG_TOML, "thesis_rig")
-            .map_err(|e| anyhow::anyhow!("built-in thesis rig: {e}")),
-    }
+pub fn load(model: Option<&Path>) -> Result<Model> {
+    load_with(model, &[])
 }
 
-fn model_label(model: Option<&Path>) -> String {
+/// The model file (or the built-in thesis rig) with `--set KEY=VALUE` overrides applied.
+pub fn load_with(model: Option<&Path>, set: &[String]) -> Result<Model> {
+    if set.is_empty() {
+        if let Some(p) = model {
+            return load_model(p).map_err(|e| anyhow::anyhow!("{e}"));
+        }
+    }
+    let (text, name, label) = match model {
+        Some(p) => (
+            std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
+            p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+            p.display().to_string(),
+        ),
+        None => (bbsim_core::THESIS_RIG_TOML.to_string(), "thesis_rig".to_string(), "built-in thesis rig".to_string()),
+    };
+    let text = bbsim_core::io::overrides::apply_overrides(&text, set).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
+    parse_model(&text, &name).map_err(|mut e| {
+        e.file = Some(if set.is_empty() { label.clone() } else { format!("{label} (with --set)") });
+        anyhow::anyhow!("{e}")
+    })
+}
+
+pub fn model_label(model: Option<&Path>) -> String {
     model.map(|p| p.display().to_string()).unwrap_or_else(|| "built-in thesis rig (examples/thesis_rig.toml)".into())
 }
 
@@ -119,6 +137,34 @@ pub fn check(model_path: Option<&Path>) -> Result<()> {
             println!("    {:<12} mass x {:.4} kg, y {:.4} kg", p.name, p.mass_x, p.mass_y);
         }
     }
+    println!("  AMBs         {}", model.ambs.len());
+    for a in &model.ambs {
+        let kind = match &a.model {
+            bbsim_core::model::amb::AmbModel::Linear { stiffness, damping } => {
+                format!("linear, k {stiffness:.3e} N/m, c {damping:.3e} N·s/m")
+            }
+            bbsim_core::model::amb::AmbModel::Controller(p) => format!(
+                "controller, k_eff {:.3e} N/m, c {:.3e} N·s/m, max force {:.0} N",
+                p.effective_stiffness(),
+                p.effective_damping(),
+                p.max_force()
+            ),
+        };
+        println!("    {:<12} actuator node {:>3}, sensor node {:>3}  {kind}", a.name, a.actuator, a.sensor);
+    }
+    println!("  backup bearings {}", model.backup_bearings.len());
+    for (node, b) in &model.backup_bearings {
+        println!(
+            "    {:<12} node {:>3} (z {:>7.1} mm)  clearance {:.1} µm  K {:.3e} N/m  C {:.3e} N·s/m  μ {}",
+            b.name,
+            node,
+            z[*node] * 1e3,
+            b.clearance * 1e6,
+            b.stiffness,
+            b.damping,
+            b.friction
+        );
+    }
     println!("  stations     {}", model.stations.len());
     for s in &model.stations {
         println!("    {:<12} node {:>3} (z {:>7.1} mm)  {}", s.name, s.node, s.z * 1e3, s.kind);
@@ -171,7 +217,7 @@ pub fn modes(
 ) -> Result<()> {
     let model = load(model_path)?;
     let speeds: Vec<f64> = speeds.iter().map(|s| parse_speed_arg(s)).collect::<Result<_>>()?;
-    let mats = RotorMatrices::assemble(&model.rotor).context("assembling the rotor")?;
+    let mats = RotorMatrices::assemble(&model.levitated_rotor()).context("assembling the rotor")?;
     let analysis = ModalAnalysis::new(&mats, settings(num_modes, shapes, full)).context("modal analysis")?;
     let sign = model.spin_direction.sign();
     let z = model.rotor.node_positions();
@@ -276,7 +322,7 @@ pub fn campbell(
     }
     let sign = model.spin_direction.sign();
     let speeds: Vec<f64> = (0..steps).map(|i| sign * (lo + (hi - lo) * i as f64 / (steps - 1) as f64)).collect();
-    let mats = RotorMatrices::assemble(&model.rotor).context("assembling the rotor")?;
+    let mats = RotorMatrices::assemble(&model.levitated_rotor()).context("assembling the rotor")?;
     let analysis = ModalAnalysis::new(&mats, settings(num_modes, false, false)).context("modal analysis")?;
     let bar = progress_bar(steps as u64, "speeds");
     let t0 = Instant::now();
@@ -395,7 +441,7 @@ pub fn import_ross(ross: &Path, output: &Path, force: bool) -> Result<()> {
 }
 
 /// A progress bar on a terminal, hidden otherwise.
-fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
+pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
     if !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();
     }

@@ -2,6 +2,7 @@
 
 mod commands;
 mod plot;
+mod run;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -17,6 +18,21 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Simulate a drop (levitated settle, AMB failure, drop into the backup bearings).
+    Run {
+        /// Model file (TOML); the built-in thesis rig if omitted.
+        model: Option<PathBuf>,
+        /// Override a model key by its path, e.g. --set event.drop_speed="5543 rpm"
+        /// --set backup_bearings[0].stiffness="5e7 N/m". Repeatable.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Output folder.
+        #[arg(long, short = 'o', default_value = "bbsim-out/run")]
+        out: PathBuf,
+        /// Also write the time series as CSV (timeseries.csv).
+        #[arg(long)]
+        csv: bool,
+    },
     /// Validate a model file and print a one-screen summary.
     Check {
         /// Model file (TOML); the built-in thesis rig if omitted.
@@ -94,6 +110,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Check { model } => commands::check(model.as_deref()),
+        Command::Run { model, set, out, csv } => run::run(model.as_deref(), &set, &out, csv),
         Command::Modes { model, speeds, num_modes, shapes, full, json } => {
             commands::modes(model.as_deref(), &speeds, num_modes, shapes, full, json)
         }

@@ -169,3 +169,54 @@ fn bad_speed_argument_is_explained() {
     assert!(!o.status.success());
     assert!(stderr(&o).contains("5 kg"), "{}", stderr(&o));
 }
+
+#[test]
+fn run_writes_summary_timeseries_and_plots() {
+    let d = tmp("run");
+    let o = bbsim(&[
+        "run",
+        "--set",
+        "event.end_time=0.06",
+        "--set",
+        "event.failure_time=0.03",
+        "--set",
+        "rotor.kind=\"rigid\"",
+        "--csv",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
+    for k in ["bbsim_version", "model", "simulated_s", "wall_s", "rotor", "bearings"] {
+        assert!(doc.get(k).is_some(), "summary.json lacks {k}");
+    }
+    assert!((doc["simulated_s"].as_f64().unwrap() - 0.06).abs() < 1e-12);
+    assert!((doc["rotor"]["initial_speed_rpm"].as_f64().unwrap() - 4119.0).abs() < 1e-9);
+    let bearings = doc["bearings"].as_array().unwrap();
+    assert_eq!(bearings.len(), 2);
+    for b in bearings {
+        for k in [
+            "name",
+            "first_contact_s",
+            "max_penetration_m",
+            "peak_contact_force_n",
+            "contact_fraction",
+            "final_race_speed_rpm",
+        ] {
+            assert!(b.get(k).is_some(), "bearing lacks {k}");
+        }
+    }
+    let csv = std::fs::read_to_string(d.join("timeseries.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.starts_with("t_s,rotor_speed_rpm,bb1_x_m,bb1_y_m,bb1_penetration_m,bb1_normal_force_n"), "{header}");
+    assert_eq!(csv.lines().count(), 1 + 601, "10 kHz over 60 ms");
+    assert!(!csv.contains("NaN") && !csv.contains("inf"));
+    for f in ["orbit_bb1.png", "orbit_bb2.svg", "speeds.png", "contact_forces.svg"] {
+        assert!(d.join(f).exists(), "{f}");
+    }
+    // a bad override names the key
+    let o = bbsim(&["run", "--set", "backup_bearings[0].stiffness=\"-5 N/m\"", "--out", d.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("backup_bearings[0].stiffness"), "{}", stderr(&o));
+}

@@ -70,9 +70,9 @@ pub enum Separation {
 pub struct ContactParams {
     /// Radial clearance c, m. Default 290 µm (thesis §4.2, BB1).
     pub clearance: f64,
-    /// Contact stiffness K, N/m (N/mⁿ for Hunt–Crossley). Default 1e7 N/m [assumed].
+    /// Contact stiffness K, N/m (N/mⁿ for Hunt–Crossley). Default 1e7 N/m \[assumed\].
     pub stiffness: f64,
-    /// Contact damping C, N·s/m (linear law only). Default 1e3 N·s/m [assumed].
+    /// Contact damping C, N·s/m (linear law only). Default 1e3 N·s/m \[assumed\].
     pub damping: f64,
     /// Normal-force law. Default [`NormalLaw::Linear`].
     pub normal_law: NormalLaw,
@@ -86,9 +86,9 @@ pub struct ContactParams {
     pub slip_regularisation: f64,
     /// Include the whirl term ė·t in the slip velocity. Default true; false reproduces (3.14).
     pub whirl_slip: bool,
-    /// Rotor journal radius R_rotor at the bearing, m. Default 12.21 mm [assumed].
+    /// Rotor journal radius R_rotor at the bearing, m. Default 12.21 mm \[assumed\].
     pub journal_radius: f64,
-    /// Race contact (bore) radius R_race, m. Default 12.5 mm [assumed].
+    /// Race contact (bore) radius R_race, m. Default 12.5 mm \[assumed\].
     pub race_radius: f64,
 }
 

@@ -56,3 +56,36 @@ rtol = 1e-9
     assert!((t - expected).abs() < 1e-9, "first contact at {t} s, expected {expected} s");
     assert!((expected - 7.689e-3).abs() < 1e-6);
 }
+
+/// A rotor dropped while spinning comes to rest on the bearing: the contact law never pulls,
+/// friction spins the race up toward the rotor surface speed and slows the rotor, and the run
+/// reports the contact in its summary.
+#[test]
+fn spinning_drop_settles_on_the_bearing() {
+    let text = point_rotor(
+        r#"[[backup_bearings]]
+name = "bb1"
+clearance = "290 um"
+stiffness = "1e7 N/m"
+damping = 300
+friction = 0.2
+race_drag = "none"
+[event]
+drop_speed = "1000 rpm"
+end_time = "100 ms"
+"#,
+    );
+    let model = parse_model(&text, "drop").unwrap();
+    let mut sim = Simulation::new(&model).unwrap();
+    let ch = sim.channels();
+    let fn_col = ch.iter().position(|c| c == "bb1_normal_force_n").unwrap();
+    let mut min_force = f64::INFINITY;
+    let s = sim.run(|v| min_force = min_force.min(v[fn_col]), |_, _| {}).unwrap();
+    assert!(min_force >= 0.0, "a contact never pulls");
+    let b = &s.bearings[0];
+    assert!(b.first_contact_s.is_some() && b.contact_fraction > 0.0);
+    assert!(b.peak_contact_force_n > 5.0 * 9.81, "impacts exceed the weight");
+    assert!(s.final_speed_rpm < s.initial_speed_rpm, "friction slows the rotor");
+    assert!(b.final_race_speed_rpm > 0.0 && b.final_race_speed_rpm < s.initial_speed_rpm * 12.21 / 12.5 * 1.01);
+    assert_eq!(s.samples, 1001);
+}

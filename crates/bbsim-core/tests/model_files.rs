@@ -517,13 +517,16 @@ fn thesis_rig() {
     assert!(z_min <= bb1 && bb1 < s1 && s1 < amb1 && amb1 < amb2 && amb2 < s2 && s2 < bb2 && bb2 <= z_max);
     assert!(amb1 - bb1 < 0.15 && bb2 - amb2 < 0.15, "each BB sits close to its AMB");
     assert!(s1 != amb1 && s2 != amb2);
-    // the linear AMB supports sit at the AMB stations
-    let support_nodes: Vec<usize> = m.rotor.supports.iter().filter_map(|s| s.node()).collect();
-    assert_eq!(support_nodes, vec![m.station("amb1").unwrap().node, m.station("amb2").unwrap().node]);
+    // the AMBs act at the AMB stations and read the sensor stations
+    let amb_nodes: Vec<(usize, usize)> = m.ambs.iter().map(|a| (a.actuator, a.sensor)).collect();
+    let node = |n: &str| m.station(n).unwrap().node;
+    assert_eq!(amb_nodes, vec![(node("amb1"), node("sensor1")), (node("amb2"), node("sensor2"))]);
+    assert!(m.rotor.supports.is_empty(), "no linear supports: the AMBs hold the rotor");
+    let levitated = m.levitated_rotor();
 
     // modes: rigid-body modes on the AMBs in the tens of Hz, below 7000 r/min (116.7 Hz);
     // the first bending mode well above it
-    let mats = RotorMatrices::assemble(&m.rotor).unwrap();
+    let mats = RotorMatrices::assemble(&levitated).unwrap();
     let analysis = ModalAnalysis::new(&mats, ModalSettings::default()).unwrap();
     let top = m.spin_direction.sign() * 7000.0 * PI / 30.0;
     let hz = |w: f64| w / (2.0 * PI);

@@ -214,7 +214,8 @@ impl Dopri5 {
                     self.rcont[1][i] = ydiff;
                     self.rcont[2][i] = bspl;
                     self.rcont[3][i] = ydiff - h * k7[i] - bspl;
-                    self.rcont[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+                    self.rcont[4][i] =
+                        h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
                 }
                 self.t_old = t;
                 self.h_old = h;
@@ -274,7 +275,11 @@ pub fn locate_root(mut g: impl FnMut(f64) -> f64, t0: f64, t1: f64, g0: f64, g1:
         fb = fc;
     }
     // the end on the positive side of the crossing (the event has happened there)
-    if fb >= 0.0 { b } else { a }
+    if fb >= 0.0 {
+        b
+    } else {
+        a
+    }
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! Reading and writing model files.
 
 pub mod model_file;
+pub mod overrides;
 pub mod ross;
 pub mod toml_reader;
 

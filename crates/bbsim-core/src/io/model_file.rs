@@ -7,13 +7,13 @@ use toml_edit::Document;
 
 use super::toml_reader::{Ctx, Field, Table};
 use crate::error::{ModelError, ModelErrors};
+use crate::model::amb::{AmbModel, AmbParams};
+use crate::model::backup_bearing::BackupBearing;
+use crate::model::drag::{RaceDrag, RotorDrag, Windage};
 use crate::model::rotor::{
     Attachment, Disk, Extrapolation, Interpolation, LinearSupport, Material, Pedestal, PointMass, Rotor, RotorKind,
     ShaftDamping, ShaftElement, ShearCoefficient,
 };
-use crate::model::amb::{AmbModel, AmbParams};
-use crate::model::backup_bearing::BackupBearing;
-use crate::model::drag::{RaceDrag, RotorDrag, Windage};
 use crate::model::{Event, Failure, Model, PlacedAmbModel, Solver, SpinDirection, Station, Unbalance};
 use crate::units::Dim;
 
@@ -760,7 +760,8 @@ impl StationLocator<'_> {
 
 fn read_unbalance(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<Unbalance> {
     let node = locate.read(t, "station");
-    let magnitude = t.require("magnitude", "the unbalance m·e, e.g. \"163 g*mm\"").and_then(|f| f.non_negative(Dim::MASS_LENGTH));
+    let magnitude =
+        t.require("magnitude", "the unbalance m·e, e.g. \"163 g*mm\"").and_then(|f| f.non_negative(Dim::MASS_LENGTH));
     let phase = t.quantity_or("phase", Dim::ANGLE, 0.0);
     Some(Unbalance { node: node?, magnitude: magnitude?, phase: phase? })
 }
@@ -888,7 +889,8 @@ fn read_amb(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<PlacedAmbModel
     };
     let model = match kind? {
         K::Linear => {
-            let k = t.require("stiffness", "the AMB stiffness, e.g. \"4e5 N/m\"").and_then(|f| f.quantity(Dim::STIFFNESS));
+            let k =
+                t.require("stiffness", "the AMB stiffness, e.g. \"4e5 N/m\"").and_then(|f| f.quantity(Dim::STIFFNESS));
             let c = t.quantity_or("damping", Dim::DAMPING, 0.0);
             AmbModel::Linear { stiffness: k?, damping: c? }
         }
@@ -906,8 +908,20 @@ fn read_amb(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<PlacedAmbModel
             ok &= set(t, "derivative_time_constant", Dim::TIME, true, &mut p.derivative_time_constant);
             ok &= set(t, "amplifier_bandwidth", Dim::FREQUENCY, true, &mut p.amplifier_bandwidth);
             ok &= set(t, "current_limit", Dim::CURRENT, true, &mut p.current_limit);
-            ok &= set(t, "coil_inductance", Dim { length: 2, mass: 1, time: -2, current: -2, angular: false }, true, &mut p.coil_inductance);
-            ok &= set(t, "coil_resistance", Dim { length: 2, mass: 1, time: -3, current: -2, angular: false }, true, &mut p.coil_resistance);
+            ok &= set(
+                t,
+                "coil_inductance",
+                Dim { length: 2, mass: 1, time: -2, current: -2, angular: false },
+                true,
+                &mut p.coil_inductance,
+            );
+            ok &= set(
+                t,
+                "coil_resistance",
+                Dim { length: 2, mass: 1, time: -3, current: -2, angular: false },
+                true,
+                &mut p.coil_resistance,
+            );
             ok &= set(t, "sensor_range", Dim::LENGTH, true, &mut p.sensor_range);
             if !ok {
                 return None;

@@ -1,7 +1,7 @@
 //! Backup-bearing parameters: clearance, contact law, friction, race and housing
 //! (thesis 3.1–3.21, Figure 8; DESIGN.md §3).
 //!
-//! Thesis-rig values come from the thesis where it gives them; the rest are marked [assumed].
+//! Thesis-rig values come from the thesis where it gives them; the rest are marked \[assumed\].
 //! The thesis never states the contact stiffness and damping ("could not be measured
 //! accurately", §6.2; the §7.1 sweeps vary them over ranges the text does not give), the race
 //! inertia (varied in §7.4), the journal and race radii, or any Palmgren constant except Z.
@@ -15,11 +15,11 @@ use crate::model::drag::{DragTorque, RaceDrag};
 pub struct Housing {
     /// Housing fixed to ground (no housing DOF); the other fields are then unused. Default true.
     pub rigid: bool,
-    /// Housing mass m_h (moves in x and y), kg. Default 1 kg [assumed].
+    /// Housing mass m_h (moves in x and y), kg. Default 1 kg \[assumed\].
     pub mass: f64,
-    /// Mount stiffness k_h in x and y, N/m. Default 5e7 N/m [assumed].
+    /// Mount stiffness k_h in x and y, N/m. Default 5e7 N/m \[assumed\].
     pub stiffness: [f64; 2],
-    /// Mount damping c_h in x and y, N·s/m. Default 2e3 N·s/m [assumed].
+    /// Mount damping c_h in x and y, N·s/m. Default 2e3 N·s/m \[assumed\].
     pub damping: [f64; 2],
 }
 
@@ -49,9 +49,9 @@ pub struct BackupBearing {
     /// Radial clearance c, m. Default 290 µm (thesis §4.2).
     pub clearance: f64,
     /// Contact stiffness K of bearing and mount at the contact, N/m (N/mⁿ for Hunt–Crossley)
-    /// (3.1). Default 1e7 N/m [assumed].
+    /// (3.1). Default 1e7 N/m \[assumed\].
     pub stiffness: f64,
-    /// Contact damping C, N·s/m (3.1). Default 1e3 N·s/m [assumed]: ζ ≈ 0.08 for the 3.5 kg
+    /// Contact damping C, N·s/m (3.1). Default 1e3 N·s/m \[assumed\]: ζ ≈ 0.08 for the 3.5 kg
     /// share of the 7 kg rotor.
     pub damping: f64,
     /// Normal-force law. Default linear, Fn = K·δ + C·δ̇ (3.1).
@@ -64,20 +64,20 @@ pub struct BackupBearing {
     pub slip_regularisation: f64,
     /// Include the whirl term ė·t in the slip velocity (DESIGN.md §3). Default true.
     pub whirl_slip: bool,
-    /// Rotor journal radius R_rotor, m. Default 12.21 mm [assumed: 25 mm bore minus the
+    /// Rotor journal radius R_rotor, m. Default 12.21 mm \[assumed: 25 mm bore minus the
     /// clearance, as in examples/thesis_rig.toml].
     pub journal_radius: f64,
-    /// Race contact (bore) radius R_race, m. Default 12.5 mm [assumed: 25 mm bore].
+    /// Race contact (bore) radius R_race, m. Default 12.5 mm \[assumed: 25 mm bore].
     pub race_radius: f64,
     /// Polar inertia of inner race and balls J_race, kg·m² (3.16). Default 2e-5 kg·m²
-    /// [assumed: a back-to-back pair of 7205-size angular-contact bearings, inner rings plus
+    /// \[assumed: a back-to-back pair of 7205-size angular-contact bearings, inner rings plus
     /// ball sets at cage speed].
     pub race_inertia: f64,
     /// Race drag model. Default the rig polynomial (4.8) (thesis §4.6).
     pub race_drag: RaceDrag,
     /// Regularisation speed ω_reg of the race drag, rad/s. Default 0.1 rad/s.
     pub race_speed_regularisation: f64,
-    /// Housing. Default rigid [assumed: the thesis' stator model "still needs to be
+    /// Housing. Default rigid \[assumed: the thesis' stator model "still needs to be
     /// implemented", Table 7].
     pub housing: Housing,
 }
@@ -91,7 +91,7 @@ impl Default for BackupBearing {
 impl BackupBearing {
     /// BB1 (left, beside AMB1) of the thesis rig: two back-to-back angular-contact ball
     /// bearings (§4.1), clearance 290 µm (§4.2), μ = 0.204 (§4.3), race drag (4.8) (§4.6);
-    /// the rest [assumed] as documented on the fields. The (4.8) drag was measured for the
+    /// the rest \[assumed\] as documented on the fields. The (4.8) drag was measured for the
     /// rotor in both bearing locations together; it is applied to each bearing as printed.
     pub fn thesis_rig_bb1() -> Self {
         BackupBearing {
@@ -114,7 +114,7 @@ impl BackupBearing {
     }
 
     /// BB2 (right, beside AMB2) of the thesis rig: as BB1 with clearance 268 µm (§4.2) and
-    /// journal radius 12.232 mm [assumed: 25 mm bore minus the clearance].
+    /// journal radius 12.232 mm \[assumed: 25 mm bore minus the clearance].
     pub fn thesis_rig_bb2() -> Self {
         BackupBearing {
             name: "bb2".into(),

@@ -160,7 +160,7 @@ pub enum RaceDrag {
     /// Palmgren load-dependent friction of an angular-contact bearing (3.18):
     /// τ = Z·((Fn + F_preload)/C_static)^(1/3)·(Fn + F_preload)·D_mean.
     Palmgren {
-        /// Bearing constant Z, dimensionless (thesis, after [71]: 0.001).
+        /// Bearing constant Z, dimensionless (thesis, after its ref. 71: 0.001).
         z: f64,
         /// Axial preload F_preload, N.
         preload: f64,

@@ -1,10 +1,10 @@
 //! The machine description: rotor, stations, environment. Later modules attach AMBs, backup
 //! bearings and events to the named stations.
 
-pub mod event;
 pub mod amb;
 pub mod backup_bearing;
 pub mod drag;
+pub mod event;
 pub mod rotor;
 mod station;
 pub mod unbalance;
@@ -88,7 +88,12 @@ impl Model {
                 amb::AmbModel::Linear { stiffness, damping } => (*stiffness, *damping),
                 amb::AmbModel::Controller(p) => (p.effective_stiffness(), p.effective_damping()),
             };
-            r.supports.push(rotor::LinearSupport::constant(a.name.clone(), a.actuator, [k, 0.0, 0.0, k], [c, 0.0, 0.0, c]));
+            r.supports.push(rotor::LinearSupport::constant(
+                a.name.clone(),
+                a.actuator,
+                [k, 0.0, 0.0, k],
+                [c, 0.0, 0.0, c],
+            ));
         }
         r
     }

@@ -80,12 +80,20 @@ impl Simulation {
                 }
             }
         };
-        let bearings: Vec<PlacedBearing> =
-            model.backup_bearings.iter().map(|(node, b)| PlacedBearing::new(b.name.clone(), probe(*node), b.clone())).collect();
+        let bearings: Vec<PlacedBearing> = model
+            .backup_bearings
+            .iter()
+            .map(|(node, b)| PlacedBearing::new(b.name.clone(), probe(*node), b.clone()))
+            .collect();
         let ambs: Vec<PlacedAmb> = model
             .ambs
             .iter()
-            .map(|a| PlacedAmb { name: a.name.clone(), actuator: probe(a.actuator), sensor: probe(a.sensor), model: a.model.clone() })
+            .map(|a| PlacedAmb {
+                name: a.name.clone(),
+                actuator: probe(a.actuator),
+                sensor: probe(a.sensor),
+                model: a.model.clone(),
+            })
             .collect();
         let unbalance: Vec<(usize, Unbalance)> = model.unbalance.iter().map(|u| (probe(u.node), u.clone())).collect();
         if bearings.is_empty() {
@@ -93,10 +101,12 @@ impl Simulation {
         }
         let spin_sign = model.spin_direction.sign();
         let spin0 = spin_sign * model.event.drop_speed;
-        let reduction = ReductionSettings { max_frequency_hz: model.solver.max_mode_frequency, ..ReductionSettings::default() };
+        let reduction =
+            ReductionSettings { max_frequency_hz: model.solver.max_mode_frequency, ..ReductionSettings::default() };
         let rotor = ModalRotor::new(&mats, &probes, &reduction, model.gravity, spin0).map_err(setup)?;
         let n = rotor.n;
-        let system = DropSystem::new(rotor, bearings, ambs, unbalance, model.rotor_drag.clone(), model.rotor.polar_inertia());
+        let system =
+            DropSystem::new(rotor, bearings, ambs, unbalance, model.rotor_drag, model.rotor.polar_inertia());
         let dim = system.dim();
         let mut y0 = vec![0.0; dim];
         if system.ambs.is_empty() {
@@ -145,7 +155,8 @@ impl Simulation {
         let mut c = vec!["t_s".to_string(), "rotor_speed_rpm".to_string()];
         for b in &self.system.bearings {
             let n = &b.name;
-            for s in ["x_m", "y_m", "penetration_m", "normal_force_n", "friction_force_n", "race_speed_rpm", "contact"] {
+            for s in ["x_m", "y_m", "penetration_m", "normal_force_n", "friction_force_n", "race_speed_rpm", "contact"]
+            {
                 c.push(format!("{n}_{s}"));
             }
         }
@@ -193,7 +204,15 @@ impl Simulation {
             let (e, _) = s.bearing_kinematics(b, y);
             let cf = &s.last_contacts[b];
             let race = y[s.bb_offset + BB_STATES * b];
-            let vals = [e[0], e[1], cf.penetration.max(0.0), cf.normal_force, cf.friction_force, sg * race / RPM, f64::from(u8::from(cf.in_contact))];
+            let vals = [
+                e[0],
+                e[1],
+                cf.penetration.max(0.0),
+                cf.normal_force,
+                cf.friction_force,
+                sg * race / RPM,
+                f64::from(u8::from(cf.in_contact)),
+            ];
             out[k..k + 7].copy_from_slice(&vals);
             k += 7;
         }
@@ -215,7 +234,11 @@ impl Simulation {
     /// Runs the event to its end. `sink` receives every sample (one value per channel),
     /// `progress` (t, rotor speed rpm) now and then. On divergence the samples so far have
     /// been delivered and the error names the time and the sub-model.
-    pub fn run(&mut self, mut sink: impl FnMut(&[f64]), mut progress: impl FnMut(f64, f64)) -> Result<RunSummary, SimError> {
+    pub fn run(
+        &mut self,
+        mut sink: impl FnMut(&[f64]),
+        mut progress: impl FnMut(f64, f64),
+    ) -> Result<RunSummary, SimError> {
         let dim = self.system.dim();
         let nb = self.system.bearings.len();
         let settings = Dopri5Settings {
@@ -229,7 +252,9 @@ impl Simulation {
         let fail_at = match self.event.failure {
             Failure::AtTime(t) => Some(t),
             Failure::Never => None,
-            Failure::AtAngle { .. } => return Err(SimError::Setup("failure at a delevitation angle is not available yet".into())),
+            Failure::AtAngle { .. } => {
+                return Err(SimError::Setup("failure at a delevitation angle is not available yet".into()))
+            }
         };
         if self.system.ambs.is_empty() {
             self.system.failed = true; // nothing holds the rotor: the drop starts at once
@@ -271,7 +296,12 @@ impl Simulation {
         let mut last_progress = -1.0;
 
         // emit samples with t_k ≤ t_upto from the current dense output (or the state at t = 0)
-        let mut emit = |sim: &mut Simulation, ig: &Dopri5, upto: f64, next_sample: &mut usize, summary: &mut RunSummary, ybuf: &mut Vec<f64>| {
+        let mut emit = |sim: &mut Simulation,
+                        ig: &Dopri5,
+                        upto: f64,
+                        next_sample: &mut usize,
+                        summary: &mut RunSummary,
+                        ybuf: &mut Vec<f64>| {
             loop {
                 let ts = *next_sample as f64 * dt_sample;
                 if ts > upto + 1e-12 || ts > end + 1e-12 {
@@ -310,7 +340,9 @@ impl Simulation {
             let t0 = ig.t;
             let t1 = match ig.step(&mut self.system, limit) {
                 Ok(t) => t,
-                Err(StepError::NotFinite { t, index }) => return Err(SimError::Diverged { t, submodel: self.submodel(index) }),
+                Err(StepError::NotFinite { t, index }) => {
+                    return Err(SimError::Diverged { t, submodel: self.submodel(index) })
+                }
                 Err(StepError::StepTooSmall { t }) => {
                     let worst = ig.y.iter().position(|v| !v.is_finite()).unwrap_or(0);
                     return Err(SimError::Diverged { t, submodel: self.submodel(worst) });
@@ -318,6 +350,21 @@ impl Simulation {
             };
             // contact onsets: a penetration crossing zero upwards
             self.system.penetrations(&ig.y, &mut g_new);
+            // a rotor driven through its bearing by more than the clearance has left the model's
+            // range (contact far too soft for the loads, or a numerical blow-up)
+            for b in 0..nb {
+                let c = self.system.bearings[b].params.clearance;
+                if g_new[b].is_nan() || g_new[b] > c {
+                    return Err(SimError::Diverged {
+                        t: ig.t,
+                        submodel: format!(
+                            "backup bearing {} (penetration {:.0} µm, more than the clearance: the contact is too soft for the loads)",
+                            self.system.bearings[b].name,
+                            g_new[b] * 1e6
+                        ),
+                    });
+                }
+            }
             let mut first: Option<(f64, usize)> = None;
             for b in 0..nb {
                 if g_old[b] < 0.0 && g_new[b] >= 0.0 {
@@ -375,7 +422,8 @@ impl Simulation {
         summary.final_speed_rpm = self.spin_sign * ig.y[self.system.spin_index()] / RPM;
         for b in 0..nb {
             let s = &mut summary.bearings[b];
-            s.contact_fraction = if post_failure_samples > 0 { contact_samples[b] as f64 / post_failure_samples as f64 } else { 0.0 };
+            s.contact_fraction =
+                if post_failure_samples > 0 { contact_samples[b] as f64 / post_failure_samples as f64 } else { 0.0 };
             s.final_race_speed_rpm = self.spin_sign * ig.y[self.system.bb_offset + BB_STATES * b] / RPM;
         }
         summary.stats = ig.stats;

@@ -1,6 +1,6 @@
 //! The equations of a drop: one flat state vector and its right-hand side, in fixed stages:
-//! 1. read the rotor at the probes, 2. backup-bearing contacts (normal force, friction, race,
-//! housing), 3. AMBs, 4. rotor speed, 5. unbalance, 6. rotor accelerations.
+//! read the rotor at the probes; backup-bearing contacts (normal force, friction, race,
+//! housing); AMBs; rotor speed; unbalance; rotor accelerations.
 //!
 //! State layout: q (n), q̇ (n), Ω, θ, then per backup bearing [ω_race, hx, hy, ḣx, ḣy], then
 //! per controller AMB its `AmbState::N_STATES` states.
@@ -126,11 +126,6 @@ impl DropSystem {
         }
     }
 
-    /// Total mechanical energy of the rotor (kinetic + elastic + gravity potential is not
-    /// included) — used by the tests.
-    pub fn spin_energy(&self, y: &[f64]) -> f64 {
-        0.5 * self.polar_inertia * y[self.spin_index()].powi(2)
-    }
 }
 
 impl OdeSystem for DropSystem {
@@ -149,7 +144,7 @@ impl OdeSystem for DropSystem {
         acc.fill(0.0);
         let mut spin_torque = 0.0;
 
-        // 2. backup bearings
+        // backup bearings
         for b in 0..self.bearings.len() {
             let (e, ev) = self.bearing_kinematics(b, y);
             let o = self.bb_offset + BB_STATES * b;
@@ -178,7 +173,7 @@ impl OdeSystem for DropSystem {
             self.last_contacts[b] = cf;
         }
 
-        // 3. AMBs
+        // AMBs
         let switches = if self.failed { AmbSwitches::ALL_OFF } else { AmbSwitches::ALL_ON };
         for a in 0..self.ambs.len() {
             let amb = &self.ambs[a];
@@ -188,23 +183,34 @@ impl OdeSystem for DropSystem {
             let sensor_v = self.rotor.probe_position(amb.sensor, v);
             let act = self.rotor.probe_position(amb.actuator, q);
             let act_v = self.rotor.probe_position(amb.actuator, v);
-            let f = amb.model.derivatives(&y[o..o + ns], switches, sensor, sensor_v, act, act_v, &mut tail[o - 2 * n..o - 2 * n + ns]);
+            let f = amb.model.derivatives(
+                &y[o..o + ns],
+                switches,
+                sensor,
+                sensor_v,
+                act,
+                act_v,
+                &mut tail[o - 2 * n..o - 2 * n + ns],
+            );
             self.rotor.add_force(amb.actuator, f, acc);
             self.last_amb_forces[a] = f;
         }
 
-        // 4. rotor speed: the motor holds it until the failure
-        let spin_acc =
-            if self.failed { (spin_torque + self.drag.torque(self.polar_inertia, spin).torque) / self.polar_inertia } else { 0.0 };
+        // rotor speed: the motor holds it until the failure
+        let spin_acc = if self.failed {
+            (spin_torque + self.drag.torque(self.polar_inertia, spin).torque) / self.polar_inertia
+        } else {
+            0.0
+        };
         tail[0] = spin_acc;
         tail[1] = spin;
 
-        // 5. unbalance
+        // unbalance
         for (p, u) in &self.unbalance {
             self.rotor.add_force(*p, u.force(angle, spin, spin_acc), acc);
         }
 
-        // 6. rotor
+        // rotor
         self.rotor.accelerations(q, v, spin, acc);
     }
 }

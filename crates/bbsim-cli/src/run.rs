@@ -1,0 +1,192 @@
+//! `bbsim run`: simulate a drop, print a summary, write summary.json, the time series and plots.
+
+use std::io::{BufWriter, Write};
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use bbsim_core::simulation::{RunSummary, Simulation};
+use serde_json::json;
+
+use crate::commands::{load_with, model_label, progress_bar};
+use crate::plot::{write_line_plot, LinePlot, PlotColor, Series};
+
+/// At most this many points per plotted series (the time series on disk is complete).
+const PLOT_POINTS: usize = 20_000;
+
+pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, csv: bool) -> Result<()> {
+    let model = load_with(model_path, set)?;
+    let mut sim = Simulation::new(&model).map_err(|e| anyhow::anyhow!("{}: {e}", model_label(model_path)))?;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let channels = sim.channels();
+    let n_samples = (model.event.end_time * model.solver.sample_rate).ceil() as usize + 1;
+    let stride = n_samples.div_ceil(PLOT_POINTS).max(1);
+
+    let mut writer = if csv {
+        let f = std::fs::File::create(out.join("timeseries.csv")).context("creating timeseries.csv")?;
+        let mut w = BufWriter::new(f);
+        writeln!(w, "{}", channels.join(","))?;
+        Some(w)
+    } else {
+        None
+    };
+    let mut io_error: Option<std::io::Error> = None;
+    let mut kept: Vec<Vec<f64>> = vec![Vec::with_capacity(n_samples / stride + 2); channels.len()];
+    let mut count = 0usize;
+    let bar = progress_bar((model.event.end_time * 1000.0) as u64, "ms simulated");
+    let t0 = Instant::now();
+    let result = sim.run(
+        |s| {
+            if let Some(w) = writer.as_mut() {
+                let mut line = String::with_capacity(16 * s.len());
+                for (i, v) in s.iter().enumerate() {
+                    if i > 0 {
+                        line.push(',');
+                    }
+                    line.push_str(&format!("{v:e}"));
+                }
+                if let Err(e) = writeln!(w, "{line}") {
+                    io_error.get_or_insert(e);
+                }
+            }
+            if count % stride == 0 {
+                for (k, v) in kept.iter_mut().zip(s) {
+                    k.push(*v);
+                }
+            }
+            count += 1;
+        },
+        |t, rpm| {
+            bar.set_position((t * 1000.0) as u64);
+            bar.set_message(format!("{rpm:.0} rpm"));
+        },
+    );
+    bar.finish_and_clear();
+    let wall = t0.elapsed().as_secs_f64();
+    if let Some(mut w) = writer {
+        w.flush()?;
+    }
+    if let Some(e) = io_error {
+        return Err(e).context("writing timeseries.csv");
+    }
+    // plots of what was computed, also after a divergence
+    write_plots(&sim, &channels, &kept, out)?;
+    let summary = match result {
+        Ok(s) => s,
+        Err(e) => anyhow::bail!("{e} (the output up to that time is in {})", out.display()),
+    };
+    let doc = summary_json(&model.name, &summary, wall, &model);
+    std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&doc)?)?;
+    print_summary(&model.name, &summary, wall, out, csv);
+    Ok(())
+}
+
+fn opt(v: Option<f64>) -> serde_json::Value {
+    v.map(|x| json!(x)).unwrap_or(serde_json::Value::Null)
+}
+
+fn summary_json(name: &str, s: &RunSummary, wall: f64, model: &bbsim_core::Model) -> serde_json::Value {
+    json!({
+        "bbsim_version": env!("CARGO_PKG_VERSION"),
+        "model": name,
+        "simulated_s": s.simulated_s,
+        "wall_s": wall,
+        "failure_s": opt(s.failure_s),
+        "spin_direction": if model.spin_direction.sign() > 0.0 { "ccw" } else { "cw" },
+        "rotor": {
+            "initial_speed_rpm": s.initial_speed_rpm,
+            "final_speed_rpm": s.final_speed_rpm,
+        },
+        "bearings": s.bearings.iter().map(|b| json!({
+            "name": b.name,
+            "first_contact_s": opt(b.first_contact_s),
+            "max_penetration_m": b.max_penetration_m,
+            "peak_contact_force_n": b.peak_contact_force_n,
+            "contact_fraction": b.contact_fraction,
+            "final_race_speed_rpm": b.final_race_speed_rpm,
+        })).collect::<Vec<_>>(),
+        "solver": {
+            "rtol": model.solver.rtol,
+            "sample_rate_hz": model.solver.sample_rate,
+            "steps": s.stats.accepted,
+            "rejected_steps": s.stats.rejected,
+            "rhs_evaluations": s.stats.rhs_evaluations,
+            "contact_events": s.stats.events,
+            "samples": s.samples,
+        },
+    })
+}
+
+fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, csv: bool) {
+    println!(
+        "{name}: {:.3} s simulated in {:.2} s ({:.1}× real time), {} steps, {} contact events",
+        s.simulated_s,
+        wall,
+        s.simulated_s / wall.max(1e-9),
+        s.stats.accepted,
+        s.stats.events
+    );
+    if let Some(tf) = s.failure_s {
+        println!("  AMBs off at {tf:.3} s");
+    }
+    println!("  rotor speed {:.0} → {:.0} rpm", s.initial_speed_rpm, s.final_speed_rpm);
+    for b in &s.bearings {
+        let first = b.first_contact_s.map(|t| format!("{t:.4} s")).unwrap_or_else(|| "never".into());
+        println!(
+            "  {:<8} first contact {first}, max penetration {:.1} µm, peak force {:.0} N, in contact {:.0} % of the drop, race {:.0} rpm at the end",
+            b.name,
+            b.max_penetration_m * 1e6,
+            b.peak_contact_force_n,
+            100.0 * b.contact_fraction,
+            b.final_race_speed_rpm
+        );
+    }
+    let mut files = vec!["summary.json"];
+    if csv {
+        files.push("timeseries.csv");
+    }
+    files.extend(["orbit_*.png/svg", "speeds.png/svg", "contact_forces.png/svg"]);
+    println!("wrote {} in {}", files.join(", "), out.display());
+}
+
+fn write_plots(sim: &Simulation, channels: &[String], kept: &[Vec<f64>], out: &Path) -> Result<()> {
+    let col = |name: &str| channels.iter().position(|c| c == name).map(|i| &kept[i]);
+    let Some(t) = col("t_s") else { return Ok(()) };
+    let series = |x: &[f64], y: &[f64], sx: f64, sy: f64| -> Vec<(f64, f64)> {
+        x.iter().zip(y).map(|(a, b)| (a * sx, b * sy)).collect()
+    };
+    for (i, b) in sim.system.bearings.iter().enumerate() {
+        let (Some(x), Some(y)) = (col(&format!("{}_x_m", b.name)), col(&format!("{}_y_m", b.name))) else { continue };
+        let mut p = LinePlot::new(
+            format!("Orbit at {} (rotor centre relative to the bearing centre)", b.name),
+            "x (µm)",
+            "y (µm)",
+        );
+        p.series.push(Series::new("rotor centre", series(x, y, 1e6, 1e6), PlotColor::Palette(i)));
+        p.circles.push(((0.0, 0.0), b.params.clearance * 1e6));
+        p.equal_axes = true;
+        let reach = x.iter().zip(y).map(|(a, b)| a.abs().max(b.abs())).fold(0.0f64, f64::max) * 1e6;
+        let c = (b.params.clearance * 1e6 * 1.15).max(reach * 1.05);
+        p.x_range = Some((-c, c));
+        p.y_range = Some((-c, c));
+        write_line_plot(&p, &out.join(format!("orbit_{}.png", b.name)), &out.join(format!("orbit_{}.svg", b.name)))?;
+    }
+    let mut p = LinePlot::new("Rotor and inner-race speeds", "time (s)", "speed (rpm)");
+    if let Some(w) = col("rotor_speed_rpm") {
+        p.series.push(Series::new("rotor", series(t, w, 1.0, 1.0), PlotColor::Black));
+    }
+    for (i, b) in sim.system.bearings.iter().enumerate() {
+        if let Some(w) = col(&format!("{}_race_speed_rpm", b.name)) {
+            p.series.push(Series::new(format!("{} inner race", b.name), series(t, w, 1.0, 1.0), PlotColor::Palette(i)));
+        }
+    }
+    write_line_plot(&p, &out.join("speeds.png"), &out.join("speeds.svg"))?;
+    let mut p = LinePlot::new("Backup-bearing contact forces", "time (s)", "normal force (N)");
+    for (i, b) in sim.system.bearings.iter().enumerate() {
+        if let Some(f) = col(&format!("{}_normal_force_n", b.name)) {
+            p.series.push(Series::new(b.name.clone(), series(t, f, 1.0, 1.0), PlotColor::Palette(i)));
+        }
+    }
+    write_line_plot(&p, &out.join("contact_forces.png"), &out.join("contact_forces.svg"))?;
+    Ok(())
+}

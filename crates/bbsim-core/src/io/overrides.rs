@@ -1,0 +1,117 @@
+//! `--set KEY=VALUE` overrides of a model file by key path (`backup_bearings[0].stiffness`,
+//! `event.drop_speed`), applied to the TOML text before it is validated, so an override gets
+//! exactly the same checks and messages as the file itself.
+
+use toml_edit::{DocumentMut, Item, TableLike, Value};
+
+/// Why an override cannot be applied.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OverrideError {
+    #[error("--set {0}: expected KEY=VALUE, e.g. event.drop_speed=\"4119 rpm\"")]
+    Syntax(String),
+    #[error("--set {key}: {message}")]
+    Path { key: String, message: String },
+    #[error("the model file is not valid TOML: {0}")]
+    Toml(String),
+}
+
+/// One path segment: a key and an optional array index.
+fn segments(key: &str) -> Option<Vec<(String, Option<usize>)>> {
+    let mut out = Vec::new();
+    for part in key.split('.') {
+        let (name, idx) = match part.find('[') {
+            Some(p) => {
+                let rest = part[p + 1..].strip_suffix(']')?;
+                (&part[..p], Some(rest.trim().parse().ok()?))
+            }
+            None => (part, None),
+        };
+        let name = name.trim();
+        if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+            return None;
+        }
+        out.push((name.to_string(), idx));
+    }
+    Some(out)
+}
+
+/// Parses VALUE as a TOML value; anything that is not one is taken as a string
+/// (`--set event.drop_speed=4119rpm` works without quotes).
+fn parse_value(v: &str) -> Value {
+    v.trim().parse::<Value>().unwrap_or_else(|_| Value::from(v.trim()))
+}
+
+/// Sets `segs` under `t` to `value`.
+fn set_path(t: &mut dyn TableLike, segs: &[(String, Option<usize>)], value: Value) -> Result<(), String> {
+    let (name, idx) = &segs[0];
+    let rest = &segs[1..];
+    if rest.is_empty() && idx.is_none() {
+        t.insert(name, Item::Value(value));
+        return Ok(());
+    }
+    if rest.is_empty() {
+        return Err("a path must end with a key, not an array element".into());
+    }
+    match idx {
+        None => {
+            if t.get(name).is_none() {
+                t.insert(name, Item::Table(toml_edit::Table::new()));
+            }
+            let child = t
+                .get_mut(name)
+                .and_then(|i| i.as_table_like_mut())
+                .ok_or_else(|| format!("`{name}` is a value, not a table"))?;
+            set_path(child, rest, value)
+        }
+        Some(k) => {
+            let item = t.get_mut(name).ok_or_else(|| format!("there is no `{name}` array in the model"))?;
+            let len =
+                item.as_array_of_tables().map(|a| a.len()).or_else(|| item.as_array().map(|a| a.len())).unwrap_or(0);
+            let missing = || format!("`{name}[{k}]` does not exist (the model has {len})");
+            if let Some(a) = item.as_array_of_tables_mut() {
+                let child = a.get_mut(*k).ok_or_else(missing)?;
+                return set_path(child, rest, value);
+            }
+            if let Some(a) = item.as_array_mut() {
+                let child = a.get_mut(*k).and_then(|v| v.as_inline_table_mut()).ok_or_else(missing)?;
+                return set_path(child, rest, value);
+            }
+            Err(format!("`{name}` is not an array of tables"))
+        }
+    }
+}
+
+/// Applies `KEY=VALUE` overrides to model-file text. Intermediate tables are created when
+/// missing (`event.drop_speed` on a file without `[event]`); array elements must exist.
+pub fn apply_overrides(text: &str, overrides: &[String]) -> Result<String, OverrideError> {
+    let mut doc: DocumentMut =
+        text.parse().map_err(|e: toml_edit::TomlError| OverrideError::Toml(e.message().to_string()))?;
+    for o in overrides {
+        let (key, value) = o.split_once('=').ok_or_else(|| OverrideError::Syntax(o.clone()))?;
+        let segs = segments(key.trim()).ok_or_else(|| OverrideError::Syntax(o.clone()))?;
+        set_path(doc.as_table_mut(), &segs, parse_value(value))
+            .map_err(|message| OverrideError::Path { key: key.trim().to_string(), message })?;
+    }
+    Ok(doc.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn overrides_by_path() {
+        let text = "version = 1\n[[backup_bearings]]\nname = \"bb1\"\nstiffness = 1e7\n";
+        let out = apply_overrides(
+            text,
+            &["backup_bearings[0].stiffness=\"5e7 N/m\"".into(), "event.drop_speed=4119rpm".into()],
+        )
+        .unwrap();
+        assert!(out.contains("stiffness = \"5e7 N/m\""), "{out}");
+        assert!(out.contains("[event]") && out.contains("drop_speed = \"4119rpm\""), "{out}");
+        let e = apply_overrides(text, &["backup_bearings[3].stiffness=1".into()]).unwrap_err();
+        assert!(e.to_string().contains("backup_bearings[3]` does not exist"), "{e}");
+        assert!(apply_overrides(text, &["nonsense".into()]).is_err());
+        assert!(apply_overrides(text, &["a..b=1".into()]).is_err());
+    }
+}
