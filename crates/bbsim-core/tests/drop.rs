@@ -89,3 +89,225 @@ end_time = "100 ms"
     assert!(b.final_race_speed_rpm > 0.0 && b.final_race_speed_rpm < s.initial_speed_rpm * 12.21 / 12.5 * 1.01);
     assert_eq!(s.samples, 1001);
 }
+
+fn column(ch: &[String], name: &str) -> usize {
+    ch.iter().position(|c| c == name).unwrap_or_else(|| panic!("no channel {name}"))
+}
+
+/// No damping, no friction, no AMB: the bounces conserve energy, so every apex returns to the
+/// starting height (the centre). Apexes are read from 10 kHz samples: error ≤ g·(Δt/2)²/2 =
+/// 1.2e-8 m; the integration (rtol 1e-10) and the located contact events add far less.
+#[test]
+fn energy_is_conserved_without_damping_or_friction() {
+    let text = point_rotor(
+        r#"[[backup_bearings]]
+name = "bb1"
+clearance = "290 um"
+stiffness = "1e7 N/m"
+damping = 0
+friction = 0
+[drag]
+windage = "none"
+[event]
+drop_speed = 0
+end_time = "80 ms"
+[solver]
+rtol = 1e-10
+"#,
+    );
+    let model = parse_model(&text, "energy").unwrap();
+    let mut sim = Simulation::new(&model).unwrap();
+    let ch = sim.channels();
+    let yc = column(&ch, "bb1_y_m");
+    let mut ys: Vec<f64> = Vec::new();
+    sim.run(|v| ys.push(v[yc]), |_, _| {}).unwrap();
+    let apexes: Vec<f64> =
+        (1..ys.len() - 1).filter(|&i| ys[i] >= ys[i - 1] && ys[i] > ys[i + 1] && i > 100).map(|i| ys[i]).collect();
+    assert!(apexes.len() >= 4, "bounces: {}", apexes.len());
+    for a in &apexes {
+        assert!(a.abs() < 3e-8, "apex at {a} m instead of 0: energy not conserved");
+    }
+}
+
+/// Friction only exchanges angular momentum between rotor and race: with no drag,
+/// J_r·Ω/R_j + J_i·ω/R_i stays constant, and once the slip is gone the speeds are
+/// Ω_f = Ω0·J_r/(J_r + J_i·(R_j/R_i)²) (DESIGN.md §5, independent of μ).
+#[test]
+fn race_spin_up_conserves_the_friction_invariant() {
+    for mu in ["0.1", "0.3"] {
+        let text = point_rotor(&format!(
+            r#"[[backup_bearings]]
+name = "bb1"
+clearance = "290 um"
+stiffness = "1e7 N/m"
+damping = 500
+friction = {mu}
+journal_radius = "12.21 mm"
+race_radius = "12.5 mm"
+race_inertia = "4e-4 kg*m^2"
+race_drag = "none"
+whirl_slip = false
+[drag]
+windage = "none"
+[event]
+drop_speed = "600 rpm"
+end_time = "0.6 s"
+"#
+        ));
+        let model = parse_model(&text, "spinup").unwrap();
+        let jr = model.rotor.polar_inertia();
+        let (ji, rj, ri) = (4e-4, 12.21e-3, 12.5e-3);
+        let mut sim = Simulation::new(&model).unwrap();
+        let ch = sim.channels();
+        let (wc, rc) = (column(&ch, "rotor_speed_rpm"), column(&ch, "bb1_race_speed_rpm"));
+        let mut first: Option<f64> = None;
+        let mut worst: f64 = 0.0;
+        let mut last = (0.0, 0.0);
+        sim.run(
+            |v| {
+                let inv = jr * v[wc] / rj + ji * v[rc] / ri;
+                let f = *first.get_or_insert(inv);
+                worst = worst.max((inv - f).abs() / f.abs());
+                last = (v[wc], v[rc]);
+            },
+            |_, _| {},
+        )
+        .unwrap();
+        // integration error only (rtol 1e-6 on each speed)
+        assert!(worst < 1e-5, "μ = {mu}: invariant drifts by {worst}");
+        let expected = 600.0 * jr / (jr + ji * (rj / ri).powi(2));
+        assert!((last.0 - expected).abs() < 1e-3 * expected, "μ = {mu}: rotor {} rpm, expected {expected}", last.0);
+        assert!((last.1 * ri - last.0 * rj).abs() < 1e-3 * last.0 * rj, "μ = {mu}: no slip at the end");
+    }
+}
+
+/// Coast-down under a constant braking torque τ (3.19): Ω(t) = Ω0 − τ·t/Ip.
+#[test]
+fn coast_down_with_a_braking_torque() {
+    let text = point_rotor(
+        r#"[[backup_bearings]]
+name = "bb1"
+clearance = "290 um"
+stiffness = "1e7 N/m"
+damping = 500
+friction = 0
+[drag]
+windage = "none"
+braking_torque = "0.05 N*m"
+[event]
+drop_speed = "3000 rpm"
+end_time = "1 s"
+"#,
+    );
+    let model = parse_model(&text, "coast").unwrap();
+    let ip = model.rotor.polar_inertia();
+    let mut sim = Simulation::new(&model).unwrap();
+    let s = sim.run(|_| {}, |_, _| {}).unwrap();
+    let w0 = 3000.0 * std::f64::consts::PI / 30.0;
+    let expected = (w0 - 0.05 * 1.0 / ip) * 30.0 / std::f64::consts::PI;
+    assert!((s.final_speed_rpm - expected).abs() < 1e-6 * expected, "{} vs {expected} rpm", s.final_speed_rpm);
+}
+
+/// A levitated rotor on linear AMBs runs at constant speed with an unbalance: the orbit at
+/// steady state equals the linear response X = (K − Ω²M + iΩ(C + ΩG))⁻¹F of the same rotor.
+#[test]
+fn levitated_unbalance_orbit_matches_the_linear_response() {
+    use bbsim_core::model::rotor::RotorMatrices;
+    use faer::Mat;
+    let text = point_rotor(
+        r#"[[stations]]
+name = "amb_left"
+node = 0
+[[stations]]
+name = "amb_right"
+node = 2
+[[ambs]]
+name = "amb1"
+station = "amb_left"
+model = "linear"
+stiffness = "4e5 N/m"
+damping = "300 N*s/m"
+[[ambs]]
+name = "amb2"
+station = "amb_right"
+model = "linear"
+stiffness = "3e5 N/m"
+damping = "200 N*s/m"
+[[backup_bearings]]
+name = "bb_wide"
+station = "amb_left"
+clearance = "10 mm"
+[[unbalance]]
+station = "amb_left"
+magnitude = "200 g*mm"
+phase = "30 deg"
+[environment]
+gravity = [0, 0, 0]
+[event]
+drop_speed = "3000 rpm"
+never_fail = true
+end_time = "1.5 s"
+[solver]
+rtol = 1e-9
+"#,
+    )
+    .replace("name = \"bb1\"\nnode = 1\n", "name = \"bb1\"\nnode = 1\n");
+    let model = parse_model(&text, "orbit").unwrap();
+    let w = 3000.0 * std::f64::consts::PI / 30.0;
+    // linear response at node 0 (rigid rotor, 4 coordinates)
+    let m = RotorMatrices::assemble(&model.levitated_rotor()).unwrap();
+    let n = m.n_dof();
+    let (k, c) = (m.stiffness_at(w), m.damping_at(w));
+    let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| {
+        let (bi, bj) = (i / n, j / n);
+        let (ii, jj) = (i % n, j % n);
+        let kd = k[(ii, jj)] - w * w * m.mass[(ii, jj)];
+        let cd = w * (c[(ii, jj)] + w * m.gyroscopic[(ii, jj)]);
+        match (bi, bj) {
+            (0, 0) | (1, 1) => kd,
+            (0, 1) => -cd,
+            _ => cd,
+        }
+    });
+    // unbalance force at node 0: me·Ω²·(cos(Ωt+φ), sin(Ωt+φ)) = Re(F e^{iΩt})
+    let me = 200e-6 * w * w;
+    let phi = 30f64.to_radians();
+    let (fx, fy) = ((me * phi.cos(), me * phi.sin()), (me * phi.sin(), -me * phi.cos()));
+    let rx = m.basis_row(0);
+    let ry = m.basis_row(1);
+    let mut rhs = Mat::<f64>::zeros(2 * n, 1);
+    for i in 0..n {
+        rhs[(i, 0)] = rx[i] * fx.0 + ry[i] * fy.0;
+        rhs[(n + i, 0)] = rx[i] * fx.1 + ry[i] * fy.1;
+    }
+    {
+        use faer::linalg::solvers::Solve;
+        a.partial_piv_lu().solve_in_place(rhs.as_mut());
+    }
+    let dot = |r: &[f64], off: usize| (0..n).map(|i| r[i] * rhs[(off + i, 0)]).sum::<f64>();
+    let (xr, xi, yr, yi) = (dot(&rx, 0), dot(&rx, n), dot(&ry, 0), dot(&ry, n));
+    let predicted = (0..720)
+        .map(|k| {
+            let t = k as f64 * std::f64::consts::PI / 360.0;
+            ((xr * t.cos() - xi * t.sin()).powi(2) + (yr * t.cos() - yi * t.sin()).powi(2)).sqrt()
+        })
+        .fold(0.0f64, f64::max);
+    // simulated orbit radius at the same node (the bearing sits there) over the last 0.1 s
+    let mut sim = Simulation::new(&model).unwrap();
+    let ch = sim.channels();
+    let (xc, yc, tc) = (column(&ch, "bb_wide_x_m"), column(&ch, "bb_wide_y_m"), column(&ch, "t_s"));
+    let mut r_max: f64 = 0.0;
+    sim.run(
+        |v| {
+            if v[tc] > 1.4 {
+                r_max = r_max.max((v[xc] * v[xc] + v[yc] * v[yc]).sqrt());
+            }
+        },
+        |_, _| {},
+    )
+    .unwrap();
+    // transients decay as exp(−ζωt) with ζω ≳ 20 1/s: gone after 1.4 s; the sampled maximum of
+    // a 50 Hz orbit at 10 kHz is within 1 − cos(π·50/1e4) = 1.2e-4 of the true one
+    assert!(predicted > 1e-6);
+    assert!((r_max - predicted).abs() < 5e-4 * predicted, "orbit radius {r_max} m, linear response {predicted} m");
+}

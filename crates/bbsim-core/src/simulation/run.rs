@@ -105,8 +105,7 @@ impl Simulation {
             ReductionSettings { max_frequency_hz: model.solver.max_mode_frequency, ..ReductionSettings::default() };
         let rotor = ModalRotor::new(&mats, &probes, &reduction, model.gravity, spin0).map_err(setup)?;
         let n = rotor.n;
-        let system =
-            DropSystem::new(rotor, bearings, ambs, unbalance, model.rotor_drag, model.rotor.polar_inertia());
+        let system = DropSystem::new(rotor, bearings, ambs, unbalance, model.rotor_drag, model.rotor.polar_inertia());
         let dim = system.dim();
         let mut y0 = vec![0.0; dim];
         if system.ambs.is_empty() {

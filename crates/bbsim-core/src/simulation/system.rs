@@ -125,7 +125,6 @@ impl DropSystem {
             *o = (e[0] * e[0] + e[1] * e[1]).sqrt() - self.bearings[b].params.clearance;
         }
     }
-
 }
 
 impl OdeSystem for DropSystem {
