@@ -939,6 +939,9 @@ fn read_backup_bearing(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<(us
     let name = t.require("name", "a name such as \"bb1\"").and_then(|f| f.string());
     let node = component_node(t, locate, "station", name);
     let mut b = BackupBearing::thesis_rig_bb1();
+    // 1e-2 m/s: on the thesis rig the summary figures differ by < 0.1 % from 1e-3 m/s at 6.5×
+    // fewer steps (BENCHMARKS.md); the sticking phase of the regularised friction is stiff
+    b.slip_regularisation = 1e-2;
     let mut ok = true;
     ok &= t.require("clearance", "the radial clearance, e.g. \"290 um\"").is_some();
     ok &= set(t, "clearance", Dim::LENGTH, true, &mut b.clearance);
