@@ -3,6 +3,7 @@
 mod commands;
 mod plot;
 mod run;
+mod timeseries;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -29,7 +30,7 @@ enum Command {
         /// Output folder.
         #[arg(long, short = 'o', default_value = "bbsim-out/run")]
         out: PathBuf,
-        /// Also write the time series as CSV (timeseries.csv).
+        /// Also write the time series as CSV (timeseries.csv; timeseries.parquet is always written).
         #[arg(long)]
         csv: bool,
     },

@@ -1,6 +1,5 @@
 //! `bbsim run`: simulate a drop, print a summary, write summary.json, the time series and plots.
 
-use std::io::{BufWriter, Write};
 use std::path::Path;
 use std::time::Instant;
 
@@ -10,6 +9,7 @@ use serde_json::json;
 
 use crate::commands::{load_with, model_label, progress_bar};
 use crate::plot::{write_line_plot, LinePlot, PlotColor, Series};
+use crate::timeseries::TimeSeriesWriter;
 
 /// At most this many points per plotted series (the time series on disk is complete).
 const PLOT_POINTS: usize = 20_000;
@@ -22,31 +22,17 @@ pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, csv: bool) -> 
     let n_samples = (model.event.end_time * model.solver.sample_rate).ceil() as usize + 1;
     let stride = n_samples.div_ceil(PLOT_POINTS).max(1);
 
-    let mut writer = if csv {
-        let f = std::fs::File::create(out.join("timeseries.csv")).context("creating timeseries.csv")?;
-        let mut w = BufWriter::new(f);
-        writeln!(w, "{}", channels.join(","))?;
-        Some(w)
-    } else {
-        None
-    };
-    let mut io_error: Option<std::io::Error> = None;
+    let mut writer = TimeSeriesWriter::create(out, &channels, csv)?;
+    let mut write_error: Option<anyhow::Error> = None;
     let mut kept: Vec<Vec<f64>> = vec![Vec::with_capacity(n_samples / stride + 2); channels.len()];
     let mut count = 0usize;
     let bar = progress_bar((model.event.end_time * 1000.0) as u64, "ms simulated");
     let t0 = Instant::now();
     let result = sim.run(
         |s| {
-            if let Some(w) = writer.as_mut() {
-                let mut line = String::with_capacity(16 * s.len());
-                for (i, v) in s.iter().enumerate() {
-                    if i > 0 {
-                        line.push(',');
-                    }
-                    line.push_str(&format!("{v:e}"));
-                }
-                if let Err(e) = writeln!(w, "{line}") {
-                    io_error.get_or_insert(e);
+            if write_error.is_none() {
+                if let Err(e) = writer.push(s) {
+                    write_error = Some(e);
                 }
             }
             if count % stride == 0 {
@@ -63,12 +49,11 @@ pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, csv: bool) -> 
     );
     bar.finish_and_clear();
     let wall = t0.elapsed().as_secs_f64();
-    if let Some(mut w) = writer {
-        w.flush()?;
+    let finished = writer.finish();
+    if let Some(e) = write_error {
+        return Err(e).context("writing the time series");
     }
-    if let Some(e) = io_error {
-        return Err(e).context("writing timeseries.csv");
-    }
+    finished.context("writing the time series")?;
     // plots of what was computed, also after a divergence
     write_plots(&sim, &channels, &kept, out)?;
     let summary = match result {
@@ -141,7 +126,7 @@ fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, csv: bool) {
             b.final_race_speed_rpm
         );
     }
-    let mut files = vec!["summary.json"];
+    let mut files = vec!["summary.json", "timeseries.parquet"];
     if csv {
         files.push("timeseries.csv");
     }

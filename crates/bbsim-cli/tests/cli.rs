@@ -212,6 +212,8 @@ fn run_writes_summary_timeseries_and_plots() {
     assert!(header.starts_with("t_s,rotor_speed_rpm,bb1_x_m,bb1_y_m,bb1_penetration_m,bb1_normal_force_n"), "{header}");
     assert_eq!(csv.lines().count(), 1 + 601, "10 kHz over 60 ms");
     assert!(!csv.contains("NaN") && !csv.contains("inf"));
+    let pq = std::fs::read(d.join("timeseries.parquet")).unwrap();
+    assert!(pq.len() > 1000 && &pq[..4] == b"PAR1" && &pq[pq.len() - 4..] == b"PAR1", "a Parquet file");
     for f in ["orbit_bb1.png", "orbit_bb2.svg", "speeds.png", "contact_forces.svg"] {
         assert!(d.join(f).exists(), "{f}");
     }
