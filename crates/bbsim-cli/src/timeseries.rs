@@ -258,7 +258,10 @@ mod tests {
     }
 
     fn channels() -> Vec<String> {
-        ["t_s", "rotor_speed_rpm", "bb1_x_m", "bb1_normal_force_n", "bb1_contact"].iter().map(|s| s.to_string()).collect()
+        ["t_s", "rotor_speed_rpm", "bb1_x_m", "bb1_normal_force_n", "bb1_contact"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
     }
 
     /// Sample `i`: values with full mantissas, tiny and huge magnitudes, negatives and 0/1 flags.

@@ -222,3 +222,31 @@ fn run_writes_summary_timeseries_and_plots() {
     assert!(!o.status.success());
     assert!(stderr(&o).contains("backup_bearings[0].stiffness"), "{}", stderr(&o));
 }
+
+#[test]
+fn run_is_deterministic() {
+    let (a, b) = (tmp("det-a"), tmp("det-b"));
+    for d in [&a, &b] {
+        let o = bbsim(&[
+            "run",
+            "--set",
+            "event.end_time=0.05",
+            "--set",
+            "event.failure_time=0.02",
+            "--out",
+            d.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    assert_eq!(
+        std::fs::read(a.join("timeseries.parquet")).unwrap(),
+        std::fs::read(b.join("timeseries.parquet")).unwrap()
+    );
+    let strip = |p: &std::path::Path| {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(p.join("summary.json")).unwrap()).unwrap();
+        v.as_object_mut().unwrap().remove("wall_s");
+        v
+    };
+    assert_eq!(strip(&a), strip(&b));
+}

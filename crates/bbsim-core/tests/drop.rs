@@ -311,3 +311,30 @@ rtol = 1e-9
     assert!(predicted > 1e-6);
     assert!((r_max - predicted).abs() < 5e-4 * predicted, "orbit radius {r_max} m, linear response {predicted} m");
 }
+
+/// Convergence (DESIGN.md §6): the summary figures of the thesis-rig drop (flexible rotor,
+/// 1 s after the failure) change by less than 1 % when the tolerance is made ten times finer.
+/// (Over the first 0.3 s the peak force is not a robust figure: the first impacts depend
+/// sensitively on the state at the failure, 1281 N vs 1702 N were seen; once the rotor rolls
+/// in the clearance the figures settle.)
+#[test]
+fn thesis_drop_figures_converge_with_the_tolerance() {
+    use bbsim_core::io::overrides::apply_overrides;
+    let run = |rtol: &str| {
+        let text =
+            apply_overrides(bbsim_core::THESIS_RIG_TOML, &["event.end_time=2".into(), format!("solver.rtol={rtol}")])
+                .unwrap();
+        let model = parse_model(&text, "thesis_rig").unwrap();
+        Simulation::new(&model).unwrap().run(|_| {}, |_, _| {}).unwrap()
+    };
+    let (a, b) = (run("1e-6"), run("1e-7"));
+    let close = |x: f64, y: f64, what: &str| assert!((x - y).abs() <= 0.01 * y.abs().max(1e-12), "{what}: {x} vs {y}");
+    close(a.final_speed_rpm, b.final_speed_rpm, "final rotor speed");
+    for (p, q) in a.bearings.iter().zip(&b.bearings) {
+        close(p.first_contact_s.unwrap(), q.first_contact_s.unwrap(), "first contact");
+        close(p.peak_contact_force_n, q.peak_contact_force_n, "peak force");
+        close(p.max_penetration_m, q.max_penetration_m, "max penetration");
+        close(p.contact_fraction, q.contact_fraction, "contact fraction");
+        close(p.final_race_speed_rpm, q.final_race_speed_rpm, "race speed");
+    }
+}

@@ -27,9 +27,9 @@ pub struct BearingSummary {
     pub name: String,
     /// Time of the first contact, s (located as an event), if any.
     pub first_contact_s: Option<f64>,
-    /// Largest penetration, m.
+    /// Largest penetration, m (over every integration step, not only the samples).
     pub max_penetration_m: f64,
-    /// Largest normal contact force, N.
+    /// Largest normal contact force, N (over every integration step).
     pub peak_contact_force_n: f64,
     /// Fraction of the samples after the failure with the rotor in contact.
     pub contact_fraction: f64,
@@ -347,6 +347,14 @@ impl Simulation {
                     return Err(SimError::Diverged { t, submodel: self.submodel(worst) });
                 }
             };
+            // peaks between samples: the last stage of an accepted DOPRI5 step evaluates the new
+            // state (FSAL), so the system's contact results are those of the step end
+            for b in 0..nb {
+                let cf = &self.system.last_contacts[b];
+                let s = &mut summary.bearings[b];
+                s.max_penetration_m = s.max_penetration_m.max(cf.penetration);
+                s.peak_contact_force_n = s.peak_contact_force_n.max(cf.normal_force);
+            }
             // contact onsets: a penetration crossing zero upwards
             self.system.penetrations(&ig.y, &mut g_new);
             // a rotor driven through its bearing by more than the clearance has left the model's
