@@ -338,3 +338,63 @@ fn thesis_drop_figures_converge_with_the_tolerance() {
         close(p.final_race_speed_rpm, q.final_race_speed_rpm, "race speed");
     }
 }
+
+/// Failure at a delevitation angle (section 7.2): the AMBs switch off when the rotor centre at
+/// the named bearing passes the angle, located as an event on the dense output.
+#[test]
+fn failure_at_a_delevitation_angle() {
+    use bbsim_core::io::overrides::apply_overrides;
+    let text = apply_overrides(
+        bbsim_core::THESIS_RIG_TOML,
+        &[
+            "event.end_time=0.6".into(),
+            "event.failure_time=0.5".into(), // replaced below
+        ],
+    )
+    .unwrap()
+    .replace(
+        "failure_time = 0.5",
+        "failure_angle = \"45 deg\"\nfailure_bearing = \"bb2\"\nfailure_not_before = \"0.5 s\"",
+    );
+    let model = parse_model(&text, "angle").unwrap();
+    let mut sim = Simulation::new(&model).unwrap();
+    let ch = sim.channels();
+    let (tc, xc, yc) = (column(&ch, "t_s"), column(&ch, "bb2_x_m"), column(&ch, "bb2_y_m"));
+    let mut samples: Vec<(f64, f64, f64)> = Vec::new();
+    let s = sim.run(|v| samples.push((v[tc], v[xc], v[yc])), |_, _| {}).unwrap();
+    let tf = s.failure_s.expect("the AMBs failed");
+    // the levitated orbit (~68.6 Hz, the unbalance) passes 45° once per revolution
+    assert!((0.5..0.5 + 1.0 / 60.0).contains(&tf), "failure at {tf} s");
+    let (_, x, y) = samples.iter().copied().find(|(t, _, _)| *t >= tf).unwrap();
+    let phi = y.atan2(x).to_degrees();
+    // one 10 kHz sample later the orbit has turned by at most 360°·68.6/1e4 = 2.5°
+    assert!((phi - 45.0).abs() < 3.0, "angle at the failure {phi}°");
+}
+
+/// The Hertzian (Hunt–Crossley) contact option: a rotor resting on the bearing settles at the
+/// static penetration δ = (m·g/K)^(1/n).
+#[test]
+fn hertzian_contact_rests_at_the_static_penetration() {
+    let text = point_rotor(
+        r#"[[backup_bearings]]
+name = "bb1"
+clearance = "290 um"
+stiffness = 2e10
+exponent = 1.5
+hunt_crossley = 1e13
+friction = 0
+[event]
+drop_speed = 0
+end_time = "0.3 s"
+"#,
+    );
+    let model = parse_model(&text, "hertz").unwrap();
+    let m = model.rotor.total_mass();
+    let mut sim = Simulation::new(&model).unwrap();
+    let ch = sim.channels();
+    let pc = column(&ch, "bb1_penetration_m");
+    let mut last = 0.0;
+    sim.run(|v| last = v[pc], |_, _| {}).unwrap();
+    let expected = (m * 9.81 / 2e10f64).powf(1.0 / 1.5);
+    assert!((last - expected).abs() < 1e-3 * expected, "penetration {last} m, expected {expected} m");
+}

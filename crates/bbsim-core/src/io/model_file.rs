@@ -6,6 +6,7 @@ use std::path::Path;
 use toml_edit::Document;
 
 use super::toml_reader::{Ctx, Field, Table};
+use crate::contact::NormalLaw;
 use crate::error::{ModelError, ModelErrors};
 use crate::model::amb::{AmbModel, AmbParams};
 use crate::model::backup_bearing::BackupBearing;
@@ -155,9 +156,10 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
         }
         None => RotorDrag::default(),
     };
+    let bearing_names: Vec<String> = backup_bearings.iter().map(|(_, b)| b.name.clone()).collect();
     let event = match root.get("event").and_then(|f| f.table()) {
         Some(t) => {
-            let e = read_event(&t);
+            let e = read_event(&t, &bearing_names);
             t.finish();
             e.unwrap_or_default()
         }
@@ -766,7 +768,7 @@ fn read_unbalance(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<Unbalanc
     Some(Unbalance { node: node?, magnitude: magnitude?, phase: phase? })
 }
 
-fn read_event(t: &Table<'_>) -> Option<Event> {
+fn read_event(t: &Table<'_>, bearings: &[String]) -> Option<Event> {
     let d = Event::default();
     let drop_speed = match t.get("drop_speed") {
         Some(f) => f.non_negative(Dim::ANGULAR_SPEED),
@@ -776,14 +778,38 @@ fn read_event(t: &Table<'_>) -> Option<Event> {
         Some(f) => f.positive(Dim::TIME),
         None => Some(d.end_time),
     };
-    let failure = match (t.get("failure_time"), t.get("never_fail")) {
-        (Some(_), Some(_)) => {
+    let failure = match (t.get("failure_time"), t.get("never_fail"), t.get("failure_angle")) {
+        (None, None, Some(f)) => {
+            // section 7.2: fail when the rotor centre at a bearing reaches this angle
+            let angle = f.quantity(Dim::ANGLE);
+            let bearing = match t.get("failure_bearing") {
+                Some(bf) => bf.string().and_then(|n| {
+                    let i = bearings.iter().position(|b| b == n);
+                    if i.is_none() {
+                        bf.error(format!("unknown backup bearing; defined: {}", bearings.join(", ")));
+                    }
+                    i
+                }),
+                None if bearings.is_empty() => {
+                    f.error("a failure angle needs a [[backup_bearings]] entry to measure it at");
+                    None
+                }
+                None => Some(0),
+            };
+            let not_before = t.quantity_or("failure_not_before", Dim::TIME, 0.5);
+            Some(Failure::AtAngle { bearing: bearing?, angle: angle?, not_before: not_before? })
+        }
+        (_, _, Some(_)) => {
+            t.key_error("failure_angle", "give one of `failure_time`, `failure_angle` or `never_fail = true`");
+            None
+        }
+        (Some(_), Some(_), None) => {
             t.key_error("never_fail", "give either `failure_time` or `never_fail = true`");
             None
         }
-        (Some(f), None) => f.non_negative(Dim::TIME).map(Failure::AtTime),
-        (None, Some(f)) => f.bool().map(|never| if never { Failure::Never } else { d.failure.clone() }),
-        (None, None) => Some(d.failure.clone()),
+        (Some(f), None, None) => f.non_negative(Dim::TIME).map(Failure::AtTime),
+        (None, Some(f), None) => f.bool().map(|never| if never { Failure::Never } else { d.failure.clone() }),
+        (None, None, None) => Some(d.failure.clone()),
     };
     let initial = match t.get("initial_position") {
         Some(f) => match f.quantities(Dim::LENGTH) {
@@ -953,6 +979,23 @@ fn read_backup_bearing(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<(us
     ok &= set(t, "race_radius", Dim::LENGTH, true, &mut b.race_radius);
     ok &= set(t, "race_inertia", Dim::INERTIA, true, &mut b.race_inertia);
     b.whirl_slip = t.bool_or("whirl_slip", true).unwrap_or(true);
+    if let Some(f) = t.get("exponent") {
+        let n = f.positive(Dim::NONE);
+        let lambda = t.quantity_or("hunt_crossley", Dim::NONE, 0.0);
+        match (n, lambda) {
+            (Some(exponent), Some(lambda)) if lambda >= 0.0 => {
+                b.normal_law = NormalLaw::HuntCrossley { exponent, lambda }
+            }
+            (Some(_), Some(_)) => {
+                t.key_error("hunt_crossley", "expected a damping factor that is not negative");
+                ok = false;
+            }
+            _ => ok = false,
+        }
+    } else if t.has("hunt_crossley") {
+        t.key_error("hunt_crossley", "`hunt_crossley` needs the Hertzian `exponent`");
+        ok = false;
+    }
     if let Some(f) = t.get("offset") {
         match f.quantities(Dim::LENGTH) {
             Some(v) if v.len() == 2 => b.offset = [v[0], v[1]],

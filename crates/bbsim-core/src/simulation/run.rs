@@ -250,11 +250,19 @@ impl Simulation {
         let end = self.event.end_time;
         let fail_at = match self.event.failure {
             Failure::AtTime(t) => Some(t),
-            Failure::Never => None,
-            Failure::AtAngle { .. } => {
-                return Err(SimError::Setup("failure at a delevitation angle is not available yet".into()))
-            }
+            Failure::Never | Failure::AtAngle { .. } => None,
         };
+        // delevitation angle (section 7.2): g = sin(φ − φ_target), crossing zero with cos > 0
+        let angle_event = match self.event.failure {
+            Failure::AtAngle { bearing, angle, not_before } if bearing < nb => Some((bearing, angle, not_before)),
+            _ => None,
+        };
+        let angle_g = |sys: &DropSystem, y: &[f64], b: usize, target: f64| -> (f64, f64) {
+            let (e, _) = sys.bearing_kinematics(b, y);
+            let phi = e[1].atan2(e[0]) - target;
+            (phi.sin(), phi.cos())
+        };
+        let mut g_angle_old = angle_event.map(|(b, a, _)| angle_g(&self.system, &self.y0, b, a).0).unwrap_or(0.0);
         if self.system.ambs.is_empty() {
             self.system.failed = true; // nothing holds the rotor: the drop starts at once
         }
@@ -411,6 +419,31 @@ impl Simulation {
             } else {
                 emit(self, &ig, t1, &mut next_sample, &mut summary, &mut ybuf);
                 g_old.copy_from_slice(&g_new);
+            }
+            if let (Some((b, target, not_before)), false) = (angle_event, self.system.failed) {
+                let (g_new_a, c_new) = angle_g(&self.system, &ig.y, b, target);
+                let t_prev = ig.last_step_start();
+                if ig.t >= not_before && g_angle_old * g_new_a < 0.0 && c_new > 0.0 {
+                    let sys = &self.system;
+                    let mut yb = vec![0.0; dim];
+                    let tc = locate_root(
+                        |t| {
+                            ig.dense(t, &mut yb);
+                            angle_g(sys, &yb, b, target).0
+                        },
+                        t_prev.max(not_before),
+                        ig.t,
+                        g_angle_old,
+                        g_new_a,
+                        1e-12,
+                    );
+                    let mut yc = vec![0.0; dim];
+                    ig.dense(tc, &mut yc);
+                    ig.reset(tc, &yc);
+                    self.system.failed = true;
+                    summary.failure_s = Some(tc);
+                }
+                g_angle_old = g_new_a;
             }
             if let Some(tf) = fail_at {
                 if !self.system.failed && ig.t >= tf {
