@@ -122,6 +122,7 @@ impl TimeSeriesWriter {
     }
 
     /// Rows pushed so far.
+    #[cfg(test)]
     pub fn rows(&self) -> u64 {
         self.inner.as_ref().map_or(0, |i| i.rows)
     }
