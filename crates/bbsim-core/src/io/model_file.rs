@@ -148,31 +148,10 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
         "backup_bearings",
         unique_names(|b: &(usize, BackupBearing)| b.1.name.clone(), |t| read_backup_bearing(t, &locate)),
     );
-    let rotor_drag = match root.get("drag").and_then(|f| f.table()) {
-        Some(t) => {
-            let d = read_drag(&t);
-            t.finish();
-            d.unwrap_or_default()
-        }
-        None => RotorDrag::default(),
-    };
+    let rotor_drag = read_table(&root, "drag", read_drag);
     let bearing_names: Vec<String> = backup_bearings.iter().map(|(_, b)| b.name.clone()).collect();
-    let event = match root.get("event").and_then(|f| f.table()) {
-        Some(t) => {
-            let e = read_event(&t, &bearing_names);
-            t.finish();
-            e.unwrap_or_default()
-        }
-        None => Event::default(),
-    };
-    let solver = match root.get("solver").and_then(|f| f.table()) {
-        Some(t) => {
-            let s = read_solver(&t);
-            t.finish();
-            s.unwrap_or_default()
-        }
-        None => Solver::default(),
-    };
+    let event = read_table(&root, "event", |t| read_event(t, &bearing_names));
+    let solver = read_table(&root, "solver", read_solver);
 
     if rotor.elements.is_empty() && rotor.disks.is_empty() && !ctx.has_errors() {
         root.missing("shaft", "at least one [[shaft]] element (or a disk, for a rigid rotor)");
@@ -207,6 +186,18 @@ fn read_shear_coefficient(f: &Field<'_>) -> Option<ShearCoefficient> {
     } else {
         let k = f.positive(Dim::NONE)?;
         Some(ShearCoefficient::Fixed(k))
+    }
+}
+
+/// Reads the optional table `key` with `read` (defaults when absent or wrong; errors recorded).
+fn read_table<'a, T: Default>(root: &Table<'a>, key: &'static str, read: impl FnOnce(&Table<'a>) -> Option<T>) -> T {
+    match root.get(key).and_then(|f| f.table()) {
+        Some(t) => {
+            let v = read(&t);
+            t.finish();
+            v.unwrap_or_default()
+        }
+        None => T::default(),
     }
 }
 
