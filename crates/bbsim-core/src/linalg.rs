@@ -1,8 +1,17 @@
 //! Dense linear-algebra helpers on faer matrices.
 
+use faer::linalg::solvers::Llt;
 use faer::{Mat, MatRef, Side};
 
 use crate::error::AnalysisError;
+
+/// Cholesky factor of a mass matrix; a failure names the first DOF without positive mass.
+pub fn mass_cholesky(m: MatRef<'_, f64>) -> Result<Llt<f64>, AnalysisError> {
+    m.llt(Side::Lower).map_err(|_| {
+        let dof = (0..m.nrows()).find(|&i| m[(i, i)] <= 0.0).unwrap_or(0);
+        AnalysisError::SingularMass { dof, node: dof / 4 }
+    })
+}
 
 /// Mass-normalised solution of the symmetric generalised eigenproblem K φ = ω² M φ
 /// (M symmetric positive definite): eigenvalues ω² ascending and Φ with Φᵀ M Φ = I.
@@ -16,10 +25,7 @@ pub fn symmetric_generalized_eigen(
     m: MatRef<'_, f64>,
 ) -> Result<(Vec<f64>, Mat<f64>), AnalysisError> {
     let n = m.nrows();
-    let mass_llt = m.llt(Side::Lower).map_err(|_| {
-        let dof = (0..n).find(|&i| m[(i, i)] <= 0.0).unwrap_or(0);
-        AnalysisError::SingularMass { dof, node: dof / 4 }
-    })?;
+    let mass_llt = mass_cholesky(m)?;
     let ratio = (0..n).map(|i| k[(i, i)].abs() / m[(i, i)]).fold(0.0f64, f64::max);
     let sigma = 1e-8 * ratio.max(1e-300);
     let b = Mat::from_fn(n, n, |i, j| k[(i, j)] + sigma * m[(i, j)]);

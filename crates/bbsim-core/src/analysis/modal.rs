@@ -160,10 +160,7 @@ impl ModalAnalysis {
                 c[(i, j)] += speed * sys.gyroscopic[(i, j)];
             }
         }
-        let llt = sys.mass.llt(faer::Side::Lower).map_err(|_| {
-            let dof = (0..n).find(|&i| sys.mass[(i, i)] <= 0.0).unwrap_or(0);
-            AnalysisError::SingularMass { dof, node: dof / 4 }
-        })?;
+        let llt = crate::linalg::mass_cholesky(sys.mass.as_ref())?;
         let mut mk = k;
         let mut mc = c;
         llt.solve_in_place(mk.as_mut());

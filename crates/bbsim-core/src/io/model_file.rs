@@ -686,14 +686,8 @@ fn read_damping(t: &Table<'_>) -> Option<ShaftDamping> {
         }
         K::Rayleigh => {
             not_here("zeta", "rayleigh");
-            let alpha = match t.get("alpha") {
-                Some(f) => f.non_negative(Dim::FREQUENCY),
-                None => Some(0.0),
-            };
-            let beta = match t.get("beta") {
-                Some(f) => f.non_negative(Dim::TIME),
-                None => Some(0.0),
-            };
+            let alpha = t.non_negative_or("alpha", Dim::FREQUENCY, 0.0);
+            let beta = t.non_negative_or("beta", Dim::TIME, 0.0);
             Some(ShaftDamping::Rayleigh { alpha: alpha?, beta: beta? })
         }
         K::Modal => {
@@ -761,14 +755,8 @@ fn read_unbalance(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<Unbalanc
 
 fn read_event(t: &Table<'_>, bearings: &[String]) -> Option<Event> {
     let d = Event::default();
-    let drop_speed = match t.get("drop_speed") {
-        Some(f) => f.non_negative(Dim::ANGULAR_SPEED),
-        None => Some(d.drop_speed),
-    };
-    let end_time = match t.get("end_time") {
-        Some(f) => f.positive(Dim::TIME),
-        None => Some(d.end_time),
-    };
+    let drop_speed = t.non_negative_or("drop_speed", Dim::ANGULAR_SPEED, d.drop_speed);
+    let end_time = t.positive_or("end_time", Dim::TIME, d.end_time);
     let failure = match (t.get("failure_time"), t.get("never_fail"), t.get("failure_angle")) {
         (None, None, Some(f)) => {
             // section 7.2: fail when the rotor centre at a bearing reaches this angle
@@ -835,18 +823,9 @@ fn read_solver(t: &Table<'_>) -> Option<Solver> {
         }),
         None => Some(d.rtol),
     };
-    let fs = match t.get("sample_rate") {
-        Some(f) => f.positive(Dim::FREQUENCY),
-        None => Some(d.sample_rate),
-    };
-    let fmax = match t.get("max_mode_frequency") {
-        Some(f) => f.positive(Dim::FREQUENCY),
-        None => Some(d.max_mode_frequency),
-    };
-    let hmax = match t.get("max_step") {
-        Some(f) => f.positive(Dim::TIME),
-        None => Some(d.max_step),
-    };
+    let fs = t.positive_or("sample_rate", Dim::FREQUENCY, d.sample_rate);
+    let fmax = t.positive_or("max_mode_frequency", Dim::FREQUENCY, d.max_mode_frequency);
+    let hmax = t.positive_or("max_step", Dim::TIME, d.max_step);
     Some(Solver { rtol: rtol?, sample_rate: fs?, max_mode_frequency: fmax?, max_step: hmax? })
 }
 

@@ -367,6 +367,22 @@ impl<'a> Table<'a> {
         }
     }
 
+    /// A strictly positive quantity at `key`, or `default` when absent.
+    pub fn positive_or(&self, key: &'static str, dim: Dim, default: f64) -> Option<f64> {
+        match self.get(key) {
+            Some(f) => f.positive(dim),
+            None => Some(default),
+        }
+    }
+
+    /// A quantity at `key` that must not be negative, or `default` when absent.
+    pub fn non_negative_or(&self, key: &'static str, dim: Dim, default: f64) -> Option<f64> {
+        match self.get(key) {
+            Some(f) => f.non_negative(dim),
+            None => Some(default),
+        }
+    }
+
     pub fn bool_or(&self, key: &'static str, default: bool) -> Option<bool> {
         match self.get(key) {
             Some(f) => f.bool(),

@@ -87,7 +87,7 @@ impl ModalRotor {
             (matrices.reduce(phi.subcols(0, keep).to_owned()), freqs)
         };
         let n = reduced.n_dof();
-        let llt = reduced.mass.llt(faer::Side::Lower).map_err(|_| AnalysisError::SingularMass { dof: 0, node: 0 })?;
+        let llt = crate::linalg::mass_cholesky(reduced.mass.as_ref())?;
         use faer::linalg::solvers::Solve;
         let solve = |m: Mat<f64>| -> Mat<f64> {
             let mut x = m;
