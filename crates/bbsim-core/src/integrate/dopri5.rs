@@ -3,51 +3,12 @@
 //!
 //! Works in place on buffers it owns; the system writes its derivative into a slice.
 
-/// A first-order system ẏ = f(t, y).
-pub trait OdeSystem {
-    /// Number of states.
-    fn dim(&self) -> usize;
-    /// Writes f(t, y) into `dy`.
-    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]);
-}
-
-/// Settings of the integrator.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Dopri5Settings {
-    /// Relative tolerance. Default 1e-6.
-    pub rtol: f64,
-    /// Absolute tolerance per state (same length as the state). Default: filled by the caller.
-    pub atol: Vec<f64>,
-    /// Largest step, s. Default 1e-3.
-    pub h_max: f64,
-    /// Smallest step before the integration is declared stuck, s. Default 1e-14.
-    pub h_min: f64,
-    /// First trial step, s. Default 1e-6.
-    pub h_initial: f64,
-}
-
-/// Counters.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct Dopri5Stats {
-    pub accepted: u64,
-    pub rejected: u64,
-    pub rhs_evaluations: u64,
-    pub events: u64,
-}
-
-/// Why a step failed.
-#[derive(Debug, Clone, PartialEq)]
-pub enum StepError {
-    /// The step size fell below `h_min` at time t.
-    StepTooSmall { t: f64 },
-    /// A state or derivative became NaN or infinite at time t (index of the first one).
-    NotFinite { t: f64, index: usize },
-}
+use super::{OdeSystem, StepError, StepSettings, StepStats, Stepper};
 
 /// The integrator state: the current point, the last step for dense output, the stage buffers.
 pub struct Dopri5 {
-    pub settings: Dopri5Settings,
-    pub stats: Dopri5Stats,
+    pub settings: StepSettings,
+    pub stats: StepStats,
     /// Current time and state.
     pub t: f64,
     pub y: Vec<f64>,
@@ -101,14 +62,14 @@ const D7: f64 = 69997945.0 / 29380423.0;
 
 impl Dopri5 {
     /// An integrator at (t0, y0).
-    pub fn new(settings: Dopri5Settings, t0: f64, y0: &[f64]) -> Self {
+    pub fn new(settings: StepSettings, t0: f64, y0: &[f64]) -> Self {
         let n = y0.len();
         assert_eq!(settings.atol.len(), n, "one absolute tolerance per state");
         let z = || vec![0.0; n];
         Dopri5 {
             h: settings.h_initial,
             settings,
-            stats: Dopri5Stats::default(),
+            stats: StepStats::default(),
             t: t0,
             y: y0.to_vec(),
             k: [z(), z(), z(), z(), z(), z(), z()],
@@ -249,42 +210,37 @@ impl Dopri5 {
     }
 }
 
-/// Finds t in [t0, t1] where `g` changes sign (g(t0)·g(t1) < 0), by the Illinois variant of
-/// regula falsi, to |Δt| ≤ `tol`. `g` is evaluated on the dense output.
-pub fn locate_root(mut g: impl FnMut(f64) -> f64, t0: f64, t1: f64, g0: f64, g1: f64, tol: f64) -> f64 {
-    let (mut a, mut fa, mut b, mut fb) = (t0, g0, t1, g1);
-    for _ in 0..200 {
-        if (b - a).abs() <= tol {
-            break;
-        }
-        let mut c = b - fb * (b - a) / (fb - fa);
-        if !(c.is_finite() && c > a.min(b) && c < a.max(b)) {
-            c = 0.5 * (a + b);
-        }
-        let fc = g(c);
-        if fc == 0.0 {
-            return c;
-        }
-        if fc * fb < 0.0 {
-            a = b;
-            fa = fb;
-        } else {
-            fa *= 0.5; // Illinois: halve the retained end
-        }
-        b = c;
-        fb = fc;
+impl<S: OdeSystem> Stepper<S> for Dopri5 {
+    fn t(&self) -> f64 {
+        self.t
     }
-    // the end on the positive side of the crossing (the event has happened there)
-    if fb >= 0.0 {
-        b
-    } else {
-        a
+    fn y(&self) -> &[f64] {
+        &self.y
+    }
+    fn stats(&self) -> StepStats {
+        self.stats
+    }
+    fn count_event(&mut self) {
+        self.stats.events += 1;
+    }
+    fn step(&mut self, sys: &mut S, t_limit: f64) -> Result<f64, StepError> {
+        Dopri5::step(self, sys, t_limit)
+    }
+    fn dense(&self, t: f64, out: &mut [f64]) {
+        Dopri5::dense(self, t, out)
+    }
+    fn reset(&mut self, t: f64, y: &[f64]) {
+        Dopri5::reset(self, t, y)
+    }
+    fn last_step_start(&self) -> f64 {
+        Dopri5::last_step_start(self)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::integrate::locate_root;
 
     struct Oscillator {
         w: f64,
@@ -299,8 +255,8 @@ mod tests {
         }
     }
 
-    fn run(rtol: f64) -> (f64, Dopri5Stats) {
-        let settings = Dopri5Settings { rtol, atol: vec![rtol * 1e-3; 2], h_max: 1.0, h_min: 1e-14, h_initial: 1e-4 };
+    fn run(rtol: f64) -> (f64, StepStats) {
+        let settings = StepSettings { rtol, atol: vec![rtol * 1e-3; 2], h_max: 1.0, h_min: 1e-14, h_initial: 1e-4 };
         let mut sys = Oscillator { w: 10.0 };
         let mut ig = Dopri5::new(settings, 0.0, &[1.0, 0.0]);
         while ig.t < 3.0 {
@@ -321,7 +277,7 @@ mod tests {
 
     #[test]
     fn dense_output_is_accurate_inside_steps() {
-        let settings = Dopri5Settings { rtol: 1e-8, atol: vec![1e-11; 2], h_max: 1.0, h_min: 1e-14, h_initial: 1e-3 };
+        let settings = StepSettings { rtol: 1e-8, atol: vec![1e-11; 2], h_max: 1.0, h_min: 1e-14, h_initial: 1e-3 };
         let mut sys = Oscillator { w: 3.0 };
         let mut ig = Dopri5::new(settings, 0.0, &[1.0, 0.0]);
         let mut out = [0.0; 2];

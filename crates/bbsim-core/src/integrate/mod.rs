@@ -1,6 +1,128 @@
-//! Time integration: the explicit adaptive Dormand–Prince 5(4) method with dense output and
-//! event location.
+//! Time integration: the explicit adaptive Dormand–Prince 5(4) method and the linearly
+//! implicit Rosenbrock-W method ROS34PW2, both with dense output, behind one [`Stepper`]
+//! interface; event location on the dense output.
 
 mod dopri5;
+mod rosw;
+mod small_lu;
 
-pub use dopri5::{locate_root, Dopri5, Dopri5Settings, Dopri5Stats, OdeSystem, StepError};
+pub use dopri5::Dopri5;
+pub use rosw::RosW;
+pub use small_lu::{SingularPivot, SmallLu};
+
+/// A first-order system ẏ = f(t, y).
+pub trait OdeSystem {
+    /// Number of states.
+    fn dim(&self) -> usize;
+    /// Writes f(t, y) into `dy`.
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]);
+}
+
+/// Settings of the integrator.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepSettings {
+    /// Relative tolerance. Default 1e-6.
+    pub rtol: f64,
+    /// Absolute tolerance per state (same length as the state). Default: filled by the caller.
+    pub atol: Vec<f64>,
+    /// Largest step, s. Default 1e-3.
+    pub h_max: f64,
+    /// Smallest step before the integration is declared stuck, s. Default 1e-14.
+    pub h_min: f64,
+    /// First trial step, s. Default 1e-6.
+    pub h_initial: f64,
+}
+
+/// Counters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct StepStats {
+    pub accepted: u64,
+    pub rejected: u64,
+    pub rhs_evaluations: u64,
+    pub events: u64,
+    /// Approximate Jacobians formed (linearly implicit methods only).
+    pub jacobians: u64,
+    /// LU factorisations of the iteration matrix (linearly implicit methods only).
+    pub factorisations: u64,
+}
+
+/// Why a step failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepError {
+    /// The step size fell below `h_min` at time t.
+    StepTooSmall { t: f64 },
+    /// A state or derivative became NaN or infinite at time t (index of the first one).
+    NotFinite { t: f64, index: usize },
+}
+
+/// The part of a system's Jacobian that a linearly implicit method treats implicitly: the
+/// states listed by [`implicit_states`](LinearlyImplicit::implicit_states) (rows and columns);
+/// every other entry of the approximate Jacobian is taken as zero. Any approximation keeps a
+/// W-method's order; how close it is to the true Jacobian decides its stability.
+pub trait LinearlyImplicit: OdeSystem {
+    /// Indices of the implicit states, fixed for the life of the system.
+    fn implicit_states(&self) -> Vec<usize>;
+    /// Second-order structure: the number m of leading implicit states that are positions
+    /// whose derivatives are exactly the next m implicit states (q̇ = v). Their rows of the
+    /// Jacobian are then known ([0 I]) and the integrator eliminates them, solving a system
+    /// of order k − m. Default 0.
+    fn second_order(&self) -> usize {
+        0
+    }
+    /// Writes the approximate Jacobian ∂f/∂y at (t, y) restricted to the implicit states,
+    /// row-major k×k (k = `implicit_states().len()`), into `jac`. `f` is f(t, y).
+    fn jacobian(&mut self, t: f64, y: &[f64], f: &[f64], jac: &mut [f64]);
+}
+
+/// What a run loop needs from an integrator: steps, dense output, restarts.
+pub trait Stepper<S> {
+    /// Current time.
+    fn t(&self) -> f64;
+    /// Current state.
+    fn y(&self) -> &[f64];
+    /// Counters so far.
+    fn stats(&self) -> StepStats;
+    /// Counts one located event.
+    fn count_event(&mut self);
+    /// Takes one accepted step of at most `t_limit − t`; returns the new time.
+    fn step(&mut self, sys: &mut S, t_limit: f64) -> Result<f64, StepError>;
+    /// The state at `t` inside the last accepted step, from the dense output.
+    fn dense(&self, t: f64, out: &mut [f64]);
+    /// Restarts from a new point (after an event or a change of the equations).
+    fn reset(&mut self, t: f64, y: &[f64]);
+    /// Start of the last accepted step.
+    fn last_step_start(&self) -> f64;
+}
+
+/// Finds t in [t0, t1] where `g` changes sign (g(t0)·g(t1) < 0), by the Illinois variant of
+/// regula falsi, to |Δt| ≤ `tol`. `g` is evaluated on the dense output.
+pub fn locate_root(mut g: impl FnMut(f64) -> f64, t0: f64, t1: f64, g0: f64, g1: f64, tol: f64) -> f64 {
+    let (mut a, mut fa, mut b, mut fb) = (t0, g0, t1, g1);
+    for _ in 0..200 {
+        if (b - a).abs() <= tol {
+            break;
+        }
+        let mut c = b - fb * (b - a) / (fb - fa);
+        if !(c.is_finite() && c > a.min(b) && c < a.max(b)) {
+            c = 0.5 * (a + b);
+        }
+        let fc = g(c);
+        if fc == 0.0 {
+            return c;
+        }
+        if fc * fb < 0.0 {
+            a = b;
+            fa = fb;
+        } else {
+            fa *= 0.5; // Illinois: halve the retained end
+        }
+        b = c;
+        fb = fc;
+    }
+    // the end on the positive side of the crossing (the event has happened there)
+    if fb >= 0.0 {
+        b
+    } else {
+        a
+    }
+}

@@ -15,7 +15,7 @@ use crate::model::rotor::{
     Attachment, Disk, Extrapolation, Interpolation, LinearSupport, Material, Pedestal, PointMass, Rotor, RotorKind,
     ShaftDamping, ShaftElement, ShearCoefficient,
 };
-use crate::model::{Event, Failure, Model, PlacedAmbModel, Solver, SpinDirection, Station, Unbalance};
+use crate::model::{Event, Failure, Method, Model, PlacedAmbModel, Solver, SpinDirection, Station, Unbalance};
 use crate::units::Dim;
 
 /// The model-file versions this build reads.
@@ -826,7 +826,11 @@ fn read_solver(t: &Table<'_>) -> Option<Solver> {
     let fs = t.positive_or("sample_rate", Dim::FREQUENCY, d.sample_rate);
     let fmax = t.positive_or("max_mode_frequency", Dim::FREQUENCY, d.max_mode_frequency);
     let hmax = t.positive_or("max_step", Dim::TIME, d.max_step);
-    Some(Solver { rtol: rtol?, sample_rate: fs?, max_mode_frequency: fmax?, max_step: hmax? })
+    let method = match t.get("method") {
+        Some(f) => f.choice(&[("rosw", Method::RosW), ("dopri5", Method::Dopri5)]),
+        None => Some(d.method),
+    };
+    Some(Solver { method: method?, rtol: rtol?, sample_rate: fs?, max_mode_frequency: fmax?, max_step: hmax? })
 }
 
 /// Overrides `field` with the quantity at `key` when present (errors recorded).

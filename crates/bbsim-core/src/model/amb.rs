@@ -81,6 +81,47 @@ impl AmbModel {
         }
     }
 
+    /// Number of states of one axis: 0 for the linear model, [`N_STATES`]/2 for the controller.
+    pub fn axis_states(&self) -> usize {
+        self.n_states() / 2
+    }
+
+    /// One axis `j` (0 = x, 1 = y) of [`derivatives`](Self::derivatives): `state` and `d_state`
+    /// are that axis' [`axis_states`](Self::axis_states) values (integral, filter, upper and
+    /// lower current), the kinematic inputs are the axis' components; returns the axis force, N.
+    #[allow(clippy::too_many_arguments)]
+    pub fn axis_derivatives(
+        &self,
+        j: usize,
+        state: &[f64],
+        switches: AmbSwitches,
+        sensor: f64,
+        sensor_velocity: f64,
+        actuator: f64,
+        actuator_velocity: f64,
+        d_state: &mut [f64],
+    ) -> f64 {
+        let sw = switches.axis(j);
+        match self {
+            AmbModel::Linear { stiffness, damping } => {
+                if sw.controller_on && sw.upper_on && sw.lower_on {
+                    -stiffness * actuator - damping * actuator_velocity
+                } else {
+                    0.0
+                }
+            }
+            AmbModel::Controller(p) => {
+                let st = AmbAxisState { integral: state[0], filter: state[1], i_upper: state[2], i_lower: state[3] };
+                let reading = sensor_reading(p, j, sensor);
+                let rate = sensor_reading_rate(p, j, sensor, sensor_velocity);
+                let mut d = AmbAxisState::default();
+                let f = axis_derivatives(p, &st, sw, reading, rate, actuator, &mut d);
+                d_state[..4].copy_from_slice(&[d.integral, d.filter, d.i_upper, d.i_lower]);
+                f
+            }
+        }
+    }
+
     /// Force on the rotor at the actuator node (x, y), N, and the state derivatives written into
     /// `d_state[..n_states()]` (`state` likewise holds `n_states()` values).
     ///

@@ -37,9 +37,23 @@ impl Default for Event {
     }
 }
 
+/// The time integrator of a drop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Linearly implicit Rosenbrock-W ROS34PW2 (order 3, L-stable): the stiff contact, friction
+    /// and rotor terms do not limit its step. The default.
+    #[default]
+    RosW,
+    /// Explicit Dormand–Prince 5(4): stable only for steps below the fastest time constant
+    /// (with stiff friction, about 1e-6 s in rolling contact); kept as a cross-check.
+    Dopri5,
+}
+
 /// Numerical settings of a run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solver {
+    /// Time integrator. Default [`Method::RosW`].
+    pub method: Method,
     /// Relative tolerance of the adaptive integrator. Default 1e-6.
     pub rtol: f64,
     /// Sampling rate of the recorded time series, Hz. Default 10 kHz (the thesis rig).
@@ -52,6 +66,6 @@ pub struct Solver {
 
 impl Default for Solver {
     fn default() -> Self {
-        Solver { rtol: 1e-6, sample_rate: 10_000.0, max_mode_frequency: 3000.0, max_step: 1e-4 }
+        Solver { method: Method::RosW, rtol: 1e-6, sample_rate: 10_000.0, max_mode_frequency: 3000.0, max_step: 1e-4 }
     }
 }

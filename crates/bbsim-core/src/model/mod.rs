@@ -9,7 +9,7 @@ pub mod rotor;
 mod station;
 pub mod unbalance;
 
-pub use event::{Event, Failure, Solver};
+pub use event::{Event, Failure, Method, Solver};
 pub use station::Station;
 pub use unbalance::Unbalance;
 

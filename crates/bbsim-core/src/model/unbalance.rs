@@ -24,4 +24,13 @@ impl Unbalance {
         let me = self.magnitude;
         [me * (speed * speed * c + acceleration * s), me * (speed * speed * s - acceleration * c)]
     }
+
+    /// Derivatives of [`force`](Self::force) with respect to the speed Ω and to the
+    /// acceleration Ω̇: (∂F/∂Ω, ∂F/∂Ω̇), N·s and N·s².
+    #[inline]
+    pub fn force_derivatives(&self, angle: f64, speed: f64) -> ([f64; 2], [f64; 2]) {
+        let (s, c) = (angle + self.phase).sin_cos();
+        let me = self.magnitude;
+        ([2.0 * me * speed * c, 2.0 * me * speed * s], [me * s, -me * c])
+    }
 }

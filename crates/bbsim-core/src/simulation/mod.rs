@@ -1,6 +1,7 @@
 //! The delevitation simulation (thesis chapter 3): rotor, AMBs, backup bearings in housings,
 //! friction, inner-race spin-up and rotor coast-down, integrated in time.
 
+mod jacobian;
 mod modal_rotor;
 mod run;
 mod system;

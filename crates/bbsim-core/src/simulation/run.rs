@@ -2,9 +2,11 @@
 //! at a fixed rate from the dense output; a summary accumulated on the fly (memory stays flat).
 
 use crate::error::AnalysisError;
-use crate::integrate::{locate_root, Dopri5, Dopri5Settings, Dopri5Stats, OdeSystem, StepError};
+use crate::integrate::{
+    locate_root, Dopri5, LinearlyImplicit, OdeSystem, RosW, StepError, StepSettings, StepStats, Stepper,
+};
 use crate::model::rotor::RotorMatrices;
-use crate::model::{Event, Failure, Model, Solver, Unbalance};
+use crate::model::{Event, Failure, Method, Model, Solver, Unbalance};
 use crate::units::RPM;
 
 use super::system::{DropSystem, PlacedAmb, PlacedBearing, BB_STATES};
@@ -46,7 +48,7 @@ pub struct RunSummary {
     pub initial_speed_rpm: f64,
     pub final_speed_rpm: f64,
     pub bearings: Vec<BearingSummary>,
-    pub stats: Dopri5Stats,
+    pub stats: StepStats,
     pub samples: u64,
 }
 
@@ -233,20 +235,35 @@ impl Simulation {
     /// Runs the event to its end. `sink` receives every sample (one value per channel),
     /// `progress` (t, rotor speed rpm) now and then. On divergence the samples so far have
     /// been delivered and the error names the time and the sub-model.
-    pub fn run(
-        &mut self,
-        mut sink: impl FnMut(&[f64]),
-        mut progress: impl FnMut(f64, f64),
-    ) -> Result<RunSummary, SimError> {
-        let dim = self.system.dim();
-        let nb = self.system.bearings.len();
-        let settings = Dopri5Settings {
+    pub fn run(&mut self, sink: impl FnMut(&[f64]), progress: impl FnMut(f64, f64)) -> Result<RunSummary, SimError> {
+        let settings = StepSettings {
             rtol: self.solver.rtol,
             atol: self.atol.clone(),
             h_max: self.solver.max_step,
             h_min: 1e-13,
             h_initial: 1e-6,
         };
+        match self.solver.method {
+            Method::RosW => {
+                let ig = RosW::new(settings, 0.0, &self.y0, self.system.implicit_states(), self.system.second_order());
+                self.drive(ig, sink, progress)
+            }
+            Method::Dopri5 => {
+                let ig = Dopri5::new(settings, 0.0, &self.y0);
+                self.drive(ig, sink, progress)
+            }
+        }
+    }
+
+    /// The run loop, for either integrator.
+    fn drive<I: Stepper<DropSystem>>(
+        &mut self,
+        mut ig: I,
+        mut sink: impl FnMut(&[f64]),
+        mut progress: impl FnMut(f64, f64),
+    ) -> Result<RunSummary, SimError> {
+        let dim = self.system.dim();
+        let nb = self.system.bearings.len();
         let end = self.event.end_time;
         let fail_at = match self.event.failure {
             Failure::AtTime(t) => Some(t),
@@ -266,7 +283,6 @@ impl Simulation {
         if self.system.ambs.is_empty() {
             self.system.failed = true; // nothing holds the rotor: the drop starts at once
         }
-        let mut ig = Dopri5::new(settings, 0.0, &self.y0);
         let channels = self.channels().len();
         let mut out = vec![0.0; channels];
         let mut scratch = vec![0.0; dim];
@@ -275,7 +291,7 @@ impl Simulation {
         let mut next_sample = 0usize;
         let mut g_old = vec![0.0; nb];
         let mut g_new = vec![0.0; nb];
-        self.system.penetrations(&ig.y, &mut g_old);
+        self.system.penetrations(ig.y(), &mut g_old);
 
         let mut summary = RunSummary {
             simulated_s: 0.0,
@@ -295,7 +311,7 @@ impl Simulation {
                     final_race_speed_rpm: 0.0,
                 })
                 .collect(),
-            stats: Dopri5Stats::default(),
+            stats: StepStats::default(),
             samples: 0,
         };
         let mut contact_samples = vec![0u64; nb];
@@ -304,7 +320,7 @@ impl Simulation {
 
         // emit samples with t_k ≤ t_upto from the current dense output (or the state at t = 0)
         let mut emit = |sim: &mut Simulation,
-                        ig: &Dopri5,
+                        ig: &I,
                         upto: f64,
                         next_sample: &mut usize,
                         summary: &mut RunSummary,
@@ -314,8 +330,8 @@ impl Simulation {
                 if ts > upto + 1e-12 || ts > end + 1e-12 {
                     break;
                 }
-                if ts >= ig.t - 1e-15 {
-                    ybuf.copy_from_slice(&ig.y);
+                if ts >= ig.t() - 1e-15 {
+                    ybuf.copy_from_slice(ig.y());
                 } else {
                     ig.dense(ts, ybuf);
                 }
@@ -339,19 +355,19 @@ impl Simulation {
         };
         emit(self, &ig, 0.0, &mut next_sample, &mut summary, &mut ybuf);
 
-        while ig.t < end {
+        while ig.t() < end {
             let limit = match fail_at {
-                Some(tf) if !self.system.failed && tf > ig.t => tf.min(end),
+                Some(tf) if !self.system.failed && tf > ig.t() => tf.min(end),
                 _ => end,
             };
-            let t0 = ig.t;
+            let t0 = ig.t();
             let t1 = match ig.step(&mut self.system, limit) {
                 Ok(t) => t,
                 Err(StepError::NotFinite { t, index }) => {
                     return Err(SimError::Diverged { t, submodel: self.submodel(index) })
                 }
                 Err(StepError::StepTooSmall { t }) => {
-                    let worst = ig.y.iter().position(|v| !v.is_finite()).unwrap_or(0);
+                    let worst = ig.y().iter().position(|v| !v.is_finite()).unwrap_or(0);
                     return Err(SimError::Diverged { t, submodel: self.submodel(worst) });
                 }
             };
@@ -364,14 +380,14 @@ impl Simulation {
                 s.peak_contact_force_n = s.peak_contact_force_n.max(cf.normal_force);
             }
             // contact onsets: a penetration crossing zero upwards
-            self.system.penetrations(&ig.y, &mut g_new);
+            self.system.penetrations(ig.y(), &mut g_new);
             // a rotor driven through its bearing by more than the clearance has left the model's
             // range (contact far too soft for the loads, or a numerical blow-up)
             for b in 0..nb {
                 let c = self.system.bearings[b].params.clearance;
                 if g_new[b].is_nan() || g_new[b] > c {
                     return Err(SimError::Diverged {
-                        t: ig.t,
+                        t: ig.t(),
                         submodel: format!(
                             "backup bearing {} (penetration {:.0} µm, more than the clearance: the contact is too soft for the loads)",
                             self.system.bearings[b].name,
@@ -408,12 +424,12 @@ impl Simulation {
                 let mut yc = vec![0.0; dim];
                 ig.dense(tc, &mut yc);
                 ig.reset(tc, &yc);
-                ig.stats.events += 1;
+                ig.count_event();
                 let s = &mut summary.bearings[b];
                 if s.first_contact_s.is_none() {
                     s.first_contact_s = Some(tc);
                 }
-                self.system.penetrations(&ig.y, &mut g_old);
+                self.system.penetrations(ig.y(), &mut g_old);
                 // the bearing that triggered is at contact now
                 g_old[b] = g_old[b].max(0.0);
             } else {
@@ -421,9 +437,9 @@ impl Simulation {
                 g_old.copy_from_slice(&g_new);
             }
             if let (Some((b, target, not_before)), false) = (angle_event, self.system.failed) {
-                let (g_new_a, c_new) = angle_g(&self.system, &ig.y, b, target);
+                let (g_new_a, c_new) = angle_g(&self.system, ig.y(), b, target);
                 let t_prev = ig.last_step_start();
-                if ig.t >= not_before && g_angle_old * g_new_a < 0.0 && c_new > 0.0 {
+                if ig.t() >= not_before && g_angle_old * g_new_a < 0.0 && c_new > 0.0 {
                     let sys = &self.system;
                     let mut yb = vec![0.0; dim];
                     let tc = locate_root(
@@ -432,7 +448,7 @@ impl Simulation {
                             angle_g(sys, &yb, b, target).0
                         },
                         t_prev.max(not_before),
-                        ig.t,
+                        ig.t(),
                         g_angle_old,
                         g_new_a,
                         1e-12,
@@ -446,27 +462,27 @@ impl Simulation {
                 g_angle_old = g_new_a;
             }
             if let Some(tf) = fail_at {
-                if !self.system.failed && ig.t >= tf {
+                if !self.system.failed && ig.t() >= tf {
                     self.system.failed = true;
-                    summary.failure_s = Some(ig.t);
-                    let y = ig.y.clone();
-                    ig.reset(ig.t, &y);
+                    summary.failure_s = Some(ig.t());
+                    let (t, y) = (ig.t(), ig.y().to_vec());
+                    ig.reset(t, &y);
                 }
             }
-            if ig.t - last_progress >= 0.01 {
-                last_progress = ig.t;
-                progress(ig.t, self.spin_sign * ig.y[self.system.spin_index()] / RPM);
+            if ig.t() - last_progress >= 0.01 {
+                last_progress = ig.t();
+                progress(ig.t(), self.spin_sign * ig.y()[self.system.spin_index()] / RPM);
             }
         }
-        summary.simulated_s = ig.t;
-        summary.final_speed_rpm = self.spin_sign * ig.y[self.system.spin_index()] / RPM;
+        summary.simulated_s = ig.t();
+        summary.final_speed_rpm = self.spin_sign * ig.y()[self.system.spin_index()] / RPM;
         for b in 0..nb {
             let s = &mut summary.bearings[b];
             s.contact_fraction =
                 if post_failure_samples > 0 { contact_samples[b] as f64 / post_failure_samples as f64 } else { 0.0 };
-            s.final_race_speed_rpm = self.spin_sign * ig.y[self.system.bb_offset + BB_STATES * b] / RPM;
+            s.final_race_speed_rpm = self.spin_sign * ig.y()[self.system.bb_offset + BB_STATES * b] / RPM;
         }
-        summary.stats = ig.stats;
+        summary.stats = ig.stats();
         Ok(summary)
     }
 }

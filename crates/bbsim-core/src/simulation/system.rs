@@ -61,6 +61,10 @@ pub struct DropSystem {
     pub bb_offset: usize,
     pub amb_offset: Vec<usize>,
     dim: usize,
+    /// The states the implicit integrator treats implicitly, and each state's position among
+    /// them (see `jacobian.rs`).
+    pub(super) implicit: Vec<usize>,
+    pub(super) pos: Vec<usize>,
     // scratch: the last contact results (for outputs), per bearing
     pub last_contacts: Vec<ContactForces>,
     pub last_amb_forces: Vec<[f64; 2]>,
@@ -85,7 +89,7 @@ impl DropSystem {
         }
         let nb = bearings.len();
         let na = ambs.len();
-        DropSystem {
+        let mut sys = DropSystem {
             rotor,
             bearings,
             ambs,
@@ -96,9 +100,18 @@ impl DropSystem {
             bb_offset,
             amb_offset,
             dim: off,
+            implicit: Vec::new(),
+            pos: Vec::new(),
             last_contacts: vec![ContactForces::default(); nb],
             last_amb_forces: vec![[0.0; 2]; na],
-        }
+        };
+        (sys.implicit, sys.pos) = sys.implicit_layout();
+        sys
+    }
+
+    /// Number of states.
+    pub fn dim_states(&self) -> usize {
+        self.dim
     }
 
     /// Index of Ω in the state.

@@ -1,0 +1,533 @@
+//! The Rosenbrock-W method ROS34PW2 (Rang & Angermann, BIT 45, 2005): four stages, order 3
+//! with an embedded order-2 solution, L-stable, stiffly accurate, and a *W*-method: its order
+//! holds for any approximation A of the Jacobian, so A may leave out whatever is not stiff.
+//!
+//! One step from (t, y) with h, in the transformed form of Hairer & Wanner (*Solving ODEs II*,
+//! IV.7, eq. 7.4'), for an autonomous system:
+//!
+//! ```text
+//! (I/(hγ) − A)·u_i = f(y + Σ_{j<i} a_ij·u_j) + Σ_{j<i} (c_ij/h)·u_j,    i = 1..4
+//! y_new = y + Σ m_j·u_j,    error estimate Σ (m_j − m̂_j)·u_j
+//! ```
+//!
+//! with a = α·Γ⁻¹, c = diag(1/γ) − Γ⁻¹, m = b·Γ⁻¹, m̂ = b̂·Γ⁻¹ computed from the published
+//! α, Γ, b, b̂. A is the system's [`LinearlyImplicit::jacobian`] on its implicit states and
+//! zero elsewhere, so each stage solves one small dense system (one LU per step) and the other
+//! states are advanced explicitly. With second-order structure (m position states whose
+//! derivatives are the next m states, [`LinearlyImplicit::second_order`]) the position rows
+//! are eliminated: u_p = hγ·(r_p + u_v), and the system left has order k − m,
+//! (I/(hγ) − A_ss − hγ·A_sp·E)·u_s = r_s + hγ·A_sp·r_p (E picks the velocities of u_s). Dense output: the cubic Hermite interpolant of y and f at
+//! both ends of the step (third order, like the method); f at the new point is the next step's
+//! first stage (first same as last).
+
+use super::{LinearlyImplicit, SmallLu, StepError, StepSettings, StepStats, Stepper};
+
+/// γ, the diagonal of Γ.
+const GAMMA: f64 = 0.435_866_521_508_459;
+/// α_ij (i > j) of ROS34PW2.
+const ALPHA: [[f64; 4]; 4] = [
+    [0.0; 4],
+    [0.871_733_043_016_918_01, 0.0, 0.0, 0.0],
+    [0.844_570_600_153_694_23, -0.112_990_642_364_841_85, 0.0, 0.0],
+    [0.0, 0.0, 1.0, 0.0],
+];
+/// γ_ij (i > j) of ROS34PW2.
+const GAMMA_IJ: [[f64; 4]; 4] = [
+    [0.0; 4],
+    [-0.871_733_043_016_918_01, 0.0, 0.0, 0.0],
+    [-0.903_380_570_130_440_82, 0.054_180_672_388_095_326, 0.0, 0.0],
+    [0.242_123_807_060_953_46, -1.223_250_583_904_514_7, 0.545_260_255_335_102_14, 0.0],
+];
+/// Weights of the order-3 solution.
+const B: [f64; 4] = [0.242_123_807_060_953_46, -1.223_250_583_904_514_7, 1.545_260_255_335_102_0, GAMMA];
+/// Weights of the embedded order-2 solution.
+const B_HAT: [f64; 4] = [0.378_109_031_458_193_69, -0.096_042_292_212_423_178, 0.5, 0.217_933_260_754_229_5];
+
+/// The method's coefficients in the transformed variables.
+#[derive(Debug, Clone, Copy)]
+struct Tableau {
+    a: [[f64; 4]; 4],
+    c: [[f64; 4]; 4],
+    m: [f64; 4],
+    m_err: [f64; 4],
+}
+
+impl Tableau {
+    fn ros34pw2() -> Tableau {
+        // Γ⁻¹ of the lower-triangular Γ (diagonal γ) by forward substitution
+        let mut gi = [[0.0; 4]; 4];
+        for i in 0..4 {
+            gi[i][i] = 1.0 / GAMMA;
+            for j in 0..i {
+                let s: f64 = (j..i).map(|k| GAMMA_IJ[i][k] * gi[k][j]).sum();
+                gi[i][j] = -s / GAMMA;
+            }
+        }
+        let mut t = Tableau { a: [[0.0; 4]; 4], c: [[0.0; 4]; 4], m: [0.0; 4], m_err: [0.0; 4] };
+        for i in 0..4 {
+            for j in 0..i {
+                t.a[i][j] = (0..4).map(|k| ALPHA[i][k] * gi[k][j]).sum();
+                t.c[i][j] = -gi[i][j];
+            }
+        }
+        for j in 0..4 {
+            t.m[j] = (0..4).map(|i| B[i] * gi[i][j]).sum();
+            t.m_err[j] = t.m[j] - (0..4).map(|i| B_HAT[i] * gi[i][j]).sum::<f64>();
+        }
+        t
+    }
+}
+
+/// The integrator state: current point, last step for dense output, stage and matrix buffers.
+pub struct RosW {
+    pub settings: StepSettings,
+    pub stats: StepStats,
+    /// Current time and state.
+    pub t: f64,
+    pub y: Vec<f64>,
+    h: f64,
+    tab: Tableau,
+    implicit: Vec<usize>,
+    /// Number of leading implicit states eliminated as positions (q̇ = v).
+    m: usize,
+    jac: Vec<f64>,
+    lu: SmallLu,
+    u: [Vec<f64>; 4],
+    /// f(t, y) at the current point.
+    f: Vec<f64>,
+    f_stage: Vec<f64>,
+    y_stage: Vec<f64>,
+    y_new: Vec<f64>,
+    f_new: Vec<f64>,
+    small: Vec<f64>,
+    // dense output of the last accepted step [t_old, t_old + h_old]
+    t_old: f64,
+    h_old: f64,
+    y_old: Vec<f64>,
+    f_old: Vec<f64>,
+    f_valid: bool,
+    jac_valid: bool,
+}
+
+impl RosW {
+    /// An integrator at (t0, y0) for a system whose implicit states are `implicit`, the first
+    /// `m` of them positions of the next `m` (from [`LinearlyImplicit::implicit_states`] and
+    /// [`LinearlyImplicit::second_order`]).
+    pub fn new(settings: StepSettings, t0: f64, y0: &[f64], implicit: Vec<usize>, m: usize) -> Self {
+        let n = y0.len();
+        assert_eq!(settings.atol.len(), n, "one absolute tolerance per state");
+        assert!(implicit.iter().all(|&i| i < n), "implicit states inside the state");
+        let k = implicit.len();
+        assert!(2 * m <= k, "positions and their velocities among the implicit states");
+        let z = || vec![0.0; n];
+        RosW {
+            h: settings.h_initial,
+            settings,
+            stats: StepStats::default(),
+            t: t0,
+            y: y0.to_vec(),
+            tab: Tableau::ros34pw2(),
+            jac: vec![0.0; k * k],
+            lu: SmallLu::new(k - m),
+            implicit,
+            m,
+            u: [z(), z(), z(), z()],
+            f: z(),
+            f_stage: z(),
+            y_stage: z(),
+            y_new: z(),
+            f_new: z(),
+            small: vec![0.0; k],
+            t_old: t0,
+            h_old: 0.0,
+            y_old: y0.to_vec(),
+            f_old: z(),
+            f_valid: false,
+            jac_valid: false,
+        }
+    }
+
+    /// The current step-size proposal, s.
+    pub fn step_size(&self) -> f64 {
+        self.h
+    }
+
+    /// Forms I/(hγ) − A (positions eliminated) and factors it.
+    fn factor(&mut self, h: f64) -> bool {
+        let (k, m) = (self.implicit.len(), self.m);
+        let kr = k - m;
+        let hg = h * GAMMA;
+        let mat = self.lu.matrix_mut();
+        for r in 0..kr {
+            let src = &self.jac[(m + r) * k..(m + r + 1) * k];
+            let dst = &mut mat[r * kr..(r + 1) * kr];
+            for c in 0..kr {
+                dst[c] = -src[m + c];
+            }
+            // velocity columns: − hγ·A_sp
+            for c in 0..m {
+                dst[c] -= hg * src[c];
+            }
+            dst[r] += 1.0 / hg;
+        }
+        self.stats.factorisations += 1;
+        self.lu.factor().is_ok()
+    }
+
+    /// Solves (I/(hγ) − A)·u = r on the implicit states; `small` holds r (length k) on entry
+    /// and u on exit.
+    fn solve(&mut self, hg: f64) {
+        let (k, m) = (self.implicit.len(), self.m);
+        if m > 0 {
+            let (rp, rs) = self.small.split_at_mut(m);
+            for (r, x) in rs.iter_mut().enumerate() {
+                let row = &self.jac[(m + r) * k..(m + r) * k + m];
+                let mut s = 0.0;
+                for (a, b) in row.iter().zip(rp.iter()) {
+                    s += a * b;
+                }
+                *x += hg * s;
+            }
+        }
+        self.lu.solve_in_place(&mut self.small[m..]);
+        let (rp, rs) = self.small.split_at_mut(m);
+        for (p, v) in rp.iter_mut().zip(rs.iter()) {
+            *p = hg * (*p + v);
+        }
+    }
+
+    /// Takes one accepted step of at most `t_limit − t`; returns the new time.
+    pub fn step<S: LinearlyImplicit>(&mut self, sys: &mut S, t_limit: f64) -> Result<f64, StepError> {
+        let n = self.y.len();
+        if !self.f_valid {
+            sys.rhs(self.t, &self.y, &mut self.f);
+            self.stats.rhs_evaluations += 1;
+            if let Some(i) = self.f.iter().position(|v| !v.is_finite()) {
+                return Err(StepError::NotFinite { t: self.t, index: i });
+            }
+            self.f_valid = true;
+        }
+        if !self.jac_valid {
+            sys.jacobian(self.t, &self.y, &self.f, &mut self.jac);
+            self.stats.jacobians += 1;
+            if let Some(p) = self.jac.iter().position(|v| !v.is_finite()) {
+                let k = self.implicit.len().max(1);
+                return Err(StepError::NotFinite { t: self.t, index: self.implicit[p / k] });
+            }
+            self.jac_valid = true;
+        }
+        loop {
+            let mut h = self.h.min(self.settings.h_max);
+            let last = self.t + h >= t_limit;
+            if last {
+                h = t_limit - self.t;
+            }
+            if h < self.settings.h_min && !last {
+                return Err(StepError::StepTooSmall { t: self.t });
+            }
+            if !self.factor(h) {
+                // 1/(hγ) is an eigenvalue of A (a fast unstable mode): a smaller step moves it away
+                self.stats.rejected += 1;
+                self.h = h * 0.25;
+                continue;
+            }
+            let t = self.t;
+            let tab = self.tab;
+            let hg = h * GAMMA;
+            for i in 0..4 {
+                // stage derivative
+                let fs: &[f64] = if i == 0 {
+                    &self.f
+                } else {
+                    for r in 0..n {
+                        let mut s = self.y[r];
+                        for j in 0..i {
+                            s += tab.a[i][j] * self.u[j][r];
+                        }
+                        self.y_stage[r] = s;
+                    }
+                    sys.rhs(t + h, &self.y_stage, &mut self.f_stage);
+                    self.stats.rhs_evaluations += 1;
+                    &self.f_stage
+                };
+                let (done, rest) = self.u.split_at_mut(i);
+                let ui = &mut rest[0];
+                for r in 0..n {
+                    let mut s = fs[r];
+                    for (j, uj) in done.iter().enumerate() {
+                        s += tab.c[i][j] / h * uj[r];
+                    }
+                    ui[r] = s;
+                }
+                for (s, &r) in self.small.iter_mut().zip(&self.implicit) {
+                    *s = ui[r];
+                }
+                for x in ui.iter_mut() {
+                    *x *= hg;
+                }
+                self.solve(hg);
+                let ui = &mut self.u[i];
+                for (s, &r) in self.small.iter().zip(&self.implicit) {
+                    ui[r] = *s;
+                }
+            }
+            // new point and error estimate
+            let mut err = 0.0;
+            let mut finite = true;
+            for r in 0..n {
+                let mut yn = self.y[r];
+                let mut e = 0.0;
+                for j in 0..4 {
+                    yn += tab.m[j] * self.u[j][r];
+                    e += tab.m_err[j] * self.u[j][r];
+                }
+                self.y_new[r] = yn;
+                let sc = self.settings.atol[r] + self.settings.rtol * self.y[r].abs().max(yn.abs());
+                let q = e / sc;
+                err += q * q;
+                finite &= yn.is_finite();
+            }
+            let mut err = (err / n as f64).sqrt();
+            if finite && err <= 1.0 {
+                sys.rhs(t + h, &self.y_new, &mut self.f_new);
+                self.stats.rhs_evaluations += 1;
+                if self.f_new.iter().any(|v| !v.is_finite()) {
+                    err = f64::INFINITY;
+                }
+            }
+            if !finite || !err.is_finite() {
+                self.stats.rejected += 1;
+                self.h = h * 0.1;
+                if self.h < self.settings.h_min {
+                    let i = self.y_new.iter().chain(&self.f_new).position(|v| !v.is_finite()).unwrap_or(0) % n;
+                    return Err(StepError::NotFinite { t: self.t, index: i });
+                }
+                continue;
+            }
+            // embedded order 2: the estimate scales with h³
+            let fac = (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 5.0);
+            if err <= 1.0 {
+                std::mem::swap(&mut self.y_old, &mut self.y);
+                std::mem::swap(&mut self.y, &mut self.y_new);
+                std::mem::swap(&mut self.f_old, &mut self.f);
+                std::mem::swap(&mut self.f, &mut self.f_new);
+                self.t_old = t;
+                self.h_old = h;
+                self.t = if last { t_limit } else { t + h };
+                self.jac_valid = false;
+                self.stats.accepted += 1;
+                if !last || fac < 1.0 {
+                    self.h = h * fac;
+                }
+                return Ok(self.t);
+            }
+            self.stats.rejected += 1;
+            self.h = h * fac.min(1.0);
+        }
+    }
+
+    /// The state at time `t` inside the last accepted step (cubic Hermite interpolant).
+    pub fn dense(&self, t: f64, out: &mut [f64]) {
+        if self.h_old <= 0.0 {
+            out.copy_from_slice(&self.y);
+            return;
+        }
+        let h = self.h_old;
+        let th = ((t - self.t_old) / h).clamp(0.0, 1.0);
+        let (a, b) = (1.0 - th, th * (th - 1.0));
+        for (i, o) in out.iter_mut().enumerate() {
+            let (y0, y1) = (self.y_old[i], self.y[i]);
+            *o = a * y0
+                + th * y1
+                + b * ((1.0 - 2.0 * th) * (y1 - y0) + (th - 1.0) * h * self.f_old[i] + th * h * self.f[i]);
+        }
+    }
+
+    /// Restarts from a new point (after an event or a change of the equations).
+    pub fn reset(&mut self, t: f64, y: &[f64]) {
+        self.t = t;
+        self.y.copy_from_slice(y);
+        self.f_valid = false;
+        self.jac_valid = false;
+    }
+
+    /// Start of the last accepted step.
+    pub fn last_step_start(&self) -> f64 {
+        self.t_old
+    }
+}
+
+impl<S: LinearlyImplicit> Stepper<S> for RosW {
+    fn t(&self) -> f64 {
+        self.t
+    }
+    fn y(&self) -> &[f64] {
+        &self.y
+    }
+    fn stats(&self) -> StepStats {
+        self.stats
+    }
+    fn count_event(&mut self) {
+        self.stats.events += 1;
+    }
+    fn step(&mut self, sys: &mut S, t_limit: f64) -> Result<f64, StepError> {
+        RosW::step(self, sys, t_limit)
+    }
+    fn dense(&self, t: f64, out: &mut [f64]) {
+        RosW::dense(self, t, out)
+    }
+    fn reset(&mut self, t: f64, y: &[f64]) {
+        RosW::reset(self, t, y)
+    }
+    fn last_step_start(&self) -> f64 {
+        RosW::last_step_start(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::OdeSystem;
+
+    /// y1' = y2, y2' = −w²·y1 − 2ζw·y2, plus a stiff decaying state y3' = −λ(y3 − cos y1).
+    /// `scale` multiplies the Jacobian handed to the method (0: explicit; 1: exact).
+    struct Stiff {
+        w: f64,
+        zeta: f64,
+        lambda: f64,
+        scale: f64,
+        implicit: Vec<usize>,
+        /// Leading implicit states eliminated as positions.
+        m: usize,
+    }
+    impl OdeSystem for Stiff {
+        fn dim(&self) -> usize {
+            3
+        }
+        fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+            dy[0] = y[1];
+            dy[1] = -self.w * self.w * y[0] - 2.0 * self.zeta * self.w * y[1];
+            dy[2] = -self.lambda * (y[2] - y[0].cos());
+        }
+    }
+    impl LinearlyImplicit for Stiff {
+        fn implicit_states(&self) -> Vec<usize> {
+            self.implicit.clone()
+        }
+        fn second_order(&self) -> usize {
+            self.m
+        }
+        fn jacobian(&mut self, _t: f64, y: &[f64], _f: &[f64], jac: &mut [f64]) {
+            let full = [
+                [0.0, 1.0, 0.0],
+                [-self.w * self.w, -2.0 * self.zeta * self.w, 0.0],
+                [-self.lambda * y[0].sin(), 0.0, -self.lambda],
+            ];
+            let k = self.implicit.len();
+            for (a, &i) in self.implicit.iter().enumerate() {
+                for (b, &j) in self.implicit.iter().enumerate() {
+                    jac[a * k + b] = self.scale * full[i][j];
+                }
+            }
+        }
+    }
+
+    fn fixed_step_error(sys: &mut Stiff, h: f64, t_end: f64, reference: &[f64]) -> f64 {
+        let settings = StepSettings { rtol: 1e9, atol: vec![1e9; 3], h_max: h, h_min: 1e-14, h_initial: h };
+        let mut ig = RosW::new(settings, 0.0, &[1.0, 0.0, 1.0], sys.implicit_states(), sys.m);
+        while ig.t < t_end - 1e-12 {
+            ig.step(sys, t_end).unwrap();
+        }
+        (0..3).map(|i| (ig.y[i] - reference[i]).abs()).fold(0.0, f64::max)
+    }
+
+    fn reference(sys: &mut Stiff, t_end: f64) -> Vec<f64> {
+        let settings = StepSettings { rtol: 1e-13, atol: vec![1e-15; 3], h_max: 1e-3, h_min: 1e-16, h_initial: 1e-6 };
+        let mut ig = RosW::new(settings, 0.0, &[1.0, 0.0, 1.0], vec![0, 1, 2], 0);
+        let scale = sys.scale;
+        sys.scale = 1.0;
+        while ig.t < t_end {
+            ig.step(sys, t_end).unwrap();
+        }
+        sys.scale = scale;
+        ig.y.clone()
+    }
+
+    /// The W property: third order whatever the Jacobian (exact, halved, or none at all).
+    #[test]
+    fn third_order_for_any_jacobian() {
+        let cases = [
+            (1.0, vec![0, 1, 2], 0),
+            (1.0, vec![0, 1, 2], 1),
+            (0.5, vec![0, 1, 2], 1),
+            (1.0, vec![2], 0),
+            (0.0, vec![], 0),
+        ];
+        for (scale, implicit, m) in cases {
+            let mut sys = Stiff { w: 3.0, zeta: 0.05, lambda: 2.0, scale, implicit, m };
+            let r = reference(&mut sys, 2.0);
+            let e1 = fixed_step_error(&mut sys, 0.02, 2.0, &r);
+            let e2 = fixed_step_error(&mut sys, 0.01, 2.0, &r);
+            let e3 = fixed_step_error(&mut sys, 0.005, 2.0, &r);
+            let p1 = (e1 / e2).log2();
+            let p2 = (e2 / e3).log2();
+            // asymptotic order 3: observed 2.7–3.3 on these steps
+            assert!((2.7..3.4).contains(&p1) && (2.7..3.4).contains(&p2), "scale {scale}: orders {p1}, {p2}");
+        }
+    }
+
+    /// A stiff component (λ = 10⁷) treated implicitly does not limit the step: steps stay set by
+    /// the slow oscillator, and the stiff state follows its quasi-static value cos(y1).
+    #[test]
+    fn stiff_state_does_not_limit_the_step() {
+        let mut sys = Stiff { w: 3.0, zeta: 0.0, lambda: 1e7, scale: 1.0, implicit: vec![2], m: 0 };
+        let settings = StepSettings { rtol: 1e-6, atol: vec![1e-9; 3], h_max: 1.0, h_min: 1e-14, h_initial: 1e-6 };
+        let mut ig = RosW::new(settings, 0.0, &[1.0, 0.0, 1.0], sys.implicit_states(), sys.m);
+        while ig.t < 10.0 {
+            ig.step(&mut sys, 10.0).unwrap();
+        }
+        let exact = (3.0 * 10.0f64).cos();
+        assert!((ig.y[0] - exact).abs() < 1e-4, "{} vs {exact}", ig.y[0]);
+        assert!((ig.y[2] - ig.y[0].cos()).abs() < 1e-6);
+        // explicitly, stability alone would need 10 s · 10⁷ / 3 ≈ 3·10⁷ steps
+        assert!(ig.stats.accepted < 20_000, "{:?}", ig.stats);
+    }
+
+    #[test]
+    fn dense_output_is_third_order_accurate() {
+        let mut sys = Stiff { w: 3.0, zeta: 0.0, lambda: 1.0, scale: 1.0, implicit: vec![0, 1, 2], m: 1 };
+        let worst = |h: f64, sys: &mut Stiff| {
+            let settings = StepSettings { rtol: 1e9, atol: vec![1e9; 3], h_max: h, h_min: 1e-14, h_initial: h };
+            let mut ig = RosW::new(settings, 0.0, &[1.0, 0.0, 1.0], vec![0, 1, 2], 0);
+            let mut out = [0.0; 3];
+            let mut w: f64 = 0.0;
+            while ig.t < 1.0 - 1e-12 {
+                let (t0, y0) = (ig.t, ig.y[0]);
+                ig.step(sys, 1.0).unwrap();
+                // interpolation error relative to the step's own end points: compare with the
+                // exact solution through the step's start
+                for j in 1..8 {
+                    let s = (ig.t - t0) * j as f64 / 8.0;
+                    ig.dense(t0 + s, &mut out);
+                    let v0 = {
+                        // y1 from (y0, y0') over s for the undamped oscillator
+                        let dy0 = ig.dense_start_derivative(0);
+                        y0 * (3.0 * s).cos() + dy0 / 3.0 * (3.0 * s).sin()
+                    };
+                    w = w.max((out[0] - v0).abs());
+                }
+            }
+            w
+        };
+        let w1 = worst(0.02, &mut sys);
+        let w2 = worst(0.01, &mut sys);
+        // local interpolation error O(h⁴)
+        assert!(w1 < 1e-5 && (w1 / w2).log2() > 3.5, "{w1} {w2}");
+    }
+
+    impl RosW {
+        fn dense_start_derivative(&self, i: usize) -> f64 {
+            self.f_old[i]
+        }
+    }
+}

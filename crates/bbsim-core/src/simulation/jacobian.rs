@@ -1,0 +1,394 @@
+//! The approximate Jacobian of the drop equations for the linearly implicit integrator.
+//!
+//! Implicit states: the rotor coordinates and velocities, the spin Ω, each free race speed,
+//! each flexible housing, and each controller AMB's states; only the rotor angle θ (which
+//! enters through the unbalance alone) is advanced explicitly. The Jacobian is assembled from
+//! its parts instead of differencing the whole right-hand side:
+//!
+//! - rotor: exact, ∂q̈/∂q = −M⁻¹K, ∂q̈/∂q̇ = −M⁻¹(C + ΩG), ∂q̈/∂Ω = −M⁻¹G·q̇;
+//! - each backup bearing: central differences of the contact law and the race drag with
+//!   respect to their six inputs (e, ė, Ω, ω_race), mapped to the states through the probe
+//!   rows (e = Φ_b·q − h, ė = Φ_b·q̇ − ḣ) and forces (M⁻¹Φ_bᵀ); this is where the stiffness
+//!   of the contact and of the regularised friction (slope 15·μ·Fn/(8·v_reg)) lives;
+//! - each AMB: forward differences of its state derivatives and force with respect to its
+//!   states and to the rotor position and velocity at its sensor and actuator;
+//! - rotor drag: the derivative of windage and braking torque with respect to Ω.
+//!
+//! - unbalance: its derivatives with respect to Ω and, through Ω̇, to everything Ω̇ depends on.
+//!
+//! Left out (not stiff): the unbalance force's dependence on θ, which is explicit. The
+//! integrator is a W-method, so this omission and the differencing error cost nothing in order.
+
+use crate::integrate::LinearlyImplicit;
+use crate::model::amb::AmbSwitches;
+
+use super::system::{DropSystem, BB_STATES};
+
+/// Central-difference Jacobian ∂g/∂x (M×N) of `g` at `x0` with per-input steps `dx`.
+fn central_jacobian<const N: usize, const M: usize>(
+    x0: [f64; N],
+    dx: [f64; N],
+    mut g: impl FnMut(&[f64; N]) -> [f64; M],
+) -> [[f64; N]; M] {
+    let mut d = [[0.0; N]; M];
+    for j in 0..N {
+        let (mut xp, mut xm) = (x0, x0);
+        xp[j] += dx[j];
+        xm[j] -= dx[j];
+        let h = xp[j] - xm[j];
+        let (gp, gm) = (g(&xp), g(&xm));
+        for i in 0..M {
+            d[i][j] = (gp[i] - gm[i]) / h;
+        }
+    }
+    d
+}
+
+/// Forward-difference Jacobian ∂g/∂x (M×N) of `g` at `x0`, with `g0 = g(x0)` and per-input
+/// steps `dx`.
+fn forward_jacobian<const N: usize, const M: usize>(
+    x0: [f64; N],
+    dx: [f64; N],
+    g0: [f64; M],
+    mut g: impl FnMut(&[f64; N]) -> [f64; M],
+) -> [[f64; N]; M] {
+    let mut d = [[0.0; N]; M];
+    for j in 0..N {
+        let mut x = x0;
+        x[j] += dx[j];
+        let h = x[j] - x0[j];
+        let gj = g(&x);
+        for i in 0..M {
+            d[i][j] = (gj[i] - g0[i]) / h;
+        }
+    }
+    d
+}
+
+/// Marker for a state outside the implicit set.
+pub(super) const EXPLICIT: usize = usize::MAX;
+
+impl DropSystem {
+    /// The implicit states (see the module docs) and, per state, its position among them.
+    pub(super) fn implicit_layout(&self) -> (Vec<usize>, Vec<usize>) {
+        let n = self.rotor.n;
+        let mut implicit: Vec<usize> = (0..2 * n + 1).collect();
+        for (b, bb) in self.bearings.iter().enumerate() {
+            let o = self.bb_offset + BB_STATES * b;
+            if !bb.params.race_locked() {
+                implicit.push(o);
+            }
+            if !bb.params.housing.rigid {
+                implicit.extend(o + 1..o + 5);
+            }
+        }
+        for (a, amb) in self.ambs.iter().enumerate() {
+            let o = self.amb_offset[a];
+            implicit.extend(o..o + amb.model.n_states());
+        }
+        let mut pos = vec![EXPLICIT; self.dim_states()];
+        for (k, &i) in implicit.iter().enumerate() {
+            pos[i] = k;
+        }
+        (implicit, pos)
+    }
+}
+
+/// Row-major k×k Jacobian over the implicit states, addressed by state index.
+struct Jac<'a> {
+    k: usize,
+    pos: &'a [usize],
+    a: &'a mut [f64],
+}
+
+impl Jac<'_> {
+    /// Adds `v` at (row state i, column state j) when both are implicit.
+    #[inline]
+    fn add(&mut self, i: usize, j: usize, v: f64) {
+        let (r, c) = (self.pos[i], self.pos[j]);
+        if r != EXPLICIT && c != EXPLICIT {
+            self.a[r * self.k + c] += v;
+        }
+    }
+}
+
+impl LinearlyImplicit for DropSystem {
+    fn implicit_states(&self) -> Vec<usize> {
+        self.implicit.clone()
+    }
+
+    /// The rotor coordinates q come first, then their velocities.
+    fn second_order(&self) -> usize {
+        self.rotor.n
+    }
+
+    fn jacobian(&mut self, _t: f64, y: &[f64], _f: &[f64], jac: &mut [f64]) {
+        let n = self.rotor.n;
+        let spin = y[2 * n];
+        let k = self.implicit.len();
+        jac.fill(0.0);
+        let mut jm = Jac { k, pos: &self.pos, a: jac };
+        let r = &self.rotor;
+        let (vi, si) = (n, 2 * n); // first velocity index, spin index
+
+        // rotor: q̇ = v, q̈ = −MK q − (MC + Ω MG) q̇ + ...
+        for i in 0..n {
+            jm.add(i, vi + i, 1.0);
+            let row = i * n;
+            let mut g_v = 0.0;
+            for j in 0..n {
+                jm.add(vi + i, j, -r.mk[row + j]);
+                jm.add(vi + i, vi + j, -(r.mc[row + j] + spin * r.mg[row + j]));
+                g_v += r.mg[row + j] * y[vi + j];
+            }
+            jm.add(vi + i, si, -g_v);
+        }
+        if self.failed {
+            let ip = self.polar_inertia;
+            let dw = 1e-6 * spin.abs().max(1.0);
+            let d = (self.drag.torque(ip, spin + dw).torque - self.drag.torque(ip, spin).torque) / dw;
+            jm.add(si, si, d / ip);
+        }
+
+        // backup bearings: outputs (fx, fy, τ_rotor, τ_race incl. drag) of inputs (e, ė, Ω, ω)
+        for b in 0..self.bearings.len() {
+            let bb = &self.bearings[b];
+            let o = self.bb_offset + BB_STATES * b;
+            let (e, ev) = self.bearing_kinematics(b, y);
+            let x0 = [e[0], e[1], ev[0], ev[1], spin, y[o]];
+            let p = &bb.params;
+            let g = |x: &[f64; 6]| {
+                let cf = bb.contact.evaluate([x[0], x[1]], [x[2], x[3]], x[4], x[5]);
+                let drag = p.race_drag_torque(x[5], cf.normal_force).torque;
+                [cf.force_on_rotor[0], cf.force_on_rotor[1], cf.torque_on_rotor, cf.torque_on_race + drag]
+            };
+            let de = 1e-8 * p.clearance;
+            let dv = 1e-4 * if bb.contact.slip_regularisation > 0.0 { bb.contact.slip_regularisation } else { 1e-5 };
+            let dx = [de, de, dv, dv, dv / bb.contact.journal_radius, dv / bb.contact.race_radius];
+            let d = central_jacobian(x0, dx, g);
+            let [rx, ry] = &r.probe_rows[bb.probe];
+            let [fx, fy] = &r.probe_forces[bb.probe];
+            let rigid = p.housing.rigid;
+            // rotor rows
+            for i in 0..n {
+                let w: [f64; 6] = std::array::from_fn(|c| fx[i] * d[0][c] + fy[i] * d[1][c]);
+                for j in 0..n {
+                    jm.add(vi + i, j, w[0] * rx[j] + w[1] * ry[j]);
+                    jm.add(vi + i, vi + j, w[2] * rx[j] + w[3] * ry[j]);
+                }
+                jm.add(vi + i, si, w[4]);
+                jm.add(vi + i, o, w[5]);
+                if !rigid {
+                    for c in 0..4 {
+                        jm.add(vi + i, o + 1 + c, -w[c]);
+                    }
+                }
+            }
+            // spin row (after the failure) and race row: torque outputs 2 and 3
+            let rows =
+                [(si, 2, if self.failed { 1.0 / self.polar_inertia } else { 0.0 }), (o, 3, 1.0 / p.race_inertia)];
+            for (row, out, scale) in rows {
+                if scale == 0.0 || (row == o && p.race_locked()) {
+                    continue;
+                }
+                let dd: [f64; 6] = std::array::from_fn(|c| d[out][c] * scale);
+                for j in 0..n {
+                    jm.add(row, j, dd[0] * rx[j] + dd[1] * ry[j]);
+                    jm.add(row, vi + j, dd[2] * rx[j] + dd[3] * ry[j]);
+                }
+                jm.add(row, si, dd[4]);
+                jm.add(row, o, dd[5]);
+                if !rigid {
+                    for c in 0..4 {
+                        jm.add(row, o + 1 + c, -dd[c]);
+                    }
+                }
+            }
+            // housing rows: ḣ = v_h, m·v̇_h = mount(h, v_h) − f(e, ė, Ω, ω)
+            if !rigid {
+                let h = &p.housing;
+                for c in 0..2 {
+                    let acc_row = o + 3 + c;
+                    jm.add(o + 1 + c, acc_row, 1.0);
+                    jm.add(acc_row, o + 1 + c, -h.stiffness[c] / h.mass);
+                    jm.add(acc_row, acc_row, -h.damping[c] / h.mass);
+                    let dd: [f64; 6] = std::array::from_fn(|col| -d[c][col] / h.mass);
+                    for j in 0..n {
+                        jm.add(acc_row, j, dd[0] * rx[j] + dd[1] * ry[j]);
+                        jm.add(acc_row, vi + j, dd[2] * rx[j] + dd[3] * ry[j]);
+                    }
+                    jm.add(acc_row, si, dd[4]);
+                    jm.add(acc_row, o, dd[5]);
+                    for col in 0..4 {
+                        jm.add(acc_row, o + 1 + col, -dd[col]);
+                    }
+                }
+            }
+        }
+
+        // unbalance: F(θ, Ω, Ω̇) with Ω̇ itself a function of the state (the spin row above)
+        let angle = y[2 * n + 1];
+        let spin_row: Vec<f64> =
+            if self.failed { jm.a[self.pos[si] * k..(self.pos[si] + 1) * k].to_vec() } else { vec![] };
+        for (p, u) in &self.unbalance {
+            let (d_speed, d_acc) = u.force_derivatives(angle, spin);
+            let [fx, fy] = &r.probe_forces[*p];
+            for i in 0..n {
+                jm.add(vi + i, si, fx[i] * d_speed[0] + fy[i] * d_speed[1]);
+                let w = fx[i] * d_acc[0] + fy[i] * d_acc[1];
+                if !spin_row.is_empty() && w != 0.0 {
+                    let row = self.pos[vi + i] * k;
+                    for (x, s) in jm.a[row..row + k].iter_mut().zip(&spin_row) {
+                        *x += w * s;
+                    }
+                }
+            }
+        }
+
+        // AMBs, axis by axis (the axes do not interact): outputs (4 state derivatives, force) of
+        // inputs (4 states, sensor position and velocity, actuator position and velocity)
+        let switches = if self.failed { AmbSwitches::ALL_OFF } else { AmbSwitches::ALL_ON };
+        let q = &y[..n];
+        let v = &y[n..2 * n];
+        for a in 0..self.ambs.len() {
+            let amb = &self.ambs[a];
+            let ns = amb.model.axis_states();
+            let kin = [
+                r.probe_position(amb.sensor, q),
+                r.probe_position(amb.sensor, v),
+                r.probe_position(amb.actuator, q),
+                r.probe_position(amb.actuator, v),
+            ];
+            let probes = [amb.sensor, amb.sensor, amb.actuator, amb.actuator];
+            let [fx, fy] = &r.probe_forces[amb.actuator];
+            for ax in 0..2 {
+                let o = self.amb_offset[a] + ax * ns;
+                let mut x0 = [0.0; 8];
+                x0[..ns].copy_from_slice(&y[o..o + ns]);
+                for c in 0..4 {
+                    x0[4 + c] = kin[c][ax];
+                }
+                let g = |x: &[f64; 8]| {
+                    let mut out = [0.0; 5];
+                    let (ds, f) = out.split_at_mut(4);
+                    f[0] = amb.model.axis_derivatives(ax, &x[..ns], switches, x[4], x[5], x[6], x[7], &mut ds[..ns]);
+                    out
+                };
+                let mut dx = [0.0; 8];
+                for j in 0..4 {
+                    dx[j] = 1e-7 * x0[j].abs().max(1e-3);
+                }
+                dx[4..].copy_from_slice(&[1e-9, 1e-6, 1e-9, 1e-6]);
+                let d = forward_jacobian(x0, dx, g(&x0), g);
+                let fa = if ax == 0 { fx } else { fy };
+                // state rows (derivative outputs 0..ns) and the rotor rows (force, output 4)
+                for out in (0..ns).chain([4]) {
+                    for c in 0..4 {
+                        let w = d[out][4 + c];
+                        if w == 0.0 {
+                            continue;
+                        }
+                        let base = if c % 2 == 0 { 0 } else { vi };
+                        let pr = &r.probe_rows[probes[c]][ax];
+                        for j in 0..n {
+                            if out < 4 {
+                                jm.add(o + out, base + j, w * pr[j]);
+                            } else {
+                                for i in 0..n {
+                                    jm.add(vi + i, base + j, fa[i] * w * pr[j]);
+                                }
+                            }
+                        }
+                    }
+                    for j in 0..ns {
+                        let w = d[out][j];
+                        if out < 4 {
+                            jm.add(o + out, o + j, w);
+                        } else if w != 0.0 {
+                            for i in 0..n {
+                                jm.add(vi + i, o + j, fa[i] * w);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::OdeSystem;
+    use crate::simulation::Simulation;
+
+    /// The assembled Jacobian against central differences of the whole right-hand side, on
+    /// the thesis rig (flexible rotor, controller AMBs) with the rotor pressed into both
+    /// backup bearings, sliding and whirling, before and after the failure. Entries agree to
+    /// 1e-6 of their row's largest entry (leaving out the unbalance Ω̇ term alone would show
+    /// as 1e-4; forward instead of central differences of the contact law, as 3e-5).
+    #[test]
+    fn assembled_jacobian_matches_differences_of_the_rhs() {
+        for failed in [false, true] {
+            let model = crate::io::parse_model(crate::THESIS_RIG_TOML, "rig").unwrap();
+            let mut sim = Simulation::new(&model).unwrap();
+            // each state's scale: its absolute tolerance over the relative one
+            let scale: Vec<f64> = sim.atol.iter().map(|a| a / model.solver.rtol).collect();
+            let sys = &mut sim.system;
+            sys.failed = failed;
+            let n = sys.rotor.n;
+            let mut y = sim.y0.clone();
+            // push the rotor 20 µm into the bearings, moving outwards and sideways
+            let c = 300e-6;
+            for i in 0..n {
+                y[i] = c * (0.8 * sys.rotor.translation[0][i] - 0.6 * sys.rotor.translation[1][i]);
+                y[n + i] = 0.001 * sys.rotor.translation[0][i] + 0.002 * sys.rotor.translation[1][i];
+            }
+            let o = sys.bb_offset;
+            // bb1's race far slower than the rotor surface (sliding); bb2's nearly rolling, in the
+            // smooth zone of the friction law
+            let spin = y[2 * n];
+            y[o] = 0.2 * spin;
+            let (rj, rr) = (sys.bearings[1].contact.journal_radius, sys.bearings[1].contact.race_radius);
+            y[o + BB_STATES] = spin * rj / rr;
+            let dim = sys.dim();
+            let mut f0 = vec![0.0; dim];
+            sys.rhs(0.0, &y, &mut f0);
+            assert!(sys.last_contacts.iter().all(|c| c.normal_force > 0.0), "both bearings in contact");
+            let v_reg = sys.bearings[1].contact.slip_regularisation;
+            let (s0, s1) = (sys.last_contacts[0].slip_velocity, sys.last_contacts[1].slip_velocity);
+            assert!(s0.abs() > v_reg && s1.abs() < v_reg, "bb1 sliding, bb2 in the smooth zone: {s0}, {s1}");
+            let k = sys.implicit.len();
+            let mut jac = vec![0.0; k * k];
+            sys.jacobian(0.0, &y, &f0, &mut jac);
+            let mut fp = vec![0.0; dim];
+            let mut fm = vec![0.0; dim];
+            let mut fd = vec![0.0; k * k];
+            let implicit = sys.implicit.clone();
+            for (cj, &j) in implicit.iter().enumerate() {
+                let h = 1e-6 * y[j].abs().max(scale[j]);
+                let mut yp = y.clone();
+                yp[j] += h;
+                sys.rhs(0.0, &yp, &mut fp);
+                yp[j] -= 2.0 * h;
+                sys.rhs(0.0, &yp, &mut fm);
+                for (ri, &i) in implicit.iter().enumerate() {
+                    fd[ri * k + cj] = (fp[i] - fm[i]) / (2.0 * h);
+                }
+            }
+            for ri in 0..k {
+                let row = &fd[ri * k..(ri + 1) * k];
+                let scale = row.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+                for cj in 0..k {
+                    let (a, b) = (jac[ri * k + cj], row[cj]);
+                    assert!(
+                        (a - b).abs() <= 1e-6 * scale + 1e-9,
+                        "failed = {failed}: state {} × state {}: assembled {a:e}, differences {b:e} (row scale {scale:e})",
+                        implicit[ri],
+                        implicit[cj]
+                    );
+                }
+            }
+        }
+    }
+}
