@@ -9,6 +9,13 @@ fn main() {
     let model = parse_model(&text, "rig").unwrap();
     let mut sim = Simulation::new(&model).unwrap();
     let n = sim.y0.len();
+    println!(
+        "modal frequencies (Hz): {:?}",
+        sim.system.rotor.frequencies.iter().map(|w| (w / 6.283185307179586).round()).collect::<Vec<_>>()
+    );
+    if std::env::var("ONLY_FREQ").is_ok() {
+        return;
+    }
     let settings = StepSettings { rtol: 1e-6, atol: sim.atol.clone(), h_max: 1e-3, h_min: 1e-14, h_initial: 1e-6 };
     let mut ig = Dopri5::new(settings, 0.0, &sim.y0);
     let sys = &mut sim.system;
@@ -16,16 +23,16 @@ fn main() {
     let mut k = 0;
     let mut hs = vec![];
     while ig.t < 3.0 {
-        let lim = if !sys.failed { 1.0 } else { times[k] };
+        let lim = if !sys.failed() { 1.0 } else { times[k] };
         let t0 = ig.t;
         ig.step(sys, lim).unwrap();
         hs.push(ig.t - t0);
-        if !sys.failed && ig.t >= 1.0 {
-            sys.failed = true;
+        if !sys.failed() && ig.t >= 1.0 {
+            sys.set_failed(true);
             let y = ig.y.clone();
             ig.reset(ig.t, &y);
         }
-        if sys.failed && ig.t >= times[k] {
+        if sys.failed() && ig.t >= times[k] {
             let hmean = hs.iter().rev().take(1000).sum::<f64>() / 1000.0;
             println!("t = {:.3}  mean h of last 1000 steps {:.3e}", ig.t, hmean);
             let y = ig.y.clone();
@@ -63,3 +70,5 @@ fn main() {
         }
     }
 }
+#[allow(dead_code)]
+fn unused() {}

@@ -206,6 +206,103 @@ pub fn contact_forces_with_runout(
     }
 }
 
+/// Derivatives of [`contact_forces`] with respect to its inputs x = (e_x, e_y, ė_x, ė_y, Ω,
+/// ω_race), in that column order (SI units per unit input).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactJacobian {
+    /// ∂(force on rotor)/∂x: rows x and y.
+    pub force: [[f64; 6]; 2],
+    /// ∂(torque on rotor)/∂x.
+    pub torque_on_rotor: [f64; 6],
+    /// ∂(torque on race)/∂x (friction only).
+    pub torque_on_race: [f64; 6],
+    /// ∂Fn/∂x.
+    pub normal_force: [f64; 6],
+}
+
+/// Derivative of [`smooth_sign`] with respect to v: 15·(1 − x²)²/(8·v_reg) inside |x| < 1,
+/// 0 outside (and for v_reg ≤ 0).
+#[inline]
+pub fn smooth_sign_slope(v: f64, v_reg: f64) -> f64 {
+    if v_reg <= 0.0 {
+        return 0.0;
+    }
+    let x = v / v_reg;
+    if x.abs() >= 1.0 {
+        return 0.0;
+    }
+    let a = 1.0 - x * x;
+    1.875 * a * a / v_reg
+}
+
+/// [`contact_forces`] and its exact derivatives ([`ContactJacobian`]), for the implicit
+/// integrator. With s = |e|, n = e/s, t = (−n_y, n_x): ∂n/∂e = t·tᵀ/s, ∂t/∂e = −n·tᵀ/s,
+/// ∂δ/∂e = nᵀ, ∂δ̇/∂e = (ė·t)·tᵀ/s, ∂δ̇/∂ė = nᵀ, ∂v_s/∂e = −(ė·n)·tᵀ/s (whirl term),
+/// ∂v_s/∂ė = tᵀ, ∂v_s/∂Ω = R_rotor, ∂v_s/∂ω = −R_race; F_t = −μ·Fn·S(v_s/v_reg).
+pub fn contact_jacobian(
+    p: &ContactParams,
+    e: [f64; 2],
+    e_dot: [f64; 2],
+    spin: f64,
+    race_speed: f64,
+) -> (ContactForces, ContactJacobian) {
+    let cf = contact_forces(p, e, e_dot, spin, race_speed);
+    let mut j = ContactJacobian::default();
+    let s = (e[0] * e[0] + e[1] * e[1]).sqrt();
+    if !cf.in_contact || s == 0.0 {
+        return (cf, j);
+    }
+    let n = cf.normal;
+    let t = [-n[1], n[0]];
+    let (delta, delta_dot) = (cf.penetration, cf.penetration_rate);
+    let et = e_dot[0] * t[0] + e_dot[1] * t[1];
+    let en = e_dot[0] * n[0] + e_dot[1] * n[1];
+    // derivatives of δ, δ̇ and v_s: columns (e_x, e_y, ė_x, ė_y, Ω, ω)
+    let d_delta = [n[0], n[1], 0.0, 0.0, 0.0, 0.0];
+    let d_delta_dot = [et * t[0] / s, et * t[1] / s, n[0], n[1], 0.0, 0.0];
+    let w = if p.whirl_slip { 1.0 } else { 0.0 };
+    let d_vs = [-w * en * t[0] / s, -w * en * t[1] / s, w * t[0], w * t[1], p.journal_radius, -p.race_radius];
+    // normal force: zero slope where the law is clamped at zero
+    let law = match p.normal_law {
+        NormalLaw::Linear => p.stiffness * delta + p.damping * delta_dot,
+        NormalLaw::HuntCrossley { exponent, lambda } => delta.powf(exponent) * (p.stiffness + lambda * delta_dot),
+    };
+    let clamped = p.separation == Separation::ForceZero && law < 0.0;
+    let (k_delta, k_rate) = if clamped {
+        (0.0, 0.0)
+    } else {
+        match p.normal_law {
+            NormalLaw::Linear => (p.stiffness, p.damping),
+            NormalLaw::HuntCrossley { exponent, lambda } => (
+                exponent * delta.powf(exponent - 1.0) * (p.stiffness + lambda * delta_dot),
+                lambda * delta.powf(exponent),
+            ),
+        }
+    };
+    let fn_ = cf.normal_force;
+    let sg = smooth_sign(cf.slip_velocity, p.slip_regularisation);
+    let slope = smooth_sign_slope(cf.slip_velocity, p.slip_regularisation);
+    let ft = cf.friction_force;
+    for c in 0..6 {
+        let dfn = k_delta * d_delta[c] + k_rate * d_delta_dot[c];
+        let dft = -p.friction * (sg * dfn + fn_ * slope * d_vs[c]);
+        // ∂n and ∂t only through e (columns 0, 1)
+        let (dn, dt) = if c < 2 {
+            let tc = t[c] / s;
+            ([t[0] * tc, t[1] * tc], [-n[0] * tc, -n[1] * tc])
+        } else {
+            ([0.0; 2], [0.0; 2])
+        };
+        for a in 0..2 {
+            j.force[a][c] = -dfn * n[a] - fn_ * dn[a] + dft * t[a] + ft * dt[a];
+        }
+        j.normal_force[c] = dfn;
+        j.torque_on_rotor[c] = dft * p.journal_radius;
+        j.torque_on_race[c] = -dft * p.race_radius;
+    }
+    (cf, j)
+}
+
 impl ContactParams {
     /// [`contact_forces`] with these parameters.
     #[inline]

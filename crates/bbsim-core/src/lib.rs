@@ -3,6 +3,9 @@
 //!
 //! The library has no CLI, plotting or Python code; I/O of model files is in [`io`].
 
+// Index loops are the clearest form of the matrix arithmetic here.
+#![allow(clippy::needless_range_loop)]
+
 pub mod analysis;
 pub mod contact;
 pub mod error;

@@ -4,7 +4,8 @@
 //! Every tolerance is stated with the reason for it next to the assertion.
 
 use bbsim_core::contact::{
-    contact_forces, contact_forces_with_runout, hunt_crossley_lambda, smooth_sign, ContactParams, NormalLaw, Separation,
+    contact_forces, contact_forces_with_runout, contact_jacobian, hunt_crossley_lambda, smooth_sign, smooth_sign_slope,
+    ContactParams, NormalLaw, Separation,
 };
 use bbsim_core::model::backup_bearing::BackupBearing;
 use bbsim_core::model::drag::{RaceDrag, RotorDrag, Windage, THESIS_RACE_DRAG_P, THESIS_WINDAGE_P};
@@ -41,6 +42,87 @@ fn random_state(r: &mut Rng, c: f64) -> ([f64; 2], [f64; 2], f64, f64) {
 // ---------------------------------------------------------------------------------------------
 // Properties of the contact law
 // ---------------------------------------------------------------------------------------------
+
+/// The analytic derivatives used by the implicit integrator against central differences of
+/// the law, in 4 000 random states (sliding and in the smooth zone of the friction, both laws,
+/// with and without the whirl term), in contact and out. Tolerance: 1e-6 of the largest
+/// entry of each output's row plus the differences' own truncation error, which is below that
+/// except within one difference step of a kink (the start of contact, the edge of the smooth
+/// zone, the clamp at zero force): such samples are skipped.
+#[test]
+fn contact_jacobian_matches_central_differences() {
+    let mut r = Rng(0x1234_5678_9abc_def1);
+    let laws = [
+        ContactParams { stiffness: 1e8, damping: 2000.0, slip_regularisation: 0.01, ..Default::default() },
+        ContactParams { whirl_slip: false, slip_regularisation: 0.5, ..Default::default() },
+        ContactParams {
+            stiffness: 3e10,
+            normal_law: NormalLaw::HuntCrossley { exponent: 1.5, lambda: hunt_crossley_lambda(3e10, 0.7, 0.5) },
+            slip_regularisation: 0.05,
+            ..Default::default()
+        },
+    ];
+    let mut checked = 0;
+    for p in &laws {
+        for _ in 0..1000 {
+            let (e, mut v, spin, mut race) = random_state(&mut r, p.clearance);
+            v = [v[0] * 0.01, v[1] * 0.01];
+            if r.next() < 0.5 {
+                // near rolling: slip inside the smooth zone
+                race = (spin * p.journal_radius + r.range(-0.8, 0.8) * p.slip_regularisation) / p.race_radius;
+            }
+            let x0 = [e[0], e[1], v[0], v[1], spin, race];
+            let eval = |x: &[f64; 6]| {
+                let c = contact_forces(p, [x[0], x[1]], [x[2], x[3]], x[4], x[5]);
+                [c.force_on_rotor[0], c.force_on_rotor[1], c.torque_on_rotor, c.torque_on_race, c.normal_force]
+            };
+            let dx = [1e-9 * p.clearance, 1e-9 * p.clearance, 1e-7, 1e-7, 1e-5, 1e-5];
+            // skip samples within a few steps of a kink
+            let c0 = contact_forces(p, e, v, spin, race);
+            let near_kink = (c0.penetration.abs() < 1e3 * dx[0])
+                || ((c0.slip_velocity.abs() - p.slip_regularisation).abs() < 1e-4)
+                || (c0.in_contact && c0.normal_force < 1e-3 * p.stiffness * p.clearance.powf(1.0));
+            if near_kink {
+                continue;
+            }
+            let (_, j) = contact_jacobian(p, e, v, spin, race);
+            let analytic = [j.force[0], j.force[1], j.torque_on_rotor, j.torque_on_race, j.normal_force];
+            for out in 0..5 {
+                let mut fd = [0.0; 6];
+                for c in 0..6 {
+                    let (mut xp, mut xm) = (x0, x0);
+                    xp[c] += dx[c];
+                    xm[c] -= dx[c];
+                    fd[c] = (eval(&xp)[out] - eval(&xm)[out]) / (2.0 * dx[c]);
+                }
+                // scale each column by its step so the entries are comparable
+                let scale = (0..6).map(|c| (fd[c] * dx[c]).abs()).fold(0.0, f64::max);
+                for c in 0..6 {
+                    let err = ((analytic[out][c] - fd[c]) * dx[c]).abs();
+                    assert!(
+                        err <= 1e-6 * scale + 1e-18,
+                        "output {out}, input {c}: analytic {:e}, differences {:e} at e = {e:?}, ė = {v:?}, Ω = {spin}, ω = {race}",
+                        analytic[out][c],
+                        fd[c]
+                    );
+                }
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked > 2000, "only {checked} samples away from kinks");
+}
+
+#[test]
+fn smooth_sign_slope_is_the_derivative() {
+    for &v in &[-0.02, -0.009, -0.003, 0.0, 0.002, 0.0099, 0.05] {
+        let h = 1e-9;
+        let fd = (smooth_sign(v + h, 0.01) - smooth_sign(v - h, 0.01)) / (2.0 * h);
+        assert!((smooth_sign_slope(v, 0.01) - fd).abs() < 1e-5 * 187.5, "v = {v}");
+    }
+    assert_eq!(smooth_sign_slope(0.0, 0.01), 187.5); // 15/(8·v_reg)
+    assert_eq!(smooth_sign_slope(0.3, 0.0), 0.0);
+}
 
 #[test]
 fn never_tensile_and_zero_out_of_contact() {

@@ -365,10 +365,16 @@ fn failure_at_a_delevitation_angle() {
     let tf = s.failure_s.expect("the AMBs failed");
     // the levitated orbit (~68.6 Hz, the unbalance) passes 45° once per revolution
     assert!((0.5..0.5 + 1.0 / 60.0).contains(&tf), "failure at {tf} s");
-    let (_, x, y) = samples.iter().copied().find(|(t, _, _)| *t >= tf).unwrap();
-    let phi = y.atan2(x).to_degrees();
-    // one 10 kHz sample later the orbit has turned by at most 360°·68.6/1e4 = 2.5°
-    assert!((phi - 45.0).abs() < 3.0, "angle at the failure {phi}°");
+    // the 10 kHz samples on either side of the failure bracket 45° (0.1° of slack for the
+    // root's tolerance); the orbit turns ~2.5° between samples
+    let after = samples.iter().position(|(t, _, _)| *t >= tf).unwrap();
+    let angle = |i: usize| samples[i].2.atan2(samples[i].1).to_degrees();
+    let (before, after) = (angle(after - 1), angle(after));
+    assert!((before - after).abs() < 5.0, "samples {before}°, {after}° around the failure");
+    assert!(
+        before.min(after) - 0.1 <= 45.0 && 45.0 <= before.max(after) + 0.1,
+        "45° not between the samples around the failure: {before}°, {after}°"
+    );
 }
 
 /// The Hertzian (Hunt–Crossley) contact option: a rotor resting on the bearing settles at the

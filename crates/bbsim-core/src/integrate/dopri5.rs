@@ -229,7 +229,7 @@ impl<S: OdeSystem> Stepper<S> for Dopri5 {
     fn dense(&self, t: f64, out: &mut [f64]) {
         Dopri5::dense(self, t, out)
     }
-    fn reset(&mut self, t: f64, y: &[f64]) {
+    fn reset(&mut self, _sys: &S, t: f64, y: &[f64]) {
         Dopri5::reset(self, t, y)
     }
     fn last_step_start(&self) -> f64 {

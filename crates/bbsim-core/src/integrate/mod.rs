@@ -88,8 +88,8 @@ pub trait Stepper<S> {
     fn step(&mut self, sys: &mut S, t_limit: f64) -> Result<f64, StepError>;
     /// The state at `t` inside the last accepted step, from the dense output.
     fn dense(&self, t: f64, out: &mut [f64]);
-    /// Restarts from a new point (after an event or a change of the equations).
-    fn reset(&mut self, t: f64, y: &[f64]);
+    /// Restarts from a new point (after an event or a change of the equations of `sys`).
+    fn reset(&mut self, sys: &S, t: f64, y: &[f64]);
     /// Start of the last accepted step.
     fn last_step_start(&self) -> f64;
 }

@@ -16,9 +16,14 @@
 //! states are advanced explicitly. With second-order structure (m position states whose
 //! derivatives are the next m states, [`LinearlyImplicit::second_order`]) the position rows
 //! are eliminated: u_p = hγ·(r_p + u_v), and the system left has order k − m,
-//! (I/(hγ) − A_ss − hγ·A_sp·E)·u_s = r_s + hγ·A_sp·r_p (E picks the velocities of u_s). Dense output: the cubic Hermite interpolant of y and f at
-//! both ends of the step (third order, like the method); f at the new point is the next step's
-//! first stage (first same as last).
+//! (I/(hγ) − A_ss − hγ·A_sp·E)·u_s = r_s + hγ·A_sp·r_p (E picks the velocities of u_s).
+//!
+//! Dense output: the cubic Hermite interpolant of y and f at both ends of the step (third
+//! order, like the method); f at the new point is the next step's first stage (first same as
+//! last).
+
+// The coefficients keep the published digits.
+#![allow(clippy::excessive_precision)]
 
 use super::{LinearlyImplicit, SmallLu, StepError, StepSettings, StepStats, Stepper};
 
@@ -152,6 +157,18 @@ impl RosW {
         self.h
     }
 
+    /// Changes the implicit states (the first `m` of them positions of the next `m`).
+    pub fn set_implicit(&mut self, implicit: Vec<usize>, m: usize) {
+        let k = implicit.len();
+        assert!(implicit.iter().all(|&i| i < self.y.len()) && 2 * m <= k, "implicit states inside the state");
+        self.jac = vec![0.0; k * k];
+        self.lu = SmallLu::new(k - m);
+        self.small = vec![0.0; k];
+        self.implicit = implicit;
+        self.m = m;
+        self.jac_valid = false;
+    }
+
     /// Forms I/(hγ) − A (positions eliminated) and factors it.
     fn factor(&mut self, h: f64) -> bool {
         let (k, m) = (self.implicit.len(), self.m);
@@ -234,30 +251,26 @@ impl RosW {
             let t = self.t;
             let tab = self.tab;
             let hg = h * GAMMA;
+            let c_h: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| tab.c[i][j] / h));
             for i in 0..4 {
-                // stage derivative
+                // stage derivative at y + Σ a_ij·u_j
                 let fs: &[f64] = if i == 0 {
                     &self.f
                 } else {
-                    for r in 0..n {
-                        let mut s = self.y[r];
-                        for j in 0..i {
-                            s += tab.a[i][j] * self.u[j][r];
-                        }
-                        self.y_stage[r] = s;
+                    self.y_stage.copy_from_slice(&self.y);
+                    for j in 0..i {
+                        axpy(&mut self.y_stage, tab.a[i][j], &self.u[j]);
                     }
                     sys.rhs(t + h, &self.y_stage, &mut self.f_stage);
                     self.stats.rhs_evaluations += 1;
                     &self.f_stage
                 };
+                // right-hand side f + Σ (c_ij/h)·u_j, then the solve (explicit rows: ×hγ)
                 let (done, rest) = self.u.split_at_mut(i);
                 let ui = &mut rest[0];
-                for r in 0..n {
-                    let mut s = fs[r];
-                    for (j, uj) in done.iter().enumerate() {
-                        s += tab.c[i][j] / h * uj[r];
-                    }
-                    ui[r] = s;
+                ui.copy_from_slice(fs);
+                for (j, uj) in done.iter().enumerate() {
+                    axpy(ui, c_h[i][j], uj);
                 }
                 for (s, &r) in self.small.iter_mut().zip(&self.implicit) {
                     *s = ui[r];
@@ -272,20 +285,18 @@ impl RosW {
                 }
             }
             // new point and error estimate
+            self.y_new.copy_from_slice(&self.y);
+            self.f_stage.fill(0.0);
+            for j in 0..4 {
+                axpy(&mut self.y_new, tab.m[j], &self.u[j]);
+                axpy(&mut self.f_stage, tab.m_err[j], &self.u[j]);
+            }
+            let finite = self.y_new.iter().all(|v| v.is_finite());
             let mut err = 0.0;
-            let mut finite = true;
             for r in 0..n {
-                let mut yn = self.y[r];
-                let mut e = 0.0;
-                for j in 0..4 {
-                    yn += tab.m[j] * self.u[j][r];
-                    e += tab.m_err[j] * self.u[j][r];
-                }
-                self.y_new[r] = yn;
-                let sc = self.settings.atol[r] + self.settings.rtol * self.y[r].abs().max(yn.abs());
-                let q = e / sc;
+                let sc = self.settings.atol[r] + self.settings.rtol * self.y[r].abs().max(self.y_new[r].abs());
+                let q = self.f_stage[r] / sc;
                 err += q * q;
-                finite &= yn.is_finite();
             }
             let mut err = (err / n as f64).sqrt();
             if finite && err <= 1.0 {
@@ -357,6 +368,14 @@ impl RosW {
     }
 }
 
+/// y += a·x.
+#[inline]
+fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += a * xi;
+    }
+}
+
 impl<S: LinearlyImplicit> Stepper<S> for RosW {
     fn t(&self) -> f64 {
         self.t
@@ -376,7 +395,11 @@ impl<S: LinearlyImplicit> Stepper<S> for RosW {
     fn dense(&self, t: f64, out: &mut [f64]) {
         RosW::dense(self, t, out)
     }
-    fn reset(&mut self, t: f64, y: &[f64]) {
+    fn reset(&mut self, sys: &S, t: f64, y: &[f64]) {
+        let implicit = sys.implicit_states();
+        if implicit != self.implicit || sys.second_order() != self.m {
+            self.set_implicit(implicit, sys.second_order());
+        }
         RosW::reset(self, t, y)
     }
     fn last_step_start(&self) -> f64 {

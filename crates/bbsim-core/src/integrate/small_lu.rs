@@ -81,16 +81,34 @@ impl SmallLu {
             b.swap(i, self.pivots[i]);
         }
         for i in 0..k {
-            let row = &a[i * k..i * k + i];
-            let s: f64 = row.iter().zip(&b[..i]).map(|(l, x)| l * x).sum();
+            let s = dot(&a[i * k..i * k + i], &b[..i]);
             b[i] -= s;
         }
         for i in (0..k).rev() {
-            let row = &a[i * k + i + 1..(i + 1) * k];
-            let s: f64 = row.iter().zip(&b[i + 1..]).map(|(u, x)| u * x).sum();
+            let s = dot(&a[i * k + i + 1..(i + 1) * k], &b[i + 1..]);
             b[i] = (b[i] - s) / a[i * k + i];
         }
     }
+}
+
+/// Dot product with four partial sums (vectorisable; a fixed order, so deterministic).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut s = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            s[l] += x[l] * y[l];
+        }
+    }
+    let mut t = (s[0] + s[1]) + (s[2] + s[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        t += x * y;
+    }
+    t
 }
 
 #[cfg(test)]

@@ -38,6 +38,12 @@ pub const MU0: f64 = 4.0e-7 * std::f64::consts::PI;
 /// `GAP_MIN_FRACTION·g0`, so the force stays finite (large) for x at or beyond the gap.
 pub const GAP_MIN_FRACTION: f64 = 1e-3;
 
+/// A switched-off coil whose current has decayed below this, A, is taken as empty: its
+/// current stops changing and exerts no force. Without the floor the exponential decay reaches
+/// subnormal numbers (below 1e-308) about 1.4 s after the failure at L/R = 2 ms, and every
+/// operation on them is two orders of magnitude slower; 1e-100 A is physically nothing.
+pub const CURRENT_FLOOR: f64 = 1e-100;
+
 /// Number of states of one radial AMB with the controller model (two axes × [integral, filter,
 /// upper current, lower current]).
 pub const N_STATES: usize = 8;
@@ -79,6 +85,11 @@ impl AmbModel {
         if let AmbModel::Controller(p) = self {
             AmbState::levitated(p).write_to(out);
         }
+    }
+
+    /// Whether the force depends on the actuator velocity (the linear model's damping).
+    pub fn force_depends_on_velocity(&self) -> bool {
+        matches!(self, AmbModel::Linear { .. })
     }
 
     /// Number of states of one axis: 0 for the linear model, [`N_STATES`]/2 for the controller.
@@ -578,7 +589,8 @@ pub fn axis_force(params: &AmbParams, i_upper: f64, i_lower: f64, x: f64) -> f64
     let gmin = GAP_MIN_FRACTION * params.gap;
     let gu = (params.gap - x).max(gmin);
     let gl = (params.gap + x).max(gmin);
-    let (ru, rl) = (i_upper / gu, i_lower / gl);
+    let ru = if i_upper.abs() < CURRENT_FLOOR { 0.0 } else { i_upper / gu };
+    let rl = if i_lower.abs() < CURRENT_FLOOR { 0.0 } else { i_lower / gl };
     params.electromagnet_constant() * (ru * ru - rl * rl)
 }
 
@@ -668,8 +680,9 @@ pub fn axis_derivatives(
     let ic = control_current(params, st, reading, reading_rate, sw.controller_on);
     let [ru, rl] = reference_currents(params, ic, sw.bias_on);
     let (wa, decay) = (params.amplifier_rate(), params.decay_rate());
-    d.i_upper = if sw.upper_on { wa * (ru - st.i_upper) } else { -decay * st.i_upper };
-    d.i_lower = if sw.lower_on { wa * (rl - st.i_lower) } else { -decay * st.i_lower };
+    let off = |i: f64| if i.abs() < CURRENT_FLOOR { 0.0 } else { -decay * i };
+    d.i_upper = if sw.upper_on { wa * (ru - st.i_upper) } else { off(st.i_upper) };
+    d.i_lower = if sw.lower_on { wa * (rl - st.i_lower) } else { off(st.i_lower) };
     axis_force(params, st.i_upper, st.i_lower, x_actuator)
 }
 

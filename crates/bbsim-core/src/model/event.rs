@@ -54,18 +54,20 @@ pub enum Method {
 pub struct Solver {
     /// Time integrator. Default [`Method::RosW`].
     pub method: Method,
-    /// Relative tolerance of the adaptive integrator. Default 1e-6.
+    /// Relative tolerance of the adaptive integrator. Default 1e-5: the thesis drop's summary
+    /// figures then agree with those at 1e-6 to within 1 % (BENCHMARKS.md).
     pub rtol: f64,
     /// Sampling rate of the recorded time series, Hz. Default 10 kHz (the thesis rig).
     pub sample_rate: f64,
     /// Flexible rotor: keep the modes below this frequency, Hz. Default 3000.
     pub max_mode_frequency: f64,
-    /// Largest integration step, s. Default 1e-4.
+    /// Largest integration step, s. Default 2e-4 s: a few steps per shortest contact of a
+    /// drop (π·√(m/K) ≈ 0.7 ms on the thesis rig), so that no contact falls between steps.
     pub max_step: f64,
 }
 
 impl Default for Solver {
     fn default() -> Self {
-        Solver { method: Method::RosW, rtol: 1e-6, sample_rate: 10_000.0, max_mode_frequency: 3000.0, max_step: 1e-4 }
+        Solver { method: Method::RosW, rtol: 1e-5, sample_rate: 10_000.0, max_mode_frequency: 3000.0, max_step: 2e-4 }
     }
 }

@@ -1,13 +1,15 @@
 //! The approximate Jacobian of the drop equations for the linearly implicit integrator.
 //!
 //! Implicit states: the rotor coordinates and velocities, the spin Ω, each free race speed,
-//! each flexible housing, and each controller AMB's states; only the rotor angle θ (which
-//! enters through the unbalance alone) is advanced explicitly. The Jacobian is assembled from
+//! each flexible housing, and each working controller AMB's states; the rotor angle θ (which
+//! enters through the unbalance alone) and the states of switched-off AMBs are advanced
+//! explicitly. The Jacobian is assembled from
 //! its parts instead of differencing the whole right-hand side:
 //!
 //! - rotor: exact, ∂q̈/∂q = −M⁻¹K, ∂q̈/∂q̇ = −M⁻¹(C + ΩG), ∂q̈/∂Ω = −M⁻¹G·q̇;
-//! - each backup bearing: central differences of the contact law and the race drag with
-//!   respect to their six inputs (e, ė, Ω, ω_race), mapped to the states through the probe
+//! - each backup bearing: the exact derivatives of the contact law
+//!   ([`contact_jacobian`]) and central differences of the race drag, with respect to their
+//!   six inputs (e, ė, Ω, ω_race), mapped to the states through the probe
 //!   rows (e = Φ_b·q − h, ė = Φ_b·q̇ − ḣ) and forces (M⁻¹Φ_bᵀ); this is where the stiffness
 //!   of the contact and of the regularised friction (slope 15·μ·Fn/(8·v_reg)) lives;
 //! - each AMB: forward differences of its state derivatives and force with respect to its
@@ -19,33 +21,14 @@
 //! Left out (not stiff): the unbalance force's dependence on θ, which is explicit. The
 //! integrator is a W-method, so this omission and the differencing error cost nothing in order.
 
+use crate::contact::contact_jacobian;
 use crate::integrate::LinearlyImplicit;
 use crate::model::amb::AmbSwitches;
 
 use super::system::{DropSystem, BB_STATES};
 
-/// Central-difference Jacobian ∂g/∂x (M×N) of `g` at `x0` with per-input steps `dx`.
-fn central_jacobian<const N: usize, const M: usize>(
-    x0: [f64; N],
-    dx: [f64; N],
-    mut g: impl FnMut(&[f64; N]) -> [f64; M],
-) -> [[f64; N]; M] {
-    let mut d = [[0.0; N]; M];
-    for j in 0..N {
-        let (mut xp, mut xm) = (x0, x0);
-        xp[j] += dx[j];
-        xm[j] -= dx[j];
-        let h = xp[j] - xm[j];
-        let (gp, gm) = (g(&xp), g(&xm));
-        for i in 0..M {
-            d[i][j] = (gp[i] - gm[i]) / h;
-        }
-    }
-    d
-}
-
 /// Forward-difference Jacobian ∂g/∂x (M×N) of `g` at `x0`, with `g0 = g(x0)` and per-input
-/// steps `dx`.
+/// steps `dx` (a zero step leaves its column zero).
 fn forward_jacobian<const N: usize, const M: usize>(
     x0: [f64; N],
     dx: [f64; N],
@@ -54,6 +37,9 @@ fn forward_jacobian<const N: usize, const M: usize>(
 ) -> [[f64; N]; M] {
     let mut d = [[0.0; N]; M];
     for j in 0..N {
+        if dx[j] == 0.0 {
+            continue; // not wanted: left zero
+        }
         let mut x = x0;
         x[j] += dx[j];
         let h = x[j] - x0[j];
@@ -82,9 +68,13 @@ impl DropSystem {
                 implicit.extend(o + 1..o + 5);
             }
         }
-        for (a, amb) in self.ambs.iter().enumerate() {
-            let o = self.amb_offset[a];
-            implicit.extend(o..o + amb.model.n_states());
+        // a switched-off AMB's states (decaying coil currents, a controller acting on nothing)
+        // are not stiff enough to matter: explicit
+        if !self.failed {
+            for (a, amb) in self.ambs.iter().enumerate() {
+                let o = self.amb_offset[a];
+                implicit.extend(o..o + amb.model.n_states());
+            }
         }
         let mut pos = vec![EXPLICIT; self.dim_states()];
         for (k, &i) in implicit.iter().enumerate() {
@@ -94,9 +84,11 @@ impl DropSystem {
     }
 }
 
-/// Row-major k×k Jacobian over the implicit states, addressed by state index.
+/// Row-major k×k Jacobian over the implicit states, addressed by state index. The layout
+/// starts with q (n), q̇ (n), Ω, so these states are their own positions.
 struct Jac<'a> {
     k: usize,
+    n: usize,
     pos: &'a [usize],
     a: &'a mut [f64],
 }
@@ -109,6 +101,45 @@ impl Jac<'_> {
         if r != EXPLICIT && c != EXPLICIT {
             self.a[r * self.k + c] += v;
         }
+    }
+
+    /// Adds the rank-one block u·pᵀ to the rotor acceleration rows at the columns of q
+    /// (`velocity` false) or q̇ (true).
+    #[inline]
+    fn add_rotor_outer(&mut self, u: &[f64], velocity: bool, p: &[f64]) {
+        let (k, n) = (self.k, self.n);
+        let c0 = if velocity { n } else { 0 };
+        for (i, ui) in u.iter().enumerate() {
+            if *ui == 0.0 {
+                continue;
+            }
+            let row = &mut self.a[(n + i) * k + c0..(n + i) * k + c0 + n];
+            for (x, pj) in row.iter_mut().zip(p) {
+                *x += ui * pj;
+            }
+        }
+    }
+
+    /// Adds p to one row (state i, if implicit) at the columns of q (`velocity` false) or q̇.
+    #[inline]
+    fn add_row(&mut self, i: usize, velocity: bool, scale: f64, p: &[f64]) {
+        let r = self.pos[i];
+        if r == EXPLICIT || scale == 0.0 {
+            return;
+        }
+        let c0 = if velocity { self.n } else { 0 };
+        let row = &mut self.a[r * self.k + c0..r * self.k + c0 + self.n];
+        for (x, pj) in row.iter_mut().zip(p) {
+            *x += scale * pj;
+        }
+    }
+}
+
+/// p = a·x + b·y, elementwise into `out`.
+#[inline]
+fn combine(out: &mut [f64], a: f64, x: &[f64], b: f64, y: &[f64]) {
+    for ((o, xi), yi) in out.iter_mut().zip(x).zip(y) {
+        *o = a * xi + b * yi;
     }
 }
 
@@ -126,24 +157,34 @@ impl LinearlyImplicit for DropSystem {
         let n = self.rotor.n;
         let spin = y[2 * n];
         let k = self.implicit.len();
+        assert_eq!(
+            jac.len(),
+            k * k,
+            "the integrator's implicit states are those of the system (reset after set_failed)"
+        );
+        debug_assert!(self.implicit[..2 * n + 1].iter().enumerate().all(|(i, &s)| i == s));
         jac.fill(0.0);
-        let mut jm = Jac { k, pos: &self.pos, a: jac };
+        let mut p = std::mem::take(&mut self.jac_scratch);
+        p.resize(n, 0.0);
+        let mut jm = Jac { k, n, pos: &self.pos, a: jac };
         let r = &self.rotor;
         let (vi, si) = (n, 2 * n); // first velocity index, spin index
+        let failed = self.failed;
 
         // rotor: q̇ = v, q̈ = −MK q − (MC + Ω MG) q̇ + ...
         for i in 0..n {
-            jm.add(i, vi + i, 1.0);
-            let row = i * n;
+            jm.a[i * k + vi + i] = 1.0;
+            let src = i * n;
+            let row = &mut jm.a[(vi + i) * k..(vi + i) * k + 2 * n + 1];
             let mut g_v = 0.0;
             for j in 0..n {
-                jm.add(vi + i, j, -r.mk[row + j]);
-                jm.add(vi + i, vi + j, -(r.mc[row + j] + spin * r.mg[row + j]));
-                g_v += r.mg[row + j] * y[vi + j];
+                row[j] = -r.mk[src + j];
+                row[n + j] = -(r.mc[src + j] + spin * r.mg[src + j]);
+                g_v += r.mg[src + j] * y[vi + j];
             }
-            jm.add(vi + i, si, -g_v);
+            row[2 * n] = -g_v;
         }
-        if self.failed {
+        if failed {
             let ip = self.polar_inertia;
             let dw = 1e-6 * spin.abs().max(1.0);
             let d = (self.drag.torque(ip, spin + dw).torque - self.drag.torque(ip, spin).torque) / dw;
@@ -155,27 +196,40 @@ impl LinearlyImplicit for DropSystem {
             let bb = &self.bearings[b];
             let o = self.bb_offset + BB_STATES * b;
             let (e, ev) = self.bearing_kinematics(b, y);
-            let x0 = [e[0], e[1], ev[0], ev[1], spin, y[o]];
-            let p = &bb.params;
-            let g = |x: &[f64; 6]| {
-                let cf = bb.contact.evaluate([x[0], x[1]], [x[2], x[3]], x[4], x[5]);
-                let drag = p.race_drag_torque(x[5], cf.normal_force).torque;
-                [cf.force_on_rotor[0], cf.force_on_rotor[1], cf.torque_on_rotor, cf.torque_on_race + drag]
+            let par = &bb.params;
+            let (cf, cj) = contact_jacobian(&bb.contact, e, ev, spin, y[o]);
+            // race drag τ_d(ω, Fn): its slopes by central differences
+            let (w0, dw) = (y[o], 1e-6 * y[o].abs().max(1.0));
+            let dfn = 1e-6 * cf.normal_force.abs().max(1.0);
+            let drag = |w: f64, f: f64| par.race_drag_torque(w, f).torque;
+            let drag_w = (drag(w0 + dw, cf.normal_force) - drag(w0 - dw, cf.normal_force)) / (2.0 * dw);
+            let drag_fn = if cf.in_contact {
+                (drag(w0, cf.normal_force + dfn) - drag(w0, (cf.normal_force - dfn).max(0.0)))
+                    / (cf.normal_force + dfn - (cf.normal_force - dfn).max(0.0))
+            } else {
+                0.0
             };
-            let de = 1e-8 * p.clearance;
-            let dv = 1e-4 * if bb.contact.slip_regularisation > 0.0 { bb.contact.slip_regularisation } else { 1e-5 };
-            let dx = [de, de, dv, dv, dv / bb.contact.journal_radius, dv / bb.contact.race_radius];
-            let d = central_jacobian(x0, dx, g);
+            let mut race_row = cj.torque_on_race;
+            for c in 0..6 {
+                race_row[c] += drag_fn * cj.normal_force[c];
+            }
+            race_row[5] += drag_w;
+            let d = [cj.force[0], cj.force[1], cj.torque_on_rotor, race_row];
+            if d.iter().all(|row| row.iter().all(|v| *v == 0.0)) {
+                continue; // out of contact, no drag slope
+            }
             let [rx, ry] = &r.probe_rows[bb.probe];
             let [fx, fy] = &r.probe_forces[bb.probe];
-            let rigid = p.housing.rigid;
-            // rotor rows
+            let rigid = par.housing.rigid;
+            // rotor rows: M⁻¹Φᵀ·(∂f/∂e·Φ_b, ∂f/∂ė·Φ_b), and the Ω, race and housing columns
+            for (u, dr) in [(fx, &d[0]), (fy, &d[1])] {
+                combine(&mut p, dr[0], rx, dr[1], ry);
+                jm.add_rotor_outer(u, false, &p);
+                combine(&mut p, dr[2], rx, dr[3], ry);
+                jm.add_rotor_outer(u, true, &p);
+            }
             for i in 0..n {
                 let w: [f64; 6] = std::array::from_fn(|c| fx[i] * d[0][c] + fy[i] * d[1][c]);
-                for j in 0..n {
-                    jm.add(vi + i, j, w[0] * rx[j] + w[1] * ry[j]);
-                    jm.add(vi + i, vi + j, w[2] * rx[j] + w[3] * ry[j]);
-                }
                 jm.add(vi + i, si, w[4]);
                 jm.add(vi + i, o, w[5]);
                 if !rigid {
@@ -184,18 +238,31 @@ impl LinearlyImplicit for DropSystem {
                     }
                 }
             }
-            // spin row (after the failure) and race row: torque outputs 2 and 3
-            let rows =
-                [(si, 2, if self.failed { 1.0 / self.polar_inertia } else { 0.0 }), (o, 3, 1.0 / p.race_inertia)];
+            // spin row (after the failure), race row and housing acceleration rows: outputs
+            // 2 (τ_rotor / Ip), 3 (τ_race / J) and 0, 1 (−f / m_h)
+            let mut rows = vec![(o, 3, if par.race_locked() { 0.0 } else { 1.0 / par.race_inertia })];
+            if failed {
+                rows.push((si, 2, 1.0 / self.polar_inertia));
+            }
+            if !rigid {
+                let h = &par.housing;
+                for c in 0..2 {
+                    let acc_row = o + 3 + c;
+                    jm.add(o + 1 + c, acc_row, 1.0);
+                    jm.add(acc_row, o + 1 + c, -h.stiffness[c] / h.mass);
+                    jm.add(acc_row, acc_row, -h.damping[c] / h.mass);
+                    rows.push((acc_row, c, -1.0 / h.mass));
+                }
+            }
             for (row, out, scale) in rows {
-                if scale == 0.0 || (row == o && p.race_locked()) {
+                if scale == 0.0 {
                     continue;
                 }
                 let dd: [f64; 6] = std::array::from_fn(|c| d[out][c] * scale);
-                for j in 0..n {
-                    jm.add(row, j, dd[0] * rx[j] + dd[1] * ry[j]);
-                    jm.add(row, vi + j, dd[2] * rx[j] + dd[3] * ry[j]);
-                }
+                combine(&mut p, dd[0], rx, dd[1], ry);
+                jm.add_row(row, false, 1.0, &p);
+                combine(&mut p, dd[2], rx, dd[3], ry);
+                jm.add_row(row, true, 1.0, &p);
                 jm.add(row, si, dd[4]);
                 jm.add(row, o, dd[5]);
                 if !rigid {
@@ -204,40 +271,19 @@ impl LinearlyImplicit for DropSystem {
                     }
                 }
             }
-            // housing rows: ḣ = v_h, m·v̇_h = mount(h, v_h) − f(e, ė, Ω, ω)
-            if !rigid {
-                let h = &p.housing;
-                for c in 0..2 {
-                    let acc_row = o + 3 + c;
-                    jm.add(o + 1 + c, acc_row, 1.0);
-                    jm.add(acc_row, o + 1 + c, -h.stiffness[c] / h.mass);
-                    jm.add(acc_row, acc_row, -h.damping[c] / h.mass);
-                    let dd: [f64; 6] = std::array::from_fn(|col| -d[c][col] / h.mass);
-                    for j in 0..n {
-                        jm.add(acc_row, j, dd[0] * rx[j] + dd[1] * ry[j]);
-                        jm.add(acc_row, vi + j, dd[2] * rx[j] + dd[3] * ry[j]);
-                    }
-                    jm.add(acc_row, si, dd[4]);
-                    jm.add(acc_row, o, dd[5]);
-                    for col in 0..4 {
-                        jm.add(acc_row, o + 1 + col, -dd[col]);
-                    }
-                }
-            }
         }
 
         // unbalance: F(θ, Ω, Ω̇) with Ω̇ itself a function of the state (the spin row above)
         let angle = y[2 * n + 1];
-        let spin_row: Vec<f64> =
-            if self.failed { jm.a[self.pos[si] * k..(self.pos[si] + 1) * k].to_vec() } else { vec![] };
-        for (p, u) in &self.unbalance {
+        let spin_row: Vec<f64> = if failed { jm.a[si * k..(si + 1) * k].to_vec() } else { vec![] };
+        for (pr, u) in &self.unbalance {
             let (d_speed, d_acc) = u.force_derivatives(angle, spin);
-            let [fx, fy] = &r.probe_forces[*p];
+            let [fx, fy] = &r.probe_forces[*pr];
             for i in 0..n {
-                jm.add(vi + i, si, fx[i] * d_speed[0] + fy[i] * d_speed[1]);
+                jm.a[(vi + i) * k + si] += fx[i] * d_speed[0] + fy[i] * d_speed[1];
                 let w = fx[i] * d_acc[0] + fy[i] * d_acc[1];
                 if !spin_row.is_empty() && w != 0.0 {
-                    let row = self.pos[vi + i] * k;
+                    let row = (vi + i) * k;
                     for (x, s) in jm.a[row..row + k].iter_mut().zip(&spin_row) {
                         *x += w * s;
                     }
@@ -247,7 +293,7 @@ impl LinearlyImplicit for DropSystem {
 
         // AMBs, axis by axis (the axes do not interact): outputs (4 state derivatives, force) of
         // inputs (4 states, sensor position and velocity, actuator position and velocity)
-        let switches = if self.failed { AmbSwitches::ALL_OFF } else { AmbSwitches::ALL_ON };
+        let switches = if failed { AmbSwitches::ALL_OFF } else { AmbSwitches::ALL_ON };
         let q = &y[..n];
         let v = &y[n..2 * n];
         for a in 0..self.ambs.len() {
@@ -275,36 +321,47 @@ impl LinearlyImplicit for DropSystem {
                     out
                 };
                 let mut dx = [0.0; 8];
-                for j in 0..4 {
+                for j in 0..ns {
                     dx[j] = 1e-7 * x0[j].abs().max(1e-3);
                 }
                 dx[4..].copy_from_slice(&[1e-9, 1e-6, 1e-9, 1e-6]);
+                // explicit states: only the force's dependence on the rotor at the actuator
+                let states_implicit = ns > 0 && self.pos[o] != EXPLICIT;
+                if !states_implicit {
+                    dx[..6].fill(0.0);
+                }
+                if !amb.model.force_depends_on_velocity() {
+                    dx[7] = 0.0;
+                }
                 let d = forward_jacobian(x0, dx, g(&x0), g);
                 let fa = if ax == 0 { fx } else { fy };
-                // state rows (derivative outputs 0..ns) and the rotor rows (force, output 4)
-                for out in (0..ns).chain([4]) {
-                    for c in 0..4 {
-                        let w = d[out][4 + c];
-                        if w == 0.0 {
-                            continue;
+                for c in 0..4 {
+                    let pr = &r.probe_rows[probes[c]][ax];
+                    let velocity = c % 2 == 1;
+                    // state rows (outputs 0..ns)
+                    if states_implicit {
+                        for out in 0..ns {
+                            jm.add_row(o + out, velocity, d[out][4 + c], pr);
                         }
-                        let base = if c % 2 == 0 { 0 } else { vi };
-                        let pr = &r.probe_rows[probes[c]][ax];
-                        for j in 0..n {
-                            if out < 4 {
-                                jm.add(o + out, base + j, w * pr[j]);
-                            } else {
-                                for i in 0..n {
-                                    jm.add(vi + i, base + j, fa[i] * w * pr[j]);
-                                }
-                            }
+                    }
+                    // rotor rows (force, output 4)
+                    let w = d[4][4 + c];
+                    if w != 0.0 {
+                        for (pj, x) in p.iter_mut().zip(pr) {
+                            *pj = w * x;
+                        }
+                        jm.add_rotor_outer(fa, velocity, &p);
+                    }
+                }
+                if states_implicit {
+                    for out in 0..ns {
+                        for j in 0..ns {
+                            jm.add(o + out, o + j, d[out][j]);
                         }
                     }
                     for j in 0..ns {
-                        let w = d[out][j];
-                        if out < 4 {
-                            jm.add(o + out, o + j, w);
-                        } else if w != 0.0 {
+                        let w = d[4][j];
+                        if w != 0.0 {
                             for i in 0..n {
                                 jm.add(vi + i, o + j, fa[i] * w);
                             }
@@ -313,6 +370,7 @@ impl LinearlyImplicit for DropSystem {
                 }
             }
         }
+        self.jac_scratch = p;
     }
 }
 
@@ -326,7 +384,7 @@ mod tests {
     /// the thesis rig (flexible rotor, controller AMBs) with the rotor pressed into both
     /// backup bearings, sliding and whirling, before and after the failure. Entries agree to
     /// 1e-6 of their row's largest entry (leaving out the unbalance Ω̇ term alone would show
-    /// as 1e-4; forward instead of central differences of the contact law, as 3e-5).
+    /// as 1e-4).
     #[test]
     fn assembled_jacobian_matches_differences_of_the_rhs() {
         for failed in [false, true] {
@@ -335,7 +393,7 @@ mod tests {
             // each state's scale: its absolute tolerance over the relative one
             let scale: Vec<f64> = sim.atol.iter().map(|a| a / model.solver.rtol).collect();
             let sys = &mut sim.system;
-            sys.failed = failed;
+            sys.set_failed(failed);
             let n = sys.rotor.n;
             let mut y = sim.y0.clone();
             // push the rotor 20 µm into the bearings, moving outwards and sideways

@@ -245,12 +245,13 @@ impl Simulation {
         };
         match self.solver.method {
             Method::RosW => {
-                let ig = RosW::new(settings, 0.0, &self.y0, self.system.implicit_states(), self.system.second_order());
-                self.drive(ig, sink, progress)
+                let mut ig =
+                    RosW::new(settings, 0.0, &self.y0, self.system.implicit_states(), self.system.second_order());
+                self.drive(&mut ig, sink, progress)
             }
             Method::Dopri5 => {
-                let ig = Dopri5::new(settings, 0.0, &self.y0);
-                self.drive(ig, sink, progress)
+                let mut ig = Dopri5::new(settings, 0.0, &self.y0);
+                self.drive(&mut ig, sink, progress)
             }
         }
     }
@@ -258,7 +259,7 @@ impl Simulation {
     /// The run loop, for either integrator.
     fn drive<I: Stepper<DropSystem>>(
         &mut self,
-        mut ig: I,
+        ig: &mut I,
         mut sink: impl FnMut(&[f64]),
         mut progress: impl FnMut(f64, f64),
     ) -> Result<RunSummary, SimError> {
@@ -281,7 +282,7 @@ impl Simulation {
         };
         let mut g_angle_old = angle_event.map(|(b, a, _)| angle_g(&self.system, &self.y0, b, a).0).unwrap_or(0.0);
         if self.system.ambs.is_empty() {
-            self.system.failed = true; // nothing holds the rotor: the drop starts at once
+            self.system.set_failed(true); // nothing holds the rotor: the drop starts at once
         }
         let channels = self.channels().len();
         let mut out = vec![0.0; channels];
@@ -338,7 +339,7 @@ impl Simulation {
                 sim.outputs(ts, ybuf, &mut scratch, &mut out);
                 sink(&out);
                 summary.samples += 1;
-                if sim.system.failed {
+                if sim.system.failed() {
                     post_failure_samples += 1;
                 }
                 for b in 0..nb {
@@ -346,7 +347,7 @@ impl Simulation {
                     let s = &mut summary.bearings[b];
                     s.max_penetration_m = s.max_penetration_m.max(cf.penetration);
                     s.peak_contact_force_n = s.peak_contact_force_n.max(cf.normal_force);
-                    if cf.in_contact && sim.system.failed {
+                    if cf.in_contact && sim.system.failed() {
                         contact_samples[b] += 1;
                     }
                 }
@@ -357,7 +358,7 @@ impl Simulation {
 
         while ig.t() < end {
             let limit = match fail_at {
-                Some(tf) if !self.system.failed && tf > ig.t() => tf.min(end),
+                Some(tf) if !self.system.failed() && tf > ig.t() => tf.min(end),
                 _ => end,
             };
             let t0 = ig.t();
@@ -423,7 +424,7 @@ impl Simulation {
                 emit(self, &ig, tc, &mut next_sample, &mut summary, &mut ybuf);
                 let mut yc = vec![0.0; dim];
                 ig.dense(tc, &mut yc);
-                ig.reset(tc, &yc);
+                ig.reset(&self.system, tc, &yc);
                 ig.count_event();
                 let s = &mut summary.bearings[b];
                 if s.first_contact_s.is_none() {
@@ -436,10 +437,18 @@ impl Simulation {
                 emit(self, &ig, t1, &mut next_sample, &mut summary, &mut ybuf);
                 g_old.copy_from_slice(&g_new);
             }
-            if let (Some((b, target, not_before)), false) = (angle_event, self.system.failed) {
+            if let (Some((b, target, not_before)), false) = (angle_event, self.system.failed()) {
                 let (g_new_a, c_new) = angle_g(&self.system, ig.y(), b, target);
-                let t_prev = ig.last_step_start();
-                if ig.t() >= not_before && g_angle_old * g_new_a < 0.0 && c_new > 0.0 {
+                // the crossing counts only at or after `not_before`: in the step that straddles
+                // it, start from the state at not_before
+                let mut t_prev = ig.last_step_start();
+                let mut g_prev = g_angle_old;
+                if t_prev < not_before && not_before <= ig.t() {
+                    let mut yb = vec![0.0; dim];
+                    ig.dense(not_before, &mut yb);
+                    (t_prev, g_prev) = (not_before, angle_g(&self.system, &yb, b, target).0);
+                }
+                if ig.t() >= not_before && g_prev * g_new_a < 0.0 && c_new > 0.0 {
                     let sys = &self.system;
                     let mut yb = vec![0.0; dim];
                     let tc = locate_root(
@@ -447,26 +456,27 @@ impl Simulation {
                             ig.dense(t, &mut yb);
                             angle_g(sys, &yb, b, target).0
                         },
-                        t_prev.max(not_before),
+                        t_prev,
                         ig.t(),
-                        g_angle_old,
+                        g_prev,
                         g_new_a,
                         1e-12,
                     );
                     let mut yc = vec![0.0; dim];
                     ig.dense(tc, &mut yc);
-                    ig.reset(tc, &yc);
-                    self.system.failed = true;
+                    // the equations change first: the integrator re-reads its implicit states
+                    self.system.set_failed(true);
+                    ig.reset(&self.system, tc, &yc);
                     summary.failure_s = Some(tc);
                 }
                 g_angle_old = g_new_a;
             }
             if let Some(tf) = fail_at {
-                if !self.system.failed && ig.t() >= tf {
-                    self.system.failed = true;
+                if !self.system.failed() && ig.t() >= tf {
+                    self.system.set_failed(true);
                     summary.failure_s = Some(ig.t());
                     let (t, y) = (ig.t(), ig.y().to_vec());
-                    ig.reset(t, &y);
+                    ig.reset(&self.system, t, &y);
                 }
             }
             if ig.t() - last_progress >= 0.01 {

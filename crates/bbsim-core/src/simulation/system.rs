@@ -55,8 +55,9 @@ pub struct DropSystem {
     pub drag: RotorDrag,
     /// Polar moment of inertia of the rotor, kg·m².
     pub polar_inertia: f64,
-    /// Before the failure the motor holds the speed (Ω̇ = 0) and the AMBs work.
-    pub failed: bool,
+    /// Before the failure the motor holds the speed (Ω̇ = 0) and the AMBs work
+    /// ([`set_failed`](Self::set_failed)).
+    pub(super) failed: bool,
     /// Offsets into the state vector.
     pub bb_offset: usize,
     pub amb_offset: Vec<usize>,
@@ -65,6 +66,7 @@ pub struct DropSystem {
     /// them (see `jacobian.rs`).
     pub(super) implicit: Vec<usize>,
     pub(super) pos: Vec<usize>,
+    pub(super) jac_scratch: Vec<f64>,
     // scratch: the last contact results (for outputs), per bearing
     pub last_contacts: Vec<ContactForces>,
     pub last_amb_forces: Vec<[f64; 2]>,
@@ -102,11 +104,24 @@ impl DropSystem {
             dim: off,
             implicit: Vec::new(),
             pos: Vec::new(),
+            jac_scratch: Vec::new(),
             last_contacts: vec![ContactForces::default(); nb],
             last_amb_forces: vec![[0.0; 2]; na],
         };
         (sys.implicit, sys.pos) = sys.implicit_layout();
         sys
+    }
+
+    /// Whether the AMBs have failed.
+    pub fn failed(&self) -> bool {
+        self.failed
+    }
+
+    /// Switches the AMBs off (or on again); the implicit states change with it (the states of a
+    /// switched-off AMB are advanced explicitly).
+    pub fn set_failed(&mut self, failed: bool) {
+        self.failed = failed;
+        (self.implicit, self.pos) = self.implicit_layout();
     }
 
     /// Number of states.
