@@ -35,7 +35,7 @@ pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, csv: bool) -> 
                     write_error = Some(e);
                 }
             }
-            if count % stride == 0 {
+            if count.is_multiple_of(stride) {
                 for (k, v) in kept.iter_mut().zip(s) {
                     k.push(*v);
                 }
@@ -91,11 +91,17 @@ fn summary_json(name: &str, s: &RunSummary, wall: f64, model: &bbsim_core::Model
             "final_race_speed_rpm": b.final_race_speed_rpm,
         })).collect::<Vec<_>>(),
         "solver": {
+            "method": match model.solver.method {
+                bbsim_core::model::Method::RosW => "rosw",
+                bbsim_core::model::Method::Dopri5 => "dopri5",
+            },
             "rtol": model.solver.rtol,
+            "max_step_s": model.solver.max_step,
             "sample_rate_hz": model.solver.sample_rate,
             "steps": s.stats.accepted,
             "rejected_steps": s.stats.rejected,
             "rhs_evaluations": s.stats.rhs_evaluations,
+            "jacobians": s.stats.jacobians,
             "contact_events": s.stats.events,
             "samples": s.samples,
         },

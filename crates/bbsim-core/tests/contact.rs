@@ -50,6 +50,7 @@ fn random_state(r: &mut Rng, c: f64) -> ([f64; 2], [f64; 2], f64, f64) {
 /// except within one difference step of a kink (the start of contact, the edge of the smooth
 /// zone, the clamp at zero force): such samples are skipped.
 #[test]
+#[allow(clippy::needless_range_loop)]
 fn contact_jacobian_matches_central_differences() {
     let mut r = Rng(0x1234_5678_9abc_def1);
     let laws = [

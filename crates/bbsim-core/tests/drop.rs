@@ -312,29 +312,58 @@ rtol = 1e-9
     assert!((r_max - predicted).abs() < 5e-4 * predicted, "orbit radius {r_max} m, linear response {predicted} m");
 }
 
-/// Convergence (DESIGN.md §6): the summary figures of the thesis-rig drop (flexible rotor,
-/// 1 s after the failure) change by less than 1 % when the tolerance is made ten times finer.
-/// (Over the first 0.3 s the peak force is not a robust figure: the first impacts depend
-/// sensitively on the state at the failure, 1281 N vs 1702 N were seen; once the rotor rolls
-/// in the clearance the figures settle.)
+/// Convergence (DESIGN.md §6, issue 3): the summary figures of the whole thesis event (1 s
+/// levitated, 6 s of drop, flexible rotor) at the model-file default tolerance change by less
+/// than 1 % when the tolerance is made ten times finer. (Measured at 5e-6 against 5e-7: 0.3 %
+/// on the peak force, the least robust figure, which is set by the ripple of the rolling
+/// contact; the others 0.2 % or less. At 1e-5 against 1e-6 the peak force moved 1.1 %, which
+/// is why the default is 5e-6. Over the first 0.3 s of a drop the peak force is not a robust figure at all:
+/// the first impacts depend sensitively on the state at the failure.)
 #[test]
 fn thesis_drop_figures_converge_with_the_tolerance() {
     use bbsim_core::io::overrides::apply_overrides;
-    let run = |rtol: &str| {
-        let text =
-            apply_overrides(bbsim_core::THESIS_RIG_TOML, &["event.end_time=2".into(), format!("solver.rtol={rtol}")])
-                .unwrap();
+    let run = |set: &[String]| {
+        let text = apply_overrides(bbsim_core::THESIS_RIG_TOML, set).unwrap();
         let model = parse_model(&text, "thesis_rig").unwrap();
         Simulation::new(&model).unwrap().run(|_| {}, |_, _| {}).unwrap()
     };
-    let (a, b) = (run("1e-6"), run("1e-7"));
+    let default_rtol = bbsim_core::model::Solver::default().rtol;
+    let (a, b) = (run(&[]), run(&[format!("solver.rtol={}", default_rtol / 10.0)]));
     let close = |x: f64, y: f64, what: &str| assert!((x - y).abs() <= 0.01 * y.abs().max(1e-12), "{what}: {x} vs {y}");
+    assert_eq!(a.simulated_s, 7.0);
     close(a.final_speed_rpm, b.final_speed_rpm, "final rotor speed");
     for (p, q) in a.bearings.iter().zip(&b.bearings) {
         close(p.first_contact_s.unwrap(), q.first_contact_s.unwrap(), "first contact");
         close(p.peak_contact_force_n, q.peak_contact_force_n, "peak force");
         close(p.max_penetration_m, q.max_penetration_m, "max penetration");
         close(p.contact_fraction, q.contact_fraction, "contact fraction");
+        close(p.final_race_speed_rpm, q.final_race_speed_rpm, "race speed");
+    }
+}
+
+/// The two integrators, one implicit (the default) and one explicit, agree on the first 0.5 s
+/// of the thesis drop: first contacts to 10 µs, rotor and race speeds to 1 %. (DOPRI5 at
+/// rtol 1e-7, stable only in steps of ~1e-6 s in rolling contact; the bouncing itself is
+/// chaotic, so its peak force and contact fraction are not compared over so short a record.)
+#[test]
+fn implicit_and_explicit_integrators_agree() {
+    use bbsim_core::io::overrides::apply_overrides;
+    let run = |extra: &[&str]| {
+        let mut set: Vec<String> = vec!["event.end_time=1.5".into()];
+        set.extend(extra.iter().map(|s| s.to_string()));
+        let text = apply_overrides(bbsim_core::THESIS_RIG_TOML, &set).unwrap();
+        let model = parse_model(&text, "thesis_rig").unwrap();
+        Simulation::new(&model).unwrap().run(|_| {}, |_, _| {}).unwrap()
+    };
+    let a = run(&[]);
+    let b = run(&["solver.method=\"dopri5\"", "solver.rtol=1e-7"]);
+    // stability, not accuracy, sets the explicit steps: several times more of them
+    assert!(b.stats.accepted > 3 * a.stats.accepted, "{:?} vs {:?}", a.stats, b.stats);
+    let close = |x: f64, y: f64, what: &str| assert!((x - y).abs() <= 0.01 * y.abs(), "{what}: {x} vs {y}");
+    close(a.final_speed_rpm, b.final_speed_rpm, "final rotor speed");
+    for (p, q) in a.bearings.iter().zip(&b.bearings) {
+        let (tp, tq) = (p.first_contact_s.unwrap(), q.first_contact_s.unwrap());
+        assert!((tp - tq).abs() < 1e-5, "first contact {tp} vs {tq}");
         close(p.final_race_speed_rpm, q.final_race_speed_rpm, "race speed");
     }
 }

@@ -54,8 +54,9 @@ pub enum Method {
 pub struct Solver {
     /// Time integrator. Default [`Method::RosW`].
     pub method: Method,
-    /// Relative tolerance of the adaptive integrator. Default 1e-5: the thesis drop's summary
-    /// figures then agree with those at 1e-6 to within 1 % (BENCHMARKS.md).
+    /// Relative tolerance of the adaptive integrator. Default 5e-6: the thesis drop's summary
+    /// figures then agree with those at 5e-7 to within 1 % (at 1e-5 the peak contact force
+    /// moves by 1.1 %; BENCHMARKS.md).
     pub rtol: f64,
     /// Sampling rate of the recorded time series, Hz. Default 10 kHz (the thesis rig).
     pub sample_rate: f64,
@@ -68,6 +69,6 @@ pub struct Solver {
 
 impl Default for Solver {
     fn default() -> Self {
-        Solver { method: Method::RosW, rtol: 1e-5, sample_rate: 10_000.0, max_mode_frequency: 3000.0, max_step: 2e-4 }
+        Solver { method: Method::RosW, rtol: 5e-6, sample_rate: 10_000.0, max_mode_frequency: 3000.0, max_step: 2e-4 }
     }
 }

@@ -182,7 +182,7 @@ impl Simulation {
         }
         if index < s.bb_offset + BB_STATES * s.bearings.len() {
             let b = (index - s.bb_offset) / BB_STATES;
-            let what = if (index - s.bb_offset) % BB_STATES == 0 { "race" } else { "housing" };
+            let what = if (index - s.bb_offset).is_multiple_of(BB_STATES) { "race" } else { "housing" };
             return format!("backup bearing {} ({what})", s.bearings[b].name);
         }
         for (a, &o) in s.amb_offset.iter().enumerate().rev() {
@@ -354,7 +354,7 @@ impl Simulation {
                 *next_sample += 1;
             }
         };
-        emit(self, &ig, 0.0, &mut next_sample, &mut summary, &mut ybuf);
+        emit(self, ig, 0.0, &mut next_sample, &mut summary, &mut ybuf);
 
         while ig.t() < end {
             let limit = match fail_at {
@@ -421,7 +421,7 @@ impl Simulation {
                 }
             }
             if let Some((tc, b)) = first {
-                emit(self, &ig, tc, &mut next_sample, &mut summary, &mut ybuf);
+                emit(self, ig, tc, &mut next_sample, &mut summary, &mut ybuf);
                 let mut yc = vec![0.0; dim];
                 ig.dense(tc, &mut yc);
                 ig.reset(&self.system, tc, &yc);
@@ -434,7 +434,7 @@ impl Simulation {
                 // the bearing that triggered is at contact now
                 g_old[b] = g_old[b].max(0.0);
             } else {
-                emit(self, &ig, t1, &mut next_sample, &mut summary, &mut ybuf);
+                emit(self, ig, t1, &mut next_sample, &mut summary, &mut ybuf);
                 g_old.copy_from_slice(&g_new);
             }
             if let (Some((b, target, not_before)), false) = (angle_event, self.system.failed()) {
