@@ -250,8 +250,7 @@ end_time = "1.5 s"
 [solver]
 rtol = 1e-9
 "#,
-    )
-    .replace("name = \"bb1\"\nnode = 1\n", "name = \"bb1\"\nnode = 1\n");
+    );
     let model = parse_model(&text, "orbit").unwrap();
     let w = 3000.0 * std::f64::consts::PI / 30.0;
     // linear response at node 0 (rigid rotor, 4 coordinates)
@@ -432,4 +431,73 @@ end_time = "0.3 s"
     sim.run(|v| last = v[pc], |_, _| {}).unwrap();
     let expected = (m * 9.81 / 2e10f64).powf(1.0 / 1.5);
     assert!((last - expected).abs() < 1e-3 * expected, "penetration {last} m, expected {expected} m");
+}
+
+/// A backup bearing in a flexible housing (Figure 8): the rotor resting in it settles with the
+/// contact and the mount as springs in series, δ = m·g/K in the contact and h = −m·g/k_h for
+/// the housing (displacement from its own static position; the housing's weight is carried by
+/// its mount and does not enter). Both to 1e-3 (the residual of the damped settling after
+/// 0.5 s is far smaller).
+#[test]
+fn flexible_housing_carries_the_rotor_in_series() {
+    let text = point_rotor(
+        r#"[[backup_bearings]]
+name = "bb1"
+clearance = "290 um"
+stiffness = "1e8 N/m"
+damping = "2000 N*s/m"
+friction = 0
+housing = { mass = "2 kg", stiffness = "2e6 N/m", damping = "400 N*s/m" }
+[event]
+drop_speed = 0
+end_time = "0.5 s"
+"#,
+    );
+    let model = parse_model(&text, "housing").unwrap();
+    let m = model.rotor.total_mass();
+    let mut sim = Simulation::new(&model).unwrap();
+    let ch = sim.channels();
+    let (pc, hy, ry) = (column(&ch, "bb1_penetration_m"), column(&ch, "bb1_housing_y_m"), column(&ch, "bb1_y_m"));
+    let mut last = (0.0, 0.0, 0.0);
+    sim.run(|v| last = (v[pc], v[hy], v[ry]), |_, _| {}).unwrap();
+    let (delta, h, e_y) = last;
+    let (delta_exp, h_exp) = (m * 9.81 / 1e8, -m * 9.81 / 2e6);
+    assert!((delta - delta_exp).abs() < 1e-3 * delta_exp, "penetration {delta} m, expected {delta_exp} m");
+    assert!((h - h_exp).abs() < 1e-3 * h_exp.abs(), "housing {h} m, expected {h_exp} m");
+    // the rotor relative to the housing rests at the bottom of the clearance
+    assert!((e_y + 290e-6 + delta_exp).abs() < 1e-3 * delta_exp.max(1e-9) + 1e-9, "relative y {e_y} m");
+}
+
+/// A flexible housing and a sliding, spinning drop: the equations stay finite and the housing
+/// moves (its mount is stiff enough to keep the rotor in the clearance); both integrators agree on
+/// the housing's largest excursion (37 µm) to 1e-3 over the first 0.1 s (measured: 6e-5).
+#[test]
+fn flexible_housing_in_a_spinning_drop() {
+    let run = |method: &str| {
+        let text = point_rotor(&format!(
+            r#"[[backup_bearings]]
+name = "bb1"
+clearance = "290 um"
+stiffness = "1e8 N/m"
+damping = "2000 N*s/m"
+housing = {{ mass = "2 kg", stiffness = "2e7 N/m", damping = "400 N*s/m" }}
+[event]
+drop_speed = "3000 rpm"
+end_time = "0.1 s"
+[solver]
+method = "{method}"
+rtol = 1e-7
+"#
+        ));
+        let model = parse_model(&text, "housing").unwrap();
+        let mut sim = Simulation::new(&model).unwrap();
+        let ch = sim.channels();
+        let (hx, hy) = (column(&ch, "bb1_housing_x_m"), column(&ch, "bb1_housing_y_m"));
+        let mut peak: f64 = 0.0;
+        sim.run(|v| peak = peak.max(v[hx].hypot(v[hy])), |_, _| {}).unwrap();
+        peak
+    };
+    let (a, b) = (run("rosw"), run("dopri5"));
+    assert!(a > 1e-6 && a.is_finite(), "housing excursion {a} m");
+    assert!((a - b).abs() < 1e-3 * b, "rosw {a} m vs dopri5 {b} m");
 }

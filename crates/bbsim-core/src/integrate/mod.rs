@@ -64,8 +64,8 @@ pub trait LinearlyImplicit: OdeSystem {
     fn implicit_states(&self) -> Vec<usize>;
     /// Second-order structure: the number m of leading implicit states that are positions
     /// whose derivatives are exactly the next m implicit states (q̇ = v). Their rows of the
-    /// Jacobian are then known ([0 I]) and the integrator eliminates them, solving a system
-    /// of order k − m. Default 0.
+    /// Jacobian are then known ([0 I]): the integrator eliminates them, solving a system of
+    /// order k − m, and never reads them (`jacobian` need not write them). Default 0.
     fn second_order(&self) -> usize {
         0
     }

@@ -15,12 +15,14 @@ pub struct SmallLu {
     k: usize,
     lu: Vec<f64>,
     pivots: Vec<usize>,
+    /// 1/U_ii.
+    inv_diag: Vec<f64>,
 }
 
 impl SmallLu {
     /// Room for k×k matrices.
     pub fn new(k: usize) -> Self {
-        SmallLu { k, lu: vec![0.0; k * k], pivots: vec![0; k] }
+        SmallLu { k, lu: vec![0.0; k * k], pivots: vec![0; k], inv_diag: vec![0.0; k] }
     }
 
     /// Order k.
@@ -57,6 +59,7 @@ impl SmallLu {
                 }
             }
             let inv = 1.0 / a[col * k + col];
+            self.inv_diag[col] = inv;
             let (upper, lower) = a.split_at_mut((col + 1) * k);
             let pivot_row = &upper[col * k + col + 1..col * k + k];
             for r in 0..k - col - 1 {
@@ -86,7 +89,7 @@ impl SmallLu {
         }
         for i in (0..k).rev() {
             let s = dot(&a[i * k + i + 1..(i + 1) * k], &b[i + 1..]);
-            b[i] = (b[i] - s) / a[i * k + i];
+            b[i] = (b[i] - s) * self.inv_diag[i];
         }
     }
 }

@@ -87,6 +87,28 @@ impl AmbModel {
         }
     }
 
+    /// The force on the rotor at the actuator (x, y), N, as [`derivatives`](Self::derivatives)
+    /// returns it, without the state derivatives.
+    pub fn force(
+        &self,
+        state: &[f64],
+        switches: AmbSwitches,
+        actuator: [f64; 2],
+        actuator_velocity: [f64; 2],
+    ) -> [f64; 2] {
+        match self {
+            AmbModel::Linear { stiffness, damping } => std::array::from_fn(|j| {
+                let sw = switches.axis(j);
+                if sw.controller_on && sw.upper_on && sw.lower_on {
+                    -stiffness * actuator[j] - damping * actuator_velocity[j]
+                } else {
+                    0.0
+                }
+            }),
+            AmbModel::Controller(p) => force(p, &AmbState::read_from(state), actuator),
+        }
+    }
+
     /// Whether the force depends on the actuator velocity (the linear model's damping).
     pub fn force_depends_on_velocity(&self) -> bool {
         matches!(self, AmbModel::Linear { .. })
@@ -591,6 +613,9 @@ pub fn axis_force(params: &AmbParams, i_upper: f64, i_lower: f64, x: f64) -> f64
     let gl = (params.gap + x).max(gmin);
     let ru = if i_upper.abs() < CURRENT_FLOOR { 0.0 } else { i_upper / gu };
     let rl = if i_lower.abs() < CURRENT_FLOOR { 0.0 } else { i_lower / gl };
+    if ru == 0.0 && rl == 0.0 {
+        return 0.0; // both coils empty (saves the constant's cosine on every call after a failure)
+    }
     params.electromagnet_constant() * (ru * ru - rl * rl)
 }
 

@@ -163,7 +163,8 @@ impl LinearlyImplicit for DropSystem {
             "the integrator's implicit states are those of the system (reset after set_failed)"
         );
         debug_assert!(self.implicit[..2 * n + 1].iter().enumerate().all(|(i, &s)| i == s));
-        jac.fill(0.0);
+        // the integrator eliminates the position rows (q̇ = v is known): only rows n.. are read
+        jac[n * k..].fill(0.0);
         let mut p = std::mem::take(&mut self.jac_scratch);
         p.resize(n, 0.0);
         let mut jm = Jac { k, n, pos: &self.pos, a: jac };
@@ -173,7 +174,6 @@ impl LinearlyImplicit for DropSystem {
 
         // rotor: q̇ = v, q̈ = −MK q − (MC + Ω MG) q̇ + ...
         for i in 0..n {
-            jm.a[i * k + vi + i] = 1.0;
             let src = i * n;
             let row = &mut jm.a[(vi + i) * k..(vi + i) * k + 2 * n + 1];
             let mut g_v = 0.0;
@@ -275,16 +275,22 @@ impl LinearlyImplicit for DropSystem {
 
         // unbalance: F(θ, Ω, Ω̇) with Ω̇ itself a function of the state (the spin row above)
         let angle = y[2 * n + 1];
-        let spin_row: Vec<f64> = if failed { jm.a[si * k..(si + 1) * k].to_vec() } else { vec![] };
+        p.fill(0.0); // Σ over planes of M⁻¹Φᵀ·∂F/∂Ω̇, per rotor row
         for (pr, u) in &self.unbalance {
             let (d_speed, d_acc) = u.force_derivatives(angle, spin);
             let [fx, fy] = &r.probe_forces[*pr];
             for i in 0..n {
                 jm.a[(vi + i) * k + si] += fx[i] * d_speed[0] + fy[i] * d_speed[1];
-                let w = fx[i] * d_acc[0] + fy[i] * d_acc[1];
-                if !spin_row.is_empty() && w != 0.0 {
-                    let row = (vi + i) * k;
-                    for (x, s) in jm.a[row..row + k].iter_mut().zip(&spin_row) {
+                p[i] += fx[i] * d_acc[0] + fy[i] * d_acc[1];
+            }
+        }
+        if failed && !self.unbalance.is_empty() {
+            let (head, tail) = jm.a.split_at_mut(si * k);
+            let spin_row = &tail[..k];
+            for (i, w) in p.iter().enumerate() {
+                if *w != 0.0 {
+                    let row = &mut head[(vi + i) * k..(vi + i + 1) * k];
+                    for (x, s) in row.iter_mut().zip(spin_row) {
                         *x += w * s;
                     }
                 }
@@ -416,6 +422,11 @@ mod tests {
             let v_reg = sys.bearings[1].contact.slip_regularisation;
             let (s0, s1) = (sys.last_contacts[0].slip_velocity, sys.last_contacts[1].slip_velocity);
             assert!(s0.abs() > v_reg && s1.abs() < v_reg, "bb1 sliding, bb2 in the smooth zone: {s0}, {s1}");
+            // the outputs' light evaluation sees what the right-hand side saw, bit for bit
+            let (contacts, amb_forces) = (sys.last_contacts.clone(), sys.last_amb_forces.clone());
+            sys.observe(&y);
+            assert_eq!(sys.last_contacts, contacts);
+            assert_eq!(sys.last_amb_forces, amb_forces);
             let k = sys.implicit.len();
             let mut jac = vec![0.0; k * k];
             sys.jacobian(0.0, &y, &f0, &mut jac);
@@ -434,7 +445,8 @@ mod tests {
                     fd[ri * k + cj] = (fp[i] - fm[i]) / (2.0 * h);
                 }
             }
-            for ri in 0..k {
+            // the position rows (q̇ = v) are known to the integrator and not assembled
+            for ri in n..k {
                 let row = &fd[ri * k..(ri + 1) * k];
                 let scale = row.iter().fold(0.0f64, |a, b| a.max(b.abs()));
                 for cj in 0..k {

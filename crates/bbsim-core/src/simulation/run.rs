@@ -160,6 +160,10 @@ impl Simulation {
             {
                 c.push(format!("{n}_{s}"));
             }
+            if !b.params.housing.rigid {
+                c.push(format!("{n}_housing_x_m"));
+                c.push(format!("{n}_housing_y_m"));
+            }
         }
         for a in &self.system.ambs {
             let n = &a.name;
@@ -194,8 +198,8 @@ impl Simulation {
     }
 
     /// Writes the sampled outputs of state `y` at `t` into `out` (length = channels).
-    fn outputs(&mut self, t: f64, y: &[f64], scratch: &mut [f64], out: &mut [f64]) {
-        self.system.rhs(t, y, scratch);
+    fn outputs(&mut self, t: f64, y: &[f64], out: &mut [f64]) {
+        self.system.observe(y);
         let s = &self.system;
         let sg = self.spin_sign;
         out[0] = t;
@@ -216,6 +220,12 @@ impl Simulation {
             ];
             out[k..k + 7].copy_from_slice(&vals);
             k += 7;
+            if !s.bearings[b].params.housing.rigid {
+                let o = s.bb_offset + BB_STATES * b;
+                out[k] = y[o + 1];
+                out[k + 1] = y[o + 2];
+                k += 2;
+            }
         }
         for a in 0..s.ambs.len() {
             let cur = match &s.ambs[a].model {
@@ -286,7 +296,6 @@ impl Simulation {
         }
         let channels = self.channels().len();
         let mut out = vec![0.0; channels];
-        let mut scratch = vec![0.0; dim];
         let mut ybuf = vec![0.0; dim];
         let dt_sample = 1.0 / self.solver.sample_rate;
         let mut next_sample = 0usize;
@@ -336,7 +345,7 @@ impl Simulation {
                 } else {
                     ig.dense(ts, ybuf);
                 }
-                sim.outputs(ts, ybuf, &mut scratch, &mut out);
+                sim.outputs(ts, ybuf, &mut out);
                 sink(&out);
                 summary.samples += 1;
                 if sim.system.failed() {

@@ -146,6 +146,26 @@ impl DropSystem {
         (bb.params.relative_position(p, [y[o + 1], y[o + 2]]), [v[0] - y[o + 3], v[1] - y[o + 4]])
     }
 
+    /// Evaluates only what the outputs show: the contacts ([`Self::last_contacts`]) and the AMB
+    /// forces ([`Self::last_amb_forces`]) at state `y`, as the right-hand side would.
+    pub fn observe(&mut self, y: &[f64]) {
+        let n = self.rotor.n;
+        let spin = y[2 * n];
+        for b in 0..self.bearings.len() {
+            let (e, ev) = self.bearing_kinematics(b, y);
+            let race = y[self.bb_offset + BB_STATES * b];
+            self.last_contacts[b] = contact_forces(&self.bearings[b].contact, e, ev, spin, race);
+        }
+        let switches = if self.failed { AmbSwitches::ALL_OFF } else { AmbSwitches::ALL_ON };
+        for a in 0..self.ambs.len() {
+            let amb = &self.ambs[a];
+            let o = self.amb_offset[a];
+            let act = self.rotor.probe_position(amb.actuator, &y[..n]);
+            let act_v = self.rotor.probe_position(amb.actuator, &y[n..2 * n]);
+            self.last_amb_forces[a] = amb.model.force(&y[o..o + amb.model.n_states()], switches, act, act_v);
+        }
+    }
+
     /// Penetration of each bearing (event functions: contact starts when one crosses 0).
     pub fn penetrations(&self, y: &[f64], out: &mut [f64]) {
         for (b, o) in out.iter_mut().enumerate().take(self.bearings.len()) {
