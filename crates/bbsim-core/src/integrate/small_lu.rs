@@ -135,6 +135,39 @@ mod tests {
     }
 
     #[test]
+    fn every_order_matches_faer() {
+        for k in 1..=40 {
+            check_against_faer(k, 99 + k as u64);
+        }
+    }
+
+    fn check_against_faer(k: usize, seed0: u64) {
+        let mut seed = seed0;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let a: Vec<f64> = (0..k * k).map(|_| rnd()).collect();
+        let b: Vec<f64> = (0..k).map(|_| rnd()).collect();
+        let mut lu = SmallLu::new(k);
+        lu.matrix_mut().copy_from_slice(&a);
+        lu.factor().unwrap();
+        let mut x = b.clone();
+        lu.solve_in_place(&mut x);
+        let m = faer::Mat::from_fn(k, k, |i, j| a[i * k + j]);
+        let rhs = faer::Mat::from_fn(k, 1, |i, _| b[i]);
+        use faer::linalg::solvers::Solve;
+        let xf = m.partial_piv_lu().solve(&rhs);
+        // residual of our solution, relative to |A|·|x| + |b|
+        for i in 0..k {
+            let r: f64 = (0..k).map(|j| a[i * k + j] * x[j]).sum::<f64>() - b[i];
+            let scale: f64 = (0..k).map(|j| (a[i * k + j] * x[j]).abs()).sum::<f64>() + b[i].abs();
+            assert!(r.abs() < 1e-12 * scale, "order {k}, row {i}: residual {r}");
+            assert!((x[i] - xf[(i, 0)]).abs() < 1e-8 * (1.0 + xf[(i, 0)].abs()), "order {k}, row {i}");
+        }
+    }
+
+    #[test]
     fn matches_faer_on_a_random_matrix() {
         let k = 37;
         let mut seed = 12345u64;
