@@ -12,6 +12,7 @@ pub mod error;
 pub mod integrate;
 pub mod io;
 pub mod linalg;
+pub mod metrics;
 pub mod model;
 pub mod simulation;
 pub mod units;

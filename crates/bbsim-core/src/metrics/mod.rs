@@ -1,0 +1,21 @@
+//! Severity of a drop (thesis chapter 5, DESIGN.md §4): impulse (5.1–5.2), the rotor drop
+//! quality RDQ (5.3–5.9), the non-dimensional path speeds Dval, Vval and Vvala (5.13–5.15), and
+//! the whirl of the orbit.
+//!
+//! Every figure is computed from a sampled record (default fs = 10 kHz, as on the thesis rig)
+//! of the rotor centre relative to the backup-bearing centre, by accumulators that take one
+//! sample at a time with constant work and memory: the same code serves a simulation while it
+//! runs, a measured record read from a file, and a live test. Batch functions push a whole
+//! record through them.
+
+mod impulse;
+mod rdq;
+mod severity;
+mod vval;
+mod whirl;
+
+pub use impulse::Impulse;
+pub use rdq::{bouncing_weight, sector_angle, Rdq, RdqClass, RdqParams, RdqResult};
+pub use severity::{BearingSeverity, Severity, SeverityParams};
+pub use vval::{vval, Vval, VvalClass, VvalResult};
+pub use whirl::{Regime, Whirl, WhirlParams, WhirlSummary};

@@ -1,0 +1,266 @@
+//! The severity figures of thesis chapter 5 (DESIGN.md §4) on synthetic records with known
+//! answers.
+
+use bbsim_core::metrics::{
+    bouncing_weight, sector_angle, vval, BearingSeverity, Impulse, Rdq, RdqClass, RdqParams, Regime, SeverityParams,
+    Vval, VvalClass, Whirl, WhirlParams,
+};
+use std::f64::consts::{PI, TAU};
+
+const FS: f64 = 10_000.0;
+const C: f64 = 290e-6;
+
+/// A circular orbit of radius r at f Hz (positive: counter-clockwise), `n` samples at 10 kHz,
+/// starting at angle `phase`.
+fn circle(r: f64, f: f64, n: usize, phase: f64) -> (Vec<f64>, Vec<f64>) {
+    (0..n)
+        .map(|i| {
+            let a = phase + TAU * f * i as f64 / FS;
+            (r * a.cos(), r * a.sin())
+        })
+        .unzip()
+}
+
+/// Vval of a circle is 2π·f·r/c; the polygon of the samples is shorter than the arc by
+/// (Δθ)²/24 = 4e-5 at 50 Hz, hence the tolerance 1e-4.
+#[test]
+fn circular_orbit_gives_the_closed_form_vval() {
+    for (r, f) in [(C, 50.0), (0.5 * C, 20.0), (C, -73.0)] {
+        let (x, y) = circle(r, f, 20_000, 0.3);
+        let v = vval(&x, &y, C, FS, 1000);
+        let exact = TAU * f.abs() * r / C;
+        assert!(!v.short_record && v.windows == 19, "{v:?}");
+        assert!((v.vval - exact).abs() < 1e-4 * exact, "f = {f}: Vval {} vs {exact}", v.vval);
+        // Dval is the path of one window over c: Vval·n/fs
+        assert!((v.dval - exact * 1000.0 / FS).abs() < 1e-4 * exact);
+    }
+}
+
+/// Shorter than the window: the whole record is the window, and the result says so.
+#[test]
+fn record_shorter_than_the_window() {
+    let (x, y) = circle(C, 50.0, 500, 0.0);
+    let v = vval(&x, &y, C, FS, 60_000);
+    assert!(v.short_record && v.windows == 0);
+    let exact = TAU * 50.0;
+    assert!((v.vval - exact).abs() < 1e-4 * exact, "{}", v.vval);
+    // empty and single-sample records are zero, not NaN
+    assert_eq!(vval(&[], &[], C, FS, 1000).vval, 0.0);
+    assert_eq!(vval(&[1e-4], &[0.0], C, FS, 1000).vval, 0.0);
+}
+
+/// The live calculator: after every sample its value equals the batch value of the record so
+/// far.
+#[test]
+fn incremental_vval_equals_the_batch_vval() {
+    // a wandering orbit with bounces: a deterministic pseudo-random walk
+    let mut seed = 7u64;
+    let mut rnd = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let (mut x, mut y) = (vec![0.0], vec![-C]);
+    for _ in 0..7_000 {
+        let (a, b) = (x[x.len() - 1] + 2e-6 * rnd(), y[y.len() - 1] + 2e-6 * rnd());
+        x.push(a);
+        y.push(b);
+    }
+    let mut live = Vval::new(C, FS, 1000);
+    for i in 0..x.len() {
+        live.push(x[i], y[i]);
+        if i % 997 == 0 || i == x.len() - 1 {
+            assert_eq!(live.result(), vval(&x[..=i], &y[..=i], C, FS, 1000), "after sample {i}");
+        }
+    }
+    assert_eq!(live.result().windows, 7);
+}
+
+/// The sector frame of DESIGN.md §4: bottom weight 0, top 1 000, and each sector its weight of
+/// (5.5), for both spin directions (the 500 and 50 sectors on the side backward whirl climbs:
+/// for clockwise spin the right, +x, as section 5.2.1.3 says; mirrored for counter-clockwise).
+#[test]
+fn bouncing_factor_sectors() {
+    let bf_at = |x: f64, y: f64, spin: f64| bouncing_weight(sector_angle(x, y, spin));
+    for spin in [-1.0, 1.0] {
+        assert_eq!(bf_at(0.0, -C, spin), 0.0, "bottom");
+        assert_eq!(bf_at(0.0, C, spin), 1000.0, "top");
+    }
+    // sector centres: φ → weight; a point at φ is (x, y) = (∓cos φ, −sin φ)·c
+    let table = [(0.125, 30.0), (0.5, 0.0), (0.875, 50.0), (1.125, 500.0), (1.5, 1000.0), (1.875, 300.0)];
+    for (frac, weight) in table {
+        let phi = frac * PI;
+        for spin in [-1.0f64, 1.0] {
+            let sx = if spin < 0.0 { -1.0 } else { 1.0 };
+            let (x, y) = (sx * phi.cos() * C, -phi.sin() * C);
+            assert!((sector_angle(x, y, spin) - phi).abs() < 1e-12);
+            assert_eq!(bf_at(x, y, spin), weight, "φ = {frac}π, spin {spin}");
+        }
+    }
+    // clockwise: the upper 500 and lower 50 sectors on the right, 300 and 30 on the left
+    assert_eq!(bf_at(C * 0.9, C * 0.3, -1.0), 500.0);
+    assert_eq!(bf_at(C * 0.9, -C * 0.3, -1.0), 50.0);
+    assert_eq!(bf_at(-C * 0.9, C * 0.3, -1.0), 300.0);
+    assert_eq!(bf_at(-C * 0.9, -C * 0.3, -1.0), 30.0);
+    // counter-clockwise: mirrored
+    assert_eq!(bf_at(-C * 0.9, C * 0.3, 1.0), 500.0);
+    assert_eq!(bf_at(C * 0.9, C * 0.3, 1.0), 300.0);
+    // resting at the bottom: BF = 0 and RDQ = 0 whatever the force
+    let mut r = Rdq::new(params(false));
+    for _ in 0..100 {
+        r.push(0.0, -(C + 1e-5), 400.0);
+    }
+    assert_eq!(r.result().bouncing_factor, 0.0);
+    assert_eq!(r.result().rdq, 0.0);
+}
+
+fn params(vertical: bool) -> RdqParams {
+    RdqParams {
+        clearance: C,
+        stiffness: 1e8,
+        damping: 2000.0,
+        rotor_mass: 4.0,
+        rated_speed: 800.0,
+        max_force: 1e4,
+        spin_sign: -1.0,
+        vertical,
+        fs: FS,
+    }
+}
+
+/// RDQ by hand. (1) Pressed 10 µm into the top of the clearance at half the rated speed: BF =
+/// 1000, Fn = K·δ = 1 000 N, no orbit, g = 0.5·1000/1e4 = 0.05 at every sample, so
+/// RDQ = 1000·(0.05 + 0.05) = 100 exactly. (2) Rolling round the whole clearance at radius
+/// c + δ and orbit speed ω: the sector weights average to (1000·½π + (500+300+50+30)·¼π)/2π =
+/// 360 (no sample on a sector edge), g = (Ω/Ω_r)·(K·δ + m·s·ω²)/F_max at every sample.
+#[test]
+fn rdq_by_hand() {
+    let p = params(false);
+    let mut r = Rdq::new(p);
+    for _ in 0..50 {
+        r.push(0.0, C + 1e-5, -400.0);
+    }
+    let res = r.result();
+    assert_eq!(res.bouncing_factor, 1000.0);
+    assert!((res.rdq - 100.0).abs() < 1e-9, "{res:?}");
+    assert_eq!(res.class(), RdqClass::LowSpeedForwardWhirl);
+
+    let (s, f) = (C + 1e-5, 50.0);
+    let w = TAU * f;
+    // 200 samples a revolution, offset half a sample from the sector edges (multiples of 45°)
+    let (x, y) = circle(s, -f, 20_000, PI / 200.0);
+    let mut r = Rdq::new(p);
+    for i in 0..x.len() {
+        r.push(x[i], y[i], -400.0);
+    }
+    let res = r.result();
+    assert!((res.bouncing_factor - 360.0).abs() < 1e-9, "BF {}", res.bouncing_factor);
+    let g = 0.5 * (1e8 * 1e-5 + 4.0 * s * w * w) / 1e4;
+    // the orbit speed from central differences of the samples: sin(Δθ)/Δθ, 1.6e-4 at 50 Hz
+    assert!((res.rdq - 360.0 * 2.0 * g).abs() < 1e-3 * res.rdq, "RDQ {} vs {}", res.rdq, 720.0 * g);
+    // vertical machine: BF = 1
+    let mut r = Rdq::new(params(true));
+    for i in 0..x.len() {
+        r.push(x[i], y[i], -400.0);
+    }
+    assert_eq!(r.result().bouncing_factor, 1.0);
+}
+
+#[test]
+fn classes_of_tables_5_and_6() {
+    assert_eq!(RdqClass::of(0.5), RdqClass::IdealRocking);
+    assert_eq!(RdqClass::of(1.0), RdqClass::RockingMinorBouncing);
+    assert_eq!(RdqClass::of(4999.0), RdqClass::HighSpeedForwardOrLowSpeedBackwardWhirl);
+    assert_eq!(RdqClass::of(5000.0), RdqClass::HighSpeedBackwardWhirl);
+    assert_eq!(VvalClass::of(89.9), VvalClass::IdealRocking);
+    assert_eq!(VvalClass::of(90.0), VvalClass::RockingMinorBouncing);
+    assert_eq!(VvalClass::of(249.0), VvalClass::LowSpeedForwardWhirl);
+    assert_eq!(VvalClass::of(250.0), VvalClass::HighSpeedForwardOrLowSpeedBackwardWhirl);
+    assert_eq!(VvalClass::of(501.0), VvalClass::HighSpeedBackwardWhirl);
+}
+
+/// A circle in the clearance is whirl, forward when it turns with the spin and backward
+/// against it, for both spin directions, at its own frequency (5 revolutions per 0.1 s window).
+#[test]
+fn whirl_direction_and_frequency_for_both_spins() {
+    for spin in [-1.0, 1.0] {
+        for orbit in [-1.0, 1.0] {
+            let (x, y) = circle(C, orbit * 50.0, 10_000, 0.1);
+            let mut w = Whirl::new(WhirlParams::new(C, FS, spin));
+            for i in 0..x.len() {
+                w.push(x[i], y[i]);
+            }
+            let s = w.summary();
+            let expected = if spin * orbit > 0.0 { Regime::ForwardWhirl } else { Regime::BackwardWhirl };
+            assert_eq!(s.dominant, expected, "spin {spin}, orbit {orbit}");
+            assert_eq!(s.fraction(expected), 1.0);
+            assert!((s.max_whirl_frequency_hz - 50.0).abs() < 1e-9, "{}", s.max_whirl_frequency_hz);
+        }
+    }
+}
+
+/// Rocking (swinging ±17° in the bottom of the clearance), bouncing (radial bounces, an impact
+/// every 20 ms) and free (a levitated orbit well inside the clearance).
+#[test]
+fn rocking_bouncing_and_free_regimes() {
+    let classify = |f: &dyn Fn(f64) -> (f64, f64)| {
+        let mut w = Whirl::new(WhirlParams::new(C, FS, -1.0));
+        for i in 0..10_000 {
+            let (x, y) = f(i as f64 / FS);
+            w.push(x, y);
+        }
+        w.summary()
+    };
+    let rocking = classify(&|t| {
+        let a = -PI / 2.0 + 0.3 * (TAU * 2.0 * t).sin();
+        (C * a.cos(), C * a.sin())
+    });
+    assert_eq!(rocking.dominant, Regime::Rocking);
+    let bouncing = classify(&|t| {
+        let phase = (t * 50.0).fract(); // 0 → 1 every 20 ms: at the clearance for the first tenth
+        let r = if phase < 0.1 { C } else { C * (1.0 - 0.5 * (PI * (phase - 0.1) / 0.9).sin()) };
+        (0.0, -r)
+    });
+    assert_eq!(bouncing.dominant, Regime::Bouncing);
+    assert_eq!(bouncing.max_whirl_frequency_hz, 0.0);
+    let free = classify(&|t| (0.1 * C * (TAU * 68.0 * t).cos(), 0.1 * C * (TAU * 68.0 * t).sin()));
+    assert_eq!(free.dominant, Regime::Free);
+}
+
+/// Impulse of a constant force F over T: F·T, and F per second.
+#[test]
+fn impulse_of_a_constant_force() {
+    let mut i = Impulse::new();
+    for k in 0..=1000 {
+        i.push(k as f64 / FS, 250.0);
+    }
+    assert!((i.impulse() - 25.0).abs() < 1e-9);
+    assert!((i.per_second() - 250.0).abs() < 1e-9);
+    assert_eq!(Impulse::new().per_second(), 0.0);
+}
+
+/// The combined accumulator gives what its parts give.
+#[test]
+fn bearing_severity_combines_its_parts() {
+    let mut p = SeverityParams::new(C, -1.0);
+    p.rdq = Some(params(false));
+    let mut all = BearingSeverity::new(&p);
+    let (x, y) = circle(C + 1e-5, -40.0, 12_000, 0.05);
+    for i in 0..x.len() {
+        all.push(i as f64 / FS, x[i], y[i], -400.0, Some(1000.0));
+    }
+    let s = all.result();
+    assert_eq!(s.samples, 12_000);
+    assert_eq!(s.vval, vval(&x, &y, C, FS, 1000));
+    assert!(s.vvala.short_record);
+    assert!((s.impulse_per_second_n.unwrap() - 1000.0).abs() < 1e-9);
+    assert_eq!(s.whirl.dominant, Regime::ForwardWhirl);
+    assert!(s.rdq.unwrap().rdq > 0.0);
+    // no force, no RDQ parameters: those figures are absent, the rest is there
+    let mut bare = BearingSeverity::new(&SeverityParams::new(C, -1.0));
+    for i in 0..x.len() {
+        bare.push(i as f64 / FS, x[i], y[i], -400.0, None);
+    }
+    let b = bare.result();
+    assert!(b.impulse_n_s.is_none() && b.rdq.is_none());
+    assert_eq!(b.vval, s.vval);
+}
