@@ -60,7 +60,7 @@ pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, csv: bool) -> 
         Ok(s) => s,
         Err(e) => anyhow::bail!("{e} (the output up to that time is in {})", out.display()),
     };
-    let doc = summary_json(&model.name, &summary, wall, &model);
+    let doc = summary_json(&model.name, &summary, wall, &model, &sim);
     std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&doc)?)?;
     print_summary(&model.name, &summary, wall, out, csv);
     Ok(())
@@ -70,7 +70,67 @@ fn opt(v: Option<f64>) -> serde_json::Value {
     v.map(|x| json!(x)).unwrap_or(serde_json::Value::Null)
 }
 
-fn summary_json(name: &str, s: &RunSummary, wall: f64, model: &bbsim_core::Model) -> serde_json::Value {
+/// The severity figures of one bearing (thesis chapter 5) as summary.json keys.
+fn severity_json(
+    b: &bbsim_core::simulation::BearingSummary,
+    sim: &Simulation,
+) -> serde_json::Map<String, serde_json::Value> {
+    let mut m = serde_json::Map::new();
+    let Some(sv) = &b.severity else { return m };
+    m.insert("impulse_n_s".into(), opt(sv.impulse_n_s));
+    m.insert("impulse_per_second_n".into(), opt(sv.impulse_per_second_n));
+    if let Some(r) = &sv.rdq {
+        m.insert("rdq".into(), json!(r.rdq));
+        m.insert("rdq_class".into(), json!(r.class().key()));
+        m.insert(
+            "rdq_details".into(),
+            json!({
+                "bouncing_factor": r.bouncing_factor,
+                "mean": r.mean,
+                "max": r.max,
+                "rotor_mass_kg": b.rdq_mass_kg,
+                "rotor_mass": sim.mass_share.describe(),
+                "rated_speed_rpm": sim.system.bearings.iter().find(|p| p.name == b.name).map(|p| p.params.rated_speed / bbsim_core::units::RPM),
+                "max_force_n": sim.system.bearings.iter().find(|p| p.name == b.name).map(|p| p.params.max_force),
+            }),
+        );
+    }
+    m.insert("vval".into(), json!(sv.vval.vval));
+    m.insert("vvala".into(), json!(sv.vvala.vval));
+    m.insert("vval_class".into(), json!(sv.vval_class.key()));
+    m.insert(
+        "vval_details".into(),
+        json!({
+            "dval": sv.vval.dval,
+            "windows": sv.vval.windows,
+            "vvala_windows": sv.vvala.windows,
+            "vvala_short_record": sv.vvala.short_record,
+            "vval_short_record": sv.vval.short_record,
+        }),
+    );
+    let w = &sv.whirl;
+    use bbsim_core::metrics::Regime;
+    m.insert(
+        "whirl".into(),
+        json!({
+            "dominant_regime": w.dominant.key(),
+            "forward_fraction": w.fraction(Regime::ForwardWhirl),
+            "backward_fraction": w.fraction(Regime::BackwardWhirl),
+            "max_whirl_frequency_hz": w.max_whirl_frequency_hz,
+            "fractions": Regime::ALL.iter().map(|r| (r.key().to_string(), json!(w.fraction(*r)))).collect::<serde_json::Map<_, _>>(),
+            "windows": w.windows,
+        }),
+    );
+    m
+}
+
+fn summary_json(
+    name: &str,
+    s: &RunSummary,
+    wall: f64,
+    model: &bbsim_core::Model,
+    sim: &Simulation,
+) -> serde_json::Value {
     json!({
         "bbsim_version": env!("CARGO_PKG_VERSION"),
         "model": name,
@@ -82,14 +142,20 @@ fn summary_json(name: &str, s: &RunSummary, wall: f64, model: &bbsim_core::Model
             "initial_speed_rpm": s.initial_speed_rpm,
             "final_speed_rpm": s.final_speed_rpm,
         },
-        "bearings": s.bearings.iter().map(|b| json!({
-            "name": b.name,
-            "first_contact_s": opt(b.first_contact_s),
-            "max_penetration_m": b.max_penetration_m,
-            "peak_contact_force_n": b.peak_contact_force_n,
-            "contact_fraction": b.contact_fraction,
-            "final_race_speed_rpm": b.final_race_speed_rpm,
-        })).collect::<Vec<_>>(),
+        "bearings": s.bearings.iter().map(|b| {
+            let mut o = json!({
+                "name": b.name,
+                "first_contact_s": opt(b.first_contact_s),
+                "max_penetration_m": b.max_penetration_m,
+                "peak_contact_force_n": b.peak_contact_force_n,
+                "contact_fraction": b.contact_fraction,
+                "final_race_speed_rpm": b.final_race_speed_rpm,
+            });
+            if let Some(map) = o.as_object_mut() {
+                map.extend(severity_json(b, sim));
+            }
+            o
+        }).collect::<Vec<_>>(),
         "solver": {
             "method": match model.solver.method {
                 bbsim_core::model::Method::RosW => "rosw",
@@ -131,6 +197,19 @@ fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, csv: bool) {
             100.0 * b.contact_fraction,
             b.final_race_speed_rpm
         );
+        if let Some(sv) = &b.severity {
+            let rdq = sv.rdq.map_or("—".to_string(), |r| format!("{:.0} ({})", r.rdq, r.class().describe().0));
+            println!(
+                "           impulse {:.2} N·s ({:.0} N per second), RDQ {rdq}, Vval {:.0} ({}), Vvala {:.0}, {} (max whirl {:.1} Hz)",
+                sv.impulse_n_s.unwrap_or(0.0),
+                sv.impulse_per_second_n.unwrap_or(0.0),
+                sv.vval.vval,
+                sv.vval_class.describe().0,
+                sv.vvala.vval,
+                sv.whirl.dominant.key().replace('_', " "),
+                sv.whirl.max_whirl_frequency_hz
+            );
+        }
     }
     let mut files = vec!["summary.json", "timeseries.parquet"];
     if csv {

@@ -203,9 +203,24 @@ fn run_writes_summary_timeseries_and_plots() {
             "peak_contact_force_n",
             "contact_fraction",
             "final_race_speed_rpm",
+            // severity (issue 4)
+            "impulse_n_s",
+            "impulse_per_second_n",
+            "rdq",
+            "rdq_class",
+            "vval",
+            "vvala",
+            "vval_class",
         ] {
             assert!(b.get(k).is_some(), "bearing lacks {k}");
         }
+        for k in ["dominant_regime", "forward_fraction", "backward_fraction", "max_whirl_frequency_hz"] {
+            assert!(b["whirl"].get(k).is_some(), "bearing whirl lacks {k}");
+        }
+        assert!(b["rdq"].as_f64().unwrap().is_finite() && b["vval"].as_f64().unwrap() >= 0.0);
+        assert!(b["rdq_details"]["rotor_mass"].as_str().unwrap().contains("lever rule"));
+        // 30 ms of drop: shorter than both windows, and the summary says so
+        assert_eq!(b["vval_details"]["vval_short_record"], true);
     }
     let csv = std::fs::read_to_string(d.join("timeseries.csv")).unwrap();
     let header = csv.lines().next().unwrap();

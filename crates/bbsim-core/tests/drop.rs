@@ -501,3 +501,35 @@ rtol = 1e-7
     assert!(a > 1e-6 && a.is_finite(), "housing excursion {a} m");
     assert!((a - b).abs() < 1e-3 * b, "rosw {a} m vs dopri5 {b} m");
 }
+
+/// The severity figures of a run are those of its own sampled record from the failure on:
+/// the impulse is the trapezoidal integral of the sampled normal force, Vval that of the
+/// sampled orbit (metrics::vval), and RDQ uses the lever-rule share of the rotor mass.
+#[test]
+fn run_severity_figures_are_those_of_the_sampled_record() {
+    use bbsim_core::io::overrides::apply_overrides;
+    use bbsim_core::metrics::vval;
+    let text = apply_overrides(bbsim_core::THESIS_RIG_TOML, &["event.end_time=1.4".into()]).unwrap();
+    let model = parse_model(&text, "thesis_rig").unwrap();
+    let (masses, _) = model.bearing_mass_shares();
+    assert!((masses.iter().sum::<f64>() - model.rotor.total_mass()).abs() < 1e-12);
+    let mut sim = Simulation::new(&model).unwrap();
+    let ch = sim.channels();
+    let (tc, fc, xc, yc) =
+        (column(&ch, "t_s"), column(&ch, "bb1_normal_force_n"), column(&ch, "bb1_x_m"), column(&ch, "bb1_y_m"));
+    let mut rec: Vec<[f64; 4]> = Vec::new();
+    let s = sim.run(|v| rec.push([v[tc], v[fc], v[xc], v[yc]]), |_, _| {}).unwrap();
+    let drop: Vec<[f64; 4]> = rec.into_iter().filter(|r| r[0] >= 1.0 - 1e-12).collect();
+    assert_eq!(drop.len(), 4001, "samples from the failure at 1 s to 1.4 s");
+    let impulse: f64 = drop.windows(2).map(|w| 0.5 * (w[0][1] + w[1][1]) * (w[1][0] - w[0][0])).sum();
+    let sv = s.bearings[0].severity.as_ref().unwrap();
+    assert!((sv.impulse_n_s.unwrap() - impulse).abs() <= 1e-9 * impulse, "{} vs {impulse}", sv.impulse_n_s.unwrap());
+    assert!((sv.impulse_per_second_n.unwrap() - impulse / 0.4).abs() <= 1e-6 * impulse);
+    let x: Vec<f64> = drop.iter().map(|r| r[2]).collect();
+    let y: Vec<f64> = drop.iter().map(|r| r[3]).collect();
+    assert_eq!(sv.vval, vval(&x, &y, 290e-6, 10_000.0, 1000));
+    assert!(sv.vvala.short_record, "0.4 s is shorter than the 6 s Vvala window");
+    let rdq = sv.rdq.unwrap();
+    assert!(rdq.rdq.is_finite() && rdq.rdq > 0.0 && (0.0..=1000.0).contains(&rdq.bouncing_factor));
+    assert_eq!(s.bearings[0].rdq_mass_kg, masses[0]);
+}

@@ -988,6 +988,8 @@ fn read_backup_bearing(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<(us
             None => ok = false,
         }
     }
+    ok &= set(t, "rated_speed", Dim::ANGULAR_SPEED, true, &mut b.rated_speed);
+    ok &= set(t, "max_force", Dim::FORCE, true, &mut b.max_force);
     if let Some(h) = t.get("housing").and_then(|f| f.table()) {
         b.housing.rigid = false;
         ok &= set(&h, "mass", Dim::MASS, true, &mut b.housing.mass);

@@ -80,6 +80,13 @@ pub struct BackupBearing {
     /// Housing. Default rigid \[assumed: the thesis' stator model "still needs to be
     /// implemented", Table 7].
     pub housing: Housing,
+    /// Rated speed of the bearing Ω_rated, rad/s, for the speed factor of RDQ (5.7). Default
+    /// 14 000 rpm \[assumed: the reference speed of a 7205-size angular-contact ball bearing;
+    /// the thesis gives none].
+    pub rated_speed: f64,
+    /// F_max of the bearing for RDQ (5.8), N. Default 10 kN \[assumed: the static load rating
+    /// C0 of one 7205-size angular-contact ball bearing; the thesis gives none].
+    pub max_force: f64,
 }
 
 impl Default for BackupBearing {
@@ -110,6 +117,8 @@ impl BackupBearing {
             race_drag: RaceDrag::thesis_polynomial(),
             race_speed_regularisation: 0.1,
             housing: Housing::default(),
+            rated_speed: 14_000.0 * crate::units::RPM,
+            max_force: 10_000.0,
         }
     }
 

@@ -77,7 +77,51 @@ pub struct Model {
     pub solver: Solver,
 }
 
+/// How the rotor mass of a bearing's RDQ (5.4) was chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MassShare {
+    /// One backup bearing: the whole rotor.
+    Total,
+    /// Two backup bearings: the static share of each by the lever rule about the centre of
+    /// mass (clamped to 0 … total when the centre of mass lies outside the bearings).
+    LeverRule,
+    /// Three or more: the rotor mass over the number of bearings.
+    Equal,
+}
+
+impl MassShare {
+    pub fn describe(self) -> &'static str {
+        match self {
+            MassShare::Total => "total rotor mass (one backup bearing)",
+            MassShare::LeverRule => "static share of the rotor mass (lever rule about the centre of mass)",
+            MassShare::Equal => "rotor mass over the number of backup bearings",
+        }
+    }
+}
+
 impl Model {
+    /// The rotor mass each backup bearing carries, kg, for the centripetal force of RDQ (5.4),
+    /// and how it was chosen (DESIGN.md §4: the output says which mass).
+    pub fn bearing_mass_shares(&self) -> (Vec<f64>, MassShare) {
+        let m = self.rotor.total_mass();
+        let nb = self.backup_bearings.len();
+        match nb {
+            0 => (vec![], MassShare::Total),
+            1 => (vec![m], MassShare::Total),
+            2 => {
+                let z = self.rotor.node_positions();
+                let (z1, z2) = (z[self.backup_bearings[0].0], z[self.backup_bearings[1].0]);
+                let zc = self.rotor.centre_of_mass();
+                if (z2 - z1).abs() < 1e-12 {
+                    return (vec![0.5 * m; 2], MassShare::LeverRule);
+                }
+                let share1 = (m * (z2 - zc) / (z2 - z1)).clamp(0.0, m);
+                (vec![share1, m - share1], MassShare::LeverRule)
+            }
+            _ => (vec![m / nb as f64; nb], MassShare::Equal),
+        }
+    }
+
     /// The rotor with the AMBs added as linear supports (their linear model, or the
     /// proportional–derivative equivalent k = ki·kp − ks, c = ki·kd of the controller model),
     /// for the linear analyses of the levitated machine.

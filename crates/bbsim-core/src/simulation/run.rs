@@ -5,8 +5,9 @@ use crate::error::AnalysisError;
 use crate::integrate::{
     locate_root, Dopri5, LinearlyImplicit, OdeSystem, RosW, StepError, StepSettings, StepStats, Stepper,
 };
+use crate::metrics::{BearingSeverity, RdqParams, Severity, SeverityParams};
 use crate::model::rotor::RotorMatrices;
-use crate::model::{Event, Failure, Method, Model, Solver, Unbalance};
+use crate::model::{Event, Failure, MassShare, Method, Model, Solver, Unbalance};
 use crate::units::RPM;
 
 use super::system::{DropSystem, PlacedAmb, PlacedBearing, BB_STATES};
@@ -37,6 +38,11 @@ pub struct BearingSummary {
     pub contact_fraction: f64,
     /// Race speed at the end, rpm, in the rotor's spin direction.
     pub final_race_speed_rpm: f64,
+    /// Severity figures (thesis chapter 5) of the samples after the failure; `None` when there
+    /// were none.
+    pub severity: Option<Severity>,
+    /// Rotor mass used for this bearing's RDQ (5.4), kg.
+    pub rdq_mass_kg: f64,
 }
 
 /// Summary of a run.
@@ -63,6 +69,13 @@ pub struct Simulation {
     pub y0: Vec<f64>,
     /// Absolute tolerances per state.
     pub atol: Vec<f64>,
+    /// Settings of the severity figures of each backup bearing (thesis chapter 5).
+    pub severity: Vec<SeverityParams>,
+    /// How the rotor mass of each bearing's RDQ was chosen.
+    pub mass_share: MassShare,
+    /// Rotation of the bearing frame that puts gravity along −y (the frame of the RDQ
+    /// sectors), rad; 0 for a horizontal machine with gravity (0, −g, 0).
+    pub gravity_frame: f64,
 }
 
 impl Simulation {
@@ -148,7 +161,47 @@ impl Simulation {
                 atol[o + j] = rtol * 1e-3;
             }
         }
-        Ok(Simulation { system, event: model.event.clone(), solver: model.solver.clone(), spin_sign, y0, atol })
+        // severity figures: RDQ needs the bearing, the rotor mass it carries and the frame of gravity
+        let (masses, mass_share) = model.bearing_mass_shares();
+        let [gx, gy, _] = model.gravity;
+        let g_radial = gx.hypot(gy);
+        let g_total = model.gravity.iter().map(|g| g * g).sum::<f64>().sqrt();
+        let vertical = g_radial <= 1e-9 * g_total.max(1e-300);
+        let gravity_frame = if vertical { 0.0 } else { -std::f64::consts::FRAC_PI_2 - gy.atan2(gx) };
+        let fs = model.solver.sample_rate;
+        let severity = system
+            .bearings
+            .iter()
+            .zip(&masses)
+            .map(|(b, &m)| {
+                let mut p = SeverityParams::new(b.params.clearance, spin_sign);
+                p.fs = fs;
+                p.whirl.fs = fs;
+                p.rdq = Some(RdqParams {
+                    clearance: b.params.clearance,
+                    stiffness: b.params.stiffness,
+                    damping: b.params.damping,
+                    rotor_mass: m,
+                    rated_speed: b.params.rated_speed,
+                    max_force: b.params.max_force,
+                    spin_sign,
+                    vertical,
+                    fs,
+                });
+                p
+            })
+            .collect();
+        Ok(Simulation {
+            system,
+            event: model.event.clone(),
+            solver: model.solver.clone(),
+            spin_sign,
+            y0,
+            atol,
+            severity,
+            mass_share,
+            gravity_frame,
+        })
     }
 
     /// Names of the sampled channels, with units.
@@ -319,12 +372,16 @@ impl Simulation {
                     peak_contact_force_n: 0.0,
                     contact_fraction: 0.0,
                     final_race_speed_rpm: 0.0,
+                    severity: None,
+                    rdq_mass_kg: 0.0,
                 })
                 .collect(),
             stats: StepStats::default(),
             samples: 0,
         };
         let mut contact_samples = vec![0u64; nb];
+        let mut severity: Vec<BearingSeverity> = self.severity.iter().map(BearingSeverity::new).collect();
+        let (rot_s, rot_c) = self.gravity_frame.sin_cos();
         let mut post_failure_samples = 0u64;
         let mut last_progress = -1.0;
 
@@ -350,6 +407,15 @@ impl Simulation {
                 summary.samples += 1;
                 if sim.system.failed() {
                     post_failure_samples += 1;
+                }
+                // the drop's record for the severity figures starts at the failure instant
+                if sim.system.failed() || fail_at.is_some_and(|tf| ts >= tf - 1e-12) {
+                    let spin = ybuf[sim.system.spin_index()];
+                    for (b, acc) in severity.iter_mut().enumerate() {
+                        let (e, _) = sim.system.bearing_kinematics(b, ybuf);
+                        let (x, y) = (rot_c * e[0] - rot_s * e[1], rot_s * e[0] + rot_c * e[1]);
+                        acc.push(ts, x, y, spin, Some(sim.system.last_contacts[b].normal_force));
+                    }
                 }
                 for b in 0..nb {
                     let cf = &sim.system.last_contacts[b];
@@ -500,6 +566,8 @@ impl Simulation {
             s.contact_fraction =
                 if post_failure_samples > 0 { contact_samples[b] as f64 / post_failure_samples as f64 } else { 0.0 };
             s.final_race_speed_rpm = self.spin_sign * ig.y()[self.system.bb_offset + BB_STATES * b] / RPM;
+            s.severity = (severity[b].result().samples > 0).then(|| severity[b].result());
+            s.rdq_mass_kg = self.severity[b].rdq.map_or(0.0, |p| p.rotor_mass);
         }
         summary.stats = ig.stats();
         Ok(summary)
