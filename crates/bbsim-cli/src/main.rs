@@ -1,7 +1,9 @@
 //! `bbsim`: the command-line program.
 
+mod analyze;
 mod commands;
 mod plot;
+mod record;
 mod run;
 mod timeseries;
 
@@ -93,6 +95,9 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Severity figures of measured (or simulated) drop records: Vval, Vvala, Dval, whirl, and
+    /// RDQ when the bearing's data are given (thesis chapter 5).
+    Analyze(Box<AnalyzeCmd>),
     /// Time the core computations (assembly, modal analysis, Campbell diagram).
     Bench {
         /// Number of shaft elements of the benchmark rotor.
@@ -105,6 +110,109 @@ enum Command {
         #[arg(long, default_value_t = 5)]
         repeat: usize,
     },
+}
+
+/// `bbsim analyze` arguments.
+#[derive(clap::Args)]
+struct AnalyzeCmd {
+    /// Records: CSV with a header line, or Parquet (bbsim's timeseries.parquet). Several give a
+    /// table and the trend across them.
+    #[arg(required = true)]
+    data: Vec<PathBuf>,
+    /// Radial clearance of the backup bearing, e.g. "290 um".
+    #[arg(long)]
+    clearance: String,
+    /// Sampling rate, Hz (default: from the time column).
+    #[arg(long)]
+    fs: Option<f64>,
+    /// Time column [default: t_s]; a unit in the name (`t_ms`, `t [ms]`) is honoured.
+    #[arg(long)]
+    t: Option<String>,
+    /// Column of the rotor centre's x relative to the bearing centre [default: x_m, or
+    /// NAME_x_m with --bearing].
+    #[arg(long)]
+    x: Option<String>,
+    /// Column of y [default: y_m, or NAME_y_m with --bearing].
+    #[arg(long)]
+    y: Option<String>,
+    /// A bbsim time series: the bearing whose columns (NAME_x_m, NAME_y_m, NAME_normal_force_n)
+    /// to analyse.
+    #[arg(long)]
+    bearing: Option<String>,
+    /// Spin direction, looking along −z with y up.
+    #[arg(long, value_enum, default_value = "ccw")]
+    spin: analyze::Spin,
+    /// Unit of the x and y columns when their names do not say it, e.g. "um" (default m).
+    #[arg(long)]
+    length_unit: Option<String>,
+    /// Rotor speed for RDQ, e.g. "4119 rpm" (or --speed-col).
+    #[arg(long)]
+    speed: Option<String>,
+    /// Column of the rotor speed [default: rotor_speed_rpm if there is one].
+    #[arg(long)]
+    speed_col: Option<String>,
+    /// Column of the contact force (gives the impulse).
+    #[arg(long)]
+    force_col: Option<String>,
+    /// RDQ: contact stiffness of the bearing, e.g. "1e8 N/m".
+    #[arg(long)]
+    stiffness: Option<String>,
+    /// RDQ: contact damping, e.g. "2000 N*s/m".
+    #[arg(long)]
+    damping: Option<String>,
+    /// RDQ: F_max of the bearing, e.g. "10 kN".
+    #[arg(long)]
+    max_force: Option<String>,
+    /// RDQ: rated speed of the bearing, e.g. "14000 rpm".
+    #[arg(long)]
+    rated_speed: Option<String>,
+    /// RDQ: rotor mass carried by the bearing, e.g. "3.5 kg".
+    #[arg(long)]
+    mass: Option<String>,
+    /// Vertical machine (RDQ bouncing factor 1).
+    #[arg(long)]
+    vertical: bool,
+    /// Window of Vval and of the whirl classes, samples.
+    #[arg(long, default_value_t = 1000)]
+    window: usize,
+    /// Window of Vvala, samples.
+    #[arg(long, default_value_t = 60_000)]
+    window_a: usize,
+    /// Analyse only the samples from this time on, e.g. "1 s" (the failure of a bbsim run).
+    #[arg(long)]
+    from: Option<String>,
+    /// Print one JSON document instead of the table.
+    #[arg(long)]
+    json: bool,
+}
+
+impl AnalyzeCmd {
+    fn into_args(self) -> analyze::AnalyzeArgs {
+        analyze::AnalyzeArgs {
+            files: self.data,
+            clearance: self.clearance,
+            fs: self.fs,
+            t: self.t,
+            x: self.x,
+            y: self.y,
+            bearing: self.bearing,
+            spin: self.spin,
+            length_unit: self.length_unit,
+            speed: self.speed,
+            speed_col: self.speed_col,
+            force_col: self.force_col,
+            stiffness: self.stiffness,
+            damping: self.damping,
+            max_force: self.max_force,
+            rated_speed: self.rated_speed,
+            mass: self.mass,
+            vertical: self.vertical,
+            window: self.window,
+            window_a: self.window_a,
+            from: self.from,
+            json: self.json,
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -120,6 +228,7 @@ fn main() -> ExitCode {
         }
         Command::ImportRoss { ross, output, force } => commands::import_ross(&ross, &output, force),
         Command::Bench { elements, speeds, repeat } => commands::bench(elements, speeds, repeat),
+        Command::Analyze(c) => analyze::analyze(&c.into_args()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

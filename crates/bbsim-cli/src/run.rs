@@ -4,6 +4,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
+use bbsim_core::metrics::Severity;
 use bbsim_core::simulation::{RunSummary, Simulation};
 use serde_json::json;
 
@@ -66,34 +67,21 @@ pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, csv: bool) -> 
     Ok(())
 }
 
-fn opt(v: Option<f64>) -> serde_json::Value {
+pub(crate) fn opt(v: Option<f64>) -> serde_json::Value {
     v.map(|x| json!(x)).unwrap_or(serde_json::Value::Null)
 }
 
-/// The severity figures of one bearing (thesis chapter 5) as summary.json keys.
-fn severity_json(
-    b: &bbsim_core::simulation::BearingSummary,
-    sim: &Simulation,
-) -> serde_json::Map<String, serde_json::Value> {
+/// The severity figures (thesis chapter 5) as JSON keys: the figures the issue names, and their
+/// details. Shared by `bbsim run` (per bearing) and `bbsim analyze` (per record).
+pub(crate) fn severity_fields(sv: &Severity) -> serde_json::Map<String, serde_json::Value> {
+    use bbsim_core::metrics::Regime;
     let mut m = serde_json::Map::new();
-    let Some(sv) = &b.severity else { return m };
     m.insert("impulse_n_s".into(), opt(sv.impulse_n_s));
     m.insert("impulse_per_second_n".into(), opt(sv.impulse_per_second_n));
+    m.insert("rdq".into(), opt(sv.rdq.map(|r| r.rdq)));
+    m.insert("rdq_class".into(), sv.rdq.map_or(serde_json::Value::Null, |r| json!(r.class().key())));
     if let Some(r) = &sv.rdq {
-        m.insert("rdq".into(), json!(r.rdq));
-        m.insert("rdq_class".into(), json!(r.class().key()));
-        m.insert(
-            "rdq_details".into(),
-            json!({
-                "bouncing_factor": r.bouncing_factor,
-                "mean": r.mean,
-                "max": r.max,
-                "rotor_mass_kg": b.rdq_mass_kg,
-                "rotor_mass": sim.mass_share.describe(),
-                "rated_speed_rpm": sim.system.bearings.iter().find(|p| p.name == b.name).map(|p| p.params.rated_speed / bbsim_core::units::RPM),
-                "max_force_n": sim.system.bearings.iter().find(|p| p.name == b.name).map(|p| p.params.max_force),
-            }),
-        );
+        m.insert("rdq_details".into(), json!({ "bouncing_factor": r.bouncing_factor, "mean": r.mean, "max": r.max }));
     }
     m.insert("vval".into(), json!(sv.vval.vval));
     m.insert("vvala".into(), json!(sv.vvala.vval));
@@ -103,13 +91,12 @@ fn severity_json(
         json!({
             "dval": sv.vval.dval,
             "windows": sv.vval.windows,
+            "vval_short_record": sv.vval.short_record,
             "vvala_windows": sv.vvala.windows,
             "vvala_short_record": sv.vvala.short_record,
-            "vval_short_record": sv.vval.short_record,
         }),
     );
     let w = &sv.whirl;
-    use bbsim_core::metrics::Regime;
     m.insert(
         "whirl".into(),
         json!({
@@ -121,6 +108,23 @@ fn severity_json(
             "windows": w.windows,
         }),
     );
+    m
+}
+
+/// The severity keys of one bearing of a run, with the RDQ inputs the run chose.
+fn severity_json(
+    b: &bbsim_core::simulation::BearingSummary,
+    sim: &Simulation,
+) -> serde_json::Map<String, serde_json::Value> {
+    let Some(sv) = &b.severity else { return serde_json::Map::new() };
+    let mut m = severity_fields(sv);
+    let bearing = sim.system.bearings.iter().find(|p| p.name == b.name);
+    if let Some(serde_json::Value::Object(d)) = m.get_mut("rdq_details") {
+        d.insert("rotor_mass_kg".into(), json!(b.rdq_mass_kg));
+        d.insert("rotor_mass".into(), json!(sim.mass_share.describe()));
+        d.insert("rated_speed_rpm".into(), opt(bearing.map(|p| p.params.rated_speed / bbsim_core::units::RPM)));
+        d.insert("max_force_n".into(), opt(bearing.map(|p| p.params.max_force)));
+    }
     m
 }
 

@@ -265,3 +265,167 @@ fn run_is_deterministic() {
     };
     assert_eq!(strip(&a), strip(&b));
 }
+
+/// A circular orbit of radius `r_um` µm at `f` Hz (positive: counter-clockwise) as a measured
+/// CSV record with units in the header, 10 kHz.
+fn circle_csv(path: &std::path::Path, r_um: f64, f: f64, seconds: f64) {
+    let mut s = String::from("t_s,x_um,y_um\n");
+    let n = (seconds * 10_000.0) as usize;
+    for i in 0..n {
+        let t = i as f64 / 10_000.0;
+        let a = std::f64::consts::TAU * f * t;
+        s += &format!("{t:.6},{:.9},{:.9}\n", r_um * a.cos(), r_um * a.sin());
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+/// `bbsim analyze` on a measured-style CSV: Vval = 2π·f·r/c (1e-4, the polygon of the samples),
+/// whirl forward or backward by the stated spin, at the orbit's frequency.
+#[test]
+fn analyze_a_circular_orbit() {
+    let d = tmp("analyze-circle");
+    let f = d.join("circle.csv");
+    circle_csv(&f, 290.0, 50.0, 2.0);
+    for (spin, regime) in [("ccw", "forward_whirl"), ("cw", "backward_whirl")] {
+        let o = bbsim(&["analyze", f.to_str().unwrap(), "--clearance", "290 um", "--spin", spin, "--json"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        let r = &doc["files"][0];
+        let vval = r["vval"].as_f64().unwrap();
+        let exact = std::f64::consts::TAU * 50.0;
+        assert!((vval - exact).abs() < 1e-4 * exact, "Vval {vval} vs {exact}");
+        assert!((r["fs_hz"].as_f64().unwrap() - 10_000.0).abs() < 1e-6);
+        assert_eq!(r["whirl"]["dominant_regime"], regime);
+        assert!((r["whirl"]["max_whirl_frequency_hz"].as_f64().unwrap() - 50.0).abs() < 1e-6);
+        assert_eq!(r["vvala_details"], serde_json::Value::Null);
+        assert_eq!(r["vval_details"]["vvala_short_record"], true, "2 s is shorter than the 60 000-sample window");
+        assert!(r["rdq"].is_null() && r["rdq_missing"].as_array().unwrap().len() == 6);
+    }
+    // the table names the class and says why there is no RDQ
+    let o = bbsim(&["analyze", f.to_str().unwrap(), "--clearance", "290 um"]);
+    let out = stdout(&o);
+    assert!(out.contains("Vval class") && out.contains("no RDQ: it needs --stiffness"), "{out}");
+}
+
+/// The run's own time series, analysed from the failure on, gives the run's figures exactly.
+#[test]
+fn analyze_reads_bbsims_own_time_series() {
+    let d = tmp("analyze-own");
+    let o = bbsim(&[
+        "run",
+        "--set",
+        "event.end_time=0.06",
+        "--set",
+        "event.failure_time=0.03",
+        "--set",
+        "rotor.kind=\"rigid\"",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
+    let b = &summary["bearings"][0];
+    let mass = format!("{} kg", b["rdq_details"]["rotor_mass_kg"].as_f64().unwrap());
+    let pq = d.join("timeseries.parquet");
+    let o = bbsim(&[
+        "analyze",
+        pq.to_str().unwrap(),
+        "--clearance",
+        "290 um",
+        "--bearing",
+        "bb1",
+        "--spin",
+        "cw",
+        "--from",
+        "0.03 s",
+        "--stiffness",
+        "1e8 N/m",
+        "--damping",
+        "2000 N*s/m",
+        "--max-force",
+        "10 kN",
+        "--rated-speed",
+        "14000 rpm",
+        "--mass",
+        &mass,
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let r = &doc["files"][0];
+    for k in ["vval", "vvala", "rdq", "impulse_n_s", "impulse_per_second_n"] {
+        assert_eq!(r[k], b[k], "{k}: analyze {} vs run {}", r[k], b[k]);
+    }
+    assert_eq!(r["whirl"], b["whirl"]);
+}
+
+/// Several records: a table, and an upward trend flagged when the figures rise.
+#[test]
+fn analyze_several_records_flags_an_upward_trend() {
+    let d = tmp("analyze-trend");
+    let files: Vec<String> = [20.0, 30.0, 45.0]
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let p = d.join(format!("drop{i}.csv"));
+            circle_csv(&p, 290.0, *f, 0.5);
+            p.to_str().unwrap().to_string()
+        })
+        .collect();
+    let mut args = vec!["analyze"];
+    args.extend(files.iter().map(String::as_str));
+    args.extend(["--clearance", "290 um"]);
+    let o = bbsim(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("drop0.csv") && out.contains("drop2.csv"), "{out}");
+    assert!(out.contains("upward trend in Vval across the 3 records"), "{out}");
+    // falling figures: no trend
+    let mut args = vec!["analyze"];
+    args.extend(files.iter().rev().map(String::as_str));
+    args.extend(["--clearance", "290 um"]);
+    let out = stdout(&bbsim(&args));
+    assert!(out.contains("no upward trend"), "{out}");
+}
+
+/// Bad records: each a clear error naming the file, the column and the row.
+#[test]
+fn analyze_bad_records_name_file_column_and_row() {
+    let d = tmp("analyze-bad");
+    let write = |name: &str, text: &str| {
+        let p = d.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let cases = [
+        (write("missing.csv", "t_s,x_m,z_m\n0,0,0\n0.0001,0,0\n"), vec!["missing.csv", "no column `y_m`", "`z_m`"]),
+        (
+            write("backwards.csv", "t_s,x_m,y_m\n0,0,0\n0.0002,0,0\n0.0001,0,0\n"),
+            vec!["backwards.csv", "column `t_s`", "row 3 (line 4)", "not after"],
+        ),
+        (
+            write("nan.csv", "t_s,x_m,y_m\n0,0,0\n0.0001,NaN,0\n"),
+            vec!["nan.csv", "column `x_m`", "row 2 (line 3)", "not a finite"],
+        ),
+        (
+            write("word.csv", "t_s,x_m,y_m\n0,0,0\n0.0001,abc,0\n"),
+            vec!["word.csv", "column `x_m`", "row 2", "`abc` is not a number"],
+        ),
+        (write("empty.csv", ""), vec!["empty.csv", "empty file"]),
+        (write("header_only.csv", "t_s,x_m,y_m\n"), vec!["header_only.csv", "no data rows"]),
+    ];
+    for (file, expected) in cases {
+        let o = bbsim(&["analyze", &file, "--clearance", "290 um"]);
+        assert!(!o.status.success(), "{file} should fail");
+        let err = stderr(&o);
+        for e in expected {
+            assert!(err.contains(e), "{file}: `{e}` not in: {err}");
+        }
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    // a bad flag value names the flag
+    let good = write("good.csv", "t_s,x_m,y_m\n0,0,0\n0.0001,0,0\n");
+    let o = bbsim(&["analyze", &good, "--clearance", "290 furlongs"]);
+    assert!(!o.status.success() && stderr(&o).contains("--clearance"), "{}", stderr(&o));
+}
