@@ -4,6 +4,7 @@ mod analyze;
 mod commands;
 mod plot;
 mod record;
+mod report;
 mod run;
 mod timeseries;
 

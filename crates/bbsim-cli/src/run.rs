@@ -63,6 +63,13 @@ pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, csv: bool) -> 
     };
     let doc = summary_json(&model.name, &summary, wall, &model, &sim);
     std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&doc)?)?;
+    let orbits: Vec<(String, String)> = sim
+        .system
+        .bearings
+        .iter()
+        .map(|b| (format!("orbit_{}.png", b.name), format!("orbit at {} (µm, clearance circle)", b.name)))
+        .collect();
+    crate::report::write_report(out, &doc, &model, &orbits)?;
     print_summary(&model.name, &summary, wall, out, csv);
     Ok(())
 }
@@ -219,7 +226,7 @@ fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, csv: bool) {
     if csv {
         files.push("timeseries.csv");
     }
-    files.extend(["orbit_*.png/svg", "speeds.png/svg", "contact_forces.png/svg"]);
+    files.extend(["orbit_*.png/svg", "speeds.png/svg", "contact_forces.png/svg", "report.html"]);
     println!("wrote {} in {}", files.join(", "), out.display());
 }
 

@@ -429,3 +429,75 @@ fn analyze_bad_records_name_file_column_and_row() {
     let o = bbsim(&["analyze", &good, "--clearance", "290 furlongs"]);
     assert!(!o.status.success() && stderr(&o).contains("--clearance"), "{}", stderr(&o));
 }
+
+/// A headless browser on PATH (Debian's chromium), if any.
+fn browser() -> Option<String> {
+    ["chromium", "chromium-browser", "google-chrome"].iter().find_map(|b| {
+        Command::new(b).arg("--version").output().ok().filter(|o| o.status.success()).map(|_| b.to_string())
+    })
+}
+
+/// `report.html` is self-contained (no network, plots embedded) and renders in a real headless
+/// browser with every image decoded and no script error. CI installs chromium and sets
+/// BBSIM_REQUIRE_BROWSER=1, so there the browser check cannot be skipped; elsewhere it is
+/// skipped, loudly, when no browser is installed.
+#[test]
+fn run_writes_a_self_contained_report_that_renders() {
+    let d = tmp("report");
+    let o = bbsim(&[
+        "run",
+        "--set",
+        "event.end_time=0.06",
+        "--set",
+        "event.failure_time=0.03",
+        "--set",
+        "rotor.kind=\"rigid\"",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let html = std::fs::read_to_string(d.join("report.html")).unwrap();
+    assert!(!html.contains("http://") && !html.contains("https://"), "no network references");
+    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 4, "two orbits, speeds, forces");
+    for s in ["bb1", "bb2", "RDQ (5.9)", "Vval class (Table 6)", "Table 8 mode 13", "lever rule"] {
+        assert!(html.contains(s), "report lacks {s}");
+    }
+    let Some(b) = browser() else {
+        assert!(
+            std::env::var_os("BBSIM_REQUIRE_BROWSER").is_none(),
+            "BBSIM_REQUIRE_BROWSER is set but no chromium is installed"
+        );
+        eprintln!("SKIPPED: the browser check of report.html (no chromium on PATH; apt install chromium)");
+        return;
+    };
+    let url = format!("file://{}", d.join("report.html").display());
+    let o = Command::new(&b)
+        .args(["--headless", "--no-sandbox", "--disable-gpu", "--virtual-time-budget=10000", "--dump-dom", &url])
+        .output()
+        .expect("run the browser");
+    let dom = stdout(&o);
+    assert!(dom.contains("data-report-check=\"ok images=4/4\""), "the browser saw: {}", &dom[..dom.len().min(400)]);
+    assert!(!dom.contains("data-report-error=\""), "script error: {}", &dom[..dom.len().min(400)]);
+    // a broken image is caught: corrupt one and look again
+    let broken = html.replacen("src=\"data:image/png;base64,", "src=\"data:image/png;base64,AAAA", 1);
+    std::fs::write(d.join("broken.html"), broken).unwrap();
+    let url = format!("file://{}", d.join("broken.html").display());
+    let o = Command::new(&b)
+        .args(["--headless", "--no-sandbox", "--disable-gpu", "--virtual-time-budget=10000", "--dump-dom", &url])
+        .output()
+        .unwrap();
+    assert!(
+        stdout(&o).contains("data-report-check=\"broken images=3/4\""),
+        "{}",
+        &stdout(&o)[..400.min(stdout(&o).len())]
+    );
+    // and so is a script error
+    let failing = html.replacen("<body>", "<body><script>undefined_function();</script>", 1);
+    std::fs::write(d.join("failing.html"), failing).unwrap();
+    let url = format!("file://{}", d.join("failing.html").display());
+    let o = Command::new(&b)
+        .args(["--headless", "--no-sandbox", "--disable-gpu", "--virtual-time-budget=10000", "--dump-dom", &url])
+        .output()
+        .unwrap();
+    assert!(stdout(&o).contains("data-report-error=\""), "{}", &stdout(&o)[..400.min(stdout(&o).len())]);
+}

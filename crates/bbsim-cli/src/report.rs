@@ -1,0 +1,225 @@
+//! `report.html` beside a run's outputs: one self-contained page (the plots embedded as PNG
+//! data, no network, opens from disk) with the model and event, the figures of each bearing with
+//! their classes, and the orbit, speed and force plots.
+//!
+//! A small inline script checks the page as it loads and marks the result on `<html>`:
+//! `data-report-check="ok images=N/N"` when every plot decoded, `data-report-error` on a script
+//! error, so a headless browser can verify it (the CLI tests do, with Debian's chromium).
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use base64::Engine as _;
+use serde_json::Value;
+
+/// HTML-escapes text.
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+fn num(v: &Value, digits: usize) -> String {
+    match v.as_f64() {
+        Some(x) if x.abs() >= 1e5 || (x != 0.0 && x.abs() < 10f64.powi(-(digits as i32))) => format!("{x:.3e}"),
+        Some(x) => format!("{x:.digits$}"),
+        None => "—".to_string(),
+    }
+}
+
+/// Colour of a class badge by its degradation level.
+fn badge(class: &Value) -> String {
+    let key = class.as_str().unwrap_or("");
+    let (colour, text) = match key {
+        "ideal_rocking" => ("#2e7d32", "ideal rocking · minimal"),
+        "rocking_minor_bouncing" => ("#558b2f", "rocking, minor bouncing · very low"),
+        "low_speed_forward_whirl" => ("#f9a825", "low-speed forward whirl · low"),
+        "high_speed_forward_or_low_speed_backward_whirl" => {
+            ("#ef6c00", "high-speed forward / low-speed backward whirl · high")
+        }
+        "high_speed_backward_whirl" => ("#c62828", "high-speed backward whirl · destructive"),
+        _ => ("#757575", "—"),
+    };
+    format!("<span class=\"badge\" style=\"background:{colour}\">{}</span>", esc(text))
+}
+
+fn image(out: &Path, file: &str, alt: &str) -> Result<String> {
+    let bytes = std::fs::read(out.join(file)).with_context(|| format!("reading {file} for the report"))?;
+    let b64 = base64::engine::general_purpose::STANDARD.encode(bytes);
+    Ok(format!(
+        "<figure><img alt=\"{}\" src=\"data:image/png;base64,{b64}\"><figcaption>{}</figcaption></figure>",
+        esc(alt),
+        esc(alt)
+    ))
+}
+
+/// Writes `report.html` in `out` from the run's summary document and its PNG plots.
+pub fn write_report(
+    out: &Path,
+    summary: &Value,
+    model: &bbsim_core::Model,
+    orbit_files: &[(String, String)],
+) -> Result<()> {
+    let mut h = String::new();
+    let name = summary["model"].as_str().unwrap_or("model");
+    let _ = write!(
+        h,
+        r#"<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<title>bbsim drop report: {title}</title>
+<style>
+body {{ font-family: "DejaVu Sans", Arial, sans-serif; margin: 2em auto; max-width: 1100px; color: #222; }}
+h1 {{ font-size: 1.6em; }} h2 {{ font-size: 1.25em; border-bottom: 1px solid #ccc; padding-bottom: .2em; }}
+table {{ border-collapse: collapse; margin: .5em 0 1em; }}
+td, th {{ border: 1px solid #ddd; padding: .3em .7em; text-align: left; }}
+th {{ background: #f3f3f3; }} td.n {{ text-align: right; font-variant-numeric: tabular-nums; }}
+.badge {{ color: #fff; border-radius: .3em; padding: .1em .5em; font-size: .9em; }}
+figure {{ display: inline-block; margin: .5em; }} img {{ max-width: 520px; border: 1px solid #eee; }}
+figcaption {{ font-size: .85em; color: #555; }} .note {{ color: #555; font-size: .9em; }}
+</style>
+<script>
+window.addEventListener('error', function (e) {{ document.documentElement.setAttribute('data-report-error', String(e.message)); }});
+window.addEventListener('load', function () {{
+  var imgs = document.images, ok = 0;
+  for (var i = 0; i < imgs.length; i++) {{ if (imgs[i].complete && imgs[i].naturalWidth > 0) ok++; }}
+  document.documentElement.setAttribute('data-report-check', (ok === imgs.length ? 'ok' : 'broken') + ' images=' + ok + '/' + imgs.length);
+}});
+</script>
+</head>
+<body>
+<h1>Drop report: {title}</h1>
+<p class="note">bbsim {version} · {simulated} s simulated in {wall} s</p>
+"#,
+        title = esc(name),
+        version = esc(summary["bbsim_version"].as_str().unwrap_or("")),
+        simulated = num(&summary["simulated_s"], 3),
+        wall = num(&summary["wall_s"], 2),
+    );
+
+    // model and event
+    let e = &model.event;
+    let failure = match &e.failure {
+        bbsim_core::model::Failure::AtTime(t) => format!("all AMB coils off at {t} s (Table 8 mode 13)"),
+        bbsim_core::model::Failure::AtAngle { angle, not_before, .. } => {
+            format!("when the rotor passes {:.1}° (not before {not_before} s)", angle.to_degrees())
+        }
+        bbsim_core::model::Failure::Never => "never (levitated throughout)".to_string(),
+    };
+    let solver = &summary["solver"];
+    let rows = [
+        (
+            "rotor",
+            format!(
+                "{}, {:.2} kg",
+                if model.rotor.kind == bbsim_core::model::rotor::RotorKind::Rigid {
+                    "rigid"
+                } else {
+                    "flexible (modal)"
+                },
+                model.rotor.total_mass()
+            ),
+        ),
+        (
+            "spin",
+            format!(
+                "{} rpm, {}",
+                num(&summary["rotor"]["initial_speed_rpm"], 0),
+                summary["spin_direction"].as_str().unwrap_or("")
+            ),
+        ),
+        ("failure", failure),
+        ("end of the run", format!("{} s", e.end_time)),
+        ("final rotor speed", format!("{} rpm", num(&summary["rotor"]["final_speed_rpm"], 0))),
+        (
+            "solver",
+            format!(
+                "{} rtol {:e}, {} steps, {} contact events, {} samples at {} Hz",
+                solver["method"].as_str().unwrap_or(""),
+                solver["rtol"].as_f64().unwrap_or(f64::NAN),
+                solver["steps"],
+                solver["contact_events"],
+                solver["samples"],
+                num(&solver["sample_rate_hz"], 0)
+            ),
+        ),
+    ];
+    h += "<h2>Model and event</h2>\n<table>\n";
+    for (k, v) in rows {
+        let _ = writeln!(h, "<tr><th>{}</th><td>{}</td></tr>", esc(k), esc(&v));
+    }
+    h += "</table>\n";
+
+    // figures per bearing
+    let empty = vec![];
+    let bearings = summary["bearings"].as_array().unwrap_or(&empty);
+    h += "<h2>Severity (thesis chapter 5)</h2>\n<table>\n<tr><th>figure</th>";
+    for b in bearings {
+        let _ = write!(h, "<th>{}</th>", esc(b["name"].as_str().unwrap_or("")));
+    }
+    h += "</tr>\n";
+    let row = |h: &mut String, label: &str, f: &dyn Fn(&Value) -> String| {
+        let _ = write!(h, "<tr><th>{}</th>", esc(label));
+        for b in bearings {
+            let _ = write!(h, "<td class=\"n\">{}</td>", f(b));
+        }
+        h.push_str("</tr>\n");
+    };
+    row(&mut h, "first contact (s)", &|b| num(&b["first_contact_s"], 4));
+    row(&mut h, "max penetration (µm)", &|b| {
+        b["max_penetration_m"].as_f64().map_or("—".into(), |v| format!("{:.1}", v * 1e6))
+    });
+    row(&mut h, "peak contact force (N)", &|b| num(&b["peak_contact_force_n"], 0));
+    row(&mut h, "in contact (% of the drop)", &|b| {
+        b["contact_fraction"].as_f64().map_or("—".into(), |v| format!("{:.1}", 100.0 * v))
+    });
+    row(&mut h, "final race speed (rpm)", &|b| num(&b["final_race_speed_rpm"], 0));
+    row(&mut h, "impulse (N·s), (5.1)", &|b| num(&b["impulse_n_s"], 2));
+    row(&mut h, "impulse per second (N), (5.2)", &|b| num(&b["impulse_per_second_n"], 0));
+    row(&mut h, "RDQ (5.9)", &|b| num(&b["rdq"], 1));
+    row(&mut h, "RDQ class (Table 5)", &|b| badge(&b["rdq_class"]));
+    row(&mut h, "Vval (5.15), n = 1 000", &|b| num(&b["vval"], 1));
+    row(&mut h, "Vval class (Table 6)", &|b| badge(&b["vval_class"]));
+    row(&mut h, "Vvala, n = 60 000", &|b| num(&b["vvala"], 1));
+    row(&mut h, "whirl (dominant)", &|b| esc(&b["whirl"]["dominant_regime"].as_str().unwrap_or("—").replace('_', " ")));
+    row(&mut h, "forward / backward whirl (% of windows)", &|b| {
+        let w = &b["whirl"];
+        match (w["forward_fraction"].as_f64(), w["backward_fraction"].as_f64()) {
+            (Some(f), Some(k)) => format!("{:.0} / {:.0}", 100.0 * f, 100.0 * k),
+            _ => "—".into(),
+        }
+    });
+    row(&mut h, "max whirl frequency (Hz)", &|b| num(&b["whirl"]["max_whirl_frequency_hz"], 1));
+    h += "</table>\n";
+    let mut notes = Vec::new();
+    if let Some(b) = bearings.first() {
+        if let Some(m) = b["rdq_details"]["rotor_mass"].as_str() {
+            notes.push(format!("RDQ's centripetal force (5.4) uses the {m}."));
+        }
+        if b["vval_details"]["vvala_short_record"] == Value::Bool(true) {
+            notes.push("The drop is shorter than the Vvala window: Vvala is over the whole drop.".into());
+        }
+        if b["vval_details"]["vval_short_record"] == Value::Bool(true) {
+            notes.push("The drop is shorter than the Vval window: Vval is over the whole drop.".into());
+        }
+    }
+    notes.push(
+        "The figures are over the record from the failure on. The classes of Tables 5 and 6 are the thesis' guide values (Table 6 for n = 1 000 at 10 kHz)."
+            .into(),
+    );
+    for n in notes {
+        let _ = writeln!(h, "<p class=\"note\">{}</p>", esc(&n));
+    }
+
+    // plots
+    h += "<h2>Orbits</h2>\n";
+    for (file, label) in orbit_files {
+        h += &image(out, file, label)?;
+    }
+    h += "\n<h2>Speeds and contact forces</h2>\n";
+    h += &image(out, "speeds.png", "rotor and inner-race speeds")?;
+    h += &image(out, "contact_forces.png", "backup-bearing contact forces")?;
+    h += "\n<p class=\"note\">Data: summary.json, timeseries.parquet (pandas: <code>pd.read_parquet</code>; MATLAB: <code>parquetread</code>).</p>\n</body>\n</html>\n";
+    std::fs::write(out.join("report.html"), h).context("writing report.html")?;
+    Ok(())
+}
