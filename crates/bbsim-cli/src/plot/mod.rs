@@ -651,7 +651,25 @@ impl<DB: DrawingBackend> Canvas<'_, DB> {
         let s = self.s;
         let r = match style {
             LineStyle::None => Ok(()),
-            LineStyle::Solid => self.area.draw(&PathElement::new(ip, st)),
+            LineStyle::Solid => {
+                // a thick path is filled as one polygon with mitred joins, whose spikes at sharp
+                // reversals (a noisy force record) reach far outside the frame: break the path
+                // at every turn sharper than 120°
+                let mut start = 0;
+                for i in 1..ip.len() - 1 {
+                    let (a, b) = (
+                        (ip[i].0 - ip[i - 1].0, ip[i].1 - ip[i - 1].1),
+                        (ip[i + 1].0 - ip[i].0, ip[i + 1].1 - ip[i].1),
+                    );
+                    let dot = (a.0 * b.0 + a.1 * b.1) as f64;
+                    let norms = (((a.0 * a.0 + a.1 * a.1) as f64) * ((b.0 * b.0 + b.1 * b.1) as f64)).sqrt();
+                    if dot < -0.5 * norms {
+                        self.area.draw(&PathElement::new(ip[start..=i].to_vec(), st)).map_err(draw_err)?;
+                        start = i;
+                    }
+                }
+                self.area.draw(&PathElement::new(ip[start..].to_vec(), st))
+            }
             LineStyle::Dashed => self.area.draw(&DashedPathElement::new(ip, (9.0 * s) as i32, (6.0 * s) as i32, st)),
             LineStyle::Dotted => self.area.draw(&DashedPathElement::new(ip, (2.0 * s) as i32, (4.0 * s) as i32, st)),
         };
