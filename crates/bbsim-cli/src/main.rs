@@ -6,6 +6,7 @@ mod plot;
 mod record;
 mod report;
 mod run;
+mod sweep;
 mod timeseries;
 
 use clap::{Parser, Subcommand};
@@ -99,6 +100,9 @@ enum Command {
     /// Severity figures of measured (or simulated) drop records: Vval, Vvala, Dval, whirl, and
     /// RDQ when the bearing's data are given (thesis chapter 5).
     Analyze(Box<AnalyzeCmd>),
+    /// Run a parametric study (a sweep file) on all cores: resumable, shardable; `merge` joins
+    /// shard results.
+    Sweep(SweepCmd),
     /// Time the core computations (assembly, modal analysis, Campbell diagram).
     Bench {
         /// Number of shaft elements of the benchmark rotor.
@@ -110,6 +114,41 @@ enum Command {
         /// Repetitions (the median is reported).
         #[arg(long, default_value_t = 5)]
         repeat: usize,
+    },
+}
+
+/// `bbsim sweep` arguments.
+#[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true)]
+struct SweepCmd {
+    #[command(subcommand)]
+    action: Option<SweepAction>,
+    /// The sweep file (TOML).
+    file: Option<PathBuf>,
+    /// Output folder: runs.jsonl (one line per finished run), results.csv, sweep.json.
+    #[arg(long, short = 'o', default_value = "bbsim-out/sweep")]
+    out: PathBuf,
+    /// Parallel runs (default: all cores).
+    #[arg(long, short = 'j')]
+    jobs: Option<usize>,
+    /// Continue a sweep in --out: the runs already recorded are not run again.
+    #[arg(long)]
+    resume: bool,
+    /// Run only the I-th of N disjoint parts (every N-th run), e.g. 3/8 for a Slurm array task.
+    #[arg(long, value_parser = sweep::parse_shard)]
+    shard: Option<(usize, usize)>,
+}
+
+#[derive(Subcommand)]
+enum SweepAction {
+    /// Join the results of shard folders into one table; report missing or duplicated runs.
+    Merge {
+        /// The shard folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// The merged folder.
+        #[arg(long, short = 'o', default_value = "bbsim-out/sweep-merged")]
+        out: PathBuf,
     },
 }
 
@@ -230,6 +269,15 @@ fn main() -> ExitCode {
         Command::ImportRoss { ross, output, force } => commands::import_ross(&ross, &output, force),
         Command::Bench { elements, speeds, repeat } => commands::bench(elements, speeds, repeat),
         Command::Analyze(c) => analyze::analyze(&c.into_args()),
+        Command::Sweep(c) => match c.action {
+            Some(SweepAction::Merge { dirs, out }) => sweep::merge(&dirs, &out),
+            None => match c.file {
+                Some(file) => {
+                    sweep::sweep(&sweep::SweepArgs { file, out: c.out, jobs: c.jobs, resume: c.resume, shard: c.shard })
+                }
+                None => Err(anyhow::anyhow!("bbsim sweep SWEEP.toml --out DIR (or bbsim sweep merge DIR...)")),
+            },
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

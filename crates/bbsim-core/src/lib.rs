@@ -15,6 +15,7 @@ pub mod linalg;
 pub mod metrics;
 pub mod model;
 pub mod simulation;
+pub mod sweep;
 pub mod units;
 
 pub use error::{AnalysisError, ModelError, ModelErrors};

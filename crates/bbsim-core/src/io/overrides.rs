@@ -81,6 +81,41 @@ fn set_path(t: &mut dyn TableLike, segs: &[(String, Option<usize>)], value: Valu
     }
 }
 
+/// The value at a key path of model-file text, as a TOML value (`None` when the file does not
+/// set it). Errors for a key that is not a path, or a path through a missing array element.
+pub fn read_value(text: &str, key: &str) -> Result<Option<Value>, OverrideError> {
+    let doc: DocumentMut =
+        text.parse().map_err(|e: toml_edit::TomlError| OverrideError::Toml(e.message().to_string()))?;
+    let segs = segments(key.trim()).ok_or_else(|| OverrideError::Syntax(key.to_string()))?;
+    get_path(doc.as_table(), &segs).map_err(|message| OverrideError::Path { key: key.trim().to_string(), message })
+}
+
+/// The value at `segs` under `t`.
+fn get_path(t: &dyn TableLike, segs: &[(String, Option<usize>)]) -> Result<Option<Value>, String> {
+    let (name, idx) = &segs[0];
+    let rest = &segs[1..];
+    let Some(item) = t.get(name) else { return Ok(None) };
+    let table: &dyn TableLike = match idx {
+        None if rest.is_empty() => return Ok(item.as_value().cloned()),
+        None => match item.as_table_like() {
+            Some(c) => c,
+            None => return Ok(None),
+        },
+        Some(k) => {
+            let el = if let Some(a) = item.as_array_of_tables() {
+                a.get(*k).map(|t| t as &dyn TableLike)
+            } else {
+                item.as_array().and_then(|a| a.get(*k)).and_then(|v| v.as_inline_table()).map(|t| t as &dyn TableLike)
+            };
+            el.ok_or_else(|| format!("`{name}[{k}]` does not exist in the model"))?
+        }
+    };
+    if rest.is_empty() {
+        return Ok(None);
+    }
+    get_path(table, rest)
+}
+
 /// Applies `KEY=VALUE` overrides to model-file text. Intermediate tables are created when
 /// missing (`event.drop_speed` on a file without `[event]`); array elements must exist.
 pub fn apply_overrides(text: &str, overrides: &[String]) -> Result<String, OverrideError> {
