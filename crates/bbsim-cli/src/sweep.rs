@@ -349,10 +349,11 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<()> {
             meta0 = Some(m.clone());
         }
         for (id, v) in read_journal(&d.join("runs.jsonl"))? {
-            if all.contains_key(&id) {
-                duplicates.push(id);
-            } else {
-                all.insert(id, v);
+            match all.entry(id) {
+                std::collections::btree_map::Entry::Occupied(_) => duplicates.push(id),
+                std::collections::btree_map::Entry::Vacant(e) => {
+                    e.insert(v);
+                }
             }
         }
     }

@@ -501,3 +501,193 @@ fn run_writes_a_self_contained_report_that_renders() {
         .unwrap();
     assert!(stdout(&o).contains("data-report-error=\""), "{}", &stdout(&o)[..400.min(stdout(&o).len())]);
 }
+
+/// A small sweep over the thesis rig: rigid rotor, 30 ms levitated and 30 ms of drop per run.
+fn small_sweep(dir: &std::path::Path, stiffness_steps: usize) -> PathBuf {
+    let p = dir.join("sweep.toml");
+    std::fs::write(
+        &p,
+        format!(
+            r#"version = 1
+name = "small"
+base = "thesis_rig"
+[[axes]]
+keys = ["backup_bearings[0].stiffness", "backup_bearings[1].stiffness"]
+name = "stiffness"
+from = "5e7 N/m"
+to = "2e8 N/m"
+steps = {stiffness_steps}
+scale = "log"
+[[axes]]
+key = "backup_bearings[0].friction"
+factors = [0.5, 1]
+[[axes]]
+key = "rotor.kind"
+values = ["rigid"]
+[[axes]]
+key = "event.failure_time"
+values = ["0.03 s"]
+[[axes]]
+key = "event.end_time"
+values = ["0.06 s"]
+"#
+        ),
+    )
+    .unwrap();
+    p
+}
+
+/// results.csv without its wall_s column (the one figure that differs between runs).
+fn table_without_wall(p: &std::path::Path) -> Vec<String> {
+    let text = std::fs::read_to_string(p).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let w = header.iter().position(|h| *h == "wall_s").unwrap();
+    std::iter::once(header.iter().enumerate().filter(|(i, _)| *i != w).map(|(_, h)| *h).collect::<Vec<_>>().join(","))
+        .chain(
+            lines.map(|l| {
+                l.split(',').enumerate().filter(|(i, _)| *i != w).map(|(_, c)| c).collect::<Vec<_>>().join(",")
+            }),
+        )
+        .collect()
+}
+
+/// A sweep's rows equal single `bbsim run`s of the same parameters, bit for bit.
+#[test]
+fn sweep_rows_match_single_runs() {
+    let d = tmp("sweep-match");
+    let f = small_sweep(&d, 2);
+    let out = d.join("out");
+    let o = bbsim(&["sweep", f.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let journal = std::fs::read_to_string(out.join("runs.jsonl")).unwrap();
+    let runs: Vec<serde_json::Value> = journal.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(runs.len(), 4);
+    let run3 = runs.iter().find(|r| r["run"] == 3).unwrap();
+    assert_eq!(run3["status"], "ok");
+    let mut args = vec!["run".to_string(), "--out".to_string(), d.join("single").to_str().unwrap().to_string()];
+    for s in run3["sets"].as_array().unwrap() {
+        args.push("--set".into());
+        args.push(s.as_str().unwrap().to_string());
+    }
+    let o = bbsim(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let single: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("single/summary.json")).unwrap()).unwrap();
+    let fig = &run3["figures"];
+    assert_eq!(fig["final_speed_rpm"], single["rotor"]["final_speed_rpm"]);
+    for b in single["bearings"].as_array().unwrap() {
+        let name = b["name"].as_str().unwrap();
+        for k in [
+            "peak_contact_force_n",
+            "max_penetration_m",
+            "contact_fraction",
+            "final_race_speed_rpm",
+            "impulse_n_s",
+            "rdq",
+            "vval",
+            "vvala",
+        ] {
+            assert_eq!(fig[format!("{name}_{k}")], b[k], "{name}_{k}");
+        }
+    }
+    // the CSV holds the same numbers
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let row: Vec<&str> = csv.lines().nth(4).unwrap().split(',').collect();
+    let col = |n: &str| row[header.iter().position(|h| *h == n).unwrap()].parse::<f64>().unwrap();
+    assert_eq!(col("bb1_peak_contact_force_n"), single["bearings"][0]["peak_contact_force_n"].as_f64().unwrap());
+    assert_eq!(col("stiffness"), 2e8);
+}
+
+/// Parameter errors stop a sweep before any run starts, naming the axis and the problem.
+#[test]
+fn sweep_parameter_errors_before_any_run() {
+    let d = tmp("sweep-errors");
+    let f = d.join("bad.toml");
+    std::fs::write(
+        &f,
+        "version = 1\nbase = \"thesis_rig\"\n[[axes]]\nkey = \"backup_bearings[0].stifness\"\nvalues = [\"1e8 N/m\"]\n[[axes]]\nkey = \"event.drop_speed\"\nvalues = []\n",
+    )
+    .unwrap();
+    let out = d.join("out");
+    let o = bbsim(&["sweep", f.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("stifness") && e.contains("axes[1].values") && e.contains("empty axis"), "{e}");
+    assert!(!out.join("runs.jsonl").exists(), "nothing ran");
+}
+
+/// Killed mid-way (SIGKILL while it runs) and resumed: the same table as an uninterrupted
+/// sweep, the finished runs not recomputed, none duplicated.
+#[test]
+fn sweep_killed_and_resumed_equals_uninterrupted() {
+    let d = tmp("sweep-resume");
+    let f = small_sweep(&d, 4); // 8 runs
+    let full = d.join("full");
+    let o = bbsim(&["sweep", f.to_str().unwrap(), "--out", full.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let part = d.join("part");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_bbsim"))
+        .args(["sweep", f.to_str().unwrap(), "--out", part.to_str().unwrap(), "--jobs", "1"])
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let journal = part.join("runs.jsonl");
+    let t0 = std::time::Instant::now();
+    while std::fs::read_to_string(&journal).map(|s| s.lines().count()).unwrap_or(0) < 2 {
+        assert!(t0.elapsed().as_secs() < 120, "the sweep did not start");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let before = std::fs::read_to_string(&journal).unwrap();
+    let n_before = before.lines().filter(|l| l.ends_with('}')).count();
+    assert!((2..8).contains(&n_before), "killed after {n_before} of 8 runs");
+    // a kill while a line was being written: simulate the worst case as well
+    std::fs::write(&journal, format!("{before}{{\"run\": 7, \"status\": \"o")).unwrap();
+    // without --resume it refuses to mix results
+    let o = bbsim(&["sweep", f.to_str().unwrap(), "--out", part.to_str().unwrap()]);
+    assert!(!o.status.success() && stderr(&o).contains("--resume"));
+    let o = bbsim(&["sweep", f.to_str().unwrap(), "--out", part.to_str().unwrap(), "--resume"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains(&format!("{n_before} done before, {} to run", 8 - n_before)), "{}", stdout(&o));
+    // the runs finished before the kill are kept as they were (their wall times too)
+    let after = std::fs::read_to_string(&journal).unwrap();
+    for l in before.lines().filter(|l| l.ends_with('}')) {
+        assert!(after.contains(l), "a finished run was recomputed or lost");
+    }
+    assert_eq!(after.lines().count(), 8, "no duplicated row");
+    assert_eq!(table_without_wall(&part.join("results.csv")), table_without_wall(&full.join("results.csv")));
+}
+
+/// Shards 1/3, 2/3 and 3/3 merged equal the unsharded sweep; merge reports what is missing.
+#[test]
+fn sweep_shards_merge_to_the_whole() {
+    let d = tmp("sweep-shards");
+    let f = small_sweep(&d, 4); // 8 runs
+    let full = d.join("full");
+    assert!(bbsim(&["sweep", f.to_str().unwrap(), "--out", full.to_str().unwrap()]).status.success());
+    let mut dirs = Vec::new();
+    for i in 1..=3 {
+        let s = d.join(format!("shard{i}"));
+        let o = bbsim(&["sweep", f.to_str().unwrap(), "--out", s.to_str().unwrap(), "--shard", &format!("{i}/3")]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        dirs.push(s.to_str().unwrap().to_string());
+    }
+    let merged = d.join("merged");
+    let mut args = vec!["sweep", "merge"];
+    args.extend(dirs.iter().map(String::as_str));
+    args.extend(["--out", merged.to_str().unwrap()]);
+    let o = bbsim(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("complete: no run missing or duplicated"), "{}", stdout(&o));
+    assert_eq!(table_without_wall(&merged.join("results.csv")), table_without_wall(&full.join("results.csv")));
+    // two shards only: the third's runs are reported missing; a shard twice: duplicates
+    let o = bbsim(&["sweep", "merge", &dirs[0], &dirs[1], &dirs[1], "--out", d.join("m2").to_str().unwrap()]);
+    let out = stdout(&o);
+    assert!(
+        out.contains("missing runs (2): 2, 5") && out.contains("duplicated runs (3, the first kept): 1, 4, 7"),
+        "{out}"
+    );
+}

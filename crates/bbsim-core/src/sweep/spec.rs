@@ -202,18 +202,26 @@ impl SweepSpec {
                 Err(e) => errors.extend(e),
             }
         }
-        // each value of each axis must make a valid model
-        if errors.is_empty() {
-            for (i, ax) in axes.iter().enumerate() {
-                for v in ax.check_values() {
-                    let sets: Vec<String> = ax.keys.iter().map(|k| format!("{k}={v}")).collect();
-                    let checked = apply_overrides(&base_text, &sets)
-                        .map_err(|e| e.to_string())
-                        .and_then(|t| parse_model(&t, &base_label).map(|_| ()).map_err(|e| e.to_string()));
-                    if let Err(e) = checked {
-                        errors.push(err(format!("axes[{i}] ({}), value {v}", ax.name), e));
-                        break;
-                    }
+        // each value of each axis must make a valid model, together with the first values of
+        // the other axes (keys can depend on each other: end_time and failure_time)
+        let first: Vec<String> =
+            axes.iter().map(|ax| ax.check_values().into_iter().next().unwrap_or_default()).collect();
+        for (i, ax) in axes.iter().enumerate() {
+            for v in ax.check_values() {
+                let sets: Vec<String> = axes
+                    .iter()
+                    .enumerate()
+                    .flat_map(|(j, other)| {
+                        let val = if j == i { v.clone() } else { first[j].clone() };
+                        other.keys.iter().map(move |k| format!("{k}={val}"))
+                    })
+                    .collect();
+                let checked = apply_overrides(&base_text, &sets)
+                    .map_err(|e| e.to_string())
+                    .and_then(|t| parse_model(&t, &base_label).map(|_| ()).map_err(|e| e.to_string()));
+                if let Err(e) = checked {
+                    errors.push(err(format!("axes[{i}] ({}), value {v}", ax.name), e));
+                    break;
                 }
             }
         }
@@ -282,18 +290,19 @@ impl SweepSpec {
             if factors.is_empty() {
                 return Err(vec![err(p("factors"), "empty axis: give at least one multiplier")]);
             }
-            let base =
-                match read_value(base_text, &keys[0]) {
-                    Ok(Some(v)) => v,
-                    Ok(None) => return Err(vec![err(
+            let base = match read_value(base_text, &keys[0]) {
+                Ok(Some(v)) => v,
+                Ok(None) => {
+                    return Err(vec![err(
                         p("factors"),
                         format!(
                             "`{}` is not set in the base model: multipliers need a base value (use values or from/to)",
                             keys[0]
                         ),
-                    )]),
-                    Err(e) => return Err(vec![err(p("key"), e.to_string())]),
-                };
+                    )])
+                }
+                Err(e) => return Err(vec![err(p("key"), e.to_string())]),
+            };
             let text = base.as_str().map(String::from).unwrap_or_else(|| base.to_string());
             let Some((b, unit)) = number_unit(&text) else {
                 return Err(vec![err(
