@@ -5,6 +5,7 @@ mod commands;
 mod plot;
 mod record;
 mod report;
+mod results_table;
 mod run;
 mod sweep;
 mod timeseries;

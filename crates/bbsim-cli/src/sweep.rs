@@ -20,6 +20,7 @@ use bbsim_core::sweep::{expand, Run, SweepSpec};
 use rayon::prelude::*;
 use serde_json::{json, Map, Value};
 
+use crate::results_table::Table;
 use crate::timeseries::TimeSeriesWriter;
 
 /// What `bbsim sweep` was asked.
@@ -266,7 +267,7 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     write_results(&a.out, &spec_axis_names(&meta), &rows)?;
     let nfail = rows.iter().filter(|r| r["status"] != "ok").count();
     println!(
-        "{} runs in {:.1} s ({:.2} runs/s), {} failed; wrote results.csv and runs.jsonl in {}",
+        "{} runs in {:.1} s ({:.2} runs/s), {} failed; wrote results.csv, results.parquet and runs.jsonl in {}",
         pending.len(),
         wall,
         pending.len() as f64 / wall.max(1e-9),
@@ -283,22 +284,8 @@ fn spec_axis_names(meta: &Value) -> Vec<String> {
         .unwrap_or_default()
 }
 
-fn csv_cell(v: &Value) -> String {
-    match v {
-        Value::Null => String::new(),
-        Value::Number(n) => n.as_f64().map(|x| format!("{x}")).unwrap_or_default(),
-        Value::String(s) => {
-            if s.contains([',', '"', '\n']) {
-                format!("\"{}\"", s.replace('"', "\"\""))
-            } else {
-                s.clone()
-            }
-        }
-        other => other.to_string(),
-    }
-}
-
-/// `results.csv`: run, status, the axes, every figure (the union over the runs, sorted), wall_s.
+/// `results.csv` and `results.parquet`: run, status, the axes, every figure (the union over the
+/// runs, sorted), wall_s; one row per run in run order.
 fn write_results(out: &Path, axes: &[String], rows: &[&Value]) -> Result<()> {
     let mut fig_names: BTreeSet<String> = BTreeSet::new();
     for r in rows {
@@ -306,25 +293,23 @@ fn write_results(out: &Path, axes: &[String], rows: &[&Value]) -> Result<()> {
             fig_names.extend(f.keys().cloned());
         }
     }
-    let mut s = String::new();
-    let header: Vec<String> = ["run".to_string(), "status".to_string()]
+    let names: Vec<String> = ["run".to_string(), "status".to_string()]
         .into_iter()
         .chain(axes.iter().cloned())
         .chain(fig_names.iter().cloned())
         .chain(["wall_s".to_string()])
-        .map(|h| csv_cell(&Value::String(h)))
         .collect();
-    s += &header.join(",");
-    s.push('\n');
-    for r in rows {
-        let mut cells = vec![csv_cell(&r["run"]), csv_cell(&r["status"])];
-        cells.extend(axes.iter().map(|a| csv_cell(&r["params"][a])));
-        cells.extend(fig_names.iter().map(|f| csv_cell(&r["figures"][f])));
-        cells.push(csv_cell(&r["wall_s"]));
-        s += &cells.join(",");
-        s.push('\n');
-    }
-    std::fs::write(out.join("results.csv"), s).context("writing results.csv")
+    let n_axes = axes.len();
+    let table = Table::from_rows(names.clone(), rows.len(), |r, name| {
+        let row = rows[r];
+        match name {
+            "run" | "status" | "wall_s" => row[name].clone(),
+            _ if names[2..2 + n_axes].iter().any(|a| a == name) => row["params"][name].clone(),
+            _ => row["figures"][name].clone(),
+        }
+    });
+    table.write_csv(&out.join("results.csv"))?;
+    table.write_parquet(&out.join("results.parquet"))
 }
 
 /// `bbsim sweep merge DIR... --out DIR`: joins shard folders; reports runs that are missing or

@@ -691,3 +691,42 @@ fn sweep_shards_merge_to_the_whole() {
         "{out}"
     );
 }
+
+/// A run that fails is recorded with its error and the sweep goes on; results.parquet holds
+/// the same table (pandas-readable: OPTIONAL DOUBLE and UTF8 columns).
+#[test]
+fn sweep_records_a_failed_run_and_goes_on() {
+    let d = tmp("sweep-fail");
+    let f = d.join("fail.toml");
+    std::fs::write(
+        &f,
+        r#"version = 1
+base = "thesis_rig"
+[[axes]]
+keys = ["backup_bearings[0].stiffness", "backup_bearings[1].stiffness"]
+name = "stiffness"
+values = ["1e4 N/m", "1e8 N/m"]
+[[axes]]
+key = "rotor.kind"
+values = ["rigid"]
+[[axes]]
+key = "event.failure_time"
+values = ["0.03 s"]
+[[axes]]
+key = "event.end_time"
+values = ["0.15 s"]
+"#,
+    )
+    .unwrap();
+    let out = d.join("out");
+    let o = bbsim(&["sweep", f.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("1 failed"), "{}", stdout(&o));
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert!(rows[1].starts_with("0,\"error: ") || rows[1].starts_with("0,error: "), "{}", rows[1]);
+    assert!(rows[1].contains("too soft"), "{}", rows[1]);
+    assert!(rows[2].starts_with("1,ok,"), "{}", rows[2]);
+    let pq = std::fs::read(out.join("results.parquet")).unwrap();
+    assert!(&pq[..4] == b"PAR1" && &pq[pq.len() - 4..] == b"PAR1");
+}
