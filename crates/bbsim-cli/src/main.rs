@@ -8,6 +8,7 @@ mod report;
 mod results_table;
 mod run;
 mod sweep;
+mod sweep_plot;
 mod timeseries;
 
 use clap::{Parser, Subcommand};
@@ -104,6 +105,16 @@ enum Command {
     /// Run a parametric study (a sweep file) on all cores: resumable, shardable; `merge` joins
     /// shard results.
     Sweep(SweepCmd),
+    /// Plot a sweep's results: heat maps over two axes, lines over one, and the correlations of
+    /// impulse per second with RDQ and Vval² (with the fitted K_q).
+    Plot {
+        /// The sweep's output folder.
+        dir: PathBuf,
+        /// A figure column to plot (repeatable), e.g. bb2_rdq; default: the first bearing's
+        /// impulse per second, RDQ, Vval and peak force.
+        #[arg(long = "figure")]
+        figures: Vec<String>,
+    },
     /// Time the core computations (assembly, modal analysis, Campbell diagram).
     Bench {
         /// Number of shaft elements of the benchmark rotor.
@@ -270,6 +281,9 @@ fn main() -> ExitCode {
         Command::ImportRoss { ross, output, force } => commands::import_ross(&ross, &output, force),
         Command::Bench { elements, speeds, repeat } => commands::bench(elements, speeds, repeat),
         Command::Analyze(c) => analyze::analyze(&c.into_args()),
+        Command::Plot { dir, figures } => sweep_plot::plot_sweep(&dir, &figures).map(|files| {
+            println!("wrote {} plot files in {}", files.len(), dir.join("plots").display());
+        }),
         Command::Sweep(c) => match c.action {
             Some(SweepAction::Merge { dirs, out }) => sweep::merge(&dirs, &out),
             None => match c.file {

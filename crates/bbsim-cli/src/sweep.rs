@@ -33,6 +33,24 @@ pub struct SweepArgs {
     pub shard: Option<(usize, usize)>,
 }
 
+/// The unit of an axis' numbers: as written in its range or values, "× base" for factors.
+fn axis_unit(ax: &bbsim_core::sweep::Axis) -> String {
+    use bbsim_core::sweep::AxisValues;
+    match &ax.values {
+        AxisValues::Range { unit, .. } => unit.clone(),
+        AxisValues::Factors { .. } => "× base".into(),
+        AxisValues::List(l) => l
+            .first()
+            .map(|v| {
+                v.trim_matches('"')
+                    .trim_start_matches(|c: char| c.is_ascii_digit() || ".eE+-".contains(c))
+                    .trim()
+                    .to_string()
+            })
+            .unwrap_or_default(),
+    }
+}
+
 /// Parses `I/N`.
 pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     let (i, n) = s.split_once('/').ok_or_else(|| format!("`{s}`: expected I/N, e.g. 2/8"))?;
@@ -203,7 +221,7 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
         "fingerprint": fp,
         "total_runs": all.len(),
         "shard": [shard_i, shard_n],
-        "axes": spec.axes.iter().map(|ax| json!({"name": ax.name, "keys": ax.keys})).collect::<Vec<_>>(),
+        "axes": spec.axes.iter().map(|ax| json!({"name": ax.name, "keys": ax.keys, "unit": axis_unit(ax)})).collect::<Vec<_>>(),
         "bbsim_version": env!("CARGO_PKG_VERSION"),
     });
     if journal.exists() {
@@ -266,8 +284,13 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     let rows: Vec<&Value> = mine.iter().filter_map(|r| done.get(&r.id)).collect();
     write_results(&a.out, &spec_axis_names(&meta), &rows)?;
     let nfail = rows.iter().filter(|r| r["status"] != "ok").count();
+    // the plots; a plot that cannot be made does not fail the sweep
+    let plots = match crate::sweep_plot::plot_sweep(&a.out, &[]) {
+        Ok(files) => format!(", {} plot files in plots/", files.len()),
+        Err(e) => format!(" (no plots: {e:#})"),
+    };
     println!(
-        "{} runs in {:.1} s ({:.2} runs/s), {} failed; wrote results.csv, results.parquet and runs.jsonl in {}",
+        "{} runs in {:.1} s ({:.2} runs/s), {} failed; wrote results.csv, results.parquet and runs.jsonl in {}{plots}",
         pending.len(),
         wall,
         pending.len() as f64 / wall.max(1e-9),

@@ -730,3 +730,27 @@ values = ["0.15 s"]
     let pq = std::fs::read(out.join("results.parquet")).unwrap();
     assert!(&pq[..4] == b"PAR1" && &pq[pq.len() - 4..] == b"PAR1");
 }
+
+/// The end of a sweep writes its plots (heat maps over the two varying axes, the correlations
+/// with the K_q fit); `bbsim plot` remakes them, or another figure's.
+#[test]
+fn sweep_plots_heat_maps_and_correlations() {
+    let d = tmp("sweep-plot");
+    let f = small_sweep(&d, 2);
+    let out = d.join("out");
+    let o = bbsim(&["sweep", f.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success() && stdout(&o).contains("plot files"), "{}", stdout(&o));
+    for p in ["heatmap_bb1_rdq.png", "heatmap_bb1_vval.svg", "correlation_rdq.png", "correlation_vval2.png"] {
+        let path = out.join("plots").join(p);
+        assert!(path.exists(), "{p}");
+        if p.ends_with(".png") {
+            let img = image::open(&path).unwrap();
+            assert_eq!((img.width(), img.height()), (1200, 800));
+        }
+    }
+    let o = bbsim(&["plot", out.to_str().unwrap(), "--figure", "bb2_max_penetration_m"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.join("plots/heatmap_bb2_max_penetration_m.png").exists());
+    let o = bbsim(&["plot", out.to_str().unwrap(), "--figure", "bb9_rdq"]);
+    assert!(!o.status.success() && stderr(&o).contains("no figure `bb9_rdq`"));
+}
