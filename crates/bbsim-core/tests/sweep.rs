@@ -107,3 +107,22 @@ fn parameter_errors_before_any_run() {
         .any(|e| e.path == "version"));
     assert!(spec("version = 1\nbase = \"nowhere.toml\"\n").unwrap_err()[0].to_string().contains("nowhere.toml"));
 }
+
+/// The example sweeps of examples/sweeps/ (the thesis' studies) parse and check, with the run
+/// counts they promise.
+#[test]
+fn example_sweeps_are_valid() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/sweeps");
+    let expected = [
+        ("stiffness_damping.toml", 1200),
+        ("friction.toml", 8),
+        ("race_inertia.toml", 8),
+        ("unbalance.toml", 8),
+        ("uncertainty.toml", 100),
+    ];
+    for (file, runs) in expected {
+        let text = std::fs::read_to_string(dir.join(file)).unwrap();
+        let s = spec(&text).unwrap_or_else(|e| panic!("{file}: {e:?}"));
+        assert_eq!(expand(&s).len(), runs, "{file}");
+    }
+}

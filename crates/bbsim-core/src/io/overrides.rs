@@ -116,6 +116,39 @@ fn get_path(t: &dyn TableLike, segs: &[(String, Option<usize>)]) -> Result<Optio
     get_path(table, rest)
 }
 
+/// Removes keys (by path) from model-file text; a key that is not there is an error naming it.
+pub fn remove_keys(text: &str, keys: &[String]) -> Result<String, OverrideError> {
+    let mut doc: DocumentMut =
+        text.parse().map_err(|e: toml_edit::TomlError| OverrideError::Toml(e.message().to_string()))?;
+    for key in keys {
+        let segs = segments(key.trim()).ok_or_else(|| OverrideError::Syntax(key.clone()))?;
+        let (last, parents) = segs.split_last().ok_or_else(|| OverrideError::Syntax(key.clone()))?;
+        let missing = || OverrideError::Path { key: key.trim().to_string(), message: "the model does not set this key".into() };
+        let mut t: &mut dyn TableLike = doc.as_table_mut();
+        for (name, idx) in parents {
+            let item = t.get_mut(name).ok_or_else(missing)?;
+            t = match idx {
+                None => item.as_table_like_mut().ok_or_else(missing)?,
+                Some(k) => {
+                    if item.is_array_of_tables() {
+                        item.as_array_of_tables_mut().and_then(|a| a.get_mut(*k)).map(|t| t as &mut dyn TableLike).ok_or_else(missing)?
+                    } else {
+                        item.as_array_mut()
+                            .and_then(|a| a.get_mut(*k))
+                            .and_then(|v| v.as_inline_table_mut())
+                            .map(|t| t as &mut dyn TableLike)
+                            .ok_or_else(missing)?
+                    }
+                }
+            };
+        }
+        if last.1.is_some() || t.remove(&last.0).is_none() {
+            return Err(missing());
+        }
+    }
+    Ok(doc.to_string())
+}
+
 /// Applies `KEY=VALUE` overrides to model-file text. Intermediate tables are created when
 /// missing (`event.drop_speed` on a file without `[event]`); array elements must exist.
 pub fn apply_overrides(text: &str, overrides: &[String]) -> Result<String, OverrideError> {
@@ -133,6 +166,19 @@ pub fn apply_overrides(text: &str, overrides: &[String]) -> Result<String, Overr
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn remove_and_read_keys() {
+        let text = "[event]\nfailure_time = \"1 s\"\nend_time = \"7 s\"\n[[backup_bearings]]\nname = \"bb1\"\nfriction = 0.2\n";
+        let t = remove_keys(text, &["event.failure_time".into()]).unwrap();
+        assert!(!t.contains("failure_time") && t.contains("end_time"), "{t}");
+        assert!(read_value(&t, "event.failure_time").unwrap().is_none());
+        assert_eq!(read_value(text, "backup_bearings[0].friction").unwrap().map(|v| v.to_string().trim().to_string()), Some("0.2".into()));
+        let t = remove_keys(text, &["backup_bearings[0].friction".into()]).unwrap();
+        assert!(!t.contains("friction"), "{t}");
+        assert!(remove_keys(text, &["event.nothing".into()]).unwrap_err().to_string().contains("event.nothing"));
+        assert!(read_value(text, "backup_bearings[3].friction").is_err());
+    }
 
     #[test]
     fn overrides_by_path() {

@@ -4,6 +4,8 @@
 //! version = 1
 //! name = "stiffness x damping"
 //! base = "thesis_rig"              # the built-in rig, or a model file relative to this file
+//! unset = ["event.failure_time"]   # keys removed from the base (optional)
+//! set = ["event.failure_bearing=\"bb1\""]  # fixed overrides of every run (optional)
 //! [design]
 //! kind = "grid"                    # "grid" (default), "monte_carlo", "latin_hypercube"
 //! samples = 100                    # monte_carlo / latin_hypercube
@@ -23,7 +25,7 @@
 //! values = ["2692 rpm", "4119 rpm", "5543 rpm"]
 //! ```
 
-use crate::io::overrides::{apply_overrides, read_value};
+use crate::io::overrides::{apply_overrides, read_value, remove_keys};
 use crate::io::parse_model;
 
 /// A problem with a sweep file: where, the value, what was expected.
@@ -129,8 +131,8 @@ impl SweepSpec {
             text.parse().map_err(|e: toml::de::Error| vec![err("sweep file", e.message().to_string())])?;
         let mut errors = Vec::new();
         for k in doc.keys() {
-            if !["version", "name", "base", "design", "axes", "outputs"].contains(&k.as_str()) {
-                errors.push(err(k.clone(), "unknown key (expected version, name, base, design, axes, outputs)"));
+            if !["version", "name", "base", "unset", "set", "design", "axes", "outputs"].contains(&k.as_str()) {
+                errors.push(err(k.clone(), "unknown key (expected version, name, base, unset, set, design, axes, outputs)"));
             }
         }
         match doc.get("version").and_then(|v| v.as_integer()) {
@@ -145,6 +147,29 @@ impl SweepSpec {
                 Err(e) => return Err(vec![err("base", e)]),
             },
             None => return Err(vec![err("base", "missing: the base model (\"thesis_rig\" or a model file)")]),
+        };
+        // the base as every run starts from it: keys removed, fixed overrides applied
+        let strings = |k: &str| -> Result<Vec<String>, SweepError> {
+            match doc.get(k) {
+                None => Ok(vec![]),
+                Some(toml::Value::Array(a)) => a
+                    .iter()
+                    .map(|v| v.as_str().map(String::from).ok_or_else(|| err(k, "expected a list of strings")))
+                    .collect(),
+                Some(_) => Err(err(k, "expected a list of strings")),
+            }
+        };
+        let (unset, set) = match (strings("unset"), strings("set")) {
+            (Ok(u), Ok(s)) => (u, s),
+            (a, b) => return Err([a.err(), b.err()].into_iter().flatten().collect()),
+        };
+        let base_text = match remove_keys(&base_text, &unset) {
+            Ok(t) => t,
+            Err(e) => return Err(vec![err("unset", e.to_string())]),
+        };
+        let base_text = match apply_overrides(&base_text, &set) {
+            Ok(t) => t,
+            Err(e) => return Err(vec![err("set", e.to_string())]),
         };
         if let Err(e) = parse_model(&base_text, &base_label) {
             return Err(vec![err("base", format!("{base_label} is not a valid model: {e}"))]);
