@@ -41,12 +41,21 @@ fn figure_label(name: &str) -> String {
     name.replace('_', " ")
 }
 
+/// Three significant digits: 564, 0.204, 1.31e8.
 fn short(v: f64) -> String {
     let a = v.abs();
-    if a != 0.0 && !(1e-3..1e5).contains(&a) {
-        format!("{v:.3e}")
+    if a == 0.0 {
+        return "0".into();
+    }
+    if !(1e-3..1e5).contains(&a) {
+        return format!("{v:.2e}");
+    }
+    let d = (2 - a.log10().floor() as i32).clamp(0, 6) as usize;
+    let s = format!("{v:.d$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
-        format!("{}", (v * 1e6).round() / 1e6)
+        s
     }
 }
 

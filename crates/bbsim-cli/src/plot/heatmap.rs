@@ -66,17 +66,31 @@ where
 {
     root.fill(&WHITE).map_err(draw_err)?;
     let (nx, ny) = (h.x_values.len().max(1), h.y_values.len().max(1));
-    let vals: Vec<f64> = h.z.iter().flatten().flatten().copied().filter(|v| v.is_finite()).collect();
-    let (lo, hi) = vals.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
-    let (lo, hi) = if lo.is_finite() {
-        if hi > lo {
-            (lo, hi)
+    let mut vals: Vec<f64> = h.z.iter().flatten().flatten().copied().filter(|v| v.is_finite()).collect();
+    vals.sort_by(f64::total_cmp);
+    let (lo, hi) = match (vals.first(), vals.last()) {
+        (Some(a), Some(b)) => (*a, *b),
+        _ => (0.0, 1.0),
+    };
+    // a few outliers would squash every other cell into one colour: with many cells the scale
+    // stops at Tukey's far fences (quartiles ∓ 3 × the interquartile range) when they cut the
+    // range by a third or more (the colour bar's label says so; the cells keep their values)
+    let mut clipped = false;
+    let (lo, hi) = if vals.len() >= 20 {
+        let (q1, q3) = (vals[vals.len() / 4], vals[vals.len() * 3 / 4]);
+        let (flo, fhi) = ((q1 - 3.0 * (q3 - q1)).max(lo), (q3 + 3.0 * (q3 - q1)).min(hi));
+        if fhi > flo && (fhi - flo) < (hi - lo) * 2.0 / 3.0 {
+            clipped = true;
+            (flo, fhi)
         } else {
-            (lo - 0.5, lo + 0.5)
+            (lo, hi)
         }
     } else {
-        (0.0, 1.0)
+        (lo, hi)
     };
+    let (lo, hi) = if hi > lo { (lo, hi) } else { (lo - 0.5, lo + 0.5) };
+    let value_label =
+        if clipped { format!("{} (scale clipped at the outlier fences)", h.value_label) } else { h.value_label.clone() };
     let font = |s: f64| (FAMILY, s * scale).into_font();
     let (main, bar) = root.split_horizontally((root.dim_in_pixel().0 as f64 * 0.86) as u32);
     let mut chart = ChartBuilder::on(&main)
@@ -86,8 +100,10 @@ where
         .y_label_area_size((110.0 * scale) as i32)
         .build_cartesian_2d(-0.5f64..nx as f64 - 0.5, -0.5f64..ny as f64 - 0.5)
         .map_err(draw_err)?;
-    let xv = h.x_values.clone();
-    let yv = h.y_values.clone();
+    // at most ~14 labels across and ~24 up: every k-th value
+    let (kx, ky) = (nx.div_ceil(14).max(1), ny.div_ceil(24).max(1));
+    let xv: Vec<String> = h.x_values.iter().enumerate().map(|(i, v)| if i % kx == 0 { v.clone() } else { String::new() }).collect();
+    let yv: Vec<String> = h.y_values.iter().enumerate().map(|(i, v)| if i % ky == 0 { v.clone() } else { String::new() }).collect();
     chart
         .configure_mesh()
         .disable_mesh()
@@ -168,7 +184,7 @@ where
         .set_secondary_coord(0.0f64..1.0, lo..hi);
     cb.configure_mesh().disable_mesh().disable_x_axis().disable_y_axis().draw().map_err(draw_err)?;
     cb.configure_secondary_axes()
-        .y_desc(&h.value_label)
+        .y_desc(&value_label)
         .label_style(font(15.0))
         .axis_desc_style(font(17.0))
         .draw()
