@@ -102,6 +102,7 @@ fn figures(s: &RunSummary) -> Map<String, Value> {
     m.insert("simulated_s".into(), json!(s.simulated_s));
     m.insert("final_speed_rpm".into(), json!(s.final_speed_rpm));
     m.insert("steps".into(), json!(s.stats.accepted));
+    m.insert("failure_s".into(), crate::run::opt(s.failure_s));
     for b in &s.bearings {
         let mut put = |k: &str, v: Value| {
             m.insert(format!("{}_{k}", b.name), v);

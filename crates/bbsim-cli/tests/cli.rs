@@ -731,6 +731,41 @@ values = ["0.15 s"]
     assert!(&pq[..4] == b"PAR1" && &pq[pq.len() - 4..] == b"PAR1");
 }
 
+/// `[outputs] timeseries = true` writes each run's time series; `unset`/`set` shape the base
+/// (here: an angle failure instead of one at a time).
+#[test]
+fn sweep_writes_per_run_time_series_and_shapes_the_base() {
+    let d = tmp("sweep-ts");
+    let f = d.join("ts.toml");
+    std::fs::write(
+        &f,
+        r#"version = 1
+base = "thesis_rig"
+unset = ["event.failure_time"]
+set = ['rotor.kind="rigid"', 'event.end_time="0.62 s"', 'event.failure_not_before="0.5 s"']
+[outputs]
+timeseries = true
+[[axes]]
+key = "event.failure_angle"
+values = ["0 deg", "180 deg"]
+"#,
+    )
+    .unwrap();
+    let out = d.join("out");
+    let o = bbsim(&["sweep", f.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for r in ["run_00000", "run_00001"] {
+        let p = out.join("runs").join(r).join("timeseries.parquet");
+        assert!(std::fs::metadata(&p).map(|m| m.len() > 1000).unwrap_or(false), "{}", p.display());
+    }
+    let journal = std::fs::read_to_string(out.join("runs.jsonl")).unwrap();
+    for l in journal.lines() {
+        let v: serde_json::Value = serde_json::from_str(l).unwrap();
+        let tf = v["figures"]["failure_s"].as_f64().unwrap();
+        assert!((0.5..0.62).contains(&tf), "failed at the angle after 0.5 s: {tf}");
+    }
+}
+
 /// The end of a sweep writes its plots (heat maps over the two varying axes, the correlations
 /// with the K_q fit); `bbsim plot` remakes them, or another figure's.
 #[test]

@@ -119,6 +119,7 @@ fn example_sweeps_are_valid() {
         ("race_inertia.toml", 8),
         ("unbalance.toml", 8),
         ("uncertainty.toml", 100),
+        ("delevitation_angle.toml", 72),
     ];
     for (file, runs) in expected {
         let text = std::fs::read_to_string(dir.join(file)).unwrap();

@@ -89,8 +89,11 @@ where
         (lo, hi)
     };
     let (lo, hi) = if hi > lo { (lo, hi) } else { (lo - 0.5, lo + 0.5) };
-    let value_label =
-        if clipped { format!("{} (scale clipped at the outlier fences)", h.value_label) } else { h.value_label.clone() };
+    let value_label = if clipped {
+        format!("{} (scale clipped at the outlier fences)", h.value_label)
+    } else {
+        h.value_label.clone()
+    };
     let font = |s: f64| (FAMILY, s * scale).into_font();
     let (main, bar) = root.split_horizontally((root.dim_in_pixel().0 as f64 * 0.86) as u32);
     let mut chart = ChartBuilder::on(&main)
@@ -102,8 +105,10 @@ where
         .map_err(draw_err)?;
     // at most ~14 labels across and ~24 up: every k-th value
     let (kx, ky) = (nx.div_ceil(14).max(1), ny.div_ceil(24).max(1));
-    let xv: Vec<String> = h.x_values.iter().enumerate().map(|(i, v)| if i % kx == 0 { v.clone() } else { String::new() }).collect();
-    let yv: Vec<String> = h.y_values.iter().enumerate().map(|(i, v)| if i % ky == 0 { v.clone() } else { String::new() }).collect();
+    let xv: Vec<String> =
+        h.x_values.iter().enumerate().map(|(i, v)| if i % kx == 0 { v.clone() } else { String::new() }).collect();
+    let yv: Vec<String> =
+        h.y_values.iter().enumerate().map(|(i, v)| if i % ky == 0 { v.clone() } else { String::new() }).collect();
     chart
         .configure_mesh()
         .disable_mesh()

@@ -123,7 +123,8 @@ pub fn remove_keys(text: &str, keys: &[String]) -> Result<String, OverrideError>
     for key in keys {
         let segs = segments(key.trim()).ok_or_else(|| OverrideError::Syntax(key.clone()))?;
         let (last, parents) = segs.split_last().ok_or_else(|| OverrideError::Syntax(key.clone()))?;
-        let missing = || OverrideError::Path { key: key.trim().to_string(), message: "the model does not set this key".into() };
+        let missing =
+            || OverrideError::Path { key: key.trim().to_string(), message: "the model does not set this key".into() };
         let mut t: &mut dyn TableLike = doc.as_table_mut();
         for (name, idx) in parents {
             let item = t.get_mut(name).ok_or_else(missing)?;
@@ -131,7 +132,10 @@ pub fn remove_keys(text: &str, keys: &[String]) -> Result<String, OverrideError>
                 None => item.as_table_like_mut().ok_or_else(missing)?,
                 Some(k) => {
                     if item.is_array_of_tables() {
-                        item.as_array_of_tables_mut().and_then(|a| a.get_mut(*k)).map(|t| t as &mut dyn TableLike).ok_or_else(missing)?
+                        item.as_array_of_tables_mut()
+                            .and_then(|a| a.get_mut(*k))
+                            .map(|t| t as &mut dyn TableLike)
+                            .ok_or_else(missing)?
                     } else {
                         item.as_array_mut()
                             .and_then(|a| a.get_mut(*k))
@@ -173,7 +177,10 @@ mod tests {
         let t = remove_keys(text, &["event.failure_time".into()]).unwrap();
         assert!(!t.contains("failure_time") && t.contains("end_time"), "{t}");
         assert!(read_value(&t, "event.failure_time").unwrap().is_none());
-        assert_eq!(read_value(text, "backup_bearings[0].friction").unwrap().map(|v| v.to_string().trim().to_string()), Some("0.2".into()));
+        assert_eq!(
+            read_value(text, "backup_bearings[0].friction").unwrap().map(|v| v.to_string().trim().to_string()),
+            Some("0.2".into())
+        );
         let t = remove_keys(text, &["backup_bearings[0].friction".into()]).unwrap();
         assert!(!t.contains("friction"), "{t}");
         assert!(remove_keys(text, &["event.nothing".into()]).unwrap_err().to_string().contains("event.nothing"));

@@ -132,7 +132,10 @@ impl SweepSpec {
         let mut errors = Vec::new();
         for k in doc.keys() {
             if !["version", "name", "base", "unset", "set", "design", "axes", "outputs"].contains(&k.as_str()) {
-                errors.push(err(k.clone(), "unknown key (expected version, name, base, unset, set, design, axes, outputs)"));
+                errors.push(err(
+                    k.clone(),
+                    "unknown key (expected version, name, base, unset, set, design, axes, outputs)",
+                ));
             }
         }
         match doc.get("version").and_then(|v| v.as_integer()) {
@@ -148,6 +151,9 @@ impl SweepSpec {
             },
             None => return Err(vec![err("base", "missing: the base model (\"thesis_rig\" or a model file)")]),
         };
+        if let Err(e) = parse_model(&base_text, &base_label) {
+            return Err(vec![err("base", format!("{base_label} is not a valid model: {e}"))]);
+        }
         // the base as every run starts from it: keys removed, fixed overrides applied
         let strings = |k: &str| -> Result<Vec<String>, SweepError> {
             match doc.get(k) {
@@ -171,9 +177,8 @@ impl SweepSpec {
             Ok(t) => t,
             Err(e) => return Err(vec![err("set", e.to_string())]),
         };
-        if let Err(e) = parse_model(&base_text, &base_label) {
-            return Err(vec![err("base", format!("{base_label} is not a valid model: {e}"))]);
-        }
+        // (the base with `unset`/`set` alone need not be a valid model, e.g. an angle failure
+        // whose angle an axis gives: each axis value is checked below with the others)
         // design
         let mut design = Design::Grid;
         if let Some(d) = doc.get("design") {
