@@ -100,12 +100,21 @@ window.addEventListener('load', function () {{
     // model and event
     let e = &model.event;
     let failure = match &e.failure {
-        bbsim_core::model::Failure::AtTime(t) => format!("all AMB coils off at {t} s (Table 8 mode 13)"),
+        bbsim_core::model::Failure::AtTime(t) => format!("at {t} s"),
         bbsim_core::model::Failure::AtAngle { angle, not_before, .. } => {
             format!("when the rotor passes {:.1}° (not before {not_before} s)", angle.to_degrees())
         }
         bbsim_core::model::Failure::Never => "never (levitated throughout)".to_string(),
     };
+    let failure = format!(
+        "{failure}: Table 8 mode {} ({}), {}",
+        summary["failure_mode"],
+        summary["failure_mode_description"].as_str().unwrap_or(""),
+        summary["failing_ambs"]
+            .as_array()
+            .map(|a| a.iter().filter_map(|v| v.as_str()).collect::<Vec<_>>().join(", "))
+            .unwrap_or_default()
+    );
     let solver = &summary["solver"];
     let rows = [
         (

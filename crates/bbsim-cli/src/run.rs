@@ -148,6 +148,13 @@ fn summary_json(
         "simulated_s": s.simulated_s,
         "wall_s": wall,
         "failure_s": opt(s.failure_s),
+        "failure_mode": model.event.failure_mode.number(),
+        "failure_mode_description": model.event.failure_mode.describe(),
+        "failing_ambs": if model.event.failing_ambs.is_empty() {
+            model.ambs.iter().map(|a| a.name.clone()).collect::<Vec<_>>()
+        } else {
+            model.event.failing_ambs.iter().map(|&i| model.ambs[i].name.clone()).collect()
+        },
         "spin_direction": if model.spin_direction.sign() > 0.0 { "ccw" } else { "cw" },
         "rotor": {
             "initial_speed_rpm": s.initial_speed_rpm,

@@ -8,7 +8,7 @@ use toml_edit::Document;
 use super::toml_reader::{Ctx, Field, Table};
 use crate::contact::NormalLaw;
 use crate::error::{ModelError, ModelErrors};
-use crate::model::amb::{AmbModel, AmbParams};
+use crate::model::amb::{AmbModel, AmbParams, FailureMode};
 use crate::model::backup_bearing::BackupBearing;
 use crate::model::drag::{RaceDrag, RotorDrag, Windage};
 use crate::model::rotor::{
@@ -150,7 +150,8 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
     );
     let rotor_drag = read_table(&root, "drag", read_drag);
     let bearing_names: Vec<String> = backup_bearings.iter().map(|(_, b)| b.name.clone()).collect();
-    let event = read_table(&root, "event", |t| read_event(t, &bearing_names));
+    let amb_names: Vec<String> = ambs.iter().map(|a| a.name.clone()).collect();
+    let event = read_table(&root, "event", |t| read_event(t, &bearing_names, &amb_names));
     let solver = read_table(&root, "solver", read_solver);
 
     if rotor.elements.is_empty() && rotor.disks.is_empty() && !ctx.has_errors() {
@@ -753,7 +754,7 @@ fn read_unbalance(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<Unbalanc
     Some(Unbalance { node: node?, magnitude: magnitude?, phase: phase? })
 }
 
-fn read_event(t: &Table<'_>, bearings: &[String]) -> Option<Event> {
+fn read_event(t: &Table<'_>, bearings: &[String], ambs: &[String]) -> Option<Event> {
     let d = Event::default();
     let drop_speed = t.non_negative_or("drop_speed", Dim::ANGULAR_SPEED, d.drop_speed);
     let end_time = t.positive_or("end_time", Dim::TIME, d.end_time);
@@ -808,7 +809,44 @@ fn read_event(t: &Table<'_>, bearings: &[String]) -> Option<Event> {
             return None;
         }
     }
-    Some(Event { drop_speed, failure, end_time, initial_position })
+    // Table 8: the failure mode, and which AMBs fail (default all)
+    let failure_mode = match t.get("failure_mode") {
+        Some(f) => match f.index() {
+            Some(n) => match FailureMode::new(n.min(255) as u8) {
+                Some(m) => Some(m),
+                None => {
+                    f.error("expected a failure mode of Table 8, 1 to 13 (13: everything off)");
+                    None
+                }
+            },
+            None => None,
+        },
+        None => Some(FailureMode::ALL_OFF),
+    };
+    let failing_ambs = match t.get("failure_ambs") {
+        Some(f) => f.array().map(|items| {
+            items
+                .iter()
+                .filter_map(|it| {
+                    let name = it.string()?;
+                    let i = ambs.iter().position(|a| a == name);
+                    if i.is_none() {
+                        it.error(format!("unknown AMB; defined: {}", ambs.join(", ")));
+                    }
+                    i
+                })
+                .collect::<Vec<usize>>()
+        }),
+        None => Some(Vec::new()),
+    };
+    Some(Event {
+        drop_speed,
+        failure,
+        failure_mode: failure_mode?,
+        failing_ambs: failing_ambs?,
+        end_time,
+        initial_position,
+    })
 }
 
 fn read_solver(t: &Table<'_>) -> Option<Solver> {

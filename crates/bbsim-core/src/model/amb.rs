@@ -145,8 +145,7 @@ impl AmbModel {
             }
             AmbModel::Controller(p) => {
                 let st = AmbAxisState { integral: state[0], filter: state[1], i_upper: state[2], i_lower: state[3] };
-                let reading = sensor_reading(p, j, sensor);
-                let rate = sensor_reading_rate(p, j, sensor, sensor_velocity);
+                let (reading, rate) = faulty_reading(p, j, switches.sensors[j], sensor, sensor_velocity);
                 let mut d = AmbAxisState::default();
                 let f = axis_derivatives(p, &st, sw, reading, rate, actuator, &mut d);
                 d_state[..4].copy_from_slice(&[d.integral, d.filter, d.i_upper, d.i_lower]);
@@ -538,8 +537,21 @@ impl AmbState {
     }
 }
 
-/// What is switched on in one AMB. All on is levitation ([`AmbSwitches::ALL_ON`], the default);
-/// all off is Table 8 mode 13 ([`AmbSwitches::ALL_OFF`]).
+/// What one position sensor's signal conditioner delivers (Table 8 modes 1–6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SensorSignal {
+    /// The reading of the rotor position (saturated at ±range).
+    #[default]
+    Normal,
+    /// Continuity lost: the conditioner's full-scale output, +range (modes 1–3).
+    FullScale,
+    /// The reading is zero whatever the rotor does (modes 4–6).
+    Zero,
+}
+
+/// What is switched on in one AMB, and what its sensors deliver. All on is levitation
+/// ([`AmbSwitches::ALL_ON`], the default); all off is Table 8 mode 13 ([`AmbSwitches::ALL_OFF`]);
+/// [`FailureMode::switches`] gives the others.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct AmbSwitches {
     /// Amplifier of the upper (+x) magnet of the x axis.
@@ -553,6 +565,11 @@ pub struct AmbSwitches {
     /// Controller (PID). Off: the control current is zero (the amplifiers that are on carry the
     /// bias current only, mode 12) and the integral and filter states are held.
     pub controller_on: bool,
+    /// Bias current in the references (mode 11 switches it off: each magnet then carries only
+    /// the control current its side asks for).
+    pub bias_on: bool,
+    /// The signals of the x and y sensors.
+    pub sensors: [SensorSignal; 2],
 }
 
 impl Default for AmbSwitches {
@@ -563,8 +580,15 @@ impl Default for AmbSwitches {
 
 impl AmbSwitches {
     /// Everything on: levitation.
-    pub const ALL_ON: AmbSwitches =
-        AmbSwitches { upper_x_on: true, lower_x_on: true, upper_y_on: true, lower_y_on: true, controller_on: true };
+    pub const ALL_ON: AmbSwitches = AmbSwitches {
+        upper_x_on: true,
+        lower_x_on: true,
+        upper_y_on: true,
+        lower_y_on: true,
+        controller_on: true,
+        bias_on: true,
+        sensors: [SensorSignal::Normal; 2],
+    };
     /// Everything off: Table 8 mode 13 (all PWM amplifiers and the bias disabled).
     pub const ALL_OFF: AmbSwitches = AmbSwitches {
         upper_x_on: false,
@@ -572,13 +596,80 @@ impl AmbSwitches {
         upper_y_on: false,
         lower_y_on: false,
         controller_on: false,
+        bias_on: false,
+        sensors: [SensorSignal::Normal; 2],
     };
 
-    /// The switches of axis `j` (0 = x, 1 = y), with the bias on.
+    /// The switches of axis `j` (0 = x, 1 = y).
     pub fn axis(&self, j: usize) -> AxisSwitches {
         let (upper_on, lower_on) =
             if j == 0 { (self.upper_x_on, self.lower_x_on) } else { (self.upper_y_on, self.lower_y_on) };
-        AxisSwitches { upper_on, lower_on, controller_on: self.controller_on, bias_on: true }
+        AxisSwitches { upper_on, lower_on, controller_on: self.controller_on, bias_on: self.bias_on }
+    }
+
+    /// Whether no coil can carry current and the controller acts on nothing (mode 13): the
+    /// AMB's states then only decay.
+    pub fn all_off(&self) -> bool {
+        !(self.upper_x_on || self.lower_x_on || self.upper_y_on || self.lower_y_on)
+    }
+}
+
+/// The AMB failure modes of Table 8 (thesis Appendix B, after [77]). The axes: x horizontal,
+/// y vertical (DESIGN.md §2); "left" is the −x magnet, "top" the +y one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FailureMode(u8);
+
+impl FailureMode {
+    /// Mode 13, everything off: the thesis' drop.
+    pub const ALL_OFF: FailureMode = FailureMode(13);
+
+    /// Mode `n` of Table 8, 1 … 13.
+    pub fn new(n: u8) -> Option<FailureMode> {
+        (1..=13).contains(&n).then_some(FailureMode(n))
+    }
+
+    pub fn number(self) -> u8 {
+        self.0
+    }
+
+    /// Table 8's description, shortened.
+    pub fn describe(self) -> &'static str {
+        match self.0 {
+            1 => "vertical position signal to full scale",
+            2 => "horizontal position signal to full scale",
+            3 => "both position signals to full scale",
+            4 => "vertical position signal to zero",
+            5 => "horizontal position signal to zero",
+            6 => "both position signals to zero",
+            7 => "horizontal left amplifier disabled",
+            8 => "both horizontal amplifiers disabled",
+            9 => "vertical top amplifier disabled",
+            10 => "both vertical amplifiers disabled",
+            11 => "bias amplifier disabled",
+            12 => "all control amplifiers disabled, bias on",
+            _ => "all amplifiers and the bias disabled",
+        }
+    }
+
+    /// What is on, and what the sensors read, in this mode.
+    pub fn switches(self) -> AmbSwitches {
+        use SensorSignal::{FullScale, Normal, Zero};
+        let on = AmbSwitches::ALL_ON;
+        match self.0 {
+            1 => AmbSwitches { sensors: [Normal, FullScale], ..on },
+            2 => AmbSwitches { sensors: [FullScale, Normal], ..on },
+            3 => AmbSwitches { sensors: [FullScale, FullScale], ..on },
+            4 => AmbSwitches { sensors: [Normal, Zero], ..on },
+            5 => AmbSwitches { sensors: [Zero, Normal], ..on },
+            6 => AmbSwitches { sensors: [Zero, Zero], ..on },
+            7 => AmbSwitches { lower_x_on: false, ..on },
+            8 => AmbSwitches { upper_x_on: false, lower_x_on: false, ..on },
+            9 => AmbSwitches { upper_y_on: false, ..on },
+            10 => AmbSwitches { upper_y_on: false, lower_y_on: false, ..on },
+            11 => AmbSwitches { bias_on: false, ..on },
+            12 => AmbSwitches { controller_on: false, ..on },
+            _ => AmbSwitches::ALL_OFF,
+        }
     }
 }
 
@@ -617,6 +708,19 @@ pub fn axis_force(params: &AmbParams, i_upper: f64, i_lower: f64, x: f64) -> f64
         return 0.0; // both coils empty (saves the constant's cosine on every call after a failure)
     }
     params.electromagnet_constant() * (ru * ru - rl * rl)
+}
+
+/// The reading and its rate that the controller of axis `j` gets from a sensor delivering
+/// `signal`: the true reading ([`sensor_reading`]), +range (full scale) or 0; a faulty signal
+/// does not change.
+pub fn faulty_reading(params: &AmbParams, j: usize, signal: SensorSignal, x_sensor: f64, v_sensor: f64) -> (f64, f64) {
+    match signal {
+        SensorSignal::Normal => {
+            (sensor_reading(params, j, x_sensor), sensor_reading_rate(params, j, x_sensor, v_sensor))
+        }
+        SensorSignal::FullScale => (params.sensor_range, 0.0),
+        SensorSignal::Zero => (0.0, 0.0),
+    }
 }
 
 /// Sensor reading s = x_sensor − x_ref of axis `j` (0 = x, 1 = y), saturated at ±range, m.
@@ -728,8 +832,7 @@ pub fn derivatives(
 ) -> [f64; 2] {
     let mut f = [0.0; 2];
     for (j, fj) in f.iter_mut().enumerate() {
-        let reading = sensor_reading(params, j, sensor[j]);
-        let rate = sensor_reading_rate(params, j, sensor[j], sensor_velocity[j]);
+        let (reading, rate) = faulty_reading(params, j, switches.sensors[j], sensor[j], sensor_velocity[j]);
         *fj =
             axis_derivatives(params, state.axis(j), switches.axis(j), reading, rate, actuator[j], d_state.axis_mut(j));
     }

@@ -18,8 +18,13 @@ pub struct Event {
     /// Rotor speed at the failure, rad/s, in the model's spin direction (magnitude). Default
     /// 4119 rpm (a thesis study speed, section 7.1).
     pub drop_speed: f64,
-    /// Failure of the AMBs (all coils off, Table 8 mode 13). Default at 1 s.
+    /// When the AMBs fail. Default at 1 s.
     pub failure: Failure,
+    /// How they fail: a mode of Table 8. Default mode 13, everything off (the thesis' drop).
+    pub failure_mode: crate::model::amb::FailureMode,
+    /// Which AMBs fail (indices into the model's AMBs); empty: all of them. The others keep
+    /// working. Default all.
+    pub failing_ambs: Vec<usize>,
     /// End of the run, s. Default 7 s (1 s levitated + 6 s drop).
     pub end_time: f64,
     /// Initial rotor centre (x, y) at every node, m, for a run without AMBs. Default (0, 0).
@@ -31,6 +36,8 @@ impl Default for Event {
         Event {
             drop_speed: 4119.0 * crate::units::RPM,
             failure: Failure::AtTime(1.0),
+            failure_mode: crate::model::amb::FailureMode::ALL_OFF,
+            failing_ambs: Vec::new(),
             end_time: 7.0,
             initial_position: [0.0, 0.0],
         }

@@ -23,7 +23,6 @@
 
 use crate::contact::contact_jacobian;
 use crate::integrate::LinearlyImplicit;
-use crate::model::amb::AmbSwitches;
 
 use super::system::{DropSystem, BB_STATES};
 
@@ -70,8 +69,8 @@ impl DropSystem {
         }
         // a switched-off AMB's states (decaying coil currents, a controller acting on nothing)
         // are not stiff enough to matter: explicit
-        if !self.failed {
-            for (a, amb) in self.ambs.iter().enumerate() {
+        for (a, amb) in self.ambs.iter().enumerate() {
+            if !(self.failed && self.failure_switches.get(a).is_none_or(|s| s.all_off())) {
                 let o = self.amb_offset[a];
                 implicit.extend(o..o + amb.model.n_states());
             }
@@ -299,10 +298,10 @@ impl LinearlyImplicit for DropSystem {
 
         // AMBs, axis by axis (the axes do not interact): outputs (4 state derivatives, force) of
         // inputs (4 states, sensor position and velocity, actuator position and velocity)
-        let switches = if failed { AmbSwitches::ALL_OFF } else { AmbSwitches::ALL_ON };
         let q = &y[..n];
         let v = &y[n..2 * n];
         for a in 0..self.ambs.len() {
+            let switches = self.amb_switches(a);
             let amb = &self.ambs[a];
             let ns = amb.model.axis_states();
             let kin = [

@@ -120,7 +120,20 @@ impl Simulation {
             ReductionSettings { max_frequency_hz: model.solver.max_mode_frequency, ..ReductionSettings::default() };
         let rotor = ModalRotor::new(&mats, &probes, &reduction, model.gravity, spin0).map_err(setup)?;
         let n = rotor.n;
-        let system = DropSystem::new(rotor, bearings, ambs, unbalance, model.rotor_drag, model.rotor.polar_inertia());
+        let mut system =
+            DropSystem::new(rotor, bearings, ambs, unbalance, model.rotor_drag, model.rotor.polar_inertia());
+        // Table 8: the failing AMBs take the mode's switches, the others keep working
+        let fs = model.event.failure_mode.switches();
+        let per_amb = (0..system.ambs.len())
+            .map(|a| {
+                if model.event.failing_ambs.is_empty() || model.event.failing_ambs.contains(&a) {
+                    fs
+                } else {
+                    crate::model::amb::AmbSwitches::ALL_ON
+                }
+            })
+            .collect();
+        system.set_failure_switches(per_amb);
         let dim = system.dim();
         let mut y0 = vec![0.0; dim];
         if system.ambs.is_empty() {

@@ -58,6 +58,8 @@ pub struct DropSystem {
     /// Before the failure the motor holds the speed (Ω̇ = 0) and the AMBs work
     /// ([`set_failed`](Self::set_failed)).
     pub(super) failed: bool,
+    /// What each AMB does once failed (Table 8 mode, or all on for one that keeps working).
+    pub failure_switches: Vec<AmbSwitches>,
     /// Offsets into the state vector.
     pub bb_offset: usize,
     pub amb_offset: Vec<usize>,
@@ -104,12 +106,29 @@ impl DropSystem {
             dim: off,
             implicit: Vec::new(),
             pos: Vec::new(),
+            failure_switches: vec![AmbSwitches::ALL_OFF; na],
             jac_scratch: Vec::new(),
             last_contacts: vec![ContactForces::default(); nb],
             last_amb_forces: vec![[0.0; 2]; na],
         };
         (sys.implicit, sys.pos) = sys.implicit_layout();
         sys
+    }
+
+    /// The switches of AMB `a` now: all on before the failure, its failure mode's after.
+    #[inline]
+    pub fn amb_switches(&self, a: usize) -> AmbSwitches {
+        if self.failed {
+            self.failure_switches[a]
+        } else {
+            AmbSwitches::ALL_ON
+        }
+    }
+
+    /// Sets what each AMB does after the failure (the implicit states follow).
+    pub fn set_failure_switches(&mut self, switches: Vec<AmbSwitches>) {
+        self.failure_switches = switches;
+        (self.implicit, self.pos) = self.implicit_layout();
     }
 
     /// Whether the AMBs have failed.
@@ -156,8 +175,8 @@ impl DropSystem {
             let race = y[self.bb_offset + BB_STATES * b];
             self.last_contacts[b] = contact_forces(&self.bearings[b].contact, e, ev, spin, race);
         }
-        let switches = if self.failed { AmbSwitches::ALL_OFF } else { AmbSwitches::ALL_ON };
         for a in 0..self.ambs.len() {
+            let switches = self.amb_switches(a);
             let amb = &self.ambs[a];
             let o = self.amb_offset[a];
             let act = self.rotor.probe_position(amb.actuator, &y[..n]);
@@ -221,8 +240,8 @@ impl OdeSystem for DropSystem {
         }
 
         // AMBs
-        let switches = if self.failed { AmbSwitches::ALL_OFF } else { AmbSwitches::ALL_ON };
         for a in 0..self.ambs.len() {
+            let switches = self.amb_switches(a);
             let amb = &self.ambs[a];
             let o = self.amb_offset[a];
             let ns = amb.model.n_states();
