@@ -131,3 +131,33 @@ fn bad_failure_modes_are_model_errors() {
         assert!(e.contains(expected), "{set}: {e}");
     }
 }
+
+/// Sudden unbalance (blade loss) at 50 ms on a levitated rotor: the record is the same, bit for
+/// bit, as with a massless "blade" up to 50 ms, and differs after (the orbit grows).
+#[test]
+fn blade_loss_changes_the_force_at_its_time_and_not_before() {
+    let run = |magnitude: &str| {
+        let text = apply_overrides(
+            bbsim_core::THESIS_RIG_TOML,
+            &["rotor.kind=\"rigid\"".into(), "event.end_time=0.1".into(), "event.failure_time=0.099".into()],
+        )
+        .unwrap()
+            + &format!("\n[[unbalance]]\nstation = \"amb1\"\nmagnitude = \"{magnitude}\"\nphase = \"90 deg\"\nstart_time = \"50 ms\"\n");
+        let model = parse_model(&text, "rig").unwrap();
+        let mut sim = Simulation::new(&model).unwrap();
+        let ch = sim.channels();
+        let (t, x) = (ch.iter().position(|c| c == "t_s").unwrap(), ch.iter().position(|c| c == "bb1_x_m").unwrap());
+        let mut rec = Vec::new();
+        sim.run(|v| rec.push((v[t], v[x])), |_, _| {}).unwrap();
+        rec
+    };
+    let (none, lost) = (run("0 g*mm"), run("2000 g*mm"));
+    assert_eq!(none.len(), lost.len());
+    for (a, b) in none.iter().zip(&lost) {
+        if a.0 <= 0.05 {
+            assert_eq!(a, b, "before the blade loss at t = {}", a.0);
+        }
+    }
+    let after = |r: &[(f64, f64)]| r.iter().filter(|p| p.0 > 0.08).map(|p| p.1.abs()).fold(0.0, f64::max);
+    assert!(after(&lost) > 2.0 * after(&none), "the orbit grows after the loss: {} vs {}", after(&lost), after(&none));
+}

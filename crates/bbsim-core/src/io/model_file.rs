@@ -751,7 +751,11 @@ fn read_unbalance(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<Unbalanc
     let magnitude =
         t.require("magnitude", "the unbalance m·e, e.g. \"163 g*mm\"").and_then(|f| f.non_negative(Dim::MASS_LENGTH));
     let phase = t.quantity_or("phase", Dim::ANGLE, 0.0);
-    Some(Unbalance { node: node?, magnitude: magnitude?, phase: phase? })
+    let start_time = match t.get("start_time") {
+        Some(f) => Some(Some(f.non_negative(Dim::TIME)?)),
+        None => Some(None),
+    };
+    Some(Unbalance { node: node?, magnitude: magnitude?, phase: phase?, start_time: start_time? })
 }
 
 fn read_event(t: &Table<'_>, bearings: &[String], ambs: &[String]) -> Option<Event> {

@@ -14,6 +14,9 @@ pub struct Unbalance {
     pub magnitude: f64,
     /// Phase φ, rad (thesis rig: 29.71° between the two planes).
     pub phase: f64,
+    /// Sudden unbalance (blade loss): the time it appears, s; `None`, present from the start.
+    /// Default `None`.
+    pub start_time: Option<f64>,
 }
 
 impl Unbalance {

@@ -275,7 +275,7 @@ impl LinearlyImplicit for DropSystem {
         // unbalance: F(θ, Ω, Ω̇) with Ω̇ itself a function of the state (the spin row above)
         let angle = y[2 * n + 1];
         p.fill(0.0); // Σ over planes of M⁻¹Φᵀ·∂F/∂Ω̇, per rotor row
-        for (pr, u) in &self.unbalance {
+        for ((pr, u), _) in self.unbalance.iter().zip(&self.unbalance_active).filter(|(_, on)| **on) {
             let (d_speed, d_acc) = u.force_derivatives(angle, spin);
             let [fx, fy] = &r.probe_forces[*pr];
             for i in 0..n {

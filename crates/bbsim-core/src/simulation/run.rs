@@ -445,10 +445,18 @@ impl Simulation {
         emit(self, ig, 0.0, &mut next_sample, &mut summary, &mut ybuf);
 
         while ig.t() < end {
-            let limit = match fail_at {
+            // steps end exactly at the timed changes: the failure, a sudden unbalance
+            let mut limit = match fail_at {
                 Some(tf) if !self.system.failed() && tf > ig.t() => tf.min(end),
                 _ => end,
             };
+            for (i, (_, u)) in self.system.unbalance.iter().enumerate() {
+                if let (Some(ts), false) = (u.start_time, self.system.unbalance_active[i]) {
+                    if ts > ig.t() {
+                        limit = limit.min(ts);
+                    }
+                }
+            }
             let t0 = ig.t();
             let t1 = match ig.step(&mut self.system, limit) {
                 Ok(t) => t,
@@ -558,6 +566,20 @@ impl Simulation {
                     summary.failure_s = Some(tc);
                 }
                 g_angle_old = g_new_a;
+            }
+            // a sudden unbalance (blade loss) appears
+            let mut appeared = false;
+            for i in 0..self.system.unbalance.len() {
+                if let (Some(ts), false) = (self.system.unbalance[i].1.start_time, self.system.unbalance_active[i]) {
+                    if ig.t() >= ts {
+                        self.system.unbalance_active[i] = true;
+                        appeared = true;
+                    }
+                }
+            }
+            if appeared {
+                let (t, y) = (ig.t(), ig.y().to_vec());
+                ig.reset(&self.system, t, &y);
             }
             if let Some(tf) = fail_at {
                 if !self.system.failed() && ig.t() >= tf {

@@ -52,6 +52,8 @@ pub struct DropSystem {
     pub ambs: Vec<PlacedAmb>,
     /// Unbalance planes with their probe index.
     pub unbalance: Vec<(usize, Unbalance)>,
+    /// Whether each unbalance plane acts now (a sudden one from its start time on).
+    pub unbalance_active: Vec<bool>,
     pub drag: RotorDrag,
     /// Polar moment of inertia of the rotor, kg·m².
     pub polar_inertia: f64,
@@ -97,6 +99,7 @@ impl DropSystem {
             rotor,
             bearings,
             ambs,
+            unbalance_active: unbalance.iter().map(|(_, u)| u.start_time.is_none_or(|t| t <= 0.0)).collect(),
             unbalance,
             drag,
             polar_inertia,
@@ -272,7 +275,7 @@ impl OdeSystem for DropSystem {
         tail[1] = spin;
 
         // unbalance
-        for (p, u) in &self.unbalance {
+        for ((p, u), _) in self.unbalance.iter().zip(&self.unbalance_active).filter(|(_, on)| **on) {
             self.rotor.add_force(*p, u.force(angle, spin, spin_acc), acc);
         }
 
