@@ -171,6 +171,21 @@ fn summary_json(
             });
             if let Some(map) = o.as_object_mut() {
                 map.extend(severity_json(b, sim));
+                if let Some(l) = &b.load_sharing {
+                    map.insert(
+                        "load_sharing".into(),
+                        json!({
+                            "amb": l.amb,
+                            "amb_force_mean_n": l.amb_mean_n,
+                            "amb_force_peak_n": l.amb_peak_n,
+                            "bb_force_mean_n": l.bb_mean_n,
+                            "bb_force_peak_n": l.bb_peak_n,
+                            "bb_share_of_mean": if l.amb_mean_n + l.bb_mean_n > 0.0 { l.bb_mean_n / (l.amb_mean_n + l.bb_mean_n) } else { 0.0 },
+                            "amb_force_final_n": l.amb_final_n,
+                            "bb_force_final_n": l.bb_final_n,
+                        }),
+                    );
+                }
             }
             o
         }).collect::<Vec<_>>(),

@@ -161,3 +161,42 @@ fn blade_loss_changes_the_force_at_its_time_and_not_before() {
     let after = |r: &[(f64, f64)]| r.iter().filter(|p| p.0 > 0.08).map(|p| p.1.abs()).fold(0.0, f64::max);
     assert!(after(&lost) > 2.0 * after(&none), "the orbit grows after the loss: {} vs {}", after(&lost), after(&none));
 }
+
+/// Load sharing (section 8.2.1): a static load beyond what AMB1 can carry, with the AMBs on
+/// and the rotor at rest. AMB1 saturates (its upper coil at the current limit) and the rotor
+/// settles on BB1, which carries exactly the excess: at the steady state the AMB and bearing
+/// forces of both stations balance the load and the weight (to 1e-3 of the load).
+#[test]
+fn load_sharing_the_bearing_carries_the_excess() {
+    let text = apply_overrides(
+        bbsim_core::THESIS_RIG_TOML,
+        &[
+            "rotor.kind=\"rigid\"".into(),
+            "event.drop_speed=0".into(),
+            "event.end_time=1.0".into(),
+            "event.failure_time=0.999".into(),
+        ],
+    )
+    .unwrap()
+    .replace("failure_time = 0.999", "never_fail = true")
+        + "\n[[loads]]\nstation = \"amb1\"\nforce = [0, \"-2000 N\"]\n";
+    let model = parse_model(&text, "rig").unwrap();
+    let weight = model.rotor.total_mass() * 9.81;
+    let limit = match &model.ambs[0].model {
+        bbsim_core::model::amb::AmbModel::Controller(p) => p.current_limit,
+        _ => unreachable!(),
+    };
+    let mut sim = Simulation::new(&model).unwrap();
+    let ch = sim.channels();
+    let iu = ch.iter().position(|c| c == "amb1_i_y_upper_a").unwrap();
+    let mut last = vec![];
+    let s = sim.run(|v| last = v.to_vec(), |_, _| {}).unwrap();
+    assert!((last[iu] - limit).abs() < 1e-6 * limit, "AMB1 saturated: {} A of {limit}", last[iu]);
+    let (b1, b2) = (s.bearings[0].load_sharing.as_ref().unwrap(), s.bearings[1].load_sharing.as_ref().unwrap());
+    assert_eq!((b1.amb.as_str(), b2.amb.as_str()), ("amb1", "amb2"));
+    assert!(b1.bb_final_n[1] > 100.0, "BB1 carries load: {:?}", b1.bb_final_n);
+    let total_y = b1.amb_final_n[1] + b1.bb_final_n[1] + b2.amb_final_n[1] + b2.bb_final_n[1] - 2000.0 - weight;
+    assert!(total_y.abs() < 1e-3 * 2000.0, "unbalanced by {total_y} N: {b1:?} {b2:?}");
+    // and the saturated AMB1 gives less than the load: the bearing takes the rest
+    assert!(b1.amb_final_n[1] < 2000.0 && b1.amb_peak_n >= b1.amb_final_n[1].abs());
+}

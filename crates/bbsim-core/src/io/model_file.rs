@@ -142,6 +142,7 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
         read_list(&root, "stations", unique_names(|s: &Station| s.name.clone(), |t| read_station(t, &nodes)));
     let locate = StationLocator { nodes: &nodes, stations: &stations };
     let unbalance = read_list(&root, "unbalance", |t| read_unbalance(t, &locate));
+    let loads = read_list(&root, "loads", |t| read_load(t, &locate));
     let ambs = read_list(&root, "ambs", unique_names(|a: &PlacedAmbModel| a.name.clone(), |t| read_amb(t, &locate)));
     let backup_bearings = read_list(
         &root,
@@ -169,6 +170,7 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
         gravity,
         stations,
         unbalance,
+        loads,
         ambs,
         backup_bearings,
         rotor_drag,
@@ -756,6 +758,22 @@ fn read_unbalance(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<Unbalanc
         None => Some(None),
     };
     Some(Unbalance { node: node?, magnitude: magnitude?, phase: phase?, start_time: start_time? })
+}
+
+fn read_load(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<crate::model::load::StaticLoad> {
+    let node = locate.read(t, "station");
+    let force = match t.require("force", "the force [x, y], e.g. [0, \"-800 N\"]") {
+        Some(f) => match f.quantities(Dim::FORCE) {
+            Some(v) if v.len() == 2 => Some([v[0], v[1]]),
+            Some(_) => {
+                f.error("expected two components [x, y]");
+                None
+            }
+            None => None,
+        },
+        None => None,
+    };
+    Some(crate::model::load::StaticLoad { node: node?, force: force? })
 }
 
 fn read_event(t: &Table<'_>, bearings: &[String], ambs: &[String]) -> Option<Event> {

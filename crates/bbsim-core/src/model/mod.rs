@@ -5,6 +5,7 @@ pub mod amb;
 pub mod backup_bearing;
 pub mod drag;
 pub mod event;
+pub mod load;
 pub mod rotor;
 mod station;
 pub mod unbalance;
@@ -65,6 +66,8 @@ pub struct Model {
     pub stations: Vec<Station>,
     /// Unbalance planes.
     pub unbalance: Vec<Unbalance>,
+    /// Static external loads (`[[loads]]`).
+    pub loads: Vec<load::StaticLoad>,
     /// Radial AMBs.
     pub ambs: Vec<PlacedAmbModel>,
     /// Backup bearings, each at a node.

@@ -7,5 +7,5 @@ mod run;
 mod system;
 
 pub use modal_rotor::{ModalRotor, ReductionSettings};
-pub use run::{BearingSummary, RunSummary, SimError, Simulation};
+pub use run::{BearingSummary, LoadSharing, RunSummary, SimError, Simulation};
 pub use system::{DropSystem, PlacedAmb, PlacedBearing, BB_STATES};

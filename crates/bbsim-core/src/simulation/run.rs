@@ -43,6 +43,8 @@ pub struct BearingSummary {
     pub severity: Option<Severity>,
     /// Rotor mass used for this bearing's RDQ (5.4), kg.
     pub rdq_mass_kg: f64,
+    /// The split of the load with the station's AMB, if the model has AMBs.
+    pub load_sharing: Option<LoadSharing>,
 }
 
 /// Summary of a run.
@@ -76,6 +78,26 @@ pub struct Simulation {
     /// Rotation of the bearing frame that puts gravity along −y (the frame of the RDQ
     /// sectors), rad; 0 for a horizontal machine with gravity (0, −g, 0).
     pub gravity_frame: f64,
+    /// The AMB nearest each backup bearing (for the load sharing).
+    pub nearest_amb: Vec<Option<usize>>,
+}
+
+/// How the load at a bearing station is split between its AMB and its backup bearing
+/// (section 8.2.1), over the drop's record (the whole run when the AMBs never fail).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadSharing {
+    /// The AMB of the station.
+    pub amb: String,
+    /// Mean and peak magnitude of the AMB force, N.
+    pub amb_mean_n: f64,
+    pub amb_peak_n: f64,
+    /// Mean and peak magnitude of the backup-bearing force (normal and friction), N.
+    pub bb_mean_n: f64,
+    pub bb_peak_n: f64,
+    /// Force of the AMB and of the bearing at the end of the run, (x, y) N (a steady state's
+    /// split).
+    pub amb_final_n: [f64; 2],
+    pub bb_final_n: [f64; 2],
 }
 
 impl Simulation {
@@ -111,6 +133,7 @@ impl Simulation {
             })
             .collect();
         let unbalance: Vec<(usize, Unbalance)> = model.unbalance.iter().map(|u| (probe(u.node), u.clone())).collect();
+        let loads: Vec<(usize, [f64; 2])> = model.loads.iter().map(|l| (probe(l.node), l.force)).collect();
         if bearings.is_empty() {
             return Err(SimError::Setup("the model has no [[backup_bearings]]: nothing to drop into".into()));
         }
@@ -134,6 +157,20 @@ impl Simulation {
             })
             .collect();
         system.set_failure_switches(per_amb);
+        system.loads = loads;
+        // load sharing: each backup bearing with its nearest AMB (by axial position)
+        let z = model.rotor.node_positions();
+        let nearest_amb: Vec<Option<usize>> = model
+            .backup_bearings
+            .iter()
+            .map(|(node, _)| {
+                (0..model.ambs.len()).min_by(|&a, &b| {
+                    (z[model.ambs[a].actuator] - z[*node])
+                        .abs()
+                        .total_cmp(&(z[model.ambs[b].actuator] - z[*node]).abs())
+                })
+            })
+            .collect();
         let dim = system.dim();
         let mut y0 = vec![0.0; dim];
         if system.ambs.is_empty() {
@@ -214,6 +251,7 @@ impl Simulation {
             severity,
             mass_share,
             gravity_frame,
+            nearest_amb,
         })
     }
 
@@ -387,6 +425,7 @@ impl Simulation {
                     final_race_speed_rpm: 0.0,
                     severity: None,
                     rdq_mass_kg: 0.0,
+                    load_sharing: None,
                 })
                 .collect(),
             stats: StepStats::default(),
@@ -394,6 +433,9 @@ impl Simulation {
         };
         let mut contact_samples = vec![0u64; nb];
         let mut severity: Vec<BearingSeverity> = self.severity.iter().map(BearingSeverity::new).collect();
+        // load sharing sums: [amb sum, amb peak, bb sum, bb peak, count]
+        let mut sharing = vec![[0.0f64; 5]; nb];
+        let never_fails = matches!(self.event.failure, Failure::Never);
         let (rot_s, rot_c) = self.gravity_frame.sin_cos();
         let mut post_failure_samples = 0u64;
         let mut last_progress = -1.0;
@@ -422,7 +464,18 @@ impl Simulation {
                     post_failure_samples += 1;
                 }
                 // the drop's record for the severity figures starts at the failure instant
-                if sim.system.failed() || fail_at.is_some_and(|tf| ts >= tf - 1e-12) {
+                let in_record = sim.system.failed() || fail_at.is_some_and(|tf| ts >= tf - 1e-12);
+                if in_record || never_fails {
+                    for (b, acc) in sharing.iter_mut().enumerate() {
+                        if let Some(a) = sim.nearest_amb[b] {
+                            let fa = sim.system.last_amb_forces[a];
+                            let fb = sim.system.last_contacts[b].force_on_rotor;
+                            let (ma, mb) = (fa[0].hypot(fa[1]), fb[0].hypot(fb[1]));
+                            *acc = [acc[0] + ma, acc[1].max(ma), acc[2] + mb, acc[3].max(mb), acc[4] + 1.0];
+                        }
+                    }
+                }
+                if in_record {
                     let spin = ybuf[sim.system.spin_index()];
                     for (b, acc) in severity.iter_mut().enumerate() {
                         let (e, _) = sim.system.bearing_kinematics(b, ybuf);
@@ -603,6 +656,20 @@ impl Simulation {
             s.final_race_speed_rpm = self.spin_sign * ig.y()[self.system.bb_offset + BB_STATES * b] / RPM;
             s.severity = (severity[b].result().samples > 0).then(|| severity[b].result());
             s.rdq_mass_kg = self.severity[b].rdq.map_or(0.0, |p| p.rotor_mass);
+            if let (Some(a), true) = (self.nearest_amb[b], sharing[b][4] > 0.0) {
+                let k = &sharing[b];
+                // the final forces, from the state at the end
+                self.system.observe(ig.y());
+                s.load_sharing = Some(LoadSharing {
+                    amb: self.system.ambs[a].name.clone(),
+                    amb_mean_n: k[0] / k[4],
+                    amb_peak_n: k[1],
+                    bb_mean_n: k[2] / k[4],
+                    bb_peak_n: k[3],
+                    amb_final_n: self.system.last_amb_forces[a],
+                    bb_final_n: self.system.last_contacts[b].force_on_rotor,
+                });
+            }
         }
         summary.stats = ig.stats();
         Ok(summary)

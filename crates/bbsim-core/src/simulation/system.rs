@@ -52,6 +52,8 @@ pub struct DropSystem {
     pub ambs: Vec<PlacedAmb>,
     /// Unbalance planes with their probe index.
     pub unbalance: Vec<(usize, Unbalance)>,
+    /// Static external loads: (probe, force (x, y) N).
+    pub loads: Vec<(usize, [f64; 2])>,
     /// Whether each unbalance plane acts now (a sudden one from its start time on).
     pub unbalance_active: Vec<bool>,
     pub drag: RotorDrag,
@@ -99,6 +101,7 @@ impl DropSystem {
             rotor,
             bearings,
             ambs,
+            loads: Vec::new(),
             unbalance_active: unbalance.iter().map(|(_, u)| u.start_time.is_none_or(|t| t <= 0.0)).collect(),
             unbalance,
             drag,
@@ -273,6 +276,11 @@ impl OdeSystem for DropSystem {
         };
         tail[0] = spin_acc;
         tail[1] = spin;
+
+        // external loads
+        for (p, f) in &self.loads {
+            self.rotor.add_force(*p, *f, acc);
+        }
 
         // unbalance
         for ((p, u), _) in self.unbalance.iter().zip(&self.unbalance_active).filter(|(_, on)| **on) {
