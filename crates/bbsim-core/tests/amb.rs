@@ -21,6 +21,7 @@ fn design_check_params() -> AmbParams {
         pole_half_angle: 0.392,
         kp: 1.0,
         kd: 1.0,
+        saturation_flux_density: f64::INFINITY,
         ..AmbParams::thesis_rig()
     }
 }

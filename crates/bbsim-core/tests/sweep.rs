@@ -120,6 +120,7 @@ fn example_sweeps_are_valid() {
         ("unbalance.toml", 8),
         ("uncertainty.toml", 100),
         ("delevitation_angle.toml", 72),
+        ("failure_atlas.toml", 39),
     ];
     for (file, runs) in expected {
         let text = std::fs::read_to_string(dir.join(file)).unwrap();

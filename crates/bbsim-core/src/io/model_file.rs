@@ -983,6 +983,13 @@ fn read_amb(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<PlacedAmbModel
                 &mut p.coil_resistance,
             );
             ok &= set(t, "sensor_range", Dim::LENGTH, true, &mut p.sensor_range);
+            ok &= set(
+                t,
+                "saturation_flux_density",
+                Dim { length: 0, mass: 1, time: -2, current: -1, angular: false },
+                true,
+                &mut p.saturation_flux_density,
+            );
             if !ok {
                 return None;
             }

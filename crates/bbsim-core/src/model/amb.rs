@@ -234,6 +234,12 @@ pub struct AmbParams {
     pub sensor_range: f64,
     /// Reference position x_ref of each axis (x, y), m. Default (0, 0).
     pub reference: [f64; 2],
+    /// Saturation flux density of the magnet iron, T: the air-gap flux density
+    /// B = μ0·N·i/(2g) of a magnet cannot exceed it, so its force is at most B_sat²·A·cos α/μ0.
+    /// Without it (3.22) grows as 1/g² and a coil still carrying current pulls a rotor that
+    /// tilts towards the poles with thousands of newtons. Default 1.6 T \[assumed: silicon
+    /// steel]; infinity turns it off.
+    pub saturation_flux_density: f64,
 }
 
 impl Default for AmbParams {
@@ -282,7 +288,14 @@ impl AmbParams {
             coil_resistance: 1.0,
             sensor_range: 0.5e-3,
             reference: [0.0, 0.0],
+            saturation_flux_density: 1.6,
         }
+    }
+
+    /// The largest force of one magnet, B_sat²·A·cos α/μ0, N (infinite without saturation).
+    pub fn saturation_force(&self) -> f64 {
+        let b = self.saturation_flux_density;
+        b * b * self.pole_area * self.pole_half_angle.cos() / MU0
     }
 
     /// Electromagnet constant Km = μ0·N²·A·cos(α)/4, N·m²/A² (eq. 3.22).
@@ -707,7 +720,9 @@ pub fn axis_force(params: &AmbParams, i_upper: f64, i_lower: f64, x: f64) -> f64
     if ru == 0.0 && rl == 0.0 {
         return 0.0; // both coils empty (saves the constant's cosine on every call after a failure)
     }
-    params.electromagnet_constant() * (ru * ru - rl * rl)
+    // each magnet's force Km·(i/g)², capped where the iron saturates
+    let (km, fsat) = (params.electromagnet_constant(), params.saturation_force());
+    (km * ru * ru).min(fsat) - (km * rl * rl).min(fsat)
 }
 
 /// The reading and its rate that the controller of axis `j` gets from a sensor delivering
@@ -839,7 +854,8 @@ pub fn derivatives(
     f
 }
 
-/// Force on the rotor at the actuator node (x, y) from the present coil currents, N (3.22).
+/// Force on the rotor at the actuator node (x, y) from the present coil currents, N (3.22),
+/// each magnet's part capped at [`AmbParams::saturation_force`].
 pub fn force(params: &AmbParams, state: &AmbState, actuator: [f64; 2]) -> [f64; 2] {
     [
         axis_force(params, state.x.i_upper, state.x.i_lower, actuator[0]),
@@ -869,9 +885,33 @@ mod tests {
         assert_eq!(currents(&s), [3.0, 4.0, 7.0, 8.0]);
     }
 
+    /// Saturation: a magnet's force follows (3.22) while the air-gap flux density
+    /// B = μ0·N·i/(2g) is below B_sat, and is B_sat²·A·cos α/μ0 beyond.
+    #[test]
+    fn amb_force_saturates_with_the_iron() {
+        let p = AmbParams::thesis_rig();
+        let fsat = p.saturation_force();
+        let (n, a) = (p.turns, p.pole_area);
+        assert!((fsat - 1.6f64.powi(2) * a * p.pole_half_angle.cos() / MU0).abs() < 1e-9 * fsat);
+        // the gap at which 4 A saturates: B = B_sat
+        let g_sat = MU0 * n * 4.0 / (2.0 * 1.6);
+        for g in [2.0 * g_sat, 1.01 * g_sat] {
+            let f = axis_force(&p, 4.0, 0.0, p.gap - g);
+            let exact = p.electromagnet_constant() * (4.0 / g).powi(2);
+            assert!((f - exact).abs() < 1e-12 * exact, "below saturation at g = {g}");
+        }
+        for g in [0.99 * g_sat, 0.5 * g_sat, 1e-6] {
+            assert!((axis_force(&p, 4.0, 0.0, p.gap - g) - fsat).abs() < 1e-9 * fsat, "saturated at g = {g}");
+            assert!((axis_force(&p, 0.0, 4.0, -(p.gap - g)) + fsat).abs() < 1e-9 * fsat);
+        }
+        // at the bias and the centre the iron is far from saturation
+        assert!(p.electromagnet_constant() * (p.bias_current / p.gap).powi(2) < 0.2 * fsat);
+    }
+
     #[test]
     fn amb_gap_guard_is_continuous_and_finite() {
-        let p = AmbParams::thesis_rig();
+        // the guard itself, without the iron's saturation
+        let p = AmbParams { saturation_flux_density: f64::INFINITY, ..AmbParams::thesis_rig() };
         let gmin = GAP_MIN_FRACTION * p.gap;
         // At the clamp the guarded and unguarded laws agree (continuity) ...
         let x = p.gap - gmin;
