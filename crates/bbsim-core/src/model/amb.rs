@@ -721,7 +721,10 @@ pub fn axis_force(params: &AmbParams, i_upper: f64, i_lower: f64, x: f64) -> f64
         return 0.0; // both coils empty (saves the constant's cosine on every call after a failure)
     }
     // each magnet's force Km·(i/g)², capped where the iron saturates
-    let (km, fsat) = (params.electromagnet_constant(), params.saturation_force());
+    // (one cosine: Km = μ0·N²·A·cos α/4 and F_sat = B_sat²·A·cos α/μ0 share it)
+    let ac = params.pole_area * params.pole_half_angle.cos();
+    let km = MU0 * params.turns * params.turns * ac / 4.0;
+    let fsat = params.saturation_flux_density * params.saturation_flux_density * ac / MU0;
     (km * ru * ru).min(fsat) - (km * rl * rl).min(fsat)
 }
 
