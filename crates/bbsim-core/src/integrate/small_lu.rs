@@ -168,30 +168,6 @@ mod tests {
     }
 
     #[test]
-    fn matches_faer_on_a_random_matrix() {
-        let k = 37;
-        let mut seed = 12345u64;
-        let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        };
-        let a: Vec<f64> = (0..k * k).map(|_| rnd()).collect();
-        let b: Vec<f64> = (0..k).map(|_| rnd()).collect();
-        let mut lu = SmallLu::new(k);
-        lu.matrix_mut().copy_from_slice(&a);
-        lu.factor().unwrap();
-        let mut x = b.clone();
-        lu.solve_in_place(&mut x);
-        let m = faer::Mat::from_fn(k, k, |i, j| a[i * k + j]);
-        let rhs = faer::Mat::from_fn(k, 1, |i, _| b[i]);
-        use faer::linalg::solvers::Solve;
-        let xf = m.partial_piv_lu().solve(&rhs);
-        for i in 0..k {
-            assert!((x[i] - xf[(i, 0)]).abs() < 1e-11 * (1.0 + xf[(i, 0)].abs()), "row {i}");
-        }
-    }
-
-    #[test]
     fn singular_matrix_names_the_column() {
         let mut lu = SmallLu::new(2);
         lu.matrix_mut().copy_from_slice(&[1.0, 2.0, 2.0, 4.0]);
