@@ -41,12 +41,8 @@ fn axis_unit(ax: &bbsim_core::sweep::Axis) -> String {
         AxisValues::Factors { .. } => "× base".into(),
         AxisValues::List(l) => l
             .first()
-            .map(|v| {
-                v.trim_matches('"')
-                    .trim_start_matches(|c: char| c.is_ascii_digit() || ".eE+-".contains(c))
-                    .trim()
-                    .to_string()
-            })
+            .and_then(|v| bbsim_core::sweep::number_unit(v.trim_matches('"')))
+            .map(|(_, u)| u)
             .unwrap_or_default(),
     }
 }

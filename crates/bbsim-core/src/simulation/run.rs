@@ -649,17 +649,18 @@ impl Simulation {
         }
         summary.simulated_s = ig.t();
         summary.final_speed_rpm = self.spin_sign * ig.y()[self.system.spin_index()] / RPM;
+        // the final contact and AMB forces, for the load sharing
+        self.system.observe(ig.y());
         for b in 0..nb {
             let s = &mut summary.bearings[b];
             s.contact_fraction =
                 if post_failure_samples > 0 { contact_samples[b] as f64 / post_failure_samples as f64 } else { 0.0 };
             s.final_race_speed_rpm = self.spin_sign * ig.y()[self.system.bb_offset + BB_STATES * b] / RPM;
-            s.severity = (severity[b].result().samples > 0).then(|| severity[b].result());
+            let sv = severity[b].result();
+            s.severity = (sv.samples > 0).then_some(sv);
             s.rdq_mass_kg = self.severity[b].rdq.map_or(0.0, |p| p.rotor_mass);
             if let (Some(a), true) = (self.nearest_amb[b], sharing[b][4] > 0.0) {
                 let k = &sharing[b];
-                // the final forces, from the state at the end
-                self.system.observe(ig.y());
                 s.load_sharing = Some(LoadSharing {
                     amb: self.system.ambs[a].name.clone(),
                     amb_mean_n: k[0] / k[4],

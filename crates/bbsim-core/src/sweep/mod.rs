@@ -7,4 +7,4 @@ mod design;
 mod spec;
 
 pub use design::{expand, Run, SplitMix64};
-pub use spec::{Axis, AxisValues, Design, Scale, SweepError, SweepSpec};
+pub use spec::{number_unit, Axis, AxisValues, Design, Scale, SweepError, SweepSpec};

@@ -92,7 +92,7 @@ pub struct SweepSpec {
 }
 
 /// Splits `"1e7 N/m"` into (1e7, "N/m"); a bare number has unit "".
-fn number_unit(text: &str) -> Option<(f64, String)> {
+pub fn number_unit(text: &str) -> Option<(f64, String)> {
     let t = text.trim();
     let end = t
         .char_indices()
