@@ -6,7 +6,7 @@ use std::fs::File;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use bbsim_core::units::{parse_quantity, Dim};
+use bbsim_core::units::Dim;
 
 /// The columns of a record, by name, all as f64 in file units.
 #[derive(Debug, Clone)]
@@ -112,19 +112,7 @@ impl Record {
     }
 }
 
-/// The unit a column name states, as a factor to SI: a suffix `_m`, `_mm`, `_um`, `_s`, `_ms`
-/// … (bbsim's own names), or a unit in brackets, `x [um]`, `t (ms)`. `None` if it states none.
-pub fn unit_factor(name: &str, dim: Dim) -> Option<f64> {
-    let bracket = name
-        .rfind(['[', '('])
-        .and_then(|i| name[i + 1..].find([']', ')']).map(|j| name[i + 1..i + 1 + j].trim().to_string()));
-    let unit = match bracket {
-        Some(u) => u,
-        None => name.rsplit_once('_').map(|(_, u)| u.to_string())?,
-    };
-    let unit = if unit == "um" || unit == "µm" { "um".to_string() } else { unit };
-    parse_quantity(&format!("1 {unit}"), dim).ok()
-}
+pub use bbsim_core::units::column_unit_factor as unit_factor;
 
 fn read_csv(path: &Path) -> Result<Record> {
     let mut rd = csv::ReaderBuilder::new()

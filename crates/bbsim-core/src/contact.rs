@@ -246,7 +246,22 @@ pub fn contact_jacobian(
     spin: f64,
     race_speed: f64,
 ) -> (ContactForces, ContactJacobian) {
-    let cf = contact_forces(p, e, e_dot, spin, race_speed);
+    contact_jacobian_with_runout(p, e, e_dot, spin, race_speed, 0.0, 0.0)
+}
+
+/// [`contact_jacobian`] at a penetration shifted by a run-out r and its rate ṙ
+/// ([`contact_forces_with_runout`]), which are held fixed: the run-out's own slopes (through
+/// the contact direction and the rotor angle, of order r/s relative) are left out.
+pub fn contact_jacobian_with_runout(
+    p: &ContactParams,
+    e: [f64; 2],
+    e_dot: [f64; 2],
+    spin: f64,
+    race_speed: f64,
+    runout: f64,
+    runout_rate: f64,
+) -> (ContactForces, ContactJacobian) {
+    let cf = contact_forces_with_runout(p, e, e_dot, spin, race_speed, runout, runout_rate);
     let mut j = ContactJacobian::default();
     let s = (e[0] * e[0] + e[1] * e[1]).sqrt();
     if !cf.in_contact || s == 0.0 {

@@ -352,6 +352,21 @@ pub fn parse_quantity(text: &str, expected: Dim) -> Result<f64, UnitError> {
 }
 
 /// Length of the leading floating-point literal of `s` (sign, digits, point, exponent).
+/// The unit a column name states, as a factor to SI: a suffix `_m`, `_mm`, `_um`, `_deg`, `_s`,
+/// `_ms` … (bbsim's own names), or a unit in brackets, `x [um]`, `t (ms)`. `None` if it states
+/// none (or one of another dimension).
+pub fn column_unit_factor(name: &str, dim: Dim) -> Option<f64> {
+    let bracket = name
+        .rfind(['[', '('])
+        .and_then(|i| name[i + 1..].find([']', ')']).map(|j| name[i + 1..i + 1 + j].trim().to_string()));
+    let unit = match bracket {
+        Some(u) => u,
+        None => name.rsplit_once('_').map(|(_, u)| u.to_string())?,
+    };
+    let unit = if unit == "um" || unit == "µm" { "um".to_string() } else { unit };
+    parse_quantity(&format!("1 {unit}"), dim).ok()
+}
+
 fn number_prefix_len(s: &str) -> usize {
     let b = s.as_bytes();
     let mut i = 0;

@@ -3,6 +3,7 @@
 pub mod model_file;
 pub mod overrides;
 pub mod ross;
+mod runout_csv;
 pub mod toml_reader;
 
-pub use model_file::{load_model, parse_model};
+pub use model_file::{load_model, parse_model, parse_model_in};

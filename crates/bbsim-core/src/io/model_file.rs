@@ -11,6 +11,7 @@ use crate::error::{ModelError, ModelErrors};
 use crate::model::amb::{AmbModel, AmbParams, FailureMode};
 use crate::model::backup_bearing::BackupBearing;
 use crate::model::drag::{RaceDrag, RotorDrag, Windage};
+use crate::model::runout::{Harmonic, Runout, RunoutProfile, RunoutTargets};
 use crate::model::rotor::{
     Attachment, Disk, Extrapolation, Interpolation, LinearSupport, Material, Pedestal, PointMass, Rotor, RotorKind,
     ShaftDamping, ShaftElement, ShearCoefficient,
@@ -34,14 +35,21 @@ pub fn load_model(path: &Path) -> Result<Model, ModelErrors> {
         }],
     })?;
     let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    parse_model(&text, &stem).map_err(|mut e| {
+    parse_model_in(&text, &stem, path.parent()).map_err(|mut e| {
         e.file = Some(file);
         e
     })
 }
 
 /// Parses and validates model-file text. `default_name` names the model if the file does not.
+/// File names in it (run-out tables) are relative to the working directory.
 pub fn parse_model(text: &str, default_name: &str) -> Result<Model, ModelErrors> {
+    parse_model_in(text, default_name, None)
+}
+
+/// [`parse_model`] with the file names in the text relative to `dir` (the directory of the
+/// model file the text came from).
+pub fn parse_model_in(text: &str, default_name: &str, dir: Option<&Path>) -> Result<Model, ModelErrors> {
     let doc = Document::parse(text).map_err(|e| {
         let ctx = Ctx::new(text);
         let line = e.span().map(|s| ctx.line_col(s.start));
@@ -55,7 +63,7 @@ pub fn parse_model(text: &str, default_name: &str) -> Result<Model, ModelErrors>
             }],
         }
     })?;
-    let ctx = Ctx::new(text);
+    let ctx = Ctx::new(text).with_base_dir(dir);
     let model = read_model(&ctx, Table::root(&ctx, doc.as_table()), default_name);
     match model {
         Some(m) if !ctx.has_errors() => Ok(m),
@@ -149,6 +157,13 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
         "backup_bearings",
         unique_names(|b: &(usize, BackupBearing)| b.1.name.clone(), |t| read_backup_bearing(t, &locate)),
     );
+    let placed = Placed {
+        stations: &stations,
+        sensors: ambs.iter().map(|a| a.sensor).collect(),
+        bearings: backup_bearings.iter().map(|(n, _)| *n).collect(),
+    };
+    let runout = read_list(&root, "runout", |t| read_runout(t, &locate, &placed));
+    check_runout_overlap(&root, &runout, &placed);
     let rotor_drag = read_table(&root, "drag", read_drag);
     let bearing_names: Vec<String> = backup_bearings.iter().map(|(_, b)| b.name.clone()).collect();
     let amb_names: Vec<String> = ambs.iter().map(|a| a.name.clone()).collect();
@@ -173,6 +188,7 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
         loads,
         ambs,
         backup_bearings,
+        runout,
         rotor_drag,
         event,
         solver,
@@ -729,21 +745,26 @@ impl StationLocator<'_> {
                     t.key_error(key, format!("give either `{key}` or `node`/`z`, not both"));
                     return None;
                 }
-                let name = f.string()?;
-                match self.stations.iter().find(|s| s.name == name) {
-                    Some(s) => Some(s.node),
-                    None => {
-                        let names: Vec<String> = self.stations.iter().map(|s| format!("\"{}\"", s.name)).collect();
-                        f.error(if names.is_empty() {
-                            "no [[stations]] are defined".to_string()
-                        } else {
-                            format!("unknown station; defined: {}", names.join(", "))
-                        });
-                        None
-                    }
-                }
+                self.find(&f)
             }
             None => self.nodes.read(t),
+        }
+    }
+
+    /// The node of the station named by `f`.
+    fn find(&self, f: &Field<'_>) -> Option<usize> {
+        let name = f.string()?;
+        match self.stations.iter().find(|s| s.name == name) {
+            Some(s) => Some(s.node),
+            None => {
+                let names: Vec<String> = self.stations.iter().map(|s| format!("\"{}\"", s.name)).collect();
+                f.error(if names.is_empty() {
+                    "no [[stations]] are defined".to_string()
+                } else {
+                    format!("unknown station; defined: {}", names.join(", "))
+                });
+                None
+            }
         }
     }
 }
@@ -774,6 +795,164 @@ fn read_load(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<crate::model:
         None => None,
     };
     Some(crate::model::load::StaticLoad { node: node?, force: force? })
+}
+
+/// What the run-out profiles may attach to: the stations, and the nodes of the AMB sensors and
+/// of the backup bearings.
+struct Placed<'a> {
+    stations: &'a [Station],
+    sensors: Vec<usize>,
+    bearings: Vec<usize>,
+}
+
+impl Placed<'_> {
+    fn node_name(&self, node: usize) -> String {
+        match self.stations.iter().find(|s| s.node == node) {
+            Some(s) => format!("station \"{}\"", s.name),
+            None => format!("node {node}"),
+        }
+    }
+}
+
+/// `[[runout]]`: a surface profile (inline `angle`/`offset` or a CSV `file`) at `station` or
+/// `stations`, acting on the sensors and/or contacts there (`acts_on`).
+fn read_runout(t: &Table<'_>, locate: &StationLocator<'_>, placed: &Placed<'_>) -> Option<Runout> {
+    let nodes: Option<Vec<usize>> = match (t.has("station"), t.get("stations")) {
+        (true, Some(_)) => {
+            t.key_error("stations", "give either `station` or `stations`, not both");
+            None
+        }
+        (_, Some(f)) => match f.array() {
+            Some(items) if items.is_empty() => {
+                f.error("expected at least one station name");
+                None
+            }
+            Some(items) => items.iter().map(|i| locate.find(i)).collect(),
+            None => None,
+        },
+        (_, None) if !t.has("station") && !t.has("node") && !t.has("z") => {
+            t.missing(
+                "station",
+                "where the profile is: station = \"bb1\", or stations = [\"sensor1\", \"bb1\"] (surfaces alike)",
+            );
+            None
+        }
+        _ => locate.read(t, "station").map(|n| vec![n]),
+    };
+    let mut targets = RunoutTargets::default();
+    let mut targets_ok = true;
+    if let Some(f) = t.get("acts_on") {
+        let words = [("sensor", 0usize), ("contact", 1)];
+        match f.array() {
+            Some(items) if !items.is_empty() => {
+                targets = RunoutTargets { sensor: false, contact: false };
+                for i in &items {
+                    match i.choice(&words) {
+                        Some(0) => targets.sensor = true,
+                        Some(_) => targets.contact = true,
+                        None => targets_ok = false,
+                    }
+                }
+            }
+            Some(_) => {
+                f.error("expected one or both of \"sensor\", \"contact\"");
+                targets_ok = false;
+            }
+            None => targets_ok = false,
+        }
+    }
+    let forms = [t.has("file"), t.has("angle") || t.has("offset"), t.has("harmonics")];
+    let table = if forms.iter().filter(|f| **f).count() > 1 {
+        let key = if forms[0] { "file" } else { "harmonics" };
+        t.key_error(key, "give one of `file`, `angle` and `offset`, or `harmonics`, not several");
+        None
+    } else if let Some(f) = t.get("file") {
+        let path = f.path_value()?;
+        match super::runout_csv::read_runout_csv(&path) {
+            Ok((a, r)) => RunoutProfile::new(&a, &r).map_err(|e| f.error(format!("{}: {e}", path.display()))).ok(),
+            Err(e) => {
+                f.error(e);
+                None
+            }
+        }
+    } else if let Some(f) = t.get("harmonics") {
+        f.tables().and_then(|items| {
+            let terms: Vec<Option<Harmonic>> = items.into_iter().map(read_harmonic).collect();
+            terms.into_iter().collect::<Option<Vec<_>>>().map(|h| RunoutProfile::harmonics(&h))
+        })
+    } else {
+        let a = t
+            .require(
+                "angle",
+                "the body angles of the table, e.g. [\"0 deg\", \"90 deg\", \"180 deg\", \"270 deg\"] (or `file`, or `harmonics`)",
+            )
+            .and_then(|f| f.quantities(Dim::ANGLE));
+        let r = t
+            .require("offset", "the radius offset at each angle, e.g. [\"10 um\", \"0 um\", \"-10 um\", \"0 um\"]")
+            .and_then(|f| f.quantities(Dim::LENGTH));
+        match (a, r) {
+            (Some(a), Some(r)) => RunoutProfile::new(&a, &r).map_err(|e| t.key_error("angle", e.to_string())).ok(),
+            _ => None,
+        }
+    };
+    let nodes = nodes?;
+    if !targets_ok {
+        return None;
+    }
+    for &n in &nodes {
+        let sensor = targets.sensor && placed.sensors.contains(&n);
+        let contact = targets.contact && placed.bearings.contains(&n);
+        if !sensor && !contact {
+            let key = if t.has("stations") { "stations" } else { "station" };
+            let what = match (targets.sensor, targets.contact) {
+                (true, true) => "neither an AMB sensor nor a backup bearing",
+                (true, false) => "no AMB sensor",
+                _ => "no backup bearing",
+            };
+            t.key_error(key, format!("{} has {what}: the profile would act on nothing", placed.node_name(n)));
+            return None;
+        }
+    }
+    Some(Runout { nodes, targets, profile: table? })
+}
+
+/// One `harmonics` entry `{ order, amplitude, phase }`.
+fn read_harmonic(t: Table<'_>) -> Option<Harmonic> {
+    let order = t.require("order", "the harmonic order, 1 for once per revolution").and_then(|f| match f.index() {
+        Some(k) if (1..=1000).contains(&k) => Some(k as u32),
+        Some(_) => {
+            f.error("expected an order from 1 to 1000");
+            None
+        }
+        None => None,
+    });
+    let amplitude = t.require("amplitude", "the amplitude, e.g. \"10 um\"").and_then(|f| f.non_negative(Dim::LENGTH));
+    let phase = t.quantity_or("phase", Dim::ANGLE, 0.0);
+    t.finish();
+    Some(Harmonic { order: order?, amplitude: amplitude?, phase: phase? })
+}
+
+/// At most one profile per sensor and per contact.
+fn check_runout_overlap(root: &Table<'_>, runout: &[Runout], placed: &Placed<'_>) {
+    for (i, a) in runout.iter().enumerate() {
+        for b in &runout[..i] {
+            for n in a.nodes.iter().filter(|n| b.nodes.contains(n)) {
+                let sensor = a.targets.sensor && b.targets.sensor && placed.sensors.contains(n);
+                let contact = a.targets.contact && b.targets.contact && placed.bearings.contains(n);
+                if sensor || contact {
+                    root.key_error(
+                        "runout",
+                        format!(
+                            "entry {i} gives {} a second run-out profile for its {}",
+                            placed.node_name(*n),
+                            if sensor { "sensor" } else { "backup bearing" }
+                        ),
+                    );
+                    return;
+                }
+            }
+        }
+    }
 }
 
 fn read_event(t: &Table<'_>, bearings: &[String], ambs: &[String]) -> Option<Event> {

@@ -7,6 +7,7 @@
 
 use std::cell::RefCell;
 use std::ops::Range;
+use std::path::{Path, PathBuf};
 
 use toml_edit::{Item, TableLike, Value};
 
@@ -17,11 +18,28 @@ use crate::units::{parse_quantity, Dim};
 pub struct Ctx<'s> {
     src: &'s str,
     errors: RefCell<Vec<ModelError>>,
+    /// Directory that relative file names in the document are resolved against (the model
+    /// file's own directory); `None`: the working directory.
+    base_dir: Option<PathBuf>,
 }
 
 impl<'s> Ctx<'s> {
     pub fn new(src: &'s str) -> Self {
-        Ctx { src, errors: RefCell::new(Vec::new()) }
+        Ctx { src, errors: RefCell::new(Vec::new()), base_dir: None }
+    }
+
+    /// Resolves relative file names against `dir`.
+    pub fn with_base_dir(mut self, dir: Option<&Path>) -> Self {
+        self.base_dir = dir.map(Path::to_path_buf);
+        self
+    }
+
+    /// A file name of the document as a path: relative names against the base directory.
+    pub fn resolve_path(&self, name: &str) -> PathBuf {
+        match &self.base_dir {
+            Some(d) if Path::new(name).is_relative() => d.join(name),
+            _ => PathBuf::from(name),
+        }
     }
 
     /// 1-based (line, column) of a byte offset.
@@ -99,6 +117,12 @@ impl<'a> Field<'a> {
     /// Records a problem with this value.
     pub fn error(&self, expected: impl Into<String>) {
         self.ctx.error(&self.path, self.span(), Some(self.written()), expected);
+    }
+
+    /// A file name given by this (string) value, resolved like every file name of the document
+    /// ([`Ctx::resolve_path`]).
+    pub fn path_value(&self) -> Option<PathBuf> {
+        self.string().map(|s| self.ctx.resolve_path(s))
     }
 
     /// A quantity of dimension `dim`: a bare number (SI) or a string with units.

@@ -7,6 +7,7 @@ pub mod drag;
 pub mod event;
 pub mod load;
 pub mod rotor;
+pub mod runout;
 mod station;
 pub mod unbalance;
 
@@ -72,6 +73,8 @@ pub struct Model {
     pub ambs: Vec<PlacedAmbModel>,
     /// Backup bearings, each at a node.
     pub backup_bearings: Vec<(usize, backup_bearing::BackupBearing)>,
+    /// Sensor run-out and surface non-circularity profiles (`[[runout]]`).
+    pub runout: Vec<runout::Runout>,
     /// Drag on the rotor spin (braking torque, windage).
     pub rotor_drag: drag::RotorDrag,
     /// The delevitation event.

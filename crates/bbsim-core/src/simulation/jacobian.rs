@@ -21,7 +21,7 @@
 //! Left out (not stiff): the unbalance force's dependence on θ, which is explicit. The
 //! integrator is a W-method, so this omission and the differencing error cost nothing in order.
 
-use crate::contact::contact_jacobian;
+use crate::contact::contact_jacobian_with_runout;
 use crate::integrate::LinearlyImplicit;
 
 use super::system::{DropSystem, BB_STATES};
@@ -196,7 +196,8 @@ impl LinearlyImplicit for DropSystem {
             let o = self.bb_offset + BB_STATES * b;
             let (e, ev) = self.bearing_kinematics(b, y);
             let par = &bb.params;
-            let (cf, cj) = contact_jacobian(&bb.contact, e, ev, spin, y[o]);
+            let (ro, ro_rate) = self.contact_runout(b, e, ev, y);
+            let (cf, cj) = contact_jacobian_with_runout(&bb.contact, e, ev, spin, y[o], ro, ro_rate);
             // race drag τ_d(ω, Fn): its slopes by central differences
             let (w0, dw) = (y[o], 1e-6 * y[o].abs().max(1.0));
             let dfn = 1e-6 * cf.normal_force.abs().max(1.0);
@@ -298,18 +299,12 @@ impl LinearlyImplicit for DropSystem {
 
         // AMBs, axis by axis (the axes do not interact): outputs (4 state derivatives, force) of
         // inputs (4 states, sensor position and velocity, actuator position and velocity)
-        let q = &y[..n];
-        let v = &y[n..2 * n];
         for a in 0..self.ambs.len() {
             let switches = self.amb_switches(a);
             let amb = &self.ambs[a];
             let ns = amb.model.axis_states();
-            let kin = [
-                r.probe_position(amb.sensor, q),
-                r.probe_position(amb.sensor, v),
-                r.probe_position(amb.actuator, q),
-                r.probe_position(amb.actuator, v),
-            ];
+            // (run-out shifts the readings; its slopes in θ and Ω are left out)
+            let kin = self.amb_inputs(a, y);
             let probes = [amb.sensor, amb.sensor, amb.actuator, amb.actuator];
             let [fx, fy] = &r.probe_forces[amb.actuator];
             for ax in 0..2 {

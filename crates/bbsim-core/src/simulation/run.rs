@@ -158,6 +158,20 @@ impl Simulation {
             .collect();
         system.set_failure_switches(per_amb);
         system.loads = loads;
+        // run-out: each profile on the sensors and the contacts at its nodes
+        system.runout = model.runout.iter().map(|r| r.profile.clone()).collect();
+        for (k, r) in model.runout.iter().enumerate() {
+            for (a, amb) in model.ambs.iter().enumerate() {
+                if r.targets.sensor && r.nodes.contains(&amb.sensor) {
+                    system.amb_runout[a] = Some(k);
+                }
+            }
+            for (b, (node, _)) in model.backup_bearings.iter().enumerate() {
+                if r.targets.contact && r.nodes.contains(node) {
+                    system.bearing_runout[b] = Some(k);
+                }
+            }
+        }
         // load sharing: each backup bearing with its nearest AMB (by axial position)
         let z = model.rotor.node_positions();
         let nearest_amb: Vec<Option<usize>> = model
@@ -271,7 +285,16 @@ impl Simulation {
         }
         for a in &self.system.ambs {
             let n = &a.name;
-            for s in ["i_x_upper_a", "i_x_lower_a", "i_y_upper_a", "i_y_lower_a", "force_x_n", "force_y_n"] {
+            for s in [
+                "i_x_upper_a",
+                "i_x_lower_a",
+                "i_y_upper_a",
+                "i_y_lower_a",
+                "force_x_n",
+                "force_y_n",
+                "sensor_x_m",
+                "sensor_y_m",
+            ] {
                 c.push(format!("{n}_{s}"));
             }
         }
@@ -342,7 +365,10 @@ impl Simulation {
             out[k..k + 4].copy_from_slice(&cur);
             out[k + 4] = s.last_amb_forces[a][0];
             out[k + 5] = s.last_amb_forces[a][1];
-            k += 6;
+            let reading = s.amb_sensor_reading(a, y);
+            out[k + 6] = reading[0];
+            out[k + 7] = reading[1];
+            k += 8;
         }
     }
 

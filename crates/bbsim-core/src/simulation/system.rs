@@ -5,11 +5,14 @@
 //! State layout: q (n), q̇ (n), Ω, θ, then per backup bearing [ω_race, hx, hy, ḣx, ḣy], then
 //! per controller AMB its `AmbState::N_STATES` states.
 
-use crate::contact::{contact_forces, ContactForces, ContactParams};
+use std::f64::consts::FRAC_PI_2;
+
+use crate::contact::{contact_forces_with_runout, ContactForces, ContactParams};
 use crate::integrate::OdeSystem;
 use crate::model::amb::{AmbModel, AmbSwitches};
 use crate::model::backup_bearing::BackupBearing;
 use crate::model::drag::RotorDrag;
+use crate::model::runout::RunoutProfile;
 use crate::model::Unbalance;
 
 use super::ModalRotor;
@@ -64,6 +67,12 @@ pub struct DropSystem {
     pub(super) failed: bool,
     /// What each AMB does once failed (Table 8 mode, or all on for one that keeps working).
     pub failure_switches: Vec<AmbSwitches>,
+    /// Run-out profiles (sections 3.4.3, 4.7), referred to by index below.
+    pub runout: Vec<RunoutProfile>,
+    /// Per AMB, the profile on its sensor's readings.
+    pub amb_runout: Vec<Option<usize>>,
+    /// Per backup bearing, the profile on its contact gap.
+    pub bearing_runout: Vec<Option<usize>>,
     /// Offsets into the state vector.
     pub bb_offset: usize,
     pub amb_offset: Vec<usize>,
@@ -113,6 +122,9 @@ impl DropSystem {
             implicit: Vec::new(),
             pos: Vec::new(),
             failure_switches: vec![AmbSwitches::ALL_OFF; na],
+            runout: Vec::new(),
+            amb_runout: vec![None; na],
+            bearing_runout: vec![None; nb],
             jac_scratch: Vec::new(),
             last_contacts: vec![ContactForces::default(); nb],
             last_amb_forces: vec![[0.0; 2]; na],
@@ -171,31 +183,100 @@ impl DropSystem {
         (bb.params.relative_position(p, [y[o + 1], y[o + 2]]), [v[0] - y[o + 3], v[1] - y[o + 4]])
     }
 
+    /// Run-out r (m) and its rate ṙ (m/s) on bearing `b`'s gap, for the rotor centre `e` and
+    /// velocity `e_dot` relative to the bearing: r(φ_n − θ), ṙ = r′·(φ̇_n − Ω) (§3.4.3, 4.7).
+    #[inline]
+    pub fn contact_runout(&self, b: usize, e: [f64; 2], e_dot: [f64; 2], y: &[f64]) -> (f64, f64) {
+        let Some(k) = self.bearing_runout[b] else {
+            return (0.0, 0.0);
+        };
+        let n = self.rotor.n;
+        let (spin, angle) = (y[2 * n], y[2 * n + 1]);
+        let s2 = e[0] * e[0] + e[1] * e[1];
+        if s2 == 0.0 {
+            // centred: no contact direction; the rate is that of the point facing +x
+            let (r, dr) = self.runout[k].eval(-angle);
+            return (r, -dr * spin);
+        }
+        let phi = e[1].atan2(e[0]);
+        let phi_dot = (e[0] * e_dot[1] - e[1] * e_dot[0]) / s2;
+        let (r, dr) = self.runout[k].eval(phi - angle);
+        (r, dr * (phi_dot - spin))
+    }
+
+    /// The contact law at bearing `b` for state `y` (run-out included).
+    #[inline]
+    pub fn bearing_contact(&self, b: usize, y: &[f64]) -> ContactForces {
+        let (e, ev) = self.bearing_kinematics(b, y);
+        let (r, dr) = self.contact_runout(b, e, ev, y);
+        let race = y[self.bb_offset + BB_STATES * b];
+        let spin = y[2 * self.rotor.n];
+        contact_forces_with_runout(&self.bearings[b].contact, e, ev, spin, race, r, dr)
+    }
+
+    /// The kinematic inputs of AMB `a`: [sensor reading, reading rate, actuator position,
+    /// actuator velocity], each (x, y). The reading is the sensor node's position plus the
+    /// run-out the probes see, r(−θ) on x and r(π/2 − θ) on y, rate −Ω·r′. The linear model is
+    /// collocated (it acts on the actuator displacement): its run-out adds to the actuator.
+    #[inline]
+    pub fn amb_inputs(&self, a: usize, y: &[f64]) -> [[f64; 2]; 4] {
+        let n = self.rotor.n;
+        let amb = &self.ambs[a];
+        let (q, v) = (&y[..n], &y[n..2 * n]);
+        let mut k = [
+            self.rotor.probe_position(amb.sensor, q),
+            self.rotor.probe_position(amb.sensor, v),
+            self.rotor.probe_position(amb.actuator, q),
+            self.rotor.probe_position(amb.actuator, v),
+        ];
+        if let Some(p) = self.amb_runout[a] {
+            let (spin, angle) = (y[2 * n], y[2 * n + 1]);
+            let at = if matches!(amb.model, AmbModel::Linear { .. }) { 2 } else { 0 };
+            for (j, phi) in [0.0, FRAC_PI_2].into_iter().enumerate() {
+                let (r, dr) = self.runout[p].eval(phi - angle);
+                k[at][j] += r;
+                k[at + 1][j] -= spin * dr;
+            }
+        }
+        k
+    }
+
+    /// What AMB `a`'s controller sees as the rotor position (x, y), m: the reading with
+    /// run-out and with the failure mode's faulty signals (Table 8). For the linear model, the
+    /// actuator displacement with run-out.
+    pub fn amb_sensor_reading(&self, a: usize, y: &[f64]) -> [f64; 2] {
+        let k = self.amb_inputs(a, y);
+        match &self.ambs[a].model {
+            AmbModel::Linear { .. } => k[2],
+            AmbModel::Controller(p) => {
+                let sw = self.amb_switches(a);
+                std::array::from_fn(|j| crate::model::amb::faulty_reading(p, j, sw.sensors[j], k[0][j], k[1][j]).0)
+            }
+        }
+    }
+
     /// Evaluates only what the outputs show: the contacts ([`Self::last_contacts`]) and the AMB
     /// forces ([`Self::last_amb_forces`]) at state `y`, as the right-hand side would.
     pub fn observe(&mut self, y: &[f64]) {
-        let n = self.rotor.n;
-        let spin = y[2 * n];
         for b in 0..self.bearings.len() {
-            let (e, ev) = self.bearing_kinematics(b, y);
-            let race = y[self.bb_offset + BB_STATES * b];
-            self.last_contacts[b] = contact_forces(&self.bearings[b].contact, e, ev, spin, race);
+            self.last_contacts[b] = self.bearing_contact(b, y);
         }
         for a in 0..self.ambs.len() {
             let switches = self.amb_switches(a);
+            let [_, _, act, act_v] = self.amb_inputs(a, y);
             let amb = &self.ambs[a];
             let o = self.amb_offset[a];
-            let act = self.rotor.probe_position(amb.actuator, &y[..n]);
-            let act_v = self.rotor.probe_position(amb.actuator, &y[n..2 * n]);
             self.last_amb_forces[a] = amb.model.force(&y[o..o + amb.model.n_states()], switches, act, act_v);
         }
     }
 
-    /// Penetration of each bearing (event functions: contact starts when one crosses 0).
+    /// Penetration of each bearing, run-out included (event functions: contact starts when
+    /// one crosses 0).
     pub fn penetrations(&self, y: &[f64], out: &mut [f64]) {
         for (b, o) in out.iter_mut().enumerate().take(self.bearings.len()) {
-            let (e, _) = self.bearing_kinematics(b, y);
-            *o = (e[0] * e[0] + e[1] * e[1]).sqrt() - self.bearings[b].params.clearance;
+            let (e, ev) = self.bearing_kinematics(b, y);
+            let (r, _) = self.contact_runout(b, e, ev, y);
+            *o = (e[0] * e[0] + e[1] * e[1]).sqrt() - self.bearings[b].params.clearance + r;
         }
     }
 }
@@ -218,11 +299,10 @@ impl OdeSystem for DropSystem {
 
         // backup bearings
         for b in 0..self.bearings.len() {
-            let (e, ev) = self.bearing_kinematics(b, y);
             let o = self.bb_offset + BB_STATES * b;
             let race = y[o];
+            let cf = self.bearing_contact(b, y);
             let bb = &self.bearings[b];
-            let cf = contact_forces(&bb.contact, e, ev, spin, race);
             self.rotor.add_force(bb.probe, cf.force_on_rotor, acc);
             spin_torque += cf.torque_on_rotor;
             let d = o - 2 * n;
@@ -251,10 +331,7 @@ impl OdeSystem for DropSystem {
             let amb = &self.ambs[a];
             let o = self.amb_offset[a];
             let ns = amb.model.n_states();
-            let sensor = self.rotor.probe_position(amb.sensor, q);
-            let sensor_v = self.rotor.probe_position(amb.sensor, v);
-            let act = self.rotor.probe_position(amb.actuator, q);
-            let act_v = self.rotor.probe_position(amb.actuator, v);
+            let [sensor, sensor_v, act, act_v] = self.amb_inputs(a, y);
             let f = amb.model.derivatives(
                 &y[o..o + ns],
                 switches,
