@@ -156,8 +156,13 @@ fn run_one(spec: &SweepSpec, run: &Run, ts_dir: Option<&Path>) -> Value {
         .map_err(|e| anyhow::anyhow!("{e}"))?;
         Ok(figures(&summary))
     })();
-    let params: Map<String, Value> =
-        spec.axes.iter().zip(&run.params).map(|(a, v)| (a.name.clone(), json!(v))).collect();
+    // numbers in the axis' unit; a word as written
+    let params: Map<String, Value> = spec
+        .axes
+        .iter()
+        .zip(run.params.iter().zip(&run.labels))
+        .map(|(a, (v, l))| (a.name.clone(), if v.is_finite() { json!(v) } else { json!(l) }))
+        .collect();
     let (status, figs) = match result {
         Ok(f) => ("ok".to_string(), f),
         Err(e) => (format!("error: {e:#}"), Map::new()),

@@ -3,6 +3,8 @@
 //! - a grid over two or more axes: a heat map of each figure over the last two varying axes
 //!   (thesis Figures 41–57), one per combination of the others;
 //! - one varying axis: the figure against it (Figures 58–60);
+//! - an axis of words (`rotor.kind = "rigid"`, `"flexible"`) is a category axis of the heat
+//!   maps, its values in the order they first appear;
 //! - always, when the figures are there: impulse per second against RDQ and against Vval²
 //!   with the fitted I_perSecond = K_q·Vval² (5.17) and its R² (Figures 27–28).
 
@@ -124,8 +126,30 @@ pub fn plot_sweep(dir: &Path, figures: &[String]) -> Result<Vec<PathBuf>> {
         }
         figures.to_vec()
     };
-    // the values of each axis
-    let param = |r: &Value, a: &str| r["params"][a].as_f64().unwrap_or(f64::NAN);
+    // the values of each axis: numbers, or words (an axis like `rotor.kind`), which are
+    // plotted as categories in the order they first appear
+    let words: Vec<Vec<String>> = axes
+        .iter()
+        .map(|a| {
+            let mut w: Vec<String> = Vec::new();
+            for r in &runs {
+                if let Some(s) = r["params"][a].as_str() {
+                    if !w.iter().any(|x| x == s) {
+                        w.push(s.to_string());
+                    }
+                }
+            }
+            w
+        })
+        .collect();
+    let axis_index: BTreeMap<&str, usize> = axes.iter().enumerate().map(|(i, a)| (a.as_str(), i)).collect();
+    let param = |r: &Value, a: &str| match &r["params"][a] {
+        Value::String(s) => {
+            words[axis_index[a]].iter().position(|w| w == s).map_or(f64::NAN, |i| i as f64)
+        }
+        v => v.as_f64().unwrap_or(f64::NAN),
+    };
+    let tick = |a: usize, v: f64| if words[a].is_empty() { short(v) } else { words[a][v as usize].clone() };
     let mut values: Vec<Vec<f64>> = axes
         .iter()
         .map(|a| {
@@ -148,7 +172,7 @@ pub fn plot_sweep(dir: &Path, figures: &[String]) -> Result<Vec<PathBuf>> {
         }
         for (key, group) in &groups {
             let facet_text: Vec<String> =
-                facets.iter().zip(key).map(|(&a, b)| format!("{} = {}", axes[a], short(f64::from_bits(*b)))).collect();
+                facets.iter().zip(key).map(|(&a, b)| format!("{} = {}", axes[a], tick(a, f64::from_bits(*b)))).collect();
             for f in &figures {
                 let z: Vec<Vec<Option<f64>>> = values[ay]
                     .iter()
@@ -176,8 +200,8 @@ pub fn plot_sweep(dir: &Path, figures: &[String]) -> Result<Vec<PathBuf>> {
                     x_label: labels[ax].clone(),
                     y_label: labels[ay].clone(),
                     value_label: figure_label(f),
-                    x_values: values[ax].iter().map(|v| short(*v)).collect(),
-                    y_values: values[ay].iter().map(|v| short(*v)).collect(),
+                    x_values: values[ax].iter().map(|v| tick(ax, *v)).collect(),
+                    y_values: values[ay].iter().map(|v| tick(ay, *v)).collect(),
                     z,
                 };
                 let (png, svg) = (out.join(format!("{stem}.png")), out.join(format!("{stem}.svg")));
@@ -185,7 +209,7 @@ pub fn plot_sweep(dir: &Path, figures: &[String]) -> Result<Vec<PathBuf>> {
                 written.extend([png, svg]);
             }
         }
-    } else if varying.len() == 1 {
+    } else if varying.len() == 1 && words[varying[0]].is_empty() {
         let a = varying[0];
         values[a].sort_by(f64::total_cmp);
         for f in &figures {

@@ -789,3 +789,30 @@ fn sweep_plots_heat_maps_and_correlations() {
     let o = bbsim(&["plot", out.to_str().unwrap(), "--figure", "bb9_rdq"]);
     assert!(!o.status.success() && stderr(&o).contains("no figure `bb9_rdq`"));
 }
+
+/// An axis of words (`rotor.kind`): the results keep the words, and the heat maps take the
+/// axis as categories (here rigid/flexible × two stiffnesses).
+#[test]
+fn sweep_word_axis_is_kept_and_plotted_as_categories() {
+    let d = tmp("sweep-words");
+    let f = small_sweep(&d, 2);
+    let text = std::fs::read_to_string(&f).unwrap().replace(
+        "key = \"rotor.kind\"\nvalues = [\"rigid\"]",
+        "key = \"rotor.kind\"\nvalues = [\"rigid\", \"flexible\"]",
+    );
+    let text = text.replace("factors = [0.5, 1]", "factors = [1]");
+    std::fs::write(&f, text).unwrap();
+    let out = d.join("out");
+    let o = bbsim(&["sweep", f.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let k = header.iter().position(|h| *h == "rotor.kind").unwrap();
+    let kinds: Vec<&str> = csv.lines().skip(1).map(|l| l.split(',').nth(k).unwrap()).collect();
+    assert_eq!(kinds, ["rigid", "flexible", "rigid", "flexible"], "{csv}");
+    let journal = std::fs::read_to_string(out.join("runs.jsonl")).unwrap();
+    assert!(journal.contains("\"rotor.kind\":\"flexible\""), "{journal}");
+    let heat = out.join("plots/heatmap_bb1_vval.png");
+    assert!(heat.exists(), "a heat map over kind × stiffness");
+    assert!(!out.join("plots/line_bb1_vval.png").exists(), "no line mixing the two kinds");
+}

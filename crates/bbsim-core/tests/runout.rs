@@ -309,8 +309,8 @@ fn runout_mistakes_are_model_errors() {
     let bb = "[[backup_bearings]]\nname = \"bb1\"\nstation = \"middle\"\nclearance = \"290 um\"\n";
     let table = "angle = [\"0 deg\", \"120 deg\", \"240 deg\"]\noffset = [\"1 um\", \"0 um\", \"-1 um\"]\n";
     let cases = [
-        (format!("[[runout]]\nstation = \"left\"\n{table}"), "runout[0].station", "has neither an AMB sensor nor a backup bearing"),
-        (format!("[[runout]]\nstation = \"middle\"\nacts_on = [\"sensor\"]\n{table}"), "runout[0].station", "has no AMB sensor"),
+        (format!("[[runout]]\nstation = \"left\"\n{table}"), "runout[0].station", "holds neither an AMB sensor nor a backup bearing"),
+        (format!("[[runout]]\nstation = \"middle\"\nacts_on = [\"sensor\"]\n{table}"), "runout[0].station", "no AMB sensor at these stations"),
         (format!("[[runout]]\nstation = \"nowhere\"\n{table}"), "runout[0].station", "unknown station"),
         (format!("[[runout]]\nstation = \"middle\"\nacts_on = [\"gap\"]\n{table}"), "runout[0].acts_on[0]", "\"sensor\", \"contact\""),
         (

@@ -121,6 +121,7 @@ fn example_sweeps_are_valid() {
         ("uncertainty.toml", 100),
         ("delevitation_angle.toml", 72),
         ("failure_atlas.toml", 39),
+        ("runout.toml", 12),
     ];
     for (file, runs) in expected {
         let text = std::fs::read_to_string(dir.join(file)).unwrap();

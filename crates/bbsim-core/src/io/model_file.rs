@@ -842,22 +842,31 @@ fn read_runout(t: &Table<'_>, locate: &StationLocator<'_>, placed: &Placed<'_>) 
     let mut targets = RunoutTargets::default();
     let mut targets_ok = true;
     if let Some(f) = t.get("acts_on") {
-        let words = [("sensor", 0usize), ("contact", 1)];
-        match f.array() {
-            Some(items) if !items.is_empty() => {
-                targets = RunoutTargets { sensor: false, contact: false };
-                for i in &items {
-                    match i.choice(&words) {
-                        Some(0) => targets.sensor = true,
-                        Some(_) => targets.contact = true,
-                        None => targets_ok = false,
-                    }
+        // one word ("sensor", "contact", "both") or a list of "sensor" and "contact"
+        let both = RunoutTargets { sensor: true, contact: true };
+        let sensor = RunoutTargets { sensor: true, contact: false };
+        let contact = RunoutTargets { sensor: false, contact: true };
+        let parsed = if f.is_str() {
+            f.choice(&[("sensor", sensor), ("contact", contact), ("both", both)])
+        } else {
+            match f.array() {
+                Some(items) if !items.is_empty() => {
+                    let words: Vec<Option<RunoutTargets>> =
+                        items.iter().map(|i| i.choice(&[("sensor", sensor), ("contact", contact)])).collect();
+                    words.into_iter().collect::<Option<Vec<_>>>().map(|w| RunoutTargets {
+                        sensor: w.iter().any(|x| x.sensor),
+                        contact: w.iter().any(|x| x.contact),
+                    })
                 }
+                Some(_) => {
+                    f.error("expected one or both of \"sensor\", \"contact\"");
+                    None
+                }
+                None => None,
             }
-            Some(_) => {
-                f.error("expected one or both of \"sensor\", \"contact\"");
-                targets_ok = false;
-            }
+        };
+        match parsed {
+            Some(p) => targets = p,
             None => targets_ok = false,
         }
     }
@@ -899,19 +908,21 @@ fn read_runout(t: &Table<'_>, locate: &StationLocator<'_>, placed: &Placed<'_>) 
     if !targets_ok {
         return None;
     }
+    // every station holds a sensor or a bearing, and the profile acts on at least one
+    let key = if t.has("stations") { "stations" } else { "station" };
     for &n in &nodes {
-        let sensor = targets.sensor && placed.sensors.contains(&n);
-        let contact = targets.contact && placed.bearings.contains(&n);
-        if !sensor && !contact {
-            let key = if t.has("stations") { "stations" } else { "station" };
-            let what = match (targets.sensor, targets.contact) {
-                (true, true) => "neither an AMB sensor nor a backup bearing",
-                (true, false) => "no AMB sensor",
-                _ => "no backup bearing",
-            };
-            t.key_error(key, format!("{} has {what}: the profile would act on nothing", placed.node_name(n)));
+        if !placed.sensors.contains(&n) && !placed.bearings.contains(&n) {
+            t.key_error(key, format!("{} holds neither an AMB sensor nor a backup bearing", placed.node_name(n)));
             return None;
         }
+    }
+    let acts = nodes.iter().any(|n| {
+        (targets.sensor && placed.sensors.contains(n)) || (targets.contact && placed.bearings.contains(n))
+    });
+    if !acts {
+        let what = if targets.sensor { "no AMB sensor" } else { "no backup bearing" };
+        t.key_error(key, format!("there is {what} at these stations: the profile would act on nothing"));
+        return None;
     }
     Some(Runout { nodes, targets, profile: table? })
 }

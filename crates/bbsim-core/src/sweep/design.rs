@@ -43,8 +43,11 @@ pub struct Run {
     pub id: usize,
     /// The overrides, `KEY=VALUE` as `bbsim run --set` takes them.
     pub sets: Vec<String>,
-    /// The value of each axis (in the axis' unit; the multiplier for a factors axis).
+    /// The value of each axis (in the axis' unit; the multiplier for a factors axis); NaN for a
+    /// value that is not a number (a word, e.g. `"rigid"`).
     pub params: Vec<f64>,
+    /// The value of each axis as the model file writes it, without quotes (`4119 rpm`, `rigid`).
+    pub labels: Vec<String>,
 }
 
 /// The value of an axis at fraction `u` ∈ [0, 1): (override literal, number).
@@ -79,6 +82,7 @@ pub fn expand(spec: &SweepSpec) -> Vec<Run> {
             .flat_map(|(ax, (lit, _))| ax.keys.iter().map(move |k| format!("{k}={lit}")))
             .collect(),
         params: vals.iter().map(|v| v.1).collect(),
+        labels: vals.iter().map(|v| v.0.trim_matches('"').to_string()).collect(),
     };
     match spec.design {
         Design::Grid => {
