@@ -3,32 +3,8 @@
 use bbsim_core::io::parse_model;
 use bbsim_core::simulation::Simulation;
 
-/// A rigid 5 kg rotor with one backup bearing at its centre of mass (pure translation).
-fn point_rotor(extra: &str) -> String {
-    format!(
-        r#"version = 1
-[rotor]
-kind = "rigid"
-[[materials]]
-name = "steel"
-youngs_modulus = "211 GPa"
-poisson_ratio = 0.3
-density = "7810 kg/m^3"
-[[shaft]]
-length = "100 mm"
-outer_diameter = "30 mm"
-elements = 2
-[[disks]]
-node = 1
-mass = "5 kg"
-polar_inertia = "0.01 kg*m^2"
-diametral_inertia = "0.006 kg*m^2"
-[[stations]]
-name = "bb1"
-node = 1
-{extra}"#
-    )
-}
+mod common;
+use common::{column, point_rotor};
 
 /// Free fall across the clearance with no AMB force: t = √(2c/g) (290 µm: 7.689 ms).
 #[test]
@@ -90,9 +66,6 @@ end_time = "100 ms"
     assert_eq!(s.samples, 1001);
 }
 
-fn column(ch: &[String], name: &str) -> usize {
-    ch.iter().position(|c| c == name).unwrap_or_else(|| panic!("no channel {name}"))
-}
 
 /// No damping, no friction, no AMB: the bounces conserve energy, so every apex returns to the
 /// starting height (the centre). Apexes are read from 10 kHz samples: error ≤ g·(Δt/2)²/2 =

@@ -8,39 +8,8 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use bbsim_core::io::{load_model, parse_model};
 use bbsim_core::simulation::Simulation;
 
-/// The rigid point rotor of `drop.rs`: 100 mm × Ø30 mm steel shaft (nodes 0, 1, 2) with a 5 kg
-/// disk at the middle node, symmetric about it.
-fn point_rotor(extra: &str) -> String {
-    format!(
-        r#"version = 1
-[rotor]
-kind = "rigid"
-[[materials]]
-name = "steel"
-youngs_modulus = "211 GPa"
-poisson_ratio = 0.3
-density = "7810 kg/m^3"
-[[shaft]]
-length = "100 mm"
-outer_diameter = "30 mm"
-elements = 2
-[[disks]]
-node = 1
-mass = "5 kg"
-polar_inertia = "0.01 kg*m^2"
-diametral_inertia = "0.006 kg*m^2"
-[[stations]]
-name = "left"
-node = 0
-[[stations]]
-name = "middle"
-node = 1
-[[stations]]
-name = "right"
-node = 2
-{extra}"#
-    )
-}
+mod common;
+use common::{column as col, component, point_rotor};
 
 /// `points` samples of a*cos(ψ − phase) over one revolution, as `angle`/`offset` arrays.
 fn harmonic_table(a_um: f64, phase_deg: f64, points: usize) -> String {
@@ -59,24 +28,6 @@ fn record(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     let mut rows = Vec::new();
     sim.run(|v| rows.push(v.to_vec()), |_, _| {}).unwrap();
     (ch, rows)
-}
-
-fn col(ch: &[String], name: &str) -> usize {
-    ch.iter().position(|c| c == name).unwrap_or_else(|| panic!("no channel {name}; have {ch:?}"))
-}
-
-/// Complex amplitude of the component at `harmonic`·Ω of channel `c` over the whole
-/// revolutions from t = `from` on: (2/N)·Σ v·e^{−i·k·Ω·t}.
-fn component(rows: &[Vec<f64>], c: usize, from: f64, spin: f64, harmonic: f64) -> (f64, f64) {
-    let period = TAU / spin;
-    let t_max = rows.last().map_or(0.0, |r| r[0]);
-    let to = from + ((t_max - from) / period + 1e-9).floor() * period;
-    let sel: Vec<&Vec<f64>> = rows.iter().filter(|r| r[0] >= from - 1e-9 && r[0] < to - 1e-9).collect();
-    let n = sel.len() as f64;
-    sel.iter().fold((0.0, 0.0), |(re, im), r| {
-        let w = harmonic * spin * r[0];
-        (re + 2.0 * r[c] * w.cos() / n, im - 2.0 * r[c] * w.sin() / n)
-    })
 }
 
 /// Two linear AMBs (k, c each) at the rotor's ends, a once-per-rev profile a·cos ψ on both

@@ -11,6 +11,7 @@ use crate::error::{ModelError, ModelErrors};
 use crate::model::amb::{AmbModel, AmbParams, FailureMode};
 use crate::model::backup_bearing::BackupBearing;
 use crate::model::drag::{RaceDrag, RotorDrag, Windage};
+use crate::model::load::ExternalLoad;
 use crate::model::runout::{Harmonic, Runout, RunoutProfile, RunoutTargets};
 use crate::model::rotor::{
     Attachment, Disk, Extrapolation, Interpolation, LinearSupport, Material, Pedestal, PointMass, Rotor, RotorKind,
@@ -781,7 +782,7 @@ fn read_unbalance(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<Unbalanc
     Some(Unbalance { node: node?, magnitude: magnitude?, phase: phase?, start_time: start_time? })
 }
 
-fn read_load(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<crate::model::load::StaticLoad> {
+fn read_load(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<ExternalLoad> {
     let node = locate.read(t, "station");
     let force = match t.require("force", "the force [x, y], e.g. [0, \"-800 N\"]") {
         Some(f) => match f.quantities(Dim::FORCE) {
@@ -794,7 +795,25 @@ fn read_load(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<crate::model:
         },
         None => None,
     };
-    Some(crate::model::load::StaticLoad { node: node?, force: force? })
+    // harmonic: F·cos(ωt + φ), with `phase` (both components) or `phase_x`/`phase_y`
+    let frequency = match t.get("frequency") {
+        Some(f) => Some(Some(f.positive(Dim::ANGULAR_SPEED)?)),
+        None => Some(None),
+    };
+    let harmonic_only = ["phase", "phase_x", "phase_y"];
+    if frequency == Some(None) {
+        if let Some(k) = harmonic_only.iter().find(|k| t.has(k)) {
+            t.key_error(k, "a phase needs `frequency` (a harmonic load F·cos(ωt + φ)); a static load has none");
+            return None;
+        }
+    }
+    if t.has("phase") && (t.has("phase_x") || t.has("phase_y")) {
+        t.key_error("phase", "give either `phase` (both components) or `phase_x`/`phase_y`, not both");
+        return None;
+    }
+    let common = t.quantity_or("phase", Dim::ANGLE, 0.0)?;
+    let phase = [t.quantity_or("phase_x", Dim::ANGLE, common)?, t.quantity_or("phase_y", Dim::ANGLE, common)?];
+    Some(ExternalLoad { node: node?, force: force?, frequency: frequency?, phase })
 }
 
 /// What the run-out profiles may attach to: the stations, and the nodes of the AMB sensors and

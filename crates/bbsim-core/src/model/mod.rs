@@ -67,8 +67,8 @@ pub struct Model {
     pub stations: Vec<Station>,
     /// Unbalance planes.
     pub unbalance: Vec<Unbalance>,
-    /// Static external loads (`[[loads]]`).
-    pub loads: Vec<load::StaticLoad>,
+    /// External loads, static or harmonic (`[[loads]]`).
+    pub loads: Vec<load::ExternalLoad>,
     /// Radial AMBs.
     pub ambs: Vec<PlacedAmbModel>,
     /// Backup bearings, each at a node.

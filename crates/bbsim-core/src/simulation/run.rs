@@ -6,6 +6,7 @@ use crate::integrate::{
     locate_root, Dopri5, LinearlyImplicit, OdeSystem, RosW, StepError, StepSettings, StepStats, Stepper,
 };
 use crate::metrics::{BearingSeverity, RdqParams, Severity, SeverityParams};
+use crate::model::load::ExternalLoad;
 use crate::model::rotor::RotorMatrices;
 use crate::model::{Event, Failure, MassShare, Method, Model, Solver, Unbalance};
 use crate::units::RPM;
@@ -133,7 +134,7 @@ impl Simulation {
             })
             .collect();
         let unbalance: Vec<(usize, Unbalance)> = model.unbalance.iter().map(|u| (probe(u.node), u.clone())).collect();
-        let loads: Vec<(usize, [f64; 2])> = model.loads.iter().map(|l| (probe(l.node), l.force)).collect();
+        let loads: Vec<(usize, ExternalLoad)> = model.loads.iter().map(|l| (probe(l.node), l.clone())).collect();
         if bearings.is_empty() {
             return Err(SimError::Setup("the model has no [[backup_bearings]]: nothing to drop into".into()));
         }

@@ -12,6 +12,7 @@ use crate::integrate::OdeSystem;
 use crate::model::amb::{AmbModel, AmbSwitches};
 use crate::model::backup_bearing::BackupBearing;
 use crate::model::drag::RotorDrag;
+use crate::model::load::ExternalLoad;
 use crate::model::runout::RunoutProfile;
 use crate::model::Unbalance;
 
@@ -55,8 +56,8 @@ pub struct DropSystem {
     pub ambs: Vec<PlacedAmb>,
     /// Unbalance planes with their probe index.
     pub unbalance: Vec<(usize, Unbalance)>,
-    /// Static external loads: (probe, force (x, y) N).
-    pub loads: Vec<(usize, [f64; 2])>,
+    /// External loads, static or harmonic, with their probe index.
+    pub loads: Vec<(usize, ExternalLoad)>,
     /// Whether each unbalance plane acts now (a sudden one from its start time on).
     pub unbalance_active: Vec<bool>,
     pub drag: RotorDrag,
@@ -286,7 +287,7 @@ impl OdeSystem for DropSystem {
         self.dim
     }
 
-    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
         let n = self.rotor.n;
         let (q, v) = (&y[..n], &y[n..2 * n]);
         let spin = y[2 * n];
@@ -355,8 +356,8 @@ impl OdeSystem for DropSystem {
         tail[1] = spin;
 
         // external loads
-        for (p, f) in &self.loads {
-            self.rotor.add_force(*p, *f, acc);
+        for (p, l) in &self.loads {
+            self.rotor.add_force(*p, l.force_at(t), acc);
         }
 
         // unbalance
