@@ -165,6 +165,44 @@ pub fn check(model_path: Option<&Path>) -> Result<()> {
             b.friction
         );
     }
+    let at = |node: usize| match model.stations.iter().find(|s| s.node == node) {
+        Some(s) => format!("{} (node {node})", s.name),
+        None => format!("node {node}"),
+    };
+    if !model.unbalance.is_empty() {
+        println!("  unbalance    {}", model.unbalance.len());
+        for u in &model.unbalance {
+            let from = u.start_time.map_or(String::new(), |t| format!(", from t = {t} s (sudden)"));
+            println!("    {:<24} {:.1} g·mm at {:.2}°{from}", at(u.node), u.magnitude * 1e6, u.phase.to_degrees());
+        }
+    }
+    if !model.loads.is_empty() {
+        println!("  loads        {}", model.loads.len());
+        for l in &model.loads {
+            let kind = match l.frequency {
+                None => "static".to_string(),
+                Some(w) => format!(
+                    "harmonic {:.3} Hz, phase x {:.1}°, y {:.1}°",
+                    w / std::f64::consts::TAU,
+                    l.phase[0].to_degrees(),
+                    l.phase[1].to_degrees()
+                ),
+            };
+            println!("    {:<24} ({}, {}) N  {kind}", at(l.node), l.force[0], l.force[1]);
+        }
+    }
+    if !model.runout.is_empty() {
+        println!("  run-out      {}", model.runout.len());
+        for r in &model.runout {
+            let on = match (r.targets.sensor, r.targets.contact) {
+                (true, true) => "sensors and contacts",
+                (true, false) => "sensors",
+                _ => "contacts",
+            };
+            let places: Vec<String> = r.nodes.iter().map(|n| at(*n)).collect();
+            println!("    {} on the {on}: {}", places.join(", "), r.profile.describe());
+        }
+    }
     println!("  stations     {}", model.stations.len());
     for s in &model.stations {
         println!("    {:<12} node {:>3} (z {:>7.1} mm)  {}", s.name, s.node, s.z * 1e3, s.kind);

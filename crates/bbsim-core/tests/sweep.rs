@@ -122,6 +122,7 @@ fn example_sweeps_are_valid() {
         ("delevitation_angle.toml", 72),
         ("failure_atlas.toml", 39),
         ("runout.toml", 12),
+        ("failure_instant.toml", 24),
     ];
     for (file, runs) in expected {
         let text = std::fs::read_to_string(dir.join(file)).unwrap();

@@ -125,6 +125,26 @@ impl RunoutProfile {
         self.len() == 0
     }
 
+    /// One line for summaries: `spline through 36 points, |r| ≤ 10.0 µm` or
+    /// `harmonics 1× 10.0 µm at 0°, 3× 3.0 µm at 40°`.
+    pub fn describe(&self) -> String {
+        match &self.shape {
+            Shape::Spline { angles, offsets, .. } => format!(
+                "spline through {} points, |r| ≤ {:.1} µm at the points",
+                angles.len(),
+                offsets.iter().fold(0.0f64, |m, r| m.max(r.abs())) * 1e6
+            ),
+            Shape::Harmonics(h) if h.is_empty() => "none (no harmonics)".into(),
+            Shape::Harmonics(h) => {
+                let terms: Vec<String> = h
+                    .iter()
+                    .map(|t| format!("{}× {:.1} µm at {:.0}°", t.order, t.amplitude * 1e6, t.phase.to_degrees()))
+                    .collect();
+                format!("harmonics {}", terms.join(", "))
+            }
+        }
+    }
+
     /// r(ψ), m, and r′(ψ) = dr/dψ, m/rad, at any body angle ψ (rad).
     #[inline]
     pub fn eval(&self, psi: f64) -> (f64, f64) {
