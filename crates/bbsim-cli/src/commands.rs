@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use bbsim_core::analysis::{Campbell, ModalAnalysis, ModalResult, ModalSettings, Reduction, Whirl};
-use bbsim_core::io::{load_model, parse_model};
+use bbsim_core::io::{load_model, parse_model, parse_model_in};
 use bbsim_core::model::rotor::{
     Attachment, Disk, LinearSupport, Material, Rotor, RotorKind, RotorMatrices, ShaftElement,
 };
@@ -30,16 +30,22 @@ pub fn load_with(model: Option<&Path>, set: &[String]) -> Result<Model> {
             return load_model(p).map_err(|e| anyhow::anyhow!("{e}"));
         }
     }
-    let (text, name, label) = match model {
+    let (text, name, label, dir) = match model {
         Some(p) => (
             std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
             p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
             p.display().to_string(),
+            p.parent(),
         ),
-        None => (bbsim_core::THESIS_RIG_TOML.to_string(), "thesis_rig".to_string(), "built-in thesis rig".to_string()),
+        None => (
+            bbsim_core::THESIS_RIG_TOML.to_string(),
+            "thesis_rig".to_string(),
+            "built-in thesis rig".to_string(),
+            None,
+        ),
     };
     let text = bbsim_core::io::overrides::apply_overrides(&text, set).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
-    parse_model(&text, &name).map_err(|mut e| {
+    parse_model_in(&text, &name, dir).map_err(|mut e| {
         e.file = Some(if set.is_empty() { label.clone() } else { format!("{label} (with --set)") });
         anyhow::anyhow!("{e}")
     })
@@ -165,10 +171,7 @@ pub fn check(model_path: Option<&Path>) -> Result<()> {
             b.friction
         );
     }
-    let at = |node: usize| match model.stations.iter().find(|s| s.node == node) {
-        Some(s) => format!("{} (node {node})", s.name),
-        None => format!("node {node}"),
-    };
+    let at = |node: usize| crate::describe::place(&model, node);
     if !model.unbalance.is_empty() {
         println!("  unbalance    {}", model.unbalance.len());
         for u in &model.unbalance {
@@ -179,28 +182,13 @@ pub fn check(model_path: Option<&Path>) -> Result<()> {
     if !model.loads.is_empty() {
         println!("  loads        {}", model.loads.len());
         for l in &model.loads {
-            let kind = match l.frequency {
-                None => "static".to_string(),
-                Some(w) => format!(
-                    "harmonic {:.3} Hz, phase x {:.1}°, y {:.1}°",
-                    w / std::f64::consts::TAU,
-                    l.phase[0].to_degrees(),
-                    l.phase[1].to_degrees()
-                ),
-            };
-            println!("    {:<24} ({}, {}) N  {kind}", at(l.node), l.force[0], l.force[1]);
+            println!("    {:<24} {}", at(l.node), crate::describe::load(l));
         }
     }
     if !model.runout.is_empty() {
         println!("  run-out      {}", model.runout.len());
         for r in &model.runout {
-            let on = match (r.targets.sensor, r.targets.contact) {
-                (true, true) => "sensors and contacts",
-                (true, false) => "sensors",
-                _ => "contacts",
-            };
-            let places: Vec<String> = r.nodes.iter().map(|n| at(*n)).collect();
-            println!("    {} on the {on}: {}", places.join(", "), r.profile.describe());
+            println!("    {}", crate::describe::runout(&model, r));
         }
     }
     println!("  stations     {}", model.stations.len());

@@ -2,6 +2,7 @@
 
 mod analyze;
 mod commands;
+mod describe;
 mod plot;
 mod record;
 mod report;

@@ -153,6 +153,13 @@ window.addEventListener('load', function () {{
             ),
         ),
     ];
+    let mut rows = rows.to_vec();
+    for l in &model.loads {
+        rows.push(("external load", format!("{}: {}", crate::describe::place(model, l.node), crate::describe::load(l))));
+    }
+    for r in &model.runout {
+        rows.push(("run-out", crate::describe::runout(model, r)));
+    }
     h += "<h2>Model and event</h2>\n<table>\n";
     for (k, v) in rows {
         let _ = writeln!(h, "<tr><th>{}</th><td>{}</td></tr>", esc(k), esc(&v));

@@ -13,7 +13,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use bbsim_core::io::overrides::apply_overrides;
-use bbsim_core::io::parse_model;
+use bbsim_core::io::parse_model_in;
 use bbsim_core::metrics::Regime;
 use bbsim_core::simulation::{RunSummary, Simulation};
 use bbsim_core::sweep::{expand, Run, SweepSpec};
@@ -76,13 +76,14 @@ fn fingerprint(parts: &[&str]) -> String {
 pub fn load_spec(file: &Path) -> Result<(SweepSpec, String)> {
     let text = std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
     let dir = file.parent().map(Path::to_path_buf).unwrap_or_default();
-    let resolve = |b: &str| -> Result<(String, String), String> {
+    let resolve = |b: &str| -> Result<(String, String, Option<PathBuf>), String> {
         if b == "thesis_rig" || b == "builtin:thesis_rig" {
-            return Ok((bbsim_core::THESIS_RIG_TOML.to_string(), "thesis_rig".to_string()));
+            return Ok((bbsim_core::THESIS_RIG_TOML.to_string(), "thesis_rig".to_string(), None));
         }
         let p = dir.join(b);
         let t = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-        Ok((t, p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()))
+        let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        Ok((t, stem, p.parent().map(Path::to_path_buf)))
     };
     let spec = SweepSpec::parse(&text, resolve).map_err(|errs| {
         let lines: Vec<String> = errs.iter().map(|e| format!("  {e}")).collect();
@@ -130,7 +131,8 @@ fn run_one(spec: &SweepSpec, run: &Run, ts_dir: Option<&Path>) -> Value {
     let t0 = Instant::now();
     let result = (|| -> Result<Map<String, Value>> {
         let text = apply_overrides(&spec.base_text, &run.sets).map_err(|e| anyhow::anyhow!("{e}"))?;
-        let model = parse_model(&text, &spec.base_label).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let model =
+            parse_model_in(&text, &spec.base_label, spec.base_dir.as_deref()).map_err(|e| anyhow::anyhow!("{e}"))?;
         let mut sim = Simulation::new(&model).map_err(|e| anyhow::anyhow!("{e}"))?;
         let summary = match ts_dir {
             Some(dir) => {

@@ -34,6 +34,56 @@ fn check_builtin_thesis_rig() {
     assert!(s.contains("valid") && s.contains("stations") && s.contains("bb1"), "{s}");
 }
 
+/// `check` lists external loads and run-out profiles, and a run's time series has what each
+/// AMB controller reads.
+#[test]
+fn check_and_run_show_loads_and_runout() {
+    let d = tmp("runout");
+    let rig = std::fs::read_to_string(format!("{}/../../examples/thesis_rig.toml", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let model = d.join("rig.toml");
+    std::fs::write(
+        &model,
+        rig + "\n[[runout]]\nstations = [\"sensor1\", \"bb1\"]\nfile = \"profile.csv\"\n\n[[loads]]\nstation = \"amb2\"\nforce = [0, \"-20 N\"]\nfrequency = \"30 Hz\"\n",
+    )
+    .unwrap();
+    std::fs::write(d.join("profile.csv"), "angle_deg,offset_um\n0,4\n120,-2\n240,-2\n").unwrap();
+    let o = bbsim(&["check", model.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(s.contains("run-out      1") && s.contains("sensor1 (node 3), bb1 (node 1) on the sensors and contacts: spline through 3 points"), "{s}");
+    assert!(s.contains("loads        1") && s.contains("harmonic 30.000 Hz"), "{s}");
+    let out = d.join("out");
+    let o = bbsim(&[
+        "run",
+        model.to_str().unwrap(),
+        "--set",
+        "rotor.kind=\"rigid\"",
+        "--set",
+        "event.end_time=0.05",
+        "--set",
+        "event.failure_time=0.04",
+        "--csv",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let ts = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let header = ts.lines().next().unwrap();
+    assert!(header.contains("amb1_sensor_x_m") && header.contains("amb2_sensor_y_m"), "{header}");
+    let report = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(report.contains("<th>run-out</th>") && report.contains("<th>external load</th>"));
+    // a sweep over that model, run from elsewhere: the table is found beside the model
+    let sub = d.join("studies");
+    std::fs::create_dir_all(&sub).unwrap();
+    std::fs::write(
+        sub.join("s.toml"),
+        "version = 1\nbase = \"../rig.toml\"\nset = [\"rotor.kind=\\\"rigid\\\"\", \"event.end_time=0.03\", \"event.failure_time=0.02\"]\n[[axes]]\nkey = \"runout[0].acts_on\"\nvalues = [\"sensor\", \"contact\"]\n",
+    )
+    .unwrap();
+    let o = bbsim(&["sweep", sub.join("s.toml").to_str().unwrap(), "--out", d.join("sweep").to_str().unwrap()]);
+    assert!(o.status.success() && stdout(&o).contains("0 failed"), "{}{}", stdout(&o), stderr(&o));
+}
+
 #[test]
 fn modes_json_follows_the_documented_schema() {
     let o = bbsim(&["modes", "--speed", "0", "--speed", "4119", "--speed", "500 rad/s", "--json"]);

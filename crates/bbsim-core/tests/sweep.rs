@@ -5,7 +5,7 @@ use bbsim_core::sweep::{expand, Design, SweepSpec};
 fn spec(text: &str) -> Result<SweepSpec, Vec<bbsim_core::sweep::SweepError>> {
     SweepSpec::parse(text, |b| {
         if b == "thesis_rig" {
-            Ok((bbsim_core::THESIS_RIG_TOML.to_string(), "thesis_rig".to_string()))
+            Ok((bbsim_core::THESIS_RIG_TOML.to_string(), "thesis_rig".to_string(), None))
         } else {
             Err(format!("{b}: no such model"))
         }

@@ -26,7 +26,9 @@
 //! ```
 
 use crate::io::overrides::{apply_overrides, read_value, remove_keys};
-use crate::io::parse_model;
+use std::path::PathBuf;
+
+use crate::io::parse_model_in;
 
 /// A problem with a sweep file: where, the value, what was expected.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -85,6 +87,9 @@ pub struct SweepSpec {
     /// The base model's text and where it came from.
     pub base_text: String,
     pub base_label: String,
+    /// The directory of the base model file, for the file names in it (run-out tables); `None`
+    /// for the built-in rig.
+    pub base_dir: Option<PathBuf>,
     pub design: Design,
     pub axes: Vec<Axis>,
     /// Write each run's time series.
@@ -119,13 +124,13 @@ pub(super) fn literal(v: f64, unit: &str) -> String {
 }
 
 impl SweepSpec {
-    /// Reads a sweep file's text. `resolve_base` turns `base` into (model text, label): the
-    /// built-in rig or a file relative to the sweep file. Every axis value is applied to the
+    /// Reads a sweep file's text. `resolve_base` turns `base` into (model text, label, the
+    /// model file's directory): the built-in rig or a file relative to the sweep file. Every axis value is applied to the
     /// base model and checked as a model file would be, so a wrong key, unit or range is
     /// reported here, before any run.
     pub fn parse(
         text: &str,
-        resolve_base: impl Fn(&str) -> Result<(String, String), String>,
+        resolve_base: impl Fn(&str) -> Result<(String, String, Option<PathBuf>), String>,
     ) -> Result<SweepSpec, Vec<SweepError>> {
         let doc: toml::Table =
             text.parse().map_err(|e: toml::de::Error| vec![err("sweep file", e.message().to_string())])?;
@@ -144,14 +149,14 @@ impl SweepSpec {
             None => errors.push(err("version", "missing: expected version = 1")),
         }
         let name = doc.get("name").and_then(|v| v.as_str()).unwrap_or("sweep").to_string();
-        let (base_text, base_label) = match doc.get("base").and_then(|v| v.as_str()) {
+        let (base_text, base_label, base_dir) = match doc.get("base").and_then(|v| v.as_str()) {
             Some(b) => match resolve_base(b) {
                 Ok(x) => x,
                 Err(e) => return Err(vec![err("base", e)]),
             },
             None => return Err(vec![err("base", "missing: the base model (\"thesis_rig\" or a model file)")]),
         };
-        if let Err(e) = parse_model(&base_text, &base_label) {
+        if let Err(e) = parse_model_in(&base_text, &base_label, base_dir.as_deref()) {
             return Err(vec![err("base", format!("{base_label} is not a valid model: {e}"))]);
         }
         // the base as every run starts from it: keys removed, fixed overrides applied
@@ -248,7 +253,9 @@ impl SweepSpec {
                     .collect();
                 let checked = apply_overrides(&base_text, &sets)
                     .map_err(|e| e.to_string())
-                    .and_then(|t| parse_model(&t, &base_label).map(|_| ()).map_err(|e| e.to_string()));
+                    .and_then(|t| {
+                        parse_model_in(&t, &base_label, base_dir.as_deref()).map(|_| ()).map_err(|e| e.to_string())
+                    });
                 if let Err(e) = checked {
                     errors.push(err(format!("axes[{i}] ({}), value {v}", ax.name), e));
                     break;
@@ -256,7 +263,7 @@ impl SweepSpec {
             }
         }
         if errors.is_empty() {
-            Ok(SweepSpec { name, base_text, base_label, design, axes, timeseries })
+            Ok(SweepSpec { name, base_text, base_label, base_dir, design, axes, timeseries })
         } else {
             Err(errors)
         }

@@ -1,0 +1,38 @@
+//! One-line descriptions of model parts, shared by `bbsim check` and report.html.
+
+use bbsim_core::model::load::ExternalLoad;
+use bbsim_core::model::runout::Runout;
+use bbsim_core::model::Model;
+
+/// `bb1 (node 1)`, or `node 4` where no station names the node.
+pub fn place(model: &Model, node: usize) -> String {
+    match model.stations.iter().find(|s| s.node == node) {
+        Some(s) => format!("{} (node {node})", s.name),
+        None => format!("node {node}"),
+    }
+}
+
+/// `(0, -800) N static` or `(0, 100) N harmonic 20.000 Hz, phase x 0.0°, y 0.0°`.
+pub fn load(l: &ExternalLoad) -> String {
+    let kind = match l.frequency {
+        None => "static".to_string(),
+        Some(w) => format!(
+            "harmonic {:.3} Hz, phase x {:.1}°, y {:.1}°",
+            w / std::f64::consts::TAU,
+            l.phase[0].to_degrees(),
+            l.phase[1].to_degrees()
+        ),
+    };
+    format!("({}, {}) N  {kind}", l.force[0], l.force[1])
+}
+
+/// `sensor1 (node 3), bb1 (node 1) on the sensors and contacts: harmonics 1× 10.0 µm at 0°`.
+pub fn runout(model: &Model, r: &Runout) -> String {
+    let on = match (r.targets.sensor, r.targets.contact) {
+        (true, true) => "sensors and contacts",
+        (true, false) => "sensors",
+        _ => "contacts",
+    };
+    let places: Vec<String> = r.nodes.iter().map(|n| place(model, *n)).collect();
+    format!("{} on the {on}: {}", places.join(", "), r.profile.describe())
+}
