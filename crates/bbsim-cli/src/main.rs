@@ -40,6 +40,10 @@ enum Command {
         /// Also write the time series as CSV (timeseries.csv; timeseries.parquet is always written).
         #[arg(long)]
         csv: bool,
+        /// Skip the plots and report.html (summary.json and the time series only; about half
+        /// the wall time of a drop).
+        #[arg(long)]
+        no_plots: bool,
     },
     /// Validate a model file and print a one-screen summary.
     Check {
@@ -272,7 +276,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Check { model } => commands::check(model.as_deref()),
-        Command::Run { model, set, out, csv } => run::run(model.as_deref(), &set, &out, csv),
+        Command::Run { model, set, out, csv, no_plots } => {
+            run::run(model.as_deref(), &set, &out, run::RunOutputs { csv, plots: !no_plots })
+        }
         Command::Modes { model, speeds, num_modes, shapes, full, json } => {
             commands::modes(model.as_deref(), &speeds, num_modes, shapes, full, json)
         }

@@ -15,7 +15,17 @@ use crate::timeseries::TimeSeriesWriter;
 /// At most this many points per plotted series (the time series on disk is complete).
 const PLOT_POINTS: usize = 20_000;
 
-pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, csv: bool) -> Result<()> {
+/// What `bbsim run` writes besides summary.json and timeseries.parquet.
+#[derive(Debug, Clone, Copy)]
+pub struct RunOutputs {
+    /// Also timeseries.csv.
+    pub csv: bool,
+    /// The plots and report.html (`--no-plots` turns them off).
+    pub plots: bool,
+}
+
+pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, outputs: RunOutputs) -> Result<()> {
+    let RunOutputs { csv, plots } = outputs;
     let model = load_with(model_path, set)?;
     let mut sim = Simulation::new(&model).map_err(|e| anyhow::anyhow!("{}: {e}", model_label(model_path)))?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
@@ -56,7 +66,9 @@ pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, csv: bool) -> 
     }
     finished.context("writing the time series")?;
     // plots of what was computed, also after a divergence
-    write_plots(&sim, &channels, &kept, out)?;
+    if plots {
+        write_plots(&sim, &channels, &kept, out)?;
+    }
     let summary = match result {
         Ok(s) => s,
         Err(e) => anyhow::bail!("{e} (the output up to that time is in {})", out.display()),
@@ -69,8 +81,10 @@ pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, csv: bool) -> 
         .iter()
         .map(|b| (format!("orbit_{}.png", b.name), format!("orbit at {} (µm, clearance circle)", b.name)))
         .collect();
-    crate::report::write_report(out, &doc, &model, &orbits)?;
-    print_summary(&model.name, &summary, wall, out, csv);
+    if plots {
+        crate::report::write_report(out, &doc, &model, &orbits)?;
+    }
+    print_summary(&model.name, &summary, wall, out, outputs);
     Ok(())
 }
 
@@ -207,7 +221,7 @@ fn summary_json(
     })
 }
 
-fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, csv: bool) {
+fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, outputs: RunOutputs) {
     println!(
         "{name}: {:.3} s simulated in {:.2} s ({:.1}× real time), {} steps, {} contact events",
         s.simulated_s,
@@ -245,10 +259,12 @@ fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, csv: bool) {
         }
     }
     let mut files = vec!["summary.json", "timeseries.parquet"];
-    if csv {
+    if outputs.csv {
         files.push("timeseries.csv");
     }
-    files.extend(["orbit_*.png/svg", "speeds.png/svg", "contact_forces.png/svg", "report.html"]);
+    if outputs.plots {
+        files.extend(["orbit_*.png/svg", "speeds.png/svg", "contact_forces.png/svg", "report.html"]);
+    }
     println!("wrote {} in {}", files.join(", "), out.display());
 }
 

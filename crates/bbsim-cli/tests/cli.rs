@@ -866,3 +866,28 @@ fn sweep_word_axis_is_kept_and_plotted_as_categories() {
     assert!(heat.exists(), "a heat map over kind × stiffness");
     assert!(!out.join("plots/line_bb1_vval.png").exists(), "no line mixing the two kinds");
 }
+
+/// `run --no-plots` writes the summary and the time series only.
+#[test]
+fn run_without_plots() {
+    let d = tmp("noplots");
+    let out = d.join("out");
+    let o = bbsim(&[
+        "run",
+        "--set",
+        "rotor.kind=\"rigid\"",
+        "--set",
+        "event.end_time=0.05",
+        "--set",
+        "event.failure_time=0.02",
+        "--no-plots",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut files: Vec<String> =
+        std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    files.sort();
+    assert_eq!(files, ["summary.json", "timeseries.parquet"]);
+    assert!(stdout(&o).contains("wrote summary.json, timeseries.parquet in"), "{}", stdout(&o));
+}
