@@ -300,6 +300,9 @@ impl LinearlyImplicit for DropSystem {
         // AMBs, axis by axis (the axes do not interact): outputs (4 state derivatives, force) of
         // inputs (4 states, sensor position and velocity, actuator position and velocity)
         for a in 0..self.ambs.len() {
+            if self.amb_dormant(a, y) {
+                continue; // no force, no state derivatives: no terms
+            }
             let switches = self.amb_switches(a);
             let amb = &self.ambs[a];
             let ns = amb.model.axis_states();

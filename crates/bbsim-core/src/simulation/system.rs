@@ -9,7 +9,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use crate::contact::{contact_forces_with_runout, ContactForces, ContactParams};
 use crate::integrate::OdeSystem;
-use crate::model::amb::{AmbModel, AmbSwitches};
+use crate::model::amb::{AmbModel, AmbState, AmbSwitches, CURRENT_FLOOR, N_STATES};
 use crate::model::backup_bearing::BackupBearing;
 use crate::model::drag::RotorDrag;
 use crate::model::load::ExternalLoad;
@@ -242,6 +242,24 @@ impl DropSystem {
         k
     }
 
+    /// Whether AMB `a` is dormant: its amplifiers and controller off and every coil empty
+    /// (below [`CURRENT_FLOOR`]), so that its state derivatives and its force are exactly zero
+    /// and the right-hand side and the Jacobian skip it (mode 13, ~1.4 s after the failure).
+    #[inline]
+    pub fn amb_dormant(&self, a: usize, y: &[f64]) -> bool {
+        let sw = self.amb_switches(a);
+        if !sw.all_off() || sw.controller_on {
+            return false;
+        }
+        match &self.ambs[a].model {
+            AmbModel::Linear { .. } => true,
+            AmbModel::Controller(_) => {
+                let o = self.amb_offset[a];
+                AmbState::read_from(&y[o..o + N_STATES]).currents().iter().all(|i| i.abs() < CURRENT_FLOOR)
+            }
+        }
+    }
+
     /// What AMB `a`'s controller sees as the rotor position (x, y), m: the reading with
     /// run-out and with the failure mode's faulty signals (Table 8). For the linear model, the
     /// actuator displacement with run-out.
@@ -332,6 +350,11 @@ impl OdeSystem for DropSystem {
             let amb = &self.ambs[a];
             let o = self.amb_offset[a];
             let ns = amb.model.n_states();
+            if self.amb_dormant(a, y) {
+                tail[o - 2 * n..o - 2 * n + ns].fill(0.0);
+                self.last_amb_forces[a] = [0.0; 2];
+                continue;
+            }
             let [sensor, sensor_v, act, act_v] = self.amb_inputs(a, y);
             let f = amb.model.derivatives(
                 &y[o..o + ns],
