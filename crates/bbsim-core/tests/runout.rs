@@ -392,3 +392,18 @@ fn the_documented_example_runs_on_the_thesis_rig() {
     let last = rows.last().unwrap();
     assert!(last[col(&ch, "amb1_sensor_x_m")].is_finite() && last[col(&ch, "bb1_x_m")].abs() < 290e-6);
 }
+
+/// The good fixture with run-out tables, harmonics and loads of both kinds runs a short drop
+/// with every output finite.
+#[test]
+fn fixture_with_runout_and_loads_runs() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/models/good/runout_and_loads.toml");
+    let text = std::fs::read_to_string(path).unwrap() + "\n[event]\nfailure_time = 0.03\nend_time = 0.08\n";
+    let (ch, rows) = record(&text);
+    assert!(rows.len() > 700);
+    for r in &rows {
+        for (c, v) in ch.iter().zip(r) {
+            assert!(v.is_finite(), "{c} = {v} at t = {}", r[0]);
+        }
+    }
+}
