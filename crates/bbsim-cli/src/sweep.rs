@@ -89,7 +89,15 @@ pub fn load_spec(file: &Path) -> Result<(SweepSpec, String)> {
         let lines: Vec<String> = errs.iter().map(|e| format!("  {e}")).collect();
         anyhow::anyhow!("{}: {} problem(s):\n{}", file.display(), errs.len(), lines.join("\n"))
     })?;
-    let fp = fingerprint(&[&text, &spec.base_text]);
+    // the base model's run-out tables may come from files: their contents belong to the identity
+    let runout = parse_model_in(&spec.base_text, &spec.base_label, spec.base_dir.as_deref())
+        .map(|m| if m.runout.is_empty() { String::new() } else { format!("{:?}", m.runout) })
+        .unwrap_or_default();
+    let fp = if runout.is_empty() {
+        fingerprint(&[&text, &spec.base_text])
+    } else {
+        fingerprint(&[&text, &spec.base_text, &runout])
+    };
     Ok((spec, fp))
 }
 

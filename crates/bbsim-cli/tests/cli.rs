@@ -82,6 +82,10 @@ fn check_and_run_show_loads_and_runout() {
     .unwrap();
     let o = bbsim(&["sweep", sub.join("s.toml").to_str().unwrap(), "--out", d.join("sweep").to_str().unwrap()]);
     assert!(o.status.success() && stdout(&o).contains("0 failed"), "{}{}", stdout(&o), stderr(&o));
+    // the table's contents are part of the sweep's identity: resuming after editing it is refused
+    std::fs::write(d.join("profile.csv"), "angle_deg,offset_um\n0,9\n120,-2\n240,-2\n").unwrap();
+    let o = bbsim(&["sweep", sub.join("s.toml").to_str().unwrap(), "--out", d.join("sweep").to_str().unwrap(), "--resume"]);
+    assert!(!o.status.success() && stderr(&o).contains("of another sweep"), "{}{}", stdout(&o), stderr(&o));
 }
 
 #[test]
