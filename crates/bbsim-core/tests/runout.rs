@@ -289,6 +289,11 @@ fn runout_mistakes_are_model_errors() {
             "second run-out profile",
         ),
         ("[[runout]]\nstation = \"middle\"\nfile = \"does/not/exist.csv\"\n".into(), "runout[0].file", "cannot read"),
+        (
+            "[[runout]]\nstation = \"middle\"\nharmonics = [{ order = 1, amplitude = \"200 um\" }, { order = 2, amplitude = \"90 um\" }]\n".into(),
+            "runout[0]",
+            "reaches 290.0 µm, not less than the clearance of backup bearing bb1 (290.0 µm)",
+        ),
     ];
     for (extra, path, expected) in cases {
         let text = point_rotor(&format!("{bb}{extra}"));

@@ -162,6 +162,7 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
         stations: &stations,
         sensors: ambs.iter().map(|a| a.sensor).collect(),
         bearings: backup_bearings.iter().map(|(n, _)| *n).collect(),
+        clearances: backup_bearings.iter().map(|(_, b)| (b.name.clone(), b.clearance)).collect(),
     };
     let runout = read_list(&root, "runout", |t| read_runout(t, &locate, &placed));
     check_runout_overlap(&root, &runout, &placed);
@@ -822,6 +823,8 @@ struct Placed<'a> {
     stations: &'a [Station],
     sensors: Vec<usize>,
     bearings: Vec<usize>,
+    /// (name, clearance) of each backup bearing, in the order of `bearings`.
+    clearances: Vec<(String, f64)>,
 }
 
 impl Placed<'_> {
@@ -943,7 +946,23 @@ fn read_runout(t: &Table<'_>, locate: &StationLocator<'_>, placed: &Placed<'_>) 
         t.key_error(key, format!("there is {what} at these stations: the profile would act on nothing"));
         return None;
     }
-    Some(Runout { nodes, targets, profile: table? })
+    let profile = table?;
+    // on a contact surface the profile must stay inside the clearance
+    if targets.contact {
+        let r = profile.max_abs();
+        for (b, node) in placed.bearings.iter().enumerate() {
+            let (name, c) = &placed.clearances[b];
+            if nodes.contains(node) && r >= *c {
+                t.error(format!(
+                    "the profile reaches {:.1} µm, not less than the clearance of backup bearing {name} ({:.1} µm): the surface would cross the bearing; use acts_on = \"sensor\" for a run-out the probes see only",
+                    r * 1e6,
+                    c * 1e6
+                ));
+                return None;
+            }
+        }
+    }
+    Some(Runout { nodes, targets, profile })
 }
 
 /// One `harmonics` entry `{ order, amplitude, phase }`.

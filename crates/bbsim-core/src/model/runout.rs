@@ -11,7 +11,9 @@
 //!   with rate ṙ = r′(ψ)·(φ̇_n − Ω).
 //!
 //! The table is interpolated by a periodic cubic spline (the thesis fits splines, section 4.7):
-//! it passes through every point, is C² and periodic, and takes unevenly spaced angles.
+//! it passes through every point, is C² and periodic, and takes unevenly spaced angles. Like
+//! every cubic spline it can overshoot a few unevenly spaced points; [`RunoutProfile::max_abs`]
+//! gives the true peak.
 
 use std::f64::consts::TAU;
 
@@ -125,15 +127,41 @@ impl RunoutProfile {
         self.len() == 0
     }
 
+    /// The largest |r(ψ)| over a revolution, m: Σ|A_k| for harmonics (reached when the crests
+    /// align, an upper bound otherwise); for a spline the largest of the knots and of 64
+    /// points inside every interval (the spline may overshoot its knots).
+    pub fn max_abs(&self) -> f64 {
+        match &self.shape {
+            Shape::Spline { angles, offsets, .. } => {
+                let n = angles.len();
+                let mut m = offsets.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+                for i in 0..n {
+                    let (a, b) = (angles[i], if i + 1 < n { angles[i + 1] } else { angles[0] + TAU });
+                    for k in 1..64 {
+                        m = m.max(self.eval(a + (b - a) * f64::from(k) / 64.0).0.abs());
+                    }
+                }
+                m
+            }
+            Shape::Harmonics(h) => h.iter().map(|t| t.amplitude.abs()).sum(),
+        }
+    }
+
     /// One line for summaries: `spline through 36 points, |r| ≤ 10.0 µm` or
     /// `harmonics 1× 10.0 µm at 0°, 3× 3.0 µm at 40°`.
     pub fn describe(&self) -> String {
         match &self.shape {
-            Shape::Spline { angles, offsets, .. } => format!(
-                "spline through {} points, |r| ≤ {:.1} µm at the points",
-                angles.len(),
-                offsets.iter().fold(0.0f64, |m, r| m.max(r.abs())) * 1e6
-            ),
+            Shape::Spline { angles, offsets, .. } => {
+                let knots = offsets.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+                let peak = self.max_abs();
+                let over = if peak > 1.05 * knots { " (the spline overshoots the table)" } else { "" };
+                format!(
+                    "spline through {} points, |r| ≤ {:.1} µm at the points, {:.1} µm between{over}",
+                    angles.len(),
+                    knots * 1e6,
+                    peak * 1e6
+                )
+            }
             Shape::Harmonics(h) if h.is_empty() => "none (no harmonics)".into(),
             Shape::Harmonics(h) => {
                 let terms: Vec<String> = h
@@ -250,6 +278,10 @@ mod tests {
         let a: Vec<f64> = [0.0, 40.0, 95.0, 180.0, 200.0, 300.0].iter().map(|d: &f64| d.to_radians()).collect();
         let r = [1e-6, -3e-6, 2e-6, 5e-6, 0.0, -1e-6];
         let p = RunoutProfile::new(&a, &r).unwrap();
+        // the peak: at least the largest knot (5 µm at 180°); this sparse, uneven table makes
+        // the spline overshoot it (to 7.9 µm near 250°), which max_abs finds as dense sampling does
+        let dense = (0..100_000).map(|k| p.eval(TAU * k as f64 / 1e5).0.abs()).fold(0.0, f64::max);
+        assert!(dense > 7e-6 && (p.max_abs() - dense).abs() < 1e-3 * dense, "{} vs {dense}", p.max_abs());
         for (x, y) in a.iter().zip(&r) {
             assert!((p.eval(*x).0 - y).abs() < 1e-18, "{x}");
             assert!((p.eval(*x + TAU).0 - y).abs() < 1e-18);
