@@ -37,12 +37,9 @@ pub fn load_with(model: Option<&Path>, set: &[String]) -> Result<Model> {
             p.display().to_string(),
             p.parent(),
         ),
-        None => (
-            bbsim_core::THESIS_RIG_TOML.to_string(),
-            "thesis_rig".to_string(),
-            "built-in thesis rig".to_string(),
-            None,
-        ),
+        None => {
+            (bbsim_core::THESIS_RIG_TOML.to_string(), "thesis_rig".to_string(), "built-in thesis rig".to_string(), None)
+        }
     };
     let text = bbsim_core::io::overrides::apply_overrides(&text, set).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
     parse_model_in(&text, &name, dir).map_err(|mut e| {

@@ -155,7 +155,10 @@ window.addEventListener('load', function () {{
     ];
     let mut rows = rows.to_vec();
     for l in &model.loads {
-        rows.push(("external load", format!("{}: {}", crate::describe::place(model, l.node), crate::describe::load(l))));
+        rows.push((
+            "external load",
+            format!("{}: {}", crate::describe::place(model, l.node), crate::describe::load(l)),
+        ));
     }
     for r in &model.runout {
         rows.push(("run-out", crate::describe::runout(model, r)));

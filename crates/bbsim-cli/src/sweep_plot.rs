@@ -144,9 +144,7 @@ pub fn plot_sweep(dir: &Path, figures: &[String]) -> Result<Vec<PathBuf>> {
         .collect();
     let axis_index: BTreeMap<&str, usize> = axes.iter().enumerate().map(|(i, a)| (a.as_str(), i)).collect();
     let param = |r: &Value, a: &str| match &r["params"][a] {
-        Value::String(s) => {
-            words[axis_index[a]].iter().position(|w| w == s).map_or(f64::NAN, |i| i as f64)
-        }
+        Value::String(s) => words[axis_index[a]].iter().position(|w| w == s).map_or(f64::NAN, |i| i as f64),
         v => v.as_f64().unwrap_or(f64::NAN),
     };
     let tick = |a: usize, v: f64| if words[a].is_empty() { short(v) } else { words[a][v as usize].clone() };
@@ -171,8 +169,11 @@ pub fn plot_sweep(dir: &Path, figures: &[String]) -> Result<Vec<PathBuf>> {
             groups.entry(facets.iter().map(|&a| param(r, &axes[a]).to_bits()).collect()).or_default().push(r);
         }
         for (key, group) in &groups {
-            let facet_text: Vec<String> =
-                facets.iter().zip(key).map(|(&a, b)| format!("{} = {}", axes[a], tick(a, f64::from_bits(*b)))).collect();
+            let facet_text: Vec<String> = facets
+                .iter()
+                .zip(key)
+                .map(|(&a, b)| format!("{} = {}", axes[a], tick(a, f64::from_bits(*b))))
+                .collect();
             for f in &figures {
                 let z: Vec<Vec<Option<f64>>> = values[ay]
                     .iter()

@@ -39,7 +39,8 @@ fn check_builtin_thesis_rig() {
 #[test]
 fn check_and_run_show_loads_and_runout() {
     let d = tmp("runout");
-    let rig = std::fs::read_to_string(format!("{}/../../examples/thesis_rig.toml", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let rig =
+        std::fs::read_to_string(format!("{}/../../examples/thesis_rig.toml", env!("CARGO_MANIFEST_DIR"))).unwrap();
     let model = d.join("rig.toml");
     std::fs::write(
         &model,
@@ -50,7 +51,11 @@ fn check_and_run_show_loads_and_runout() {
     let o = bbsim(&["check", model.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let s = stdout(&o);
-    assert!(s.contains("run-out      1") && s.contains("sensor1 (node 3), bb1 (node 1) on the sensors and contacts: spline through 3 points"), "{s}");
+    assert!(
+        s.contains("run-out      1")
+            && s.contains("sensor1 (node 3), bb1 (node 1) on the sensors and contacts: spline through 3 points"),
+        "{s}"
+    );
     assert!(s.contains("loads        1") && s.contains("harmonic 30.000 Hz"), "{s}");
     let out = d.join("out");
     let o = bbsim(&[
@@ -84,7 +89,8 @@ fn check_and_run_show_loads_and_runout() {
     assert!(o.status.success() && stdout(&o).contains("0 failed"), "{}{}", stdout(&o), stderr(&o));
     // the table's contents are part of the sweep's identity: resuming after editing it is refused
     std::fs::write(d.join("profile.csv"), "angle_deg,offset_um\n0,9\n120,-2\n240,-2\n").unwrap();
-    let o = bbsim(&["sweep", sub.join("s.toml").to_str().unwrap(), "--out", d.join("sweep").to_str().unwrap(), "--resume"]);
+    let o =
+        bbsim(&["sweep", sub.join("s.toml").to_str().unwrap(), "--out", d.join("sweep").to_str().unwrap(), "--resume"]);
     assert!(!o.status.success() && stderr(&o).contains("of another sweep"), "{}{}", stdout(&o), stderr(&o));
 }
 

@@ -66,7 +66,6 @@ end_time = "100 ms"
     assert_eq!(s.samples, 1001);
 }
 
-
 /// No damping, no friction, no AMB: the bounces conserve energy, so every apex returns to the
 /// starting height (the centre). Apexes are read from 10 kHz samples: error ≤ g·(Δt/2)²/2 =
 /// 1.2e-8 m; the integration (rtol 1e-10) and the located contact events add far less.

@@ -93,7 +93,11 @@ rtol = 1e-9
         let y_as_x = (-y.1, y.0);
         for (what, got) in [("x", x), ("y", y_as_x)] {
             let err = (got.0 - expect.0).hypot(got.1 - expect.1);
-            assert!(err < 1e-4 * a, "{amb} {what}: {got:?}, expected {expect:?} (|R|/a = {})", expect.0.hypot(expect.1) / a);
+            assert!(
+                err < 1e-4 * a,
+                "{amb} {what}: {got:?}, expected {expect:?} (|R|/a = {})",
+                expect.0.hypot(expect.1) / a
+            );
         }
         // nothing at 2×: the profile is a pure first harmonic
         let x2 = component(&rows, col(&ch, &format!("{amb}_sensor_x_m")), 1.0, w, 2.0);
@@ -134,7 +138,11 @@ drop_speed = "6000 rpm"
 never_fail = true
 end_time = "0.6 s"
 "#,
-            if runout { format!("[[runout]]\nstations = [\"left\", \"right\"]\n{}", harmonic_table(a * 1e6, 30.0, 36)) } else { String::new() }
+            if runout {
+                format!("[[runout]]\nstations = [\"left\", \"right\"]\n{}", harmonic_table(a * 1e6, 30.0, 36))
+            } else {
+                String::new()
+            }
         ))
     };
     let w = 6000.0 * PI / 30.0;
@@ -368,7 +376,11 @@ offset = ["3 um", "-5 um", "8 um", "1 um", "0 um", "-4 um", "2 um"]
             let (kp, km) = (sys.amb_inputs(a, &yp), sys.amb_inputs(a, &ym));
             for j in 0..2 {
                 let fd = (kp[at][j] - km[at][j]) / (2.0 * h);
-                assert!((k[at + 1][j] - fd).abs() < 1e-6 * 600.0 * 8e-6 * 10.0, "amb {a} axis {j}: {} vs {fd}", k[at + 1][j]);
+                assert!(
+                    (k[at + 1][j] - fd).abs() < 1e-6 * 600.0 * 8e-6 * 10.0,
+                    "amb {a} axis {j}: {} vs {fd}",
+                    k[at + 1][j]
+                );
             }
         }
     }

@@ -12,11 +12,11 @@ use crate::model::amb::{AmbModel, AmbParams, FailureMode};
 use crate::model::backup_bearing::BackupBearing;
 use crate::model::drag::{RaceDrag, RotorDrag, Windage};
 use crate::model::load::ExternalLoad;
-use crate::model::runout::{Harmonic, Runout, RunoutProfile, RunoutTargets};
 use crate::model::rotor::{
     Attachment, Disk, Extrapolation, Interpolation, LinearSupport, Material, Pedestal, PointMass, Rotor, RotorKind,
     ShaftDamping, ShaftElement, ShearCoefficient,
 };
+use crate::model::runout::{Harmonic, Runout, RunoutProfile, RunoutTargets};
 use crate::model::{Event, Failure, Method, Model, PlacedAmbModel, Solver, SpinDirection, Station, Unbalance};
 use crate::units::Dim;
 
@@ -938,9 +938,9 @@ fn read_runout(t: &Table<'_>, locate: &StationLocator<'_>, placed: &Placed<'_>) 
             return None;
         }
     }
-    let acts = nodes.iter().any(|n| {
-        (targets.sensor && placed.sensors.contains(n)) || (targets.contact && placed.bearings.contains(n))
-    });
+    let acts = nodes
+        .iter()
+        .any(|n| (targets.sensor && placed.sensors.contains(n)) || (targets.contact && placed.bearings.contains(n)));
     if !acts {
         let what = if targets.sensor { "no AMB sensor" } else { "no backup bearing" };
         t.key_error(key, format!("there is {what} at these stations: the profile would act on nothing"));

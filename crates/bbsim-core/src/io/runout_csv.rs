@@ -47,11 +47,9 @@ pub fn read_runout_csv(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
         let rec = rec.map_err(|e| format!("{file}: line {line}: {e}"))?;
         for (j, (factor, out)) in [(fa, &mut angles), (fr, &mut offsets)].into_iter().enumerate() {
             let field = rec.get(j).unwrap_or("");
-            let v: f64 = field
-                .parse()
-                .ok()
-                .filter(|v: &f64| v.is_finite())
-                .ok_or_else(|| format!("{file}: line {line}, column `{}`: `{field}` is not a finite number", names[j]))?;
+            let v: f64 = field.parse().ok().filter(|v: &f64| v.is_finite()).ok_or_else(|| {
+                format!("{file}: line {line}, column `{}`: `{field}` is not a finite number", names[j])
+            })?;
             out.push(v * factor);
         }
     }

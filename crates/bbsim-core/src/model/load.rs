@@ -41,7 +41,12 @@ mod tests {
         let s = ExternalLoad::constant(3, [1.0, -2.0]);
         assert_eq!(s.force_at(0.7), [1.0, -2.0]);
         // a rotating load: x = F cos ωt, y = F cos(ωt − 90°) = F sin ωt
-        let r = ExternalLoad { node: 0, force: [5.0, 5.0], frequency: Some(10.0), phase: [0.0, -std::f64::consts::FRAC_PI_2] };
+        let r = ExternalLoad {
+            node: 0,
+            force: [5.0, 5.0],
+            frequency: Some(10.0),
+            phase: [0.0, -std::f64::consts::FRAC_PI_2],
+        };
         for k in 0..20 {
             let t = 0.031 * k as f64;
             let f = r.force_at(t);

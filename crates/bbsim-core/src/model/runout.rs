@@ -60,9 +60,7 @@ pub enum RunoutError {
     NotFinite { index: usize },
     #[error("angles must increase: entry {index} ({angle_deg}°) is not above the one before")]
     NotIncreasing { index: usize, angle_deg: f64 },
-    #[error(
-        "the table spans more than one revolution: entry {index} ({angle_deg}°) is 360° or more past the first"
-    )]
+    #[error("the table spans more than one revolution: entry {index} ({angle_deg}°) is 360° or more past the first")]
     MoreThanOneRevolution { index: usize, angle_deg: f64 },
     #[error(
         "the last point closes the revolution (360° past the first) but its offset {last} m differs from the first, {first} m"

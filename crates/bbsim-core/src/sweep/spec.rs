@@ -251,11 +251,9 @@ impl SweepSpec {
                         other.keys.iter().map(move |k| format!("{k}={val}"))
                     })
                     .collect();
-                let checked = apply_overrides(&base_text, &sets)
-                    .map_err(|e| e.to_string())
-                    .and_then(|t| {
-                        parse_model_in(&t, &base_label, base_dir.as_deref()).map(|_| ()).map_err(|e| e.to_string())
-                    });
+                let checked = apply_overrides(&base_text, &sets).map_err(|e| e.to_string()).and_then(|t| {
+                    parse_model_in(&t, &base_label, base_dir.as_deref()).map(|_| ()).map_err(|e| e.to_string())
+                });
                 if let Err(e) = checked {
                     errors.push(err(format!("axes[{i}] ({}), value {v}", ax.name), e));
                     break;
