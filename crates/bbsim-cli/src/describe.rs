@@ -28,9 +28,11 @@ pub fn load(l: &ExternalLoad) -> String {
 
 /// `sensor1 (node 3), bb1 (node 1) on the sensors and contacts: harmonics 1× 10.0 µm at 0°`.
 pub fn runout(model: &Model, r: &Runout) -> String {
-    let on = match (r.targets.sensor, r.targets.contact) {
-        (true, true) => "sensors and contacts",
-        (true, false) => "sensors",
+    let on = match (r.probe, r.targets.sensor, r.targets.contact) {
+        (Some(0), ..) => "x probes (a measured trace against the rotor angle)",
+        (Some(_), ..) => "y probes (a measured trace against the rotor angle)",
+        (None, true, true) => "sensors and contacts",
+        (None, true, false) => "sensors",
         _ => "contacts",
     };
     let places: Vec<String> = r.nodes.iter().map(|n| place(model, *n)).collect();

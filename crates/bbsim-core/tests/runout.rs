@@ -336,7 +336,19 @@ angle = ["0 deg", "40 deg", "95 deg", "180 deg", "200 deg", "300 deg", "333 deg"
 offset = ["3 um", "-5 um", "8 um", "1 um", "0 um", "-4 um", "2 um"]
 "#,
     );
-    let sim = Simulation::new(&parse_model(&text, "rates").unwrap()).unwrap();
+    rates_match_differences(&text);
+    // measured traces on the controller's probes (rate +Ω·m′), the surface on the other AMB
+    let traces = text.replacen("stations = [\"left\", \"right\"]", "stations = [\"right\"]", 1)
+        + "[[runout]]\nstation = \"left\"\nprobe = \"x\"\nharmonics = [{ order = 3, amplitude = \"4 um\", phase = \"20 deg\" }]\n\
+           [[runout]]\nstation = \"left\"\nprobe = \"y\"\nharmonics = [{ order = 2, amplitude = \"6 um\" }]\n";
+    let sim = Simulation::new(&parse_model(&traces, "rates").unwrap()).unwrap();
+    use bbsim_core::simulation::ProbeRunout::Trace;
+    assert!(matches!(sim.system.amb_runout[0], [Some(Trace(_)), Some(Trace(_))]), "{:?}", sim.system.amb_runout);
+    rates_match_differences(&traces);
+}
+
+fn rates_match_differences(text: &str) {
+    let sim = Simulation::new(&parse_model(text, "rates").unwrap()).unwrap();
     let sys = &sim.system;
     let n = sys.rotor.n;
     let mut seed = 12345u64;
@@ -403,7 +415,7 @@ fn the_documented_example_runs_on_the_thesis_rig() {
         + block;
     let model = parse_model(&text, "rig").unwrap();
     let sim = Simulation::new(&model).unwrap();
-    assert!(sim.system.amb_runout.iter().all(Option::is_some), "{:?}", sim.system.amb_runout);
+    assert!(sim.system.amb_runout.iter().all(|p| p.iter().all(Option::is_some)), "{:?}", sim.system.amb_runout);
     assert!(sim.system.bearing_runout.iter().all(Option::is_some), "{:?}", sim.system.bearing_runout);
     let (ch, rows) = record(&text);
     let last = rows.last().unwrap();
@@ -423,4 +435,68 @@ fn fixture_with_runout_and_loads_runs() {
             assert!(v.is_finite(), "{c} = {v} at t = {}", r[0]);
         }
     }
+}
+
+/// Measured probe traces (thesis Figure 24: one table per axis) against the surface profile:
+/// the surface a·cos ψ is what an x trace m(θ) = a·cos θ and a y trace m(θ) = a·cos(θ − 90°)
+/// give, so the two models have the same readings and orbits (to round-off); a trace on x only
+/// leaves the y reading alone.
+#[test]
+fn probe_traces_equal_the_surface_they_come_from() {
+    let base = r#"[[ambs]]
+name = "amb1"
+station = "left"
+[[ambs]]
+name = "amb2"
+station = "right"
+[[backup_bearings]]
+name = "bb1"
+station = "left"
+clearance = "5 mm"
+[event]
+drop_speed = "6000 rpm"
+never_fail = true
+end_time = "0.2 s"
+"#;
+    let surface = point_rotor(&format!(
+        "{base}[[runout]]\nstations = [\"left\"]\nacts_on = \"sensor\"\nharmonics = [{{ order = 1, amplitude = \"20 um\" }}]\n"
+    ));
+    let traces = point_rotor(&format!(
+        "{base}[[runout]]\nstation = \"left\"\nprobe = \"x\"\nharmonics = [{{ order = 1, amplitude = \"20 um\" }}]\n\
+         [[runout]]\nstation = \"left\"\nprobe = \"y\"\nharmonics = [{{ order = 1, amplitude = \"20 um\", phase = \"90 deg\" }}]\n"
+    ));
+    let (ch, a) = record(&surface);
+    let (_, b) = record(&traces);
+    assert_eq!(a.len(), b.len());
+    let worst = a
+        .iter()
+        .zip(&b)
+        .flat_map(|(p, q)| p.iter().zip(q).map(|(x, y)| (x - y).abs() / (x.abs() + 1e-6)))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "surface and traces differ by {worst}");
+    // x trace only: the y reading is the node's
+    let x_only = point_rotor(&format!(
+        "{base}[[runout]]\nstation = \"left\"\nprobe = \"x\"\nharmonics = [{{ order = 1, amplitude = \"20 um\" }}]\n"
+    ));
+    let (_, c) = record(&x_only);
+    let (sx, sy, bx, by) =
+        (col(&ch, "amb1_sensor_x_m"), col(&ch, "amb1_sensor_y_m"), col(&ch, "bb1_x_m"), col(&ch, "bb1_y_m"));
+    let w = 6000.0 * PI / 30.0;
+    for r in c.iter().filter(|r| r[0] > 0.0) {
+        assert!((r[sx] - r[bx] - 20e-6 * (w * r[0]).cos()).abs() < 1e-12, "x at {}", r[0]);
+        assert!((r[sy] - r[by]).abs() < 1e-15, "y at {}", r[0]);
+    }
+    // mistakes: a trace on the contact, an unknown probe, two traces of one probe
+    for (extra, path, expected) in [
+        ("probe = \"x\"\nacts_on = \"both\"\n", "runout[0].acts_on", "probe's reading only"),
+        ("probe = \"z\"\n", "runout[0].probe", "\"x\", \"y\""),
+    ] {
+        let text = point_rotor(&format!("{base}[[runout]]\nstation = \"left\"\n{extra}harmonics = []\n"));
+        let e = parse_model(&text, "bad").unwrap_err();
+        assert!(e.errors.iter().any(|x| x.path == path && x.to_string().contains(expected)), "{extra}: {e}");
+    }
+    let twice = point_rotor(&format!(
+        "{base}[[runout]]\nstation = \"left\"\nprobe = \"x\"\nharmonics = []\n[[runout]]\nstation = \"left\"\nprobe = \"x\"\nharmonics = []\n"
+    ));
+    assert!(parse_model(&twice, "bad").unwrap_err().to_string().contains("second run-out profile"));
 }

@@ -892,6 +892,24 @@ fn read_runout(t: &Table<'_>, locate: &StationLocator<'_>, placed: &Placed<'_>) 
             None => targets_ok = false,
         }
     }
+    // a measured probe trace: that probe's reading against the rotor angle, on that probe only
+    let probe = match t.get("probe") {
+        None => Some(None),
+        Some(f) => match f.choice(&[("x", 0usize), ("y", 1)]) {
+            Some(_) if t.has("acts_on") && targets.contact => {
+                t.key_error(
+                    "acts_on",
+                    "a probe trace acts on its probe's reading only: leave out `acts_on` or give \"sensor\"",
+                );
+                None
+            }
+            Some(j) => {
+                targets = RunoutTargets { sensor: true, contact: false };
+                Some(Some(j))
+            }
+            None => None,
+        },
+    };
     let forms = [t.has("file"), t.has("angle") || t.has("offset"), t.has("harmonics")];
     let table = if forms.iter().filter(|f| **f).count() > 1 {
         let key = if forms[0] { "file" } else { "harmonics" };
@@ -947,6 +965,7 @@ fn read_runout(t: &Table<'_>, locate: &StationLocator<'_>, placed: &Placed<'_>) 
         return None;
     }
     let profile = table?;
+    let probe = probe?;
     // on a contact surface the profile must stay inside the clearance
     if targets.contact {
         let r = profile.max_abs();
@@ -962,7 +981,7 @@ fn read_runout(t: &Table<'_>, locate: &StationLocator<'_>, placed: &Placed<'_>) 
             }
         }
     }
-    Some(Runout { nodes, targets, profile })
+    Some(Runout { nodes, targets, probe, profile })
 }
 
 /// One `harmonics` entry `{ order, amplitude, phase }`.
@@ -986,7 +1005,12 @@ fn check_runout_overlap(root: &Table<'_>, runout: &[Runout], placed: &Placed<'_>
     for (i, a) in runout.iter().enumerate() {
         for b in &runout[..i] {
             for n in a.nodes.iter().filter(|n| b.nodes.contains(n)) {
-                let sensor = a.targets.sensor && b.targets.sensor && placed.sensors.contains(n);
+                // two traces of different probes share a sensor; anything else on one probe clashes
+                let probes_clash = match (a.probe, b.probe) {
+                    (Some(i), Some(j)) => i == j,
+                    _ => true,
+                };
+                let sensor = a.targets.sensor && b.targets.sensor && probes_clash && placed.sensors.contains(n);
                 let contact = a.targets.contact && b.targets.contact && placed.bearings.contains(n);
                 if sensor || contact {
                     root.key_error(

@@ -10,6 +10,11 @@
 //! - a backup bearing's penetration in the contact direction φ_n is δ = s − c + r(φ_n − θ),
 //!   with rate ṙ = r′(ψ)·(φ̇_n − Ω).
 //!
+//! A measured probe trace m(θ) (what one probe reads against the rotor angle, thesis Figure 24)
+//! may be given instead, for one probe: it adds m(θ) to that probe's reading, rate Ω·m′(θ)
+//! (for the x probe, m(θ) = r(−θ)). It also carries what the surface does not: the electrical
+//! run-out of that probe's target.
+//!
 //! The table is interpolated by a periodic cubic spline (the thesis fits splines, section 4.7):
 //! it passes through every point, is C² and periodic, and takes unevenly spaced angles. Like
 //! every cubic spline it can overshoot a few unevenly spaced points; [`RunoutProfile::max_abs`]
@@ -255,7 +260,7 @@ impl Default for RunoutTargets {
     }
 }
 
-/// A run-out profile on the rotor surface at some nodes (`[[runout]]` in the model file).
+/// A run-out profile at some nodes (`[[runout]]` in the model file).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Runout {
     /// Nodes whose surface has this profile (the thesis assumes the sensing and the contact
@@ -263,6 +268,10 @@ pub struct Runout {
     pub nodes: Vec<usize>,
     /// What it acts on.
     pub targets: RunoutTargets,
+    /// `None`: `profile` is the surface r(ψ), seen by both probes and the contact. `Some(j)`:
+    /// it is what probe j (0 = x, 1 = y) reads against the rotor angle θ, m(θ) (a measured
+    /// trace, thesis Figure 24: one table per axis), on that probe only. Default `None`.
+    pub probe: Option<usize>,
     /// The profile.
     pub profile: RunoutProfile,
 }

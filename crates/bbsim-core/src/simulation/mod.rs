@@ -8,4 +8,4 @@ mod system;
 
 pub use modal_rotor::{ModalRotor, ReductionSettings};
 pub use run::{BearingSummary, LoadSharing, RunSummary, SimError, Simulation};
-pub use system::{DropSystem, PlacedAmb, PlacedBearing, BB_STATES};
+pub use system::{DropSystem, PlacedAmb, PlacedBearing, ProbeRunout, BB_STATES};

@@ -11,7 +11,7 @@ use crate::model::rotor::RotorMatrices;
 use crate::model::{Event, Failure, MassShare, Method, Model, Solver, Unbalance};
 use crate::units::RPM;
 
-use super::system::{DropSystem, PlacedAmb, PlacedBearing, BB_STATES};
+use super::system::{DropSystem, PlacedAmb, PlacedBearing, ProbeRunout, BB_STATES};
 use super::{ModalRotor, ReductionSettings};
 
 /// Why a run stopped early.
@@ -164,7 +164,10 @@ impl Simulation {
         for (k, r) in model.runout.iter().enumerate() {
             for (a, amb) in model.ambs.iter().enumerate() {
                 if r.targets.sensor && r.nodes.contains(&amb.sensor) {
-                    system.amb_runout[a] = Some(k);
+                    match r.probe {
+                        None => system.amb_runout[a] = [Some(ProbeRunout::Surface(k)); 2],
+                        Some(j) => system.amb_runout[a][j] = Some(ProbeRunout::Trace(k)),
+                    }
                 }
             }
             for (b, (node, _)) in model.backup_bearings.iter().enumerate() {

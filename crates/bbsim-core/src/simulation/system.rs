@@ -46,6 +46,14 @@ pub struct PlacedAmb {
     pub model: AmbModel,
 }
 
+/// A run-out on one probe's reading: the surface profile r(ψ) (index into
+/// [`DropSystem::runout`]), or a measured trace m(θ) of that probe.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ProbeRunout {
+    Surface(usize),
+    Trace(usize),
+}
+
 /// Per-bearing slice offsets.
 pub const BB_STATES: usize = 5;
 
@@ -70,8 +78,8 @@ pub struct DropSystem {
     pub failure_switches: Vec<AmbSwitches>,
     /// Run-out profiles (sections 3.4.3, 4.7), referred to by index below.
     pub runout: Vec<RunoutProfile>,
-    /// Per AMB, the profile on its sensor's readings.
-    pub amb_runout: Vec<Option<usize>>,
+    /// Per AMB and probe (x, y), the run-out on that probe's reading.
+    pub amb_runout: Vec<[Option<ProbeRunout>; 2]>,
     /// Per backup bearing, the profile on its contact gap.
     pub bearing_runout: Vec<Option<usize>>,
     /// Offsets into the state vector.
@@ -124,7 +132,7 @@ impl DropSystem {
             pos: Vec::new(),
             failure_switches: vec![AmbSwitches::ALL_OFF; na],
             runout: Vec::new(),
-            amb_runout: vec![None; na],
+            amb_runout: vec![[None; 2]; na],
             bearing_runout: vec![None; nb],
             jac_scratch: Vec::new(),
             last_contacts: vec![ContactForces::default(); nb],
@@ -230,13 +238,23 @@ impl DropSystem {
             self.rotor.probe_position(amb.actuator, q),
             self.rotor.probe_position(amb.actuator, v),
         ];
-        if let Some(p) = self.amb_runout[a] {
-            let (spin, angle) = (y[2 * n], y[2 * n + 1]);
-            let at = if matches!(amb.model, AmbModel::Linear { .. }) { 2 } else { 0 };
-            for (j, phi) in [0.0, FRAC_PI_2].into_iter().enumerate() {
-                let (r, dr) = self.runout[p].eval(phi - angle);
-                k[at][j] += r;
-                k[at + 1][j] -= spin * dr;
+        let (spin, angle) = (y[2 * n], y[2 * n + 1]);
+        let at = if matches!(amb.model, AmbModel::Linear { .. }) { 2 } else { 0 };
+        for (j, phi) in [0.0, FRAC_PI_2].into_iter().enumerate() {
+            match self.amb_runout[a][j] {
+                None => {}
+                // the surface: the probe at φ sees the body angle φ − θ
+                Some(ProbeRunout::Surface(p)) => {
+                    let (r, dr) = self.runout[p].eval(phi - angle);
+                    k[at][j] += r;
+                    k[at + 1][j] -= spin * dr;
+                }
+                // a measured trace of this probe against the rotor angle
+                Some(ProbeRunout::Trace(p)) => {
+                    let (m, dm) = self.runout[p].eval(angle);
+                    k[at][j] += m;
+                    k[at + 1][j] += spin * dm;
+                }
             }
         }
         k
