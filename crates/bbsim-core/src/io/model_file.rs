@@ -861,37 +861,13 @@ fn read_runout(t: &Table<'_>, locate: &StationLocator<'_>, placed: &Placed<'_>) 
         }
         _ => locate.read(t, "station").map(|n| vec![n]),
     };
-    let mut targets = RunoutTargets::default();
-    let mut targets_ok = true;
-    if let Some(f) = t.get("acts_on") {
-        // one word ("sensor", "contact", "both") or a list of "sensor" and "contact"
-        let both = RunoutTargets { sensor: true, contact: true };
-        let sensor = RunoutTargets { sensor: true, contact: false };
-        let contact = RunoutTargets { sensor: false, contact: true };
-        let parsed = if f.is_str() {
-            f.choice(&[("sensor", sensor), ("contact", contact), ("both", both)])
-        } else {
-            match f.array() {
-                Some(items) if !items.is_empty() => {
-                    let words: Vec<Option<RunoutTargets>> =
-                        items.iter().map(|i| i.choice(&[("sensor", sensor), ("contact", contact)])).collect();
-                    words.into_iter().collect::<Option<Vec<_>>>().map(|w| RunoutTargets {
-                        sensor: w.iter().any(|x| x.sensor),
-                        contact: w.iter().any(|x| x.contact),
-                    })
-                }
-                Some(_) => {
-                    f.error("expected one or both of \"sensor\", \"contact\"");
-                    None
-                }
-                None => None,
-            }
-        };
-        match parsed {
-            Some(p) => targets = p,
-            None => targets_ok = false,
-        }
-    }
+    // `None`: a mistake, recorded
+    let targets = match t.get("acts_on") {
+        None => Some(RunoutTargets::default()),
+        Some(f) => read_runout_targets(&f),
+    };
+    let targets_ok = targets.is_some();
+    let mut targets = targets.unwrap_or_default();
     // a measured probe trace: that probe's reading against the rotor angle, on that probe only
     let probe = match t.get("probe") {
         None => Some(None),
@@ -910,40 +886,7 @@ fn read_runout(t: &Table<'_>, locate: &StationLocator<'_>, placed: &Placed<'_>) 
             None => None,
         },
     };
-    let forms = [t.has("file"), t.has("angle") || t.has("offset"), t.has("harmonics")];
-    let table = if forms.iter().filter(|f| **f).count() > 1 {
-        let key = if forms[0] { "file" } else { "harmonics" };
-        t.key_error(key, "give one of `file`, `angle` and `offset`, or `harmonics`, not several");
-        None
-    } else if let Some(f) = t.get("file") {
-        let path = f.path_value()?;
-        match super::runout_csv::read_runout_csv(&path) {
-            Ok((a, r)) => RunoutProfile::new(&a, &r).map_err(|e| f.error(format!("{}: {e}", path.display()))).ok(),
-            Err(e) => {
-                f.error(e);
-                None
-            }
-        }
-    } else if let Some(f) = t.get("harmonics") {
-        f.tables().and_then(|items| {
-            let terms: Vec<Option<Harmonic>> = items.into_iter().map(read_harmonic).collect();
-            terms.into_iter().collect::<Option<Vec<_>>>().map(|h| RunoutProfile::harmonics(&h))
-        })
-    } else {
-        let a = t
-            .require(
-                "angle",
-                "the body angles of the table, e.g. [\"0 deg\", \"90 deg\", \"180 deg\", \"270 deg\"] (or `file`, or `harmonics`)",
-            )
-            .and_then(|f| f.quantities(Dim::ANGLE));
-        let r = t
-            .require("offset", "the radius offset at each angle, e.g. [\"10 um\", \"0 um\", \"-10 um\", \"0 um\"]")
-            .and_then(|f| f.quantities(Dim::LENGTH));
-        match (a, r) {
-            (Some(a), Some(r)) => RunoutProfile::new(&a, &r).map_err(|e| t.key_error("angle", e.to_string())).ok(),
-            _ => None,
-        }
-    };
+    let table = read_runout_profile(t);
     let nodes = nodes?;
     if !targets_ok {
         return None;
@@ -982,6 +925,70 @@ fn read_runout(t: &Table<'_>, locate: &StationLocator<'_>, placed: &Placed<'_>) 
         }
     }
     Some(Runout { nodes, targets, probe, profile })
+}
+
+/// `acts_on`: one word ("sensor", "contact", "both") or a list of "sensor" and "contact".
+fn read_runout_targets(f: &Field<'_>) -> Option<RunoutTargets> {
+    let both = RunoutTargets { sensor: true, contact: true };
+    let sensor = RunoutTargets { sensor: true, contact: false };
+    let contact = RunoutTargets { sensor: false, contact: true };
+    if f.is_str() {
+        return f.choice(&[("sensor", sensor), ("contact", contact), ("both", both)]);
+    }
+    match f.array() {
+        Some(items) if !items.is_empty() => {
+            let words: Vec<Option<RunoutTargets>> =
+                items.iter().map(|i| i.choice(&[("sensor", sensor), ("contact", contact)])).collect();
+            words
+                .into_iter()
+                .collect::<Option<Vec<_>>>()
+                .map(|w| RunoutTargets { sensor: w.iter().any(|x| x.sensor), contact: w.iter().any(|x| x.contact) })
+        }
+        Some(_) => {
+            f.error("expected one or both of \"sensor\", \"contact\"");
+            None
+        }
+        None => None,
+    }
+}
+
+/// The profile of a `[[runout]]` entry, in one of its three forms: `file`, `angle` and
+/// `offset`, or `harmonics`.
+fn read_runout_profile(t: &Table<'_>) -> Option<RunoutProfile> {
+    let forms = [t.has("file"), t.has("angle") || t.has("offset"), t.has("harmonics")];
+    if forms.iter().filter(|f| **f).count() > 1 {
+        let key = if forms[0] { "file" } else { "harmonics" };
+        t.key_error(key, "give one of `file`, `angle` and `offset`, or `harmonics`, not several");
+        None
+    } else if let Some(f) = t.get("file") {
+        let path = f.path_value()?;
+        match super::runout_csv::read_runout_csv(&path) {
+            Ok((a, r)) => RunoutProfile::new(&a, &r).map_err(|e| f.error(format!("{}: {e}", path.display()))).ok(),
+            Err(e) => {
+                f.error(e);
+                None
+            }
+        }
+    } else if let Some(f) = t.get("harmonics") {
+        f.tables().and_then(|items| {
+            let terms: Vec<Option<Harmonic>> = items.into_iter().map(read_harmonic).collect();
+            terms.into_iter().collect::<Option<Vec<_>>>().map(|h| RunoutProfile::harmonics(&h))
+        })
+    } else {
+        let a = t
+            .require(
+                "angle",
+                "the body angles of the table, e.g. [\"0 deg\", \"90 deg\", \"180 deg\", \"270 deg\"] (or `file`, or `harmonics`)",
+            )
+            .and_then(|f| f.quantities(Dim::ANGLE));
+        let r = t
+            .require("offset", "the radius offset at each angle, e.g. [\"10 um\", \"0 um\", \"-10 um\", \"0 um\"]")
+            .and_then(|f| f.quantities(Dim::LENGTH));
+        match (a, r) {
+            (Some(a), Some(r)) => RunoutProfile::new(&a, &r).map_err(|e| t.key_error("angle", e.to_string())).ok(),
+            _ => None,
+        }
+    }
 }
 
 /// One `harmonics` entry `{ order, amplitude, phase }`.
