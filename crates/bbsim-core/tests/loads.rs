@@ -29,23 +29,7 @@ fn harmonic_load_gives_the_closed_form_response() {
     let (k, c, f, hz, phase): (f64, f64, f64, f64, f64) = (4e5, 300.0, 50.0, 45.0, 0.7);
     for method in ["rosw", "dopri5"] {
         let text = point_rotor(&format!(
-            r#"[[ambs]]
-name = "amb1"
-station = "left"
-model = "linear"
-stiffness = {k}
-damping = {c}
-[[ambs]]
-name = "amb2"
-station = "right"
-model = "linear"
-stiffness = {k}
-damping = {c}
-[[backup_bearings]]
-name = "bb1"
-station = "middle"
-clearance = "10 mm"
-[[loads]]
+            r#"{symmetric}[[loads]]
 station = "middle"
 force = [0, "{f} N"]
 frequency = "{hz} Hz"
@@ -59,7 +43,8 @@ end_time = "1.2 s"
 [solver]
 method = "{method}"
 rtol = 1e-9
-"#
+"#,
+            symmetric = common::linear_amb_pair(k, c)
         ));
         let m = parse_model(&text, "loads").unwrap().rotor.total_mass();
         let w = 2.0 * PI * hz;

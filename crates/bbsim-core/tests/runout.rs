@@ -47,26 +47,10 @@ fn once_per_rev_runout_gives_the_closed_form_synchronous_reading() {
 fn closed_form_reading(profile: &str, a: f64) {
     let (k, c) = (4e5, 300.0);
     let text = point_rotor(&format!(
-        r#"[[ambs]]
-name = "amb1"
-station = "left"
-model = "linear"
-stiffness = {k}
-damping = {c}
-[[ambs]]
-name = "amb2"
-station = "right"
-model = "linear"
-stiffness = {k}
-damping = {c}
-[[backup_bearings]]
-name = "bb1"
-station = "middle"
-clearance = "10 mm"
-[[runout]]
+        r#"{symmetric}[[runout]]
 stations = ["left", "right"]
 acts_on = ["sensor"]
-{}
+{profile}
 [environment]
 gravity = [0, 0, 0]
 [event]
@@ -76,7 +60,7 @@ end_time = "1.2 s"
 [solver]
 rtol = 1e-9
 "#,
-        profile
+        symmetric = common::linear_amb_pair(k, c),
     ));
     let model = parse_model(&text, "runout").unwrap();
     let m = model.rotor.total_mass();

@@ -57,3 +57,28 @@ pub fn component(rows: &[Vec<f64>], c: usize, from: f64, omega: f64, harmonic: f
         (re + 2.0 * r[c] * w.cos() / n, im - 2.0 * r[c] * w.sin() / n)
     })
 }
+
+/// Two linear AMBs (k N/m, c N·s/m per axis) at the ends (`left`, `right`) and a wide backup
+/// bearing `bb1` (10 mm clearance, never touched) at the middle: the rotor's translation is
+/// then M·ẍ = −2k·x − 2c·ẋ + forces at the middle.
+pub fn linear_amb_pair(k: f64, c: f64) -> String {
+    format!(
+        r#"[[ambs]]
+name = "amb1"
+station = "left"
+model = "linear"
+stiffness = {k}
+damping = {c}
+[[ambs]]
+name = "amb2"
+station = "right"
+model = "linear"
+stiffness = {k}
+damping = {c}
+[[backup_bearings]]
+name = "bb1"
+station = "middle"
+clearance = "10 mm"
+"#
+    )
+}
