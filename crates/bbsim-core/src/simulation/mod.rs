@@ -1,11 +1,25 @@
 //! The delevitation simulation (thesis chapter 3): rotor, AMBs, backup bearings in housings,
 //! friction, inner-race spin-up and rotor coast-down, integrated in time.
+//!
+//! The equations ([`DropSystem`]) are assembled from sub-models that keep one contract
+//! ([`SubModel`]): [`PlacedBearing`], [`PlacedAmb`], [`RotorSpeed`], [`Forcing`]. The run
+//! ([`Simulation`]) drives an integrator over them, stopping at events.
 
+mod forcing;
 mod jacobian;
 mod modal_rotor;
+mod placed_amb;
+mod placed_bearing;
+mod rotor_speed;
 mod run;
+mod submodel;
 mod system;
 
+pub use forcing::Forcing;
 pub use modal_rotor::{ModalRotor, ReductionSettings};
+pub use placed_amb::{PlacedAmb, ReadingRunout};
+pub use placed_bearing::{BearingStates, PlacedBearing, BB_STATES};
+pub use rotor_speed::RotorSpeed;
 pub use run::{BearingSummary, LoadSharing, RunSummary, SimError, Simulation};
-pub use system::{DropSystem, PlacedAmb, PlacedBearing, ProbeRunout, BB_STATES};
+pub use submodel::{Channels, Jac, Point, Stage, StateLayout, SubModel, ToleranceScales, EXPLICIT};
+pub use system::{DropSystem, ProbeRunout};

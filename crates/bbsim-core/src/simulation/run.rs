@@ -12,7 +12,8 @@ use crate::model::rotor::RotorMatrices;
 use crate::model::{Event, Failure, MassShare, Method, Model, Solver, Unbalance};
 use crate::units::RPM;
 
-use super::system::{DropSystem, PlacedAmb, PlacedBearing, ProbeRunout, BB_STATES};
+use super::submodel::ToleranceScales;
+use super::system::{DropSystem, ProbeRunout};
 use super::{ModalRotor, ReductionSettings};
 
 /// Why a run stopped early.
@@ -127,24 +128,11 @@ impl Simulation {
                 }
             }
         };
-        let bearings: Vec<PlacedBearing> = model
-            .backup_bearings
-            .iter()
-            .map(|(node, b)| PlacedBearing::new(b.name.clone(), probe(*node), b.clone()))
-            .collect();
-        let ambs: Vec<PlacedAmb> = model
-            .ambs
-            .iter()
-            .map(|a| PlacedAmb {
-                name: a.name.clone(),
-                actuator: probe(a.actuator),
-                sensor: probe(a.sensor),
-                model: a.model.clone(),
-            })
-            .collect();
+        let bearing_probes: Vec<usize> = model.backup_bearings.iter().map(|(node, _)| probe(*node)).collect();
+        let amb_probes: Vec<(usize, usize)> = model.ambs.iter().map(|a| (probe(a.actuator), probe(a.sensor))).collect();
         let unbalance: Vec<(usize, Unbalance)> = model.unbalance.iter().map(|u| (probe(u.node), u.clone())).collect();
         let loads: Vec<(usize, ExternalLoad)> = model.loads.iter().map(|l| (probe(l.node), l.clone())).collect();
-        if bearings.is_empty() {
+        if bearing_probes.is_empty() {
             return Err(SimError::Setup("the model has no [[backup_bearings]]: nothing to drop into".into()));
         }
         let spin_sign = model.spin_direction.sign();
@@ -152,39 +140,45 @@ impl Simulation {
         let reduction =
             ReductionSettings { max_frequency_hz: model.solver.max_mode_frequency, ..ReductionSettings::default() };
         let rotor = ModalRotor::new(&mats, &probes, &reduction, model.gravity, spin0).map_err(setup)?;
-        let n = rotor.n;
-        let mut system =
-            DropSystem::new(rotor, bearings, ambs, unbalance, model.rotor_drag, model.rotor.polar_inertia());
+        let mut system = DropSystem::new(rotor, model.rotor_drag, model.rotor.polar_inertia(), spin0);
+        for ((_, b), &p) in model.backup_bearings.iter().zip(&bearing_probes) {
+            system.add_bearing(b.name.clone(), p, b.clone());
+        }
+        for (a, &(actuator, sensor)) in model.ambs.iter().zip(&amb_probes) {
+            system.add_amb(a.name.clone(), actuator, sensor, a.model.clone());
+        }
+        system.set_forcing(unbalance, loads);
         // Table 8: the failing AMBs take the mode's switches, the others keep working
-        let fs = model.event.failure_mode.switches();
+        let mode = model.event.failure_mode.switches();
         let per_amb = (0..system.ambs.len())
             .map(|a| {
                 if model.event.failing_ambs.is_empty() || model.event.failing_ambs.contains(&a) {
-                    fs
+                    mode
                 } else {
                     crate::model::amb::AmbSwitches::ALL_ON
                 }
             })
             .collect();
         system.set_failure_switches(per_amb);
-        system.loads = loads;
         // run-out: each profile on the sensors and the contacts at its nodes
-        system.runout = model.runout.iter().map(|r| r.profile.clone()).collect();
+        let mut amb_runout = vec![[None; 2]; model.ambs.len()];
+        let mut bearing_runout = vec![None; model.backup_bearings.len()];
         for (k, r) in model.runout.iter().enumerate() {
             for (a, amb) in model.ambs.iter().enumerate() {
                 if r.targets.sensor && r.nodes.contains(&amb.sensor) {
                     match r.probe {
-                        None => system.amb_runout[a] = [Some(ProbeRunout::Surface(k)); 2],
-                        Some(j) => system.amb_runout[a][j] = Some(ProbeRunout::Trace(k)),
+                        None => amb_runout[a] = [Some(ProbeRunout::Surface(k)); 2],
+                        Some(j) => amb_runout[a][j] = Some(ProbeRunout::Trace(k)),
                     }
                 }
             }
             for (b, (node, _)) in model.backup_bearings.iter().enumerate() {
                 if r.targets.contact && r.nodes.contains(node) {
-                    system.bearing_runout[b] = Some(k);
+                    bearing_runout[b] = Some(k);
                 }
             }
         }
+        system.set_runout(model.runout.iter().map(|r| r.profile.clone()).collect(), amb_runout, bearing_runout);
         // load sharing: each backup bearing with its nearest AMB (by axial position)
         let z = model.rotor.node_positions();
         let nearest_amb: Vec<Option<usize>> = model
@@ -198,46 +192,14 @@ impl Simulation {
                 })
             })
             .collect();
-        let dim = system.dim();
-        let mut y0 = vec![0.0; dim];
-        if system.ambs.is_empty() {
-            let [tx, ty] = &system.rotor.translation;
-            for i in 0..n {
-                y0[i] = model.event.initial_position[0] * tx[i] + model.event.initial_position[1] * ty[i];
-            }
-        }
-        y0[2 * n] = spin0;
-        for (a, amb) in system.ambs.iter().enumerate() {
-            let o = system.amb_offset[a];
-            amb.model.write_levitated_state(&mut y0[o..o + amb.model.n_states()]);
-        }
+        let y0 = system.initial_state(system.ambs.is_empty().then_some(model.event.initial_position));
         // absolute tolerances: rtol times the scale of each state
-        let rtol = model.solver.rtol;
-        let c_ref = system.bearings.iter().map(|b| b.params.clearance).fold(f64::INFINITY, f64::min);
-        let w_ref = 2.0 * std::f64::consts::PI * 1000.0;
-        let spin_ref = model.event.drop_speed.max(1.0);
-        let mut atol = vec![0.0; dim];
-        for i in 0..n {
-            let s = system.rotor.probe_rows.iter().flat_map(|r| [r[0][i].abs(), r[1][i].abs()]).fold(1e-12, f64::max);
-            atol[i] = rtol * c_ref / s;
-            atol[n + i] = rtol * c_ref * w_ref / s;
-        }
-        atol[2 * n] = rtol * spin_ref;
-        atol[2 * n + 1] = rtol;
-        for b in 0..system.bearings.len() {
-            let o = system.bb_offset + BB_STATES * b;
-            atol[o] = rtol * spin_ref;
-            atol[o + 1] = rtol * c_ref;
-            atol[o + 2] = rtol * c_ref;
-            atol[o + 3] = rtol * c_ref * w_ref;
-            atol[o + 4] = rtol * c_ref * w_ref;
-        }
-        for (a, amb) in system.ambs.iter().enumerate() {
-            let o = system.amb_offset[a];
-            for j in 0..amb.model.n_states() {
-                atol[o + j] = rtol * 1e-3;
-            }
-        }
+        let atol = system.atol(&ToleranceScales {
+            rtol: model.solver.rtol,
+            clearance: system.bearings.iter().map(|b| b.params.clearance).fold(f64::INFINITY, f64::min),
+            frequency: 2.0 * std::f64::consts::PI * 1000.0,
+            spin: model.event.drop_speed.max(1.0),
+        });
         // severity figures: RDQ needs the bearing, the rotor mass it carries and the frame of gravity
         let (masses, mass_share) = model.bearing_mass_shares();
         let [gx, gy, _] = model.gravity;
@@ -245,15 +207,15 @@ impl Simulation {
         let g_total = model.gravity.iter().map(|g| g * g).sum::<f64>().sqrt();
         let vertical = g_radial <= 1e-9 * g_total.max(1e-300);
         let gravity_frame = if vertical { 0.0 } else { -std::f64::consts::FRAC_PI_2 - gy.atan2(gx) };
-        let fs = model.solver.sample_rate;
+        let sample_rate = model.solver.sample_rate;
         let severity = system
             .bearings
             .iter()
             .zip(&masses)
             .map(|(b, &m)| {
                 let mut p = SeverityParams::new(b.params.clearance, spin_sign);
-                p.fs = fs;
-                p.whirl.fs = fs;
+                p.fs = sample_rate;
+                p.whirl.fs = sample_rate;
                 // whip is named against the contact frequency √(K/m)/2π of a linear contact
                 if b.params.normal_law == NormalLaw::Linear && m > 0.0 && b.params.stiffness > 0.0 {
                     p.whirl.contact_frequency_hz = Some((b.params.stiffness / m).sqrt() / std::f64::consts::TAU);
@@ -267,7 +229,7 @@ impl Simulation {
                     max_force: b.params.max_force,
                     spin_sign,
                     vertical,
-                    fs,
+                    fs: sample_rate,
                     scale: b.params.rdq_scale,
                     centripetal_in_contact_only: true,
                 });
@@ -290,105 +252,7 @@ impl Simulation {
 
     /// Names of the sampled channels, with units.
     pub fn channels(&self) -> Vec<String> {
-        let mut c = vec!["t_s".to_string(), "rotor_speed_rpm".to_string()];
-        for b in &self.system.bearings {
-            let n = &b.name;
-            for s in ["x_m", "y_m", "penetration_m", "normal_force_n", "friction_force_n", "race_speed_rpm", "contact"]
-            {
-                c.push(format!("{n}_{s}"));
-            }
-            if !b.params.housing.rigid {
-                c.push(format!("{n}_housing_x_m"));
-                c.push(format!("{n}_housing_y_m"));
-            }
-        }
-        for a in &self.system.ambs {
-            let n = &a.name;
-            for s in [
-                "i_x_upper_a",
-                "i_x_lower_a",
-                "i_y_upper_a",
-                "i_y_lower_a",
-                "force_x_n",
-                "force_y_n",
-                "sensor_x_m",
-                "sensor_y_m",
-            ] {
-                c.push(format!("{n}_{s}"));
-            }
-        }
-        c
-    }
-
-    /// Which sub-model a state index belongs to.
-    fn submodel(&self, index: usize) -> String {
-        let s = &self.system;
-        let n = s.rotor.n;
-        if index < 2 * n {
-            return "the rotor".into();
-        }
-        if index < 2 * n + 2 {
-            return "the rotor speed".into();
-        }
-        if index < s.bb_offset + BB_STATES * s.bearings.len() {
-            let b = (index - s.bb_offset) / BB_STATES;
-            let what = if (index - s.bb_offset).is_multiple_of(BB_STATES) { "race" } else { "housing" };
-            return format!("backup bearing {} ({what})", s.bearings[b].name);
-        }
-        for (a, &o) in s.amb_offset.iter().enumerate().rev() {
-            if index >= o {
-                return format!("AMB {}", s.ambs[a].name);
-            }
-        }
-        "the model".into()
-    }
-
-    /// Writes the sampled outputs of state `y` at `t` into `out` (length = channels).
-    fn outputs(&mut self, t: f64, y: &[f64], out: &mut [f64]) {
-        self.system.observe(y);
-        let s = &self.system;
-        let sg = self.spin_sign;
-        out[0] = t;
-        out[1] = sg * y[s.spin_index()] / RPM;
-        let mut k = 2;
-        for b in 0..s.bearings.len() {
-            let (e, _) = s.bearing_kinematics(b, y);
-            let cf = &s.last_contacts[b];
-            let race = y[s.bb_offset + BB_STATES * b];
-            let vals = [
-                e[0],
-                e[1],
-                cf.penetration.max(0.0),
-                cf.normal_force,
-                cf.friction_force,
-                sg * race / RPM,
-                f64::from(u8::from(cf.in_contact)),
-            ];
-            out[k..k + 7].copy_from_slice(&vals);
-            k += 7;
-            if !s.bearings[b].params.housing.rigid {
-                let o = s.bb_offset + BB_STATES * b;
-                out[k] = y[o + 1];
-                out[k + 1] = y[o + 2];
-                k += 2;
-            }
-        }
-        for a in 0..s.ambs.len() {
-            let cur = match &s.ambs[a].model {
-                crate::model::amb::AmbModel::Controller(_) => {
-                    let o = s.amb_offset[a];
-                    crate::model::amb::AmbState::read_from(&y[o..o + crate::model::amb::N_STATES]).currents()
-                }
-                _ => [0.0; 4],
-            };
-            out[k..k + 4].copy_from_slice(&cur);
-            out[k + 4] = s.last_amb_forces[a][0];
-            out[k + 5] = s.last_amb_forces[a][1];
-            let reading = s.amb_sensor_reading(a, y);
-            out[k + 6] = reading[0];
-            out[k + 7] = reading[1];
-            k += 8;
-        }
+        self.system.channel_names(&self.y0, self.spin_sign)
     }
 
     /// Runs the event to its end. `sink` receives every sample (one value per channel),
@@ -520,7 +384,7 @@ impl Simulation {
                 } else {
                     ig.dense(ts, ybuf);
                 }
-                sim.outputs(ts, ybuf, &mut out);
+                sim.system.outputs(ts, ybuf, sim.spin_sign, &mut out);
                 sink(&out);
                 summary.samples += 1;
                 if sim.system.failed() {
@@ -531,8 +395,8 @@ impl Simulation {
                 if in_record || never_fails {
                     for (b, acc) in sharing.iter_mut().enumerate() {
                         if let Some(a) = sim.nearest_amb[b] {
-                            let fa = sim.system.last_amb_forces[a];
-                            let fb = sim.system.last_contacts[b].force_on_rotor;
+                            let fa = sim.system.ambs[a].last_force;
+                            let fb = sim.system.bearings[b].last.force_on_rotor;
                             let (ma, mb) = (fa[0].hypot(fa[1]), fb[0].hypot(fb[1]));
                             *acc = [acc[0] + ma, acc[1].max(ma), acc[2] + mb, acc[3].max(mb), acc[4] + 1.0];
                         }
@@ -543,11 +407,11 @@ impl Simulation {
                     for (b, acc) in severity.iter_mut().enumerate() {
                         let (e, _) = sim.system.bearing_kinematics(b, ybuf);
                         let (x, y) = (rot_c * e[0] - rot_s * e[1], rot_s * e[0] + rot_c * e[1]);
-                        acc.push(ts, x, y, spin, Some(sim.system.last_contacts[b].normal_force));
+                        acc.push(ts, x, y, spin, Some(sim.system.bearings[b].last.normal_force));
                     }
                 }
                 for b in 0..nb {
-                    let cf = &sim.system.last_contacts[b];
+                    let cf = &sim.system.bearings[b].last;
                     let s = &mut summary.bearings[b];
                     s.max_penetration_m = s.max_penetration_m.max(cf.penetration);
                     s.peak_contact_force_n = s.peak_contact_force_n.max(cf.normal_force);
@@ -566,28 +430,26 @@ impl Simulation {
                 Some(tf) if !self.system.failed() && tf > ig.t() => tf.min(end),
                 _ => end,
             };
-            for (i, (_, u)) in self.system.unbalance.iter().enumerate() {
-                if let (Some(ts), false) = (u.start_time, self.system.unbalance_active[i]) {
-                    if ts > ig.t() {
-                        limit = limit.min(ts);
-                    }
+            for (_, ts) in self.system.forcing.pending_starts() {
+                if ts > ig.t() {
+                    limit = limit.min(ts);
                 }
             }
             let t0 = ig.t();
             let t1 = match ig.step(&mut self.system, limit) {
                 Ok(t) => t,
                 Err(StepError::NotFinite { t, index }) => {
-                    return Err(SimError::Diverged { t, submodel: self.submodel(index) })
+                    return Err(SimError::Diverged { t, submodel: self.system.state_owner(index) })
                 }
                 Err(StepError::StepTooSmall { t }) => {
                     let worst = ig.y().iter().position(|v| !v.is_finite()).unwrap_or(0);
-                    return Err(SimError::Diverged { t, submodel: self.submodel(worst) });
+                    return Err(SimError::Diverged { t, submodel: self.system.state_owner(worst) });
                 }
             };
             // peaks between samples: the last stage of an accepted DOPRI5 step evaluates the new
             // state (FSAL), so the system's contact results are those of the step end
             for b in 0..nb {
-                let cf = &self.system.last_contacts[b];
+                let cf = &self.system.bearings[b].last;
                 let s = &mut summary.bearings[b];
                 s.max_penetration_m = s.max_penetration_m.max(cf.penetration);
                 s.peak_contact_force_n = s.peak_contact_force_n.max(cf.normal_force);
@@ -738,13 +600,12 @@ impl Simulation {
             }
             // a sudden unbalance (blade loss) appears
             let mut appeared = false;
-            for i in 0..self.system.unbalance.len() {
-                if let (Some(ts), false) = (self.system.unbalance[i].1.start_time, self.system.unbalance_active[i]) {
-                    if ig.t() >= ts {
-                        self.system.unbalance_active[i] = true;
-                        appeared = true;
-                    }
-                }
+            let now = ig.t();
+            let started: Vec<usize> =
+                self.system.forcing.pending_starts().filter(|&(_, ts)| now >= ts).map(|(i, _)| i).collect();
+            for i in started {
+                self.system.forcing.unbalance_active[i] = true;
+                appeared = true;
             }
             if appeared {
                 let (t, y) = (ig.t(), ig.y().to_vec());
@@ -771,7 +632,7 @@ impl Simulation {
             let s = &mut summary.bearings[b];
             s.contact_fraction =
                 if post_failure_samples > 0 { contact_samples[b] as f64 / post_failure_samples as f64 } else { 0.0 };
-            s.final_race_speed_rpm = self.spin_sign * ig.y()[self.system.bb_offset + BB_STATES * b] / RPM;
+            s.final_race_speed_rpm = self.spin_sign * ig.y()[self.system.bearings[b].states.race] / RPM;
             let sv = severity[b].result();
             s.severity = (sv.samples > 0).then_some(sv);
             s.rdq_mass_kg = self.severity[b].rdq.map_or(0.0, |p| p.rotor_mass);
@@ -783,8 +644,8 @@ impl Simulation {
                     amb_peak_n: k[1],
                     bb_mean_n: k[2] / k[4],
                     bb_peak_n: k[3],
-                    amb_final_n: self.system.last_amb_forces[a],
-                    bb_final_n: self.system.last_contacts[b].force_on_rotor,
+                    amb_final_n: self.system.ambs[a].last_force,
+                    bb_final_n: self.system.bearings[b].last.force_on_rotor,
                 });
             }
         }

@@ -1,0 +1,81 @@
+//! The rotor's speed Ω and angle θ, as a [`SubModel`]: held by the motor until the failure,
+//! then Ip·Ω̇ = Σ contact torques + drag (3.19, 4.6), θ̇ = Ω.
+
+use std::ops::Range;
+
+use crate::model::drag::RotorDrag;
+use crate::units::RPM;
+
+use super::submodel::{Channels, Jac, Point, Stage, StateLayout, SubModel, ToleranceScales};
+
+/// The rotor speed and angle.
+#[derive(Debug, Clone)]
+pub struct RotorSpeed {
+    /// Windage and braking.
+    pub drag: RotorDrag,
+    /// Polar moment of inertia of the rotor, kg·m².
+    pub polar_inertia: f64,
+    /// Speed at the start, rad/s (signed: negative for clockwise spin).
+    pub initial_speed: f64,
+    /// Index of Ω; θ follows it.
+    pub spin: usize,
+}
+
+impl RotorSpeed {
+    /// Ω and θ of `layout` (they follow the rotor's q and q̇).
+    pub fn new(layout: &StateLayout, drag: RotorDrag, polar_inertia: f64, initial_speed: f64) -> Self {
+        RotorSpeed { drag, polar_inertia, initial_speed, spin: layout.spin_and_angle().start }
+    }
+}
+
+impl SubModel for RotorSpeed {
+    fn label(&self) -> String {
+        "the rotor speed".into()
+    }
+
+    fn states(&self) -> Range<usize> {
+        self.spin..self.spin + 2
+    }
+
+    fn initial_state(&self, y0: &mut [f64]) {
+        y0[self.spin] = self.initial_speed;
+    }
+
+    fn atol(&self, s: &ToleranceScales, atol: &mut [f64]) {
+        atol[self.spin] = s.rtol * s.spin;
+        atol[self.spin + 1] = s.rtol;
+    }
+
+    /// Ω is implicit (the friction torque is stiff in it); θ, which enters through the
+    /// unbalance alone, is explicit.
+    fn implicit_states(&self, _failed: bool, out: &mut Vec<usize>) {
+        out.push(self.spin);
+    }
+
+    fn rhs(&mut self, x: &mut Stage<'_>) {
+        let spin = x.at.spin();
+        let spin_acc = if x.at.failed {
+            (x.spin_torque + self.drag.torque(self.polar_inertia, spin).torque) / self.polar_inertia
+        } else {
+            0.0
+        };
+        x.dy[self.spin] = spin_acc;
+        x.dy[self.spin + 1] = spin;
+        x.spin_acceleration = spin_acc;
+    }
+
+    /// The drag's slope in Ω (forward difference); the contacts add their torques' slopes.
+    fn jacobian(&self, at: &Point<'_>, jm: &mut Jac<'_>) {
+        if at.failed {
+            let (ip, spin) = (self.polar_inertia, at.spin());
+            let dw = 1e-6 * spin.abs().max(1.0);
+            let d = (self.drag.torque(ip, spin + dw).torque - self.drag.torque(ip, spin).torque) / dw;
+            jm.add(self.spin, self.spin, d / ip);
+        }
+    }
+
+    fn channels(&self, at: &Point<'_>, spin_sign: f64, out: &mut Channels<'_>) {
+        out.prefix("");
+        out.put("rotor_speed_rpm", spin_sign * at.spin() / RPM);
+    }
+}
