@@ -951,7 +951,7 @@ thesis = "forward whirl"
 }
 
 /// `bbsim check` prints each race's drag against μ·F·R at the drop speed, and warns when a
-/// curve measured on the whole rotor is put on a race in full (DESIGN.md §3).
+/// curve measured on the whole rotor is put on a race in full (docs/physics.md#race).
 #[test]
 fn check_compares_race_drag_with_the_friction_torque() {
     let o = bbsim(&["check"]);

@@ -1,4 +1,5 @@
-//! The backup-bearing contact law in vector form (thesis 3.1–3.15, DESIGN.md §3).
+//! The backup-bearing contact law in vector form (thesis 3.1–3.15; docs/physics.md#contact and
+//! docs/physics.md#friction).
 //!
 //! One call evaluates one bearing at one instant: normal force, Coulomb friction with a
 //! regularised sign, and the force and torques on rotor and race. No allocation, no state.
@@ -55,7 +56,7 @@ pub fn hunt_crossley_lambda(stiffness: f64, restitution: f64, impact_speed: f64)
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Separation {
     /// The physical law: a contact pushes, it never pulls. Fn = max(0, law) while δ > 0, so the
-    /// surfaces separate when the force reaches zero (DESIGN.md §3). The default.
+    /// surfaces separate when the force reaches zero (docs/physics.md#contact). The default.
     #[default]
     ForceZero,
     /// The law is applied unclamped while δ > 0, so the force may pull until δ returns to zero

@@ -1,6 +1,6 @@
-//! AMB model (thesis §3.5, Figure 14, eq. 3.22): linearisation check of DESIGN.md §5, force law,
-//! controller and amplifier dynamics, failures, and a closed-loop levitation of the thesis-rig
-//! preset.
+//! AMB model (thesis §3.5, Figure 14, eq. 3.22): linearisation check of
+//! docs/validation.md#closed-form-checks, force law, controller and amplifier dynamics, failures,
+//! and a closed-loop levitation of the thesis-rig preset.
 
 use bbsim_core::model::amb::{
     axis_derivatives, axis_force, control_current, currents, derivatives, force, reference_currents, AmbAxisState,
@@ -11,7 +11,7 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
 
-/// The parameters of the DESIGN.md §5 check.
+/// The parameters of the AMB linearisation check of docs/validation.md#closed-form-checks.
 fn design_check_params() -> AmbParams {
     AmbParams {
         gap: 1e-3,
@@ -63,9 +63,9 @@ fn rk4_amb(
 // ---------------------------------------------------------------------------------------------
 // Linearisation and force law
 
-/// DESIGN.md §5: ki = 4.645269 N/A, ks = 4645.2686 N/m, k_eff = −4640.6234 N/m. Tolerance 1e-6
-/// relative as asked; the printed values are rounded to 7–8 digits (≤ 1.1e-7 relative) and μ0 =
-/// 4π·1e-7 differs from CODATA by 5.5e-10.
+/// docs/validation.md#closed-form-checks: ki = 4.645269 N/A, ks = 4645.2686 N/m,
+/// k_eff = −4640.6234 N/m. Tolerance 1e-6 relative as asked; the printed values are rounded to
+/// 7–8 digits (≤ 1.1e-7 relative) and μ0 = 4π·1e-7 differs from CODATA by 5.5e-10.
 #[test]
 fn linearisation_matches_design_check() {
     let p = design_check_params();

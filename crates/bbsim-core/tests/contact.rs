@@ -1,5 +1,6 @@
 //! The backup-bearing contact law, friction regularisation and drag torques: property tests
-//! and the closed forms of DESIGN.md §5 that involve only these pieces (small RK4 integrations).
+//! and the closed forms of docs/validation.md#closed-form-checks that involve only these pieces
+//! (small RK4 integrations).
 //!
 //! Every tolerance is stated with the reason for it next to the assertion.
 
@@ -529,8 +530,8 @@ fn race_drag_never_accelerates_and_is_zero_at_rest() {
     assert!((lin.torque(-300.0, 0.0, 0.1).torque - (1e-3 + 2e-6 * 300.0)).abs() < 1e-15);
 }
 
-/// The rig's race drag (DESIGN.md §3): the thesis' Palmgren law (3.18) with the [assumed] 7205
-/// pair is far below the friction torque μ·F·R that the static load lets the contact give the
+/// The rig's race drag (docs/physics.md#race): the thesis' Palmgren law (3.18) with the [assumed]
+/// 7205 pair is far below the friction torque μ·F·R that the static load lets the contact give the
 /// race, so the race can catch the rotor; the rotor-level (4.8), in full on a race, is larger.
 #[test]
 fn rig_race_drag_against_the_friction_torque_of_the_static_load() {
@@ -589,7 +590,7 @@ fn thesis_presets() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Closed forms (DESIGN.md §5)
+// Closed forms (docs/validation.md#closed-form-checks)
 // ---------------------------------------------------------------------------------------------
 
 /// One classical RK4 step of ẏ = f(y) for a fixed-size state.
@@ -665,9 +666,9 @@ fn impact(zeta: f64, separation: Separation) -> (f64, f64) {
 
 #[test]
 fn impact_separation_at_zero_force() {
-    // DESIGN.md §5: ζ = 0.1 gives e = 0.744079, ω_n·t_c = 2.956075 (printed to 6 decimals;
-    // RK4 with ω_n·h = 1e-4 and the refined, interpolated event agree with the closed form to
-    // ~1e-10; the tolerance is the printed precision).
+    // docs/validation.md#closed-form-checks: ζ = 0.1 gives e = 0.744079, ω_n·t_c = 2.956075
+    // (printed to 6 decimals; RK4 with ω_n·h = 1e-4 and the refined, interpolated event agree
+    // with the closed form to ~1e-10; the tolerance is the printed precision).
     let (wt, e) = impact(0.1, Separation::ForceZero);
     assert!((e - 0.744079).abs() < 1e-6, "e = {e}");
     assert!((wt - 2.956075).abs() < 1e-6, "ωn tc = {wt}");

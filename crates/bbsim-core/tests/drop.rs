@@ -1,4 +1,5 @@
-//! Whole-drop checks of the simulation against closed forms (DESIGN.md §5).
+//! Whole-drop checks of the simulation against closed forms
+//! (docs/validation.md#closed-form-checks).
 
 use bbsim_core::io::parse_model;
 use bbsim_core::simulation::Simulation;
@@ -103,7 +104,7 @@ rtol = 1e-10
 
 /// Friction only exchanges angular momentum between rotor and race: with no drag,
 /// J_r·Ω/R_j + J_i·ω/R_i stays constant, and once the slip is gone the speeds are
-/// Ω_f = Ω0·J_r/(J_r + J_i·(R_j/R_i)²) (DESIGN.md §5, independent of μ).
+/// Ω_f = Ω0·J_r/(J_r + J_i·(R_j/R_i)²) (docs/validation.md#closed-form-checks, independent of μ).
 #[test]
 fn race_spin_up_conserves_the_friction_invariant() {
     for mu in ["0.1", "0.3"] {
@@ -283,17 +284,17 @@ rtol = 1e-9
     assert!((r_max - predicted).abs() < 5e-4 * predicted, "orbit radius {r_max} m, linear response {predicted} m");
 }
 
-/// Convergence (DESIGN.md §6): the summary figures of a thesis-rig drop (1 s levitated, 6 s of
-/// drop, flexible rotor) at the model-file default tolerance change by less than 1 % when the
-/// tolerance is made ten times finer. The drop is the 1 173 r/min one of Figure 34 (rocking):
-/// a bouncing drop (4 119 r/min and up) is chaotic, and over 6 s its single-run peak force and
-/// contact fraction move by 3–10 % with the tolerance, as they do with the failure instant
-/// (tests/thesis_ch6.rs samples those instead). Measured at 5e-6 against 5e-7 with the default
-/// integrator (`auto`, issue 11): first contact 0.00 %, peak force 0.34 %, contact fraction
+/// Convergence (docs/validation.md#quality-bar): the summary figures of a thesis-rig drop (1 s
+/// levitated, 6 s of drop, flexible rotor) at the model-file default tolerance change by less than
+/// 1 % when the tolerance is made ten times finer. The drop is the 1 173 r/min one of Figure 34
+/// (rocking): a bouncing drop (4 119 r/min and up) is chaotic, and over 6 s its single-run peak
+/// force and contact fraction move by 3–10 % with the tolerance, as they do with the failure
+/// instant (tests/thesis_ch6.rs samples those instead). Measured at 5e-6 against 5e-7 with the
+/// default integrator (`auto`, issue 11): first contact 0.00 %, peak force 0.34 %, contact fraction
 /// 0.0 %, Vval 0.01 %, impulse 0.16 %, final race speed 0.4 %, rotor speed 0.004 %. Not asserted:
-/// the 6-s Vvala of rocking moves 1.35 % (78.8 against 79.9; 79.7 at 5e-8), and RDQ's maximum
-/// 12 %. (With RosW alone Vvala converged from above, 94.8, 89.0, 82.6, 80.1 at 5e-6 … 5e-8: the
-/// order-3 method's error kept the lightly damped contact mode jittering.)
+/// the 6-s Vvala of rocking moves 1.35 % (78.8 against 79.9; 79.7 at 5e-8), and RDQ's maximum 12 %.
+/// (With RosW alone Vvala converged from above, 94.8, 89.0, 82.6, 80.1 at 5e-6 … 5e-8: the order-3
+/// method's error kept the lightly damped contact mode jittering.)
 #[test]
 fn thesis_drop_figures_converge_with_the_tolerance() {
     use bbsim_core::io::overrides::apply_overrides;

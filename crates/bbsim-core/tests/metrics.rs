@@ -1,4 +1,4 @@
-//! The severity figures of thesis chapter 5 (DESIGN.md §4) on synthetic records with known
+//! The severity figures of thesis chapter 5 (docs/severity.md) on synthetic records with known
 //! answers.
 
 use bbsim_core::metrics::{
@@ -75,9 +75,10 @@ fn incremental_vval_equals_the_batch_vval() {
     assert_eq!(live.result().windows, 7);
 }
 
-/// The sector frame of DESIGN.md §4: bottom weight 0, top 1 000, and each sector its weight of
-/// (5.5), for both spin directions (the 500 and 50 sectors on the side backward whirl climbs:
-/// for clockwise spin the right, +x, as section 5.2.1.3 says; mirrored for counter-clockwise).
+/// The sector frame of docs/severity.md#sector-angle: bottom weight 0, top 1 000, and each sector
+/// its weight of (5.5), for both spin directions (the 500 and 50 sectors on the side backward whirl
+/// climbs: for clockwise spin the right, +x, as section 5.2.1.3 says; mirrored for
+/// counter-clockwise).
 #[test]
 fn bouncing_factor_sectors() {
     let bf_at = |x: f64, y: f64, spin: f64| bouncing_weight(sector_angle(x, y, spin));

@@ -1,4 +1,4 @@
-//! The rotor checks of DESIGN.md §5 against closed forms.
+//! The rotor checks of docs/validation.md#closed-form-checks against closed forms.
 
 use bbsim_core::analysis::{ModalAnalysis, ModalSettings, Reduction, Whirl};
 use bbsim_core::linalg::symmetric_generalized_eigen;

@@ -1,7 +1,7 @@
-//! The thesis' own validation (chapter 6.2, Figures 34–40; DESIGN.md §5, last rows): the default
-//! rig, dropped at the six speeds of the thesis' orbit comparisons, rocks at low speed, never
-//! whirls backward, and leans to forward whirl at bearing one at 5 547 and 5 883 r/min, where it
-//! whirls forward in contact at some failure instants.
+//! The thesis' own validation (chapter 6.2, Figures 34–40; docs/validation.md#thesis-chapter-6):
+//! the default rig, dropped at the six speeds of the thesis' orbit comparisons, rocks at low
+//! speed, never whirls backward, and leans to forward whirl at bearing one at 5 547 and
+//! 5 883 r/min, where it whirls forward in contact at some failure instants.
 //!
 //! One run is one outcome: each speed is dropped at four failure instants, a quarter of a
 //! revolution apart (the unbalance, and with it the rotor's levitated orbit, at four phases).

@@ -1,4 +1,4 @@
-//! Severity of a drop (thesis chapter 5, DESIGN.md §4): impulse (5.1–5.2), the rotor drop
+//! Severity of a drop (thesis chapter 5, docs/severity.md): impulse (5.1–5.2), the rotor drop
 //! quality RDQ (5.3–5.9), the non-dimensional path speeds Dval, Vval and Vvala (5.13–5.15), and
 //! the whirl of the orbit.
 //!

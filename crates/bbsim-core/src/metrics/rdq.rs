@@ -27,7 +27,7 @@ pub struct RdqParams {
     pub rated_speed: f64,
     /// F_max of the bearing (5.8), N.
     pub max_force: f64,
-    /// +1 for counter-clockwise spin about +z, −1 for clockwise (DESIGN.md §2).
+    /// +1 for counter-clockwise spin about +z, −1 for clockwise (docs/conventions.md#spin).
     pub spin_sign: f64,
     /// Vertical machine: BF = 1 (section 5.2.1.3).
     pub vertical: bool,
@@ -100,10 +100,10 @@ impl RdqClass {
     }
 }
 
-/// The sector angle φ of (5.5) for the rotor centre (x, y) (DESIGN.md §4): the bottom of the
-/// clearance is π/2, the top 3π/2, and the 500 and 50 sectors lie on the side that backward
-/// whirl climbs: φ = atan2(−y, −x) for clockwise spin, atan2(−y, x) for counter-clockwise, in
-/// [0, 2π).
+/// The sector angle φ of (5.5) for the rotor centre (x, y) (docs/severity.md#sector-angle): the
+/// bottom of the clearance is π/2, the top 3π/2, and the 500 and 50 sectors lie on the side that
+/// backward whirl climbs: φ = atan2(−y, −x) for clockwise spin, atan2(−y, x) for counter-clockwise,
+/// in [0, 2π).
 pub fn sector_angle(x: f64, y: f64, spin_sign: f64) -> f64 {
     let phi = if spin_sign < 0.0 { (-y).atan2(-x) } else { (-y).atan2(x) };
     if phi < 0.0 {

@@ -14,9 +14,9 @@
 //! evaluation and keep the states in its flat state vector ([`AmbState::write_to`],
 //! [`AmbState::read_from`]).
 //!
-//! Signs (DESIGN.md §2): positive x is toward the "upper x" magnet, which pulls toward +x;
-//! positive y is toward the "upper y" magnet, which pulls toward +y (up, against gravity, in a
-//! horizontal machine). Actuator positions are measured from the AMB stator centre.
+//! Signs (frame of docs/conventions.md#axes): positive x is toward the "upper x" magnet, which
+//! pulls toward +x; positive y is toward the "upper y" magnet, which pulls toward +y (up, against
+//! gravity, in a horizontal machine). Actuator positions are measured from the AMB stator centre.
 //!
 //! Failures (Appendix B, Table 8) are driven by [`AmbSwitches`]: all on is levitation, all off is
 //! mode 13 (every current decays through its coil, L/R, and the force follows the decaying
@@ -304,7 +304,7 @@ impl AmbParams {
     }
 
     /// Force–current factor ("current stiffness") ki = 4·Km·i0/g0², N/A: linearised (3.22) is
-    /// F = ki·i_c + ks·x (DESIGN.md §3).
+    /// F = ki·i_c + ks·x (docs/physics.md#amb).
     pub fn current_stiffness(&self) -> f64 {
         4.0 * self.electromagnet_constant() * self.bias_current / (self.gap * self.gap)
     }
@@ -628,7 +628,7 @@ impl AmbSwitches {
 }
 
 /// The AMB failure modes of Table 8 (thesis Appendix B, after [77]). The axes: x horizontal,
-/// y vertical (DESIGN.md §2); "left" is the −x magnet, "top" the +y one.
+/// y vertical (docs/conventions.md#axes); "left" is the −x magnet, "top" the +y one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct FailureMode(u8);
 

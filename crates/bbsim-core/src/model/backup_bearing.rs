@@ -1,5 +1,5 @@
 //! Backup-bearing parameters: clearance, contact law, friction, race and housing
-//! (thesis 3.1–3.21, Figure 8; DESIGN.md §3).
+//! (thesis 3.1–3.21, Figure 8; docs/physics.md).
 //!
 //! Thesis-rig values come from the thesis where it gives them; the rest are marked \[assumed\].
 //! The thesis never states the contact stiffness and damping ("could not be measured
@@ -62,7 +62,7 @@ pub struct BackupBearing {
     pub friction: f64,
     /// Slip regularisation speed v_reg, m/s ([`crate::contact::smooth_sign`]). Default 1e-3.
     pub slip_regularisation: f64,
-    /// Include the whirl term ė·t in the slip velocity (DESIGN.md §3). Default true.
+    /// Include the whirl term ė·t in the slip velocity (docs/physics.md#friction). Default true.
     pub whirl_slip: bool,
     /// Rotor journal radius R_rotor, m. Default 12.21 mm \[assumed: 25 mm bore minus the
     /// clearance, as in examples/thesis_rig.toml].
@@ -91,7 +91,7 @@ pub struct BackupBearing {
     pub max_force: f64,
     /// Scale of RDQ onto the thesis' Table 5 (`crate::metrics::RdqParams::scale`). Default
     /// 20 \[assumed\]: reconstructed from the classes of the thesis' own drops for F_max = C0
-    /// and Ω_rated = the reference speed (DESIGN.md §4).
+    /// and Ω_rated = the reference speed (docs/severity.md#rdq).
     pub rdq_scale: f64,
 }
 
@@ -105,7 +105,7 @@ impl BackupBearing {
     /// BB1 (left, beside AMB1) of the thesis rig: two back-to-back angular-contact ball
     /// bearings (§4.1), clearance 290 µm (§4.2), μ = 0.204 (§4.3), race drag by the Palmgren
     /// law (3.18) of BBSim's race equation (§3.4.2); the rest \[assumed\] as documented on the
-    /// fields. (4.8) is a rotor-level measurement, not a per-race law (DESIGN.md §3).
+    /// fields. (4.8) is a rotor-level measurement, not a per-race law (docs/physics.md#race).
     pub fn thesis_rig_bb1() -> Self {
         BackupBearing {
             name: "bb1".into(),

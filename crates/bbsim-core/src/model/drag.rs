@@ -7,7 +7,7 @@
 //! A fitted polynomial whose magnitude turns negative (it would accelerate) is clamped to zero
 //! and the result says so ([`DragTorque::clamped`]) so that the caller can warn once.
 //!
-//! Windage fix (DESIGN.md §3, "Rotor speed"): (4.6) printed with rounded coefficients follows
+//! Windage fix (docs/physics.md#rotor-speed): (4.6) printed with rounded coefficients follows
 //! the thesis curve to a few hundred rad/s, then bends over and turns accelerating above
 //! 550 rad/s (+20 rad/s² at 700 rad/s); the rounding of p1…p9 alone allows errors of
 //! 0.35 rad/s² at 200 rad/s and 2.3 rad/s² at 300 rad/s. The Figure 21 data are not in the
@@ -160,7 +160,7 @@ impl RotorDrag {
 /// under the sleeve's load. Its honest use is a rotor-level check of a sleeved coast-down; as a
 /// race drag it needs its share ([`RaceDrag::Polynomial::share`]), and even half of it (0.15 N·m
 /// at 431 rad/s) exceeds the μ·F·R ≈ 0.086 N·m that gravity lets the contact transmit to a race
-/// of the rig (DESIGN.md §3), so the race never catches the rotor.
+/// of the rig (docs/physics.md#race), so the race never catches the rotor.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum RaceDrag {
     /// No drag: a free race.

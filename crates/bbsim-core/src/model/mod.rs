@@ -17,7 +17,8 @@ pub use unbalance::Unbalance;
 
 use rotor::Rotor;
 
-/// Direction of spin about +z (DESIGN.md §2: positive Ω is counter-clockwise looking along −z).
+/// Direction of spin about +z (docs/conventions.md#spin: positive Ω is counter-clockwise looking
+/// along −z).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SpinDirection {
     /// Counter-clockwise, Ω > 0.
@@ -106,7 +107,7 @@ impl MassShare {
 }
 
 /// A backup bearing's race drag against the friction torque its static load lets the contact
-/// transmit (`bbsim check`; DESIGN.md §3).
+/// transmit (`bbsim check`; docs/physics.md#race).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RaceDragCheck {
     /// Index into [`Model::backup_bearings`].
@@ -155,7 +156,7 @@ impl Model {
     }
 
     /// The rotor mass each backup bearing carries, kg, for the centripetal force of RDQ (5.4),
-    /// and how it was chosen (DESIGN.md §4: the output says which mass).
+    /// and how it was chosen (docs/severity.md#rotor-mass: the output says which mass).
     pub fn bearing_mass_shares(&self) -> (Vec<f64>, MassShare) {
         let m = self.rotor.total_mass();
         let nb = self.backup_bearings.len();

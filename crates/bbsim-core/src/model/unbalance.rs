@@ -3,9 +3,10 @@
 /// An unbalance m·e at a node with a phase relative to the rotor's angle reference.
 ///
 /// The force on the rotor with ψ = θ + φ (θ = ∫Ω dt) is the d'Alembert force of the eccentric
-/// mass, −m·d²/dt²[e(cos ψ, sin ψ)] = m·e·(Ω²cos ψ + Ω̇ sin ψ, Ω² sin ψ − Ω̇ cos ψ). (DESIGN.md §3
-/// prints the Ω̇ term with the opposite sign; this form is the one that conserves the momentum
-/// of rotor plus unbalance mass, checked in the tests.)
+/// mass, −m·d²/dt²[e(cos ψ, sin ψ)] = m·e·(Ω²cos ψ + Ω̇ sin ψ, Ω² sin ψ − Ω̇ cos ψ)
+/// (docs/physics.md#unbalance; the design notes that page restates printed the Ω̇ term with the
+/// opposite sign; this form is the one that conserves the momentum of rotor plus unbalance mass,
+/// checked in the tests.)
 #[derive(Debug, Clone, PartialEq)]
 pub struct Unbalance {
     /// Node index.

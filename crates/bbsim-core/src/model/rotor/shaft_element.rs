@@ -1,8 +1,9 @@
 //! Timoshenko beam shaft element (thesis 3.6; Nelson 1980; the formulation of RotFE and ROSS).
 //!
-//! Each element has two nodes with four lateral DOF each, ordered (x, y, θx, θy) (DESIGN.md §2):
-//! θx is the rotation about +x (so dy/dz = −θx for a slender beam), θy the rotation about +y
-//! (dx/dz = θy). Bending in the x–z plane uses (x, θy); in the y–z plane (y, −θx).
+//! Each element has two nodes with four lateral DOF each, ordered (x, y, θx, θy)
+//! (docs/conventions.md#axes): θx is the rotation about +x (so dy/dz = −θx for a slender beam),
+//! θy the rotation about +y (dx/dz = θy). Bending in the x–z plane uses (x, θy); in the y–z
+//! plane (y, −θx).
 //!
 //! The matrices are integrated with the Timoshenko shape functions of constant shear parameter
 //! Φ = 12 E I_m / (κ G A_m L²) (mid-length section, κ from the mean diameters) over the element,
