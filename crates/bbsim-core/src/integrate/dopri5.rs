@@ -3,7 +3,8 @@
 //!
 //! Works in place on buffers it owns; the system writes its derivative into a slice.
 
-use super::{OdeSystem, StepError, StepSettings, StepStats, Stepper};
+use super::step_control::{check_finite, error_norm, Trial, Verdict};
+use super::{OdeSystem, StepEnd, StepError, StepSettings, StepStats, Stepper};
 
 /// The integrator state: the current point, the last step for dense output, the stage buffers.
 pub struct Dopri5 {
@@ -121,27 +122,18 @@ impl Dopri5 {
         self.nonstiff_steps = 0;
     }
 
-    /// Takes one accepted step of at most `t_limit − t`; returns the new time.
-    pub fn step<S: OdeSystem>(&mut self, sys: &mut S, t_limit: f64) -> Result<f64, StepError> {
+    /// Takes one accepted step of at most `t_limit − t`; says where it ended.
+    pub fn step<S: OdeSystem>(&mut self, sys: &mut S, t_limit: f64) -> Result<StepEnd, StepError> {
         let n = self.y.len();
         if !self.fsal_valid {
             sys.rhs(self.t, &self.y, &mut self.k[0]);
             self.stats.rhs_evaluations += 1;
-            if let Some(i) = self.k[0].iter().position(|v| !v.is_finite()) {
-                return Err(StepError::NotFinite { t: self.t, index: i });
-            }
+            check_finite(self.t, &self.k[0], |i| i)?;
             self.fsal_valid = true;
         }
         loop {
-            let mut h = self.h.min(self.settings.h_max);
-            let last = self.t + h >= t_limit;
-            if last {
-                h = t_limit - self.t;
-            }
-            if h < self.settings.h_min && !last {
-                return Err(StepError::StepTooSmall { t: self.t });
-            }
-            let t = self.t;
+            let trial = Trial::new(&self.settings, self.h, self.t, t_limit)?;
+            let (t, h) = (trial.t, trial.h);
             let y = &self.y;
             let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
             let ys = &mut self.y_stage;
@@ -171,68 +163,51 @@ impl Dopri5 {
             }
             sys.rhs(t + h, yn, k7);
             self.stats.rhs_evaluations += 6;
-            // error estimate
-            let mut err = 0.0;
-            let mut finite = true;
+            // error estimate of the embedded order 4: it scales with h⁵
+            let err = error_norm(&self.settings, y, yn, |i| {
+                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
+            });
+            let finite = yn.iter().chain(k7.iter()).all(|v| v.is_finite());
+            match trial.judge(&self.settings, 5.0, err, finite, &mut self.h, &mut self.stats) {
+                Verdict::Rejected => continue,
+                Verdict::Diverged => {
+                    let i = yn.iter().position(|v| !v.is_finite()).unwrap_or(0);
+                    return Err(StepError::NotFinite { t, index: i });
+                }
+                Verdict::Accepted => {}
+            }
+            // stiffness: h·ρ with ρ ≈ ‖f(y7) − f(y6)‖/‖y7 − y6‖ (stages 6 and 7 are both at t + h)
+            let (mut num, mut den) = (0.0, 0.0);
             for i in 0..n {
-                let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-                let sc = self.settings.atol[i] + self.settings.rtol * y[i].abs().max(yn[i].abs());
-                let r = e / sc;
-                err += r * r;
-                finite &= yn[i].is_finite() && k7[i].is_finite();
+                num += (k7[i] - k6[i]) * (k7[i] - k6[i]);
+                den += (yn[i] - ys[i]) * (yn[i] - ys[i]);
             }
-            let err = (err / n as f64).sqrt();
-            if !finite || !err.is_finite() {
-                // shrink hard; a true divergence ends in StepTooSmall
-                self.stats.rejected += 1;
-                self.h = h * 0.1;
-                if self.h < self.settings.h_min {
-                    let i = self.y_new.iter().position(|v| !v.is_finite()).unwrap_or(0);
-                    return Err(StepError::NotFinite { t: self.t, index: i });
+            if den > 0.0 && h * (num / den).sqrt() > STIFF_H_RHO {
+                self.nonstiff_steps = 0;
+                self.stiff_steps += 1;
+            } else {
+                self.nonstiff_steps += 1;
+                if self.nonstiff_steps >= 6 {
+                    self.stiff_steps = 0;
                 }
-                continue;
             }
-            let fac = (0.9 * err.powf(-0.2)).clamp(0.2, 5.0);
-            if err <= 1.0 {
-                // stiffness: h·ρ with ρ ≈ ‖f(y7) − f(y6)‖/‖y7 − y6‖ (stages 6 and 7 are both at t + h)
-                let (mut num, mut den) = (0.0, 0.0);
-                for i in 0..n {
-                    num += (k7[i] - k6[i]) * (k7[i] - k6[i]);
-                    den += (yn[i] - ys[i]) * (yn[i] - ys[i]);
-                }
-                if den > 0.0 && h * (num / den).sqrt() > STIFF_H_RHO {
-                    self.nonstiff_steps = 0;
-                    self.stiff_steps += 1;
-                } else {
-                    self.nonstiff_steps += 1;
-                    if self.nonstiff_steps >= 6 {
-                        self.stiff_steps = 0;
-                    }
-                }
-                // dense output coefficients of this step
-                for i in 0..n {
-                    let ydiff = yn[i] - y[i];
-                    let bspl = h * k1[i] - ydiff;
-                    self.rcont[0][i] = y[i];
-                    self.rcont[1][i] = ydiff;
-                    self.rcont[2][i] = bspl;
-                    self.rcont[3][i] = ydiff - h * k7[i] - bspl;
-                    self.rcont[4][i] =
-                        h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-                }
-                self.t_old = t;
-                self.h_old = h;
-                self.t = if last { t_limit } else { t + h };
-                std::mem::swap(&mut self.y, &mut self.y_new);
-                self.k.swap(0, 6); // FSAL
-                self.stats.accepted += 1;
-                if !last || fac < 1.0 {
-                    self.h = h * fac;
-                }
-                return Ok(self.t);
+            // dense output coefficients of this step
+            for i in 0..n {
+                let ydiff = yn[i] - y[i];
+                let bspl = h * k1[i] - ydiff;
+                self.rcont[0][i] = y[i];
+                self.rcont[1][i] = ydiff;
+                self.rcont[2][i] = bspl;
+                self.rcont[3][i] = ydiff - h * k7[i] - bspl;
+                self.rcont[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
             }
-            self.stats.rejected += 1;
-            self.h = h * fac.min(1.0);
+            self.t_old = t;
+            self.h_old = h;
+            let end = trial.end();
+            self.t = end.t();
+            std::mem::swap(&mut self.y, &mut self.y_new);
+            self.k.swap(0, 6); // FSAL
+            return Ok(end);
         }
     }
 
@@ -262,10 +237,7 @@ impl<S: OdeSystem> Stepper<S> for Dopri5 {
     fn stats(&self) -> StepStats {
         self.stats
     }
-    fn count_event(&mut self) {
-        self.stats.events += 1;
-    }
-    fn step(&mut self, sys: &mut S, t_limit: f64) -> Result<f64, StepError> {
+    fn step(&mut self, sys: &mut S, t_limit: f64) -> Result<StepEnd, StepError> {
         Dopri5::step(self, sys, t_limit)
     }
     fn dense(&self, t: f64, out: &mut [f64]) {
@@ -298,7 +270,14 @@ mod tests {
     }
 
     fn run(rtol: f64) -> (f64, StepStats) {
-        let settings = StepSettings { rtol, atol: vec![rtol * 1e-3; 2], h_max: 1.0, h_min: 1e-14, h_initial: 1e-4 };
+        let settings = StepSettings {
+            rtol,
+            atol: vec![rtol * 1e-3; 2],
+            h_max: 1.0,
+            h_min: 1e-14,
+            h_initial: 1e-4,
+            ..StepSettings::default()
+        };
         let mut sys = Oscillator { w: 10.0 };
         let mut ig = Dopri5::new(settings, 0.0, &[1.0, 0.0]);
         while ig.t < 3.0 {
@@ -319,14 +298,21 @@ mod tests {
 
     #[test]
     fn dense_output_is_accurate_inside_steps() {
-        let settings = StepSettings { rtol: 1e-8, atol: vec![1e-11; 2], h_max: 1.0, h_min: 1e-14, h_initial: 1e-3 };
+        let settings = StepSettings {
+            rtol: 1e-8,
+            atol: vec![1e-11; 2],
+            h_max: 1.0,
+            h_min: 1e-14,
+            h_initial: 1e-3,
+            ..StepSettings::default()
+        };
         let mut sys = Oscillator { w: 3.0 };
         let mut ig = Dopri5::new(settings, 0.0, &[1.0, 0.0]);
         let mut out = [0.0; 2];
         let mut worst: f64 = 0.0;
         while ig.t < 2.0 {
             let t0 = ig.t;
-            let t1 = ig.step(&mut sys, 2.0).unwrap();
+            let t1 = ig.step(&mut sys, 2.0).unwrap().t();
             for j in 1..10 {
                 let t = t0 + (t1 - t0) * j as f64 / 10.0;
                 ig.dense(t, &mut out);

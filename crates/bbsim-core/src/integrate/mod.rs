@@ -6,6 +6,7 @@
 mod dopri5;
 mod rosw;
 mod small_lu;
+mod step_control;
 mod switching;
 
 pub use dopri5::Dopri5;
@@ -21,12 +22,13 @@ pub trait OdeSystem {
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]);
 }
 
-/// Settings of the integrator.
+/// Settings of the integrator: tolerances, step bounds and the step-size controller.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StepSettings {
-    /// Relative tolerance. Default 1e-6.
+    /// Relative tolerance (dimensionless). Default 1e-6.
     pub rtol: f64,
-    /// Absolute tolerance per state (same length as the state). Default: filled by the caller.
+    /// Absolute tolerance per state (same length as the state; the unit of each state).
+    /// Default empty: filled by the caller.
     pub atol: Vec<f64>,
     /// Largest step, s. Default 1e-3.
     pub h_max: f64,
@@ -34,6 +36,35 @@ pub struct StepSettings {
     pub h_min: f64,
     /// First trial step, s. Default 1e-6.
     pub h_initial: f64,
+    /// Safety factor on the optimal step size h·err^(−1/q) (dimensionless). Default 0.9.
+    pub safety: f64,
+    /// Smallest factor by which one step may shrink the next (dimensionless). Default 0.2.
+    pub min_factor: f64,
+    /// Largest factor by which one step may grow the next (dimensionless). Default 5.0.
+    pub max_factor: f64,
+    /// Factor the step shrinks by after a NaN or infinity in a step (dimensionless).
+    /// Default 0.1.
+    pub nonfinite_shrink: f64,
+    /// Factor the step shrinks by when RosW's iteration matrix I/(hγ) − A is singular
+    /// (dimensionless). Default 0.25.
+    pub singular_shrink: f64,
+}
+
+impl Default for StepSettings {
+    fn default() -> Self {
+        StepSettings {
+            rtol: 1e-6,
+            atol: Vec::new(),
+            h_max: 1e-3,
+            h_min: 1e-14,
+            h_initial: 1e-6,
+            safety: 0.9,
+            min_factor: 0.2,
+            max_factor: 5.0,
+            nonfinite_shrink: 0.1,
+            singular_shrink: 0.25,
+        }
+    }
 }
 
 /// Counters.
@@ -42,6 +73,7 @@ pub struct StepStats {
     pub accepted: u64,
     pub rejected: u64,
     pub rhs_evaluations: u64,
+    /// Located events (counted by the run loop; the integrators leave it at 0).
     pub events: u64,
     /// Approximate Jacobians formed (linearly implicit methods only).
     pub jacobians: u64,
@@ -49,11 +81,29 @@ pub struct StepStats {
     pub factorisations: u64,
 }
 
+/// Where an accepted step ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepEnd {
+    /// Before the limit, at t.
+    Accepted { t: f64 },
+    /// Exactly at the limit `t_limit` (= t).
+    ReachedLimit { t: f64 },
+}
+
+impl StepEnd {
+    /// The time the step ended at.
+    pub fn t(&self) -> f64 {
+        match *self {
+            StepEnd::Accepted { t } | StepEnd::ReachedLimit { t } => t,
+        }
+    }
+}
+
 /// Why a step failed.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StepError {
-    /// The step size fell below `h_min` at time t.
-    StepTooSmall { t: f64 },
+    /// The step size h fell below `h_min` at time t.
+    StepTooSmall { t: f64, h: f64 },
     /// A state or derivative became NaN or infinite at time t (index of the first one).
     NotFinite { t: f64, index: usize },
 }
@@ -85,10 +135,8 @@ pub trait Stepper<S> {
     fn y(&self) -> &[f64];
     /// Counters so far.
     fn stats(&self) -> StepStats;
-    /// Counts one located event.
-    fn count_event(&mut self);
-    /// Takes one accepted step of at most `t_limit − t`; returns the new time.
-    fn step(&mut self, sys: &mut S, t_limit: f64) -> Result<f64, StepError>;
+    /// Takes one accepted step of at most `t_limit − t`; says where it ended.
+    fn step(&mut self, sys: &mut S, t_limit: f64) -> Result<StepEnd, StepError>;
     /// The state at `t` inside the last accepted step, from the dense output.
     fn dense(&self, t: f64, out: &mut [f64]);
     /// Restarts from a new point (after an event or a change of the equations of `sys`).

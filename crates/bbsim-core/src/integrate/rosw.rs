@@ -27,7 +27,8 @@
 // The coefficients keep the published digits.
 #![allow(clippy::excessive_precision)]
 
-use super::{LinearlyImplicit, SmallLu, StepError, StepSettings, StepStats, Stepper};
+use super::step_control::{check_finite, error_norm, Trial, Verdict};
+use super::{LinearlyImplicit, SmallLu, StepEnd, StepError, StepSettings, StepStats, Stepper};
 
 /// γ, the diagonal of Γ.
 const GAMMA: f64 = 0.435_866_521_508_459;
@@ -230,42 +231,31 @@ impl RosW {
         }
     }
 
-    /// Takes one accepted step of at most `t_limit − t`; returns the new time.
-    pub fn step<S: LinearlyImplicit>(&mut self, sys: &mut S, t_limit: f64) -> Result<f64, StepError> {
+    /// Takes one accepted step of at most `t_limit − t`; says where it ended.
+    pub fn step<S: LinearlyImplicit>(&mut self, sys: &mut S, t_limit: f64) -> Result<StepEnd, StepError> {
         let n = self.y.len();
         if !self.f_valid {
             sys.rhs(self.t, &self.y, &mut self.f);
             self.stats.rhs_evaluations += 1;
-            if let Some(i) = self.f.iter().position(|v| !v.is_finite()) {
-                return Err(StepError::NotFinite { t: self.t, index: i });
-            }
+            check_finite(self.t, &self.f, |i| i)?;
             self.f_valid = true;
         }
         if !self.jac_valid {
             sys.jacobian(self.t, &self.y, &self.f, &mut self.jac);
             self.stats.jacobians += 1;
-            if let Some(p) = self.jac.iter().position(|v| !v.is_finite()) {
-                let k = self.implicit.len().max(1);
-                return Err(StepError::NotFinite { t: self.t, index: self.implicit[p / k] });
-            }
+            let k = self.implicit.len().max(1);
+            check_finite(self.t, &self.jac, |p| self.implicit[p / k])?;
             self.jac_valid = true;
         }
         loop {
-            let mut h = self.h.min(self.settings.h_max);
-            let last = self.t + h >= t_limit;
-            if last {
-                h = t_limit - self.t;
-            }
-            if h < self.settings.h_min && !last {
-                return Err(StepError::StepTooSmall { t: self.t });
-            }
+            let trial = Trial::new(&self.settings, self.h, self.t, t_limit)?;
+            let (t, h) = (trial.t, trial.h);
             if !self.factor(h) {
                 // 1/(hγ) is an eigenvalue of A (a fast unstable mode): a smaller step moves it away
                 self.stats.rejected += 1;
-                self.h = h * 0.25;
+                self.h = h * self.settings.singular_shrink;
                 continue;
             }
-            let t = self.t;
             let tab = self.tab;
             let hg = h * GAMMA;
             let c_h: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| tab.c[i][j] / h));
@@ -309,13 +299,8 @@ impl RosW {
                 axpy(&mut self.f_stage, tab.m_err[j], &self.u[j]);
             }
             let finite = self.y_new.iter().all(|v| v.is_finite());
-            let mut err = 0.0;
-            for r in 0..n {
-                let sc = self.settings.atol[r] + self.settings.rtol * self.y[r].abs().max(self.y_new[r].abs());
-                let q = self.f_stage[r] / sc;
-                err += q * q;
-            }
-            let mut err = (err / n as f64).sqrt();
+            let e = &self.f_stage;
+            let mut err = error_norm(&self.settings, &self.y, &self.y_new, |r| e[r]);
             if finite && err <= 1.0 {
                 sys.rhs(t + h, &self.y_new, &mut self.f_new);
                 self.stats.rhs_evaluations += 1;
@@ -323,34 +308,25 @@ impl RosW {
                     err = f64::INFINITY;
                 }
             }
-            if !finite || !err.is_finite() {
-                self.stats.rejected += 1;
-                self.h = h * 0.1;
-                if self.h < self.settings.h_min {
-                    let i = self.y_new.iter().chain(&self.f_new).position(|v| !v.is_finite()).unwrap_or(0) % n;
-                    return Err(StepError::NotFinite { t: self.t, index: i });
-                }
-                continue;
-            }
             // embedded order 2: the estimate scales with h³
-            let fac = (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 5.0);
-            if err <= 1.0 {
-                std::mem::swap(&mut self.y_old, &mut self.y);
-                std::mem::swap(&mut self.y, &mut self.y_new);
-                std::mem::swap(&mut self.f_old, &mut self.f);
-                std::mem::swap(&mut self.f, &mut self.f_new);
-                self.t_old = t;
-                self.h_old = h;
-                self.t = if last { t_limit } else { t + h };
-                self.jac_valid = false;
-                self.stats.accepted += 1;
-                if !last || fac < 1.0 {
-                    self.h = h * fac;
+            match trial.judge(&self.settings, 3.0, err, finite, &mut self.h, &mut self.stats) {
+                Verdict::Accepted => {}
+                Verdict::Rejected => continue,
+                Verdict::Diverged => {
+                    let i = self.y_new.iter().chain(&self.f_new).position(|v| !v.is_finite()).unwrap_or(0) % n;
+                    return Err(StepError::NotFinite { t, index: i });
                 }
-                return Ok(self.t);
             }
-            self.stats.rejected += 1;
-            self.h = h * fac.min(1.0);
+            std::mem::swap(&mut self.y_old, &mut self.y);
+            std::mem::swap(&mut self.y, &mut self.y_new);
+            std::mem::swap(&mut self.f_old, &mut self.f);
+            std::mem::swap(&mut self.f, &mut self.f_new);
+            self.t_old = t;
+            self.h_old = h;
+            let end = trial.end();
+            self.t = end.t();
+            self.jac_valid = false;
+            return Ok(end);
         }
     }
 
@@ -403,10 +379,7 @@ impl<S: LinearlyImplicit> Stepper<S> for RosW {
     fn stats(&self) -> StepStats {
         self.stats
     }
-    fn count_event(&mut self) {
-        self.stats.events += 1;
-    }
-    fn step(&mut self, sys: &mut S, t_limit: f64) -> Result<f64, StepError> {
+    fn step(&mut self, sys: &mut S, t_limit: f64) -> Result<StepEnd, StepError> {
         RosW::step(self, sys, t_limit)
     }
     fn dense(&self, t: f64, out: &mut [f64]) {
@@ -473,7 +446,14 @@ mod tests {
     }
 
     fn fixed_step_error(sys: &mut Stiff, h: f64, t_end: f64, reference: &[f64]) -> f64 {
-        let settings = StepSettings { rtol: 1e9, atol: vec![1e9; 3], h_max: h, h_min: 1e-14, h_initial: h };
+        let settings = StepSettings {
+            rtol: 1e9,
+            atol: vec![1e9; 3],
+            h_max: h,
+            h_min: 1e-14,
+            h_initial: h,
+            ..StepSettings::default()
+        };
         let mut ig = RosW::new(settings, 0.0, &[1.0, 0.0, 1.0], sys.implicit_states(), sys.m);
         while ig.t < t_end - 1e-12 {
             ig.step(sys, t_end).unwrap();
@@ -482,7 +462,14 @@ mod tests {
     }
 
     fn reference(sys: &mut Stiff, t_end: f64) -> Vec<f64> {
-        let settings = StepSettings { rtol: 1e-13, atol: vec![1e-15; 3], h_max: 1e-3, h_min: 1e-16, h_initial: 1e-6 };
+        let settings = StepSettings {
+            rtol: 1e-13,
+            atol: vec![1e-15; 3],
+            h_max: 1e-3,
+            h_min: 1e-16,
+            h_initial: 1e-6,
+            ..StepSettings::default()
+        };
         let mut ig = RosW::new(settings, 0.0, &[1.0, 0.0, 1.0], vec![0, 1, 2], 0);
         let scale = sys.scale;
         sys.scale = 1.0;
@@ -521,7 +508,14 @@ mod tests {
     #[test]
     fn stiff_state_does_not_limit_the_step() {
         let mut sys = Stiff { w: 3.0, zeta: 0.0, lambda: 1e7, scale: 1.0, implicit: vec![2], m: 0 };
-        let settings = StepSettings { rtol: 1e-6, atol: vec![1e-9; 3], h_max: 1.0, h_min: 1e-14, h_initial: 1e-6 };
+        let settings = StepSettings {
+            rtol: 1e-6,
+            atol: vec![1e-9; 3],
+            h_max: 1.0,
+            h_min: 1e-14,
+            h_initial: 1e-6,
+            ..StepSettings::default()
+        };
         let mut ig = RosW::new(settings, 0.0, &[1.0, 0.0, 1.0], sys.implicit_states(), sys.m);
         while ig.t < 10.0 {
             ig.step(&mut sys, 10.0).unwrap();
@@ -537,7 +531,14 @@ mod tests {
     fn dense_output_is_third_order_accurate() {
         let mut sys = Stiff { w: 3.0, zeta: 0.0, lambda: 1.0, scale: 1.0, implicit: vec![0, 1, 2], m: 1 };
         let worst = |h: f64, sys: &mut Stiff| {
-            let settings = StepSettings { rtol: 1e9, atol: vec![1e9; 3], h_max: h, h_min: 1e-14, h_initial: h };
+            let settings = StepSettings {
+                rtol: 1e9,
+                atol: vec![1e9; 3],
+                h_max: h,
+                h_min: 1e-14,
+                h_initial: h,
+                ..StepSettings::default()
+            };
             let mut ig = RosW::new(settings, 0.0, &[1.0, 0.0, 1.0], vec![0, 1, 2], 0);
             let mut out = [0.0; 3];
             let mut w: f64 = 0.0;
@@ -595,7 +596,14 @@ mod tests {
     #[test]
     fn third_order_for_a_time_dependent_system() {
         let run = |h: f64, rtol: f64, h_max: f64| {
-            let settings = StepSettings { rtol, atol: vec![rtol * 1e-2; 3], h_max, h_min: 1e-16, h_initial: h };
+            let settings = StepSettings {
+                rtol,
+                atol: vec![rtol * 1e-2; 3],
+                h_max,
+                h_min: 1e-16,
+                h_initial: h,
+                ..StepSettings::default()
+            };
             let mut ig = RosW::new(settings, 0.0, &[1.0, 0.0, 0.0], Forced.implicit_states(), 1);
             while ig.t < 2.0 - 1e-12 {
                 ig.step(&mut Forced, 2.0).unwrap();

@@ -24,7 +24,7 @@
 //! size of the one it replaces, as an event does; dense output and the last step are always
 //! the active integrator's.
 
-use super::{Dopri5, LinearlyImplicit, RosW, StepError, StepStats, Stepper};
+use super::{Dopri5, LinearlyImplicit, RosW, StepEnd, StepError, StepStats, Stepper};
 
 /// Length of a work window, s of simulated time.
 pub const WINDOW: f64 = 0.02;
@@ -198,19 +198,14 @@ impl<S: LinearlyImplicit> Stepper<S> for Switching {
             factorisations: a.factorisations + b.factorisations,
         }
     }
-    fn count_event(&mut self) {
-        match self.active {
-            Active::Explicit => self.explicit.stats.events += 1,
-            Active::Implicit => self.implicit.stats.events += 1,
-        }
-    }
-    fn step(&mut self, sys: &mut S, t_limit: f64) -> Result<f64, StepError> {
+    fn step(&mut self, sys: &mut S, t_limit: f64) -> Result<StepEnd, StepError> {
         if self.pending {
             self.switch(sys);
         }
-        let t = match self.active {
+        let end = match self.active {
             Active::Explicit => {
-                let t = self.explicit.step(sys, t_limit)?;
+                let end = self.explicit.step(sys, t_limit)?;
+                let t = end.t();
                 if self.explicit.stiff() {
                     let since = *self.stiff_since.get_or_insert(self.explicit.last_step_start());
                     if self.trial {
@@ -221,12 +216,12 @@ impl<S: LinearlyImplicit> Stepper<S> for Switching {
                 } else {
                     self.stiff_since = None;
                 }
-                t
+                end
             }
             Active::Implicit => self.implicit.step(sys, t_limit)?,
         };
-        self.close_window(t);
-        Ok(t)
+        self.close_window(end.t());
+        Ok(end)
     }
     fn dense(&self, t: f64, out: &mut [f64]) {
         match self.active {
@@ -285,13 +280,20 @@ mod tests {
     }
 
     fn run(until: f64) -> (Switching, Vec<(f64, Active)>) {
-        let settings = StepSettings { rtol: 1e-6, atol: vec![1e-9; 3], h_max: 1e-2, h_min: 1e-14, h_initial: 1e-6 };
+        let settings = StepSettings {
+            rtol: 1e-6,
+            atol: vec![1e-9; 3],
+            h_max: 1e-2,
+            h_min: 1e-14,
+            h_initial: 1e-6,
+            ..StepSettings::default()
+        };
         let y0 = [1.0, 1.0, 0.0];
         let mut s = Switching::new(Dopri5::new(settings.clone(), 0.0, &y0), RosW::new(settings, 0.0, &y0, vec![0], 0));
         let mut log = Vec::new();
         let mut sys = Phased;
         while Stepper::<Phased>::t(&s) < until {
-            let t = s.step(&mut sys, until).unwrap();
+            let t = s.step(&mut sys, until).unwrap().t();
             log.push((t, s.active()));
         }
         (s, log)

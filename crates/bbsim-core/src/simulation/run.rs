@@ -401,6 +401,7 @@ impl Simulation {
             h_max: self.solver.max_step,
             h_min: 1e-13,
             h_initial: 1e-6,
+            ..StepSettings::default()
         };
         match self.solver.method {
             Method::RosW => {
@@ -560,6 +561,7 @@ impl Simulation {
         };
         emit(self, ig, 0.0, &mut next_sample, &mut summary, &mut ybuf, &mut severity);
 
+        let mut events = 0u64;
         while ig.t() < end {
             // steps end exactly at the timed changes: the failure, a sudden unbalance
             let mut limit = match fail_at {
@@ -574,12 +576,12 @@ impl Simulation {
                 }
             }
             let t0 = ig.t();
-            let t1 = match ig.step(&mut self.system, limit) {
+            let t1 = match ig.step(&mut self.system, limit).map(|s| s.t()) {
                 Ok(t) => t,
                 Err(StepError::NotFinite { t, index }) => {
                     return Err(SimError::Diverged { t, submodel: self.submodel(index) })
                 }
-                Err(StepError::StepTooSmall { t }) => {
+                Err(StepError::StepTooSmall { t, .. }) => {
                     let worst = ig.y().iter().position(|v| !v.is_finite()).unwrap_or(0);
                     return Err(SimError::Diverged { t, submodel: self.submodel(worst) });
                 }
@@ -688,7 +690,7 @@ impl Simulation {
                 let mut yc = vec![0.0; dim];
                 ig.dense(tc, &mut yc);
                 ig.reset(&self.system, tc, &yc);
-                ig.count_event();
+                events += 1;
                 let s = &mut summary.bearings[b];
                 if s.first_contact_s.is_none() {
                     s.first_contact_s = Some(tc);
@@ -789,6 +791,7 @@ impl Simulation {
             }
         }
         summary.stats = ig.stats();
+        summary.stats.events += events;
         Ok(summary)
     }
 }
