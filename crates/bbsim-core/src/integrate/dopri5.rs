@@ -7,6 +7,34 @@ use super::step_control::{check_finite, error_norm, Trial, Verdict};
 use super::{OdeSystem, StepEnd, StepError, StepSettings, StepStats, Stepper};
 
 /// The integrator state: the current point, the last step for dense output, the stage buffers.
+///
+/// The harmonic oscillator y₁' = y₂, y₂' = −y₁ from (1, 0) to t = 2, against cos t, with the
+/// dense output inside the last step:
+///
+/// ```
+/// use bbsim_core::integrate::{Dopri5, OdeSystem, StepEnd, StepSettings};
+///
+/// struct Oscillator;
+/// impl OdeSystem for Oscillator {
+///     fn dim(&self) -> usize {
+///         2
+///     }
+///     fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+///         dy[0] = y[1];
+///         dy[1] = -y[0];
+///     }
+/// }
+///
+/// let settings = StepSettings { rtol: 1e-9, atol: vec![1e-12; 2], h_max: 1.0, ..StepSettings::default() };
+/// let mut ig = Dopri5::new(settings, 0.0, &[1.0, 0.0]);
+/// while let StepEnd::Accepted { .. } = ig.step(&mut Oscillator, 2.0).unwrap() {}
+/// assert_eq!(ig.t, 2.0);
+/// assert!((ig.y[0] - 2f64.cos()).abs() < 1e-8);
+/// let (t0, mut y) = (ig.last_step_start(), [0.0; 2]);
+/// let tm = 0.5 * (t0 + 2.0);
+/// ig.dense(tm, &mut y);
+/// assert!((y[0] - tm.cos()).abs() < 1e-8);
+/// ```
 pub struct Dopri5 {
     pub settings: StepSettings,
     pub stats: StepStats,
@@ -270,14 +298,8 @@ mod tests {
     }
 
     fn run(rtol: f64) -> (f64, StepStats) {
-        let settings = StepSettings {
-            rtol,
-            atol: vec![rtol * 1e-3; 2],
-            h_max: 1.0,
-            h_min: 1e-14,
-            h_initial: 1e-4,
-            ..StepSettings::default()
-        };
+        let settings =
+            StepSettings { rtol, atol: vec![rtol * 1e-3; 2], h_max: 1.0, h_initial: 1e-4, ..Default::default() };
         let mut sys = Oscillator { w: 10.0 };
         let mut ig = Dopri5::new(settings, 0.0, &[1.0, 0.0]);
         while ig.t < 3.0 {
@@ -298,14 +320,8 @@ mod tests {
 
     #[test]
     fn dense_output_is_accurate_inside_steps() {
-        let settings = StepSettings {
-            rtol: 1e-8,
-            atol: vec![1e-11; 2],
-            h_max: 1.0,
-            h_min: 1e-14,
-            h_initial: 1e-3,
-            ..StepSettings::default()
-        };
+        let settings =
+            StepSettings { rtol: 1e-8, atol: vec![1e-11; 2], h_max: 1.0, h_initial: 1e-3, ..Default::default() };
         let mut sys = Oscillator { w: 3.0 };
         let mut ig = Dopri5::new(settings, 0.0, &[1.0, 0.0]);
         let mut out = [0.0; 2];

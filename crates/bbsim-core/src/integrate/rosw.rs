@@ -95,6 +95,42 @@ impl Tableau {
 }
 
 /// The integrator state: current point, last step for dense output, stage and matrix buffers.
+///
+/// A stiff linear system, y₁' = −10⁶·y₁ + (10⁶ − 1)·y₂, y₂' = −y₂, with its exact Jacobian: from
+/// y(0) = (2, 1), y₁ = e^(−t) + e^(−10⁶·t) and y₂ = e^(−t). The fast mode (10⁶ 1/s) does not
+/// limit the step.
+///
+/// ```
+/// use bbsim_core::integrate::{LinearlyImplicit, OdeSystem, RosW, StepEnd, StepSettings};
+///
+/// struct Stiff;
+/// impl OdeSystem for Stiff {
+///     fn dim(&self) -> usize {
+///         2
+///     }
+///     fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+///         dy[0] = -1e6 * y[0] + (1e6 - 1.0) * y[1];
+///         dy[1] = -y[1];
+///     }
+/// }
+/// impl LinearlyImplicit for Stiff {
+///     fn implicit_states(&self) -> Vec<usize> {
+///         vec![0, 1]
+///     }
+///     fn jacobian(&mut self, _t: f64, _y: &[f64], _f: &[f64], jac: &mut [f64]) {
+///         jac.copy_from_slice(&[-1e6, 1e6 - 1.0, 0.0, -1.0]);
+///     }
+/// }
+///
+/// let settings = StepSettings { atol: vec![1e-10; 2], h_max: 1.0, ..StepSettings::default() };
+/// let mut ig = RosW::new(settings, 0.0, &[2.0, 1.0], Stiff.implicit_states(), Stiff.second_order());
+/// while let StepEnd::Accepted { .. } = ig.step(&mut Stiff, 1.0).unwrap() {}
+/// assert_eq!(ig.t, 1.0);
+/// let e = (-1.0f64).exp();
+/// assert!((ig.y[0] - e).abs() < 1e-5 && (ig.y[1] - e).abs() < 1e-5);
+/// // an explicit method would need some 300 000 steps for stability alone (DOPRI5: h < 3.3·10⁻⁶)
+/// assert!(ig.stats.accepted < 300, "{:?}", ig.stats);
+/// ```
 pub struct RosW {
     pub settings: StepSettings,
     pub stats: StepStats,
@@ -445,16 +481,13 @@ mod tests {
         }
     }
 
+    /// Tolerances so loose that every step is accepted: steps of h (and a last one to the end).
+    fn fixed_step(h: f64) -> StepSettings {
+        StepSettings { rtol: 1e9, atol: vec![1e9; 3], h_max: h, h_initial: h, ..Default::default() }
+    }
+
     fn fixed_step_error(sys: &mut Stiff, h: f64, t_end: f64, reference: &[f64]) -> f64 {
-        let settings = StepSettings {
-            rtol: 1e9,
-            atol: vec![1e9; 3],
-            h_max: h,
-            h_min: 1e-14,
-            h_initial: h,
-            ..StepSettings::default()
-        };
-        let mut ig = RosW::new(settings, 0.0, &[1.0, 0.0, 1.0], sys.implicit_states(), sys.m);
+        let mut ig = RosW::new(fixed_step(h), 0.0, &[1.0, 0.0, 1.0], sys.implicit_states(), sys.m);
         while ig.t < t_end - 1e-12 {
             ig.step(sys, t_end).unwrap();
         }
@@ -462,14 +495,7 @@ mod tests {
     }
 
     fn reference(sys: &mut Stiff, t_end: f64) -> Vec<f64> {
-        let settings = StepSettings {
-            rtol: 1e-13,
-            atol: vec![1e-15; 3],
-            h_max: 1e-3,
-            h_min: 1e-16,
-            h_initial: 1e-6,
-            ..StepSettings::default()
-        };
+        let settings = StepSettings { rtol: 1e-13, atol: vec![1e-15; 3], h_min: 1e-16, ..Default::default() };
         let mut ig = RosW::new(settings, 0.0, &[1.0, 0.0, 1.0], vec![0, 1, 2], 0);
         let scale = sys.scale;
         sys.scale = 1.0;
@@ -508,14 +534,7 @@ mod tests {
     #[test]
     fn stiff_state_does_not_limit_the_step() {
         let mut sys = Stiff { w: 3.0, zeta: 0.0, lambda: 1e7, scale: 1.0, implicit: vec![2], m: 0 };
-        let settings = StepSettings {
-            rtol: 1e-6,
-            atol: vec![1e-9; 3],
-            h_max: 1.0,
-            h_min: 1e-14,
-            h_initial: 1e-6,
-            ..StepSettings::default()
-        };
+        let settings = StepSettings { atol: vec![1e-9; 3], h_max: 1.0, ..Default::default() };
         let mut ig = RosW::new(settings, 0.0, &[1.0, 0.0, 1.0], sys.implicit_states(), sys.m);
         while ig.t < 10.0 {
             ig.step(&mut sys, 10.0).unwrap();
@@ -531,15 +550,7 @@ mod tests {
     fn dense_output_is_third_order_accurate() {
         let mut sys = Stiff { w: 3.0, zeta: 0.0, lambda: 1.0, scale: 1.0, implicit: vec![0, 1, 2], m: 1 };
         let worst = |h: f64, sys: &mut Stiff| {
-            let settings = StepSettings {
-                rtol: 1e9,
-                atol: vec![1e9; 3],
-                h_max: h,
-                h_min: 1e-14,
-                h_initial: h,
-                ..StepSettings::default()
-            };
-            let mut ig = RosW::new(settings, 0.0, &[1.0, 0.0, 1.0], vec![0, 1, 2], 0);
+            let mut ig = RosW::new(fixed_step(h), 0.0, &[1.0, 0.0, 1.0], vec![0, 1, 2], 0);
             let mut out = [0.0; 3];
             let mut w: f64 = 0.0;
             while ig.t < 1.0 - 1e-12 {
@@ -602,7 +613,7 @@ mod tests {
                 h_max,
                 h_min: 1e-16,
                 h_initial: h,
-                ..StepSettings::default()
+                ..Default::default()
             };
             let mut ig = RosW::new(settings, 0.0, &[1.0, 0.0, 0.0], Forced.implicit_states(), 1);
             while ig.t < 2.0 - 1e-12 {

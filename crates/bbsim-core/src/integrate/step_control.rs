@@ -106,3 +106,48 @@ pub(super) fn check_finite(t: f64, v: &[f64], index: impl Fn(usize) -> usize) ->
         None => Ok(()),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn settings() -> StepSettings {
+        StepSettings { atol: vec![1e-9; 2], ..Default::default() }
+    }
+
+    #[test]
+    fn trial_is_bounded_and_ends_at_the_limit() {
+        let s = settings();
+        let tr = Trial::new(&s, 1.0, 0.0, 1.0).unwrap();
+        assert_eq!((tr.h, tr.last), (s.h_max, false));
+        assert_eq!(tr.end(), StepEnd::Accepted { t: s.h_max });
+        let tr = Trial::new(&s, 1e-4, 0.99995, 1.0).unwrap();
+        assert!(tr.last);
+        assert_eq!(tr.end(), StepEnd::ReachedLimit { t: 1.0 });
+        assert_eq!(Trial::new(&s, 1e-15, 0.5, 1.0).unwrap_err(), StepError::StepTooSmall { t: 0.5, h: 1e-15 });
+        // a last step below h_min is still taken
+        assert!(Trial::new(&s, 1e-4, 1.0 - 1e-15, 1.0).unwrap().last);
+    }
+
+    #[test]
+    fn judge_grows_shrinks_and_gives_up() {
+        let s = settings();
+        let mut stats = StepStats::default();
+        let tr = Trial::new(&s, 1e-4, 0.0, 1.0).unwrap();
+        let mut h = 0.0;
+        assert_eq!(tr.judge(&s, 5.0, 0.0, true, &mut h, &mut stats), Verdict::Accepted);
+        assert_eq!(h, 1e-4 * s.max_factor);
+        assert_eq!(tr.judge(&s, 5.0, 1e9, true, &mut h, &mut stats), Verdict::Rejected);
+        assert_eq!(h, 1e-4 * s.min_factor);
+        assert_eq!(tr.judge(&s, 5.0, 0.5, false, &mut h, &mut stats), Verdict::Rejected);
+        assert_eq!(h, 1e-4 * s.nonfinite_shrink);
+        assert_eq!((stats.accepted, stats.rejected), (1, 2));
+        // a last step keeps the proposal unless it has to shrink
+        let last = Trial::new(&s, 1e-4, 1.0 - 1e-5, 1.0).unwrap();
+        h = 1e-4;
+        assert_eq!(last.judge(&s, 5.0, 0.0, true, &mut h, &mut stats), Verdict::Accepted);
+        assert_eq!(h, 1e-4);
+        let tiny = Trial::new(&s, 5e-14, 0.0, 1.0).unwrap();
+        assert_eq!(tiny.judge(&s, 5.0, f64::NAN, true, &mut h, &mut stats), Verdict::Diverged);
+    }
+}

@@ -280,14 +280,7 @@ mod tests {
     }
 
     fn run(until: f64) -> (Switching, Vec<(f64, Active)>) {
-        let settings = StepSettings {
-            rtol: 1e-6,
-            atol: vec![1e-9; 3],
-            h_max: 1e-2,
-            h_min: 1e-14,
-            h_initial: 1e-6,
-            ..StepSettings::default()
-        };
+        let settings = StepSettings { atol: vec![1e-9; 3], h_max: 1e-2, ..Default::default() };
         let y0 = [1.0, 1.0, 0.0];
         let mut s = Switching::new(Dopri5::new(settings.clone(), 0.0, &y0), RosW::new(settings, 0.0, &y0, vec![0], 0));
         let mut log = Vec::new();
