@@ -111,7 +111,7 @@ pub fn validate(file: Option<&Path>, out: &Path, jobs: Option<usize>) -> Result<
     let mut speeds = Vec::new();
     for (i, s) in study.speeds.iter().enumerate() {
         let w = quantity(&s.speed, Dim::ANGULAR_SPEED, &format!("speeds[{i}].speed"))?;
-        if !(w > 0.0) {
+        if w.is_nan() || w <= 0.0 {
             bail!("{label}: speeds[{i}].speed = {:?}: expected a positive speed", s.speed);
         }
         speeds.push(w);

@@ -1149,7 +1149,26 @@ fn read_solver(t: &Table<'_>) -> Option<Solver> {
         Some(f) => f.choice(&[("rosw", Method::RosW), ("dopri5", Method::Dopri5), ("auto", Method::Auto)]),
         None => Some(d.method),
     };
-    Some(Solver { method: method?, rtol: rtol?, sample_rate: fs?, max_mode_frequency: fmax?, max_step: hmax? })
+    let hmin = t.positive_or("min_step", Dim::TIME, d.min_step);
+    let h0 = t.positive_or("initial_step", Dim::TIME, d.initial_step);
+    let (hmax, hmin, h0) = (hmax?, hmin?, h0?);
+    let mut ok = true;
+    for (key, h, what) in [("min_step", hmin, "smaller than"), ("initial_step", h0, "at most")] {
+        let bad = if key == "min_step" { h >= hmax } else { h > hmax };
+        if let (true, Some(f)) = (bad, t.get(key)) {
+            f.error(format!("expected a step {what} solver.max_step ({hmax:e} s)"));
+            ok = false;
+        }
+    }
+    ok.then_some(Solver {
+        method: method?,
+        rtol: rtol?,
+        sample_rate: fs?,
+        max_mode_frequency: fmax?,
+        max_step: hmax,
+        min_step: hmin,
+        initial_step: h0,
+    })
 }
 
 /// Overrides `field` with the quantity at `key` when present (errors recorded).

@@ -77,10 +77,25 @@ pub struct Solver {
     /// Largest integration step, s. Default 2e-4 s: a few steps per shortest contact of a
     /// drop (π·√(m/K) ≈ 0.7 ms on the thesis rig), so that no contact falls between steps.
     pub max_step: f64,
+    /// Smallest integration step, s, below which the run stops as stuck
+    /// ([`StepTooSmall`](crate::simulation::SimError::StepTooSmall)). Default 1e-13 s, a
+    /// thousand times the rounding of t near 10 s.
+    pub min_step: f64,
+    /// First trial step, s, at the start and after each event (the controller adapts it from
+    /// there). Default 1e-6 s, well inside the shortest contact (0.7 ms on the thesis rig).
+    pub initial_step: f64,
 }
 
 impl Default for Solver {
     fn default() -> Self {
-        Solver { method: Method::Auto, rtol: 5e-6, sample_rate: 10_000.0, max_mode_frequency: 3000.0, max_step: 2e-4 }
+        Solver {
+            method: Method::Auto,
+            rtol: 5e-6,
+            sample_rate: 10_000.0,
+            max_mode_frequency: 3000.0,
+            max_step: 2e-4,
+            min_step: 1e-13,
+            initial_step: 1e-6,
+        }
     }
 }

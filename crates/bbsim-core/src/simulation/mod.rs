@@ -5,21 +5,29 @@
 //! ([`SubModel`]): [`PlacedBearing`], [`PlacedAmb`], [`RotorSpeed`], [`Forcing`]. The run
 //! ([`Simulation`]) drives an integrator over them, stopping at events.
 
+mod events;
 mod forcing;
 mod jacobian;
 mod modal_rotor;
 mod placed_amb;
 mod placed_bearing;
+mod recorder;
 mod rotor_speed;
 mod run;
+mod sim_error;
 mod submodel;
+mod summary;
 mod system;
 
+pub use events::EventKind;
 pub use forcing::Forcing;
 pub use modal_rotor::{ModalRotor, ReductionSettings};
 pub use placed_amb::{PlacedAmb, ReadingRunout};
 pub use placed_bearing::{BearingStates, PlacedBearing, BB_STATES};
+pub use recorder::{Recorder, SummaryRecorder};
 pub use rotor_speed::RotorSpeed;
-pub use run::{BearingSummary, LoadSharing, RunSummary, SimError, Simulation};
+pub use run::{Simulation, Stop};
+pub use sim_error::SimError;
 pub use submodel::{Channels, Jac, Point, Stage, StateLayout, SubModel, ToleranceScales, EXPLICIT};
+pub use summary::{BearingSummary, LoadSharing, RunSummary};
 pub use system::{DropSystem, ProbeRunout};

@@ -1,0 +1,183 @@
+//! What a run keeps of its trajectory: the fixed-rate samples (to a sink) and the summary
+//! figures accumulated on the fly (memory stays flat), behind the [`Recorder`] contract.
+
+use crate::metrics::{BearingSeverity, WhirlDiagnosis};
+use crate::model::Failure;
+use crate::units::RPM;
+
+use super::summary::{BearingSummary, LoadSharing, RunSummary};
+use super::system::DropSystem;
+use super::Simulation;
+
+/// What the run loop tells whoever keeps the record.
+pub trait Recorder {
+    /// One sample at `t` of state `y`; the system has observed `y` and `outputs` holds the
+    /// channels ([`Simulation::channels`]).
+    fn on_sample(&mut self, sys: &DropSystem, t: f64, y: &[f64], outputs: &[f64]);
+    /// After each accepted step; the system holds the contacts of the step's end.
+    fn on_step(&mut self, _sys: &DropSystem) {}
+    /// A contact started at bearing `b` at time `t`.
+    fn on_contact(&mut self, _b: usize, _t: f64) {}
+    /// The AMBs failed at time `t`.
+    fn on_failure(&mut self, _t: f64) {}
+}
+
+/// The record of [`Simulation::run`]: each sample to a sink, and the [`RunSummary`].
+pub struct SummaryRecorder<F: FnMut(&[f64])> {
+    sink: F,
+    summary: RunSummary,
+    /// Post-failure samples in contact, per bearing.
+    contact_samples: Vec<u64>,
+    post_failure_samples: u64,
+    severity: Vec<BearingSeverity>,
+    /// Load sharing sums per bearing: [AMB sum, AMB peak, bearing sum, bearing peak, count].
+    sharing: Vec<[f64; 5]>,
+    nearest_amb: Vec<Option<usize>>,
+    fail_at: Option<f64>,
+    never_fails: bool,
+    /// sin and cos of the rotation into the frame of gravity.
+    frame: (f64, f64),
+}
+
+impl<F: FnMut(&[f64])> SummaryRecorder<F> {
+    /// A record of `sim`'s run, sending each sample to `sink`.
+    pub fn new(sim: &Simulation, sink: F) -> Self {
+        let nb = sim.system.bearings.len();
+        SummaryRecorder {
+            sink,
+            summary: RunSummary {
+                simulated_s: 0.0,
+                failure_s: None,
+                initial_speed_rpm: sim.spin_sign * sim.y0[sim.system.spin_index()] / RPM,
+                final_speed_rpm: 0.0,
+                bearings: sim
+                    .system
+                    .bearings
+                    .iter()
+                    .map(|b| BearingSummary {
+                        name: b.name.clone(),
+                        first_contact_s: None,
+                        max_penetration_m: 0.0,
+                        peak_contact_force_n: 0.0,
+                        contact_fraction: 0.0,
+                        final_race_speed_rpm: 0.0,
+                        severity: None,
+                        rdq_mass_kg: 0.0,
+                        load_sharing: None,
+                    })
+                    .collect(),
+                stats: Default::default(),
+                samples: 0,
+            },
+            contact_samples: vec![0; nb],
+            post_failure_samples: 0,
+            severity: sim.severity.iter().map(BearingSeverity::new).collect(),
+            sharing: vec![[0.0; 5]; nb],
+            nearest_amb: sim.nearest_amb.clone(),
+            fail_at: match sim.event.failure {
+                Failure::AtTime(t) => Some(t),
+                Failure::Never | Failure::AtAngle { .. } => None,
+            },
+            never_fails: matches!(sim.event.failure, Failure::Never),
+            frame: sim.gravity_frame.sin_cos(),
+        }
+    }
+
+    /// The diagnosis of a growing backward whirl or whip at bearing `b`, if its orbit shows one.
+    pub fn growing_backward_whirl(&self, b: usize) -> Option<WhirlDiagnosis> {
+        self.severity[b].growing_backward_whirl()
+    }
+
+    /// The peaks of bearing `b`'s contact (every step's end, not only the samples).
+    fn peaks(&mut self, sys: &DropSystem) {
+        for (s, bb) in self.summary.bearings.iter_mut().zip(&sys.bearings) {
+            s.max_penetration_m = s.max_penetration_m.max(bb.last.penetration);
+            s.peak_contact_force_n = s.peak_contact_force_n.max(bb.last.normal_force);
+        }
+    }
+
+    /// The summary at the end of the run, with the system observed at the final state `y`.
+    pub fn finish(mut self, sim: &Simulation, t: f64, y: &[f64], stats: crate::integrate::StepStats) -> RunSummary {
+        let sys = &sim.system;
+        let s = &mut self.summary;
+        s.simulated_s = t;
+        s.final_speed_rpm = sim.spin_sign * y[sys.spin_index()] / RPM;
+        for (b, bs) in s.bearings.iter_mut().enumerate() {
+            bs.contact_fraction = if self.post_failure_samples > 0 {
+                self.contact_samples[b] as f64 / self.post_failure_samples as f64
+            } else {
+                0.0
+            };
+            bs.final_race_speed_rpm = sim.spin_sign * y[sys.bearings[b].states.race] / RPM;
+            let sv = self.severity[b].result();
+            bs.severity = (sv.samples > 0).then_some(sv);
+            bs.rdq_mass_kg = sim.severity[b].rdq.map_or(0.0, |p| p.rotor_mass);
+            if let (Some(a), true) = (self.nearest_amb[b], self.sharing[b][4] > 0.0) {
+                let k = &self.sharing[b];
+                bs.load_sharing = Some(LoadSharing {
+                    amb: sys.ambs[a].name.clone(),
+                    amb_mean_n: k[0] / k[4],
+                    amb_peak_n: k[1],
+                    bb_mean_n: k[2] / k[4],
+                    bb_peak_n: k[3],
+                    amb_final_n: sys.ambs[a].last_force,
+                    bb_final_n: sys.bearings[b].last.force_on_rotor,
+                });
+            }
+        }
+        s.stats = stats;
+        self.summary
+    }
+}
+
+impl<F: FnMut(&[f64])> Recorder for SummaryRecorder<F> {
+    fn on_sample(&mut self, sys: &DropSystem, t: f64, y: &[f64], outputs: &[f64]) {
+        (self.sink)(outputs);
+        self.summary.samples += 1;
+        if sys.failed() {
+            self.post_failure_samples += 1;
+        }
+        // the drop's record for the severity figures starts at the failure instant
+        let in_record = sys.failed() || self.fail_at.is_some_and(|tf| t >= tf - 1e-12);
+        if in_record || self.never_fails {
+            for (b, acc) in self.sharing.iter_mut().enumerate() {
+                if let Some(a) = self.nearest_amb[b] {
+                    let fa = sys.ambs[a].last_force;
+                    let fb = sys.bearings[b].last.force_on_rotor;
+                    let (ma, mb) = (fa[0].hypot(fa[1]), fb[0].hypot(fb[1]));
+                    *acc = [acc[0] + ma, acc[1].max(ma), acc[2] + mb, acc[3].max(mb), acc[4] + 1.0];
+                }
+            }
+        }
+        if in_record {
+            let spin = y[sys.spin_index()];
+            let (rot_s, rot_c) = self.frame;
+            for (b, acc) in self.severity.iter_mut().enumerate() {
+                let (e, _) = sys.bearing_kinematics(b, y);
+                let (x, y) = (rot_c * e[0] - rot_s * e[1], rot_s * e[0] + rot_c * e[1]);
+                acc.push(t, x, y, spin, Some(sys.bearings[b].last.normal_force));
+            }
+        }
+        self.peaks(sys);
+        for (b, bb) in sys.bearings.iter().enumerate() {
+            if bb.last.in_contact && sys.failed() {
+                self.contact_samples[b] += 1;
+            }
+        }
+    }
+
+    fn on_step(&mut self, sys: &DropSystem) {
+        self.peaks(sys);
+    }
+
+    fn on_contact(&mut self, b: usize, t: f64) {
+        let s = &mut self.summary.bearings[b];
+        if s.first_contact_s.is_none() {
+            s.first_contact_s = Some(t);
+        }
+    }
+
+    fn on_failure(&mut self, t: f64) {
+        self.summary.failure_s = Some(t);
+    }
+}

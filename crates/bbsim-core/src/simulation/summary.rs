@@ -1,0 +1,58 @@
+//! What a run reports: per backup bearing and for the whole run.
+
+use crate::integrate::StepStats;
+use crate::metrics::Severity;
+
+/// Severity-free summary of one backup bearing over the run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BearingSummary {
+    pub name: String,
+    /// Time of the first contact, s (located as an event), if any.
+    pub first_contact_s: Option<f64>,
+    /// Largest penetration, m (over every integration step, not only the samples).
+    pub max_penetration_m: f64,
+    /// Largest normal contact force, N (over every integration step).
+    pub peak_contact_force_n: f64,
+    /// Fraction of the samples after the failure with the rotor in contact.
+    pub contact_fraction: f64,
+    /// Race speed at the end, rpm, in the rotor's spin direction.
+    pub final_race_speed_rpm: f64,
+    /// Severity figures (thesis chapter 5) of the samples after the failure; `None` when there
+    /// were none.
+    pub severity: Option<Severity>,
+    /// Rotor mass used for this bearing's RDQ (5.4), kg.
+    pub rdq_mass_kg: f64,
+    /// The split of the load with the station's AMB, if the model has AMBs.
+    pub load_sharing: Option<LoadSharing>,
+}
+
+/// Summary of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    pub simulated_s: f64,
+    /// Time of the AMB failure, s.
+    pub failure_s: Option<f64>,
+    pub initial_speed_rpm: f64,
+    pub final_speed_rpm: f64,
+    pub bearings: Vec<BearingSummary>,
+    pub stats: StepStats,
+    pub samples: u64,
+}
+
+/// How the load at a bearing station is split between its AMB and its backup bearing
+/// (section 8.2.1), over the drop's record (the whole run when the AMBs never fail).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadSharing {
+    /// The AMB of the station.
+    pub amb: String,
+    /// Mean and peak magnitude of the AMB force, N.
+    pub amb_mean_n: f64,
+    pub amb_peak_n: f64,
+    /// Mean and peak magnitude of the backup-bearing force (normal and friction), N.
+    pub bb_mean_n: f64,
+    pub bb_peak_n: f64,
+    /// Force of the AMB and of the bearing at the end of the run, (x, y) N (a steady state's
+    /// split).
+    pub amb_final_n: [f64; 2],
+    pub bb_final_n: [f64; 2],
+}
