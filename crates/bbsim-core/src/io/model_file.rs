@@ -1153,10 +1153,17 @@ fn read_solver(t: &Table<'_>) -> Option<Solver> {
     let h0 = t.positive_or("initial_step", Dim::TIME, d.initial_step);
     let (hmax, hmin, h0) = (hmax?, hmin?, h0?);
     let mut ok = true;
-    for (key, h, what) in [("min_step", hmin, "smaller than"), ("initial_step", h0, "at most")] {
-        let bad = if key == "min_step" { h >= hmax } else { h > hmax };
+    let checks = [
+        ("min_step", hmin >= hmax, format!("expected a step smaller than solver.max_step ({hmax:e} s)")),
+        (
+            "initial_step",
+            h0 > hmax || h0 < hmin,
+            format!("expected a step between solver.min_step ({hmin:e} s) and solver.max_step ({hmax:e} s)"),
+        ),
+    ];
+    for (key, bad, expected) in checks {
         if let (true, Some(f)) = (bad, t.get(key)) {
-            f.error(format!("expected a step {what} solver.max_step ({hmax:e} s)"));
+            f.error(expected);
             ok = false;
         }
     }

@@ -1,0 +1,129 @@
+//! The run loop and the sub-model contract: what a state is called in an error, why a run
+//! stopped, the record across the failure instant, the solver's step bounds.
+
+use bbsim_core::io::{overrides::apply_overrides, parse_model};
+use bbsim_core::simulation::{SimError, Simulation};
+
+mod common;
+use common::{column, point_rotor};
+
+fn rig(sets: &[&str]) -> bbsim_core::model::Model {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let text = apply_overrides(bbsim_core::THESIS_RIG_TOML, &sets).unwrap();
+    parse_model(&text, "rig").unwrap()
+}
+
+/// Every state of the thesis rig belongs to one sub-model, named as an error names it, and
+/// the sub-models' states tile the state vector after the rotor's q and q̇ without a gap.
+#[test]
+fn every_state_has_an_owner() {
+    let sim = Simulation::new(&rig(&[])).unwrap();
+    let sys = &sim.system;
+    let n = sys.rotor.n;
+    assert_eq!(sys.state_owner(0), "the rotor");
+    assert_eq!(sys.state_owner(2 * n - 1), "the rotor");
+    assert_eq!(sys.state_owner(2 * n), "the rotor speed");
+    let bb = &sys.bearings[1];
+    assert_eq!(sys.state_owner(bb.states.race), "backup bearing bb2 (race)");
+    assert_eq!(sys.state_owner(bb.states.housing_velocity[1]), "backup bearing bb2 (housing)");
+    assert_eq!(sys.state_owner(sys.ambs[0].states.start), "AMB amb1");
+    let mut next = 2 * n;
+    for m in sys.submodels() {
+        let r = m.states();
+        if !r.is_empty() {
+            assert_eq!(r.start, next, "{} starts at {}, expected {next}", m.label(), r.start);
+            next = r.end;
+        }
+    }
+    assert_eq!(next, sys.dim_states());
+    // the channels are named and filled by the same calls: one name per value
+    let mut row = Vec::new();
+    let mut sim = Simulation::new(&rig(&["event.end_time=\"1 ms\"", "event.failure_time=\"0.5 ms\""])).unwrap();
+    let names = sim.channels();
+    sim.run(|r| row = r.to_vec(), |_, _| {}).unwrap();
+    assert_eq!(names.len(), row.len());
+    assert_eq!(names[..2], ["t_s", "rotor_speed_rpm"]);
+}
+
+/// A delevitation-angle failure: the samples after the located instant come from the
+/// failed equations (the motor lets go: the speed falls at once), none from the levitated
+/// step that straddled it.
+#[test]
+fn the_record_after_an_angle_failure_is_the_failed_trajectory() {
+    let text = apply_overrides(
+        bbsim_core::THESIS_RIG_TOML,
+        &[
+            "event.failure_angle=\"120 deg\"".into(),
+            "event.failure_bearing=\"bb1\"".into(),
+            "event.failure_not_before=\"0.5 s\"".into(),
+            "event.end_time=\"0.52 s\"".into(),
+        ],
+    )
+    .unwrap()
+    .replace("failure_time = \"1 s\"\n", "");
+    let model = parse_model(&text, "angle").unwrap();
+    let mut sim = Simulation::new(&model).unwrap();
+    let ch = sim.channels();
+    let mut rows = Vec::new();
+    let s = sim.run(|r| rows.push(r.to_vec()), |_, _| {}).unwrap();
+    let tf = s.failure_s.expect("the AMBs fail at the angle");
+    assert!(tf > 0.5 && tf < 0.52, "failure at {tf} s");
+    let (t, speed) = (column(&ch, "t_s"), column(&ch, "rotor_speed_rpm"));
+    // held to rounding (1e-9 rpm) before; after, the friction and drag take ~1e-3 rpm within
+    // the first 0.1 ms sample (10 kHz) and more later (the old loop recorded levitated samples
+    // at the rig's exact 4119 rpm up to the end of the straddling step)
+    let drop_speed = 4119.0;
+    for r in &rows {
+        if r[t] <= tf {
+            assert!((r[speed] - drop_speed).abs() < 1e-9, "held by the motor: {} rpm at t = {}", r[speed], r[t]);
+        } else {
+            assert!(r[speed] < drop_speed - 1e-4, "coasting from the failure on: {} rpm at t = {}", r[speed], r[t]);
+        }
+    }
+}
+
+/// The integrator stuck with a finite state is reported as stuck (with the time and the
+/// step), not as a divergence in the rotor. A smallest step just under the largest leaves the
+/// controller no room: the levitated AMBs' first steps are already shorter.
+#[test]
+fn a_stuck_integrator_is_reported_as_stuck() {
+    let model = rig(&[
+        "solver.method=\"dopri5\"",
+        "solver.max_step=\"0.2 ms\"",
+        "solver.min_step=\"0.15 ms\"",
+        "solver.initial_step=\"0.2 ms\"",
+        "event.end_time=\"0.1 s\"",
+        "event.failure_time=\"0.05 s\"",
+    ]);
+    assert_eq!((model.solver.min_step, model.solver.initial_step), (1.5e-4, 2e-4));
+    let mut sim = Simulation::new(&model).unwrap();
+    match sim.run(|_| {}, |_, _| {}) {
+        Err(e @ SimError::StepTooSmall { t, h }) => {
+            assert!((0.0..0.1).contains(&t) && h < 1.5e-4, "stuck at {t} s with h = {h} s");
+            assert!(e.to_string().contains("stuck"), "{e}");
+        }
+        other => panic!("expected StepTooSmall, got {other:?}"),
+    }
+}
+
+/// A model without backup bearings is refused by name, and a contact far too soft for the
+/// loads stops the run with the bearing, the time and the depth.
+#[test]
+fn setup_and_penetration_errors_say_what_and_where() {
+    let text = point_rotor("[event]\ndrop_speed = 0\nend_time = \"10 ms\"\n");
+    let model = parse_model(&text, "none").unwrap();
+    assert!(matches!(Simulation::new(&model), Err(SimError::NoBackupBearings)));
+    let text = point_rotor(
+        "[[backup_bearings]]\nname = \"bb1\"\nclearance = \"100 um\"\nstiffness = \"1 N/m\"\ndamping = 0\n\
+         [event]\ndrop_speed = 0\nend_time = \"50 ms\"\n",
+    );
+    let mut sim = Simulation::new(&parse_model(&text, "soft").unwrap()).unwrap();
+    match sim.run(|_| {}, |_, _| {}) {
+        Err(SimError::Penetration { t, bearing, depth_m, clearance_m }) => {
+            // free fall through 200 µm (the clearance and as much again): t = √(2·2c/g) ≈ 6.4 ms
+            assert!(bearing == "bb1" && (clearance_m - 100e-6).abs() < 1e-15, "{bearing}, {clearance_m} m");
+            assert!(depth_m > clearance_m && (t - (4.0 * 100e-6 / 9.81f64).sqrt()).abs() < 5e-4, "{t} s, {depth_m} m");
+        }
+        other => panic!("expected Penetration, got {other:?}"),
+    }
+}
