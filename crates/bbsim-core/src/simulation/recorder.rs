@@ -7,7 +7,7 @@ use crate::units::RPM;
 
 use super::summary::{BearingSummary, LoadSharing, RunSummary};
 use super::system::DropSystem;
-use super::Simulation;
+use super::{Simulation, Stop};
 
 /// What the run loop tells whoever keeps the record.
 pub trait Recorder {
@@ -16,10 +16,9 @@ pub trait Recorder {
     fn on_sample(&mut self, sys: &DropSystem, t: f64, y: &[f64], outputs: &[f64]);
     /// After each accepted step; the system holds the contacts of the step's end.
     fn on_step(&mut self, _sys: &DropSystem) {}
-    /// A contact started at bearing `b` at time `t`.
-    fn on_contact(&mut self, _b: usize, _t: f64) {}
-    /// The AMBs failed at time `t`.
-    fn on_failure(&mut self, _t: f64) {}
+    /// The run stopped for a reason other than a plain step (a root, a timed change), after
+    /// the samples up to it.
+    fn on_stop(&mut self, _stop: &Stop) {}
 }
 
 /// The record of [`Simulation::run`]: each sample to a sink, and the [`RunSummary`].
@@ -170,14 +169,16 @@ impl<F: FnMut(&[f64])> Recorder for SummaryRecorder<F> {
         self.peaks(sys);
     }
 
-    fn on_contact(&mut self, b: usize, t: f64) {
-        let s = &mut self.summary.bearings[b];
-        if s.first_contact_s.is_none() {
-            s.first_contact_s = Some(t);
+    fn on_stop(&mut self, stop: &Stop) {
+        match *stop {
+            Stop::ContactStarted { bearing, t } => {
+                let s = &mut self.summary.bearings[bearing];
+                if s.first_contact_s.is_none() {
+                    s.first_contact_s = Some(t);
+                }
+            }
+            Stop::Failed { t } => self.summary.failure_s = Some(t),
+            _ => {}
         }
-    }
-
-    fn on_failure(&mut self, t: f64) {
-        self.summary.failure_s = Some(t);
     }
 }

@@ -245,7 +245,8 @@ impl Simulation {
     }
 }
 
-/// Why [`Run::step`] stopped.
+/// Why a step of the run loop stopped: an accepted step, or a root or a timed change at
+/// which the integrator restarts ([`Recorder::on_stop`] receives all but the plain steps).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Stop {
     /// An accepted step ended at `t`.
@@ -320,20 +321,19 @@ impl<'s, I: Stepper<DropSystem>, F: FnMut(&[f64])> Run<'s, I, F> {
                 stop = match kind {
                     EventKind::ContactOnset(bearing) => {
                         self.events += 1;
-                        self.rec.on_contact(bearing, t);
                         Stop::ContactStarted { bearing, t }
                     }
                     EventKind::ContactKink(bearing) => Stop::ContactKink { bearing, t },
                     EventKind::FailureAngle => {
                         // the equations change first: the integrator re-reads its implicit states
                         self.sim.system.set_failed(true);
-                        self.rec.on_failure(t);
                         Stop::Failed { t }
                     }
                 };
                 self.ig.reset(&self.sim.system, t, &y);
                 self.roots.restart(&self.sim.system, &y, kind);
                 self.y = y;
+                self.rec.on_stop(&stop);
             }
             None => {
                 self.emit_until(t1);
@@ -350,13 +350,14 @@ impl<'s, I: Stepper<DropSystem>, F: FnMut(&[f64])> Run<'s, I, F> {
             }
             self.restart_here();
             stop = Stop::UnbalanceStarted { t: now };
+            self.rec.on_stop(&stop);
         }
         if let Failure::AtTime(tf) = self.sim.event.failure {
             if !self.sim.system.failed() && now >= tf {
                 self.sim.system.set_failed(true);
-                self.rec.on_failure(now);
                 self.restart_here();
                 stop = Stop::Failed { t: now };
+                self.rec.on_stop(&stop);
             }
         }
         Ok(stop)
