@@ -123,8 +123,8 @@ impl Dopri5 {
         }
     }
 
-    /// The last accepted steps were limited by stability, not accuracy ([`STIFF_STEPS`] in a
-    /// row with h·ρ > [`STIFF_H_RHO`]): an implicit method would take larger steps.
+    /// The last accepted steps were limited by stability, not accuracy (`STIFF_STEPS` (15) in a
+    /// row with h·ρ > `STIFF_H_RHO` (3.25)): an implicit method would take larger steps.
     pub fn stiff(&self) -> bool {
         self.stiff_steps >= STIFF_STEPS
     }

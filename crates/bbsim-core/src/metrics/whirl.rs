@@ -151,7 +151,7 @@ pub struct WhirlDiagnosis {
     /// The bearing's contact frequency f_c, Hz, if known.
     pub contact_frequency_hz: Option<f64>,
     /// d ln(peak normal force per revolution)/dt over the last backward revolutions in a row
-    /// (at most [`RECENT_REVOLUTIONS`]), 1/s.
+    /// (at most `RECENT_REVOLUTIONS`), 1/s.
     pub growth_rate_per_s: f64,
     /// Largest normal force of those revolutions, N.
     pub peak_force_n: f64,
@@ -329,7 +329,7 @@ impl Whirl {
     /// A backward whirl or whip in contact with a growing normal force at the end of the
     /// record so far: the last complete window or the one in progress classed as backward
     /// whirl or whip, 3 or more backward revolutions in contact at the end (the last ones in a
-    /// row, at most [`RECENT_REVOLUTIONS`]), and a positive slope of ln(peak force per
+    /// row, at most `RECENT_REVOLUTIONS`), and a positive slope of ln(peak force per
     /// revolution) against time over them. `None` otherwise.
     pub fn growing_backward_whirl(&self) -> Option<WhirlDiagnosis> {
         let current = if self.n > 0 { Some(self.classify()) } else { None };

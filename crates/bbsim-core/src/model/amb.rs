@@ -627,7 +627,7 @@ impl AmbSwitches {
     }
 }
 
-/// The AMB failure modes of Table 8 (thesis Appendix B, after [77]). The axes: x horizontal,
+/// The AMB failure modes of Table 8 (thesis Appendix B, after \[77\]). The axes: x horizontal,
 /// y vertical (docs/conventions.md#axes); "left" is the −x magnet, "top" the +y one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct FailureMode(u8);

@@ -271,7 +271,7 @@ impl ShaftElement {
     ///
     /// x–z plane: (x₁, θy₁, x₂, θy₂) = (w₁, φ₁, w₂, φ₂); y–z plane: (y₁, −θx₁, y₂, −θx₂).
     /// Gyroscopic coupling from the rotary kinetic energy of the sections, ρ·2I per length:
-    /// G[x-plane a, y-plane b] = 2·Mr[a][b]·s_b, G[y-plane b, x-plane a] = −G[a, b], with
+    /// `G[x-plane a, y-plane b] = 2·Mr[a][b]·s_b`, `G[y-plane b, x-plane a] = −G[a, b]`, with
     /// s = (1, −1, 1, −1) the sign of the y-plane rotation mapping.
     pub fn matrices(&self) -> ElementMatrices {
         let (mt, mr, k) = self.planar_matrices();
