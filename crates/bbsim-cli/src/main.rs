@@ -3,6 +3,7 @@
 mod analyze;
 mod commands;
 mod describe;
+mod identify;
 mod plot;
 mod record;
 mod report;
@@ -123,6 +124,11 @@ enum Command {
     /// Severity figures of measured (or simulated) drop records: Vval, Vvala, Dval, whirl, and
     /// RDQ when the bearing's data are given (thesis chapter 5).
     Analyze(Box<AnalyzeCmd>),
+    /// The machine's own parameters from its own measurements (thesis chapter 4): clearance,
+    /// friction, unbalance, windage, bearing friction, run-out; a table, fit plots and
+    /// identified.toml (model-file keys), or a copy of a model with them set (--apply).
+    #[command(subcommand)]
+    Identify(identify::IdentifyCommand),
     /// Run a parametric study (a sweep file) on all cores: resumable, shardable; `merge` joins
     /// shard results.
     Sweep(SweepCmd),
@@ -331,6 +337,7 @@ fn main() -> ExitCode {
         Command::Bench { drops: true, repeat, .. } => commands::bench_drops(repeat),
         Command::Bench { elements, speeds, repeat, .. } => commands::bench(elements, speeds, repeat),
         Command::Analyze(c) => analyze::analyze(&c.into_args()),
+        Command::Identify(c) => identify::identify(c),
         Command::Plot { dir, figures } => sweep_plot::plot_sweep(&dir, &figures).map(|files| {
             println!("wrote {} plot files in {}", files.len(), dir.join("plots").display());
         }),

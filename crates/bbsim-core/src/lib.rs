@@ -10,6 +10,7 @@
 pub mod analysis;
 pub mod contact;
 pub mod error;
+pub mod identify;
 pub mod integrate;
 pub mod io;
 pub mod linalg;
