@@ -7,8 +7,10 @@
 //! covariance of the least-squares estimate scaled by the residual variance), unless its
 //! docs say otherwise.
 
+pub mod coast;
 mod error;
 mod least_squares;
 
+pub use coast::{fit_coast_down, friction_factor, steady_deceleration, CoastFit, CoastTerms, SpeedRecord};
 pub use error::IdentifyError;
 pub use least_squares::{linear_least_squares, LeastSquares};

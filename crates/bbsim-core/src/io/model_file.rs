@@ -1096,7 +1096,7 @@ fn read_event(t: &Table<'_>, bearings: &[String], ambs: &[String]) -> Option<Eve
             Some(n) => match FailureMode::new(n.min(255) as u8) {
                 Some(m) => Some(m),
                 None => {
-                    f.error("expected a failure mode of Table 8, 1 to 13 (13: everything off)");
+                    f.error("expected a failure mode of Table 8, 1 to 13 (13: everything off), or 0 (only the motor is released)");
                     None
                 }
             },
@@ -1464,12 +1464,38 @@ fn read_drag(t: &Table<'_>) -> Option<RotorDrag> {
     let mut d = RotorDrag::default();
     let mut ok = set(t, "braking_torque", Dim::TORQUE, false, &mut d.braking_torque);
     if let Some(f) = t.get("windage") {
-        match f.choice(&[("thesis", 0), ("thesis-printed", 1), ("none", 2)]) {
-            Some(0) => d.windage = Windage::thesis_fit(),
-            Some(1) => d.windage = Windage::thesis_printed(),
-            Some(_) => d.windage = Windage::None,
-            None => ok = false,
+        if f.is_table() {
+            match read_windage_quadratic(&f) {
+                Some(w) => d.windage = w,
+                None => ok = false,
+            }
+        } else {
+            match f.choice(&[("thesis", 0), ("thesis-printed", 1), ("none", 2)]) {
+                Some(0) => d.windage = Windage::thesis_fit(),
+                Some(1) => d.windage = Windage::thesis_printed(),
+                Some(_) => d.windage = Windage::None,
+                None => ok = false,
+            }
         }
     }
     ok.then_some(d)
+}
+
+/// `windage = { quadratic = { a, b, c, transition_speed } }`: the deceleration
+/// (a + b·|ω| + c·ω²)·S(ω/ω_t), a in rad/s², b in 1/s, c in 1/rad (numbers in SI units, each
+/// ≥ 0 and default 0), ω_t a speed (default 0.1 rad/s), as `bbsim identify windage` writes it.
+fn read_windage_quadratic(f: &Field<'_>) -> Option<Windage> {
+    let t = f.table()?;
+    let Some(q) = t.require("quadratic", "the law `quadratic = { a, b, c, transition_speed }`") else {
+        t.finish();
+        return None;
+    };
+    t.finish();
+    let q = q.table()?;
+    let a = q.non_negative_or("a", Dim::NONE, 0.0);
+    let b = q.non_negative_or("b", Dim::NONE, 0.0);
+    let c = q.non_negative_or("c", Dim::NONE, 0.0);
+    let ts = q.positive_or("transition_speed", Dim::ANGULAR_SPEED, 0.1);
+    q.finish();
+    Some(Windage::Quadratic { a: a?, b: b?, c: c?, transition_speed: ts? })
 }

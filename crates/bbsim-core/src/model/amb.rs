@@ -636,9 +636,13 @@ impl FailureMode {
     /// Mode 13, everything off: the thesis' drop.
     pub const ALL_OFF: FailureMode = FailureMode(13);
 
-    /// Mode `n` of Table 8, 1 … 13.
+    /// Mode 0 (not in Table 8): nothing fails; the failure only releases the motor, so the
+    /// rotor coasts down levitated (the windage measurement of §4.5).
+    pub const MOTOR_ONLY: FailureMode = FailureMode(0);
+
+    /// Mode `n` of Table 8, 1 … 13, or 0 ([`FailureMode::MOTOR_ONLY`]).
     pub fn new(n: u8) -> Option<FailureMode> {
-        (1..=13).contains(&n).then_some(FailureMode(n))
+        (0..=13).contains(&n).then_some(FailureMode(n))
     }
 
     pub fn number(self) -> u8 {
@@ -648,6 +652,7 @@ impl FailureMode {
     /// Table 8's description, shortened.
     pub fn describe(self) -> &'static str {
         match self.0 {
+            0 => "none: only the motor is released (a levitated coast-down)",
             1 => "vertical position signal to full scale",
             2 => "horizontal position signal to full scale",
             3 => "both position signals to full scale",
@@ -669,6 +674,7 @@ impl FailureMode {
         use SensorSignal::{FullScale, Normal, Zero};
         let on = AmbSwitches::ALL_ON;
         match self.0 {
+            0 => on,
             1 => AmbSwitches { sensors: [Normal, FullScale], ..on },
             2 => AmbSwitches { sensors: [FullScale, Normal], ..on },
             3 => AmbSwitches { sensors: [FullScale, FullScale], ..on },
