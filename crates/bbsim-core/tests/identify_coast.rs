@@ -19,7 +19,8 @@ fn rig(sets: &[&str]) -> Model {
 fn simulate(model: &Model, names: &[&str]) -> Vec<Vec<f64>> {
     let mut sim = Simulation::new(model).unwrap();
     let ch = sim.channels();
-    let idx: Vec<usize> = names.iter().map(|n| ch.iter().position(|c| c == n).unwrap_or_else(|| panic!("{n}"))).collect();
+    let idx: Vec<usize> =
+        names.iter().map(|n| ch.iter().position(|c| c == n).unwrap_or_else(|| panic!("{n}"))).collect();
     let mut out = vec![Vec::new(); names.len()];
     sim.run(
         |row| {
@@ -71,6 +72,18 @@ fn mean_std(v: &[f64]) -> (f64, f64) {
     (m, s)
 }
 
+/// The slow drop of §4.3: the rig (rigid, its contact damping raised to 20 000 N·s/m so that
+/// the first bounces die out) at 300 r/min into locked races on both bearings, failing at 0.1 s.
+const LOCKED_DROP: [&str; 7] = [
+    "rotor.kind=\"rigid\"",
+    "backup_bearings[0].race_drag=\"locked\"",
+    "backup_bearings[1].race_drag=\"locked\"",
+    "backup_bearings[0].damping=\"20000 N*s/m\"",
+    "backup_bearings[1].damping=\"20000 N*s/m\"",
+    "event.drop_speed=\"300 rpm\"",
+    "event.failure_time=\"0.1 s\"",
+];
+
 /// The rig dropped at 300 r/min into locked races (plain bushes, §4.3) on both bearings with
 /// μ = 0.204, the speed read by an optical pickup, the windage (the model's default) removed.
 ///
@@ -83,16 +96,7 @@ fn mean_std(v: &[f64]) -> (f64, f64) {
 /// assumes; the estimate comes out 3 % high (0.210 ± 0.0007), the bias stated in the docs.
 #[test]
 fn friction_round_trip_locked_drop() {
-    let model = rig(&[
-        "rotor.kind=\"rigid\"",
-        "backup_bearings[0].race_drag=\"locked\"",
-        "backup_bearings[1].race_drag=\"locked\"",
-        "backup_bearings[0].damping=\"20000 N*s/m\"",
-        "backup_bearings[1].damping=\"20000 N*s/m\"",
-        "event.drop_speed=\"300 rpm\"",
-        "event.failure_time=\"0.1 s\"",
-        "event.end_time=\"1.3 s\"",
-    ]);
+    let model = rig(&[&LOCKED_DROP[..], &["event.end_time=\"1.3 s\""]].concat());
     let r = simulate(&model, &["t_s", "rotor_speed_rpm"]);
     let (m, ip) = (model.rotor.total_mass(), model.rotor.polar_inertia());
     let radius = 0.5 * (12.21e-3 + 12.232e-3);
@@ -208,4 +212,62 @@ fn coast_down_fixture() {
     assert_eq!(m.rotor_drag.windage, Windage::Quadratic { a: 0.5, b: 0.02, c: 3e-5, transition_speed: 10.0 });
     assert_eq!(m.event.failure_mode.number(), 0);
     assert!(m.event.failure_mode.switches().controller_on);
+}
+
+/// Writes the example records of examples/identify/coast/ (run with `cargo test -p bbsim-core
+/// --test identify_coast -- --ignored write_example_records`): the three spin-downs of the round
+/// trips above through a pickup (seed 1), CSV `t_s,rotor_speed_rpm`.
+#[test]
+#[ignore]
+fn write_example_records() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/identify/coast");
+    std::fs::create_dir_all(&dir).unwrap();
+    let ip = rig(&[]).rotor.polar_inertia();
+    let common = [
+        "rotor.kind=\"rigid\"",
+        "event.failure_mode=0",
+        "event.drop_speed=\"3000 rpm\"",
+        "event.failure_time=\"0.2 s\"",
+    ];
+    let bearing_windage = format!("drag.windage={{ quadratic = {{ b = {}, c = 2e-4 }} }}", 0.2 + 2e-4 / ip);
+    let cases: [(&str, Vec<&str>, usize); 3] = [
+        ("locked_drop_300rpm.csv", [&LOCKED_DROP[..], &["event.end_time=\"1.2 s\""]].concat(), 30),
+        (
+            "levitated_coast_down.csv",
+            [
+                &common[..],
+                &[
+                    "drag.windage={ quadratic = { b = 0.2, c = 2e-4 } }",
+                    "event.end_time=\"3 s\"",
+                    "solver.sample_rate=\"5 kHz\"",
+                ],
+            ]
+            .concat(),
+            1,
+        ),
+        (
+            "sleeved_coast_down.csv",
+            [
+                &common[..],
+                &[
+                    bearing_windage.as_str(),
+                    "drag.braking_torque=\"0.02 N*m\"",
+                    "event.end_time=\"4 s\"",
+                    "solver.sample_rate=\"4 kHz\"",
+                ],
+            ]
+            .concat(),
+            1,
+        ),
+    ];
+    for (name, sets, ppr) in cases {
+        let r = simulate(&rig(&sets), &["t_s", "rotor_speed_rpm"]);
+        let w: Vec<f64> = r[1].iter().map(|x| x.abs() * RPM).collect();
+        let q = pickup(&r[0], &w, ppr, 1e-4, 1);
+        let mut s = String::from("t_s,rotor_speed_rpm\n");
+        for (t, v) in r[0].iter().zip(&q) {
+            s += &format!("{t:.5},{:.3}\n", v / RPM);
+        }
+        std::fs::write(dir.join(name), s).unwrap();
+    }
 }

@@ -15,13 +15,26 @@ use serde_json::Value;
 use crate::plot::{write_line_plot, LinePlot, PlotColor, Series};
 use crate::record::{unit_factor, Record};
 
+pub mod coast;
+
 /// The subcommands.
 #[derive(clap::Subcommand)]
-pub enum IdentifyCommand {}
+pub enum IdentifyCommand {
+    /// Friction factor μ from a slow drop into locked races (thesis §4.3, 4.1–4.2).
+    Friction(Box<coast::FrictionArgs>),
+    /// Windage from a levitated coast-down (thesis §4.5, 4.5–4.6).
+    Windage(Box<coast::WindageArgs>),
+    /// The bearings' drag torque from a sleeved coast-down (thesis §4.6, 4.7–4.8).
+    BearingFriction(Box<coast::BearingArgs>),
+}
 
 /// Runs one subcommand.
 pub fn identify(cmd: IdentifyCommand) -> Result<()> {
-    match cmd {}
+    match cmd {
+        IdentifyCommand::Friction(a) => coast::friction(*a),
+        IdentifyCommand::Windage(a) => coast::windage(*a),
+        IdentifyCommand::BearingFriction(a) => coast::bearing_friction(*a),
+    }
 }
 
 /// The arguments every subcommand takes.

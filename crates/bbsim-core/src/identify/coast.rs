@@ -62,12 +62,22 @@ pub fn speed_from_samples(t: &[f64], omega: &[f64], pulses_per_rev: usize) -> Re
         return Ok(SpeedRecord { t: t.to_vec(), omega: w, warnings: Vec::new() });
     }
     let mut rec = SpeedRecord::default();
+    let mut out_of_order = 0;
     for &i in runs.iter().skip(1) {
         // the first run is the value before the first complete period: skipped
-        if w[i] > 0.0 {
-            rec.t.push(t[i] - std::f64::consts::PI / (pulses_per_rev as f64 * w[i]));
+        let at = t[i] - std::f64::consts::PI / (pulses_per_rev as f64 * w[i]);
+        if w[i] > 0.0 && rec.t.last().is_none_or(|&l| at > l) {
+            rec.t.push(at);
             rec.omega.push(w[i]);
+        } else if w[i] > 0.0 {
+            out_of_order += 1;
         }
+    }
+    if out_of_order > 0 {
+        rec.warnings.push(format!(
+            "{out_of_order} reading(s) would fall before the previous one (their periods overlap): skipped; \
+             is --pulses-per-rev {pulses_per_rev} right?"
+        ));
     }
     rec.warnings.push(format!(
         "the speed signal is held between pulses ({} samples, {} readings): one reading per pulse, \
@@ -93,8 +103,11 @@ pub fn speed_from_keyphasor(t: &[f64], signal: &[f64], pulses_per_rev: usize) ->
     }
     let lo = signal.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = signal.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    if !(hi > lo) {
-        return Err(IdentifyError::Degenerate { what: "keyphasor".into(), why: "the signal is constant: no pulses".into() });
+    if hi <= lo {
+        return Err(IdentifyError::Degenerate {
+            what: "keyphasor".into(),
+            why: "the signal is constant: no pulses".into(),
+        });
     }
     let mid = 0.5 * (lo + hi);
     let edges: Vec<f64> = (1..t.len())
@@ -192,7 +205,7 @@ fn spinning(rec: &SpeedRecord) -> (usize, usize) {
 /// rad/s², signed like α: ≤ 0) removed first: y = ω − ∫α_w dt. `window` forces [from, to].
 ///
 /// The automatic window: over ~120 candidate bounds, the longest window (in time) of at least 8
-/// readings whose line residuals have an RMS within 1.5·σ and a largest one within 4.5·σ, σ the
+/// readings and a third of the spinning record (above 5 % of the top speed) whose line residuals have an RMS within 1.5·σ and a largest one within 4.5·σ, σ the
 /// noise of the speed (third differences; at least 10⁻⁶ of the top speed, the noise floor of
 /// a clean record), whose deceleration is positive and at least 10σ_α, and steady: the lines
 /// through its two halves agree in slope within 3σ or 2 %.
@@ -205,7 +218,7 @@ pub fn steady_deceleration(
     check_samples(WHAT, &rec.t, &rec.omega)?;
     let (i0, i1) = match window {
         Some((a, b)) => {
-            if !(b > a) {
+            if b <= a || a.is_nan() || b.is_nan() {
                 return Err(IdentifyError::Invalid {
                     what: "window".into(),
                     value: format!("[{a}, {b}] s"),
@@ -234,12 +247,13 @@ pub fn steady_deceleration(
     } else {
         // candidate bounds, then the longest window that passes, longest first
         let n = t.len();
+        let min_span = (t[n - 1] - t[0]) / 3.0;
         let k = n.min(120);
         let bounds: Vec<usize> = (0..=k).map(|j| j * n / k).collect();
         let mut cands: Vec<(usize, usize)> = Vec::new();
         for (ja, &a) in bounds.iter().enumerate() {
             for &b in &bounds[ja + 1..] {
-                if b - a >= 8 {
+                if b - a >= 8 && t[b - 1] - t[a] >= min_span {
                     cands.push((a, b));
                 }
             }
@@ -269,7 +283,8 @@ pub fn steady_deceleration(
                     what: WHAT.into(),
                     why: format!(
                         "no part of the record ({:.3}–{:.3} s, {} readings) is a steady deceleration: no window of \
-                         5 readings or more is a falling straight line within the noise ({noise:.3e} rad/s)",
+                         8 readings or more and a third of the record is a falling straight line within the noise \
+                         ({noise:.3e} rad/s) with a steady slope",
                         t[0],
                         t[n - 1],
                         n
@@ -281,7 +296,7 @@ pub fn steady_deceleration(
     let (f, tm) = line(a, b)?;
     let mut warnings = Vec::new();
     let alpha = -f.coefficients[1];
-    if !(alpha > 0.0) {
+    if alpha <= 0.0 || alpha.is_nan() {
         return Err(IdentifyError::NoValidWindow {
             what: WHAT.into(),
             why: format!("the speed does not fall in the window {:.3}–{:.3} s", t[a], t[b - 1]),
@@ -439,8 +454,7 @@ pub fn fit_coast_down(
         return Err(IdentifyError::TooFewPoints { what: format!("{WHAT}: speed readings"), needed, got: t.len() });
     }
     let wt = terms.transition_speed;
-    let phi: Vec<Vec<f64>> =
-        (0..3).map(|k| integral(t, w, |x| smooth_sign(x.abs(), wt) * x.abs().powi(k as i32))).collect();
+    let phi: Vec<Vec<f64>> = (0..3).map(|k| integral(t, w, |x| smooth_sign(x.abs(), wt) * x.abs().powi(k))).collect();
     let kint = known.map(|f| integral(t, w, f));
     let y: Vec<f64> = (0..t.len()).map(|i| w[i] - kint.as_ref().map_or(0.0, |c| c[i])).collect();
     let phi = &phi;
@@ -499,7 +513,8 @@ pub fn fit_coast_down(
         .map(|j| (j * t.len() / nb, (j + 1) * t.len() / nb))
         .map(|(a, b)| (mean(t, a, b), mean(w, a, b)))
         .collect();
-    let derivative = blocks.windows(2).map(|p| (0.5 * (p[0].1 + p[1].1), (p[1].1 - p[0].1) / (p[1].0 - p[0].0))).collect();
+    let derivative =
+        blocks.windows(2).map(|p| (0.5 * (p[0].1 + p[1].1), (p[1].1 - p[0].1) / (p[1].0 - p[0].0))).collect();
     Ok(CoastFit {
         coefficients,
         std,
@@ -571,8 +586,10 @@ mod tests {
         let (w0, alpha, fs) = (100.0, 10.0, 10_000.0);
         let theta = |t: f64| w0 * t - 0.5 * alpha * t * t;
         let t: Vec<f64> = (0..20_000).map(|k| k as f64 / fs).collect();
-        let pulse: Vec<f64> =
-            t.iter().map(|&x| if (theta(x) / (2.0 * std::f64::consts::PI)).fract() < 0.1 { 1.0 } else { 0.0 }).collect();
+        let pulse: Vec<f64> = t
+            .iter()
+            .map(|&x| if (theta(x) / (2.0 * std::f64::consts::PI)).fract() < 0.1 { 1.0 } else { 0.0 })
+            .collect();
         let rec = speed_from_keyphasor(&t, &pulse, 1).unwrap();
         assert!(rec.warnings.is_empty());
         for (&x, &w) in rec.t.iter().zip(&rec.omega) {

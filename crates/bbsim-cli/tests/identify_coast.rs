@@ -1,0 +1,154 @@
+//! `bbsim identify friction | windage | bearing-friction` on the example records of
+//! examples/identify/coast/ (made by bbsim from known parameters: see
+//! crates/bbsim-core/tests/identify_coast.rs `write_example_records`): the JSON gives the known
+//! values back within 3σ, --apply writes a valid model, and the edge cases are clear errors.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const IP: &str = "5.74008e-3 kg*m^2";
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/identify/coast").join(name)
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("bbsim-idcoast-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn bbsim(args: &[&str]) -> (bool, String, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_bbsim")).args(args).output().unwrap();
+    (o.status.success(), String::from_utf8_lossy(&o.stdout).into(), String::from_utf8_lossy(&o.stderr).into())
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let (ok, out, err) = bbsim(args);
+    assert!(ok, "{args:?}: {err}");
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{e}: {out}"))
+}
+
+/// μ = 0.204 on both locked bearings; the fit gives 0.210 ± 0.0007: the 3 % excess of the
+/// rotor's rocking in the bush (crates/bbsim-core/tests/identify_coast.rs), so the check is
+/// 4 %, and the key goes to both bearings. A window with one reading is a clear error.
+#[test]
+fn friction_from_a_locked_drop() {
+    let d = out_dir("friction");
+    let rec = example("locked_drop_300rpm.csv");
+    let base = [
+        "identify",
+        "friction",
+        rec.to_str().unwrap(),
+        "--inertia",
+        IP,
+        "--mass",
+        "7.07978 kg",
+        "--journal-radius",
+        "12.221 mm",
+        "--windage",
+        "thesis",
+        "--no-plots",
+        "--json",
+        "-o",
+        d.to_str().unwrap(),
+    ];
+    let v = json(&[&base[..], &["--pulses-per-rev", "30"]].concat());
+    let mu = v["mu"].as_f64().unwrap();
+    assert!((mu - 0.204).abs() < 0.04 * 0.204 && v["mu_std"].as_f64().unwrap() > 0.0, "{v}");
+    assert_eq!(v["keys"]["backup_bearings[1].friction"].as_str().unwrap(), format!("{mu:.4}"));
+    assert_eq!(v["window_s"].as_array().unwrap().len(), 2);
+    // a window of 10 ms holds one reading: too few points, naming the file and column
+    let (ok, _, err) = bbsim(&[&base[..], &["--pulses-per-rev", "30", "--from", "0.1 s", "--to", "0.11 s"]].concat());
+    assert!(!ok && err.contains("usable points") && err.contains("rotor_speed_rpm"), "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// b = 0.2 1/s, c = 2e-4 1/rad within 3σ; --apply onto the thesis rig writes the quadratic
+/// windage and warns that the rig's drop speed (4 119 r/min, 431 rad/s) is beyond the
+/// measured range.
+#[test]
+fn windage_from_a_levitated_coast_down() {
+    let d = out_dir("windage");
+    let rig = d.join("rig.toml");
+    std::fs::write(&rig, bbsim_core::THESIS_RIG_TOML).unwrap();
+    let new = d.join("new.toml");
+    let rec = example("levitated_coast_down.csv");
+    let v = json(&[
+        "identify",
+        "windage",
+        rec.to_str().unwrap(),
+        "--inertia",
+        IP,
+        "--json",
+        "--no-plots",
+        "--apply",
+        rig.to_str().unwrap(),
+        "-o",
+        new.to_str().unwrap(),
+    ]);
+    let (b, c) = (v["coefficients"]["b_per_s"].as_f64().unwrap(), v["coefficients"]["c_per_rad"].as_f64().unwrap());
+    let (sb, sc) =
+        (v["coefficients_std"]["b_per_s"].as_f64().unwrap(), v["coefficients_std"]["c_per_rad"].as_f64().unwrap());
+    assert!((b - 0.2).abs() < 3.0 * sb && (c - 2e-4).abs() < 3.0 * sc, "{v}");
+    assert!(v["rms_residual_n_m"].as_f64().unwrap() > 0.0 && v["form"].as_str().unwrap().contains("alpha"));
+    let w = v["warnings"].to_string();
+    assert!(w.contains("beyond the measured range"), "{w}");
+    let m = bbsim_core::io::load_model(&new).unwrap();
+    assert!(matches!(m.rotor_drag.windage, bbsim_core::model::drag::Windage::Quadratic { .. }));
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// The rotor-level bearing torque 0.02 N·m + 2e-4 N·m·s/rad·ω within 3σ, with the windage
+/// identified from the levitated coast-down (identified.toml) removed; --per-race 2 --load
+/// gives half of it per race as a linear race_drag for both bearings, and --per-race without
+/// --load is an error.
+#[test]
+fn bearing_friction_from_a_sleeved_coast_down() {
+    let d = out_dir("bearing");
+    let wd = d.join("windage");
+    let (ok, _, err) = bbsim(&[
+        "identify",
+        "windage",
+        example("levitated_coast_down.csv").to_str().unwrap(),
+        "--inertia",
+        IP,
+        "--no-plots",
+        "-o",
+        wd.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let fragment = wd.join("identified.toml");
+    let rec = example("sleeved_coast_down.csv");
+    let base = [
+        "identify",
+        "bearing-friction",
+        rec.to_str().unwrap(),
+        "--inertia",
+        IP,
+        "--windage",
+        fragment.to_str().unwrap(),
+        "--json",
+        "--no-plots",
+        "-o",
+        d.to_str().unwrap(),
+        "--per-race",
+        "2",
+    ];
+    let v = json(&[&base[..], &["--load", "34.7 N"]].concat());
+    let c = &v["coefficients"];
+    let s = &v["coefficients_std"];
+    let (a, b) = (c["a_n_m"].as_f64().unwrap(), c["b_n_m_s_rad"].as_f64().unwrap());
+    assert!((a - 0.02).abs() < 3.0 * s["a_n_m"].as_f64().unwrap(), "{v}");
+    assert!((b - 2e-4).abs() < 3.0 * s["b_n_m_s_rad"].as_f64().unwrap(), "{v}");
+    assert_eq!(v["breakaway_n_m"].as_f64().unwrap(), a);
+    let key = v["keys"]["backup_bearings[1].race_drag"].as_str().unwrap();
+    assert!(key.starts_with("{ linear = { a = "), "{key}");
+    assert!((v["per_race"]["a_n_m"].as_f64().unwrap() - a / 2.0).abs() < 1e-15);
+    let (ok, _, err) = bbsim(&base);
+    assert!(!ok && err.contains("--load"), "{err}");
+    // a windage that is not one
+    let (ok, _, err) = bbsim(&[&base[..6], &["--windage", "{ cubic = 1 }"]].concat());
+    assert!(!ok && err.contains("--windage"), "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}
