@@ -9,6 +9,7 @@
 
 mod error;
 mod least_squares;
+pub mod unbalance;
 
 pub use error::IdentifyError;
 pub use least_squares::{linear_least_squares, LeastSquares};

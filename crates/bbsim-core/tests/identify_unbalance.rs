@@ -1,0 +1,195 @@
+//! Round trip of the unbalance identification (thesis §4.4): the thesis rig levitated at 10
+//! speeds with its two unbalance planes (163 and 128 g·mm, 29.71° apart), 2 µm RMS probe noise
+//! and a one-sample keyphasor pulse per revolution; the fit with the model's balance recovers
+//! both planes' m·e within the stated σ, unbiased over 5 seeds; the thesis' AMB-force balance
+//! (4.3), which neglects the rotor's inertia, is far off on this rig (its rigid-body modes,
+//! 53 and 68 Hz, lie inside the speed range).
+
+use bbsim_core::identify::unbalance::{
+    fit_unbalance, keyphasor_angle, synchronous_orbit, ForceBalance, ModelPlane, SpeedPoint, UnbalanceFit,
+};
+use bbsim_core::io::parse_model;
+use bbsim_core::model::Model;
+use bbsim_core::simulation::Simulation;
+
+mod common;
+use common::column;
+
+const RPM: f64 = std::f64::consts::TAU / 60.0;
+/// The rig's planes: 163 g·mm at 0°, 128 g·mm at 29.71°.
+const TRUE_ME: [f64; 2] = [163e-6, 128e-6];
+const TRUE_PHASE: [f64; 2] = [0.0, 0.518_537_3];
+
+/// The thesis rig levitated throughout, with linear AMBs (k = 4e5 N/m, c = 300 N·s/m, the rig's
+/// PD equivalent) or its controller AMBs.
+fn rig_text(linear: bool, rpm: f64, end: f64) -> String {
+    let mut out = String::new();
+    for line in bbsim_core::THESIS_RIG_TOML.lines() {
+        let l = line.trim_start();
+        if linear && l.starts_with("model = \"controller\"") {
+            out += "model = \"linear\"\nstiffness = \"4e5 N/m\"\ndamping = \"300 N*s/m\"\n";
+        } else if linear && l.starts_with("coil_resistance") {
+        } else if l.starts_with("failure_time") {
+            out += "never_fail = true\n";
+        } else if l.starts_with("drop_speed") {
+            out += &format!("drop_speed = \"{rpm} rpm\"\n");
+        } else if l.starts_with("end_time") {
+            out += &format!("end_time = \"{end} s\"\n");
+        } else {
+            out += line;
+            out.push('\n');
+        }
+    }
+    out
+}
+
+struct Run {
+    rpm: f64,
+    names: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+/// Levitated runs of `settle + duration` s; the rows after the settle.
+fn levitated(linear: bool, speeds_rpm: &[f64], settle: f64, duration: f64) -> (Model, Vec<Run>) {
+    let mut runs = Vec::new();
+    for &rpm in speeds_rpm {
+        let model = parse_model(&rig_text(linear, rpm, settle + duration), "rig").unwrap();
+        let mut sim = Simulation::new(&model).unwrap();
+        let names = sim.channels();
+        let mut rows = Vec::new();
+        sim.run(
+            |r| {
+                if r[0] >= settle - 1e-12 {
+                    rows.push(r.to_vec())
+                }
+            },
+            |_, _| {},
+        )
+        .unwrap();
+        runs.push(Run { rpm, names, rows });
+    }
+    (parse_model(&rig_text(linear, 1000.0, 1.0), "rig").unwrap(), runs)
+}
+
+fn lcg(seed: u64) -> impl FnMut() -> f64 {
+    let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(1);
+    move || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((s >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+}
+
+/// Gaussian noise of σ (Box–Muller).
+fn gauss(r: &mut impl FnMut() -> f64, sigma: f64) -> f64 {
+    sigma * (-2.0 * r().ln()).sqrt() * (std::f64::consts::TAU * r()).cos()
+}
+
+/// The orbits of both planes from the sensor columns with noise, locked to a keyphasor of one
+/// sample per revolution at θ = Ω·t (Ω < 0: the rig turns clockwise).
+fn speed_points(runs: &[Run], seed: u64, noise: f64) -> (Vec<SpeedPoint>, Vec<String>) {
+    let mut r = lcg(seed);
+    let mut warnings = Vec::new();
+    let points = runs
+        .iter()
+        .map(|run| {
+            let t: Vec<f64> = run.rows.iter().map(|row| row[0]).collect();
+            let w = run.rpm * RPM;
+            let turn = |t: f64| (w * t / std::f64::consts::TAU).floor();
+            let kp: Vec<f64> = (0..t.len()).map(|i| f64::from(i > 0 && turn(t[i]) > turn(t[i - 1]))).collect();
+            let key = keyphasor_angle("kp", &t, &kp, -1.0).unwrap();
+            warnings.extend(key.warnings.clone());
+            let orbits = ["amb1", "amb2"]
+                .iter()
+                .map(|a| {
+                    let cx = column(&run.names, &format!("{a}_sensor_x_m"));
+                    let cy = column(&run.names, &format!("{a}_sensor_y_m"));
+                    let x: Vec<f64> = run.rows.iter().map(|row| row[cx] + gauss(&mut r, noise)).collect();
+                    let y: Vec<f64> = run.rows.iter().map(|row| row[cy] + gauss(&mut r, noise)).collect();
+                    synchronous_orbit(a, &t, &x, &y, &key.theta, &key.valid).unwrap().forward
+                })
+                .collect();
+            SpeedPoint { label: format!("{} rpm", run.rpm), speed: -key.speed, orbits }
+        })
+        .collect();
+    (points, warnings)
+}
+
+fn model_balance(model: &Model) -> ForceBalance<'_> {
+    let node = |s: &str| model.station(s).unwrap().node;
+    ForceBalance::Model {
+        model,
+        planes: vec![
+            ModelPlane { unbalance_node: node("amb1"), sensor_node: node("sensor1") },
+            ModelPlane { unbalance_node: node("amb2"), sensor_node: node("sensor2") },
+        ],
+    }
+}
+
+fn report(tag: &str, fit: &UnbalanceFit) {
+    for (j, p) in fit.planes.iter().enumerate() {
+        eprintln!(
+            "{tag} plane {}: m·e = {:.3} ± {:.3} g·mm (true {:.0}), φ = {:.4} rad (true {:.4}), spread {:.4}, r² = {:.6}",
+            j + 1,
+            p.magnitude * 1e6,
+            p.magnitude_std * 1e6,
+            TRUE_ME[j] * 1e6,
+            p.phase,
+            TRUE_PHASE[j],
+            p.phase_spread,
+            p.r2
+        );
+    }
+}
+
+/// Linear AMBs, the model's balance: each seed within 3σ of the truth, and the mean over 5
+/// seeds within 3σ/√5 of it (no bias larger than the noise can explain); the noise-free fit
+/// within 0.2 % (what is left: the simulation's modal truncation at 3 kHz and its tolerance).
+/// The phases at 1 000 r/min within 0.02 rad (half a 10 kHz sample at 6 000 r/min is 0.03 rad;
+/// at 1 000 r/min the keyphasor's timing error averages out to a few mrad). The thesis' balance
+/// (4.3) on the same records is off by more than 20 % in at least one plane: the test shows
+/// why the model's balance is the default when a model is given.
+#[test]
+fn rig_unbalance_round_trip_linear_amb() {
+    let speeds: Vec<f64> = (0..10).map(|i| 1000.0 + 5000.0 * i as f64 / 9.0).collect();
+    let (model, runs) = levitated(true, &speeds, 0.2, 0.3);
+    for run in &runs {
+        for b in ["bb1", "bb2"] {
+            let c = column(&run.names, &format!("{b}_normal_force_n"));
+            assert!(run.rows.iter().all(|r| r[c] == 0.0), "{} rpm: {b} touches", run.rpm);
+        }
+    }
+    let balance = model_balance(&model);
+    let (clean, _) = speed_points(&runs, 0, 0.0);
+    let fit = fit_unbalance(&clean, &balance).unwrap();
+    report("noise-free", &fit);
+    for (j, p) in fit.planes.iter().enumerate() {
+        assert!((p.magnitude / TRUE_ME[j] - 1.0).abs() < 2e-3, "plane {j}: {}", p.magnitude);
+        assert!((p.phase - TRUE_PHASE[j]).abs() < 0.02, "plane {j}: {}", p.phase);
+    }
+    let seeds = 5;
+    let mut sum = [0.0; 2];
+    let mut sigma = [0.0; 2];
+    for seed in 1..=seeds {
+        let (pts, warnings) = speed_points(&runs, seed, 2e-6);
+        assert!(warnings.is_empty(), "{warnings:?}");
+        let fit = fit_unbalance(&pts, &balance).unwrap();
+        report(&format!("seed {seed}"), &fit);
+        for (j, p) in fit.planes.iter().enumerate() {
+            assert!((p.magnitude - TRUE_ME[j]).abs() < 3.0 * p.magnitude_std, "seed {seed} plane {j}");
+            assert!((p.phase - TRUE_PHASE[j]).abs() < 0.02, "seed {seed} plane {j}: {}", p.phase);
+            sum[j] += p.magnitude;
+            sigma[j] += p.magnitude_std / seeds as f64;
+        }
+    }
+    for j in 0..2 {
+        let mean = sum[j] / seeds as f64;
+        eprintln!("plane {}: mean {:.3} g·mm, σ {:.3}, bias {:.3}", j + 1, mean * 1e6, sigma[j] * 1e6, (mean - TRUE_ME[j]) * 1e6);
+        assert!((mean - TRUE_ME[j]).abs() < 3.0 * sigma[j] / (seeds as f64).sqrt(), "plane {j}: bias");
+    }
+    // the thesis' balance: F_AMB = K·r + C·ṙ as the unbalance force
+    let amb = bbsim_core::model::amb::AmbModel::Linear { stiffness: 4e5, damping: 300.0 };
+    let thesis = fit_unbalance(&clean, &ForceBalance::AmbForce(vec![amb.clone(), amb])).unwrap();
+    report("thesis (4.3)", &thesis);
+    let worst = (0..2).map(|j| (thesis.planes[j].magnitude / TRUE_ME[j] - 1.0).abs()).fold(0.0, f64::max);
+    assert!(worst > 0.2, "{worst}");
+}
