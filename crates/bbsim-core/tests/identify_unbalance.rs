@@ -9,6 +9,7 @@ use bbsim_core::identify::unbalance::{
     fit_unbalance, keyphasor_angle, synchronous_orbit, ForceBalance, ModelPlane, SpeedPoint, UnbalanceFit,
 };
 use bbsim_core::io::parse_model;
+use bbsim_core::model::amb::AmbModel;
 use bbsim_core::model::Model;
 use bbsim_core::simulation::Simulation;
 
@@ -19,6 +20,9 @@ const RPM: f64 = std::f64::consts::TAU / 60.0;
 /// The rig's planes: 163 g·mm at 0°, 128 g·mm at 29.71°.
 const TRUE_ME: [f64; 2] = [163e-6, 128e-6];
 const TRUE_PHASE: [f64; 2] = [0.0, 0.518_537_3];
+/// Half a 10 kHz sample of the keyphasor at 1 000 r/min, rad: the most its timing can shift the
+/// low-speed phase.
+const KEY_TIMING: f64 = 0.5 * 1000.0 * RPM * 1e-4;
 
 /// The thesis rig levitated throughout, with linear AMBs (k = 4e5 N/m, c = 300 N·s/m, the rig's
 /// PD equivalent) or its controller AMBs.
@@ -98,42 +102,51 @@ fn speed_points(runs: &[Run], seed: u64, noise: f64) -> (Vec<SpeedPoint>, Vec<St
             let kp: Vec<f64> = (0..t.len()).map(|i| f64::from(i > 0 && turn(t[i]) > turn(t[i - 1]))).collect();
             let key = keyphasor_angle("kp", &t, &kp, -1.0).unwrap();
             warnings.extend(key.warnings.clone());
-            let orbits = ["amb1", "amb2"]
+            let orbits: Vec<_> = ["amb1", "amb2"]
                 .iter()
                 .map(|a| {
                     let cx = column(&run.names, &format!("{a}_sensor_x_m"));
                     let cy = column(&run.names, &format!("{a}_sensor_y_m"));
                     let x: Vec<f64> = run.rows.iter().map(|row| row[cx] + gauss(&mut r, noise)).collect();
                     let y: Vec<f64> = run.rows.iter().map(|row| row[cy] + gauss(&mut r, noise)).collect();
-                    synchronous_orbit(a, &t, &x, &y, &key.theta, &key.valid).unwrap().forward
+                    synchronous_orbit(a, &t, &x, &y, &key.theta, &key.valid).unwrap()
                 })
                 .collect();
-            SpeedPoint { label: format!("{} rpm", run.rpm), speed: -key.speed, orbits }
+            SpeedPoint {
+                label: format!("{} rpm", run.rpm),
+                speed: -key.speed,
+                orbits: orbits.iter().map(|o| o.forward).collect(),
+                orbit_std: orbits.iter().map(|o| o.forward_std).collect(),
+            }
         })
         .collect();
     (points, warnings)
 }
 
+/// The planes at the AMBs, each measured where its `ambN_sensor_*` channel reads: the sensor
+/// node for the controller model, the actuator for the linear one.
 fn model_balance(model: &Model) -> ForceBalance<'_> {
-    let node = |s: &str| model.station(s).unwrap().node;
-    ForceBalance::Model {
-        model,
-        planes: vec![
-            ModelPlane { unbalance_node: node("amb1"), sensor_node: node("sensor1") },
-            ModelPlane { unbalance_node: node("amb2"), sensor_node: node("sensor2") },
-        ],
-    }
+    let planes = model
+        .ambs
+        .iter()
+        .map(|a| ModelPlane {
+            unbalance_node: a.actuator,
+            sensor_node: if matches!(a.model, AmbModel::Linear { .. }) { a.actuator } else { a.sensor },
+        })
+        .collect();
+    ForceBalance::Model { model, planes }
 }
 
 fn report(tag: &str, fit: &UnbalanceFit) {
     for (j, p) in fit.planes.iter().enumerate() {
         eprintln!(
-            "{tag} plane {}: m·e = {:.3} ± {:.3} g·mm (true {:.0}), φ = {:.4} rad (true {:.4}), spread {:.4}, r² = {:.6}",
+            "{tag} plane {}: m·e = {:.3} ± {:.3} g·mm (true {:.0}), φ = {:.4} ± {:.4} rad (true {:.4}), spread {:.4}, r² = {:.6}",
             j + 1,
             p.magnitude * 1e6,
             p.magnitude_std * 1e6,
             TRUE_ME[j] * 1e6,
             p.phase,
+            p.phase_std,
             TRUE_PHASE[j],
             p.phase_spread,
             p.r2
@@ -144,8 +157,8 @@ fn report(tag: &str, fit: &UnbalanceFit) {
 /// Linear AMBs, the model's balance: each seed within 3σ of the truth, and the mean over 5
 /// seeds within 3σ/√5 of it (no bias larger than the noise can explain); the noise-free fit
 /// within 0.2 % (what is left: the simulation's modal truncation at 3 kHz and its tolerance).
-/// The phases at 1 000 r/min within 0.02 rad (half a 10 kHz sample at 6 000 r/min is 0.03 rad;
-/// at 1 000 r/min the keyphasor's timing error averages out to a few mrad). The thesis' balance
+/// The phases at 1 000 r/min within 3σ (the noise) plus half a 10 kHz sample (the keyphasor's
+/// timing, 5 mrad at 1 000 r/min). The thesis' balance
 /// (4.3) on the same records is off by more than 20 % in at least one plane: the test shows
 /// why the model's balance is the default when a model is given.
 #[test]
@@ -164,7 +177,7 @@ fn rig_unbalance_round_trip_linear_amb() {
     report("noise-free", &fit);
     for (j, p) in fit.planes.iter().enumerate() {
         assert!((p.magnitude / TRUE_ME[j] - 1.0).abs() < 2e-3, "plane {j}: {}", p.magnitude);
-        assert!((p.phase - TRUE_PHASE[j]).abs() < 0.02, "plane {j}: {}", p.phase);
+        assert!((p.phase - TRUE_PHASE[j]).abs() < KEY_TIMING, "plane {j}: {}", p.phase);
     }
     let seeds = 5;
     let mut sum = [0.0; 2];
@@ -176,7 +189,8 @@ fn rig_unbalance_round_trip_linear_amb() {
         report(&format!("seed {seed}"), &fit);
         for (j, p) in fit.planes.iter().enumerate() {
             assert!((p.magnitude - TRUE_ME[j]).abs() < 3.0 * p.magnitude_std, "seed {seed} plane {j}");
-            assert!((p.phase - TRUE_PHASE[j]).abs() < 0.02, "seed {seed} plane {j}: {}", p.phase);
+            let tol = 3.0 * p.phase_std + KEY_TIMING;
+            assert!((p.phase - TRUE_PHASE[j]).abs() < tol, "seed {seed} plane {j}: {} ± {}", p.phase, p.phase_std);
             sum[j] += p.magnitude;
             sigma[j] += p.magnitude_std / seeds as f64;
         }
@@ -187,9 +201,29 @@ fn rig_unbalance_round_trip_linear_amb() {
         assert!((mean - TRUE_ME[j]).abs() < 3.0 * sigma[j] / (seeds as f64).sqrt(), "plane {j}: bias");
     }
     // the thesis' balance: F_AMB = K·r + C·ṙ as the unbalance force
-    let amb = bbsim_core::model::amb::AmbModel::Linear { stiffness: 4e5, damping: 300.0 };
+    let amb = AmbModel::Linear { stiffness: 4e5, damping: 300.0 };
     let thesis = fit_unbalance(&clean, &ForceBalance::AmbForce(vec![amb.clone(), amb])).unwrap();
     report("thesis (4.3)", &thesis);
     let worst = (0..2).map(|j| (thesis.planes[j].magnitude / TRUE_ME[j] - 1.0).abs()).fold(0.0, f64::max);
     assert!(worst > 0.2, "{worst}");
+}
+
+/// The rig's controller AMBs (PID, amplifiers, the force law 3.22, non-collocated sensors),
+/// one noisy seed, the model's balance with each AMB's dynamic stiffness: both planes within
+/// 3σ. (Without the static load's share in ks, ks·(1 + (i_c/i0)²) on the vertical axis, the
+/// balance was 0.3 % and 0.6 % low: 4σ in plane 2.)
+#[test]
+fn rig_unbalance_round_trip_controller_amb() {
+    let speeds: Vec<f64> = (0..10).map(|i| 1000.0 + 5000.0 * i as f64 / 9.0).collect();
+    let (model, runs) = levitated(false, &speeds, 0.3, 0.3);
+    let balance = model_balance(&model);
+    let (clean, _) = speed_points(&runs, 0, 0.0);
+    report("controller noise-free", &fit_unbalance(&clean, &balance).unwrap());
+    let (pts, _) = speed_points(&runs, 11, 2e-6);
+    let fit = fit_unbalance(&pts, &balance).unwrap();
+    report("controller seed 11", &fit);
+    for (j, p) in fit.planes.iter().enumerate() {
+        assert!((p.magnitude - TRUE_ME[j]).abs() < 3.0 * p.magnitude_std, "plane {j}");
+        assert!((p.phase - TRUE_PHASE[j]).abs() < 3.0 * p.phase_std + KEY_TIMING, "plane {j}: {}", p.phase);
+    }
 }

@@ -257,7 +257,8 @@ pub enum ForceBalance<'a> {
     /// one AMB model per plane. The rotor's inertia is neglected.
     AmbForce(Vec<AmbModel>),
     /// The model's rotor and AMBs (each AMB's force from its sensor node, the controller's
-    /// negative stiffness ks at its actuator): u = H(Ω)⁻¹·A.
+    /// negative stiffness ks at its actuator, raised on each axis by the static load the
+    /// magnets carry): u = H(Ω)⁻¹·A.
     Model { model: &'a Model, planes: Vec<ModelPlane> },
 }
 
@@ -270,6 +271,9 @@ pub struct SpeedPoint {
     pub speed: f64,
     /// Forward 1× orbit of each plane, m.
     pub orbits: Vec<c64>,
+    /// One σ of the real and of the imaginary part of each orbit ([`SyncOrbit::forward_std`]),
+    /// m: for the phase's uncertainty.
+    pub orbit_std: Vec<f64>,
 }
 
 /// The fit of one plane.
@@ -281,6 +285,8 @@ pub struct PlaneFit {
     pub magnitude_std: f64,
     /// φ = arg u at the lowest speed, rad in (−π, π].
     pub phase: f64,
+    /// One σ of φ from the orbits' σ at that speed (propagated through the balance), rad.
+    pub phase_std: f64,
     /// Spread (RMS about the low-speed phase) of arg u over all speeds, rad: how much the
     /// balance's phase moves with speed (near 0 for an exact balance).
     pub phase_spread: f64,
@@ -318,7 +324,7 @@ pub fn fit_unbalance(points: &[SpeedPoint], balance: &ForceBalance<'_>) -> Resul
         return Err(IdentifyError::Invalid { what: format!("{what}: planes"), value: "0".into(), expected: "at least one".into() });
     }
     for p in points {
-        if p.orbits.len() != np || !(p.speed.is_finite() && p.speed != 0.0) || p.orbits.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+        if p.orbits.len() != np || p.orbit_std.len() != np || !(p.speed.is_finite() && p.speed != 0.0) || p.orbits.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
             return Err(IdentifyError::Invalid {
                 what: format!("{what}: {}", p.label),
                 value: format!("{} orbits at {} rad/s", p.orbits.len(), p.speed),
@@ -327,21 +333,25 @@ pub fn fit_unbalance(points: &[SpeedPoint], balance: &ForceBalance<'_>) -> Resul
         }
     }
     let mut warnings = Vec::new();
-    // u per speed and plane
+    // u = G·A per speed and plane, G the balance's matrix (planes × planes)
     let mut u: Vec<Vec<c64>> = Vec::with_capacity(points.len());
+    let mut u_std: Vec<Vec<f64>> = Vec::with_capacity(points.len());
     for p in points {
         let w = p.speed;
-        let row = match balance {
-            ForceBalance::AmbForce(ambs) => ambs.iter().zip(&p.orbits).map(|(a, x)| amb_dynamic_stiffness(a, w) * x / (w * w)).collect(),
+        let g: Vec<c64> = match balance {
+            ForceBalance::AmbForce(ambs) => (0..np * np)
+                .map(|k| if k / np == k % np { amb_dynamic_stiffness(&ambs[k / np], w) / (w * w) } else { c64::new(0.0, 0.0) })
+                .collect(),
             ForceBalance::Model { model, planes } => {
                 let h = levitated_receptance(model, planes, w)?;
-                solve_complex(&h, &p.orbits).ok_or_else(|| IdentifyError::Degenerate {
+                invert_complex(&h, np).ok_or_else(|| IdentifyError::Degenerate {
                     what: format!("{what}: {}", p.label),
                     why: format!("the receptance of the planes is singular at {w:.1} rad/s"),
                 })?
             }
         };
-        u.push(row);
+        u.push((0..np).map(|r| (0..np).map(|s| g[r * np + s] * p.orbits[s]).sum()).collect());
+        u_std.push((0..np).map(|r| (0..np).map(|s| (g[r * np + s].norm() * p.orbit_std[s]).powi(2)).sum::<f64>().sqrt()).collect());
     }
     let lowest = (0..points.len()).min_by(|&a, &b| points[a].speed.abs().total_cmp(&points[b].speed.abs())).unwrap_or(0);
     let speeds: Vec<f64> = points.iter().map(|p| p.speed).collect();
@@ -354,6 +364,7 @@ pub fn fit_unbalance(points: &[SpeedPoint], balance: &ForceBalance<'_>) -> Resul
         let ss: f64 = ls.residuals.iter().map(|r| r * r).sum();
         let tot: f64 = mag.iter().map(|m| m * m).sum();
         let phase = u[lowest][j].arg();
+        let phase_std = u_std[lowest][j] / u[lowest][j].norm().max(f64::MIN_POSITIVE);
         let spread = (u.iter().map(|r| wrap(r[j].arg() - phase).powi(2)).sum::<f64>() / u.len() as f64).sqrt();
         if ls.coefficients[0] <= 0.0 {
             warnings.push(format!("{what}: plane {}: the fitted m·e is not positive", j + 1));
@@ -362,6 +373,7 @@ pub fn fit_unbalance(points: &[SpeedPoint], balance: &ForceBalance<'_>) -> Resul
             magnitude: ls.coefficients[0].max(0.0),
             magnitude_std: ls.std[0],
             phase,
+            phase_std: phase_std.min(std::f64::consts::PI),
             phase_spread: spread,
             r2: if tot > 0.0 { 1.0 - ss / tot } else { 0.0 },
             forces,
@@ -419,7 +431,8 @@ pub fn levitated_receptance(model: &Model, planes: &[ModelPlane], speed: f64) ->
             }
         }
     };
-    for amb in &model.ambs {
+    let loads = static_amb_loads(model);
+    for (amb, load) in model.ambs.iter().zip(&loads) {
         let (act, sen) = (rows(amb.actuator), rows(amb.sensor));
         match &amb.model {
             AmbModel::Linear { .. } => {
@@ -434,8 +447,12 @@ pub fn levitated_receptance(model: &Model, planes: &[ModelPlane], speed: f64) ->
                 let ks = p.position_stiffness();
                 let z = amb_dynamic_stiffness(&amb.model, w) + ks;
                 for a in 0..2 {
+                    // about the levitated point the magnets carry the static load with
+                    // i0 ± i_c, i_c = F/ki: ∂F/∂x = 4·Km·(i0² + i_c²)/g0³ = ks·(1 + (i_c/i0)²)
+                    let ic = load[a] / p.current_stiffness();
+                    let ks_axis = ks * (1.0 + (ic / p.bias_current).powi(2));
                     add(&act[a], &sen[a], z);
-                    add(&act[a], &act[a], c64::new(-ks, 0.0));
+                    add(&act[a], &act[a], c64::new(-ks_axis, 0.0));
                 }
             }
         }
@@ -462,12 +479,33 @@ pub fn levitated_receptance(model: &Model, planes: &[ModelPlane], speed: f64) ->
     Ok(h)
 }
 
-/// Solves the small complex system H·u = a (row-major n×n) by Gaussian elimination with
-/// partial pivoting; `None` when singular.
-fn solve_complex(h: &[c64], a: &[c64]) -> Option<Vec<c64>> {
-    let n = a.len();
+/// The static force (x, y) each AMB carries, N: the lever rule of the rotor's weight over two
+/// AMBs (exact for two supports, statically determinate), the weight shared equally by more;
+/// none without gravity.
+fn static_amb_loads(model: &Model) -> Vec<[f64; 2]> {
+    let n = model.ambs.len();
+    let weight = [model.gravity[0] * model.rotor.total_mass(), model.gravity[1] * model.rotor.total_mass()];
+    let z = model.rotor.node_positions();
+    let share: Vec<f64> = match model.ambs.as_slice() {
+        [a, b] => {
+            let (za, zb, zc) = (z[a.actuator], z[b.actuator], model.rotor.centre_of_mass());
+            if (zb - za).abs() > 0.0 {
+                vec![(zb - zc) / (zb - za), (zc - za) / (zb - za)]
+            } else {
+                vec![0.5, 0.5]
+            }
+        }
+        _ => vec![1.0 / n.max(1) as f64; n],
+    };
+    share.iter().map(|s| [-s * weight[0], -s * weight[1]]).collect()
+}
+
+/// The inverse of the small complex matrix `h` (row-major n×n) by Gauss–Jordan elimination
+/// with partial pivoting; `None` when singular.
+fn invert_complex(h: &[c64], n: usize) -> Option<Vec<c64>> {
+    let zero = c64::new(0.0, 0.0);
     let mut m: Vec<c64> = h.to_vec();
-    let mut b: Vec<c64> = a.to_vec();
+    let mut inv: Vec<c64> = (0..n * n).map(|k| if k / n == k % n { c64::new(1.0, 0.0) } else { zero }).collect();
     let scale = h.iter().map(|z| z.norm()).fold(0.0, f64::max);
     for col in 0..n {
         let piv = (col..n).max_by(|&i, &j| m[i * n + col].norm().total_cmp(&m[j * n + col].norm()))?;
@@ -476,24 +514,23 @@ fn solve_complex(h: &[c64], a: &[c64]) -> Option<Vec<c64>> {
         }
         for k in 0..n {
             m.swap(col * n + k, piv * n + k);
+            inv.swap(col * n + k, piv * n + k);
         }
-        b.swap(col, piv);
-        for r in col + 1..n {
-            let f = m[r * n + col] / m[col * n + col];
-            for k in col..n {
-                let v = m[col * n + k];
-                m[r * n + k] -= f * v;
+        let d = m[col * n + col];
+        for k in 0..n {
+            m[col * n + k] /= d;
+            inv[col * n + k] /= d;
+        }
+        for r in (0..n).filter(|&r| r != col) {
+            let f = m[r * n + col];
+            for k in 0..n {
+                let (a, b) = (m[col * n + k], inv[col * n + k]);
+                m[r * n + k] -= f * a;
+                inv[r * n + k] -= f * b;
             }
-            let v = b[col];
-            b[r] -= f * v;
         }
     }
-    let mut u = vec![c64::new(0.0, 0.0); n];
-    for r in (0..n).rev() {
-        let s: c64 = (r + 1..n).map(|k| m[r * n + k] * u[k]).sum();
-        u[r] = (b[r] - s) / m[r * n + r];
-    }
-    Some(u)
+    Some(inv)
 }
 
 #[cfg(test)]
@@ -579,7 +616,12 @@ mod tests {
             .map(|i| {
                 let w = -100.0 * i as f64;
                 let z = amb_dynamic_stiffness(&amb, w);
-                SpeedPoint { label: format!("r{i}"), speed: w, orbits: u.iter().map(|u| u * (w * w) / z).collect() }
+                SpeedPoint {
+                    label: format!("r{i}"),
+                    speed: w,
+                    orbits: u.iter().map(|u| u * (w * w) / z).collect(),
+                    orbit_std: vec![0.0; 2],
+                }
             })
             .collect();
         let fit = fit_unbalance(&points, &ForceBalance::AmbForce(vec![amb.clone(), amb.clone()])).unwrap();
