@@ -15,13 +15,20 @@ use serde_json::Value;
 use crate::plot::{write_line_plot, LinePlot, PlotColor, Series};
 use crate::record::{unit_factor, Record};
 
+pub mod unbalance;
+
 /// The subcommands.
 #[derive(clap::Subcommand)]
-pub enum IdentifyCommand {}
+pub enum IdentifyCommand {
+    /// Unbalance m·e and phase per plane from levitated runs at several speeds (thesis §4.4).
+    Unbalance(unbalance::Args),
+}
 
 /// Runs one subcommand.
 pub fn identify(cmd: IdentifyCommand) -> Result<()> {
-    match cmd {}
+    match cmd {
+        IdentifyCommand::Unbalance(a) => unbalance::run(&a),
+    }
 }
 
 /// The arguments every subcommand takes.

@@ -112,8 +112,9 @@ pub fn synchronous_orbit(
 /// The rotor angle from a once-per-revolution keyphasor.
 #[derive(Debug, Clone, PartialEq)]
 pub struct KeyphasorAngle {
-    /// θ at each sample, rad: θ = s·2π·(k + (t − t_k)/(t_{k+1} − t_k)) between pulses k and
-    /// k + 1 (s = ±1 the spin sign), so θ ≡ 0 at each pulse.
+    /// θ at each sample, rad: θ = s·2π·(n_k + (t − t_k)/(t_{k+1} − t_k)) between pulses k and
+    /// k + 1 (s = ±1 the spin sign, n_k the turns up to pulse k, dropped pulses counted), so
+    /// θ ≡ 0 at each pulse.
     pub theta: Vec<f64>,
     /// Whether the sample lies between two good pulses (not before the first, after the last,
     /// or in a revolution with a dropped pulse).
@@ -195,6 +196,11 @@ pub fn keyphasor_angle(what: &str, t: &[f64], signal: &[f64], spin_sign: f64) ->
         return Err(IdentifyError::TooFewPoints { what: format!("{what}: good keyphasor revolutions"), needed: 3, got: turns as usize });
     }
     let tau = std::f64::consts::TAU;
+    // the turn count at each pulse, the dropped ones counted (θ stays continuous across them)
+    let mut turn_at = vec![0.0; pulses.len()];
+    for k in 1..pulses.len() {
+        turn_at[k] = turn_at[k - 1] + ((pulses[k] - pulses[k - 1]) / median).round().max(1.0);
+    }
     let mut theta = vec![0.0; n];
     let mut valid = vec![false; n];
     let mut k = 0usize;
@@ -204,7 +210,7 @@ pub fn keyphasor_angle(what: &str, t: &[f64], signal: &[f64], spin_sign: f64) ->
         }
         if k + 1 < pulses.len() && t[i] >= pulses[k] {
             let frac = (t[i] - pulses[k]) / (pulses[k + 1] - pulses[k]);
-            theta[i] = spin_sign * tau * (k as f64 + frac);
+            theta[i] = spin_sign * tau * (turn_at[k] + frac * (turn_at[k + 1] - turn_at[k]));
             valid[i] = good[k];
         }
     }
@@ -604,6 +610,10 @@ mod tests {
         assert_eq!(k.warnings.len(), 2, "{:?}", k.warnings);
         assert!(k.warnings.iter().any(|w| w.contains("drops 1 pulse")), "{:?}", k.warnings);
         assert!(!k.valid[(p[3] + p[4]) / 2] && !k.valid[(p[4] + p[5]) / 2] && k.valid[(p[6] + p[7]) / 2]);
+        // the turns after the gap are counted: θ still follows −Ω·t
+        let (i0, i) = ((p[1] + p[2]) / 2, (p[10] + p[11]) / 2);
+        let (d, expect) = (k.theta[i] - k.theta[i0], -w * (t[i] - t[i0]));
+        assert!((d - expect).abs() < 2.0 * w * dt, "{d} vs {expect}");
         assert!(matches!(keyphasor_angle("kp", &t, &vec![1.0; t.len()], 1.0), Err(IdentifyError::Degenerate { .. })));
     }
 
