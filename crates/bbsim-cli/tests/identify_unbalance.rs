@@ -73,7 +73,18 @@ fn linear_amb_records_recover_the_rig_unbalance() {
     assert!(doc["keys"]["unbalance[1].phase"].as_str().unwrap().ends_with("deg\""));
     assert!(out.join("identified.toml").exists() && out.join("unbalance_amb1_fit.png").exists());
     // the same with the speed column as the phase reference (θ = 0 at t = 0 in a bbsim record)
-    let doc = run_json(&["--model", model.to_str().unwrap(), "--speed-col", "rotor_speed_rpm", "--no-plots", "--out", out.to_str().unwrap()], &recs);
+    let doc = run_json(
+        &[
+            "--model",
+            model.to_str().unwrap(),
+            "--speed-col",
+            "rotor_speed_rpm",
+            "--no-plots",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &recs,
+    );
     check_planes(&doc, "speed column");
     // --apply: the thesis rig with the identified unbalance
     let new = out.join("rig_identified.toml");
@@ -86,8 +97,8 @@ fn linear_amb_records_recover_the_rig_unbalance() {
         .unwrap();
     assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
     let m = parse_model(&std::fs::read_to_string(&new).unwrap(), "new").unwrap();
-    for j in 0..2 {
-        assert!((m.unbalance[j].magnitude / TRUE_ME[j] - 1.0).abs() < 1e-3, "{}", m.unbalance[j].magnitude);
+    for (u, want) in m.unbalance.iter().zip(TRUE_ME) {
+        assert!((u.magnitude / want - 1.0).abs() < 1e-3, "{}", u.magnitude);
     }
     std::fs::remove_dir_all(&out).ok();
 }
@@ -112,7 +123,19 @@ fn controller_amb_records_recover_the_rig_unbalance() {
 fn amb_force_balance_warns_about_the_rotor_inertia() {
     let out = tmp("thesis");
     let doc = run_json(
-        &["--amb-stiffness", "4e5 N/m", "--amb-damping", "300 N*s/m", "--keyphasor", "keyphasor", "--spin", "cw", "--no-plots", "--out", out.to_str().unwrap()],
+        &[
+            "--amb-stiffness",
+            "4e5 N/m",
+            "--amb-damping",
+            "300 N*s/m",
+            "--keyphasor",
+            "keyphasor",
+            "--spin",
+            "cw",
+            "--no-plots",
+            "--out",
+            out.to_str().unwrap(),
+        ],
         &records("linear"),
     );
     assert_eq!(doc["balance"], "amb_force");
@@ -128,7 +151,16 @@ fn edge_cases_say_what_is_wrong() {
     let model = ex.join("rig_linear_amb.toml");
     let out = tmp("edges");
     let recs = records("linear");
-    let base = ["--model", model.to_str().unwrap(), "--keyphasor", "keyphasor", "--no-plots", "--out", out.to_str().unwrap(), "--json"];
+    let base = [
+        "--model",
+        model.to_str().unwrap(),
+        "--keyphasor",
+        "keyphasor",
+        "--no-plots",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ];
     let o = bbsim().args(["identify", "unbalance"]).args(&recs[..2]).args(base).output().unwrap();
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
@@ -158,7 +190,8 @@ fn edge_cases_say_what_is_wrong() {
     let w: Vec<&str> = doc["warnings"].as_array().unwrap().iter().map(|w| w.as_str().unwrap()).collect();
     assert!(w.iter().any(|w| w.contains("dropped.csv") && w.contains("drops 1 pulse")), "{w:?}");
     check_planes(&doc, "with a dropped pulse");
-    let o = bbsim().args(["identify", "unbalance"]).args(&recs).args(base).args(["--plane", "amb1:nope"]).output().unwrap();
+    let o =
+        bbsim().args(["identify", "unbalance"]).args(&recs).args(base).args(["--plane", "amb1:nope"]).output().unwrap();
     assert!(String::from_utf8_lossy(&o.stderr).contains("--plane \"amb1:nope\""));
     std::fs::remove_dir_all(&out).ok();
 }
@@ -247,6 +280,7 @@ fn generate_unbalance_examples() {
     }
     let model = rig_text(true, 4119.0, 7.0).replace("never_fail = true", "failure_time = \"1 s\"");
     std::fs::write(ex.join("rig_linear_amb.toml"), model).unwrap();
-    let touch = rig_text(true, 7000.0, 0.6).replace("\"163 g*mm\"", "\"652 g*mm\"").replace("\"128 g*mm\"", "\"512 g*mm\"");
+    let touch =
+        rig_text(true, 7000.0, 0.6).replace("\"163 g*mm\"", "\"652 g*mm\"").replace("\"128 g*mm\"", "\"512 g*mm\"");
     write_record(&ex.join("touch_7000rpm.csv"), &touch, 7000.0, 99);
 }

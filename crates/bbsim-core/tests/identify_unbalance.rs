@@ -197,7 +197,13 @@ fn rig_unbalance_round_trip_linear_amb() {
     }
     for j in 0..2 {
         let mean = sum[j] / seeds as f64;
-        eprintln!("plane {}: mean {:.3} g·mm, σ {:.3}, bias {:.3}", j + 1, mean * 1e6, sigma[j] * 1e6, (mean - TRUE_ME[j]) * 1e6);
+        eprintln!(
+            "plane {}: mean {:.3} g·mm, σ {:.3}, bias {:.3}",
+            j + 1,
+            mean * 1e6,
+            sigma[j] * 1e6,
+            (mean - TRUE_ME[j]) * 1e6
+        );
         assert!((mean - TRUE_ME[j]).abs() < 3.0 * sigma[j] / (seeds as f64).sqrt(), "plane {j}: bias");
     }
     // the thesis' balance: F_AMB = K·r + C·ṙ as the unbalance force

@@ -104,7 +104,7 @@ pub fn run(args: &Args) -> Result<()> {
         (Some(k), c) => {
             let k = quantity_arg("--amb-stiffness", k, Dim::STIFFNESS)?;
             let c = c.as_deref().map(|c| quantity_arg("--amb-damping", c, Dim::DAMPING)).transpose()?.unwrap_or(0.0);
-            if !(k > 0.0) || c < 0.0 {
+            if k <= 0.0 || c < 0.0 {
                 bail!("--amb-stiffness must be positive and --amb-damping not negative");
             }
             Some(AmbModel::Linear { stiffness: k, damping: c })
@@ -121,13 +121,17 @@ pub fn run(args: &Args) -> Result<()> {
         let names: Vec<String> = match &model {
             Some(m) => m.ambs.iter().map(|a| a.name.clone()).collect(),
             None => {
-                let mut v: Vec<String> = first.names.iter().filter_map(|n| n.find("_sensor_x").map(|i| n[..i].to_string())).collect();
+                let mut v: Vec<String> =
+                    first.names.iter().filter_map(|n| n.find("_sensor_x").map(|i| n[..i].to_string())).collect();
                 v.dedup();
                 v
             }
         };
         if names.is_empty() {
-            bail!("{}: no `<amb>_sensor_x_m` columns; name the planes with --plane NAME:XCOL:YCOL", args.records[0].display());
+            bail!(
+                "{}: no `<amb>_sensor_x_m` columns; name the planes with --plane NAME:XCOL:YCOL",
+                args.records[0].display()
+            );
         }
         names
             .into_iter()
@@ -156,7 +160,12 @@ pub fn run(args: &Args) -> Result<()> {
     };
     let balance = match &model {
         Some(m) => ForceBalance::Model { model: m, planes: model_planes(m, &planes)? },
-        None => ForceBalance::AmbForce(vec![constant.clone().unwrap_or(AmbModel::Linear { stiffness: 1.0, damping: 0.0 }); planes.len()]),
+        None => {
+            ForceBalance::AmbForce(vec![
+                constant.clone().unwrap_or(AmbModel::Linear { stiffness: 1.0, damping: 0.0 });
+                planes.len()
+            ])
+        }
     };
 
     let mut warnings = Vec::new();
@@ -185,7 +194,10 @@ pub fn run(args: &Args) -> Result<()> {
         model
             .as_ref()
             .and_then(|m| {
-                let node = m.station(name).map(|s| s.node).or_else(|| m.ambs.iter().find(|a| a.name == name).map(|a| a.actuator))?;
+                let node = m
+                    .station(name)
+                    .map(|s| s.node)
+                    .or_else(|| m.ambs.iter().find(|a| a.name == name).map(|a| a.actuator))?;
                 m.unbalance.iter().position(|u| u.node == node)
             })
             .unwrap_or(i)
@@ -202,7 +214,11 @@ pub fn run(args: &Args) -> Result<()> {
     let mut plots = Vec::new();
     let mut planes_json = Vec::new();
     for (j, (plane, p)) in planes.iter().zip(&fit.planes).enumerate() {
-        rows.push(Row::new(format!("{} m·e", plane.name), format!("{:.2} g·mm", p.magnitude * 1e6), format!("{:.2} g·mm", p.magnitude_std * 1e6)));
+        rows.push(Row::new(
+            format!("{} m·e", plane.name),
+            format!("{:.2} g·mm", p.magnitude * 1e6),
+            format!("{:.2} g·mm", p.magnitude_std * 1e6),
+        ));
         rows.push(Row::new(
             format!("{} phase", plane.name),
             format!("{:.2}°", p.phase.to_degrees()),
@@ -223,7 +239,12 @@ pub fn run(args: &Args) -> Result<()> {
         keys.push(ModelKey {
             key: format!("unbalance[{i}].magnitude"),
             value: format!("\"{:.2} g*mm\"", p.magnitude * 1e6),
-            comment: format!("{}: {source}; |F| = m·e·Ω² (4.4), ±{:.2} g·mm (1σ), r² = {:.5}", plane.name, p.magnitude_std * 1e6, p.r2),
+            comment: format!(
+                "{}: {source}; |F| = m·e·Ω² (4.4), ±{:.2} g·mm (1σ), r² = {:.5}",
+                plane.name,
+                p.magnitude_std * 1e6,
+                p.r2
+            ),
         });
         keys.push(ModelKey {
             key: format!("unbalance[{i}].phase"),
@@ -237,10 +258,12 @@ pub fn run(args: &Args) -> Result<()> {
         });
         let pts: Vec<(f64, f64)> = fit.speeds.iter().zip(&p.forces).map(|(w, f)| (w.abs() / RPM, f.norm())).collect();
         let wmax = pts.iter().map(|p| p.0).fold(0.0, f64::max);
-        let curve: Vec<(f64, f64)> = (0..=100).map(|k| {
-            let n = wmax * k as f64 / 100.0;
-            (n, p.magnitude * (n * RPM).powi(2))
-        }).collect();
+        let curve: Vec<(f64, f64)> = (0..=100)
+            .map(|k| {
+                let n = wmax * k as f64 / 100.0;
+                (n, p.magnitude * (n * RPM).powi(2))
+            })
+            .collect();
         plots.extend(fit_plots(
             &format!("unbalance_{}", plane.name),
             &format!("unbalance force at {}: m·e = {:.1} g·mm", plane.name, p.magnitude * 1e6),
@@ -288,12 +311,15 @@ fn wrap(a: f64) -> f64 {
 /// plane's own node.
 fn model_planes(m: &Model, planes: &[Plane]) -> Result<Vec<ModelPlane>> {
     let station = |name: &str| -> Result<usize> {
-        m.station(name).map(|s| s.node).or_else(|| m.ambs.iter().find(|a| a.name == name).map(|a| a.actuator)).with_context(|| {
-            format!(
-                "--plane {name}: no such station in the model; the stations are: {}",
-                m.stations.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", ")
-            )
-        })
+        m.station(name)
+            .map(|s| s.node)
+            .or_else(|| m.ambs.iter().find(|a| a.name == name).map(|a| a.actuator))
+            .with_context(|| {
+                format!(
+                    "--plane {name}: no such station in the model; the stations are: {}",
+                    m.stations.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", ")
+                )
+            })
     };
     planes
         .iter()
@@ -333,7 +359,10 @@ fn record_point(
         let w = column_si(rec, sc, Dim::ANGULAR_SPEED)?;
         let (lo, hi) = w.iter().fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v.abs()), b.max(v.abs())));
         if hi > 1.02 * lo {
-            warnings.push(format!("{label}: the speed in `{sc}` varies by {:.1} % in the record", 100.0 * (hi - lo) / lo.max(1e-300)));
+            warnings.push(format!(
+                "{label}: the speed in `{sc}` varies by {:.1} % in the record",
+                100.0 * (hi - lo) / lo.max(1e-300)
+            ));
         }
         (angle_from_speed(&t, &w, spin_sign), vec![true; t.len()])
     } else {
@@ -351,7 +380,12 @@ fn record_point(
         if let Some(c) = clearance {
             let r = x.iter().zip(&y).map(|(x, y)| x.hypot(*y)).fold(0.0, f64::max);
             if r >= 0.95 * c && contact.is_none() {
-                contact = Some(format!("the orbit of plane {} reaches {:.0} µm, ≥ 95 % of the clearance {:.0} µm", p.name, r * 1e6, c * 1e6));
+                contact = Some(format!(
+                    "the orbit of plane {} reaches {:.0} µm, ≥ 95 % of the clearance {:.0} µm",
+                    p.name,
+                    r * 1e6,
+                    c * 1e6
+                ));
             }
         }
         speed = o.speed;

@@ -73,7 +73,11 @@ pub fn synchronous_orbit(
     let tau = std::f64::consts::TAU;
     let turns = ((theta[last] - theta[first]).abs() / tau + 1e-9).floor();
     if turns < 3.0 {
-        return Err(IdentifyError::TooFewPoints { what: format!("{what}: whole revolutions"), needed: 3, got: turns as usize });
+        return Err(IdentifyError::TooFewPoints {
+            what: format!("{what}: whole revolutions"),
+            needed: 3,
+            got: turns as usize,
+        });
     }
     let dir = (theta[last] - theta[first]).signum();
     let end = turns * tau;
@@ -94,7 +98,7 @@ pub fn synchronous_orbit(
     let var = 0.25 * (fx.std[1].powi(2) + fy.std[2].powi(2)).max(fy.std[1].powi(2) + fx.std[2].powi(2));
     let (t0, t1) = (t[used[0]], t[*used.last().unwrap_or(&used[0])]);
     let (th0, th1) = (theta[used[0]], theta[*used.last().unwrap_or(&used[0])]);
-    if !(t1 > t0) {
+    if t1 <= t0 {
         return Err(IdentifyError::Degenerate { what: what.into(), why: "the time does not increase".into() });
     }
     Ok(SyncOrbit {
@@ -142,8 +146,11 @@ pub fn keyphasor_angle(what: &str, t: &[f64], signal: &[f64], spin_sign: f64) ->
             expected: format!("{n} samples, as the time"),
         });
     }
-    let (lo, hi) = signal.iter().filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
-    if !(hi > lo) {
+    let (lo, hi) = signal
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    if hi <= lo {
         return Err(IdentifyError::Degenerate { what: what.into(), why: "the keyphasor signal is constant".into() });
     }
     let level = 0.5 * (lo + hi);
@@ -155,7 +162,11 @@ pub fn keyphasor_angle(what: &str, t: &[f64], signal: &[f64], spin_sign: f64) ->
         }
     }
     if edges.len() < 4 {
-        return Err(IdentifyError::TooFewPoints { what: format!("{what}: keyphasor pulses"), needed: 4, got: edges.len() });
+        return Err(IdentifyError::TooFewPoints {
+            what: format!("{what}: keyphasor pulses"),
+            needed: 4,
+            got: edges.len(),
+        });
     }
     let median = {
         let mut d: Vec<f64> = edges.windows(2).map(|w| w[1] - w[0]).collect();
@@ -193,7 +204,11 @@ pub fn keyphasor_angle(what: &str, t: &[f64], signal: &[f64], spin_sign: f64) ->
         }
     }
     if turns < 3.0 {
-        return Err(IdentifyError::TooFewPoints { what: format!("{what}: good keyphasor revolutions"), needed: 3, got: turns as usize });
+        return Err(IdentifyError::TooFewPoints {
+            what: format!("{what}: good keyphasor revolutions"),
+            needed: 3,
+            got: turns as usize,
+        });
     }
     let tau = std::f64::consts::TAU;
     // the turn count at each pulse, the dropped ones counted (θ stays continuous across them)
@@ -327,10 +342,18 @@ pub fn fit_unbalance(points: &[SpeedPoint], balance: &ForceBalance<'_>) -> Resul
         ForceBalance::Model { planes, .. } => planes.len(),
     };
     if np == 0 {
-        return Err(IdentifyError::Invalid { what: format!("{what}: planes"), value: "0".into(), expected: "at least one".into() });
+        return Err(IdentifyError::Invalid {
+            what: format!("{what}: planes"),
+            value: "0".into(),
+            expected: "at least one".into(),
+        });
     }
     for p in points {
-        if p.orbits.len() != np || p.orbit_std.len() != np || !(p.speed.is_finite() && p.speed != 0.0) || p.orbits.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+        if p.orbits.len() != np
+            || p.orbit_std.len() != np
+            || !(p.speed.is_finite() && p.speed != 0.0)
+            || p.orbits.iter().any(|z| !(z.re.is_finite() && z.im.is_finite()))
+        {
             return Err(IdentifyError::Invalid {
                 what: format!("{what}: {}", p.label),
                 value: format!("{} orbits at {} rad/s", p.orbits.len(), p.speed),
@@ -346,7 +369,13 @@ pub fn fit_unbalance(points: &[SpeedPoint], balance: &ForceBalance<'_>) -> Resul
         let w = p.speed;
         let g: Vec<c64> = match balance {
             ForceBalance::AmbForce(ambs) => (0..np * np)
-                .map(|k| if k / np == k % np { amb_dynamic_stiffness(&ambs[k / np], w) / (w * w) } else { c64::new(0.0, 0.0) })
+                .map(|k| {
+                    if k / np == k % np {
+                        amb_dynamic_stiffness(&ambs[k / np], w) / (w * w)
+                    } else {
+                        c64::new(0.0, 0.0)
+                    }
+                })
                 .collect(),
             ForceBalance::Model { model, planes } => {
                 let h = levitated_receptance(model, planes, w)?;
@@ -357,9 +386,14 @@ pub fn fit_unbalance(points: &[SpeedPoint], balance: &ForceBalance<'_>) -> Resul
             }
         };
         u.push((0..np).map(|r| (0..np).map(|s| g[r * np + s] * p.orbits[s]).sum()).collect());
-        u_std.push((0..np).map(|r| (0..np).map(|s| (g[r * np + s].norm() * p.orbit_std[s]).powi(2)).sum::<f64>().sqrt()).collect());
+        u_std.push(
+            (0..np)
+                .map(|r| (0..np).map(|s| (g[r * np + s].norm() * p.orbit_std[s]).powi(2)).sum::<f64>().sqrt())
+                .collect(),
+        );
     }
-    let lowest = (0..points.len()).min_by(|&a, &b| points[a].speed.abs().total_cmp(&points[b].speed.abs())).unwrap_or(0);
+    let lowest =
+        (0..points.len()).min_by(|&a, &b| points[a].speed.abs().total_cmp(&points[b].speed.abs())).unwrap_or(0);
     let speeds: Vec<f64> = points.iter().map(|p| p.speed).collect();
     let w2: Vec<f64> = speeds.iter().map(|w| w * w).collect();
     let mut planes = Vec::with_capacity(np);
@@ -480,7 +514,10 @@ pub fn levitated_receptance(model: &Model, planes: &[ModelPlane], speed: f64) ->
         }
     }
     if h.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
-        return Err(IdentifyError::Degenerate { what: what.into(), why: format!("the levitated rotor has no steady orbit at {w:.1} rad/s") });
+        return Err(IdentifyError::Degenerate {
+            what: what.into(),
+            why: format!("the levitated rotor has no steady orbit at {w:.1} rad/s"),
+        });
     }
     Ok(h)
 }
@@ -515,7 +552,8 @@ fn invert_complex(h: &[c64], n: usize) -> Option<Vec<c64>> {
     let scale = h.iter().map(|z| z.norm()).fold(0.0, f64::max);
     for col in 0..n {
         let piv = (col..n).max_by(|&i, &j| m[i * n + col].norm().total_cmp(&m[j * n + col].norm()))?;
-        if !(m[piv * n + col].norm() > 1e-12 * scale) {
+        let pivot = m[piv * n + col].norm();
+        if pivot <= 1e-12 * scale || pivot.is_nan() {
             return None;
         }
         for k in 0..n {
@@ -594,7 +632,8 @@ mod tests {
         let (dt, w) = (1e-4, 200.0);
         let t: Vec<f64> = (0..6000).map(|i| i as f64 * dt).collect();
         let turn = |t: f64| (w * t / std::f64::consts::TAU).floor();
-        let mut sig: Vec<f64> = (0..t.len()).map(|i| if i > 0 && turn(t[i]) > turn(t[i - 1]) { 1.0 } else { 0.0 }).collect();
+        let mut sig: Vec<f64> =
+            (0..t.len()).map(|i| if i > 0 && turn(t[i]) > turn(t[i - 1]) { 1.0 } else { 0.0 }).collect();
         let k = keyphasor_angle("kp", &t, &sig, -1.0).unwrap();
         assert!(k.warnings.is_empty(), "{:?}", k.warnings);
         assert!((k.speed / w - 1.0).abs() < 1e-3, "{}", k.speed);
