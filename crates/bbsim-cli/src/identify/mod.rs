@@ -16,6 +16,7 @@ use crate::plot::{write_line_plot, LinePlot, PlotColor, Series};
 use crate::record::{unit_factor, Record};
 
 pub mod coast;
+pub mod unbalance;
 
 /// The subcommands.
 #[derive(clap::Subcommand)]
@@ -26,6 +27,8 @@ pub enum IdentifyCommand {
     Windage(Box<coast::WindageArgs>),
     /// The bearings' drag torque from a sleeved coast-down (thesis §4.6, 4.7–4.8).
     BearingFriction(Box<coast::BearingArgs>),
+    /// Unbalance m·e and phase per plane from levitated runs at several speeds (thesis §4.4).
+    Unbalance(unbalance::Args),
 }
 
 /// Runs one subcommand.
@@ -34,6 +37,7 @@ pub fn identify(cmd: IdentifyCommand) -> Result<()> {
         IdentifyCommand::Friction(a) => coast::friction(*a),
         IdentifyCommand::Windage(a) => coast::windage(*a),
         IdentifyCommand::BearingFriction(a) => coast::bearing_friction(*a),
+        IdentifyCommand::Unbalance(a) => unbalance::run(&a),
     }
 }
 

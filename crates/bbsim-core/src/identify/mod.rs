@@ -10,6 +10,7 @@
 pub mod coast;
 mod error;
 mod least_squares;
+pub mod unbalance;
 
 pub use coast::{fit_coast_down, friction_factor, steady_deceleration, CoastFit, CoastTerms, SpeedRecord};
 pub use error::IdentifyError;
