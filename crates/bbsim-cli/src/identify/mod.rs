@@ -15,13 +15,26 @@ use serde_json::Value;
 use crate::plot::{write_line_plot, LinePlot, PlotColor, Series};
 use crate::record::{unit_factor, Record};
 
+pub mod clearance;
+pub mod runout;
+
 /// The subcommands.
 #[derive(clap::Subcommand)]
-pub enum IdentifyCommand {}
+pub enum IdentifyCommand {
+    /// Backup-bearing clearance and centre offset from the rotor pushed round the clearance
+    /// while delevitated (thesis §4.2): a least-squares circle fit.
+    Clearance(clearance::Args),
+    /// A probe's run-out trace from a slow roll and a keyphasor (thesis §4.7, Figure 24): a
+    /// `[[runout]]` table with `probe = "x"|"y"`.
+    Runout(runout::Args),
+}
 
 /// Runs one subcommand.
 pub fn identify(cmd: IdentifyCommand) -> Result<()> {
-    match cmd {}
+    match cmd {
+        IdentifyCommand::Clearance(a) => clearance::run(&a),
+        IdentifyCommand::Runout(a) => runout::run(&a),
+    }
 }
 
 /// The arguments every subcommand takes.

@@ -83,6 +83,9 @@ pub struct SlowRoll {
     pub repeatability: f64,
     /// The same for each revolution, m.
     pub per_revolution: Vec<f64>,
+    /// Each revolution's bin values about its own mean (1× removed with `remove_1x`), m,
+    /// revolution-major: `revolution_offsets[r * bins + j]`.
+    pub revolution_offsets: Vec<f64>,
     /// Whole revolutions used.
     pub revolutions: usize,
     /// The mean that was removed (the rotor's position), m.
@@ -264,6 +267,10 @@ pub fn slow_roll_trace(
         for (m, a) in offsets.iter_mut().zip(&angles) {
             *m -= c * a.cos() + s * a.sin();
         }
+        for (i, m) in rev.iter_mut().enumerate() {
+            let a = angles[i % nb];
+            *m -= c * a.cos() + s * a.sin();
+        }
     }
     let speeds: Vec<f64> = tk.windows(2).map(|w| TAU / (w[1] - w[0])).collect();
     let speed_range = [speeds.iter().copied().fold(f64::INFINITY, f64::min), speeds.iter().copied().fold(0.0, f64::max)];
@@ -280,6 +287,7 @@ pub fn slow_roll_trace(
         offsets_std,
         repeatability,
         per_revolution,
+        revolution_offsets: rev,
         revolutions,
         mean,
         first_harmonic,
