@@ -77,8 +77,14 @@ pub struct SlowRoll {
     pub angles: Vec<f64>,
     /// The trace m(θ) at the bin centres, m (zero mean; 1× removed with `remove_1x`).
     pub offsets: Vec<f64>,
-    /// One σ of each offset (the revolutions' spread / √revolutions), m.
+    /// One σ of each offset from that bin's revolutions alone (their spread / √revolutions), m:
+    /// shows noise that depends on the angle, but is itself uncertain (revolutions − 1 degrees
+    /// of freedom).
     pub offsets_std: Vec<f64>,
+    /// One σ of an offset pooled over the bins, m: √(Σ deviations² / ((R − 1)·bins·R)), the
+    /// two-way residual with (R − 1)(bins − 1) degrees of freedom (each revolution's mean and
+    /// each bin's mean taken out). The uncertainty to quote for white probe noise.
+    pub offset_std: f64,
     /// RMS of the revolutions' deviations from the mean trace, m.
     pub repeatability: f64,
     /// The same for each revolution, m.
@@ -260,6 +266,8 @@ pub fn slow_roll_trace(
     let offsets_std: Vec<f64> = (0..nb)
         .map(|j| ((0..revolutions).map(|r| dev(r, j, &offsets).powi(2)).sum::<f64>() / (rn - 1.0) / rn).sqrt())
         .collect();
+    let ss: f64 = (0..revolutions).flat_map(|r| (0..nb).map(move |j| (r, j))).map(|(r, j)| dev(r, j, &offsets).powi(2)).sum();
+    let offset_std = (ss / ((rn - 1.0) * nb as f64 * rn)).sqrt();
     let (c, s) = angles.iter().zip(&offsets).fold((0.0, 0.0), |(c, s), (a, m)| (c + m * a.cos(), s + m * a.sin()));
     let (c, s) = (2.0 * c / nb as f64, 2.0 * s / nb as f64);
     let first_harmonic = Harmonic1 { amplitude: c.hypot(s), phase: s.atan2(c).rem_euclid(TAU) };
@@ -285,6 +293,7 @@ pub fn slow_roll_trace(
         angles,
         offsets,
         offsets_std,
+        offset_std,
         repeatability,
         per_revolution,
         revolution_offsets: rev,
