@@ -36,7 +36,7 @@ pub struct Args {
     #[arg(long, value_name = "COL")]
     pub keyphasor: String,
     /// Column of the probe's reading [default: x_m or y_m (any length unit), or
-    /// AMB_sensor_x_m with --amb].
+    /// AMB_sensor_x_m (or AMB_sensor_x with any length unit) with --amb].
     #[arg(long, value_name = "COL")]
     pub column: Option<String>,
     /// The AMB whose sensor column (AMB_sensor_x_m, AMB_sensor_y_m) to read.
@@ -76,21 +76,6 @@ pub fn run(a: &Args) -> Result<()> {
 
 /// Reads the record and makes the trace.
 pub fn identify(a: &Args) -> Result<Identified> {
-    let rec = Record::read(&a.record)?;
-    let axis = if a.probe == Probe::X { "x" } else { "y" };
-    let col = match (&a.column, &a.amb) {
-        (Some(c), _) => c.clone(),
-        (None, Some(amb)) => format!("{amb}_sensor_{axis}_m"),
-        (None, None) => rec.resolve(&format!("{axis}_m"), axis, Dim::LENGTH),
-    };
-    let tcol = a.t.clone().unwrap_or_else(|| rec.resolve("t_s", "t", Dim::TIME));
-    let t = column_si(&rec, &tcol, Dim::TIME)?;
-    let factor = match &a.length_unit {
-        Some(u) => quantity_arg("--length-unit", &format!("1 {u}"), Dim::LENGTH)?,
-        None => unit_factor(&col, Dim::LENGTH).unwrap_or(1.0),
-    };
-    let trace = rec.finite_column(&col, factor)?;
-    let kp = rec.finite_column(&a.keyphasor, 1.0)?;
     let spin_sign = match (a.spin, &a.common.apply) {
         (Some(Spin::Cw), _) => -1.0,
         (Some(Spin::Ccw), _) => 1.0,
@@ -102,6 +87,21 @@ pub fn identify(a: &Args) -> Result<Identified> {
         }
         (None, None) => bail!("identify runout: give --spin cw|ccw (or --apply MODEL, whose spin direction is used)"),
     };
+    let rec = Record::read(&a.record)?;
+    let axis = if a.probe == Probe::X { "x" } else { "y" };
+    let col = match (&a.column, &a.amb) {
+        (Some(c), _) => c.clone(),
+        (None, Some(amb)) => rec.resolve(&format!("{amb}_sensor_{axis}_m"), &format!("{amb}_sensor_{axis}"), Dim::LENGTH),
+        (None, None) => rec.resolve(&format!("{axis}_m"), axis, Dim::LENGTH),
+    };
+    let tcol = a.t.clone().unwrap_or_else(|| rec.resolve("t_s", "t", Dim::TIME));
+    let t = column_si(&rec, &tcol, Dim::TIME)?;
+    let factor = match &a.length_unit {
+        Some(u) => quantity_arg("--length-unit", &format!("1 {u}"), Dim::LENGTH)?,
+        None => unit_factor(&col, Dim::LENGTH).unwrap_or(1.0),
+    };
+    let trace = rec.finite_column(&col, factor)?;
+    let kp = rec.finite_column(&a.keyphasor, 1.0)?;
     let options = SlowRollOptions {
         bins: a.bins,
         spin_sign,

@@ -143,7 +143,8 @@ pub fn keyphasor_pulses(t: &[f64], signal: &[f64]) -> Result<Pulses, IdentifyErr
         let mut near: Vec<f64> =
             (i.saturating_sub(2)..(i + 3).min(periods.len())).filter(|&j| j != i).map(|j| periods[j]).collect();
         near.sort_by(f64::total_cmp);
-        let reference = if near.is_empty() { p } else { near[near.len() / 2] };
+        // the (lower) median of up to four neighbours: one missed pulse among them does not move it
+        let reference = if near.is_empty() { p } else { near[(near.len() - 1) / 2] };
         let ratio = p / reference;
         if ratio < 0.5 {
             return Err(IdentifyError::Degenerate {
