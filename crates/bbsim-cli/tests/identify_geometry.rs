@@ -52,8 +52,16 @@ fn clearance_from_the_example_record() {
     let new = dir.join("identified_rig.toml");
     let rig = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/thesis_rig.toml");
     let out = bbsim(&[
-        "identify", "clearance", rec.to_str().unwrap(), "--bearing-index", "0", "--apply", rig.to_str().unwrap(),
-        "-o", new.to_str().unwrap(), "--no-plots",
+        "identify",
+        "clearance",
+        rec.to_str().unwrap(),
+        "--bearing-index",
+        "0",
+        "--apply",
+        rig.to_str().unwrap(),
+        "-o",
+        new.to_str().unwrap(),
+        "--no-plots",
     ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let m = parse_model(&std::fs::read_to_string(&new).unwrap(), "new").unwrap();
@@ -72,7 +80,15 @@ fn clearance_edge_cases() {
     let head = |n: usize| text.lines().take(n + 1).collect::<Vec<_>>().join("\n") + "\n";
     let short = dir.join("short.csv");
     std::fs::write(&short, head(60)).unwrap();
-    let j = json(&bbsim(&["identify", "clearance", short.to_str().unwrap(), "--json", "--no-plots", "-o", dir.to_str().unwrap()]));
+    let j = json(&bbsim(&[
+        "identify",
+        "clearance",
+        short.to_str().unwrap(),
+        "--json",
+        "--no-plots",
+        "-o",
+        dir.to_str().unwrap(),
+    ]));
     let w = j["warnings"][0].as_str().unwrap();
     assert!(w.contains("poorly determined") && j["arc_deg"].as_f64().unwrap() < 90.0, "{j}");
     let few = dir.join("few.csv");
@@ -89,7 +105,9 @@ fn clearance_edge_cases() {
 
 /// The known trace, 8 µm 1×, 4 µm 2× at 30°, 3 µm 3× at 40° (zero mean).
 fn truth(theta: f64) -> f64 {
-    8e-6 * theta.cos() + 4e-6 * (2.0 * theta - 30f64.to_radians()).cos() + 3e-6 * (3.0 * theta - 40f64.to_radians()).cos()
+    8e-6 * theta.cos()
+        + 4e-6 * (2.0 * theta - 30f64.to_radians()).cos()
+        + 3e-6 * (3.0 * theta - 40f64.to_radians()).cos()
 }
 
 /// The example slow roll: the table within 4σ (pooled) of the truth in every bin and its RMS
@@ -100,10 +118,11 @@ fn runout_from_the_example_record() {
     let rec = examples().join("runout/slow_roll.csv");
     let dir = tmp("runout");
     let args = |extra: &[&str]| -> Vec<String> {
-        let mut v: Vec<String> = ["identify", "runout", rec.to_str().unwrap(), "--probe", "x", "--keyphasor", "keyphasor_V"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
+        let mut v: Vec<String> =
+            ["identify", "runout", rec.to_str().unwrap(), "--probe", "x", "--keyphasor", "keyphasor_V"]
+                .iter()
+                .map(|s| s.to_string())
+                .collect();
         v.extend(["--column", "amb1_sensor_x_um", "--station", "sensor1", "--spin", "cw", "-o"].map(String::from));
         v.push(dir.to_str().unwrap().into());
         v.extend(extra.iter().map(|s| s.to_string()));
@@ -175,7 +194,21 @@ fn runout_from_the_example_record() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && err.contains("short.csv") && err.contains("at least 3 needed"), "{err}");
     // no spin direction
-    let out = bbsim(&["identify", "runout", rec.to_str().unwrap(), "--probe", "x", "--keyphasor", "keyphasor_V", "--station", "sensor1", "--amb", "amb1", "--length-unit", "um"]);
+    let out = bbsim(&[
+        "identify",
+        "runout",
+        rec.to_str().unwrap(),
+        "--probe",
+        "x",
+        "--keyphasor",
+        "keyphasor_V",
+        "--station",
+        "sensor1",
+        "--amb",
+        "amb1",
+        "--length-unit",
+        "um",
+    ]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("--spin"), "{}", String::from_utf8_lossy(&out.stderr));
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -243,7 +276,12 @@ fn generate_examples() {
     // in two stiff supports at the bearings, the trace on amb1's x probe; θ = −∫|Ω|dt
     // (clockwise); a keyphasor pulse of 20° after each mark; 1 µm RMS probe noise; 1 kHz
     let rows = simulate(
-        &["event.drop_speed=\"120 rpm\"", "event.failure_time=\"0.05 s\"", "event.end_time=\"6.3 s\"", "solver.sample_rate=\"1 kHz\""],
+        &[
+            "event.drop_speed=\"120 rpm\"",
+            "event.failure_time=\"0.05 s\"",
+            "event.end_time=\"6.3 s\"",
+            "solver.sample_rate=\"1 kHz\"",
+        ],
         "\n[[supports]]\nz = \"15 mm\"\nkxx = 2e7\ncxx = 2000\n\n[[supports]]\nz = \"535 mm\"\nkxx = 2e7\ncxx = 2000\n\
          \n[[runout]]\nstation = \"sensor1\"\nacts_on = \"sensor\"\nprobe = \"x\"\n\
          harmonics = [{ order = 1, amplitude = \"8 um\" }, { order = 2, amplitude = \"4 um\", phase = \"30 deg\" }, \

@@ -127,7 +127,8 @@ pub fn pushed_round(offset_um: [f64; 2]) -> (Vec<f64>, Vec<f64>) {
     ]
     .into();
     let mut text = apply_overrides(bbsim_core::THESIS_RIG_TOML, &sets).unwrap();
-    text += "\n[[loads]]\nz = \"275 mm\"\nforce = [\"100 N\", \"100 N\"]\nfrequency = \"1 Hz\"\nphase_y = \"-90 deg\"\n";
+    text +=
+        "\n[[loads]]\nz = \"275 mm\"\nforce = [\"100 N\", \"100 N\"]\nfrequency = \"1 Hz\"\nphase_y = \"-90 deg\"\n";
     let model = parse_model(&text, "pushed").unwrap();
     let mut sim = Simulation::new(&model).unwrap();
     let ch = sim.channels();

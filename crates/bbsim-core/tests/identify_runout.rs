@@ -22,7 +22,9 @@ impl Gauss {
 
 /// The known trace: 8 µm 1×, 4 µm 2× at 30°, 3 µm 3× at 40° (zero mean).
 fn truth(theta: f64) -> f64 {
-    8e-6 * theta.cos() + 4e-6 * (2.0 * theta - 30f64.to_radians()).cos() + 3e-6 * (3.0 * theta - 40f64.to_radians()).cos()
+    8e-6 * theta.cos()
+        + 4e-6 * (2.0 * theta - 30f64.to_radians()).cos()
+        + 3e-6 * (3.0 * theta - 40f64.to_radians()).cos()
 }
 
 /// The bin average of `truth` over [θ − w/2, θ + w/2] (each harmonic k scaled by sinc(k·w/2)).
@@ -71,7 +73,7 @@ fn steady_deceleration_closed_form() {
     }
     assert!(s.repeatability < 0.02e-6, "{}", s.repeatability); // the same sampling, per revolution
     assert!((s.first_harmonic.amplitude - 8e-6).abs() < 0.01e-6, "{:?}", s.first_harmonic);
-    assert!(s.first_harmonic.phase.min(TAU - s.first_harmonic.phase) < 1e-3, "{:?}", s.first_harmonic);
+    assert!(s.first_harmonic.phase.abs() < 1e-3, "{:?}", s.first_harmonic);
     // --remove-1x takes it out
     let r = slow_roll_trace(&t, &m, &kp, &SlowRollOptions { remove_1x: true, ..o }).unwrap();
     for (th, v) in r.angles.iter().zip(&r.offsets) {
@@ -128,13 +130,18 @@ fn keyphasor_edge_cases() {
 /// (clockwise: the keyphasor's angle interpolation follows the deceleration). The trace
 /// acts on amb1's x probe; θ = −∫|Ω|dt from the record's speed, 1 µm RMS probe noise.
 fn slow_roll() -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let sets: Vec<String> = ["event.drop_speed=\"120 rpm\"", "event.failure_time=\"0.05 s\"", "event.end_time=\"6.3 s\"",
-        "solver.sample_rate=\"2 kHz\""]
+    let sets: Vec<String> = [
+        "event.drop_speed=\"120 rpm\"",
+        "event.failure_time=\"0.05 s\"",
+        "event.end_time=\"6.3 s\"",
+        "solver.sample_rate=\"2 kHz\"",
+    ]
     .iter()
     .map(|s| s.to_string())
     .collect();
     let mut text = apply_overrides(bbsim_core::THESIS_RIG_TOML, &sets).unwrap();
-    text += "\n[[supports]]\nz = \"15 mm\"\nkxx = 2e7\ncxx = 2000\n\n[[supports]]\nz = \"535 mm\"\nkxx = 2e7\ncxx = 2000\n";
+    text +=
+        "\n[[supports]]\nz = \"15 mm\"\nkxx = 2e7\ncxx = 2000\n\n[[supports]]\nz = \"535 mm\"\nkxx = 2e7\ncxx = 2000\n";
     text += "\n[[runout]]\nstation = \"sensor1\"\nacts_on = \"sensor\"\nprobe = \"x\"\n\
              harmonics = [{ order = 1, amplitude = \"8 um\" }, { order = 2, amplitude = \"4 um\", phase = \"30 deg\" }, \
              { order = 3, amplitude = \"3 um\", phase = \"40 deg\" }]\n";

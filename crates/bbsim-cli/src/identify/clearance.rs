@@ -86,7 +86,7 @@ pub fn identify(a: &Args) -> Result<Identified> {
     let source = names.join(", ");
     let f = fit_circle(&x, &y, a.robust).with_context(|| format!("identify clearance: {source}"))?;
     let clearance = f.radius - deflection;
-    if !(clearance > 0.0) {
+    if clearance.is_nan() || clearance <= 0.0 {
         bail!(
             "identify clearance: the fitted radius {:.2} µm less --deflection {:.2} µm is not a clearance",
             f.radius * 1e6,
@@ -137,7 +137,11 @@ pub fn identify(a: &Args) -> Result<Identified> {
                 "{how}\nradius {:.2} ± {:.2} µm (1σ){}",
                 f.radius * 1e6,
                 f.radius_std * 1e6,
-                if deflection != 0.0 { format!(" less the deflection {:.2} µm", deflection * 1e6) } else { String::new() }
+                if deflection != 0.0 {
+                    format!(" less the deflection {:.2} µm", deflection * 1e6)
+                } else {
+                    String::new()
+                }
             ),
         },
         ModelKey {
@@ -166,8 +170,11 @@ fn plots(x: &[f64], y: &[f64], f: &bbsim_core::identify::CircleFit) -> Vec<(Stri
         .map(|t| ((f.centre[0] + f.radius * t.cos()) * 1e6, (f.centre[1] + f.radius * t.sin()) * 1e6))
         .collect();
     orbit.series.push(Series::new("fit", circle, PlotColor::Palette(1)));
-    orbit.series.push(Series::new("centre", vec![(f.centre[0] * 1e6, f.centre[1] * 1e6)], PlotColor::Palette(1)).markers_only());
-    let mut res = LinePlot::new("clearance: residuals (distance − radius)", "angle about the centre (°)", "residual (µm)");
+    orbit.series.push(
+        Series::new("centre", vec![(f.centre[0] * 1e6, f.centre[1] * 1e6)], PlotColor::Palette(1)).markers_only(),
+    );
+    let mut res =
+        LinePlot::new("clearance: residuals (distance − radius)", "angle about the centre (°)", "residual (µm)");
     let r: Vec<(f64, f64)> = x
         .iter()
         .zip(y)

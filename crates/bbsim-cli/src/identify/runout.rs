@@ -81,8 +81,8 @@ pub fn identify(a: &Args) -> Result<Identified> {
         (Some(Spin::Ccw), _) => 1.0,
         (None, Some(model)) => {
             let text = std::fs::read_to_string(model).with_context(|| format!("{}: cannot read", model.display()))?;
-            let m = bbsim_core::io::parse_model(&text, &model.display().to_string())
-                .map_err(|e| anyhow::anyhow!("{e}"))?;
+            let m =
+                bbsim_core::io::parse_model(&text, &model.display().to_string()).map_err(|e| anyhow::anyhow!("{e}"))?;
             m.spin_direction.sign()
         }
         (None, None) => bail!("identify runout: give --spin cw|ccw (or --apply MODEL, whose spin direction is used)"),
@@ -91,7 +91,9 @@ pub fn identify(a: &Args) -> Result<Identified> {
     let axis = if a.probe == Probe::X { "x" } else { "y" };
     let col = match (&a.column, &a.amb) {
         (Some(c), _) => c.clone(),
-        (None, Some(amb)) => rec.resolve(&format!("{amb}_sensor_{axis}_m"), &format!("{amb}_sensor_{axis}"), Dim::LENGTH),
+        (None, Some(amb)) => {
+            rec.resolve(&format!("{amb}_sensor_{axis}_m"), &format!("{amb}_sensor_{axis}"), Dim::LENGTH)
+        }
         (None, None) => rec.resolve(&format!("{axis}_m"), axis, Dim::LENGTH),
     };
     let tcol = a.t.clone().unwrap_or_else(|| rec.resolve("t_s", "t", Dim::TIME));
@@ -109,20 +111,18 @@ pub fn identify(a: &Args) -> Result<Identified> {
         remove_1x: a.remove_1x,
     };
     let src = a.record.display().to_string();
-    let s = slow_roll_trace(&t, &trace, &kp, &options).with_context(|| format!("identify runout: {src}, column {col}"))?;
+    let s =
+        slow_roll_trace(&t, &trace, &kp, &options).with_context(|| format!("identify runout: {src}, column {col}"))?;
     let um = |v: f64| format!("{:.3} µm", v * 1e6);
     let rpm = |w: f64| w * 60.0 / std::f64::consts::TAU;
     let peak = s.offsets.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let std_rms = (s.offsets_std.iter().map(|v| v * v).sum::<f64>() / s.offsets_std.len() as f64).sqrt();
+    let std_rms = s.offset_std;
     let h = s.first_harmonic;
     let rows = vec![
         Row::new("revolutions", s.revolutions.to_string(), ""),
-        Row::new(
-            "speed",
-            format!("{:.1} – {:.1} r/min", rpm(s.speed_range[0]), rpm(s.speed_range[1])),
-            "",
-        ),
-        Row::new("peak |m(θ)|", um(peak), um(std_rms)),
+        Row::new("speed", format!("{:.1} – {:.1} r/min", rpm(s.speed_range[0]), rpm(s.speed_range[1])), ""),
+        Row::new("peak |m(θ)|", um(peak), ""),
+        Row::new("σ of each offset (pooled)", um(std_rms), ""),
         Row::new("1× component", format!("{} at {:.1}°", um(h.amplitude), h.phase.to_degrees()), ""),
         Row::new("1× removed", if s.removed_1x { "yes" } else { "no (slow roll: kept as run-out)" }, ""),
         Row::new("repeatability (RMS)", um(s.repeatability), ""),
@@ -136,6 +136,7 @@ pub fn identify(a: &Args) -> Result<Identified> {
         "stations": a.station,
         "angles_deg": deg,
         "offsets_m": s.offsets,
+        "offset_std_m": s.offset_std,
         "offsets_std_m": s.offsets_std,
         "repeatability_m": s.repeatability,
         "per_revolution_m": s.per_revolution,
@@ -176,7 +177,11 @@ fn plots(s: &bbsim_core::identify::SlowRoll) -> Vec<(String, LinePlot)> {
     let mut p = LinePlot::new("run-out trace: revolutions and their mean", "rotor angle θ (°)", "offset (µm)");
     let revs: Vec<(f64, f64)> = s.revolution_offsets.iter().enumerate().map(|(i, m)| (deg[i % nb], m * 1e6)).collect();
     p.series.push(Series::new("revolutions", revs, PlotColor::Palette(0)).markers_only());
-    p.series.push(Series::new("trace", deg.iter().zip(&s.offsets).map(|(a, m)| (*a, m * 1e6)).collect(), PlotColor::Palette(1)));
+    p.series.push(Series::new(
+        "trace",
+        deg.iter().zip(&s.offsets).map(|(a, m)| (*a, m * 1e6)).collect(),
+        PlotColor::Palette(1),
+    ));
     let mut r = LinePlot::new("run-out trace: revolutions − mean", "rotor angle θ (°)", "deviation (µm)");
     let dev: Vec<(f64, f64)> =
         s.revolution_offsets.iter().enumerate().map(|(i, m)| (deg[i % nb], (m - s.offsets[i % nb]) * 1e6)).collect();

@@ -89,7 +89,7 @@ pub fn fit_circle(x: &[f64], y: &[f64], robust: bool) -> Result<CircleFit, Ident
         (a + du * du, b + dv * dv, c + du * dv)
     });
     let spread = ((sxx + syy) / n as f64).sqrt();
-    if !(spread > 0.0) {
+    if spread.is_nan() || spread <= 0.0 {
         return Err(IdentifyError::Degenerate { what: WHAT.into(), why: "all points coincide".into() });
     }
     // the scatter's smaller principal variance against the larger: 0 for collinear points
@@ -108,7 +108,7 @@ pub fn fit_circle(x: &[f64], y: &[f64], robust: bool) -> Result<CircleFit, Ident
     let k = linear_least_squares(WHAT, &a, 3, &b)?;
     let (ca, cb) = (k.coefficients[0], k.coefficients[1]);
     let r2 = k.coefficients[2] + ca * ca + cb * cb;
-    if !(r2 > 0.0) || r2.sqrt() > 1e6 {
+    if r2.is_nan() || r2 <= 0.0 || r2.sqrt() > 1e6 {
         return Err(IdentifyError::Degenerate {
             what: WHAT.into(),
             why: "the points are (nearly) collinear: no finite circle through them".into(),
@@ -124,7 +124,7 @@ pub fn fit_circle(x: &[f64], y: &[f64], robust: bool) -> Result<CircleFit, Ident
         for stage in [Weight::Huber, Weight::Tukey] {
             for _ in 0..50 {
                 let s = 1.4826 * median_abs(&distances(&u, &v, &p));
-                if !(s > 0.0) {
+                if s.is_nan() || s <= 0.0 {
                     break;
                 }
                 let res = distances(&u, &v, &p);
@@ -161,7 +161,8 @@ pub fn fit_circle(x: &[f64], y: &[f64], robust: bool) -> Result<CircleFit, Ident
     }
     let rejected = n - used;
     if robust && rejected > 0 {
-        warnings.push(format!("the robust fit gave weight 0 to {rejected} of {n} points (beyond 4.685 σ of the circle)"));
+        warnings
+            .push(format!("the robust fit gave weight 0 to {rejected} of {n} points (beyond 4.685 σ of the circle)"));
     }
     let std = |i: usize| covariance[i * 4].max(0.0).sqrt();
     Ok(CircleFit {
@@ -244,7 +245,7 @@ fn gauss_newton(u: &[f64], v: &[f64], w: &[f64], p: &mut [f64; 3]) -> Result<sup
             }
             let (dx, dy) = (x - p[0], y - p[1]);
             let d = dx.hypot(dy);
-            if !(d > 0.0) {
+            if d.is_nan() || d <= 0.0 {
                 continue; // a point at the centre has no direction; it carries no information here
             }
             let s = wi.sqrt();

@@ -12,7 +12,7 @@ mod error;
 mod least_squares;
 mod slow_roll;
 
+pub use circle::{fit_circle, CircleFit};
 pub use error::IdentifyError;
 pub use least_squares::{linear_least_squares, LeastSquares};
-pub use circle::{fit_circle, CircleFit};
 pub use slow_roll::{keyphasor_pulses, slow_roll_trace, Harmonic1, Pulses, SlowRoll, SlowRollOptions};

@@ -66,7 +66,7 @@ pub struct Pulses {
 pub struct Harmonic1 {
     /// Amplitude A, m.
     pub amplitude: f64,
-    /// Phase φ, rad: the rotor angle of the crest.
+    /// Phase φ, rad, in (−π, π]: the rotor angle of the crest.
     pub phase: f64,
 }
 
@@ -113,7 +113,7 @@ pub fn keyphasor_pulses(t: &[f64], signal: &[f64]) -> Result<Pulses, IdentifyErr
     const WHAT: &str = "keyphasor";
     check_samples(WHAT, t, signal)?;
     let (lo, hi) = signal.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &s| (a.min(s), b.max(s)));
-    if !(hi > lo) {
+    if hi <= lo {
         return Err(IdentifyError::Degenerate { what: WHAT.into(), why: format!("the signal is constant ({lo})") });
     }
     let thr = 0.5 * (lo + hi);
@@ -267,11 +267,12 @@ pub fn slow_roll_trace(
     let offsets_std: Vec<f64> = (0..nb)
         .map(|j| ((0..revolutions).map(|r| dev(r, j, &offsets).powi(2)).sum::<f64>() / (rn - 1.0) / rn).sqrt())
         .collect();
-    let ss: f64 = (0..revolutions).flat_map(|r| (0..nb).map(move |j| (r, j))).map(|(r, j)| dev(r, j, &offsets).powi(2)).sum();
+    let ss: f64 =
+        (0..revolutions).flat_map(|r| (0..nb).map(move |j| (r, j))).map(|(r, j)| dev(r, j, &offsets).powi(2)).sum();
     let offset_std = (ss / ((rn - 1.0) * nb as f64 * rn)).sqrt();
     let (c, s) = angles.iter().zip(&offsets).fold((0.0, 0.0), |(c, s), (a, m)| (c + m * a.cos(), s + m * a.sin()));
     let (c, s) = (2.0 * c / nb as f64, 2.0 * s / nb as f64);
-    let first_harmonic = Harmonic1 { amplitude: c.hypot(s), phase: s.atan2(c).rem_euclid(TAU) };
+    let first_harmonic = Harmonic1 { amplitude: c.hypot(s), phase: s.atan2(c) };
     if options.remove_1x {
         for (m, a) in offsets.iter_mut().zip(&angles) {
             *m -= c * a.cos() + s * a.sin();
@@ -282,7 +283,8 @@ pub fn slow_roll_trace(
         }
     }
     let speeds: Vec<f64> = tk.windows(2).map(|w| TAU / (w[1] - w[0])).collect();
-    let speed_range = [speeds.iter().copied().fold(f64::INFINITY, f64::min), speeds.iter().copied().fold(0.0, f64::max)];
+    let speed_range =
+        [speeds.iter().copied().fold(f64::INFINITY, f64::min), speeds.iter().copied().fold(0.0, f64::max)];
     let mut warnings = pulses.warnings.clone();
     let rpm = speed_range[1] * 60.0 / TAU;
     if rpm > SLOW_ROLL_RPM {
