@@ -10,6 +10,10 @@ use std::process::{Command, Output};
 use bbsim_core::io::{overrides::apply_overrides, parse_model};
 use bbsim_core::simulation::Simulation;
 
+#[path = "../../bbsim-core/tests/common/noise.rs"]
+mod noise;
+use noise::Gauss;
+
 fn bbsim(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_bbsim")).args(args).output().expect("run bbsim")
 }
@@ -211,20 +215,6 @@ fn runout_from_the_example_record() {
     ]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("--spin"), "{}", String::from_utf8_lossy(&out.stderr));
     std::fs::remove_dir_all(&dir).ok();
-}
-
-/// Standard normal samples: Box–Muller on a 64-bit LCG (deterministic).
-struct Gauss(u64);
-
-impl Gauss {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-    fn next(&mut self) -> f64 {
-        let (u, v) = (self.uniform(), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (TAU * v).cos()
-    }
 }
 
 fn simulate(sets: &[&str], extra: &str, channels: &[&str]) -> Vec<Vec<f64>> {

@@ -7,19 +7,8 @@ use bbsim_core::identify::{fit_circle, IdentifyError};
 use bbsim_core::io::{overrides::apply_overrides, parse_model};
 use bbsim_core::simulation::Simulation;
 
-/// Standard normal samples: Box–Muller on a 64-bit LCG (deterministic).
-struct Gauss(u64);
-
-impl Gauss {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-    fn next(&mut self) -> f64 {
-        let (u, v) = (self.uniform(), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (TAU * v).cos()
-    }
-}
+mod common;
+use common::noise::Gauss;
 
 /// Points on a circle at angles `phi` with isotropic noise `sigma`.
 fn noisy_circle(c: [f64; 2], r: f64, phi: &[f64], sigma: f64, seed: u64) -> (Vec<f64>, Vec<f64>) {

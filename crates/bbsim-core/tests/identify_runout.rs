@@ -7,18 +7,8 @@ use bbsim_core::identify::{keyphasor_pulses, slow_roll_trace, IdentifyError, Slo
 use bbsim_core::io::{overrides::apply_overrides, parse_model};
 use bbsim_core::simulation::Simulation;
 
-struct Gauss(u64);
-
-impl Gauss {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-    fn next(&mut self) -> f64 {
-        let (u, v) = (self.uniform(), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (TAU * v).cos()
-    }
-}
+mod common;
+use common::noise::Gauss;
 
 /// The known trace: 8 µm 1×, 4 µm 2× at 30°, 3 µm 3× at 40° (zero mean).
 fn truth(theta: f64) -> f64 {

@@ -8,7 +8,7 @@ use bbsim_core::identify::fit_circle;
 use bbsim_core::units::Dim;
 use serde_json::json;
 
-use super::{finish, quantity_arg, Common, Identified, ModelKey, Row};
+use super::{quantity_arg, Common, Identified, ModelKey, Row};
 use crate::plot::{LinePlot, PlotColor, Series};
 use crate::record::{unit_factor, Record};
 
@@ -48,13 +48,16 @@ pub struct Args {
     pub common: Common,
 }
 
-/// Runs `bbsim identify clearance`.
-pub fn run(a: &Args) -> Result<()> {
-    let id = identify(a)?;
-    finish(&id, &a.common)
+/// The SI factor of a length column: `--length-unit` if given, else the unit its name states
+/// (`x_um`), else 1 (m).
+pub fn length_factor(name: &str, length_unit: Option<&str>) -> Result<f64> {
+    match length_unit {
+        Some(u) => quantity_arg("--length-unit", &format!("1 {u}"), Dim::LENGTH),
+        None => Ok(unit_factor(name, Dim::LENGTH).unwrap_or(1.0)),
+    }
 }
 
-/// Reads the records and fits the circle.
+/// Reads the records and fits the circle (`bbsim identify clearance`).
 pub fn identify(a: &Args) -> Result<Identified> {
     let (mut x, mut y) = (Vec::new(), Vec::new());
     for path in &a.records {
@@ -69,14 +72,9 @@ pub fn identify(a: &Args) -> Result<Identified> {
                 yo.clone().unwrap_or_else(|| rec.resolve("y_m", "y", Dim::LENGTH)),
             ),
         };
-        let factor = |name: &str| -> Result<f64> {
-            match &a.length_unit {
-                Some(u) => quantity_arg("--length-unit", &format!("1 {u}"), Dim::LENGTH),
-                None => Ok(unit_factor(name, Dim::LENGTH).unwrap_or(1.0)),
-            }
-        };
-        x.extend(rec.finite_column(&xn, factor(&xn)?)?);
-        y.extend(rec.finite_column(&yn, factor(&yn)?)?);
+        let unit = a.length_unit.as_deref();
+        x.extend(rec.finite_column(&xn, length_factor(&xn, unit)?)?);
+        y.extend(rec.finite_column(&yn, length_factor(&yn, unit)?)?);
     }
     let deflection = match &a.deflection {
         Some(d) => quantity_arg("--deflection", d, Dim::LENGTH)?,

@@ -32,8 +32,8 @@ pub enum IdentifyCommand {
 /// Runs one subcommand.
 pub fn identify(cmd: IdentifyCommand) -> Result<()> {
     match cmd {
-        IdentifyCommand::Clearance(a) => clearance::run(&a),
-        IdentifyCommand::Runout(a) => runout::run(&a),
+        IdentifyCommand::Clearance(a) => finish(&clearance::identify(&a)?, &a.common),
+        IdentifyCommand::Runout(a) => finish(&runout::identify(&a)?, &a.common),
     }
 }
 

@@ -9,10 +9,10 @@ use bbsim_core::identify::{slow_roll_trace, SlowRollOptions};
 use bbsim_core::units::Dim;
 use serde_json::json;
 
-use super::{column_si, finish, quantity_arg, Common, Identified, ModelKey, Row};
+use super::{column_si, quantity_arg, Common, Identified, ModelKey, Row};
 use crate::analyze::Spin;
 use crate::plot::{LinePlot, PlotColor, Series};
-use crate::record::{unit_factor, Record};
+use crate::record::Record;
 
 /// Which probe the trace is.
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -68,13 +68,7 @@ pub struct Args {
     pub common: Common,
 }
 
-/// Runs `bbsim identify runout`.
-pub fn run(a: &Args) -> Result<()> {
-    let id = identify(a)?;
-    finish(&id, &a.common)
-}
-
-/// Reads the record and makes the trace.
+/// Reads the record and makes the trace (`bbsim identify runout`).
 pub fn identify(a: &Args) -> Result<Identified> {
     let spin_sign = match (a.spin, &a.common.apply) {
         (Some(Spin::Cw), _) => -1.0,
@@ -98,11 +92,7 @@ pub fn identify(a: &Args) -> Result<Identified> {
     };
     let tcol = a.t.clone().unwrap_or_else(|| rec.resolve("t_s", "t", Dim::TIME));
     let t = column_si(&rec, &tcol, Dim::TIME)?;
-    let factor = match &a.length_unit {
-        Some(u) => quantity_arg("--length-unit", &format!("1 {u}"), Dim::LENGTH)?,
-        None => unit_factor(&col, Dim::LENGTH).unwrap_or(1.0),
-    };
-    let trace = rec.finite_column(&col, factor)?;
+    let trace = rec.finite_column(&col, super::clearance::length_factor(&col, a.length_unit.as_deref())?)?;
     let kp = rec.finite_column(&a.keyphasor, 1.0)?;
     let options = SlowRollOptions {
         bins: a.bins,

@@ -82,3 +82,4 @@ clearance = "10 mm"
 "#
     )
 }
+pub mod noise;
