@@ -15,29 +15,39 @@ use serde_json::Value;
 use crate::plot::{write_line_plot, LinePlot, PlotColor, Series};
 use crate::record::{unit_factor, Record};
 
+pub mod clearance;
 pub mod coast;
+pub mod runout;
 pub mod unbalance;
 
 /// The subcommands.
 #[derive(clap::Subcommand)]
 pub enum IdentifyCommand {
+    /// Backup-bearing clearance and centre offset from the rotor pushed round the clearance
+    /// while delevitated (thesis §4.2): a least-squares circle fit.
+    Clearance(clearance::Args),
     /// Friction factor μ from a slow drop into locked races (thesis §4.3, 4.1–4.2).
     Friction(Box<coast::FrictionArgs>),
+    /// Unbalance m·e and phase per plane from levitated runs at several speeds (thesis §4.4).
+    Unbalance(unbalance::Args),
     /// Windage from a levitated coast-down (thesis §4.5, 4.5–4.6).
     Windage(Box<coast::WindageArgs>),
     /// The bearings' drag torque from a sleeved coast-down (thesis §4.6, 4.7–4.8).
     BearingFriction(Box<coast::BearingArgs>),
-    /// Unbalance m·e and phase per plane from levitated runs at several speeds (thesis §4.4).
-    Unbalance(unbalance::Args),
+    /// A probe's run-out trace from a slow roll and a keyphasor (thesis §4.7, Figure 24): a
+    /// `[[runout]]` table with `probe = "x"|"y"`.
+    Runout(runout::Args),
 }
 
 /// Runs one subcommand.
 pub fn identify(cmd: IdentifyCommand) -> Result<()> {
     match cmd {
+        IdentifyCommand::Clearance(a) => finish(&clearance::identify(&a)?, &a.common),
         IdentifyCommand::Friction(a) => coast::friction(*a),
+        IdentifyCommand::Unbalance(a) => unbalance::run(&a),
         IdentifyCommand::Windage(a) => coast::windage(*a),
         IdentifyCommand::BearingFriction(a) => coast::bearing_friction(*a),
-        IdentifyCommand::Unbalance(a) => unbalance::run(&a),
+        IdentifyCommand::Runout(a) => finish(&runout::identify(&a)?, &a.common),
     }
 }
 

@@ -7,11 +7,15 @@
 //! covariance of the least-squares estimate scaled by the residual variance), unless its
 //! docs say otherwise.
 
+mod circle;
 pub mod coast;
 mod error;
 mod least_squares;
+mod slow_roll;
 pub mod unbalance;
 
+pub use circle::{fit_circle, CircleFit};
 pub use coast::{fit_coast_down, friction_factor, steady_deceleration, CoastFit, CoastTerms, SpeedRecord};
 pub use error::IdentifyError;
 pub use least_squares::{linear_least_squares, LeastSquares};
+pub use slow_roll::{keyphasor_pulses, slow_roll_trace, Harmonic1, Pulses, SlowRoll, SlowRollOptions};
