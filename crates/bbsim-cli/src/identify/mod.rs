@@ -180,7 +180,7 @@ pub fn table(id: &Identified) -> String {
     for r in &id.rows {
         let pad = |t: &str, n: usize| format!("{t}{}", " ".repeat(n.saturating_sub(t.chars().count())));
         let unc = if r.uncertainty.is_empty() { String::new() } else { format!("  ± {}", r.uncertainty) };
-        s += &format!("  {}  {}{unc}\n", pad(&r.quantity, w), pad(&r.value, v)).trim_end().to_string();
+        s += format!("  {}  {}{unc}\n", pad(&r.quantity, w), pad(&r.value, v)).trim_end();
         s.push('\n');
     }
     for warning in &id.warnings {

@@ -39,7 +39,7 @@ pub fn linear_least_squares(what: &str, a: &[f64], n: usize, b: &[f64]) -> Resul
     let qr = am.qr();
     let r = qr.R();
     let rmax = (0..n).map(|j| r[(j, j)].abs()).fold(0.0f64, f64::max);
-    if let Some(j) = (0..n).find(|&j| !(r[(j, j)].abs() > 1e-12 * rmax)) {
+    if let Some(j) = (0..n).find(|&j| r[(j, j)].abs().is_nan() || r[(j, j)].abs() <= 1e-12 * rmax) {
         return Err(IdentifyError::Degenerate {
             what: what.into(),
             why: format!("column {j} of the design matrix is a combination of the others"),
