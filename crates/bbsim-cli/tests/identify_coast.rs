@@ -29,9 +29,10 @@ fn json(args: &[&str]) -> serde_json::Value {
     serde_json::from_str(&out).unwrap_or_else(|e| panic!("{e}: {out}"))
 }
 
-/// μ = 0.204 on both locked bearings; the fit gives 0.210 ± 0.0007: the 3 % excess of the
-/// rotor's rocking in the bush (crates/bbsim-core/tests/identify_coast.rs), so the check is
-/// 4 %, and the key goes to both bearings. A window with one reading is a clear error.
+/// μ = 0.204 on both locked bearings; the fit gives 0.2100 ± 0.0007: the 3 % excess of the
+/// rotor's rocking in the bush (crates/bbsim-core/tests/identify_coast.rs), within 3× the total
+/// σ (0.0070, with the method uncertainty 0.75·μ³ measured on other drops), and the key goes
+/// to both bearings. A window with one reading is a clear error.
 #[test]
 fn friction_from_a_locked_drop() {
     let d = out_dir("friction");
@@ -56,6 +57,8 @@ fn friction_from_a_locked_drop() {
     let v = json(&[&base[..], &["--pulses-per-rev", "30"]].concat());
     let mu = v["mu"].as_f64().unwrap();
     assert!((mu - 0.204).abs() < 0.04 * 0.204 && v["mu_std"].as_f64().unwrap() > 0.0, "{v}");
+    let (method, total) = (v["mu_method_std"].as_f64().unwrap(), v["mu_total_std"].as_f64().unwrap());
+    assert!(method > v["mu_std"].as_f64().unwrap() && (mu - 0.204).abs() <= 3.0 * total, "{v}");
     assert_eq!(v["keys"]["backup_bearings[1].friction"].as_str().unwrap(), format!("{mu:.4}"));
     assert_eq!(v["window_s"].as_array().unwrap().len(), 2);
     // a window of 10 ms holds one reading: too few points, naming the file and column
@@ -64,9 +67,10 @@ fn friction_from_a_locked_drop() {
     std::fs::remove_dir_all(&d).ok();
 }
 
-/// b = 0.2 1/s, c = 2e-4 1/rad within 3σ; --apply onto the thesis rig writes the quadratic
-/// windage and warns that the rig's drop speed (4 119 r/min, 431 rad/s) is beyond the
-/// measured range.
+/// The rig's own windage (the refit of 4.6: a = 1.351 rad/s², b = 5.949e-3 1/s, c = 1.031e-6
+/// 1/rad, ω_t = 50 rad/s) by `--form quadratic`, each within 3σ; --apply onto the thesis rig
+/// writes the quadratic windage and warns that the rig's drop speed (4 119 r/min, 431 rad/s) is
+/// beyond the measured range (3 000 r/min, 314 rad/s).
 #[test]
 fn windage_from_a_levitated_coast_down() {
     let d = out_dir("windage");
@@ -80,6 +84,8 @@ fn windage_from_a_levitated_coast_down() {
         rec.to_str().unwrap(),
         "--inertia",
         IP,
+        "--form",
+        "quadratic",
         "--json",
         "--no-plots",
         "--apply",
@@ -87,10 +93,12 @@ fn windage_from_a_levitated_coast_down() {
         "-o",
         new.to_str().unwrap(),
     ]);
-    let (b, c) = (v["coefficients"]["b_per_s"].as_f64().unwrap(), v["coefficients"]["c_per_rad"].as_f64().unwrap());
-    let (sb, sc) =
-        (v["coefficients_std"]["b_per_s"].as_f64().unwrap(), v["coefficients_std"]["c_per_rad"].as_f64().unwrap());
-    assert!((b - 0.2).abs() < 3.0 * sb && (c - 2e-4).abs() < 3.0 * sc, "{v}");
+    for (k, truth) in [("a_rad_s2", 1.351), ("b_per_s", 5.949e-3), ("c_per_rad", 1.031e-6)] {
+        let (x, s) = (v["coefficients"][k].as_f64().unwrap(), v["coefficients_std"][k].as_f64().unwrap());
+        assert!((x - truth).abs() < 3.0 * s, "{k}: {x} ± {s}, rig {truth}");
+    }
+    assert_eq!(v["coefficients_covariance"].as_array().unwrap().len(), 3);
+    assert_eq!(v["transition_speed_rad_s"].as_f64().unwrap(), 50.0);
     assert!(v["rms_residual_n_m"].as_f64().unwrap() > 0.0 && v["form"].as_str().unwrap().contains("alpha"));
     let w = v["warnings"].to_string();
     assert!(w.contains("beyond the measured range"), "{w}");
@@ -99,10 +107,14 @@ fn windage_from_a_levitated_coast_down() {
     std::fs::remove_dir_all(&d).ok();
 }
 
-/// The rotor-level bearing torque 0.02 N·m + 2e-4 N·m·s/rad·ω within 3σ, with the windage
-/// identified from the levitated coast-down (identified.toml) removed; --per-race 2 --load
-/// gives half of it per race as a linear race_drag for both bearings, and --per-race without
-/// --load is an error.
+/// The rig's own sleeved coast-down: the bearings' rotor-level torque is the rig's Palmgren race
+/// drag at the static load referred to the rotor, 2.397e-3 N·m, speed independent
+/// (crates/bbsim-core/tests/identify_coast.rs `bearing_friction_is_the_rigs_race_drag`): a
+/// within 3σ of it and b within 3σ of 0, with the windage identified from the levitated
+/// coast-down (identified.toml) removed, its torque on the rotor's inertia (--rotor-inertia)
+/// while the rotor and its races spin (--inertia); --per-race 2 --load with the radii gives
+/// a·q/2 per race as a linear race_drag for both bearings, and --per-race without --load is an
+/// error.
 #[test]
 fn bearing_friction_from_a_sleeved_coast_down() {
     let d = out_dir("bearing");
@@ -113,6 +125,8 @@ fn bearing_friction_from_a_sleeved_coast_down() {
         example("levitated_coast_down.csv").to_str().unwrap(),
         "--inertia",
         IP,
+        "--form",
+        "quadratic",
         "--no-plots",
         "-o",
         wd.to_str().unwrap(),
@@ -125,9 +139,15 @@ fn bearing_friction_from_a_sleeved_coast_down() {
         "bearing-friction",
         rec.to_str().unwrap(),
         "--inertia",
-        IP,
+        "5.77832e-3 kg*m^2",
         "--windage",
         fragment.to_str().unwrap(),
+        "--rotor-inertia",
+        IP,
+        "--journal-radius",
+        "12.221 mm",
+        "--race-radius",
+        "12.5 mm",
         "--json",
         "--no-plots",
         "-o",
@@ -139,12 +159,13 @@ fn bearing_friction_from_a_sleeved_coast_down() {
     let c = &v["coefficients"];
     let s = &v["coefficients_std"];
     let (a, b) = (c["a_n_m"].as_f64().unwrap(), c["b_n_m_s_rad"].as_f64().unwrap());
-    assert!((a - 0.02).abs() < 3.0 * s["a_n_m"].as_f64().unwrap(), "{v}");
-    assert!((b - 2e-4).abs() < 3.0 * s["b_n_m_s_rad"].as_f64().unwrap(), "{v}");
+    assert!((a - 2.397e-3).abs() < 3.0 * s["a_n_m"].as_f64().unwrap(), "{v}");
+    assert!(b.abs() < 3.0 * s["b_n_m_s_rad"].as_f64().unwrap(), "{v}");
     assert_eq!(v["breakaway_n_m"].as_f64().unwrap(), a);
     let key = v["keys"]["backup_bearings[1].race_drag"].as_str().unwrap();
     assert!(key.starts_with("{ linear = { a = "), "{key}");
-    assert!((v["per_race"]["a_n_m"].as_f64().unwrap() - a / 2.0).abs() < 1e-15);
+    let q = 12.5 / 12.221;
+    assert!((v["per_race"]["a_n_m"].as_f64().unwrap() - a * q / 2.0).abs() < 1e-12 * a, "{v}");
     let (ok, _, err) = bbsim(&base);
     assert!(!ok && err.contains("--load"), "{err}");
     // a windage that is not one

@@ -84,6 +84,63 @@ const LOCKED_DROP: [&str; 7] = [
     "event.failure_time=\"0.1 s\"",
 ];
 
+/// The thesis rig's levitated coast-down (§4.5): rigid, held at 3 000 r/min by the motor until
+/// 0.2 s, then `failure_mode = 0` releases the motor only and the rig's own windage
+/// (`[drag] windage = "thesis"`) spins it down to 5 % in 137 s; sampled at 10 kHz.
+fn levitated_rig() -> Model {
+    rig(&[
+        "rotor.kind=\"rigid\"",
+        "event.failure_mode=0",
+        "event.drop_speed=\"3000 rpm\"",
+        "event.failure_time=\"0.2 s\"",
+        "event.end_time=\"140 s\"",
+        "solver.sample_rate=\"10 kHz\"",
+    ])
+}
+
+/// The thesis rig sleeved into its bearings (§4.6): no AMBs, the clearances closed to 1 µm (the
+/// sleeve), the rotor resting in both bearings, the rig's Palmgren race drag, unbalance and
+/// windage; held at `rpm` until 0.2 s (the races spin up by friction and roll with the rotor),
+/// then coasting down; sampled at 10 kHz.
+fn sleeved_rig(rpm: f64, end: f64) -> Model {
+    let mut m = rig(&[
+        "rotor.kind=\"rigid\"",
+        &format!("event.drop_speed=\"{rpm} rpm\""),
+        "event.failure_time=\"0.2 s\"",
+        &format!("event.end_time=\"{end} s\""),
+        "solver.sample_rate=\"10 kHz\"",
+        "backup_bearings[0].clearance=\"1 um\"",
+        "backup_bearings[1].clearance=\"1 um\"",
+    ]);
+    m.ambs.clear();
+    // at rest on the sleeve: the clearance plus the contact's static deflection
+    m.event.initial_position = [0.0, -1.35e-6];
+    m
+}
+
+/// What spins in the sleeved coast-down: the rotor and its races rolling with it,
+/// Ip + Σ J_race·(R_journal/R_race)².
+fn sleeved_inertia(m: &Model) -> f64 {
+    m.rotor.polar_inertia()
+        + m.backup_bearings
+            .iter()
+            .map(|(_, b)| b.race_inertia * (b.journal_radius / b.race_radius).powi(2))
+            .sum::<f64>()
+}
+
+/// An example record of examples/identify/coast/ (`t_s,rotor_speed_rpm`), as the CLI reads it.
+fn read_example(name: &str) -> bbsim_core::identify::SpeedRecord {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/identify/coast").join(name);
+    let text = std::fs::read_to_string(path).unwrap();
+    let (mut t, mut w) = (Vec::new(), Vec::new());
+    for line in text.lines().skip(1) {
+        let (a, b) = line.split_once(',').unwrap();
+        t.push(a.parse::<f64>().unwrap());
+        w.push(b.parse::<f64>().unwrap() * RPM);
+    }
+    speed_from_samples(&t, &w, 1).unwrap()
+}
+
 /// The rig dropped at 300 r/min into locked races (plain bushes, §4.3) on both bearings with
 /// μ = 0.204, the speed read by an optical pickup, the windage (the model's default) removed.
 ///
@@ -93,7 +150,8 @@ const LOCKED_DROP: [&str; 7] = [
 /// 3× the stated σ. The 4 % is physics of the drop, not noise: the rotor rocks in the bushes
 /// (normal force ±15 % at a 0.1 s period), and the mean normal force of the slide is 69.9 N,
 /// 2.6 % above the W/√(1+μ²) = 68.1 N of a steady slide at the friction angle that the fit
-/// assumes; the estimate comes out 3 % high (0.210 ± 0.0007), the bias stated in the docs.
+/// assumes; the estimate comes out 3 % high (0.2103 ± 0.0006), the bias stated in the docs,
+/// within 3σ_total: the method uncertainty 0.75·μ̂³ = 0.0070 (σ_total 0.0070), measured on other drops.
 #[test]
 fn friction_round_trip_locked_drop() {
     let model = rig(&[&LOCKED_DROP[..], &["event.end_time=\"1.3 s\""]].concat());
@@ -112,6 +170,8 @@ fn friction_round_trip_locked_drop() {
         assert!(s.window.0 > 0.05 && s.window.1 - s.window.0 > 0.6, "{:?}", s.window);
         let f = friction_factor(s.deceleration, s.std, ip, radius, m * 9.81).unwrap();
         assert!((f.mu - 0.204).abs() < 0.04 * 0.204, "seed {seed}: {f:?}");
+        // the method's uncertainty (measured on other drops: friction_method_uncertainty) covers the bias
+        assert!((f.mu - 0.204).abs() <= 3.0 * f.mu_total_std, "seed {seed}: {f:?}");
         mus.push((f.mu, f.mu_std));
     }
     let (mean, spread) = mean_std(&mus.iter().map(|p| p.0).collect::<Vec<_>>());
@@ -202,6 +262,110 @@ fn bearing_friction_round_trip_rotor_level() {
     eprintln!("bearing: a = {ma:.5} ± {sa:.5} N·m ({t0}), b = {mb:.3e} ± {sb:.1e} N·m·s/rad ({t1})");
 }
 
+/// The locked drop of [`LOCKED_DROP`] at other speeds and friction factors than the round trip's
+/// (300 r/min, μ = 0.204): the measurement behind the method uncertainty
+/// [`FRICTION_METHOD_KAPPA`]·μ³ of `friction_factor`, so that the round trip's check against
+/// σ_total is not derived from its own outcome. Measured (mean of two seeds): μ̂ − μ =
+/// 0.71·μ̂³ (μ = 0.15, 300 r/min), 0.67·μ̂³ (0.204, 400 r/min), 0.65·μ̂³ (0.25, 250 r/min),
+/// 0.66·μ̂³ (0.3, 500 r/min): always high, within κ = 0.75.
+#[test]
+fn friction_method_uncertainty() {
+    use bbsim_core::identify::coast::FRICTION_METHOD_KAPPA;
+    for (rpm, mu, end) in [(300.0, 0.15, 1.6), (400.0, 0.204, 1.6), (250.0, 0.25, 1.2), (500.0, 0.3, 1.4)] {
+        let sets = [
+            format!("event.drop_speed=\"{rpm} rpm\""),
+            format!("event.end_time=\"{end} s\""),
+            format!("backup_bearings[0].friction={mu}"),
+            format!("backup_bearings[1].friction={mu}"),
+        ];
+        let sets: Vec<&str> = LOCKED_DROP[..5]
+            .iter()
+            .copied()
+            .chain(["event.failure_time=\"0.1 s\""])
+            .chain(sets.iter().map(|s| s.as_str()))
+            .collect();
+        let model = rig(&sets);
+        let r = simulate(&model, &["t_s", "rotor_speed_rpm"]);
+        let (m, ip) = (model.rotor.total_mass(), model.rotor.polar_inertia());
+        let w: Vec<f64> = r[1].iter().map(|x| x.abs() * RPM).collect();
+        let wind = |x: f64| model.rotor_drag.torque(ip, x).torque / ip;
+        let mut est = Vec::new();
+        for seed in 1..=2u64 {
+            let rec = speed_from_samples(&r[0], &pickup(&r[0], &w, 30, 1e-4, seed), 30).unwrap();
+            let s = steady_deceleration(&rec, None, Some(&wind)).unwrap();
+            est.push(friction_factor(s.deceleration, s.std, ip, 0.5 * (12.21e-3 + 12.232e-3), m * 9.81).unwrap().mu);
+        }
+        let e = est.iter().sum::<f64>() / est.len() as f64;
+        let kappa = (e - mu) / e.powi(3);
+        eprintln!("friction method: {rpm} r/min, μ = {mu}: μ̂ = {e:.4}, (μ̂ − μ)/μ̂³ = {kappa:.3}");
+        assert!(kappa > 0.0 && kappa <= FRICTION_METHOD_KAPPA, "{rpm} r/min μ {mu}: κ = {kappa}");
+    }
+}
+
+/// The thesis rig's own levitated coast-down (examples/identify/coast/levitated_coast_down.csv,
+/// from [`levitated_rig`]): the quadratic form with ω_t = 50 rad/s (`--form quadratic`) fitted
+/// to it against the rig's windage (`RotorDrag` default, the refit of the thesis curve 4.6) at
+/// 20 speeds across the measured range (16–314 rad/s). The rig's law has the same form, so there
+/// is no model error: the largest difference is 3.7e-5 rad/s² (at 141 rad/s: 0.06σ of the fit's
+/// band there, 5.9e-4 rad/s², σ from the coefficients' covariance).
+#[test]
+fn windage_fit_follows_the_rig_curve() {
+    let rec = read_example("levitated_coast_down.csv");
+    let f = fit_coast_down(&rec, CoastTerms { fit: [true, true, true], transition_speed: 50.0 }, None, None).unwrap();
+    let model = rig(&[]);
+    assert!(f.range.0 < 20.0 && f.range.1 > 310.0, "{:?}", f.range);
+    let (mut worst, mut at) = (0.0f64, (0.0, 0.0, 0.0));
+    for k in 0..20 {
+        let w = f.range.0 + (f.range.1 - f.range.0) * k as f64 / 19.0;
+        let truth = -model.rotor_drag.windage.deceleration(w, model.rotor_drag.speed_regularisation).0;
+        let (d, s) = (f.magnitude(w) - truth, f.magnitude_std(w));
+        if (d / s).abs() > worst {
+            (worst, at) = ((d / s).abs(), (w, d, s));
+        }
+    }
+    eprintln!(
+        "windage: a = {:.4} ± {:.4}, b = {:.4e} ± {:.1e}, c = {:.3e} ± {:.1e}; largest |fit − rig| {:.2e} rad/s² at {:.0} rad/s = {worst:.2}σ (σ {:.1e})",
+        f.coefficients[0], f.std[0], f.coefficients[1], f.std[1], f.coefficients[2], f.std[2], at.1.abs(), at.0, at.2
+    );
+    assert!(worst < 3.0, "{worst}σ at {at:?}");
+}
+
+/// The thesis rig's own sleeved coast-down (examples/identify/coast/sleeved_coast_down.csv, from
+/// [`sleeved_rig`]): the rotor rests in both bearings, the races roll with it, Palmgren (3.18)
+/// race drag. The bearing torque at the rotor the model gives: Σ τ_race(F_i)·R_journal/R_race at
+/// the static loads F_i (34.69 and 34.71 N), 2.397e-3 N·m, speed independent. Fitted a + b·ω
+/// with the rig's windage removed (its torque Ip·α_w over the rotor-and-races inertia): a
+/// within 3σ of that torque (2.387e-3 ± 9e-6: −1.1σ), b within 3σ of 0 (9.9e-8 ± 5.3e-8). The
+/// small b is real, a model effect the static load leaves out: the unbalance's rotating force
+/// (16 N at 3 000 r/min) raises the mean contact load to 36.6 and 36.1 N at the top speed, and
+/// the Palmgren drag by 1.6 % there (falling as ω⁴).
+#[test]
+fn bearing_friction_is_the_rigs_race_drag() {
+    // the static loads: the sleeved rig at 300 r/min, where the unbalance's force is 0.2 N
+    let model = sleeved_rig(300.0, 0.6);
+    let r = simulate(&model, &["t_s", "bb1_normal_force_n", "bb2_normal_force_n"]);
+    let i0 = r[0].partition_point(|&t| t < 0.3);
+    let mut truth = 0.0;
+    for (k, (_, b)) in model.backup_bearings.iter().enumerate() {
+        let f = r[k + 1][i0..].iter().sum::<f64>() / (r[0].len() - i0) as f64;
+        eprintln!("bearing {k}: static load {f:.3} N");
+        truth += -b.race_drag.torque(100.0, f, 0.1).torque * b.journal_radius / b.race_radius;
+    }
+    let ip = model.rotor.polar_inertia();
+    let ipe = sleeved_inertia(&model);
+    let rec = read_example("sleeved_coast_down.csv");
+    let known = |w: f64| model.rotor_drag.torque(ip, w).torque / ipe;
+    let f = fit_coast_down(&rec, CoastTerms { fit: [true, true, false], transition_speed: 0.1 }, Some(&known), None)
+        .unwrap();
+    let (a, b, sa, sb) = (f.coefficients[0] * ipe, f.coefficients[1] * ipe, f.std[0] * ipe, f.std[1] * ipe);
+    eprintln!(
+        "bearing: a = {a:.4e} ± {sa:.1e} N·m, b = {b:.2e} ± {sb:.1e} N·m·s/rad over {:.0}–{:.0} rad/s; model {truth:.4e} N·m",
+        f.range.0, f.range.1
+    );
+    assert!((truth - 2.397e-3).abs() < 2e-6, "{truth}");
+    assert!((a - truth).abs() < 3.0 * sa && b.abs() < 3.0 * sb, "a {a} ± {sa}, b {b} ± {sb}");
+}
+
 /// The failure mode 0 and the windage table of the model file: a coast-down fixture loads
 /// with its law.
 #[test]
@@ -215,58 +379,33 @@ fn coast_down_fixture() {
 }
 
 /// Writes the example records of examples/identify/coast/ (run with `cargo test -p bbsim-core
-/// --test identify_coast -- --ignored write_example_records`): the three spin-downs of the round
-/// trips above through a pickup (seed 1), CSV `t_s,rotor_speed_rpm`.
+/// --test identify_coast -- --ignored write_example_records`), CSV `t_s,rotor_speed_rpm`, the
+/// pickup with seed 1: the locked drop of the friction round trip (30 marks, the held signal
+/// sampled at 10 kHz); the rig's own levitated coast-down ([`levitated_rig`]) and sleeved
+/// coast-down ([`sleeved_rig`] from 3 000 r/min, 110 s), once-per-revolution pickup, written as
+/// one reading per revolution at the middle of the revolution it measured (what the CLI makes of
+/// a held signal; the 10 kHz held signal of a 140 s coast-down would be 25 MB).
 #[test]
 #[ignore]
 fn write_example_records() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/identify/coast");
     std::fs::create_dir_all(&dir).unwrap();
-    let ip = rig(&[]).rotor.polar_inertia();
-    let common = [
-        "rotor.kind=\"rigid\"",
-        "event.failure_mode=0",
-        "event.drop_speed=\"3000 rpm\"",
-        "event.failure_time=\"0.2 s\"",
-    ];
-    let bearing_windage = format!("drag.windage={{ quadratic = {{ b = {}, c = 2e-4 }} }}", 0.2 + 2e-4 / ip);
-    let cases: [(&str, Vec<&str>, usize); 3] = [
-        ("locked_drop_300rpm.csv", [&LOCKED_DROP[..], &["event.end_time=\"1.2 s\""]].concat(), 30),
-        (
-            "levitated_coast_down.csv",
-            [
-                &common[..],
-                &[
-                    "drag.windage={ quadratic = { b = 0.2, c = 2e-4 } }",
-                    "event.end_time=\"3 s\"",
-                    "solver.sample_rate=\"5 kHz\"",
-                ],
-            ]
-            .concat(),
-            1,
-        ),
-        (
-            "sleeved_coast_down.csv",
-            [
-                &common[..],
-                &[
-                    bearing_windage.as_str(),
-                    "drag.braking_torque=\"0.02 N*m\"",
-                    "event.end_time=\"4 s\"",
-                    "solver.sample_rate=\"4 kHz\"",
-                ],
-            ]
-            .concat(),
-            1,
-        ),
-    ];
-    for (name, sets, ppr) in cases {
-        let r = simulate(&rig(&sets), &["t_s", "rotor_speed_rpm"]);
+    let r = simulate(&rig(&[&LOCKED_DROP[..], &["event.end_time=\"1.2 s\""]].concat()), &["t_s", "rotor_speed_rpm"]);
+    let w: Vec<f64> = r[1].iter().map(|x| x.abs() * RPM).collect();
+    let mut s = String::from("t_s,rotor_speed_rpm\n");
+    for (t, v) in r[0].iter().zip(&pickup(&r[0], &w, 30, 1e-4, 1)) {
+        s += &format!("{t:.5},{:.3}\n", v / RPM);
+    }
+    std::fs::write(dir.join("locked_drop_300rpm.csv"), s).unwrap();
+    for (name, model) in
+        [("levitated_coast_down.csv", levitated_rig()), ("sleeved_coast_down.csv", sleeved_rig(3000.0, 110.0))]
+    {
+        let r = simulate(&model, &["t_s", "rotor_speed_rpm"]);
         let w: Vec<f64> = r[1].iter().map(|x| x.abs() * RPM).collect();
-        let q = pickup(&r[0], &w, ppr, 1e-4, 1);
+        let rec = speed_from_samples(&r[0], &pickup(&r[0], &w, 1, 1e-4, 1), 1).unwrap();
         let mut s = String::from("t_s,rotor_speed_rpm\n");
-        for (t, v) in r[0].iter().zip(&q) {
-            s += &format!("{t:.5},{:.3}\n", v / RPM);
+        for (t, v) in rec.t.iter().zip(&rec.omega) {
+            s += &format!("{t:.6},{:.3}\n", v / RPM);
         }
         std::fs::write(dir.join(name), s).unwrap();
     }

@@ -104,6 +104,10 @@ pub struct BearingArgs {
     /// The windage, as for `identify friction --windage` (required: `none` to skip).
     #[arg(long)]
     pub windage: String,
+    /// Polar inertia of the rotor alone, which the windage law (a deceleration, measured
+    /// levitated) acts on: its torque is rotor inertia·α_w; default --inertia.
+    #[arg(long)]
+    pub rotor_inertia: Option<String>,
     /// Degree of the bearings' torque in ω: 1 (breakaway + viscous) or 2.
     #[arg(long, default_value_t = 1)]
     pub degree: usize,
@@ -247,14 +251,17 @@ pub fn friction(a: FrictionArgs) -> Result<()> {
     let idx = bearings(&a.bearing_index, &a.common, 2)?;
     let comment = format!(
         "identify friction: steady deceleration {:.4} ± {:.4} rad/s² in {:.3}–{:.3} s of {source}{}; \
-         mu = {:.4} ± {:.4} (1σ), the same at every bearing (weight {weight:.2} N shared)",
+         mu = {:.4} ± {:.4} (1σ statistical; ± {:.4} method, ± {:.4} total), the same at every bearing \
+         (weight {weight:.2} N shared)",
         s.deceleration,
         s.std,
         s.window.0,
         s.window.1,
         drag.as_ref().map_or(String::new(), |d| format!(", {} removed", d.1)),
         f.mu,
-        f.mu_std
+        f.mu_std,
+        f.mu_method_std,
+        f.mu_total_std
     );
     let keys = idx
         .iter()
@@ -270,12 +277,15 @@ pub fn friction(a: FrictionArgs) -> Result<()> {
         what: "friction",
         rows: vec![
             Row::new("friction factor μ", format!("{:.4}", f.mu), format!("{:.4}", f.mu_std)),
+            Row::new("μ method uncertainty (rocking, 0.75·μ³)", "", format!("{:.4}", f.mu_method_std)),
+            Row::new("μ total uncertainty", "", format!("{:.4}", f.mu_total_std)),
             Row::new("deceleration", format!("{:.4} rad/s²", s.deceleration), format!("{:.4} rad/s²", s.std)),
             Row::new("window", format!("{t0:.3}–{t1:.3} s ({} readings)", s.points.len()), ""),
             Row::new("friction torque", format!("{:.4e} N·m", f.torque), ""),
         ],
         json: json!({
-            "mu": f.mu, "mu_std": f.mu_std, "window_s": [t0, t1], "deceleration_rad_s2": s.deceleration,
+            "mu": f.mu, "mu_std": f.mu_std, "mu_method_std": f.mu_method_std,
+            "mu_total_std": f.mu_total_std, "window_s": [t0, t1], "deceleration_rad_s2": s.deceleration,
             "deceleration_std_rad_s2": s.std, "readings": s.points.len(), "friction_torque_n_m": f.torque,
             "weight_n": weight, "rms_residual_rad_s": s.rms, "noise_rad_s": s.noise,
         }),
@@ -366,6 +376,7 @@ pub fn windage(a: WindageArgs) -> Result<()> {
             "form": format!("alpha = -(a + b*w + c*w^2)*S(w/{} rad/s), tau = Ip*alpha", terms.transition_speed),
             "coefficients": { "a_rad_s2": ca, "b_per_s": cb, "c_per_rad": cc },
             "coefficients_std": { "a_rad_s2": f.std[0], "b_per_s": f.std[1], "c_per_rad": f.std[2] },
+            "coefficients_covariance": f.covariance,
             "torque_coefficients_n_m": { "a": ip * ca, "b": ip * cb, "c": ip * cc },
             "transition_speed_rad_s": terms.transition_speed,
             "range_rad_s": [lo, hi], "window_s": [f.window.0, f.window.1],
@@ -394,7 +405,9 @@ pub fn bearing_friction(a: BearingArgs) -> Result<()> {
         2 => [true, true, true],
         d => bail!("--degree {d}: expected 1 (a + b·ω) or 2 (a + b·ω + c·ω²)"),
     };
-    let known = move |w: f64| drag.torque(ip, w).torque / ip;
+    let ip_rotor = a.rotor_inertia.as_deref().map(|s| positive("--rotor-inertia", s, Dim::INERTIA)).transpose()?;
+    let ip_rotor = ip_rotor.unwrap_or(ip);
+    let known = move |w: f64| drag.torque(ip_rotor, w).torque / ip;
     let terms = CoastTerms { fit, transition_speed: 0.1 };
     let f =
         fit_coast_down(&rec, terms, Some(&known), window(&a.speed)?).map_err(|e| anyhow::anyhow!("{source}: {e}"))?;
@@ -476,6 +489,7 @@ pub fn bearing_friction(a: BearingArgs) -> Result<()> {
             "coefficients_std": { "a_n_m": sa, "b_n_m_s_rad": sb, "c_n_m_s2_rad2": sc },
             "breakaway_n_m": ta, "range_rad_s": [lo, hi], "window_s": [f.window.0, f.window.1],
             "rms_residual_n_m": rms, "rms_residual_rad_s": f.rms_speed, "windage": wdesc, "inertia_kg_m2": ip,
+            "rotor_inertia_kg_m2": ip_rotor,
             "per_race": per_race_json,
         }),
         keys,

@@ -326,7 +326,21 @@ pub struct FrictionFactor {
     pub torque: f64,
     /// The friction force at the journal I·α/R, N.
     pub force: f64,
+    /// The method's uncertainty [`FRICTION_METHOD_KAPPA`]·μ³: a rotor that rocks in the bushes
+    /// instead of sliding steadily at the friction angle decelerates faster (the estimate is
+    /// high by about this much on the rig's simulated drops).
+    pub mu_method_std: f64,
+    /// √(σ² + σ_method²).
+    pub mu_total_std: f64,
 }
+
+/// The method uncertainty of [`friction_factor`] as a fraction of μ³: σ_method = κ·μ³. Measured
+/// on the rig's simulated locked drops (crates/bbsim-core/tests/identify_coast.rs
+/// `friction_method_uncertainty`): μ̂ − μ = (0.65 … 0.71)·μ̂³ at μ = 0.15, 0.204 (400 r/min),
+/// 0.25 and 0.3, always high: the rotor rocks in the bushes and its mean normal force exceeds
+/// the steady slide's W/√(1+μ²). κ = 0.75 is the largest of those, rounded up; the 300 r/min
+/// drop at μ = 0.204 that the round trip checks is not among them.
+pub const FRICTION_METHOD_KAPPA: f64 = 0.75;
 
 /// μ from the steady deceleration `alpha` ± `alpha_std` (rad/s²) of a rotor of polar inertia
 /// `inertia` (kg·m²) sliding on locked races at the journal radius `radius` (m), its weight
@@ -360,7 +374,9 @@ pub fn friction_factor(
     }
     let s = (1.0 - k * k).sqrt();
     let k_std = inertia * alpha_std / (radius * weight);
-    Ok(FrictionFactor { mu: k / s, mu_std: k_std / (s * s * s), torque, force })
+    let (mu, mu_std) = (k / s, k_std / (s * s * s));
+    let mu_method_std = FRICTION_METHOD_KAPPA * mu.powi(3);
+    Ok(FrictionFactor { mu, mu_std, torque, force, mu_method_std, mu_total_std: mu_std.hypot(mu_method_std) })
 }
 
 /// The terms of a coast-down law: the deceleration magnitude (a + b·ω + c·ω²)·S(ω/ω_t).
@@ -379,6 +395,8 @@ pub struct CoastFit {
     pub coefficients: [f64; 3],
     /// One σ of each, from the unconstrained fit of the same terms (0 for a term not fitted).
     pub std: [f64; 3],
+    /// Their covariance (a, b, c; rows and columns of a term not fitted are 0).
+    pub covariance: [[f64; 3]; 3],
     /// The terms that are fitted and the sign's ω_t.
     pub terms: CoastTerms,
     /// The measured speed range [min, max], rad/s: the law holds there only.
@@ -404,6 +422,19 @@ impl CoastFit {
         let [a, b, c] = self.coefficients;
         let w = omega.abs();
         (a + w * (b + c * w)) * smooth_sign(w, self.terms.transition_speed)
+    }
+
+    /// One σ of [`CoastFit::magnitude`] at `omega` from the coefficients' covariance, rad/s².
+    pub fn magnitude_std(&self, omega: f64) -> f64 {
+        let w = omega.abs();
+        let g = [1.0, w, w * w].map(|x| x * smooth_sign(w, self.terms.transition_speed));
+        let mut v = 0.0;
+        for i in 0..3 {
+            for j in 0..3 {
+                v += g[i] * self.covariance[i][j] * g[j];
+            }
+        }
+        v.max(0.0).sqrt()
     }
 }
 
@@ -489,8 +520,13 @@ pub fn fit_coast_down(
         coefficients[k] = f.coefficients[j + 1];
     }
     let mut std = [0.0; 3];
+    let mut covariance = [[0.0; 3]; 3];
+    let nf = active.len() + 1;
     for (j, &k) in active.iter().enumerate() {
         std[k] = full.std[j + 1];
+        for (l, &m) in active.iter().enumerate() {
+            covariance[k][m] = full.covariance[(j + 1) * nf + l + 1];
+        }
     }
     let mut warnings = Vec::new();
     for (k, name) in ["a", "b·ω", "c·ω²"].iter().enumerate() {
@@ -518,6 +554,7 @@ pub fn fit_coast_down(
     Ok(CoastFit {
         coefficients,
         std,
+        covariance,
         terms,
         range: (lo, hi),
         window: (t[0], t[t.len() - 1]),
