@@ -121,6 +121,34 @@ fn the_identify_walkthrough_runs_and_recovers_the_rig() {
     for (u, (p, truth)) in model.unbalance.iter().zip(planes.iter().zip([163e-6, 128e-6])) {
         within("unbalance", u.magnitude, truth, p["magnitude_std_kg_m"].as_f64().unwrap());
     }
+    let f = &json["friction"];
+    for (_, b) in &model.backup_bearings {
+        within("friction", b.friction, 0.204, f["mu_total_std"].as_f64().unwrap());
+    }
+    // the windage: α(ω) against the rig's own at speeds across the measured range, σ from the
+    // coefficients' covariance
+    let rig = bbsim_core::io::parse_model(bbsim_core::THESIS_RIG_TOML, "rig").unwrap();
+    let w = &json["windage"];
+    let cov: Vec<Vec<f64>> = serde_json::from_value(w["coefficients_covariance"].clone()).unwrap();
+    let (lo, hi) = (w["range_rad_s"][0].as_f64().unwrap(), w["range_rad_s"][1].as_f64().unwrap());
+    for k in 0..10 {
+        let om = lo + (hi - lo) * (k as f64 + 0.5) / 10.0;
+        let alpha = |m: &bbsim_core::model::Model| m.rotor_drag.torque(1.0, om).torque;
+        let g = [1.0, om, om * om];
+        let var: f64 = (0..3).map(|i| (0..3).map(|j| g[i] * cov[i][j] * g[j]).sum::<f64>()).sum();
+        within("windage α", alpha(&model), alpha(&rig), var.sqrt());
+    }
+    // the bearings' rotor-level torque against the rig's Palmgren races at their static loads
+    // (34.7 N each, half the rotor's weight), referred to the rotor by the rolling ratio
+    let rig_torque: f64 = rig
+        .backup_bearings
+        .iter()
+        .map(|(_, b)| b.race_drag_torque(100.0, 34.7).torque.abs() * b.journal_radius / b.race_radius)
+        .sum();
+    assert!((rig_torque - 2.397e-3).abs() < 2e-6, "{rig_torque}");
+    let bf = &json["bearing-friction"];
+    let (a, sa) = (bf["coefficients"]["a_n_m"].as_f64().unwrap(), bf["coefficients_std"]["a_n_m"].as_f64().unwrap());
+    within("bearing torque", a, rig_torque, sa);
     let r = &json["runout"];
     assert!(r["revolutions"].as_u64().unwrap() >= 3 && r["repeatability_m"].as_f64().unwrap() < 1e-6, "{r}");
     std::fs::remove_dir_all(&tmp).ok();
