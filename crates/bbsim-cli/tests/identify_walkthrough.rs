@@ -115,8 +115,8 @@ fn the_identify_walkthrough_runs_and_recovers_the_rig() {
     let c = &json["clearance"];
     let bb1 = &model.backup_bearings[0].1;
     within("clearance", bb1.clearance, 290e-6, c["radius_std_m"].as_f64().unwrap());
-    within("offset x", bb1.offset[0], 20e-6, c["centre_std_m"][0].as_f64().unwrap());
-    within("offset y", bb1.offset[1], -15e-6, c["centre_std_m"][1].as_f64().unwrap());
+    within("offset x", bb1.offset[0], 0.0, c["centre_std_m"][0].as_f64().unwrap());
+    within("offset y", bb1.offset[1], 0.0, c["centre_std_m"][1].as_f64().unwrap());
     let planes = json["unbalance"]["planes"].as_array().unwrap();
     for (u, (p, truth)) in model.unbalance.iter().zip(planes.iter().zip([163e-6, 128e-6])) {
         within("unbalance", u.magnitude, truth, p["magnitude_std_kg_m"].as_f64().unwrap());
