@@ -1,7 +1,7 @@
 //! The walkthrough of examples/identify/README.md, run as written: records → identify →
 //! apply → drop. Each command must succeed, each model it writes must load, and the last model
-//! must carry the parameters the records were made with, within the uncertainty each
-//! subcommand states (its `--json` σ; 3σ).
+//! must carry the built-in rig's parameters the records were made with, within the uncertainty
+//! each subcommand states (its `--json` σ; 3σ).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -91,14 +91,15 @@ fn the_identify_walkthrough_runs_and_recovers_the_rig() {
         let (ok, stdout, stderr) = bbsim(&args);
         assert!(ok, "`{cmd}` failed:\n{stdout}\n{stderr}");
         if args[0] == "identify" {
-            let out = PathBuf::from(flag(&args, "--out"));
-            let text = std::fs::read_to_string(&out).unwrap();
-            bbsim_core::io::parse_model(&text, "step").unwrap_or_else(|e| panic!("{}: {e}", out.display()));
-            last_model = Some(out.clone());
-            // the same identification as JSON, for its σ
             let mut j: Vec<String> = args.clone();
-            let i = j.iter().position(|a| a == "--apply").unwrap();
-            j.drain(i..i + 2);
+            if let Some(i) = j.iter().position(|a| a == "--apply") {
+                let out = PathBuf::from(flag(&args, "--out"));
+                let text = std::fs::read_to_string(&out).unwrap();
+                bbsim_core::io::parse_model(&text, "step").unwrap_or_else(|e| panic!("{}: {e}", out.display()));
+                last_model = Some(out.clone());
+                j.drain(i..i + 2);
+            }
+            // the same identification as JSON, for its σ
             let o = j.iter().position(|a| a == "--out").unwrap();
             j[o + 1] = tmp.join(format!("{}_json", args[1])).display().to_string();
             j.push("--json".into());
