@@ -1,5 +1,6 @@
 //! The subcommands: load inputs, call the core library, print and write results.
 
+use crate::number::fixed;
 use std::fmt::Write as _;
 use std::io::{IsTerminal, Write};
 use std::path::Path;
@@ -89,12 +90,12 @@ pub fn check(model_path: Option<&Path>, set: &[String]) -> Result<()> {
         if model.spin_direction == SpinDirection::Cw { "clockwise" } else { "counter-clockwise" }
     );
     println!(
-        "  shaft        {} elements, {} nodes, length {:.1} mm (z = {:.1} … {:.1} mm)",
+        "  shaft        {} elements, {} nodes, length {} mm (z = {} … {} mm)",
         r.elements.len(),
         r.n_nodes(),
-        r.length() * 1e3,
-        z[0] * 1e3,
-        z[z.len() - 1] * 1e3
+        fixed(r.length() * 1e3, 1),
+        fixed(z[0] * 1e3, 1),
+        fixed(z[z.len() - 1] * 1e3, 1)
     );
     println!(
         "  mass         {:.4} kg (shaft {:.4} kg), centre of mass at z = {:.1} mm",

@@ -4,6 +4,7 @@ mod analyze;
 mod commands;
 mod describe;
 mod identify;
+mod number;
 mod plot;
 mod record;
 mod report;

@@ -1,5 +1,6 @@
 //! `bbsim run`: simulate a drop, print a summary, write summary.json, the time series and plots.
 
+use crate::number::{figure, fixed};
 use std::path::Path;
 use std::time::Instant;
 
@@ -277,19 +278,19 @@ fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, outputs: Run
     if let Some(tf) = s.failure_s {
         println!("  AMBs off at {tf:.3} s");
     }
-    println!("  rotor speed {:.0} → {:.0} rpm", s.initial_speed_rpm, s.final_speed_rpm);
+    println!("  rotor speed {} → {} rpm", fixed(s.initial_speed_rpm, 0), fixed(s.final_speed_rpm, 0));
     for b in &s.bearings {
         let first = b.first_contact_s.map(|t| format!("{t:.4} s")).unwrap_or_else(|| "never".into());
         println!(
-            "  {:<8} first contact {first}, max penetration {:.1} µm, peak force {:.0} N, in contact {:.0} % of the drop, race {:.0} rpm at the end",
+            "  {:<8} first contact {first}, max penetration {:.1} µm, peak force {:.0} N, in contact {:.0} % of the drop, race {} rpm at the end",
             b.name,
             b.max_penetration_m * 1e6,
             b.peak_contact_force_n,
             100.0 * b.contact_fraction,
-            b.final_race_speed_rpm
+            fixed(b.final_race_speed_rpm, 0)
         );
         if let Some(sv) = &b.severity {
-            let rdq = sv.rdq.map_or("—".to_string(), |r| format!("{:.0} ({})", r.rdq, r.class().describe().0));
+            let rdq = sv.rdq.map_or("—".to_string(), |r| format!("{} ({})", figure(r.rdq), r.class().describe().0));
             println!(
                 "           impulse {:.2} N·s ({:.0} N per second), RDQ {rdq}, Vval {:.0} ({}), Vvala {:.0}, {} (max whirl {:.1} Hz)",
                 sv.impulse_n_s.unwrap_or(0.0),

@@ -127,3 +127,21 @@ fn setup_and_penetration_errors_say_what_and_where() {
         other => panic!("expected Penetration, got {other:?}"),
     }
 }
+
+/// What holds at t = 0 holds before the first step: a failure at 0 is at 0 (the first sample
+/// already has the motor released), and a rotor starting in contact has its first contact
+/// at 0 (no onset root would ever find it).
+#[test]
+fn a_failure_and_a_contact_at_t_zero_are_at_t_zero() {
+    let mut sim = Simulation::new(&rig(&["event.failure_time=0", "event.end_time=\"5 ms\""])).unwrap();
+    let s = sim.run(|_| {}, |_, _| {}).unwrap();
+    assert_eq!(s.failure_s, Some(0.0));
+    // a rotor resting 1 µm deep in its bearing at the start, no AMBs
+    let text = point_rotor(
+        "[[backup_bearings]]\nname = \"bb1\"\nclearance = \"100 um\"\nstiffness = \"1e8 N/m\"\ndamping = 2000\n\
+         [event]\ndrop_speed = 0\nend_time = \"5 ms\"\ninitial_position = [0, \"-101 um\"]\n",
+    );
+    let mut sim = Simulation::new(&parse_model(&text, "resting").unwrap()).unwrap();
+    let s = sim.run(|_| {}, |_, _| {}).unwrap();
+    assert_eq!(s.bearings[0].first_contact_s, Some(0.0), "{:?}", s.bearings[0]);
+}

@@ -231,7 +231,7 @@ impl Simulation {
             self.system.set_failed(true); // nothing holds the rotor: the drop starts at once
         }
         let mut run = Run::new(self, ig, sink);
-        run.emit_until(0.0);
+        run.start();
         let mut last_progress = -1.0;
         while run.ig.t() < run.sim.event.end_time {
             run.step()?;
@@ -282,6 +282,27 @@ impl<'s, I: Stepper<DropSystem>, F: FnMut(&[f64])> Run<'s, I, F> {
         let (dim, channels) = (sim.system.dim(), sim.channels().len());
         let dt_sample = 1.0 / sim.solver.sample_rate;
         Run { sim, ig, roots, rec, events: 0, next_sample: 0, dt_sample, y: vec![0.0; dim], out: vec![0.0; channels] }
+    }
+
+    /// What holds at t = 0 before any step: a failure at or before 0 fails now (not after
+    /// the first step), a bearing already in contact starts its contact now (no onset root
+    /// will find it); then the first sample.
+    fn start(&mut self) {
+        let t = self.ig.t();
+        if let Failure::AtTime(tf) = self.sim.event.failure {
+            if tf <= t && !self.sim.system.failed() {
+                self.sim.system.set_failed(true);
+                self.restart_here();
+                self.rec.on_stop(&Stop::Failed { t });
+            }
+        }
+        let mut g = vec![0.0; self.sim.system.bearings.len()];
+        self.sim.system.penetrations(self.ig.y(), &mut g);
+        for (bearing, _) in g.iter().enumerate().filter(|(_, d)| **d >= 0.0) {
+            self.events += 1;
+            self.rec.on_stop(&Stop::ContactStarted { bearing, t });
+        }
+        self.emit_until(t);
     }
 
     fn speed_rpm(&self) -> f64 {
