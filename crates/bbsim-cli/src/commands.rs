@@ -72,8 +72,19 @@ fn whirl_str(w: Whirl) -> &'static str {
     w.as_str()
 }
 
-pub fn check(model_path: Option<&Path>, set: &[String]) -> Result<()> {
+pub fn check(model_path: Option<&Path>, set: &[String], allow_large: bool) -> Result<()> {
     let model = load_with(model_path, set)?;
+    // what `run` would refuse, refused here first: the drop's setup and its size
+    let record = if model.backup_bearings.is_empty() {
+        None
+    } else {
+        let sim = bbsim_core::simulation::Simulation::new(&model)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", model_label(model_path)))?;
+        let channels = sim.channels().len();
+        crate::run::check_size(&model, channels, allow_large)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", model_label(model_path)))?;
+        Some((crate::run::record_size(&model, channels), channels))
+    };
     let r = &model.rotor;
     let z = r.node_positions();
     println!("{}: valid", model_label(model_path));
@@ -215,6 +226,13 @@ pub fn check(model_path: Option<&Path>, set: &[String]) -> Result<()> {
         println!("    {:<12} node {:>3} (z {:>7.1} mm)  {}", s.name, s.node, s.z * 1e3, s.kind);
     }
     println!("  gravity      ({}, {}, {}) m/s²", model.gravity[0], model.gravity[1], model.gravity[2]);
+    if let Some(((samples, bytes), channels)) = record {
+        println!(
+            "  drop record  {samples:.0} samples × {channels} channels ({:.1} MB of time series), {} s simulated",
+            bytes / 1e6,
+            model.event.end_time
+        );
+    }
     for w in drag_warnings {
         eprintln!("{w}");
     }

@@ -59,6 +59,9 @@ enum Command {
         /// the wall time of a drop).
         #[arg(long)]
         no_plots: bool,
+        /// Run even when the time series would exceed 2 GB or the simulated time 600 s.
+        #[arg(long)]
+        allow_large: bool,
     },
     /// Validate a model file and print a one-screen summary.
     Check {
@@ -67,6 +70,9 @@ enum Command {
         /// Override a model key by its path, as for `run`. Repeatable.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+        /// Accept a run whose time series would exceed 2 GB or whose simulated time 600 s.
+        #[arg(long)]
+        allow_large: bool,
     },
     /// Complex modes (natural and damped frequencies, damping, whirl) at one or more speeds.
     Modes {
@@ -323,10 +329,10 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Check { model, set } => commands::check(model.as_deref(), &set),
+        Command::Check { model, set, allow_large } => commands::check(model.as_deref(), &set, allow_large),
         Command::Validate { file, out, jobs } => validate::validate(file.as_deref(), &out, jobs),
-        Command::Run { model, set, out, csv, no_plots } => {
-            run::run(model.as_deref(), &set, &out, run::RunOutputs { csv, plots: !no_plots })
+        Command::Run { model, set, out, csv, no_plots, allow_large } => {
+            run::run(model.as_deref(), &set, &out, run::RunOutputs { csv, plots: !no_plots, allow_large })
         }
         Command::Modes { model, speeds, num_modes, shapes, full, json } => {
             commands::modes(model.as_deref(), &speeds, num_modes, shapes, full, json)

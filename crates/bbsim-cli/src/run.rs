@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use bbsim_core::metrics::Severity;
+use bbsim_core::model::Model;
 use bbsim_core::simulation::{RunSummary, Simulation};
 use serde_json::json;
 
@@ -23,10 +24,49 @@ pub struct RunOutputs {
     pub csv: bool,
     /// The plots and report.html (`--no-plots` turns them off).
     pub plots: bool,
+    /// Run past the size and time limits ([`check_size`]).
+    pub allow_large: bool,
+}
+
+/// Largest time series a run writes without `--allow-large`, bytes (8 per value).
+pub const MAX_RECORD_BYTES: f64 = 2e9;
+/// Longest simulated time without `--allow-large`, s: at the rig's ~10× real time, about a
+/// minute of wall time.
+pub const MAX_SIMULATED_S: f64 = 600.0;
+
+/// The size of a run's record, from the keys that set it: (samples, bytes), the time series
+/// of `channels` columns at `solver.sample_rate` over `event.end_time`.
+pub fn record_size(model: &Model, channels: usize) -> (f64, f64) {
+    let samples = (model.event.end_time * model.solver.sample_rate).floor() + 1.0;
+    (samples, samples * channels as f64 * 8.0)
+}
+
+/// Refuses a run that would write more than [`MAX_RECORD_BYTES`] or simulate more than
+/// [`MAX_SIMULATED_S`] (`--allow-large` lifts both), naming the keys and the estimate.
+pub fn check_size(model: &Model, channels: usize, allow_large: bool) -> Result<()> {
+    let (samples, bytes) = record_size(model, channels);
+    let (t, fs) = (model.event.end_time, model.solver.sample_rate);
+    if !allow_large && (bytes.is_nan() || bytes > MAX_RECORD_BYTES) {
+        anyhow::bail!(
+            "event.end_time = {t:e} s at solver.sample_rate = {fs:e} Hz: the time series would hold {samples:.3e} \
+             samples × {channels} channels ({:.3e} bytes), more than the {:.0e} bytes allowed; lower them, or \
+             pass --allow-large",
+            bytes,
+            MAX_RECORD_BYTES
+        );
+    }
+    if !allow_large && (t.is_nan() || t > MAX_SIMULATED_S) {
+        anyhow::bail!(
+            "event.end_time = {t:e} s: more than {MAX_SIMULATED_S} s simulated (a drop runs at about 10× real \
+             time: ~{:.1e} s of wall time); lower it, or pass --allow-large",
+            t / 10.0
+        );
+    }
+    Ok(())
 }
 
 pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, outputs: RunOutputs) -> Result<()> {
-    let RunOutputs { csv, plots } = outputs;
+    let RunOutputs { csv, plots, allow_large } = outputs;
     let model = load_with(model_path, set)?;
     for c in model.race_drag_checks() {
         if let Some(w) = crate::describe::race_drag_warning(&model, &c) {
@@ -34,8 +74,9 @@ pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, outputs: RunOu
         }
     }
     let mut sim = Simulation::new(&model).map_err(|e| anyhow::anyhow!("{}: {e}", model_label(model_path)))?;
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let channels = sim.channels();
+    check_size(&model, channels.len(), allow_large).map_err(|e| anyhow::anyhow!("{}: {e}", model_label(model_path)))?;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let n_samples = (model.event.end_time * model.solver.sample_rate).ceil() as usize + 1;
     let stride = n_samples.div_ceil(PLOT_POINTS).max(1);
 
