@@ -1073,6 +1073,10 @@ fn read_event(t: &Table<'_>, bearings: &[String], ambs: &[String]) -> Option<Eve
         (None, None, None) => Some(d.failure.clone()),
     };
     let initial = match t.get("initial_position") {
+        Some(f) if !ambs.is_empty() => {
+            f.error("no initial position with [[ambs]]: the AMBs hold the rotor levitated and centred at the start (initial_position places a rotor that nothing holds)");
+            None
+        }
         Some(f) => match f.quantities(Dim::LENGTH) {
             Some(v) if v.len() == 2 => Some([v[0], v[1]]),
             Some(_) => {
