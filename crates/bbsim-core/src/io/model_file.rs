@@ -1356,8 +1356,11 @@ fn read_backup_bearing(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<(us
         b.housing.damping = [c, c];
         h.finish();
     }
-    if !(0.0..=2.0).contains(&b.friction) {
-        t.key_error("friction", "expected a friction coefficient from 0 to 2");
+    if !ok {
+        return None;
+    }
+    for (key, expected) in b.validate() {
+        t.key_error(key, expected);
         ok = false;
     }
     if !ok {

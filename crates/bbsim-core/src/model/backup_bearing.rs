@@ -140,6 +140,48 @@ impl BackupBearing {
         }
     }
 
+    /// What is physically impossible in these parameters: per key (as in the model file), what
+    /// was expected. Empty when they are consistent. The geometry: the clearance is a gap
+    /// between the journal and the race, so it is smaller than the journal radius, and the
+    /// journal sits inside the race (R_journal < R_race, the rolling ratio of the race
+    /// speed); the dampings dissipate (≥ 0: a negative one feeds energy into every contact);
+    /// the friction coefficient lies in [0, 2].
+    pub fn validate(&self) -> Vec<(&'static str, String)> {
+        let mut errors = Vec::new();
+        let m = |v: f64| format!("{v:e} m");
+        if self.clearance.partial_cmp(&self.journal_radius) != Some(std::cmp::Ordering::Less) {
+            errors.push((
+                "clearance",
+                format!(
+                    "a radial clearance smaller than the journal radius ({}): the gap between journal and race",
+                    m(self.journal_radius)
+                ),
+            ));
+        }
+        if self.journal_radius.partial_cmp(&self.race_radius) != Some(std::cmp::Ordering::Less) {
+            errors.push((
+                "journal_radius",
+                format!(
+                    "a journal radius smaller than the race radius ({}): the journal runs inside the race",
+                    m(self.race_radius)
+                ),
+            ));
+        }
+        if self.damping.is_nan() || self.damping < 0.0 {
+            errors.push((
+                "damping",
+                "a contact damping that is not negative (a negative one feeds energy into every contact)".into(),
+            ));
+        }
+        if !(0.0..=2.0).contains(&self.friction) {
+            errors.push(("friction", "expected a friction coefficient from 0 to 2".into()));
+        }
+        if !self.housing.rigid && !self.housing.damping.iter().all(|c| *c >= 0.0) {
+            errors.push(("housing", "a housing damping that is not negative".into()));
+        }
+        errors
+    }
+
     /// The contact-law parameters of this bearing (physical separation criterion).
     #[inline]
     pub fn contact_params(&self) -> ContactParams {
