@@ -152,11 +152,21 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
     let locate = StationLocator { nodes: &nodes, stations: &stations };
     let unbalance = read_list(&root, "unbalance", |t| read_unbalance(t, &locate));
     let loads = read_list(&root, "loads", |t| read_load(t, &locate));
-    let ambs = read_list(&root, "ambs", unique_names(|a: &PlacedAmbModel| a.name.clone(), |t| read_amb(t, &locate)));
+    let ambs = read_list(
+        &root,
+        "ambs",
+        unique_names(
+            |a: &PlacedAmbModel| a.name.clone(),
+            one_per_node("magnetic bearing", |a: &PlacedAmbModel| a.actuator, |t| read_amb(t, &locate)),
+        ),
+    );
     let backup_bearings = read_list(
         &root,
         "backup_bearings",
-        unique_names(|b: &(usize, BackupBearing)| b.1.name.clone(), |t| read_backup_bearing(t, &locate)),
+        unique_names(
+            |b: &(usize, BackupBearing)| b.1.name.clone(),
+            one_per_node("backup bearing", |b: &(usize, BackupBearing)| b.0, |t| read_backup_bearing(t, &locate)),
+        ),
     );
     let placed = Placed {
         stations: &stations,
@@ -258,6 +268,27 @@ fn unique_names<'a, T>(
             seen.push(n);
         }
         v
+    }
+}
+
+/// Refuses a second component of a kind at a node one already holds (two AMBs or two backup
+/// bearings at one station), at the key that placed it.
+fn one_per_node<'a, T>(
+    what: &'static str,
+    node_of: impl Fn(&T) -> usize,
+    mut read: impl FnMut(&Table<'a>) -> Option<T>,
+) -> impl FnMut(&Table<'a>) -> Option<T> {
+    let mut seen: Vec<usize> = Vec::new();
+    move |t| {
+        let v = read(t)?;
+        let node = node_of(&v);
+        if seen.contains(&node) {
+            let key = ["station", "actuator", "node", "z"].into_iter().find(|k| t.has(k)).unwrap_or("name");
+            t.key_error(key, format!("node {node} already has a {what}: one {what} per station"));
+            return None;
+        }
+        seen.push(node);
+        Some(v)
     }
 }
 
