@@ -3,6 +3,9 @@
 //! `generate_unbalance_examples` below): the m·e within 3σ, the JSON keys, --apply, and the
 //! edge cases (too few speeds, a touching orbit, a dropped keyphasor pulse).
 
+#[path = "../../bbsim-core/tests/common/levitated_rig.rs"]
+mod levitated_rig;
+use levitated_rig::rig_text;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -197,29 +200,6 @@ fn edge_cases_say_what_is_wrong() {
 }
 
 // ---- the example records ------------------------------------------------------------------
-
-/// The thesis rig levitated throughout at `rpm` for `end` s, with linear AMBs (4e5 N/m,
-/// 300 N·s/m) or its controller AMBs.
-fn rig_text(linear: bool, rpm: f64, end: f64) -> String {
-    let mut out = String::new();
-    for line in bbsim_core::THESIS_RIG_TOML.lines() {
-        let l = line.trim_start();
-        if linear && l.starts_with("model = \"controller\"") {
-            out += "model = \"linear\"\nstiffness = \"4e5 N/m\"\ndamping = \"300 N*s/m\"\n";
-        } else if linear && l.starts_with("coil_resistance") {
-        } else if l.starts_with("failure_time") {
-            out += "never_fail = true\n";
-        } else if l.starts_with("drop_speed") {
-            out += &format!("drop_speed = \"{rpm} rpm\"\n");
-        } else if l.starts_with("end_time") {
-            out += &format!("end_time = \"{end} s\"\n");
-        } else {
-            out += line;
-            out.push('\n');
-        }
-    }
-    out
-}
 
 /// One record: 0.3 s after a 0.3 s settle, sensor columns in µm with 2 µm RMS noise, a
 /// one-sample keyphasor pulse when θ = Ω·t passes a whole turn (the rig turns clockwise:

@@ -15,6 +15,7 @@ use bbsim_core::simulation::Simulation;
 
 mod common;
 use common::column;
+use common::levitated_rig::rig_text;
 
 const RPM: f64 = std::f64::consts::TAU / 60.0;
 /// The rig's planes: 163 g·mm at 0°, 128 g·mm at 29.71°.
@@ -23,29 +24,6 @@ const TRUE_PHASE: [f64; 2] = [0.0, 0.518_537_3];
 /// Half a 10 kHz sample of the keyphasor at 1 000 r/min, rad: the most its timing can shift the
 /// low-speed phase.
 const KEY_TIMING: f64 = 0.5 * 1000.0 * RPM * 1e-4;
-
-/// The thesis rig levitated throughout, with linear AMBs (k = 4e5 N/m, c = 300 N·s/m, the rig's
-/// PD equivalent) or its controller AMBs.
-fn rig_text(linear: bool, rpm: f64, end: f64) -> String {
-    let mut out = String::new();
-    for line in bbsim_core::THESIS_RIG_TOML.lines() {
-        let l = line.trim_start();
-        if linear && l.starts_with("model = \"controller\"") {
-            out += "model = \"linear\"\nstiffness = \"4e5 N/m\"\ndamping = \"300 N*s/m\"\n";
-        } else if linear && l.starts_with("coil_resistance") {
-        } else if l.starts_with("failure_time") {
-            out += "never_fail = true\n";
-        } else if l.starts_with("drop_speed") {
-            out += &format!("drop_speed = \"{rpm} rpm\"\n");
-        } else if l.starts_with("end_time") {
-            out += &format!("end_time = \"{end} s\"\n");
-        } else {
-            out += line;
-            out.push('\n');
-        }
-    }
-    out
-}
 
 struct Run {
     rpm: f64,

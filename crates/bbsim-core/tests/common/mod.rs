@@ -82,4 +82,5 @@ clearance = "10 mm"
 "#
     )
 }
+pub mod levitated_rig;
 pub mod noise;
