@@ -59,7 +59,7 @@ pub struct CircleFit {
 
 /// Fits a circle to the points (`x`, `y`) (m); `robust` downweights outliers (module docs).
 ///
-/// Errors: unequal lengths or a non-finite sample (`Invalid`), fewer than [`MIN_POINTS`]
+/// Errors: unequal lengths or a non-finite sample (`Invalid`), fewer than `MIN_POINTS` (5)
 /// (`TooFewPoints`), collinear or coincident points (`Degenerate`).
 pub fn fit_circle(x: &[f64], y: &[f64], robust: bool) -> Result<CircleFit, IdentifyError> {
     const WHAT: &str = "clearance circle fit";

@@ -440,7 +440,7 @@ fn wrap(a: f64) -> f64 {
     }
 }
 
-/// H(Ω), row-major planes × planes: H[s][p] is the forward orbit at plane s's sensor for a unit
+/// H(Ω), row-major planes × planes: `H[s][p]` is the forward orbit at plane s's sensor for a unit
 /// unbalance (1 kg·m, phase 0) at plane p, from the model's levitated rotor at the signed speed
 /// Ω: D(Ω)·Q = F with D = K − Ω²M + iΩ(C + ΩG) plus each AMB's Z at its nodes; a unit
 /// unbalance is F̂ = Ω²·(1, −i) at (x, y) of its node, and the forward orbit (Q_x + i·Q_y)/2.

@@ -135,12 +135,6 @@ impl DropSystem {
         Point { t, y, rotor: &self.rotor, failed: self.failed }
     }
 
-    /// The switches of AMB `a` now: all on before the failure, its failure mode's after.
-    #[inline]
-    pub fn amb_switches(&self, a: usize) -> AmbSwitches {
-        self.ambs[a].switches(self.failed)
-    }
-
     /// Sets what each AMB does after the failure (the implicit states follow).
     pub fn set_failure_switches(&mut self, switches: Vec<AmbSwitches>) {
         for (amb, s) in self.ambs.iter_mut().zip(switches) {
@@ -261,27 +255,10 @@ impl DropSystem {
         self.bearings[b].contact_runout(e, e_dot, &self.point(0.0, y))
     }
 
-    /// The contact law at bearing `b` for state `y` (run-out included).
-    #[inline]
-    pub fn bearing_contact(&self, b: usize, y: &[f64]) -> ContactForces {
-        self.bearings[b].contact_at(&self.point(0.0, y))
-    }
-
     /// The kinematic inputs of AMB `a` ([`PlacedAmb::inputs`]).
     #[inline]
     pub fn amb_inputs(&self, a: usize, y: &[f64]) -> [[f64; 2]; 4] {
         self.ambs[a].inputs(&self.point(0.0, y))
-    }
-
-    /// Whether AMB `a` is dormant ([`PlacedAmb::dormant`]).
-    #[inline]
-    pub fn amb_dormant(&self, a: usize, y: &[f64]) -> bool {
-        self.ambs[a].dormant(&self.point(0.0, y))
-    }
-
-    /// What AMB `a`'s controller sees as the rotor position ([`PlacedAmb::sensor_reading`]).
-    pub fn amb_sensor_reading(&self, a: usize, y: &[f64]) -> [f64; 2] {
-        self.ambs[a].sensor_reading(&self.point(0.0, y))
     }
 
     /// The contact of each bearing at the last right-hand side or [`observe`](Self::observe).
