@@ -176,10 +176,10 @@ pub fn check(model_path: Option<&Path>, set: &[String], allow_large: bool) -> Re
             b.name,
             node,
             z[*node] * 1e3,
-            b.clearance * 1e6,
-            b.stiffness,
-            b.damping,
-            b.friction
+            b.contact.clearance * 1e6,
+            b.contact.stiffness,
+            b.contact.damping,
+            b.contact.friction
         );
         println!("      race drag  {}", crate::describe::race_drag(&b.race_drag));
         let Some(c) = checks.iter().find(|c| c.bearing == i) else { continue };

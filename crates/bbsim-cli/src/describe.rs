@@ -80,8 +80,8 @@ pub fn race_drag_warning(model: &Model, c: &RaceDragCheck) -> Option<String> {
         b.name,
         c.drag_torque_n_m,
         c.friction_torque_n_m,
-        b.friction,
+        b.contact.friction,
         c.static_load_n,
-        b.race_radius * 1e3
+        b.contact.race_radius * 1e3
     ))
 }

@@ -210,10 +210,10 @@ struct AnalyzeCmd {
     #[arg(required = true)]
     data: Vec<PathBuf>,
     /// Radial clearance of the backup bearing, e.g. "290 um".
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     clearance: String,
     /// Sampling rate, Hz (default: from the time column).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     fs: Option<f64>,
     /// Time column [default: t_s]; a unit in the name (`t_ms`, `t [ms]`) is honoured.
     #[arg(long)]
@@ -236,7 +236,7 @@ struct AnalyzeCmd {
     #[arg(long)]
     length_unit: Option<String>,
     /// Rotor speed for RDQ, e.g. "4119 rpm" (or --speed-col).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     speed: Option<String>,
     /// Column of the rotor speed [default: rotor_speed_rpm if there is one].
     #[arg(long)]
@@ -245,22 +245,22 @@ struct AnalyzeCmd {
     #[arg(long)]
     force_col: Option<String>,
     /// RDQ: contact stiffness of the bearing, e.g. "1e8 N/m".
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     stiffness: Option<String>,
     /// RDQ: contact damping, e.g. "2000 N*s/m".
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     damping: Option<String>,
     /// RDQ: F_max of the bearing, e.g. "10 kN".
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     max_force: Option<String>,
     /// RDQ: rated speed of the bearing, e.g. "14000 rpm".
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     rated_speed: Option<String>,
     /// RDQ: rotor mass carried by the bearing, e.g. "3.5 kg".
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     mass: Option<String>,
     /// RDQ: scale onto the thesis' Table 5 (default 20 [assumed], see docs; 1 is (5.9) in SI).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     rdq_scale: Option<f64>,
     /// Vertical machine (RDQ bouncing factor 1).
     #[arg(long)]
@@ -280,7 +280,7 @@ struct AnalyzeCmd {
     #[arg(long, default_value_t = 0.8)]
     whirl_contact_share: f64,
     /// Analyse only the samples from this time on, e.g. "1 s" (the failure of a bbsim run).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     from: Option<String>,
     /// Print one JSON document instead of the table.
     #[arg(long)]

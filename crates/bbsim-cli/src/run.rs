@@ -406,10 +406,10 @@ fn write_plots(
             "y (µm)",
         );
         p.series.push(Series::new("rotor centre", series(x, y, 1e6, 1e6), PlotColor::Palette(i)));
-        p.circles.push(((0.0, 0.0), b.params.clearance * 1e6));
+        p.circles.push(((0.0, 0.0), b.params.contact.clearance * 1e6));
         p.equal_axes = true;
         let reach = x.iter().zip(y).map(|(a, b)| a.abs().max(b.abs())).fold(0.0f64, f64::max) * 1e6;
-        let c = (b.params.clearance * 1e6 * 1.15).max(reach * 1.05);
+        let c = (b.params.contact.clearance * 1e6 * 1.15).max(reach * 1.05);
         p.x_range = Some((-c, c));
         p.y_range = Some((-c, c));
         jobs.push((p, format!("orbit_{}", b.name)));

@@ -211,7 +211,7 @@ fn run_one(base: &bbsim_core::Model, speed: usize, instant: usize, w: f64, tf: f
                 .bearings
                 .iter()
                 .zip(&sim.system.bearings)
-                .filter_map(|(b, p)| Some((b.name.clone(), p.params.clearance, b.severity.clone()?)))
+                .filter_map(|(b, p)| Some((b.name.clone(), p.params.contact.clearance, b.severity.clone()?)))
                 .collect();
         }
         Err(e) => d.error = Some(e.to_string()),

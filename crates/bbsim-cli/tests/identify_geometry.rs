@@ -71,7 +71,7 @@ fn clearance_from_the_example_record() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let m = parse_model(&std::fs::read_to_string(&new).unwrap(), "new").unwrap();
     let bb = &m.backup_bearings[0].1;
-    assert!((bb.clearance - r).abs() < 0.01e-6, "{}", bb.clearance);
+    assert!((bb.contact.clearance - r).abs() < 0.01e-6, "{}", bb.contact.clearance);
     assert!(bb.offset[0].abs() < 0.5e-6 && bb.offset[1].abs() < 0.5e-6, "{:?}", bb.offset);
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -115,7 +115,7 @@ fn the_identify_walkthrough_runs_and_recovers_the_rig() {
     };
     let c = &json["clearance"];
     let bb1 = &model.backup_bearings[0].1;
-    within("clearance", bb1.clearance, 290e-6, c["radius_std_m"].as_f64().unwrap());
+    within("clearance", bb1.contact.clearance, 290e-6, c["radius_std_m"].as_f64().unwrap());
     within("offset x", bb1.offset[0], 0.0, c["centre_std_m"][0].as_f64().unwrap());
     within("offset y", bb1.offset[1], 0.0, c["centre_std_m"][1].as_f64().unwrap());
     let planes = json["unbalance"]["planes"].as_array().unwrap();
@@ -124,7 +124,7 @@ fn the_identify_walkthrough_runs_and_recovers_the_rig() {
     }
     let f = &json["friction"];
     for (_, b) in &model.backup_bearings {
-        within("friction", b.friction, 0.204, f["mu_total_std"].as_f64().unwrap());
+        within("friction", b.contact.friction, 0.204, f["mu_total_std"].as_f64().unwrap());
     }
     // the windage: α(ω) against the rig's own at speeds across the measured range, σ from the
     // coefficients' covariance
@@ -144,7 +144,7 @@ fn the_identify_walkthrough_runs_and_recovers_the_rig() {
     let rig_torque: f64 = rig
         .backup_bearings
         .iter()
-        .map(|(_, b)| b.race_drag_torque(100.0, 34.7).torque.abs() * b.journal_radius / b.race_radius)
+        .map(|(_, b)| b.race_drag_torque(100.0, 34.7).torque.abs() * b.contact.journal_radius / b.contact.race_radius)
         .sum();
     assert!((rig_torque - 2.397e-3).abs() < 2e-6, "{rig_torque}");
     let bf = &json["bearing-friction"];

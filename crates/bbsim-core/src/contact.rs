@@ -28,6 +28,8 @@
 //! m_eq·v_reg/(1.875·μ·Fn), with m_eq the effective mass of the slip coordinate
 //! (1/m_eq = R_rotor²/J_rotor + R_race²/J_race): a smaller v_reg is closer to Coulomb and stiffer.
 
+use crate::model::plausible::{Issue, Plausible};
+
 /// Normal-force law while the surfaces overlap (δ > 0).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum NormalLaw {
@@ -69,27 +71,37 @@ pub enum Separation {
 /// Defaults are those of the thesis rig's BB1.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactParams {
-    /// Radial clearance c, m. Default 290 µm (thesis §4.2, BB1).
+    /// Radial clearance c, m. Default 290 µm (thesis §4.2, BB1). Range [`Self::CLEARANCE`],
+    /// and below the journal radius.
     pub clearance: f64,
-    /// Contact stiffness K, N/m (N/mⁿ for Hunt–Crossley). Default 1e7 N/m \[assumed\].
+    /// Contact stiffness K of bearing and mount at the contact, N/m (N/mⁿ for Hunt–Crossley)
+    /// (3.1). Default 1e7 N/m \[assumed: the thesis never states it, §6.2]. Range
+    /// [`Self::STIFFNESS`].
     pub stiffness: f64,
-    /// Contact damping C, N·s/m (linear law only). Default 1e3 N·s/m \[assumed\].
+    /// Contact damping C, N·s/m (linear law only) (3.1). Default 1e3 N·s/m \[assumed\]: ζ ≈ 0.08
+    /// for the 3.5 kg share of the 7 kg rotor. Not negative (a negative one feeds energy into
+    /// every contact); range [`Self::DAMPING`].
     pub damping: f64,
-    /// Normal-force law. Default [`NormalLaw::Linear`].
+    /// Normal-force law. Default [`NormalLaw::Linear`], Fn = K·δ + C·δ̇ (3.1).
     pub normal_law: NormalLaw,
     /// Separation criterion. Default [`Separation::ForceZero`] (never tensile).
     pub separation: Separation,
     /// Coulomb friction coefficient μ between rotor and inner race, dimensionless.
-    /// Default 0.204 (thesis §4.3).
+    /// Default 0.204 (thesis §4.3). From 0 to 2.
     pub friction: f64,
     /// Slip regularisation speed v_reg, m/s: the friction is exactly μ·Fn for |v_s| ≥ v_reg
-    /// (see [`smooth_sign`]). Default 1e-3 m/s; 0 gives the bare sign function.
+    /// (see [`smooth_sign`]); 0 gives the bare sign function. Default 1e-2 m/s: on the thesis
+    /// rig the summary figures differ by < 0.1 % from 1e-3 m/s at 6.5× fewer steps
+    /// (BENCHMARKS.md), since the sticking phase of the regularised friction is stiff.
     pub slip_regularisation: f64,
-    /// Include the whirl term ė·t in the slip velocity. Default true; false reproduces (3.14).
+    /// Include the whirl term ė·t in the slip velocity (docs/physics.md#friction). Default
+    /// true; false reproduces (3.14).
     pub whirl_slip: bool,
-    /// Rotor journal radius R_rotor at the bearing, m. Default 12.21 mm \[assumed\].
+    /// Rotor journal radius R_rotor at the bearing, m. Default 12.21 mm \[assumed: 25 mm bore
+    /// minus the clearance, as in examples/thesis_rig.toml]. Range [`Self::RADIUS`].
     pub journal_radius: f64,
-    /// Race contact (bore) radius R_race, m. Default 12.5 mm \[assumed\].
+    /// Race contact (bore) radius R_race, m. Default 12.5 mm \[assumed: 25 mm bore]. Above the
+    /// journal radius; range [`Self::RADIUS`].
     pub race_radius: f64,
 }
 
@@ -102,11 +114,83 @@ impl Default for ContactParams {
             normal_law: NormalLaw::Linear,
             separation: Separation::ForceZero,
             friction: 0.204,
-            slip_regularisation: 1e-3,
+            slip_regularisation: 1e-2,
             whirl_slip: true,
             journal_radius: 12.21e-3,
             race_radius: 12.5e-3,
         }
+    }
+}
+
+impl ContactParams {
+    /// Radial clearance: 0.1 µm … 0.1 m; typically 10 µm … 2 mm (half the AMB air gap of
+    /// machines from 10 mm to 1 m journals; the rig's 290 µm).
+    pub const CLEARANCE: Plausible =
+        Plausible { what: "a radial clearance", unit: ("mm", 1e-3), min: 1e-7, max: 0.1, typical: (1e-5, 2e-3) };
+    /// Contact stiffness: 1e3 … 1e12 N/m; typically 1e5 (a polymer bush, ROSS's rub at
+    /// 1.1e6) … 5e10 (a large rolling bearing's Hertz stiffness). Below, the rotor's weight
+    /// alone pushes it through any clearance; above, steel itself is softer.
+    pub const STIFFNESS: Plausible =
+        Plausible { what: "a contact stiffness", unit: ("N/m", 1.0), min: 1e3, max: 1e12, typical: (1e5, 5e10) };
+    /// Contact damping: 0 … 1e9 N·s/m; typically up to 1e6 N·s/m.
+    pub const DAMPING: Plausible =
+        Plausible { what: "a contact damping", unit: ("N*s/m", 1.0), min: 0.0, max: 1e9, typical: (0.0, 1e6) };
+    /// Journal and race radii: 0.1 mm … 5 m; typically 2 mm … 1 m.
+    pub const RADIUS: Plausible =
+        Plausible { what: "a radius", unit: ("mm", 1e-3), min: 1e-4, max: 5.0, typical: (2e-3, 1.0) };
+
+    /// What is impossible or unusual in these parameters, per key (as in the model file). The
+    /// geometry: the clearance is a gap between journal and race, so it is smaller than the
+    /// journal radius, and the journal sits inside the race (R_journal < R_race, the rolling
+    /// ratio of the race speed); the damping dissipates; μ lies in [0, 2].
+    pub fn validate(&self) -> Vec<Issue> {
+        let mut issues: Vec<Issue> = [
+            Self::CLEARANCE.check("clearance", self.clearance),
+            Self::STIFFNESS.check("stiffness", self.stiffness),
+            Self::RADIUS.check("journal_radius", self.journal_radius),
+            Self::RADIUS.check("race_radius", self.race_radius),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        let m = |v: f64| format!("{} mm", crate::units::short(v * 1e3));
+        let bad = |issues: &[Issue], key: &str| issues.iter().any(|i| i.key == key && !i.warning);
+        if !bad(&issues, "clearance") && self.clearance.partial_cmp(&self.journal_radius) != Some(std::cmp::Ordering::Less) {
+            issues.push(Issue::error(
+                "clearance",
+                format!(
+                    "a radial clearance smaller than the journal radius ({}): the gap between journal and race",
+                    m(self.journal_radius)
+                ),
+            ));
+        }
+        if !bad(&issues, "journal_radius")
+            && !bad(&issues, "race_radius")
+            && self.journal_radius.partial_cmp(&self.race_radius) != Some(std::cmp::Ordering::Less)
+        {
+            issues.push(Issue::error(
+                "journal_radius",
+                format!(
+                    "a journal radius smaller than the race radius ({}): the journal runs inside the race",
+                    m(self.race_radius)
+                ),
+            ));
+        }
+        if self.damping.is_nan() || self.damping < 0.0 {
+            issues.push(Issue::error(
+                "damping",
+                "a contact damping that is not negative (a negative one feeds energy into every contact)",
+            ));
+        } else {
+            issues.extend(Self::DAMPING.check("damping", self.damping));
+        }
+        if !(0.0..=2.0).contains(&self.friction) {
+            issues.push(Issue::error("friction", "expected a friction coefficient from 0 to 2"));
+        }
+        if !(self.slip_regularisation >= 0.0 && self.slip_regularisation <= 10.0) {
+            issues.push(Issue::error("slip_regularisation", "expected a slip speed from 0 to 10 m/s"));
+        }
+        issues
     }
 }
 

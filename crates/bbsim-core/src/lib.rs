@@ -19,6 +19,7 @@ pub mod model;
 pub mod simulation;
 pub mod sweep;
 pub mod units;
+pub mod warning;
 
 pub use error::{AnalysisError, ModelError, ModelErrors};
 pub use model::Model;

@@ -450,3 +450,33 @@ mod tests {
         assert_eq!(parse_quantity("3 kg", Dim::LENGTH), Err(UnitError::WrongDimension { found: "a mass" }));
     }
 }
+
+/// A number for messages: four significant digits at most, trailing zeros dropped, no "-0"
+/// (`1e40`, `2.11e+11` → `2.11e11`, `0.00029` → `0.00029`, `-0.0` → `0`).
+pub fn short(v: f64) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    let v = if v == 0.0 { 0.0 } else { v };
+    let a = v.abs();
+    let trim = |s: String| -> String {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    };
+    if a == 0.0 {
+        return "0".into();
+    }
+    if (1e-3..1e6).contains(&a) {
+        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+        let s = trim(format!("{v:.decimals$}"));
+        return if s == "-0" { "0".into() } else { s };
+    }
+    let s = format!("{v:.3e}");
+    match s.split_once('e') {
+        Some((m, e)) => format!("{}e{e}", trim(m.to_string())),
+        None => s,
+    }
+}

@@ -573,13 +573,13 @@ fn rig_race_drag_against_the_friction_torque_of_the_static_load() {
 fn thesis_presets() {
     let b1 = BackupBearing::thesis_rig_bb1();
     let b2 = BackupBearing::thesis_rig_bb2();
-    assert_eq!((b1.clearance, b2.clearance), (290e-6, 268e-6)); // §4.2
-    assert_eq!((b1.friction, b2.friction), (0.204, 0.204)); // §4.3
+    assert_eq!((b1.contact.clearance, b2.contact.clearance), (290e-6, 268e-6)); // §4.2
+    assert_eq!((b1.contact.friction, b2.contact.friction), (0.204, 0.204)); // §4.3
     assert_eq!(b1, BackupBearing::default());
-    assert!(!b1.race_locked() && b1.housing.rigid && b1.whirl_slip);
+    assert!(!b1.race_locked() && b1.housing.rigid && b1.contact.whirl_slip);
     // journal + clearance = the 25 mm bore [assumed]
-    assert!((b1.journal_radius + b1.clearance - b1.race_radius).abs() < 1e-15);
-    assert!((b2.journal_radius + b2.clearance - b2.race_radius).abs() < 1e-15);
+    assert!((b1.contact.journal_radius + b1.contact.clearance - b1.contact.race_radius).abs() < 1e-15);
+    assert!((b2.contact.journal_radius + b2.contact.clearance - b2.contact.race_radius).abs() < 1e-15);
     let cp = b2.contact_params();
     assert_eq!((cp.clearance, cp.separation), (268e-6, Separation::ForceZero));
     assert_eq!(b1.relative_position([1e-4, 2e-4], [1e-5, -1e-5]), [9e-5, 2.1e-4]);

@@ -124,7 +124,7 @@ fn sleeved_inertia(m: &Model) -> f64 {
     m.rotor.polar_inertia()
         + m.backup_bearings
             .iter()
-            .map(|(_, b)| b.race_inertia * (b.journal_radius / b.race_radius).powi(2))
+            .map(|(_, b)| b.race_inertia * (b.contact.journal_radius / b.contact.race_radius).powi(2))
             .sum::<f64>()
 }
 
@@ -349,7 +349,7 @@ fn bearing_friction_is_the_rigs_race_drag() {
     for (k, (_, b)) in model.backup_bearings.iter().enumerate() {
         let f = r[k + 1][i0..].iter().sum::<f64>() / (r[0].len() - i0) as f64;
         eprintln!("bearing {k}: static load {f:.3} N");
-        truth += -b.race_drag.torque(100.0, f, 0.1).torque * b.journal_radius / b.race_radius;
+        truth += -b.race_drag.torque(100.0, f, 0.1).torque * b.contact.journal_radius / b.contact.race_radius;
     }
     let ip = model.rotor.polar_inertia();
     let ipe = sleeved_inertia(&model);

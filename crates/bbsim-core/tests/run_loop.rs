@@ -107,25 +107,66 @@ fn a_stuck_integrator_is_reported_as_stuck() {
 }
 
 /// A model without backup bearings is refused by name, and a contact far too soft for the
-/// loads stops the run with the bearing, the time and the depth.
+/// loads stops the run with the bearing, the time and the depth: when the rotor has gone
+/// deeper than its journal radius (it has passed through the bearing), not at the clearance.
 #[test]
 fn setup_and_penetration_errors_say_what_and_where() {
     let text = point_rotor("[event]\ndrop_speed = 0\nend_time = \"10 ms\"\n");
     let model = parse_model(&text, "none").unwrap();
     assert!(matches!(Simulation::new(&model), Err(SimError::NoBackupBearings)));
+    // the softest plausible contact, 1e3 N/m, under a 5.55 kg rotor: its static depth Mg/K is
+    // 54 mm, beyond the 12.21 mm journal radius
     let text = point_rotor(
-        "[[backup_bearings]]\nname = \"bb1\"\nclearance = \"100 um\"\nstiffness = \"1 N/m\"\ndamping = 0\n\
-         [event]\ndrop_speed = 0\nend_time = \"50 ms\"\n",
+        "[[backup_bearings]]\nname = \"bb1\"\nclearance = \"100 um\"\nstiffness = \"1e3 N/m\"\ndamping = 0\n\
+         [event]\ndrop_speed = 0\nend_time = \"500 ms\"\n",
     );
-    let mut sim = Simulation::new(&parse_model(&text, "soft").unwrap()).unwrap();
+    let model = parse_model(&text, "soft").unwrap();
+    let mass = model.rotor.total_mass();
+    let mut sim = Simulation::new(&model).unwrap();
     match sim.run(|_| {}, |_, _| {}) {
-        Err(SimError::Penetration { t, bearing, depth_m, clearance_m }) => {
-            // free fall through 200 µm (the clearance and as much again): t = √(2·2c/g) ≈ 6.4 ms
-            assert!(bearing == "bb1" && (clearance_m - 100e-6).abs() < 1e-15, "{bearing}, {clearance_m} m");
-            assert!(depth_m > clearance_m && (t - (4.0 * 100e-6 / 9.81f64).sqrt()).abs() < 5e-4, "{t} s, {depth_m} m");
+        Err(SimError::Penetration { t, bearing, depth_m, journal_radius_m }) => {
+            // free fall through the clearance c, then x(τ) = (g/ω²)(1 − cos ωτ) + (v₁/ω) sin ωτ
+            // on the contact spring (ω² = K/M, v₁ = √(2gc)) until x reaches the journal radius
+            let (g, c, r) = (9.81, 100e-6, 12.21e-3);
+            let (w, v1) = ((1e3 / mass).sqrt(), (2.0 * g * c).sqrt());
+            let x = |tau: f64| g / (w * w) * (1.0 - (w * tau).cos()) + v1 / w * (w * tau).sin();
+            let (mut lo, mut hi) = (0.0, std::f64::consts::PI / w);
+            for _ in 0..100 {
+                let mid = 0.5 * (lo + hi);
+                if x(mid) < r {
+                    lo = mid
+                } else {
+                    hi = mid
+                }
+            }
+            let expected = (2.0 * c / g).sqrt() + lo;
+            assert!(bearing == "bb1" && (journal_radius_m - r).abs() < 1e-15, "{bearing}, {journal_radius_m} m");
+            // the check runs at step ends: within one step (≤ 1 ms here) after the crossing
+            assert!(depth_m > r && t >= expected - 1e-6 && t < expected + 1e-3, "{t} s (expected {expected} s), {depth_m} m");
         }
         other => panic!("expected Penetration, got {other:?}"),
     }
+}
+
+/// A deep but bounded penetration is not an error: a rotor dropped onto a soft contact, to
+/// rest 3.4 mm deep in a 100 µm clearance (1.6e4 N/m under 5.55 kg), runs to its end, and the
+/// summary warns of the depth at the key to change.
+#[test]
+fn a_deep_bounded_penetration_is_a_warning_not_an_error() {
+    let text = point_rotor(
+        "[[backup_bearings]]\nname = \"bb1\"\nclearance = \"100 um\"\nstiffness = \"1.6e4 N/m\"\ndamping = 200\n\
+         [event]\ndrop_speed = 0\nend_time = \"300 ms\"\n",
+    );
+    let model = parse_model(&text, "soft").unwrap();
+    let depth = model.rotor.total_mass() * 9.81 / 1.6e4;
+    let s = Simulation::new(&model).unwrap().run(|_| {}, |_, _| {}).unwrap();
+    assert!((s.simulated_s - 0.3).abs() < 1e-12);
+    // the first bounce overshoots the static depth (damping ratio 0.34): between 1× and 2×
+    let d = s.bearings[0].max_penetration_m;
+    assert!(d > depth && d < 2.0 * depth, "{d} m against {depth} m static");
+    let w: Vec<_> = s.warnings.iter().filter(|w| w.code == "deep-penetration").collect();
+    assert_eq!(w.len(), 1, "{:?}", s.warnings);
+    assert_eq!(w[0].key.as_deref(), Some("backup_bearings[0].stiffness"));
 }
 
 /// What holds at t = 0 holds before the first step: a failure at 0 is at 0 (the first sample

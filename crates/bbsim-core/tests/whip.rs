@@ -18,14 +18,13 @@
 //!
 //! The whirl starts from an initial offset into the contact: the release throws the rotor off
 //! the wall with a friction kick against the spin, and in slip the backward whirl accelerates
-//! (ω̇ ≈ −μ·ω²) until it rolls. The deep whip band (Λ ≫ 1) cannot be reached as a steady
-//! state in bbsim: its penetration ρ − 1 exceeds the clearance once Λ > √2 (ρ > 2), and bbsim
-//! stops a run whose penetration exceeds the clearance. The last test checks that stop and
-//! its whip diagnosis instead.
+//! (ω̇ ≈ −μ·ω²) until it rolls. In the deep whip band (Λ ≫ 1) the rolling orbit needs a
+//! penetration ρ − 1 beyond the clearance (Λ > √2 gives ρ > 2): deep, but bounded and steady,
+//! so bbsim runs it and warns of the depth (`deep-penetration`); the last test checks it
+//! against the closed form.
 
 use bbsim_core::io::parse_model;
-use bbsim_core::metrics::Regime;
-use bbsim_core::simulation::{SimError, Simulation};
+use bbsim_core::simulation::Simulation;
 
 mod common;
 use common::{column, point_rotor};
@@ -196,32 +195,35 @@ fn whip_band_whirl_tends_to_the_contact_frequency() {
     }
 }
 
-/// Deep in the whip band (Λ = 3) the rolling state would need a penetration of ρ − 1 = 2.54·c
-/// (ρ = 3.54): bbsim stops the run when the penetration passes the clearance, and the stop is
-/// diagnosed as a dry-friction backward whip. At δ = c the rolling orbit runs at
-/// |ω| = ω_n·√(1 − 1/2) = 0.71·ω_n (213 Hz here), above the whip threshold 0.6·f_c; the force
-/// grows, in the slip phase, at ω̇ ≈ −μ·ω² (time scale 1/(μ·|ω|), a few ms). Samples at
-/// 100 kHz make the whirl windows 10 ms long.
+/// Deep in the whip band (Λ = 3) the rolling orbit needs a penetration of ρ − 1 = 2.54·c
+/// (ρ = 3.54): deep, but bounded and steady (the closed form), so the run goes to its end
+/// and warns of the depth instead of stopping. It rolls at |ω| = ω_n·Λ/ρ = 0.847·ω_n and the
+/// whip identity |ω|/ω_n = √(1 − 1/ρ) holds. The start (the release and the slip phase, with
+/// ω̇ ≈ −μ·ω²) is over by 0.15 s with C = 2000 N·s/m; asserted to 0.2 %, as at Λ = 1.3.
 #[test]
-fn deep_whip_band_stops_with_a_whip_diagnosis() {
+fn deep_whip_band_rolls_deep_and_steady_with_a_warning() {
     let m = mass();
-    let fc = (K / m).sqrt() / std::f64::consts::TAU;
+    let wn = (K / m).sqrt();
     let spin = spin_for(3.0);
-    let model = parse_model(&model_text_mu(spin, 2000.0, 0.3, 100_000.0, 0.05), "whip").unwrap();
-    let mut sim = Simulation::new(&model).unwrap();
-    let err = sim.run(|_| {}, |_, _| {}).unwrap_err();
-    println!("{err}");
-    match &err {
-        SimError::Whirl { bearing, penetration_um, diagnosis, .. } => {
-            assert_eq!(bearing, "bb1");
-            assert!(*penetration_um > C * 1e6);
-            assert_eq!(diagnosis.regime, Regime::Whip);
-            let ratio = diagnosis.frequency_hz / fc;
-            assert!(ratio > 0.6 && ratio < 1.0, "whirl at {ratio} of f_c");
-            assert!(diagnosis.growth_rate_per_s > 0.0);
-            assert_eq!(diagnosis.contact_frequency_hz, Some(fc));
-        }
-        e => panic!("expected a whip diagnosis, got {e}"),
-    }
-    assert!(err.to_string().contains("backward whip"), "{err}");
+    let o = simulate(spin, 2000.0, 0.3, 0.15);
+    let (w, r, n) = closed_form(o.mass, spin);
+    println!(
+        "Λ 3: ω {:.3} ({w:.3}) = {:.4}·ω_n, r/c {:.5} ({:.5}), N {:.1} ({n:.1})",
+        o.whirl,
+        o.whirl.abs() / wn,
+        o.radius / C,
+        r / C,
+        o.force
+    );
+    assert!(r - C > C, "the closed form's penetration {} m is beyond the clearance", r - C);
+    assert!(rel(o.whirl, w) < 2e-3, "whirl {} rad/s, closed form {w}", o.whirl);
+    assert!(rel(o.radius, r) < 2e-3, "radius {} m, closed form {r}", o.radius);
+    assert!(rel(o.force, n) < 2e-3, "normal force {} N, closed form {n}", o.force);
+    assert!(rel(o.whirl.abs() / wn, (1.0 - C / o.radius).sqrt()) < 2e-3);
+    // the run ends normally, with the depth as a warning at the key to change
+    let model = parse_model(&model_text(spin, 2000.0, 0.05, 10_000.0), "whip").unwrap();
+    let summary = Simulation::new(&model).unwrap().run(|_| {}, |_, _| {}).unwrap();
+    let deep: Vec<_> = summary.warnings.iter().filter(|w| w.code == "deep-penetration").collect();
+    assert_eq!(deep.len(), 1, "{:?}", summary.warnings);
+    assert_eq!(deep[0].key.as_deref(), Some("backup_bearings[0].stiffness"));
 }

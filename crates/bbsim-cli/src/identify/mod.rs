@@ -335,7 +335,7 @@ mod tests {
         finish(&id, &common).unwrap();
         let text = std::fs::read_to_string(&new).unwrap();
         let m = bbsim_core::io::parse_model(&text, "new").unwrap();
-        assert!((m.backup_bearings[0].1.clearance - 291.3e-6).abs() < 1e-12);
+        assert!((m.backup_bearings[0].1.contact.clearance - 291.3e-6).abs() < 1e-12);
         let comments = |t: &str| t.lines().filter(|l| l.trim_start().starts_with('#')).count();
         assert_eq!(comments(&text), comments(bbsim_core::THESIS_RIG_TOML));
         assert!(dir.join("identified.toml").exists());

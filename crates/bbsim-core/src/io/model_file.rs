@@ -67,7 +67,11 @@ pub fn parse_model_in(text: &str, default_name: &str, dir: Option<&Path>) -> Res
     let ctx = Ctx::new(text).with_base_dir(dir);
     let model = read_model(&ctx, Table::root(&ctx, doc.as_table()), default_name);
     match model {
-        Some(m) if !ctx.has_errors() => Ok(m),
+        Some(mut m) if !ctx.has_errors() => {
+            m.warnings = ctx.take_warnings();
+            m.warnings.extend(m.physics_warnings());
+            Ok(m)
+        }
         _ => Err(ModelErrors { file: None, errors: ctx.into_errors() }),
     }
 }
@@ -128,10 +132,16 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
     let materials = read_materials(&root);
     let errors_before_shaft = ctx.error_count();
     let elements = read_shaft(&root, &materials, shear_coefficient);
+    if kind == RotorKind::Flexible && !root.has("shaft") {
+        root.missing(
+            "shaft",
+            "[[shaft]] elements: a flexible rotor needs them (or use `kind = \"rigid\"` in [rotor], with disks)",
+        );
+    }
     let mut rotor = Rotor { kind, z0, elements: elements.unwrap_or_default(), ..Rotor::default() };
     let node_z = rotor.node_positions();
-    // if [[shaft]] had errors, elements are missing and node numbers shifted:
-    // node references are not checked (that would only give misleading errors)
+    // if [[shaft]] had errors (or is missing), elements are missing and node numbers shifted:
+    // node and station references are not checked (that would only give misleading errors)
     let nodes = NodeLocator { z: &node_z, checked: ctx.error_count() == errors_before_shaft };
 
     rotor.disks = read_list(&root, "disks", |t| read_disk(t, &materials, &nodes));
@@ -172,21 +182,19 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
         stations: &stations,
         sensors: ambs.iter().map(|a| a.sensor).collect(),
         bearings: backup_bearings.iter().map(|(n, _)| *n).collect(),
-        clearances: backup_bearings.iter().map(|(_, b)| (b.name.clone(), b.clearance)).collect(),
+        clearances: backup_bearings.iter().map(|(_, b)| (b.name.clone(), b.contact.clearance)).collect(),
     };
     let runout = read_list(&root, "runout", |t| read_runout(t, &locate, &placed));
     check_runout_overlap(&root, &runout, &placed);
     let rotor_drag = read_table(&root, "drag", read_drag);
-    let bearing_names: Vec<String> = backup_bearings.iter().map(|(_, b)| b.name.clone()).collect();
-    let amb_names: Vec<String> = ambs.iter().map(|a| a.name.clone()).collect();
+    // the names as written, also of entries that failed to read (no false "unknown" errors)
+    let bearing_names = root.entry_names("backup_bearings");
+    let amb_names = root.entry_names("ambs");
     let event = read_table(&root, "event", |t| read_event(t, &bearing_names, &amb_names));
     let solver = read_table(&root, "solver", read_solver);
 
     if rotor.elements.is_empty() && rotor.disks.is_empty() && !ctx.has_errors() {
         root.missing("shaft", "at least one [[shaft]] element (or a disk, for a rigid rotor)");
-    }
-    if rotor.elements.is_empty() && kind == RotorKind::Flexible && !rotor.disks.is_empty() && !ctx.has_errors() {
-        root.error("a rotor without [[shaft]] elements must be `kind = \"rigid\"` in [rotor]");
     }
     root.finish();
     Some(Model {
@@ -204,6 +212,7 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
         rotor_drag,
         event,
         solver,
+        warnings: Vec::new(),
     })
 }
 
@@ -395,7 +404,15 @@ fn read_material(t: &Table<'_>) -> Option<Material> {
             return None;
         }
     }
-    Some(Material { name: name?.to_string(), youngs_modulus: e?, shear_modulus: g?, density: rho? })
+    let m = Material { name: name?.to_string(), youngs_modulus: e?, shear_modulus: g?, density: rho? };
+    let mut issues = m.validate();
+    if t.has("shear_modulus") {
+        issues.iter_mut().filter(|i| i.key == "poisson_ratio").for_each(|i| i.key = "shear_modulus");
+    }
+    if t.report(issues) {
+        return None;
+    }
+    Some(m)
 }
 
 /// A material reference `material = "steel"` (may be omitted when there is exactly one).
@@ -425,6 +442,15 @@ fn material_ref(t: &Table<'_>, materials: &[Material]) -> Option<Material> {
             t.missing("material", "the material name (several [[materials]] are defined)");
             None
         }
+    }
+}
+
+/// The keys a [`diameter_pair`] was read from: `(key, key)` or `(left, right)`.
+fn pair_keys(t: &Table<'_>, key: &'static str, left: &'static str, right: &'static str) -> (&'static str, &'static str) {
+    if t.has(key) {
+        (key, key)
+    } else {
+        (left, right)
     }
 }
 
@@ -504,6 +530,13 @@ fn read_shaft(
             t.key_error(key, "the inner diameter must be smaller than the outer diameter");
             return None;
         }
+        let mut issues: Vec<_> = ShaftElement::LENGTH.check("length", length).into_iter().collect();
+        let (l, r) = pair_keys(t, "outer_diameter", "outer_diameter_left", "outer_diameter_right");
+        issues.extend(ShaftElement::DIAMETER.check(l, od.0));
+        issues.extend(ShaftElement::DIAMETER.check(r, od.1).filter(|_| r != l));
+        if t.report(issues) {
+            return None;
+        }
         // subdivide into n equal elements, tapering linearly
         let els: Vec<ShaftElement> = (0..n)
             .map(|j| {
@@ -553,12 +586,20 @@ fn read_disk(t: &Table<'_>, materials: &[Material], nodes: &NodeLocator<'_>) -> 
             t.key_error("inner_diameter", "expected a bore diameter from 0 up to the outer diameter");
             return None;
         }
+        let issues = [ShaftElement::DIAMETER.check("outer_diameter", od), ShaftElement::LENGTH.check("width", w)];
+        if t.report(issues.into_iter().flatten().collect()) {
+            return None;
+        }
         Some(Disk::from_geometry(0, mat.density, od, id, w))
     } else {
         let m = t.require("mass", "the disk mass, e.g. \"1.2 kg\"").and_then(|f| f.positive(Dim::MASS));
         let ip = t.require("polar_inertia", "Ip, e.g. \"0.004 kg*m^2\"").and_then(|f| f.non_negative(Dim::INERTIA));
         let id = t.require("diametral_inertia", "Id, e.g. \"0.002 kg*m^2\"").and_then(|f| f.non_negative(Dim::INERTIA));
-        Some(Disk { name: None, node: 0, mass: m?, polar_inertia: ip?, diametral_inertia: id? })
+        let d = Disk { name: None, node: 0, mass: m?, polar_inertia: ip?, diametral_inertia: id? };
+        if t.report(d.validate()) {
+            return None;
+        }
+        Some(d)
     };
     if let Some(d) = disk.as_mut() {
         d.node = node?;
@@ -784,12 +825,19 @@ impl StationLocator<'_> {
         }
     }
 
+    /// The station named `name`; `Err(true)` when it is unknown and should be reported,
+    /// `Err(false)` when the shaft had errors (stations were not placed: say nothing).
+    fn station(&self, name: &str) -> Result<&Station, bool> {
+        self.stations.iter().find(|s| s.name == name).ok_or(self.nodes.checked)
+    }
+
     /// The node of the station named by `f`.
     fn find(&self, f: &Field<'_>) -> Option<usize> {
         let name = f.string()?;
-        match self.stations.iter().find(|s| s.name == name) {
-            Some(s) => Some(s.node),
-            None => {
+        match self.station(name) {
+            Ok(s) => Some(s.node),
+            Err(false) => None,
+            Err(true) => {
                 let names: Vec<String> = self.stations.iter().map(|s| format!("\"{}\"", s.name)).collect();
                 f.error(if names.is_empty() {
                     "no [[stations]] are defined".to_string()
@@ -1233,9 +1281,10 @@ fn component_node(t: &Table<'_>, locate: &StationLocator<'_>, key: &'static str,
     if t.has(key) || t.has("node") || t.has("z") {
         return locate.read(t, key);
     }
-    match name.and_then(|n| locate.stations.iter().find(|s| s.name == n)) {
-        Some(s) => Some(s.node),
-        None => {
+    match name.map(|n| locate.station(n)) {
+        Some(Ok(s)) => Some(s.node),
+        Some(Err(false)) => None,
+        _ => {
             t.missing(key, "the station it sits at (`station = \"bb1\"`), or `node`/`z` (by default the station with the same name)");
             None
         }
@@ -1248,9 +1297,10 @@ fn read_amb(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<PlacedAmbModel
     let sensor = match t.get("sensor") {
         Some(f) => {
             let sname = f.string();
-            sname.and_then(|n| match locate.stations.iter().find(|s| s.name == n) {
-                Some(s) => Some(s.node),
-                None => {
+            sname.and_then(|n| match locate.station(n) {
+                Ok(s) => Some(s.node),
+                Err(false) => None,
+                Err(true) => {
                     f.error("unknown station for the sensor");
                     None
                 }
@@ -1326,26 +1376,24 @@ fn read_backup_bearing(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<(us
     let name = t.require("name", "a name such as \"bb1\"").and_then(|f| f.string());
     let node = component_node(t, locate, "station", name);
     let mut b = BackupBearing::thesis_rig_bb1();
-    // 1e-2 m/s: on the thesis rig the summary figures differ by < 0.1 % from 1e-3 m/s at 6.5×
-    // fewer steps (BENCHMARKS.md); the sticking phase of the regularised friction is stiff
-    b.slip_regularisation = 1e-2;
+    let c = &mut b.contact;
     let mut ok = true;
     ok &= t.require("clearance", "the radial clearance, e.g. \"290 um\"").is_some();
-    ok &= set(t, "clearance", Dim::LENGTH, true, &mut b.clearance);
-    ok &= set(t, "stiffness", Dim::STIFFNESS, true, &mut b.stiffness);
-    ok &= set(t, "damping", Dim::DAMPING, false, &mut b.damping);
-    ok &= set(t, "friction", Dim::NONE, false, &mut b.friction);
-    ok &= set(t, "slip_regularisation", Dim { length: 1, time: -1, ..Dim::NONE }, true, &mut b.slip_regularisation);
-    ok &= set(t, "journal_radius", Dim::LENGTH, true, &mut b.journal_radius);
-    ok &= set(t, "race_radius", Dim::LENGTH, true, &mut b.race_radius);
+    ok &= set(t, "clearance", Dim::LENGTH, true, &mut c.clearance);
+    ok &= set(t, "stiffness", Dim::STIFFNESS, true, &mut c.stiffness);
+    ok &= set(t, "damping", Dim::DAMPING, false, &mut c.damping);
+    ok &= set(t, "friction", Dim::NONE, false, &mut c.friction);
+    ok &= set(t, "slip_regularisation", Dim { length: 1, time: -1, ..Dim::NONE }, true, &mut c.slip_regularisation);
+    ok &= set(t, "journal_radius", Dim::LENGTH, true, &mut c.journal_radius);
+    ok &= set(t, "race_radius", Dim::LENGTH, true, &mut c.race_radius);
     ok &= set(t, "race_inertia", Dim::INERTIA, true, &mut b.race_inertia);
-    b.whirl_slip = t.bool_or("whirl_slip", true).unwrap_or(true);
+    c.whirl_slip = t.bool_or("whirl_slip", true).unwrap_or(true);
     if let Some(f) = t.get("exponent") {
         let n = f.positive(Dim::NONE);
         let lambda = t.quantity_or("hunt_crossley", Dim::NONE, 0.0);
         match (n, lambda) {
             (Some(exponent), Some(lambda)) if lambda >= 0.0 => {
-                b.normal_law = NormalLaw::HuntCrossley { exponent, lambda }
+                c.normal_law = NormalLaw::HuntCrossley { exponent, lambda }
             }
             (Some(_), Some(_)) => {
                 t.key_error("hunt_crossley", "expected a damping factor that is not negative");
@@ -1390,11 +1438,7 @@ fn read_backup_bearing(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<(us
     if !ok {
         return None;
     }
-    for (key, expected) in b.validate() {
-        t.key_error(key, expected);
-        ok = false;
-    }
-    if !ok {
+    if t.report(b.validate()) {
         return None;
     }
     b.name = name?.to_string();

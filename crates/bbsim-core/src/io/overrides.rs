@@ -11,28 +11,62 @@ pub enum OverrideError {
     Syntax(String),
     #[error("--set {key}: {message}")]
     Path { key: String, message: String },
-    #[error("the model file is not valid TOML: {0}")]
-    Toml(String),
+    /// The model text itself is not TOML: the message and the 1-based line and column.
+    #[error("{}", match line { Some((l, c)) => format!("line {l}, column {c}: not valid TOML: {message}"), None => format!("not valid TOML: {message}") })]
+    Toml { message: String, line: Option<(usize, usize)> },
 }
 
-/// One path segment: a key and an optional array index.
-fn segments(key: &str) -> Option<Vec<(String, Option<usize>)>> {
+impl OverrideError {
+    fn toml(text: &str, e: toml_edit::TomlError) -> Self {
+        let line = e.span().map(|s| crate::io::toml_reader::Ctx::new(text).line_col(s.start));
+        OverrideError::Toml { message: e.message().trim().to_string(), line }
+    }
+}
+
+fn parse_doc(text: &str) -> Result<DocumentMut, OverrideError> {
+    text.parse().map_err(|e| OverrideError::toml(text, e))
+}
+
+/// One path segment: a key and an optional array index. The error says what is wrong with
+/// the key (a negative, empty or non-numeric index, a name that is not a key).
+fn segments(key: &str) -> Result<Vec<(String, Option<usize>)>, String> {
     let mut out = Vec::new();
     for part in key.split('.') {
         let (name, idx) = match part.find('[') {
             Some(p) => {
-                let rest = part[p + 1..].strip_suffix(']')?;
-                (&part[..p], Some(rest.trim().parse().ok()?))
+                let rest = part[p + 1..]
+                    .strip_suffix(']')
+                    .ok_or_else(|| format!("`{part}`: an index is written `name[N]`, with one closing `]`"))?;
+                let rest = rest.trim();
+                let index = match rest.parse::<usize>() {
+                    Ok(i) => i,
+                    Err(_) if rest.is_empty() => {
+                        return Err(format!("`{part}`: the index is empty; give the entry's number, counting from 0"))
+                    }
+                    Err(_) if rest.bytes().all(|b| b.is_ascii_digit()) => {
+                        return Err(format!("`{part}`: the index {rest} is far beyond any model's entries"))
+                    }
+                    Err(_) => {
+                        return Err(format!(
+                            "`{part}`: the index `{rest}` is not a whole number from 0 up (entries count from 0; \
+                             there is no negative index)"
+                        ))
+                    }
+                };
+                (&part[..p], Some(index))
             }
             None => (part, None),
         };
         let name = name.trim();
-        if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
-            return None;
+        if name.is_empty() {
+            return Err(format!("`{key}` has an empty key name (two dots, or a dot at an end)"));
+        }
+        if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+            return Err(format!("`{name}` is not a key name (letters, digits, `_` and `-`)"));
         }
         out.push((name.to_string(), idx));
     }
-    Some(out)
+    Ok(out)
 }
 
 /// Parses VALUE as a TOML value; anything that is not one is taken as a string
@@ -84,9 +118,8 @@ fn set_path(t: &mut dyn TableLike, segs: &[(String, Option<usize>)], value: Valu
 /// The value at a key path of model-file text, as a TOML value (`None` when the file does not
 /// set it). Errors for a key that is not a path, or a path through a missing array element.
 pub fn read_value(text: &str, key: &str) -> Result<Option<Value>, OverrideError> {
-    let doc: DocumentMut =
-        text.parse().map_err(|e: toml_edit::TomlError| OverrideError::Toml(e.message().to_string()))?;
-    let segs = segments(key.trim()).ok_or_else(|| OverrideError::Syntax(key.to_string()))?;
+    let doc = parse_doc(text)?;
+    let segs = segments(key.trim()).map_err(|message| OverrideError::Path { key: key.trim().to_string(), message })?;
     get_path(doc.as_table(), &segs).map_err(|message| OverrideError::Path { key: key.trim().to_string(), message })
 }
 
@@ -118,10 +151,10 @@ fn get_path(t: &dyn TableLike, segs: &[(String, Option<usize>)]) -> Result<Optio
 
 /// Removes keys (by path) from model-file text; a key that is not there is an error naming it.
 pub fn remove_keys(text: &str, keys: &[String]) -> Result<String, OverrideError> {
-    let mut doc: DocumentMut =
-        text.parse().map_err(|e: toml_edit::TomlError| OverrideError::Toml(e.message().to_string()))?;
+    let mut doc = parse_doc(text)?;
     for key in keys {
-        let segs = segments(key.trim()).ok_or_else(|| OverrideError::Syntax(key.clone()))?;
+        let segs =
+            segments(key.trim()).map_err(|message| OverrideError::Path { key: key.trim().to_string(), message })?;
         let (last, parents) = segs.split_last().ok_or_else(|| OverrideError::Syntax(key.clone()))?;
         let missing =
             || OverrideError::Path { key: key.trim().to_string(), message: "the model does not set this key".into() };
@@ -156,11 +189,11 @@ pub fn remove_keys(text: &str, keys: &[String]) -> Result<String, OverrideError>
 /// Applies `KEY=VALUE` overrides to model-file text. Intermediate tables are created when
 /// missing (`event.drop_speed` on a file without `[event]`); array elements must exist.
 pub fn apply_overrides(text: &str, overrides: &[String]) -> Result<String, OverrideError> {
-    let mut doc: DocumentMut =
-        text.parse().map_err(|e: toml_edit::TomlError| OverrideError::Toml(e.message().to_string()))?;
+    let mut doc = parse_doc(text)?;
     for o in overrides {
         let (key, value) = o.split_once('=').ok_or_else(|| OverrideError::Syntax(o.clone()))?;
-        let segs = segments(key.trim()).ok_or_else(|| OverrideError::Syntax(o.clone()))?;
+        let key = key.trim();
+        let segs = segments(key).map_err(|message| OverrideError::Path { key: key.to_string(), message })?;
         set_path(doc.as_table_mut(), &segs, parse_value(value))
             .map_err(|message| OverrideError::Path { key: key.trim().to_string(), message })?;
     }
@@ -201,5 +234,29 @@ mod tests {
         assert!(e.to_string().contains("backup_bearings[3]` does not exist"), "{e}");
         assert!(apply_overrides(text, &["nonsense".into()]).is_err());
         assert!(apply_overrides(text, &["a..b=1".into()]).is_err());
+    }
+
+    /// A bad index is named as such, not as a missing `=`.
+    #[test]
+    fn a_bad_index_says_what_is_wrong_with_it() {
+        let text = "version = 1\n[[backup_bearings]]\nname = \"bb1\"\n";
+        for (set, want) in [
+            ("backup_bearings[-1].friction=0.1", "no negative index"),
+            ("backup_bearings[a].friction=0.1", "`a` is not a whole number"),
+            ("backup_bearings[].friction=0.1", "the index is empty"),
+            ("backup_bearings[99999999999999999999].friction=0.1", "far beyond"),
+            ("backup_bearings[0.friction=0.1", "one closing `]`"),
+        ] {
+            let e = apply_overrides(text, &[set.into()]).unwrap_err().to_string();
+            assert!(e.contains(want) && !e.contains("KEY=VALUE"), "{set}: {e}");
+        }
+    }
+
+    /// A TOML syntax error in the model keeps its line and column.
+    #[test]
+    fn a_toml_error_keeps_its_line() {
+        let e = apply_overrides("version = 1\n[event\n", &["event.drop_speed=1".into()]).unwrap_err();
+        assert!(matches!(e, OverrideError::Toml { line: Some((2, _)), .. }), "{e:?}");
+        assert!(e.to_string().starts_with("line 2, column"), "{e}");
     }
 }

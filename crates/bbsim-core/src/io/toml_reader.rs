@@ -12,12 +12,15 @@ use std::path::{Path, PathBuf};
 use toml_edit::{Item, TableLike, Value};
 
 use crate::error::ModelError;
+use crate::model::plausible::Issue;
+use crate::warning::Warning;
 use crate::units::{parse_quantity, Dim};
 
 /// The source text and the problems found so far.
 pub struct Ctx<'s> {
     src: &'s str,
     errors: RefCell<Vec<ModelError>>,
+    warnings: RefCell<Vec<Warning>>,
     /// Directory that relative file names in the document are resolved against (the model
     /// file's own directory); `None`: the working directory.
     base_dir: Option<PathBuf>,
@@ -25,7 +28,7 @@ pub struct Ctx<'s> {
 
 impl<'s> Ctx<'s> {
     pub fn new(src: &'s str) -> Self {
-        Ctx { src, errors: RefCell::new(Vec::new()), base_dir: None }
+        Ctx { src, errors: RefCell::new(Vec::new()), warnings: RefCell::new(Vec::new()), base_dir: None }
     }
 
     /// Resolves relative file names against `dir`.
@@ -74,6 +77,16 @@ impl<'s> Ctx<'s> {
     pub fn into_errors(self) -> Vec<ModelError> {
         self.errors.into_inner()
     }
+
+    /// Records a warning (a value possible but doubtful).
+    pub fn warn(&self, w: Warning) {
+        self.warnings.borrow_mut().push(w);
+    }
+
+    /// The warnings recorded so far, taken out.
+    pub fn take_warnings(&self) -> Vec<Warning> {
+        std::mem::take(&mut *self.warnings.borrow_mut())
+    }
 }
 
 /// A TOML value, wherever it sits (a table entry or an array element).
@@ -117,6 +130,12 @@ impl<'a> Field<'a> {
     /// Records a problem with this value.
     pub fn error(&self, expected: impl Into<String>) {
         self.ctx.error(&self.path, self.span(), Some(self.written()), expected);
+    }
+
+    /// Records a warning about this value: `code` and a sentence, with the value as written.
+    pub fn warn(&self, code: &'static str, message: impl Into<String>) {
+        let message = format!("{} (written {})", message.into(), self.written());
+        self.ctx.warn(Warning::at(code, self.path.clone(), message));
     }
 
     /// A file name given by this (string) value, resolved like every file name of the document
@@ -373,6 +392,20 @@ impl<'a> Table<'a> {
         f
     }
 
+    /// The `name` strings of the entries of the array of tables at `key`, read without
+    /// recording anything (references to an entry that failed to read for another reason
+    /// are then not reported as unknown names).
+    pub fn entry_names(&self, key: &str) -> Vec<String> {
+        let name = |t: &dyn TableLike| t.get("name").and_then(|i| i.as_str()).map(str::to_string);
+        match self.t.get(key) {
+            Some(Item::ArrayOfTables(a)) => a.iter().filter_map(|t| name(t)).collect(),
+            Some(Item::Value(Value::Array(a))) => {
+                a.iter().filter_map(|v| v.as_inline_table()).filter_map(|t| name(t)).collect()
+            }
+            _ => Vec::new(),
+        }
+    }
+
     /// Records that `key` is missing.
     pub fn missing(&self, key: &str, expected: &str) {
         self.ctx.error(&self.child_path(key), self.span.clone(), None, format!("missing; expected {expected}"));
@@ -388,6 +421,39 @@ impl<'a> Table<'a> {
         match self.get(key) {
             Some(f) => f.error(expected),
             None => self.ctx.error(&self.child_path(key), self.span.clone(), None, expected),
+        }
+    }
+
+    /// Records a warning about the value at `key` (or the key, if absent).
+    pub fn key_warning(&self, key: &'static str, code: &'static str, message: impl Into<String>) {
+        match self.get(key) {
+            Some(f) => f.warn(code, message),
+            None => self.ctx.warn(Warning::at(code, self.child_path(key), message)),
+        }
+    }
+
+    /// Records the issues of a type's `validate()` at their keys (`housing.damping` is the
+    /// key `damping` of the sub-table `housing`). Returns whether there was an error.
+    pub fn report(&self, issues: Vec<Issue>) -> bool {
+        let mut failed = false;
+        for issue in issues {
+            failed |= !issue.warning;
+            match issue.key.split_once('.') {
+                Some((table, key)) => match self.get(table).and_then(|f| f.table()) {
+                    Some(sub) => sub.report_one(key, issue),
+                    None => self.report_one(issue.key, issue),
+                },
+                None => self.report_one(issue.key, issue),
+            }
+        }
+        failed
+    }
+
+    fn report_one(&self, key: &'static str, issue: Issue) {
+        if issue.warning {
+            self.key_warning(key, crate::warning::codes::NEAR_RANGE_EDGE, issue.message);
+        } else {
+            self.key_error(key, issue.message);
         }
     }
 

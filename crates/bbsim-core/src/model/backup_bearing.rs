@@ -6,7 +6,8 @@
 //! accurately", §6.2; the §7.1 sweeps vary them over ranges the text does not give), the race
 //! inertia (varied in §7.4), the journal and race radii, or any Palmgren constant except Z.
 
-use crate::contact::{ContactParams, NormalLaw, Separation};
+use crate::contact::ContactParams;
+use crate::model::plausible::{Issue, Plausible};
 use crate::model::drag::{DragTorque, RaceDrag};
 
 /// Housing (stator) of one backup bearing (§3.3.2, Figure 8): a mass on a spring and damper to
@@ -46,29 +47,13 @@ impl Housing {
 pub struct BackupBearing {
     /// Name, also the station it sits at (e.g. `bb1`). Default `"bb1"`.
     pub name: String,
-    /// Radial clearance c, m. Default 290 µm (thesis §4.2).
-    pub clearance: f64,
-    /// Contact stiffness K of bearing and mount at the contact, N/m (N/mⁿ for Hunt–Crossley)
-    /// (3.1). Default 1e7 N/m \[assumed\].
-    pub stiffness: f64,
-    /// Contact damping C, N·s/m (3.1). Default 1e3 N·s/m \[assumed\]: ζ ≈ 0.08 for the 3.5 kg
-    /// share of the 7 kg rotor.
-    pub damping: f64,
-    /// Normal-force law. Default linear, Fn = K·δ + C·δ̇ (3.1).
-    pub normal_law: NormalLaw,
+    /// The contact law: clearance, stiffness, damping, normal law, friction μ, slip
+    /// regularisation, whirl slip, journal and race radii. Their one home is
+    /// [`ContactParams`] (meaning, unit, default, range); default the rig's BB1 with
+    /// `slip_regularisation` 1e-2 m/s.
+    pub contact: ContactParams,
     /// Centre offset (misalignment) of the bearing from the nominal axis, (x, y) m. Default 0.
     pub offset: [f64; 2],
-    /// Coulomb friction coefficient μ rotor/inner race. Default 0.204 (thesis §4.3).
-    pub friction: f64,
-    /// Slip regularisation speed v_reg, m/s ([`crate::contact::smooth_sign`]). Default 1e-3.
-    pub slip_regularisation: f64,
-    /// Include the whirl term ė·t in the slip velocity (docs/physics.md#friction). Default true.
-    pub whirl_slip: bool,
-    /// Rotor journal radius R_rotor, m. Default 12.21 mm \[assumed: 25 mm bore minus the
-    /// clearance, as in examples/thesis_rig.toml].
-    pub journal_radius: f64,
-    /// Race contact (bore) radius R_race, m. Default 12.5 mm \[assumed: 25 mm bore].
-    pub race_radius: f64,
     /// Polar inertia of inner race and balls J_race, kg·m² (3.16). Default 2e-5 kg·m²
     /// \[assumed: a back-to-back pair of 7205-size angular-contact bearings, inner rings plus
     /// ball sets at cage speed].
@@ -109,16 +94,8 @@ impl BackupBearing {
     pub fn thesis_rig_bb1() -> Self {
         BackupBearing {
             name: "bb1".into(),
-            clearance: 290e-6,
-            stiffness: 1e7,
-            damping: 1e3,
-            normal_law: NormalLaw::Linear,
+            contact: ContactParams::default(),
             offset: [0.0; 2],
-            friction: 0.204,
-            slip_regularisation: 1e-3,
-            whirl_slip: true,
-            journal_radius: 12.21e-3,
-            race_radius: 12.5e-3,
             race_inertia: 2e-5,
             race_drag: RaceDrag::thesis_rig(),
             race_speed_regularisation: 0.1,
@@ -134,69 +111,45 @@ impl BackupBearing {
     pub fn thesis_rig_bb2() -> Self {
         BackupBearing {
             name: "bb2".into(),
-            clearance: 268e-6,
-            journal_radius: 12.232e-3,
+            contact: ContactParams { clearance: 268e-6, journal_radius: 12.232e-3, ..ContactParams::default() },
             ..BackupBearing::thesis_rig_bb1()
         }
     }
 
-    /// What is physically impossible in these parameters: per key (as in the model file), what
-    /// was expected. Empty when they are consistent. The geometry: the clearance is a gap
-    /// between the journal and the race, so it is smaller than the journal radius, and the
-    /// journal sits inside the race (R_journal < R_race, the rolling ratio of the race
-    /// speed); the dampings dissipate (≥ 0: a negative one feeds energy into every contact);
-    /// the friction coefficient lies in [0, 2].
-    pub fn validate(&self) -> Vec<(&'static str, String)> {
-        let mut errors = Vec::new();
-        let m = |v: f64| format!("{v:e} m");
-        if self.clearance.partial_cmp(&self.journal_radius) != Some(std::cmp::Ordering::Less) {
-            errors.push((
-                "clearance",
-                format!(
-                    "a radial clearance smaller than the journal radius ({}): the gap between journal and race",
-                    m(self.journal_radius)
-                ),
-            ));
+    /// Race inertia: 1e-9 … 1e3 kg·m²; typically 1e-7 (a 10 mm bearing) … 10 kg·m².
+    pub const RACE_INERTIA: Plausible =
+        Plausible { what: "a race inertia", unit: ("kg*m^2", 1.0), min: 1e-9, max: 1e3, typical: (1e-7, 10.0) };
+    /// Housing mass: 1 g … 1e5 kg; typically 0.1 … 1e4 kg.
+    pub const HOUSING_MASS: Plausible =
+        Plausible { what: "a housing mass", unit: ("kg", 1.0), min: 1e-3, max: 1e5, typical: (0.1, 1e4) };
+    /// Housing mount stiffness: as the contact's, [`ContactParams::STIFFNESS`].
+    pub const HOUSING_STIFFNESS: Plausible = Plausible { what: "a mount stiffness", ..ContactParams::STIFFNESS };
+    /// Housing mount damping: as the contact's, [`ContactParams::DAMPING`].
+    pub const HOUSING_DAMPING: Plausible = Plausible { what: "a mount damping", ..ContactParams::DAMPING };
+
+    /// What is impossible (errors) or unusual (warnings) in these parameters, per key as in
+    /// the model file: the contact law's ([`ContactParams::validate`]), the race inertia and
+    /// the housing, whose damping dissipates (≥ 0).
+    pub fn validate(&self) -> Vec<Issue> {
+        let mut issues = self.contact.validate();
+        issues.extend(Self::RACE_INERTIA.check("race_inertia", self.race_inertia));
+        if !self.housing.rigid {
+            let h = &self.housing;
+            issues.extend(Self::HOUSING_MASS.check("housing.mass", h.mass));
+            issues.extend(Self::HOUSING_STIFFNESS.check("housing.stiffness", h.stiffness[0]));
+            if !h.damping.iter().all(|c| *c >= 0.0) {
+                issues.push(Issue::error("housing.damping", "a housing damping that is not negative"));
+            } else {
+                issues.extend(Self::HOUSING_DAMPING.check("housing.damping", h.damping[0]));
+            }
         }
-        if self.journal_radius.partial_cmp(&self.race_radius) != Some(std::cmp::Ordering::Less) {
-            errors.push((
-                "journal_radius",
-                format!(
-                    "a journal radius smaller than the race radius ({}): the journal runs inside the race",
-                    m(self.race_radius)
-                ),
-            ));
-        }
-        if self.damping.is_nan() || self.damping < 0.0 {
-            errors.push((
-                "damping",
-                "a contact damping that is not negative (a negative one feeds energy into every contact)".into(),
-            ));
-        }
-        if !(0.0..=2.0).contains(&self.friction) {
-            errors.push(("friction", "expected a friction coefficient from 0 to 2".into()));
-        }
-        if !self.housing.rigid && !self.housing.damping.iter().all(|c| *c >= 0.0) {
-            errors.push(("housing", "a housing damping that is not negative".into()));
-        }
-        errors
+        issues
     }
 
-    /// The contact-law parameters of this bearing (physical separation criterion).
+    /// The contact-law parameters of this bearing.
     #[inline]
     pub fn contact_params(&self) -> ContactParams {
-        ContactParams {
-            clearance: self.clearance,
-            stiffness: self.stiffness,
-            damping: self.damping,
-            normal_law: self.normal_law,
-            separation: Separation::ForceZero,
-            friction: self.friction,
-            slip_regularisation: self.slip_regularisation,
-            whirl_slip: self.whirl_slip,
-            journal_radius: self.journal_radius,
-            race_radius: self.race_radius,
-        }
+        self.contact
     }
 
     /// The contact-law input e: rotor centre `rotor` at the BB node minus housing displacement

@@ -7,6 +7,7 @@ pub mod drag;
 pub mod event;
 pub mod load;
 pub mod rotor;
+pub mod plausible;
 pub mod runout;
 mod station;
 pub mod unbalance;
@@ -15,6 +16,7 @@ pub use event::{Event, Failure, Method, Solver};
 pub use station::Station;
 pub use unbalance::Unbalance;
 
+use crate::warning::{codes, Warning};
 use rotor::Rotor;
 
 /// Direction of spin about +z (docs/conventions.md#spin: positive Ω is counter-clockwise looking
@@ -82,6 +84,9 @@ pub struct Model {
     pub event: Event,
     /// Numerical settings of a run.
     pub solver: Solver,
+    /// What the model file reader found possible but doubtful (values near the edge of
+    /// their plausible range), and [`Model::physics_warnings`].
+    pub warnings: Vec<crate::warning::Warning>,
 }
 
 /// How the rotor mass of a bearing's RDQ (5.4) was chosen.
@@ -143,16 +148,58 @@ impl Model {
             .filter(|(_, (_, b))| !b.race_locked())
             .map(|(i, (_, b))| {
                 let f = shares[i] * g_radial;
-                let w = self.event.drop_speed.abs() * b.journal_radius / b.race_radius;
+                let w = self.event.drop_speed.abs() * b.contact.journal_radius / b.contact.race_radius;
                 RaceDragCheck {
                     bearing: i,
                     static_load_n: f,
                     race_speed_rad_s: w,
                     drag_torque_n_m: b.race_drag_torque(w, f).torque.abs(),
-                    friction_torque_n_m: b.friction * f * b.race_radius,
+                    friction_torque_n_m: b.contact.friction * f * b.contact.race_radius,
                 }
             })
             .collect()
+    }
+
+    /// What is physically doubtful in the model before any run: a drop speed above a backup
+    /// bearing's rated speed, and a race drag above the friction torque its static load lets
+    /// the contact transmit (the rotor cannot spin the race up).
+    pub fn physics_warnings(&self) -> Vec<Warning> {
+        let mut w = Vec::new();
+        let rpm = |v: f64| crate::units::short(v / crate::units::RPM);
+        for (i, (_, b)) in self.backup_bearings.iter().enumerate() {
+            if self.event.drop_speed.abs() > b.rated_speed {
+                w.push(Warning::at(
+                    codes::ABOVE_RATED_SPEED,
+                    "event.drop_speed",
+                    format!(
+                        "the drop speed {} rpm is above the rated speed {} rpm of backup bearing {} \
+                         (backup_bearings[{i}].rated_speed): its races would spin faster than rated",
+                        rpm(self.event.drop_speed.abs()),
+                        rpm(b.rated_speed),
+                        b.name
+                    ),
+                ));
+            }
+        }
+        for c in self.race_drag_checks() {
+            if c.drag_exceeds_friction() {
+                let b = &self.backup_bearings[c.bearing].1;
+                w.push(Warning::at(
+                    codes::RACE_DRAG_EXCEEDS_FRICTION,
+                    format!("backup_bearings[{}].race_drag", c.bearing),
+                    format!(
+                        "the race drag of {} ({} N*m at the drop speed) exceeds the friction torque \
+                         mu*F*R_race = {} N*m that its static load F = {} N lets the contact transmit: \
+                         the rotor cannot spin the race up",
+                        b.name,
+                        crate::units::short(c.drag_torque_n_m),
+                        crate::units::short(c.friction_torque_n_m),
+                        crate::units::short(c.static_load_n)
+                    ),
+                ));
+            }
+        }
+        w
     }
 
     /// The rotor mass each backup bearing carries, kg, for the centripetal force of RDQ (5.4),

@@ -122,7 +122,7 @@ impl PlacedBearing {
     pub fn penetration(&self, at: &Point<'_>) -> f64 {
         let (e, ev) = self.kinematics(at);
         let (r, _) = self.contact_runout(e, ev, at);
-        (e[0] * e[0] + e[1] * e[1]).sqrt() - self.params.clearance + r
+        (e[0] * e[0] + e[1] * e[1]).sqrt() - self.params.contact.clearance + r
     }
 
     /// The switch function of the contact force's kink inside the contact, and δ: a linear

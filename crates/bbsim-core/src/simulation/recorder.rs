@@ -4,6 +4,7 @@
 use crate::metrics::{BearingSeverity, WhirlDiagnosis};
 use crate::model::Failure;
 use crate::units::RPM;
+use crate::warning::{codes, Warning};
 
 use super::summary::{BearingSummary, LoadSharing, RunSummary};
 use super::system::DropSystem;
@@ -36,7 +37,17 @@ pub struct SummaryRecorder<F: FnMut(&[f64])> {
     never_fails: bool,
     /// sin and cos of the rotation into the frame of gravity.
     frame: (f64, f64),
+    /// Whether the windage guard, and each race's drag guard, fired at a sample.
+    windage_guard: bool,
+    race_guard: Vec<bool>,
+    /// Whether AMBs levitate the rotor before a failure (contact before it is a warning).
+    levitated: bool,
 }
+
+/// The penetration, as a fraction of the clearance, beyond which a run warns
+/// ([`codes::DEEP_PENETRATION`]): the linear contact law (3.1) is a small-overlap law, and
+/// the thesis rig's own drops stay below it (docs/warnings.md gives the measured depths).
+pub const DEEP_PENETRATION_FRACTION: f64 = 0.25;
 
 impl<F: FnMut(&[f64])> SummaryRecorder<F> {
     /// A record of `sim`'s run, sending each sample to `sink`.
@@ -67,6 +78,7 @@ impl<F: FnMut(&[f64])> SummaryRecorder<F> {
                     .collect(),
                 stats: Default::default(),
                 samples: 0,
+                warnings: Vec::new(),
             },
             contact_samples: vec![0; nb],
             post_failure_samples: 0,
@@ -79,7 +91,72 @@ impl<F: FnMut(&[f64])> SummaryRecorder<F> {
             },
             never_fails: matches!(sim.event.failure, Failure::Never),
             frame: sim.gravity_frame.sin_cos(),
+            windage_guard: false,
+            race_guard: vec![false; nb],
+            levitated: !sim.system.ambs.is_empty() && !matches!(sim.event.failure, Failure::Never),
         }
+    }
+
+    /// The warnings of the run's figures (docs/warnings.md).
+    fn warnings(&self, sim: &Simulation) -> Vec<Warning> {
+        let mut w = Vec::new();
+        let us = |m: f64| crate::units::short(m * 1e6);
+        for (b, (s, bb)) in self.summary.bearings.iter().zip(&sim.system.bearings).enumerate() {
+            let c = bb.params.contact.clearance;
+            if s.max_penetration_m > DEEP_PENETRATION_FRACTION * c {
+                w.push(Warning::at(
+                    codes::DEEP_PENETRATION,
+                    format!("backup_bearings[{b}].stiffness"),
+                    format!(
+                        "the rotor went {} µm into backup bearing {}, {:.0} % of its {} µm clearance (more than {:.0} %): \
+                         the contact stiffness {} N/m is soft for these loads and the linear contact law is stretched",
+                        us(s.max_penetration_m),
+                        s.name,
+                        100.0 * s.max_penetration_m / c,
+                        us(c),
+                        100.0 * DEEP_PENETRATION_FRACTION,
+                        crate::units::short(bb.params.contact.stiffness)
+                    ),
+                ));
+            }
+            let failed_at = self.summary.failure_s.unwrap_or(f64::INFINITY);
+            if let Some(tc) = s.first_contact_s.filter(|tc| self.levitated && *tc < failed_at) {
+                w.push(Warning::at(
+                    codes::CONTACT_WHILE_LEVITATED,
+                    format!("backup_bearings[{b}]"),
+                    format!(
+                        "backup bearing {} was touched at t = {} ms, while the AMBs still levitated the rotor{}: \
+                         the unbalance or the loads exceed what the AMBs hold",
+                        s.name,
+                        crate::units::short(tc * 1e3),
+                        match self.summary.failure_s {
+                            Some(tf) => format!(" (they failed at {} ms)", crate::units::short(tf * 1e3)),
+                            None => String::new(),
+                        }
+                    ),
+                ));
+            }
+            if self.race_guard[b] {
+                w.push(Warning::at(
+                    codes::DRAG_GUARD,
+                    format!("backup_bearings[{b}].race_drag"),
+                    format!(
+                        "the race drag polynomial of {} would have driven the race at some speeds of this run; \
+                         it was held at zero there (outside the range it was fitted on)",
+                        s.name
+                    ),
+                ));
+            }
+        }
+        if self.windage_guard {
+            w.push(Warning::at(
+                codes::DRAG_GUARD,
+                "drag.windage",
+                "the windage polynomial would have accelerated the rotor at some speeds of this run; it was held at \
+                 zero there (outside the range it was fitted on)",
+            ));
+        }
+        w
     }
 
     /// The diagnosis of a growing backward whirl or whip at bearing `b`, if its orbit shows one.
@@ -125,6 +202,7 @@ impl<F: FnMut(&[f64])> SummaryRecorder<F> {
             }
         }
         s.stats = stats;
+        self.summary.warnings = self.warnings(sim);
         self.summary
     }
 }
@@ -162,6 +240,12 @@ impl<F: FnMut(&[f64])> Recorder for SummaryRecorder<F> {
             if bb.last.in_contact && sys.failed() {
                 self.contact_samples[b] += 1;
             }
+            let race = y[bb.states.race];
+            self.race_guard[b] |= !bb.params.race_locked() && bb.params.race_drag_torque(race, bb.last.normal_force).clamped;
+        }
+        if sys.failed() {
+            let speed = &sys.speed;
+            self.windage_guard |= speed.drag.torque(speed.polar_inertia, y[sys.spin_index()]).clamped;
         }
     }
 

@@ -8,6 +8,7 @@ use crate::model::load::ExternalLoad;
 use crate::model::rotor::RotorMatrices;
 use crate::model::{Event, Failure, MassShare, Method, Model, Solver, Unbalance};
 use crate::units::RPM;
+use crate::warning::{codes, Warning};
 
 use super::events::{EventKind, Roots};
 use super::recorder::{Recorder, SummaryRecorder};
@@ -123,7 +124,7 @@ impl Simulation {
         // absolute tolerances: rtol times the scale of each state
         let atol = system.atol(&ToleranceScales {
             rtol: model.solver.rtol,
-            clearance: system.bearings.iter().map(|b| b.params.clearance).fold(f64::INFINITY, f64::min),
+            clearance: system.bearings.iter().map(|b| b.params.contact.clearance).fold(f64::INFINITY, f64::min),
             frequency: 2.0 * std::f64::consts::PI * 1000.0,
             spin: model.event.drop_speed.max(1.0),
         });
@@ -140,17 +141,17 @@ impl Simulation {
             .iter()
             .zip(&masses)
             .map(|(b, &m)| {
-                let mut p = SeverityParams::new(b.params.clearance, spin_sign);
+                let mut p = SeverityParams::new(b.params.contact.clearance, spin_sign);
                 p.fs = sample_rate;
                 p.whirl.fs = sample_rate;
                 // whip is named against the contact frequency √(K/m)/2π of a linear contact
-                if b.params.normal_law == NormalLaw::Linear && m > 0.0 && b.params.stiffness > 0.0 {
-                    p.whirl.contact_frequency_hz = Some((b.params.stiffness / m).sqrt() / std::f64::consts::TAU);
+                if b.params.contact.normal_law == NormalLaw::Linear && m > 0.0 && b.params.contact.stiffness > 0.0 {
+                    p.whirl.contact_frequency_hz = Some((b.params.contact.stiffness / m).sqrt() / std::f64::consts::TAU);
                 }
                 p.rdq = Some(RdqParams {
-                    clearance: b.params.clearance,
-                    stiffness: b.params.stiffness,
-                    damping: b.params.damping,
+                    clearance: b.params.contact.clearance,
+                    stiffness: b.params.contact.stiffness,
+                    damping: b.params.contact.damping,
                     rotor_mass: m,
                     rated_speed: b.params.rated_speed,
                     max_force: b.params.max_force,
@@ -200,6 +201,19 @@ impl Simulation {
     /// assert!(rows.iter().all(|r| r[x].abs() < 1e-4)); // levitated, well inside the clearance
     /// ```
     pub fn run(&mut self, sink: impl FnMut(&[f64]), progress: impl FnMut(f64, f64)) -> Result<RunSummary, SimError> {
+        match self.run_partial(sink, progress) {
+            (summary, None) => Ok(summary),
+            (_, Some(e)) => Err(e),
+        }
+    }
+
+    /// [`Simulation::run`] that keeps the summary of a run cut short: the figures up to
+    /// the error, with a [`codes::CUT_SHORT`] warning that says why, beside the error.
+    pub fn run_partial(
+        &mut self,
+        sink: impl FnMut(&[f64]),
+        progress: impl FnMut(f64, f64),
+    ) -> (RunSummary, Option<SimError>) {
         let s = &self.solver;
         let settings = StepSettings {
             rtol: s.rtol,
@@ -226,7 +240,7 @@ impl Simulation {
         ig: I,
         sink: impl FnMut(&[f64]),
         mut progress: impl FnMut(f64, f64),
-    ) -> Result<RunSummary, SimError> {
+    ) -> (RunSummary, Option<SimError>) {
         if self.system.ambs.is_empty() {
             self.system.set_failed(true); // nothing holds the rotor: the drop starts at once
         }
@@ -234,14 +248,25 @@ impl Simulation {
         run.start();
         let mut last_progress = -1.0;
         while run.ig.t() < run.sim.event.end_time {
-            run.step()?;
+            if let Err(e) = run.step() {
+                let mut summary = run.finish();
+                summary.warnings.push(Warning::general(
+                    codes::CUT_SHORT,
+                    format!(
+                        "the run stopped at t = {} s of {} s: {e}; the figures cover that span only",
+                        crate::units::short(summary.simulated_s),
+                        crate::units::short(self.event.end_time)
+                    ),
+                ));
+                return (summary, Some(e));
+            }
             let t = run.ig.t();
             if t - last_progress >= 0.01 {
                 last_progress = t;
                 progress(t, run.speed_rpm());
             }
         }
-        Ok(run.finish())
+        (run.finish(), None)
     }
 }
 
@@ -390,23 +415,26 @@ impl<'s, I: Stepper<DropSystem>, F: FnMut(&[f64])> Run<'s, I, F> {
         self.ig.reset(&self.sim.system, self.ig.t(), &self.y);
     }
 
-    /// A rotor driven through its bearing by more than the clearance has left the model's
-    /// range: a growing dry-friction backward whirl or whip (the orbit says so), or a contact
-    /// far too soft for the loads, or a numerical blow-up.
+    /// A rotor driven into its bearing by more than its journal radius has passed through it:
+    /// the state grows without bound (a growing dry-friction backward whirl or whip, which
+    /// the orbit shows, a contact far too soft for the loads, or a numerical blow-up). A deep
+    /// but bounded penetration, such as a soft contact's steady rolling whirl or a 5 µm
+    /// clearance under a normal drop's force, is not stopped: it is a warning
+    /// ([`codes::DEEP_PENETRATION`]).
     fn check_penetrations(&mut self) -> Result<(), SimError> {
         let t = self.ig.t();
         let sys = &self.sim.system;
         let g = self.roots.step_ended(sys, self.ig.y());
         for (b, (&depth, bb)) in g.iter().zip(&sys.bearings).enumerate() {
-            let clearance = bb.params.clearance;
             if depth.is_nan() {
                 return Err(SimError::NotFinite { t, state: bb.states.race, owner: bb.label() });
             }
-            if depth > clearance {
+            let journal = bb.params.contact.journal_radius;
+            if depth > journal {
                 let bearing = bb.name.clone();
                 return Err(match self.rec.growing_backward_whirl(b) {
                     Some(diagnosis) => SimError::Whirl { t, bearing, penetration_um: depth * 1e6, diagnosis },
-                    None => SimError::Penetration { t, bearing, depth_m: depth, clearance_m: clearance },
+                    None => SimError::Penetration { t, bearing, depth_m: depth, journal_radius_m: journal },
                 });
             }
         }

@@ -24,20 +24,21 @@ pub enum SimError {
          state still finite (try solver.method = \"rosw\", or a larger solver.rtol)"
     )]
     StepTooSmall { t: f64, h: f64 },
-    /// The rotor was driven through backup bearing `bearing` by more than the clearance at
-    /// time `t`: the contact is too soft for the loads (or the run blew up).
+    /// The rotor was driven into backup bearing `bearing` by more than its journal radius at
+    /// time `t`: it has passed through the bearing, so the state is growing without bound (a
+    /// contact far too soft for the loads, or a blow-up).
     #[error(
         "the simulation diverged at t = {t:.6} s in backup bearing {bearing} (penetration {:.0} µm, more than the \
-         clearance: the contact is too soft for the loads)",
+         journal radius: the rotor has passed through the bearing; the contact is far too soft for the loads)",
         depth_m * 1e6
     )]
-    Penetration { t: f64, bearing: String, depth_m: f64, clearance_m: f64 },
-    /// The rotor was driven through a backup bearing (penetration beyond the clearance) by a
+    Penetration { t: f64, bearing: String, depth_m: f64, journal_radius_m: f64 },
+    /// The rotor was driven through a backup bearing (penetration beyond the journal radius) by a
     /// growing dry-friction backward whirl or whip in contact: the orbit's diagnosis
     /// ([`WhirlDiagnosis`], `metrics::whirl`) instead of "the contact is too soft".
     #[error(
         "the simulation diverged at t = {t:.6} s in backup bearing {bearing} (penetration {penetration_um:.0} µm, \
-         more than the clearance) by {diagnosis}"
+         more than the journal radius) by {diagnosis}"
     )]
     Whirl { t: f64, bearing: String, penetration_um: f64, diagnosis: WhirlDiagnosis },
 }

@@ -2,6 +2,7 @@
 
 use crate::integrate::StepStats;
 use crate::metrics::Severity;
+use crate::warning::Warning;
 
 /// Severity-free summary of one backup bearing over the run.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,6 +38,9 @@ pub struct RunSummary {
     pub bearings: Vec<BearingSummary>,
     pub stats: StepStats,
     pub samples: u64,
+    /// What is physically doubtful in this run (docs/warnings.md): the rotor deep in a
+    /// bearing, contact while levitated, a drag guard that fired, a run cut short.
+    pub warnings: Vec<Warning>,
 }
 
 /// How the load at a bearing station is split between its AMB and its backup bearing

@@ -1,5 +1,7 @@
 //! Rigid disks on the shaft.
 
+use crate::model::plausible::{Issue, Plausible};
+
 /// A rigid disk attached to one node (thesis 3.6: mass, polar and diametral inertia).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Disk {
@@ -16,6 +18,38 @@ pub struct Disk {
 }
 
 impl Disk {
+    /// Disk mass: 1 mg … 1e6 kg; typically 1 g … 1e4 kg.
+    pub const MASS: Plausible =
+        Plausible { what: "a mass", unit: ("kg", 1.0), min: 1e-6, max: 1e6, typical: (1e-3, 1e4) };
+
+    /// Disk inertias: 0 … 1e6 kg·m²; typically up to 1e4 kg·m².
+    pub const INERTIA: Plausible =
+        Plausible { what: "an inertia", unit: ("kg*m^2", 1.0), min: 0.0, max: 1e6, typical: (0.0, 1e4) };
+
+    /// What is impossible (errors) or unusual (warnings) in this disk, per key as in the model
+    /// file: its mass, and its inertias, for which Ip ≤ 2·Id holds for any body symmetric about
+    /// its axis (Ip = ∫(x²+y²)dm ≤ ∫(x²+y²+2z²)dm = 2·Id).
+    pub fn validate(&self) -> Vec<Issue> {
+        let mut issues: Vec<Issue> = [
+            Self::MASS.check("mass", self.mass),
+            Self::INERTIA.check("polar_inertia", self.polar_inertia),
+            Self::INERTIA.check("diametral_inertia", self.diametral_inertia),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        if self.polar_inertia > 2.0 * self.diametral_inertia * (1.0 + 1e-9) {
+            issues.push(Issue::error(
+                "polar_inertia",
+                format!(
+                    "a polar inertia at most twice the diametral inertia (2 Id = {} kg*m^2): no body has Ip > 2 Id",
+                    crate::units::short(2.0 * self.diametral_inertia)
+                ),
+            ));
+        }
+        issues
+    }
+
     /// A disk from geometry: annulus of outer/inner diameter and axial width, density ρ.
     ///
     /// m = ρπ(ro² − ri²)w, Ip = m(ro² + ri²)/2, Id = m(3(ro² + ri²) + w²)/12.

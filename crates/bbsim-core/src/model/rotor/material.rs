@@ -1,5 +1,7 @@
 //! Shaft and disk materials.
 
+use crate::model::plausible::{Issue, Plausible};
+
 /// An isotropic elastic material.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Material {
@@ -14,6 +16,32 @@ pub struct Material {
 }
 
 impl Material {
+    /// Young's modulus: 0.1 GPa … 1.5 TPa (diamond is 1.05–1.2 TPa); typically 10 GPa
+    /// (below: polymers) … 700 GPa (tungsten carbide).
+    pub const YOUNGS_MODULUS: Plausible =
+        Plausible { what: "a Young's modulus", unit: ("GPa", 1e9), min: 1e8, max: 1.5e12, typical: (1e10, 7e11) };
+    /// Density: 100 … 25 000 kg/m³ (osmium is 22 600); typically 1 000 (below: foams) …
+    /// 20 000 kg/m³ (tungsten 19 300).
+    pub const DENSITY: Plausible =
+        Plausible { what: "a density", unit: ("kg/m^3", 1.0), min: 100.0, max: 25_000.0, typical: (1e3, 2e4) };
+    /// Poisson's ratio ν = E/(2G) − 1: (−1, 0.5) is what elasticity allows; typically 0.1 …
+    /// 0.45 (steels 0.27–0.30, polymers up to 0.45).
+    pub const POISSON_RATIO: Plausible =
+        Plausible { what: "a Poisson ratio", unit: ("", 1.0), min: -0.999, max: 0.4999, typical: (0.1, 0.45) };
+
+    /// What is impossible (errors) or unusual (warnings) in this material, per key as in the
+    /// model file (`poisson_ratio` covers a `shear_modulus` given instead).
+    pub fn validate(&self) -> Vec<Issue> {
+        [
+            Self::YOUNGS_MODULUS.check("youngs_modulus", self.youngs_modulus),
+            Self::DENSITY.check("density", self.density),
+            Self::POISSON_RATIO.check("poisson_ratio", self.poisson_ratio()),
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
+    }
+
     /// Poisson's ratio ν = E/(2G) − 1.
     pub fn poisson_ratio(&self) -> f64 {
         self.youngs_modulus / (2.0 * self.shear_modulus) - 1.0

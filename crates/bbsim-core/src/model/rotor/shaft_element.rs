@@ -14,6 +14,7 @@
 //! *Dynamics of Rotating Machines*, eq. (5.110)–(5.117).
 
 use super::material::Material;
+use crate::model::plausible::Plausible;
 
 /// How the shear coefficient κ of a circular (hollow) section is found.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,6 +105,15 @@ const GAUSS: [(f64, f64); 6] = [
 fn section(od: f64, id: f64) -> (f64, f64) {
     let pi = std::f64::consts::PI;
     (pi * (od * od - id * id) / 4.0, pi * (od.powi(4) - id.powi(4)) / 64.0)
+}
+
+impl ShaftElement {
+    /// Length of a `[[shaft]]` entry: 10 µm … 100 m; typically 0.5 mm … 5 m.
+    pub const LENGTH: Plausible =
+        Plausible { what: "a length", unit: ("mm", 1e-3), min: 1e-5, max: 100.0, typical: (5e-4, 5.0) };
+    /// A shaft or disk diameter: 0.1 mm … 10 m; typically 2 mm … 2 m.
+    pub const DIAMETER: Plausible =
+        Plausible { what: "a diameter", unit: ("mm", 1e-3), min: 1e-4, max: 10.0, typical: (2e-3, 2.0) };
 }
 
 impl ShaftElement {
