@@ -8,50 +8,16 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use bbsim_core::analysis::{Campbell, ModalAnalysis, ModalResult, ModalSettings, Reduction, Whirl};
-use bbsim_core::io::{load_model, parse_model, parse_model_in};
+use bbsim_core::io::parse_model;
+use bbsim_output::model_input::{load, load_with, model_label};
 use bbsim_core::model::rotor::{
     Attachment, Disk, LinearSupport, Material, Rotor, RotorKind, RotorMatrices, ShaftElement,
 };
 use bbsim_core::model::SpinDirection;
 use bbsim_core::units::{parse_quantity, Dim, RPM};
-use bbsim_core::Model;
 use serde_json::json;
 
-use crate::plot;
-
-/// The model file, or the built-in thesis rig.
-pub fn load(model: Option<&Path>) -> Result<Model> {
-    load_with(model, &[])
-}
-
-/// The model file (or the built-in thesis rig) with `--set KEY=VALUE` overrides applied.
-pub fn load_with(model: Option<&Path>, set: &[String]) -> Result<Model> {
-    if set.is_empty() {
-        if let Some(p) = model {
-            return load_model(p).map_err(|e| anyhow::anyhow!("{e}"));
-        }
-    }
-    let (text, name, label, dir) = match model {
-        Some(p) => (
-            std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
-            p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
-            p.display().to_string(),
-            p.parent(),
-        ),
-        None => {
-            (bbsim_core::THESIS_RIG_TOML.to_string(), "thesis_rig".to_string(), "built-in thesis rig".to_string(), None)
-        }
-    };
-    let text = bbsim_core::io::overrides::apply_overrides(&text, set).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
-    parse_model_in(&text, &name, dir).map_err(|mut e| {
-        e.file = Some(if set.is_empty() { label.clone() } else { format!("{label} (with --set)") });
-        anyhow::anyhow!("{e}")
-    })
-}
-
-pub fn model_label(model: Option<&Path>) -> String {
-    model.map(|p| p.display().to_string()).unwrap_or_else(|| "built-in thesis rig (examples/thesis_rig.toml)".into())
-}
+use bbsim_output::plot;
 
 /// A speed argument: a quantity with units, or a bare number in rpm. Returns rad/s (≥ 0).
 pub fn parse_speed_arg(text: &str) -> Result<f64> {
@@ -81,9 +47,9 @@ pub fn check(model_path: Option<&Path>, set: &[String], allow_large: bool) -> Re
         let sim = bbsim_core::simulation::Simulation::new(&model)
             .map_err(|e| anyhow::anyhow!("{}: {e}", model_label(model_path)))?;
         let channels = sim.channels().len();
-        crate::run::check_size(&model, channels, allow_large)
+        bbsim_output::drop::check_size(&model, channels, allow_large)
             .map_err(|e| anyhow::anyhow!("{}: {e}", model_label(model_path)))?;
-        Some((crate::run::record_size(&model, channels), channels))
+        Some((bbsim_output::drop::record_size(&model, channels), channels))
     };
     let r = &model.rotor;
     let z = r.node_positions();
@@ -181,7 +147,7 @@ pub fn check(model_path: Option<&Path>, set: &[String], allow_large: bool) -> Re
             b.damping,
             b.friction
         );
-        println!("      race drag  {}", crate::describe::race_drag(&b.race_drag));
+        println!("      race drag  {}", bbsim_output::describe::race_drag(&b.race_drag));
         let Some(c) = checks.iter().find(|c| c.bearing == i) else { continue };
         let verdict = if c.static_load_n == 0.0 {
             "no radial gravity: only the whirl loads the contact".to_string()
@@ -199,9 +165,9 @@ pub fn check(model_path: Option<&Path>, set: &[String], allow_large: bool) -> Re
             c.drag_torque_n_m,
             c.friction_torque_n_m,
         );
-        drag_warnings.extend(crate::describe::race_drag_warning(&model, c));
+        drag_warnings.extend(bbsim_output::describe::race_drag_warning(&model, c));
     }
-    let at = |node: usize| crate::describe::place(&model, node);
+    let at = |node: usize| bbsim_output::describe::place(&model, node);
     if !model.unbalance.is_empty() {
         println!("  unbalance    {}", model.unbalance.len());
         for u in &model.unbalance {
@@ -212,13 +178,13 @@ pub fn check(model_path: Option<&Path>, set: &[String], allow_large: bool) -> Re
     if !model.loads.is_empty() {
         println!("  loads        {}", model.loads.len());
         for l in &model.loads {
-            println!("    {:<24} {}", at(l.node), crate::describe::load(l));
+            println!("    {:<24} {}", at(l.node), bbsim_output::describe::load(l));
         }
     }
     if !model.runout.is_empty() {
         println!("  run-out      {}", model.runout.len());
         for r in &model.runout {
-            println!("    {}", crate::describe::runout(&model, r));
+            println!("    {}", bbsim_output::describe::runout(&model, r));
         }
     }
     println!("  stations     {}", model.stations.len());

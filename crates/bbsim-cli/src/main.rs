@@ -2,18 +2,13 @@
 
 mod analyze;
 mod commands;
-mod describe;
 mod identify;
 mod number;
-mod plot;
-mod record;
-mod report;
-mod results_table;
 mod run;
 mod sweep;
-mod sweep_plot;
-mod timeseries;
 mod validate;
+
+use bbsim_output::drop::RunOutputs;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -185,7 +180,7 @@ struct SweepCmd {
     #[arg(long)]
     resume: bool,
     /// Run only the I-th of N disjoint parts (every N-th run), e.g. 3/8 for a Slurm array task.
-    #[arg(long, value_parser = sweep::parse_shard)]
+    #[arg(long, value_parser = bbsim_output::sweep::parse_shard)]
     shard: Option<(usize, usize)>,
 }
 
@@ -231,7 +226,7 @@ struct AnalyzeCmd {
     bearing: Option<String>,
     /// Spin direction, looking along −z with y up.
     #[arg(long, value_enum, default_value = "ccw")]
-    spin: analyze::Spin,
+    spin: bbsim_output::analyze::Spin,
     /// Unit of the x and y columns when their names do not say it, e.g. "um" (default m).
     #[arg(long)]
     length_unit: Option<String>,
@@ -288,8 +283,8 @@ struct AnalyzeCmd {
 }
 
 impl AnalyzeCmd {
-    fn into_args(self) -> analyze::AnalyzeArgs {
-        analyze::AnalyzeArgs {
+    fn into_args(self) -> bbsim_output::analyze::AnalyzeArgs {
+        bbsim_output::analyze::AnalyzeArgs {
             files: self.data,
             clearance: self.clearance,
             fs: self.fs,
@@ -314,7 +309,6 @@ impl AnalyzeCmd {
             window: self.window,
             window_a: self.window_a,
             from: self.from,
-            json: self.json,
         }
     }
 }
@@ -332,7 +326,7 @@ fn main() -> ExitCode {
         Command::Check { model, set, allow_large } => commands::check(model.as_deref(), &set, allow_large),
         Command::Validate { file, out, jobs } => validate::validate(file.as_deref(), &out, jobs),
         Command::Run { model, set, out, csv, no_plots, allow_large } => {
-            run::run(model.as_deref(), &set, &out, run::RunOutputs { csv, plots: !no_plots, allow_large })
+            run::run(model.as_deref(), &set, &out, RunOutputs { csv, plots: !no_plots, allow_large })
         }
         Command::Modes { model, speeds, num_modes, shapes, full, json } => {
             commands::modes(model.as_deref(), &speeds, num_modes, shapes, full, json)
@@ -343,9 +337,12 @@ fn main() -> ExitCode {
         Command::ImportRoss { ross, output, force } => commands::import_ross(&ross, &output, force),
         Command::Bench { drops: true, repeat, .. } => commands::bench_drops(repeat),
         Command::Bench { elements, speeds, repeat, .. } => commands::bench(elements, speeds, repeat),
-        Command::Analyze(c) => analyze::analyze(&c.into_args()),
+        Command::Analyze(c) => {
+            let json = c.json;
+            analyze::analyze(&c.into_args(), json)
+        }
         Command::Identify(c) => identify::identify(c),
-        Command::Plot { dir, figures } => sweep_plot::plot_sweep(&dir, &figures).map(|files| {
+        Command::Plot { dir, figures } => bbsim_output::sweep_plot::plot_sweep(&dir, &figures).map(|files| {
             println!("wrote {} plot files in {}", files.len(), dir.join("plots").display());
         }),
         Command::Sweep(c) => match c.action {

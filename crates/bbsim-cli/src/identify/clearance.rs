@@ -9,8 +9,8 @@ use bbsim_core::units::Dim;
 use serde_json::json;
 
 use super::{quantity_arg, Common, Identified, ModelKey, Row};
-use crate::plot::{LinePlot, PlotColor, Series};
-use crate::record::{unit_factor, Record};
+use bbsim_output::plot::{LinePlot, PlotColor, Series};
+use bbsim_output::record::{unit_factor, Record};
 
 /// The arguments of `bbsim identify clearance`.
 #[derive(clap::Args, Debug, Clone)]

@@ -11,7 +11,7 @@ use bbsim_core::units::{Dim, RPM};
 use serde_json::json;
 
 use super::{column_si, finish, fit_plots, quantity_arg, Common, Identified, ModelKey, Row};
-use crate::record::Record;
+use bbsim_output::record::Record;
 
 /// The speed record: which columns, and the window.
 #[derive(clap::Args, Debug, Clone)]

@@ -12,8 +12,8 @@ use bbsim_core::io::overrides::apply_overrides;
 use bbsim_core::units::{parse_quantity, Dim};
 use serde_json::Value;
 
-use crate::plot::{write_line_plot, LinePlot, PlotColor, Series};
-use crate::record::{unit_factor, Record};
+use bbsim_output::plot::{write_line_plot, LinePlot, PlotColor, Series};
+use bbsim_output::record::{unit_factor, Record};
 
 pub mod clearance;
 pub mod coast;

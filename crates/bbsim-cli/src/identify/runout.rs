@@ -10,9 +10,9 @@ use bbsim_core::units::Dim;
 use serde_json::json;
 
 use super::{column_si, quantity_arg, Common, Identified, ModelKey, Row};
-use crate::analyze::Spin;
-use crate::plot::{LinePlot, PlotColor, Series};
-use crate::record::Record;
+use bbsim_output::analyze::Spin;
+use bbsim_output::plot::{LinePlot, PlotColor, Series};
+use bbsim_output::record::Record;
 
 /// Which probe the trace is.
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]

@@ -13,7 +13,7 @@ use bbsim_core::units::Dim;
 use serde_json::json;
 
 use super::{column_si, finish, fit_plots, quantity_arg, Common, Identified, ModelKey, Row};
-use crate::record::Record;
+use bbsim_output::record::Record;
 
 const RPM: f64 = std::f64::consts::PI / 30.0;
 

@@ -1,0 +1,296 @@
+//! `bbsim analyze`'s figures: the position-only severity figures (Vval, Vvala, Dval, whirl; RDQ
+//! with the bearing's data) of measured drop records, or of bbsim's own time series; with several
+//! records, the trend across them (thesis §5.2.3.1: bearings degrading over repeated drops show
+//! as rising figures).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Result};
+use bbsim_core::metrics::{BearingSeverity, RdqParams, Severity, SeverityParams};
+use bbsim_core::units::{parse_quantity, Dim};
+use serde_json::json;
+
+use crate::record::{unit_factor, Record};
+use crate::drop::severity_fields;
+
+/// Spin direction of the rotor in the record's frame (x right, y up, looking along −z).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
+pub enum Spin {
+    /// Clockwise (the thesis rig).
+    Cw,
+    /// Counter-clockwise (positive about +z).
+    Ccw,
+}
+
+/// What `bbsim analyze` was asked.
+#[derive(Debug, Clone)]
+pub struct AnalyzeArgs {
+    pub files: Vec<PathBuf>,
+    pub clearance: String,
+    pub fs: Option<f64>,
+    pub t: Option<String>,
+    pub x: Option<String>,
+    pub y: Option<String>,
+    pub bearing: Option<String>,
+    pub spin: Spin,
+    pub length_unit: Option<String>,
+    pub speed: Option<String>,
+    pub speed_col: Option<String>,
+    pub force_col: Option<String>,
+    pub stiffness: Option<String>,
+    pub damping: Option<String>,
+    pub max_force: Option<String>,
+    pub rated_speed: Option<String>,
+    pub rdq_scale: Option<f64>,
+    pub touch_fraction: f64,
+    pub whirl_contact_share: f64,
+    pub mass: Option<String>,
+    pub vertical: bool,
+    pub window: usize,
+    pub window_a: usize,
+    pub from: Option<String>,
+}
+
+/// The figures of one record.
+pub struct Analysis {
+    pub path: PathBuf,
+    pub rows: usize,
+    pub fs: f64,
+    pub duration: f64,
+    pub severity: Severity,
+    /// What RDQ lacked, if it was left out.
+    pub rdq_missing: Vec<&'static str>,
+}
+
+/// A quantity from the command line or a study file, with the flag or key it came from in the error.
+pub fn quantity(text: &str, dim: Dim, what: &str) -> Result<f64> {
+    parse_quantity(text, dim).map_err(|e| anyhow::anyhow!("{what}: `{text}`: {e}"))
+}
+
+/// The radial clearance `--clearance` gives, checked positive.
+pub fn clearance(a: &AnalyzeArgs) -> Result<f64> {
+    let clearance = quantity(&a.clearance, Dim::LENGTH, "--clearance")?;
+    if clearance <= 0.0 {
+        bail!("--clearance: expected a positive length, got `{}`", a.clearance);
+    }
+    Ok(clearance)
+}
+
+/// The figures of every record of `a`.
+pub fn analyze(a: &AnalyzeArgs, clearance: f64) -> Result<Vec<Analysis>> {
+    if a.files.is_empty() {
+        bail!("no record given: bbsim analyze DATA.csv|DATA.parquet ... --clearance VALUE");
+    }
+    a.files.iter().map(|f| analyze_one(a, f, clearance)).collect()
+}
+
+/// `bbsim analyze --json`: the figures of each record, and their trend.
+pub fn analysis_json(results: &[Analysis], clearance: f64) -> serde_json::Value {
+    let files: Vec<serde_json::Value> = results
+        .iter()
+        .map(|r| {
+            let mut o = json!({
+                "path": r.path.display().to_string(),
+                "rows": r.rows,
+                "fs_hz": r.fs,
+                "duration_s": r.duration,
+                "clearance_m": clearance,
+                "rdq_missing": r.rdq_missing,
+            });
+            if let Some(m) = o.as_object_mut() {
+                m.extend(severity_fields(&r.severity));
+            }
+            o
+        })
+        .collect();
+    json!({ "files": files, "trend": trends_json(results) })
+}
+
+fn analyze_one(a: &AnalyzeArgs, path: &Path, clearance: f64) -> Result<Analysis> {
+    let rec = Record::read(path)?;
+    let n = rec.rows();
+    let (x_name, y_name) = match &a.bearing {
+        Some(b) => (format!("{b}_x_m"), format!("{b}_y_m")),
+        None => (rec.resolve("x_m", "x", Dim::LENGTH), rec.resolve("y_m", "y", Dim::LENGTH)),
+    };
+    let x_name = a.x.clone().unwrap_or(x_name);
+    let y_name = a.y.clone().unwrap_or(y_name);
+    let length_factor = |name: &str| -> Result<f64> {
+        match &a.length_unit {
+            Some(u) => quantity(&format!("1 {u}"), Dim::LENGTH, "--length-unit"),
+            None => Ok(unit_factor(name, Dim::LENGTH).unwrap_or(1.0)),
+        }
+    };
+    let x = rec.finite_column(&x_name, length_factor(&x_name)?)?;
+    let y = rec.finite_column(&y_name, length_factor(&y_name)?)?;
+    if n == 0 {
+        bail!("{}: no data rows", path.display());
+    }
+    // time: the column, checked increasing and evenly spaced; or --fs alone
+    let t_name = a.t.clone().unwrap_or_else(|| rec.resolve("t_s", "t", Dim::TIME));
+    let t: Vec<f64> = if a.t.is_some() || rec.names.contains(&t_name) || a.fs.is_none() {
+        let f = unit_factor(&t_name, Dim::TIME).unwrap_or(1.0);
+        rec.finite_column(&t_name, f)?
+    } else {
+        let fs = a.fs.unwrap_or(1.0);
+        (0..n).map(|i| i as f64 / fs).collect()
+    };
+    for i in 1..n {
+        if t[i] <= t[i - 1] {
+            bail!(
+                "{}: column `{t_name}`, {}: time {} s is not after the previous {} s (time must increase)",
+                path.display(),
+                rec.row_label(i),
+                t[i],
+                t[i - 1]
+            );
+        }
+    }
+    let fs = match a.fs {
+        Some(fs) if fs > 0.0 && fs.is_finite() => fs,
+        Some(fs) => bail!("--fs: expected a positive sampling rate, got {fs}"),
+        None if n >= 2 => {
+            let mean_dt = (t[n - 1] - t[0]) / (n - 1) as f64;
+            if let Some(i) = (1..n).find(|&i| ((t[i] - t[i - 1]) - mean_dt).abs() > 0.05 * mean_dt) {
+                bail!(
+                    "{}: column `{t_name}`, {}: step {:.3e} s against the mean {:.3e} s: the samples are not evenly spaced (resample, or give --fs to take the rows as evenly spaced)",
+                    path.display(),
+                    rec.row_label(i),
+                    t[i] - t[i - 1],
+                    mean_dt
+                );
+            }
+            1.0 / mean_dt
+        }
+        None => 10_000.0,
+    };
+    // rotor speed for RDQ: a value or a column (bbsim's own rotor_speed_rpm by default)
+    let speed: Option<Vec<f64>> = match (&a.speed, &a.speed_col) {
+        (Some(v), _) => Some(vec![quantity(v, Dim::ANGULAR_SPEED, "--speed")?; n]),
+        (None, Some(c)) => Some(rec.finite_column(c, unit_factor(c, Dim::ANGULAR_SPEED).unwrap_or(1.0))?),
+        (None, None) if rec.names.iter().any(|c| c == "rotor_speed_rpm") => {
+            Some(rec.finite_column("rotor_speed_rpm", bbsim_core::units::RPM)?)
+        }
+        _ => None,
+    };
+    let force_name = a.force_col.clone().or_else(|| {
+        let c = a.bearing.as_ref().map(|b| format!("{b}_normal_force_n"))?;
+        rec.names.contains(&c).then_some(c)
+    });
+    let force = match &force_name {
+        Some(c) => Some(rec.finite_column(c, 1.0)?),
+        None => None,
+    };
+    let spin_sign = if a.spin == Spin::Cw { -1.0 } else { 1.0 };
+    let mut p = SeverityParams::new(clearance, spin_sign);
+    p.fs = fs;
+    p.whirl.fs = fs;
+    p.vval_window = a.window.max(1);
+    p.vvala_window = a.window_a.max(1);
+    p.whirl.window = a.window.max(1);
+    for (v, flag) in [(a.touch_fraction, "--touch-fraction"), (a.whirl_contact_share, "--whirl-contact-share")] {
+        if !(v > 0.0 && v <= 1.0) {
+            bail!("{flag} {v}: expected a fraction, more than 0 and at most 1");
+        }
+    }
+    p.whirl.contact_fraction = a.touch_fraction;
+    p.whirl.whirl_contact_share = a.whirl_contact_share;
+    let mut missing = Vec::new();
+    let mut get = |v: &Option<String>, dim: Dim, flag: &'static str| -> Result<Option<f64>> {
+        match v {
+            Some(s) => Ok(Some(quantity(s, dim, flag)?)),
+            None => {
+                missing.push(flag);
+                Ok(None)
+            }
+        }
+    };
+    let k = get(&a.stiffness, Dim::STIFFNESS, "--stiffness")?;
+    let c = get(&a.damping, Dim::DAMPING, "--damping")?;
+    let fmax = get(&a.max_force, Dim::FORCE, "--max-force")?;
+    let rated = get(&a.rated_speed, Dim::ANGULAR_SPEED, "--rated-speed")?;
+    let m = get(&a.mass, Dim::MASS, "--mass")?;
+    if let Some(k) = a.rdq_scale {
+        if !(k.is_finite() && k > 0.0) {
+            bail!("--rdq-scale {k}: expected a positive number (1 is (5.9) in SI units)");
+        }
+    }
+    if speed.is_none() {
+        missing.push("--speed");
+    }
+    if let (Some(stiffness), Some(damping), Some(max_force), Some(rated_speed), Some(rotor_mass), true) =
+        (k, c, fmax, rated, m, speed.is_some())
+    {
+        p.rdq = Some(RdqParams {
+            clearance,
+            stiffness,
+            damping,
+            rotor_mass,
+            rated_speed,
+            max_force,
+            spin_sign,
+            vertical: a.vertical,
+            fs,
+            scale: a.rdq_scale.unwrap_or(RdqParams::TABLE5_SCALE),
+            centripetal_in_contact_only: true,
+        });
+    }
+    let start = match &a.from {
+        Some(v) => {
+            let t0 = quantity(v, Dim::TIME, "--from")?;
+            match t.iter().position(|&ti| ti >= t0 - 1e-12) {
+                Some(i) => i,
+                None => bail!("{}: --from {v}: the record ends at {} s", path.display(), t[n - 1]),
+            }
+        }
+        None => 0,
+    };
+    let mut acc = BearingSeverity::new(&p);
+    for i in start..n {
+        let w = speed.as_ref().map_or(0.0, |s| s[i]);
+        acc.push(t[i], x[i], y[i], w, force.as_ref().map(|f| f[i]));
+    }
+    Ok(Analysis {
+        path: path.to_path_buf(),
+        rows: n - start,
+        fs,
+        duration: t[n - 1] - t[start],
+        severity: acc.result(),
+        rdq_missing: if p.rdq.is_some() { vec![] } else { missing },
+    })
+}
+
+/// Least-squares slope of `v` against the record index, and the rise it makes over the
+/// records relative to their mean. An upward trend: three records or more, a positive slope,
+/// and a rise of at least 10 % of the mean.
+pub fn trend(v: &[f64]) -> Option<(f64, f64, bool)> {
+    let n = v.len();
+    if n < 2 {
+        return None;
+    }
+    let mean_i = (n - 1) as f64 / 2.0;
+    let mean_v = v.iter().sum::<f64>() / n as f64;
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (i, vi) in v.iter().enumerate() {
+        let dx = i as f64 - mean_i;
+        sxy += dx * (vi - mean_v);
+        sxx += dx * dx;
+    }
+    let slope = sxy / sxx;
+    let rise = if mean_v.abs() > 0.0 { slope * (n - 1) as f64 / mean_v.abs() } else { 0.0 };
+    Some((slope, rise, n >= 3 && slope > 0.0 && rise >= 0.10))
+}
+
+fn trends_json(rs: &[Analysis]) -> serde_json::Value {
+    let mut m = serde_json::Map::new();
+    let vval: Vec<f64> = rs.iter().map(|r| r.severity.vval.vval).collect();
+    if let Some((slope, rise, up)) = trend(&vval) {
+        m.insert("vval".into(), json!({ "slope_per_record": slope, "rise_fraction": rise, "upward": up }));
+    }
+    let rdq: Option<Vec<f64>> = rs.iter().map(|r| r.severity.rdq.map(|q| q.rdq)).collect();
+    if let Some((slope, rise, up)) = rdq.as_deref().and_then(trend) {
+        m.insert("rdq".into(), json!({ "slope_per_record": slope, "rise_fraction": rise, "upward": up }));
+    }
+    serde_json::Value::Object(m)
+}

@@ -1,0 +1,445 @@
+//! A drop and its files (`bbsim run`, Python's `bbsim.run` and `Result.write`): summary.json
+//! (with the severity figures), the time series, the orbit/speed/force plots and report.html.
+//!
+//! The samples go through a [`DropSink`] while the drop runs (or afterwards, replayed from
+//! memory), and [`finish_drop`] writes what is left once it has ended: the same files either way.
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use bbsim_core::metrics::Severity;
+use bbsim_core::model::Model;
+use bbsim_core::simulation::{RunSummary, SimError, Simulation};
+use serde_json::json;
+
+use crate::plot::{write_png_plot, write_svg_plot, LinePlot, PixelDecimator, PlotColor, Series, WIDTH};
+use crate::timeseries::TimeSeriesWriter;
+
+/// At most this many points per plotted series (the time series on disk is complete).
+const PLOT_POINTS: usize = 20_000;
+
+/// What `bbsim run` writes besides summary.json and timeseries.parquet.
+#[derive(Debug, Clone, Copy)]
+pub struct RunOutputs {
+    /// Also timeseries.csv.
+    pub csv: bool,
+    /// The plots and report.html (`--no-plots` turns them off).
+    pub plots: bool,
+    /// Run past the size and time limits ([`check_size`]).
+    pub allow_large: bool,
+}
+
+/// Largest time series a run writes without `--allow-large`, bytes (8 per value).
+pub const MAX_RECORD_BYTES: f64 = 2e9;
+/// Longest simulated time without `--allow-large`, s: at the rig's ~10× real time, about a
+/// minute of wall time.
+pub const MAX_SIMULATED_S: f64 = 600.0;
+
+/// The size of a run's record, from the keys that set it: (samples, bytes), the time series
+/// of `channels` columns at `solver.sample_rate` over `event.end_time`.
+pub fn record_size(model: &Model, channels: usize) -> (f64, f64) {
+    let samples = (model.event.end_time * model.solver.sample_rate).floor() + 1.0;
+    (samples, samples * channels as f64 * 8.0)
+}
+
+/// Refuses a run that would write more than [`MAX_RECORD_BYTES`] or simulate more than
+/// [`MAX_SIMULATED_S`] (`--allow-large` lifts both), naming the keys and the estimate.
+pub fn check_size(model: &Model, channels: usize, allow_large: bool) -> Result<()> {
+    let (samples, bytes) = record_size(model, channels);
+    let (t, fs) = (model.event.end_time, model.solver.sample_rate);
+    if !allow_large && (bytes.is_nan() || bytes > MAX_RECORD_BYTES) {
+        anyhow::bail!(
+            "event.end_time = {t:e} s at solver.sample_rate = {fs:e} Hz: the time series would hold {samples:.3e} \
+             samples × {channels} channels ({:.3e} bytes), more than the {:.0e} bytes allowed; lower them, or \
+             pass --allow-large",
+            bytes,
+            MAX_RECORD_BYTES
+        );
+    }
+    if !allow_large && (t.is_nan() || t > MAX_SIMULATED_S) {
+        anyhow::bail!(
+            "event.end_time = {t:e} s: more than {MAX_SIMULATED_S} s simulated (a drop runs at about 10× real \
+             time: ~{:.1e} s of wall time); lower it, or pass --allow-large",
+            t / 10.0
+        );
+    }
+    Ok(())
+}
+
+/// The samples a drop's plots keep: every `stride`-th sample of every channel (the orbits),
+/// and every sample of the time-plotted channels reduced to what the pixel columns show.
+pub struct PlotSamples {
+    stride: usize,
+    count: usize,
+    kept: Vec<Vec<f64>>,
+    timed_channels: Vec<usize>,
+    timed: Vec<PixelDecimator>,
+}
+
+impl PlotSamples {
+    /// For a drop of `model` recording `channels`.
+    pub fn new(model: &Model, channels: &[String]) -> PlotSamples {
+        let n_samples = (model.event.end_time * model.solver.sample_rate).ceil() as usize + 1;
+        let stride = n_samples.div_ceil(PLOT_POINTS).max(1);
+        // the time plots: every sample, reduced to what the pixel columns show (drawn at 2×)
+        let timed_channels: Vec<usize> = channels
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| {
+                c.as_str() == "rotor_speed_rpm" || c.ends_with("_race_speed_rpm") || c.ends_with("_normal_force_n")
+            })
+            .map(|(i, _)| i)
+            .collect();
+        let timed =
+            timed_channels.iter().map(|_| PixelDecimator::new(0.0, model.event.end_time, 2 * WIDTH as usize)).collect();
+        PlotSamples {
+            stride,
+            count: 0,
+            kept: vec![Vec::with_capacity(n_samples / stride + 2); channels.len()],
+            timed_channels,
+            timed,
+        }
+    }
+
+    /// One sample (all channels, in the order of `Simulation::channels`).
+    pub fn push(&mut self, s: &[f64]) {
+        for (d, &c) in self.timed.iter_mut().zip(&self.timed_channels) {
+            d.push((s[0], s[c]));
+        }
+        if self.count.is_multiple_of(self.stride) {
+            for (k, v) in self.kept.iter_mut().zip(s) {
+                k.push(*v);
+            }
+        }
+        self.count += 1;
+    }
+}
+
+/// Where a drop's samples go while it runs: the time series files and the plots' samples.
+pub struct DropSink {
+    writer: TimeSeriesWriter,
+    write_error: Option<anyhow::Error>,
+    plots: PlotSamples,
+}
+
+impl DropSink {
+    /// Creates `out` and the time series files in it (timeseries.parquet; timeseries.csv with `csv`).
+    pub fn create(out: &Path, model: &Model, channels: &[String], csv: bool) -> Result<DropSink> {
+        std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+        Ok(DropSink {
+            writer: TimeSeriesWriter::create(out, channels, csv)?,
+            write_error: None,
+            plots: PlotSamples::new(model, channels),
+        })
+    }
+
+    /// One sample; the first write error is kept for [`DropSink::finish`].
+    pub fn push(&mut self, s: &[f64]) {
+        if self.write_error.is_none() {
+            if let Err(e) = self.writer.push(s) {
+                self.write_error = Some(e);
+            }
+        }
+        self.plots.push(s);
+    }
+
+    /// Closes the time series files; the plots' samples.
+    pub fn finish(self) -> Result<PlotSamples> {
+        let finished = self.writer.finish();
+        if let Some(e) = self.write_error {
+            return Err(e).context("writing the time series");
+        }
+        finished.context("writing the time series")?;
+        Ok(self.plots)
+    }
+}
+
+/// A drop that ended: its summary, its wall time and summary.json's document.
+pub struct DropOutcome {
+    pub summary: RunSummary,
+    pub wall_s: f64,
+    pub doc: serde_json::Value,
+}
+
+/// Runs the drop of `model` and writes its files in `out` (`bbsim run`); `label` names the
+/// model in errors; `progress(t, rpm)` is called as the simulated time advances.
+pub fn run_drop(
+    model: &Model,
+    label: &str,
+    out: &Path,
+    outputs: RunOutputs,
+    progress: impl FnMut(f64, f64),
+) -> Result<DropOutcome> {
+    let mut sim = Simulation::new(model).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
+    let channels = sim.channels();
+    check_size(model, channels.len(), outputs.allow_large).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
+    let mut sink = DropSink::create(out, model, &channels, outputs.csv)?;
+    let t0 = Instant::now();
+    let result = sim.run(|s| sink.push(s), progress);
+    let wall = t0.elapsed().as_secs_f64();
+    let plots = sink.finish()?;
+    finish_drop(model, &sim, result.as_ref(), wall, plots, out, outputs.plots)
+}
+
+/// The files of a drop that has ended, after its time series: the plots (of what was computed,
+/// also after a divergence), then summary.json and report.html (`plots` turns the plots and
+/// the report on). A failed drop is an error naming the folder with its output.
+pub fn finish_drop(
+    model: &Model,
+    sim: &Simulation,
+    result: Result<&RunSummary, &SimError>,
+    wall: f64,
+    samples: PlotSamples,
+    out: &Path,
+    plots: bool,
+) -> Result<DropOutcome> {
+    let channels = sim.channels();
+    if plots {
+        let timed: Vec<(String, Vec<(f64, f64)>)> = samples
+            .timed_channels
+            .iter()
+            .zip(samples.timed)
+            .map(|(&c, d)| (channels[c].clone(), d.finish()))
+            .collect();
+        write_plots(sim, &channels, &samples.kept, &timed, out)?;
+    }
+    let summary = match result {
+        Ok(s) => s,
+        Err(e) => anyhow::bail!("{e} (the output up to that time is in {})", out.display()),
+    };
+    let doc = summary_json(&model.name, summary, wall, model, sim);
+    std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&doc)?)?;
+    let orbits: Vec<(String, String)> = sim
+        .system
+        .bearings
+        .iter()
+        .map(|b| (format!("orbit_{}.png", b.name), format!("orbit at {} (µm, clearance circle)", b.name)))
+        .collect();
+    if plots {
+        crate::report::write_report(out, &doc, model, &orbits)?;
+    }
+    Ok(DropOutcome { summary: summary.clone(), wall_s: wall, doc })
+}
+
+pub fn opt(v: Option<f64>) -> serde_json::Value {
+    v.map(|x| json!(x)).unwrap_or(serde_json::Value::Null)
+}
+
+/// The severity figures (thesis chapter 5) as JSON keys: the figures the issue names, and their
+/// details. Shared by `bbsim run` (per bearing) and `bbsim analyze` (per record).
+pub fn severity_fields(sv: &Severity) -> serde_json::Map<String, serde_json::Value> {
+    use bbsim_core::metrics::Regime;
+    let mut m = serde_json::Map::new();
+    m.insert("impulse_n_s".into(), opt(sv.impulse_n_s));
+    m.insert("impulse_per_second_n".into(), opt(sv.impulse_per_second_n));
+    m.insert("rdq".into(), opt(sv.rdq.map(|r| r.rdq)));
+    m.insert("rdq_class".into(), sv.rdq.map_or(serde_json::Value::Null, |r| json!(r.class().key())));
+    if let Some(r) = &sv.rdq {
+        m.insert(
+            "rdq_details".into(),
+            json!({ "bouncing_factor": r.bouncing_factor, "mean": r.mean, "max": r.max, "rdq_si": r.rdq_si, "scale": r.scale }),
+        );
+    }
+    m.insert("vval".into(), json!(sv.vval.vval));
+    m.insert("vvala".into(), json!(sv.vvala.vval));
+    m.insert("vval_class".into(), json!(sv.vval_class.key()));
+    m.insert(
+        "vval_details".into(),
+        json!({
+            "dval": sv.vval.dval,
+            "windows": sv.vval.windows,
+            "vval_short_record": sv.vval.short_record,
+            "vvala_windows": sv.vvala.windows,
+            "vvala_short_record": sv.vvala.short_record,
+        }),
+    );
+    let check = bbsim_core::metrics::ClassCheck::of(sv);
+    m.insert(
+        "class_check".into(),
+        json!({
+            "regime": check.regime.key(),
+            "rdq_class_agrees": check.rdq_agrees,
+            "vval_class_agrees": check.vval_agrees,
+            "notes": check.notes,
+        }),
+    );
+    let w = &sv.whirl;
+    m.insert(
+        "whirl".into(),
+        json!({
+            "dominant_regime": w.dominant.key(),
+            "forward_fraction": w.fraction(Regime::ForwardWhirl),
+            "backward_fraction": w.fraction(Regime::BackwardWhirl),
+            "whip_fraction": w.fraction(Regime::Whip),
+            "max_whirl_frequency_hz": w.max_whirl_frequency_hz,
+            "fractions": Regime::ALL.iter().map(|r| (r.key().to_string(), json!(w.fraction(*r)))).collect::<serde_json::Map<_, _>>(),
+            "windows": w.windows,
+            "timeline": w.timeline.iter().map(|s| json!({
+                "regime": s.regime.key(),
+                "start_s": s.start_s,
+                "end_s": s.end_s,
+                "max_whirl_frequency_hz": s.max_whirl_frequency_hz,
+                "net_revolutions": s.net_revolutions,
+                "max_growth_rate_per_s": s.max_growth_rate_per_s,
+            })).collect::<Vec<_>>(),
+        }),
+    );
+    m
+}
+
+/// The severity keys of one bearing of a run, with the RDQ inputs the run chose.
+fn severity_json(
+    b: &bbsim_core::simulation::BearingSummary,
+    sim: &Simulation,
+) -> serde_json::Map<String, serde_json::Value> {
+    let Some(sv) = &b.severity else { return serde_json::Map::new() };
+    let mut m = severity_fields(sv);
+    let bearing = sim.system.bearings.iter().find(|p| p.name == b.name);
+    if let Some(serde_json::Value::Object(d)) = m.get_mut("rdq_details") {
+        d.insert("rotor_mass_kg".into(), json!(b.rdq_mass_kg));
+        d.insert("rotor_mass".into(), json!(sim.mass_share.describe()));
+        d.insert("rated_speed_rpm".into(), opt(bearing.map(|p| p.params.rated_speed / bbsim_core::units::RPM)));
+        d.insert("max_force_n".into(), opt(bearing.map(|p| p.params.max_force)));
+    }
+    m
+}
+
+/// summary.json: the run, its bearings (with the severity figures), the solver's statistics.
+pub fn summary_json(
+    name: &str,
+    s: &RunSummary,
+    wall: f64,
+    model: &bbsim_core::Model,
+    sim: &Simulation,
+) -> serde_json::Value {
+    json!({
+        "bbsim_version": env!("CARGO_PKG_VERSION"),
+        "model": name,
+        "simulated_s": s.simulated_s,
+        "wall_s": wall,
+        "failure_s": opt(s.failure_s),
+        "failure_mode": model.event.failure_mode.number(),
+        "failure_mode_description": model.event.failure_mode.describe(),
+        "failing_ambs": if model.event.failing_ambs.is_empty() {
+            model.ambs.iter().map(|a| a.name.clone()).collect::<Vec<_>>()
+        } else {
+            model.event.failing_ambs.iter().map(|&i| model.ambs[i].name.clone()).collect()
+        },
+        "spin_direction": if model.spin_direction.sign() > 0.0 { "ccw" } else { "cw" },
+        "rotor": {
+            "initial_speed_rpm": s.initial_speed_rpm,
+            "final_speed_rpm": s.final_speed_rpm,
+        },
+        "bearings": s.bearings.iter().map(|b| {
+            let mut o = json!({
+                "name": b.name,
+                "first_contact_s": opt(b.first_contact_s),
+                "max_penetration_m": b.max_penetration_m,
+                "peak_contact_force_n": b.peak_contact_force_n,
+                "contact_fraction": b.contact_fraction,
+                "final_race_speed_rpm": b.final_race_speed_rpm,
+            });
+            if let Some(map) = o.as_object_mut() {
+                map.extend(severity_json(b, sim));
+                if let Some(l) = &b.load_sharing {
+                    map.insert(
+                        "load_sharing".into(),
+                        json!({
+                            "amb": l.amb,
+                            "amb_force_mean_n": l.amb_mean_n,
+                            "amb_force_peak_n": l.amb_peak_n,
+                            "bb_force_mean_n": l.bb_mean_n,
+                            "bb_force_peak_n": l.bb_peak_n,
+                            "bb_share_of_mean": if l.amb_mean_n + l.bb_mean_n > 0.0 { l.bb_mean_n / (l.amb_mean_n + l.bb_mean_n) } else { 0.0 },
+                            "amb_force_final_n": l.amb_final_n,
+                            "bb_force_final_n": l.bb_final_n,
+                        }),
+                    );
+                }
+            }
+            o
+        }).collect::<Vec<_>>(),
+        "solver": {
+            "method": match model.solver.method {
+                bbsim_core::model::Method::RosW => "rosw",
+                bbsim_core::model::Method::Dopri5 => "dopri5",
+                bbsim_core::model::Method::Auto => "auto",
+            },
+            "rtol": model.solver.rtol,
+            "max_step_s": model.solver.max_step,
+            "sample_rate_hz": model.solver.sample_rate,
+            "steps": s.stats.accepted,
+            "rejected_steps": s.stats.rejected,
+            "rhs_evaluations": s.stats.rhs_evaluations,
+            "jacobians": s.stats.jacobians,
+            "contact_events": s.stats.events,
+            "samples": s.samples,
+        },
+    })
+}
+
+fn write_plots(
+    sim: &Simulation,
+    channels: &[String],
+    kept: &[Vec<f64>],
+    timed: &[(String, Vec<(f64, f64)>)],
+    out: &Path,
+) -> Result<()> {
+    let timed = |name: &str| timed.iter().find(|(c, _)| c == name).map(|(_, p)| p.clone());
+    let col = |name: &str| channels.iter().position(|c| c == name).map(|i| &kept[i]);
+    if col("t_s").is_none() {
+        return Ok(());
+    }
+    let mut jobs: Vec<(LinePlot, String)> = Vec::new();
+    let series = |x: &[f64], y: &[f64], sx: f64, sy: f64| -> Vec<(f64, f64)> {
+        x.iter().zip(y).map(|(a, b)| (a * sx, b * sy)).collect()
+    };
+    for (i, b) in sim.system.bearings.iter().enumerate() {
+        let (Some(x), Some(y)) = (col(&format!("{}_x_m", b.name)), col(&format!("{}_y_m", b.name))) else { continue };
+        let mut p = LinePlot::new(
+            format!("Orbit at {} (rotor centre relative to the bearing centre)", b.name),
+            "x (µm)",
+            "y (µm)",
+        );
+        p.series.push(Series::new("rotor centre", series(x, y, 1e6, 1e6), PlotColor::Palette(i)));
+        p.circles.push(((0.0, 0.0), b.params.clearance * 1e6));
+        p.equal_axes = true;
+        let reach = x.iter().zip(y).map(|(a, b)| a.abs().max(b.abs())).fold(0.0f64, f64::max) * 1e6;
+        let c = (b.params.clearance * 1e6 * 1.15).max(reach * 1.05);
+        p.x_range = Some((-c, c));
+        p.y_range = Some((-c, c));
+        jobs.push((p, format!("orbit_{}", b.name)));
+    }
+    let mut p = LinePlot::new("Rotor and inner-race speeds", "time (s)", "speed (rpm)");
+    if let Some(w) = timed("rotor_speed_rpm") {
+        p.series.push(Series::new("rotor", w, PlotColor::Black));
+    }
+    for (i, b) in sim.system.bearings.iter().enumerate() {
+        if let Some(w) = timed(&format!("{}_race_speed_rpm", b.name)) {
+            p.series.push(Series::new(format!("{} inner race", b.name), w, PlotColor::Palette(i)));
+        }
+    }
+    jobs.push((p, "speeds".into()));
+    let mut p = LinePlot::new("Backup-bearing contact forces", "time (s)", "normal force (N)");
+    for (i, b) in sim.system.bearings.iter().enumerate() {
+        if let Some(f) = timed(&format!("{}_normal_force_n", b.name)) {
+            p.series.push(Series::new(b.name.clone(), f, PlotColor::Palette(i)));
+        }
+    }
+    jobs.push((p, "contact_forces".into()));
+    // the plots are independent: drawn on all cores
+    use rayon::prelude::*;
+    // each PNG and each SVG is a job of its own, so that two cores share eight similar jobs
+    jobs.par_iter()
+        .flat_map(|(p, name)| [(p, name, false), (p, name, true)])
+        .map(|(p, name, svg)| {
+            if svg {
+                write_svg_plot(p, &out.join(format!("{name}.svg")))
+            } else {
+                write_png_plot(p, &out.join(format!("{name}.png")))
+            }
+        })
+        .collect::<Result<Vec<()>>>()?;
+    Ok(())
+}

@@ -1,0 +1,28 @@
+//! bbsim's output layer, shared by the command-line program (`bbsim-cli`) and the Python package
+//! (`bbsim-py`): the files and figures of drops, records, sweeps and validation studies. The
+//! physics is bbsim-core's; the front ends parse arguments, convert and print.
+//!
+//! | module | what it is |
+//! | --- | --- |
+//! | [`model_input`] | a model file (or the built-in rig) with `--set` overrides |
+//! | [`drop`] | a drop and its files: summary.json, time series, plots, report.html |
+//! | [`timeseries`] | streaming timeseries.parquet and timeseries.csv |
+//! | [`record`] | reading a record (CSV or Parquet) with units in column names |
+//! | [`analyze`] | the severity figures of records (`bbsim analyze`) |
+//! | [`sweep`] | sweeps: journal runs.jsonl, resume, shards, merge; results tables ([`results_table`]) and plots ([`sweep_plot`]) |
+//! | [`validate`] | validation studies (thesis chapter 6) |
+//! | [`report`], [`describe`] | report.html; one-line descriptions of model parts |
+//! | [`plot`] | PNG/SVG line plots, heat maps and Campbell diagrams with an embedded font |
+
+pub mod analyze;
+pub mod describe;
+pub mod drop;
+pub mod model_input;
+pub mod plot;
+pub mod record;
+pub mod report;
+pub mod results_table;
+pub mod sweep;
+pub mod sweep_plot;
+pub mod timeseries;
+pub mod validate;

@@ -1,0 +1,447 @@
+//! Sweeps (`bbsim sweep`, Python's `bbsim.sweep`): the runs of a sweep file, each recorded the
+//! moment it finishes (one JSON line in `runs.jsonl`, flushed and synced), so a sweep killed at
+//! any moment and restarted with `resume` recomputes nothing that finished and duplicates
+//! nothing; a shard `I/N` runs every N-th run (a Slurm array task each); [`merge`] joins shards.
+//! `results.csv` is written from the journal at the end, one row per run in run order.
+//!
+//! [`open`] checks the file and the folder and reads the journal; the runs go on all cores
+//! ([`Sweep::run_local`]) or wherever the caller sends them ([`Sweep::run`] on any machine,
+//! [`Journal::append`] where the journal is); [`Sweep::finish`] writes the tables and plots.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::fs::{File, OpenOptions};
+use std::io::{BufRead, BufReader, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use bbsim_core::io::overrides::apply_overrides;
+use bbsim_core::io::parse_model_in;
+use bbsim_core::metrics::Regime;
+use bbsim_core::simulation::{RunSummary, Simulation};
+use bbsim_core::sweep::{expand, Run, SweepSpec};
+use rayon::prelude::*;
+use serde_json::{json, Map, Value};
+
+use crate::results_table::Table;
+use crate::timeseries::TimeSeriesWriter;
+
+/// The unit of an axis' numbers: as written in its range or values, "× base" for factors.
+fn axis_unit(ax: &bbsim_core::sweep::Axis) -> String {
+    use bbsim_core::sweep::AxisValues;
+    match &ax.values {
+        AxisValues::Range { unit, .. } => unit.clone(),
+        AxisValues::Factors { .. } => "× base".into(),
+        AxisValues::List(l) => l
+            .first()
+            .and_then(|v| bbsim_core::sweep::number_unit(v.trim_matches('"')))
+            .map(|(_, u)| u)
+            .unwrap_or_default(),
+    }
+}
+
+/// Parses `I/N`.
+pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let (i, n) = s.split_once('/').ok_or_else(|| format!("`{s}`: expected I/N, e.g. 2/8"))?;
+    let (i, n): (usize, usize) = (
+        i.trim().parse().map_err(|_| format!("`{s}`: I is not a number"))?,
+        n.trim().parse().map_err(|_| format!("`{s}`: N is not a number"))?,
+    );
+    if n == 0 || i == 0 || i > n {
+        return Err(format!("`{s}`: expected 1 ≤ I ≤ N"));
+    }
+    Ok((i, n))
+}
+
+/// FNV-1a 64 of the texts: the identity of a sweep (the same file and base model).
+fn fingerprint(parts: &[&str]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for p in parts {
+        for b in p.bytes().chain([0xff]) {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    format!("{h:016x}")
+}
+
+/// Reads and checks a sweep file (every parameter error before any run).
+pub fn load_spec(file: &Path) -> Result<(SweepSpec, String)> {
+    let text = std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
+    let dir = file.parent().map(Path::to_path_buf).unwrap_or_default();
+    let resolve = |b: &str| -> Result<(String, String, Option<PathBuf>), String> {
+        if b == "thesis_rig" || b == "builtin:thesis_rig" {
+            return Ok((bbsim_core::THESIS_RIG_TOML.to_string(), "thesis_rig".to_string(), None));
+        }
+        let p = dir.join(b);
+        let t = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+        let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        Ok((t, stem, p.parent().map(Path::to_path_buf)))
+    };
+    let spec = SweepSpec::parse(&text, resolve).map_err(|errs| {
+        let lines: Vec<String> = errs.iter().map(|e| format!("  {e}")).collect();
+        anyhow::anyhow!("{}: {} problem(s):\n{}", file.display(), errs.len(), lines.join("\n"))
+    })?;
+    // the base model's run-out tables may come from files: their contents belong to the identity
+    let runout = parse_model_in(&spec.base_text, &spec.base_label, spec.base_dir.as_deref())
+        .map(|m| if m.runout.is_empty() { String::new() } else { format!("{:?}", m.runout) })
+        .unwrap_or_default();
+    let fp = if runout.is_empty() {
+        fingerprint(&[&text, &spec.base_text])
+    } else {
+        fingerprint(&[&text, &spec.base_text, &runout])
+    };
+    Ok((spec, fp))
+}
+
+/// The figures of one run, flat: numbers and class names.
+fn figures(s: &RunSummary) -> Map<String, Value> {
+    let mut m = Map::new();
+    m.insert("simulated_s".into(), json!(s.simulated_s));
+    m.insert("final_speed_rpm".into(), json!(s.final_speed_rpm));
+    m.insert("steps".into(), json!(s.stats.accepted));
+    m.insert("failure_s".into(), crate::drop::opt(s.failure_s));
+    for b in &s.bearings {
+        let mut put = |k: &str, v: Value| {
+            m.insert(format!("{}_{k}", b.name), v);
+        };
+        put("first_contact_s", crate::drop::opt(b.first_contact_s));
+        put("max_penetration_m", json!(b.max_penetration_m));
+        put("peak_contact_force_n", json!(b.peak_contact_force_n));
+        put("contact_fraction", json!(b.contact_fraction));
+        put("final_race_speed_rpm", json!(b.final_race_speed_rpm));
+        if let Some(sv) = &b.severity {
+            put("impulse_n_s", crate::drop::opt(sv.impulse_n_s));
+            put("impulse_per_second_n", crate::drop::opt(sv.impulse_per_second_n));
+            put("rdq", crate::drop::opt(sv.rdq.map(|r| r.rdq)));
+            put("rdq_class", sv.rdq.map_or(Value::Null, |r| json!(r.class().key())));
+            put("vval", json!(sv.vval.vval));
+            put("vvala", json!(sv.vvala.vval));
+            put("vval_class", json!(sv.vval_class.key()));
+            put("forward_whirl_fraction", json!(sv.whirl.fraction(Regime::ForwardWhirl)));
+            put("backward_whirl_fraction", json!(sv.whirl.fraction(Regime::BackwardWhirl)));
+            put("whip_fraction", json!(sv.whirl.fraction(Regime::Whip)));
+            put("max_whirl_frequency_hz", json!(sv.whirl.max_whirl_frequency_hz));
+            put("dominant_regime", json!(sv.whirl.dominant.key()));
+        }
+    }
+    m
+}
+
+/// Runs one simulation of the sweep; never panics, never fails: an error becomes the status.
+pub fn run_one(spec: &SweepSpec, run: &Run, ts_dir: Option<&Path>) -> Value {
+    let t0 = Instant::now();
+    let result = (|| -> Result<Map<String, Value>> {
+        let text = apply_overrides(&spec.base_text, &run.sets).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let model =
+            parse_model_in(&text, &spec.base_label, spec.base_dir.as_deref()).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let mut sim = Simulation::new(&model).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let summary = match ts_dir {
+            Some(dir) => {
+                std::fs::create_dir_all(dir)?;
+                let mut w = TimeSeriesWriter::create(dir, &sim.channels(), false)?;
+                let mut werr = None;
+                let s = sim.run(
+                    |v| {
+                        if werr.is_none() {
+                            werr = w.push(v).err();
+                        }
+                    },
+                    |_, _| {},
+                );
+                w.finish()?;
+                if let Some(e) = werr {
+                    return Err(e);
+                }
+                s
+            }
+            None => sim.run(|_| {}, |_, _| {}),
+        }
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        Ok(figures(&summary))
+    })();
+    // numbers in the axis' unit; a word as written
+    let params: Map<String, Value> = spec
+        .axes
+        .iter()
+        .zip(run.params.iter().zip(&run.labels))
+        .map(|(a, (v, l))| (a.name.clone(), if v.is_finite() { json!(v) } else { json!(l) }))
+        .collect();
+    let (status, figs) = match result {
+        Ok(f) => ("ok".to_string(), f),
+        Err(e) => (format!("error: {e:#}"), Map::new()),
+    };
+    json!({
+        "run": run.id,
+        "status": status,
+        "params": params,
+        "sets": run.sets,
+        "figures": figs,
+        "wall_s": t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// The journal's finished runs: (id → line). A last line cut short by a kill is dropped (and
+/// cut from the file, so the next append starts clean).
+fn read_journal(path: &Path) -> Result<BTreeMap<usize, Value>> {
+    let mut done = BTreeMap::new();
+    let Ok(f) = File::open(path) else { return Ok(done) };
+    let mut good_len = 0u64;
+    let mut reader = BufReader::new(f);
+    let mut line = String::new();
+    loop {
+        line.clear();
+        let n = reader.read_line(&mut line)?;
+        if n == 0 {
+            break;
+        }
+        let complete = line.ends_with('\n');
+        match serde_json::from_str::<Value>(line.trim()) {
+            Ok(v) if complete => {
+                if let Some(id) = v["run"].as_u64() {
+                    done.entry(id as usize).or_insert(v);
+                }
+                good_len += n as u64;
+            }
+            _ => break,
+        }
+    }
+    let f = OpenOptions::new().write(true).open(path)?;
+    if f.metadata()?.len() > good_len {
+        f.set_len(good_len)?;
+    }
+    Ok(done)
+}
+
+/// A sweep opened in its folder: the file checked, sweep.json written, the journal read.
+pub struct Sweep {
+    pub spec: SweepSpec,
+    /// Every run of the sweep file.
+    pub all: Vec<Run>,
+    /// (I, N): the I-th (1-based) of N shards.
+    pub shard: (usize, usize),
+    pub out: PathBuf,
+    meta: Value,
+    /// Run ids recorded in the journal when the sweep was opened.
+    done_before: BTreeSet<usize>,
+}
+
+/// Opens the sweep of `file` in `out`: checks the file (every parameter error before any run)
+/// and the folder (a journal there is continued only with `resume`, and only if it is of the
+/// same sweep and shard), writes sweep.json and reads the journal.
+pub fn open(file: &Path, out: &Path, resume: bool, shard: Option<(usize, usize)>) -> Result<Sweep> {
+    let (spec, fp) = load_spec(file)?;
+    let all = expand(&spec);
+    let (shard_i, shard_n) = shard.unwrap_or((1, 1));
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let meta_path = out.join("sweep.json");
+    let journal = out.join("runs.jsonl");
+    let meta = json!({
+        "name": spec.name,
+        "sweep_file": file.display().to_string(),
+        "fingerprint": fp,
+        "total_runs": all.len(),
+        "shard": [shard_i, shard_n],
+        "axes": spec.axes.iter().map(|ax| json!({"name": ax.name, "keys": ax.keys, "unit": axis_unit(ax)})).collect::<Vec<_>>(),
+        "bbsim_version": env!("CARGO_PKG_VERSION"),
+    });
+    if journal.exists() {
+        if !resume {
+            bail!(
+                "{} already holds a sweep's results: --resume to continue it, or choose another --out",
+                out.display()
+            );
+        }
+        let old: Value =
+            serde_json::from_str(&std::fs::read_to_string(&meta_path).unwrap_or_default()).unwrap_or(Value::Null);
+        if old["fingerprint"] != meta["fingerprint"] || old["shard"] != meta["shard"] {
+            bail!(
+                "{}: the results there are of another sweep or shard (the sweep file or its base model changed): choose another --out",
+                out.display()
+            );
+        }
+    }
+    std::fs::write(&meta_path, serde_json::to_string_pretty(&meta)?)?;
+    let done_before = read_journal(&journal)?.into_keys().collect();
+    Ok(Sweep { spec, all, shard: (shard_i, shard_n), out: out.to_path_buf(), meta, done_before })
+}
+
+/// The journal `runs.jsonl`, open for appending.
+pub struct Journal(Mutex<File>);
+
+impl Journal {
+    /// Appends one run's line, flushed and synced to disk before it returns.
+    pub fn append(&self, line: &Value) -> std::io::Result<()> {
+        let mut f = self.0.lock().unwrap_or_else(|p| p.into_inner());
+        writeln!(f, "{line}").and_then(|_| f.flush()).and_then(|_| f.sync_data())
+    }
+}
+
+/// What [`Sweep::finish`] wrote.
+pub struct Finished {
+    /// Runs in the tables (this shard's runs in the journal).
+    pub rows: usize,
+    /// Of them, the runs whose status is not "ok".
+    pub failed: usize,
+    /// The plot files, or why there are none (a plot that cannot be made does not fail the sweep).
+    pub plots: Result<Vec<PathBuf>>,
+}
+
+impl Sweep {
+    /// This shard's runs.
+    pub fn mine(&self) -> Vec<&Run> {
+        let (shard_i, shard_n) = self.shard;
+        self.all.iter().filter(|r| r.id % shard_n == shard_i - 1).collect()
+    }
+
+    /// This shard's runs not in the journal when the sweep was opened, in run order.
+    pub fn pending(&self) -> Vec<&Run> {
+        self.mine().into_iter().filter(|r| !self.done_before.contains(&r.id)).collect()
+    }
+
+    /// The folder of a run's time series, when the sweep file asks for them.
+    pub fn timeseries_dir(&self, run: &Run) -> Option<PathBuf> {
+        self.spec.timeseries.then(|| self.out.join("runs").join(format!("run_{:05}", run.id)))
+    }
+
+    /// Runs one run of the sweep here: its journal line (see [`run_one`]).
+    pub fn run(&self, run: &Run) -> Value {
+        run_one(&self.spec, run, self.timeseries_dir(run).as_deref())
+    }
+
+    /// The journal, open for appending.
+    pub fn journal(&self) -> Result<Journal> {
+        let path = self.out.join("runs.jsonl");
+        let file = OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&path)
+            .with_context(|| format!("opening {}", path.display()))?;
+        Ok(Journal(Mutex::new(file)))
+    }
+
+    /// Runs `runs` on `jobs` threads (default: all cores), each line journalled as its run
+    /// finishes; `on_done(line)` after each.
+    pub fn run_local(&self, runs: &[&Run], jobs: Option<usize>, on_done: impl Fn(&Value) + Sync) -> Result<()> {
+        let journal = self.journal()?;
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.unwrap_or(0)).build()?;
+        let write_errors: Mutex<Option<anyhow::Error>> = Mutex::new(None);
+        pool.install(|| {
+            runs.par_iter().for_each(|run| {
+                let line = self.run(run);
+                if let Err(e) = journal.append(&line) {
+                    *write_errors.lock().unwrap_or_else(|p| p.into_inner()) = Some(e.into());
+                }
+                on_done(&line);
+            })
+        });
+        if let Some(e) = write_errors.into_inner().unwrap_or(None) {
+            return Err(e).context("writing runs.jsonl");
+        }
+        Ok(())
+    }
+
+    /// results.csv and results.parquet from the journal, then the plots.
+    pub fn finish(&self) -> Result<Finished> {
+        let done = read_journal(&self.out.join("runs.jsonl"))?;
+        let rows: Vec<&Value> = self.mine().iter().filter_map(|r| done.get(&r.id)).collect();
+        write_results(&self.out, &spec_axis_names(&self.meta), &rows)?;
+        let failed = rows.iter().filter(|r| r["status"] != "ok").count();
+        let plots = crate::sweep_plot::plot_sweep(&self.out, &[]);
+        Ok(Finished { rows: rows.len(), failed, plots })
+    }
+}
+
+fn spec_axis_names(meta: &Value) -> Vec<String> {
+    meta["axes"]
+        .as_array()
+        .map(|a| a.iter().filter_map(|x| x["name"].as_str().map(String::from)).collect())
+        .unwrap_or_default()
+}
+
+/// `results.csv` and `results.parquet`: run, status, the axes, every figure (the union over the
+/// runs, sorted), wall_s; one row per run in run order.
+fn write_results(out: &Path, axes: &[String], rows: &[&Value]) -> Result<()> {
+    let mut fig_names: BTreeSet<String> = BTreeSet::new();
+    for r in rows {
+        if let Some(f) = r["figures"].as_object() {
+            fig_names.extend(f.keys().cloned());
+        }
+    }
+    let names: Vec<String> = ["run".to_string(), "status".to_string()]
+        .into_iter()
+        .chain(axes.iter().cloned())
+        .chain(fig_names.iter().cloned())
+        .chain(["wall_s".to_string()])
+        .collect();
+    let n_axes = axes.len();
+    let table = Table::from_rows(names.clone(), rows.len(), |r, name| {
+        let row = rows[r];
+        match name {
+            "run" | "status" | "wall_s" => row[name].clone(),
+            _ if names[2..2 + n_axes].iter().any(|a| a == name) => row["params"][name].clone(),
+            _ => row["figures"][name].clone(),
+        }
+    });
+    table.write_csv(&out.join("results.csv"))?;
+    table.write_parquet(&out.join("results.parquet"))
+}
+
+/// What [`merge`] found.
+pub struct Merged {
+    /// Runs merged.
+    pub runs: usize,
+    /// Runs of the sweep.
+    pub total: usize,
+    /// Run ids present in more than one folder (the first kept).
+    pub duplicates: Vec<usize>,
+    /// Run ids in no folder.
+    pub missing: Vec<usize>,
+}
+
+/// `bbsim sweep merge DIR... --out DIR`: joins shard folders; finds runs that are missing or
+/// present twice.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Merged> {
+    if dirs.is_empty() {
+        bail!("bbsim sweep merge DIR... : give the shard folders");
+    }
+    let mut meta0: Option<Value> = None;
+    let mut all: BTreeMap<usize, Value> = BTreeMap::new();
+    let mut duplicates = Vec::new();
+    for d in dirs {
+        let m: Value = serde_json::from_str(
+            &std::fs::read_to_string(d.join("sweep.json"))
+                .with_context(|| format!("{}: no sweep.json (not a sweep folder)", d.display()))?,
+        )?;
+        if let Some(m0) = &meta0 {
+            if m0["fingerprint"] != m["fingerprint"] {
+                bail!("{}: a different sweep from {} (fingerprints differ)", d.display(), dirs[0].display());
+            }
+        } else {
+            meta0 = Some(m.clone());
+        }
+        for (id, v) in read_journal(&d.join("runs.jsonl"))? {
+            match all.entry(id) {
+                std::collections::btree_map::Entry::Occupied(_) => duplicates.push(id),
+                std::collections::btree_map::Entry::Vacant(e) => {
+                    e.insert(v);
+                }
+            }
+        }
+    }
+    let meta = meta0.unwrap_or(Value::Null);
+    let total = meta["total_runs"].as_u64().unwrap_or(0) as usize;
+    let missing: Vec<usize> = (0..total).filter(|i| !all.contains_key(i)).collect();
+    std::fs::create_dir_all(out)?;
+    let mut merged = meta.clone();
+    merged["shard"] = json!([1, 1]);
+    std::fs::write(out.join("sweep.json"), serde_json::to_string_pretty(&merged)?)?;
+    let mut f = File::create(out.join("runs.jsonl"))?;
+    for v in all.values() {
+        writeln!(f, "{v}")?;
+    }
+    let rows: Vec<&Value> = all.values().collect();
+    write_results(out, &spec_axis_names(&meta), &rows)?;
+    Ok(Merged { runs: all.len(), total, duplicates, missing })
+}
