@@ -127,7 +127,7 @@ fn setup_and_penetration_errors_say_what_and_where() {
         Err(SimError::Penetration { t, bearing, depth_m, journal_radius_m }) => {
             // free fall through the clearance c, then x(τ) = (g/ω²)(1 − cos ωτ) + (v₁/ω) sin ωτ
             // on the contact spring (ω² = K/M, v₁ = √(2gc)) until x reaches the journal radius
-            let (g, c, r) = (9.81, 100e-6, 12.21e-3);
+            let (g, c, r): (f64, f64, f64) = (9.81, 100e-6, 12.21e-3);
             let (w, v1) = ((1e3 / mass).sqrt(), (2.0 * g * c).sqrt());
             let x = |tau: f64| g / (w * w) * (1.0 - (w * tau).cos()) + v1 / w * (w * tau).sin();
             let (mut lo, mut hi) = (0.0, std::f64::consts::PI / w);
