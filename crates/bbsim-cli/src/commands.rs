@@ -9,12 +9,12 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use bbsim_core::analysis::{Campbell, ModalAnalysis, ModalResult, ModalSettings, Reduction, Whirl};
 use bbsim_core::io::parse_model;
-use bbsim_output::model_input::{load, load_with, model_label};
 use bbsim_core::model::rotor::{
     Attachment, Disk, LinearSupport, Material, Rotor, RotorKind, RotorMatrices, ShaftElement,
 };
 use bbsim_core::model::SpinDirection;
 use bbsim_core::units::{parse_quantity, Dim, RPM};
+use bbsim_output::model_input::{load, load_with, model_label};
 use serde_json::json;
 
 use bbsim_output::plot;
@@ -135,7 +135,6 @@ pub fn check(model_path: Option<&Path>, set: &[String], allow_large: bool) -> Re
     }
     println!("  backup bearings {}", model.backup_bearings.len());
     let checks = model.race_drag_checks();
-    let mut drag_warnings = Vec::new();
     for (i, (node, b)) in model.backup_bearings.iter().enumerate() {
         println!(
             "    {:<12} node {:>3} (z {:>7.1} mm)  clearance {:.1} µm  K {:.3e} N/m  C {:.3e} N·s/m  μ {}",
@@ -165,7 +164,6 @@ pub fn check(model_path: Option<&Path>, set: &[String], allow_large: bool) -> Re
             c.drag_torque_n_m,
             c.friction_torque_n_m,
         );
-        drag_warnings.extend(bbsim_output::describe::race_drag_warning(&model, c));
     }
     let at = |node: usize| bbsim_output::describe::place(&model, node);
     if !model.unbalance.is_empty() {
@@ -199,8 +197,8 @@ pub fn check(model_path: Option<&Path>, set: &[String], allow_large: bool) -> Re
             model.event.end_time
         );
     }
-    for w in drag_warnings {
-        eprintln!("{w}");
+    for w in &model.warnings {
+        eprintln!("warning: {w}");
     }
     Ok(())
 }

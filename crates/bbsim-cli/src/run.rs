@@ -13,10 +13,8 @@ use crate::commands::progress_bar;
 
 pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, outputs: RunOutputs) -> Result<()> {
     let model = load_with(model_path, set)?;
-    for c in model.race_drag_checks() {
-        if let Some(w) = bbsim_output::describe::race_drag_warning(&model, &c) {
-            eprintln!("{w}");
-        }
+    for w in &model.warnings {
+        eprintln!("warning: {w}");
     }
     let bar = progress_bar((model.event.end_time * 1000.0) as u64, "ms simulated");
     let done = run_drop(&model, &model_label(model_path), out, outputs, |t, rpm| {
@@ -70,6 +68,9 @@ fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, outputs: Run
             }
         }
     }
+    for w in &s.warnings {
+        eprintln!("warning: {w}");
+    }
     let mut files = vec!["summary.json", "timeseries.parquet"];
     if outputs.csv {
         files.push("timeseries.csv");
@@ -103,4 +104,3 @@ pub(crate) fn timeline_text(spans: &[bbsim_core::metrics::RegimeSpan], max: usiz
         parts.join(", ")
     }
 }
-

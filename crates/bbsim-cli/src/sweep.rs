@@ -21,6 +21,9 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     let (shard_i, shard_n) = sw.shard;
     let mine = sw.mine().len();
     let pending = sw.pending();
+    for r in &sw.journal_rejected {
+        eprintln!("warning: {r}");
+    }
     println!(
         "{}: {} runs{}, {} done before, {} to run",
         sw.spec.name,
@@ -72,6 +75,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<()> {
     }
     if !m.missing.is_empty() {
         println!("  missing runs ({}): {}", m.missing.len(), list(&m.missing));
+    }
+    for r in &m.rejected {
+        println!("  left out: {r}");
     }
     if m.missing.is_empty() && m.duplicates.is_empty() {
         println!("  complete: no run missing or duplicated");

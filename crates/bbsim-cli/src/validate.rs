@@ -45,4 +45,3 @@ fn print_table(s: &Study) {
         }
     }
 }
-

@@ -756,7 +756,9 @@ fn sweep_shards_merge_to_the_whole() {
     );
 }
 
-/// A run that fails is recorded with its error and the sweep goes on; results.parquet holds
+/// A run that fails is recorded with its error and the sweep goes on (1e3 N/m, the softest
+/// plausible contact, lets the rotor creep through its bearing, past the journal radius, in
+/// about 0.7 s against the 2000 N·s/m damping); results.parquet holds
 /// the same table (pandas-readable: OPTIONAL DOUBLE and UTF8 columns).
 #[test]
 fn sweep_records_a_failed_run_and_goes_on() {
@@ -769,7 +771,7 @@ base = "thesis_rig"
 [[axes]]
 keys = ["backup_bearings[0].stiffness", "backup_bearings[1].stiffness"]
 name = "stiffness"
-values = ["1e4 N/m", "1e8 N/m"]
+values = ["1e3 N/m", "1e8 N/m"]
 [[axes]]
 key = "rotor.kind"
 values = ["rigid"]
@@ -778,7 +780,7 @@ key = "event.failure_time"
 values = ["0.03 s"]
 [[axes]]
 key = "event.end_time"
-values = ["0.15 s"]
+values = ["1 s"]
 "#,
     )
     .unwrap();
@@ -963,7 +965,9 @@ fn check_compares_race_drag_with_the_friction_torque() {
     assert!(o.status.success(), "{}", stderr(&o));
     let err = stderr(&o);
     assert!(
-        err.contains("warning: backup_bearings[1] (bb2)") && err.contains("cannot reach the rotor's speed"),
+        err.contains("warning: backup_bearings[1].race_drag: the race drag of bb2")
+            && err.contains("cannot reach the rotor's speed")
+            && err.contains("[race-drag-exceeds-friction]"),
         "{err}"
     );
     assert!(!err.contains("backup_bearings[0]"), "{err}");

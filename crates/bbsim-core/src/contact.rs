@@ -155,7 +155,9 @@ impl ContactParams {
         .collect();
         let m = |v: f64| format!("{} mm", crate::units::short(v * 1e3));
         let bad = |issues: &[Issue], key: &str| issues.iter().any(|i| i.key == key && !i.warning);
-        if !bad(&issues, "clearance") && self.clearance.partial_cmp(&self.journal_radius) != Some(std::cmp::Ordering::Less) {
+        if !bad(&issues, "clearance")
+            && self.clearance.partial_cmp(&self.journal_radius) != Some(std::cmp::Ordering::Less)
+        {
             issues.push(Issue::error(
                 "clearance",
                 format!(

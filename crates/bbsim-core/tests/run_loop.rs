@@ -142,7 +142,10 @@ fn setup_and_penetration_errors_say_what_and_where() {
             let expected = (2.0 * c / g).sqrt() + lo;
             assert!(bearing == "bb1" && (journal_radius_m - r).abs() < 1e-15, "{bearing}, {journal_radius_m} m");
             // the check runs at step ends: within one step (≤ 1 ms here) after the crossing
-            assert!(depth_m > r && t >= expected - 1e-6 && t < expected + 1e-3, "{t} s (expected {expected} s), {depth_m} m");
+            assert!(
+                depth_m > r && t >= expected - 1e-6 && t < expected + 1e-3,
+                "{t} s (expected {expected} s), {depth_m} m"
+            );
         }
         other => panic!("expected Penetration, got {other:?}"),
     }

@@ -10,8 +10,8 @@ use bbsim_core::metrics::{BearingSeverity, RdqParams, Severity, SeverityParams};
 use bbsim_core::units::{parse_quantity, Dim};
 use serde_json::json;
 
-use crate::record::{unit_factor, Record};
 use crate::drop::severity_fields;
+use crate::record::{unit_factor, Record};
 
 /// Spin direction of the rotor in the record's frame (x right, y up, looking along −z).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -233,7 +233,10 @@ fn analyze_one(a: &AnalyzeArgs, path: &Path, clearance: f64) -> Result<Analysis>
     ] {
         if let (Some(v), Some(text)) = (v, text) {
             if !(v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0))) {
-                bail!("{flag} {text}: expected a {} value", if zero_ok { "finite, not negative," } else { "positive, finite" });
+                bail!(
+                    "{flag} {text}: expected a {} value",
+                    if zero_ok { "finite, not negative," } else { "positive, finite" }
+                );
             }
         }
     }

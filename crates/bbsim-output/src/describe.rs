@@ -3,7 +3,7 @@
 use bbsim_core::model::drag::{RaceDrag, THESIS_RACE_DRAG_P};
 use bbsim_core::model::load::ExternalLoad;
 use bbsim_core::model::runout::Runout;
-use bbsim_core::model::{Model, RaceDragCheck};
+use bbsim_core::model::Model;
 
 /// `bb1 (node 1)`, or `node 4` where no station names the node.
 pub fn place(model: &Model, node: usize) -> String {
@@ -65,23 +65,4 @@ pub fn race_drag(d: &RaceDrag) -> String {
         }
         RaceDrag::Linear { a, b } => format!("a + b·|ω|: a {a:.3e} N·m, b {b:.3e} N·m·s/rad"),
     }
-}
-
-/// The warning of a race whose drag exceeds what its static load's friction can give it, or
-/// `None`.
-pub fn race_drag_warning(model: &Model, c: &RaceDragCheck) -> Option<String> {
-    if !c.drag_exceeds_friction() {
-        return None;
-    }
-    let b = &model.backup_bearings[c.bearing].1;
-    Some(format!(
-        "warning: backup_bearings[{}] ({}): the race drag at the drop speed, {:.3} N·m, is larger than the {:.3} N·m friction torque that the static load lets the contact give the race (μ·F·R = {} × {:.1} N × {:.2} mm). The race cannot reach the rotor's speed under gravity, and the endless slip drives whirl. A drag curve measured on the whole rotor (such as the thesis' 4.8) is not a per-race law: give this race its share, or use the Palmgren law (race_drag = {{ palmgren = {{ … }} }}).",
-        c.bearing,
-        b.name,
-        c.drag_torque_n_m,
-        c.friction_torque_n_m,
-        b.contact.friction,
-        c.static_load_n,
-        b.contact.race_radius * 1e3
-    ))
 }

@@ -11,6 +11,7 @@ use anyhow::{Context, Result};
 use bbsim_core::metrics::Severity;
 use bbsim_core::model::Model;
 use bbsim_core::simulation::{RunSummary, SimError, Simulation};
+use bbsim_core::warning::Warning;
 use serde_json::json;
 
 use crate::plot::{write_png_plot, write_svg_plot, LinePlot, PixelDecimator, PlotColor, Series, WIDTH};
@@ -126,7 +127,7 @@ pub struct DropSink {
 impl DropSink {
     /// Creates `out` and the time series files in it (timeseries.parquet; timeseries.csv with `csv`).
     pub fn create(out: &Path, model: &Model, channels: &[String], csv: bool) -> Result<DropSink> {
-        std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+        crate::files::create_dir_all(out)?;
         Ok(DropSink {
             writer: TimeSeriesWriter::create(out, channels, csv)?,
             write_error: None,
@@ -176,19 +177,22 @@ pub fn run_drop(
     check_size(model, channels.len(), outputs.allow_large).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
     let mut sink = DropSink::create(out, model, &channels, outputs.csv)?;
     let t0 = Instant::now();
-    let result = sim.run(|s| sink.push(s), progress);
+    let (summary, error) = sim.run_partial(|s| sink.push(s), progress);
     let wall = t0.elapsed().as_secs_f64();
     let plots = sink.finish()?;
-    finish_drop(model, &sim, result.as_ref(), wall, plots, out, outputs.plots)
+    finish_drop(model, &sim, &summary, error.as_ref(), wall, plots, out, outputs.plots)
 }
 
 /// The files of a drop that has ended, after its time series: the plots (of what was computed,
 /// also after a divergence), then summary.json and report.html (`plots` turns the plots and
-/// the report on). A failed drop is an error naming the folder with its output.
+/// the report on). A drop cut short by `error` gets the same files, its summary with the
+/// `cut-short` warning and the error, and is then an error naming the folder.
+#[allow(clippy::too_many_arguments)]
 pub fn finish_drop(
     model: &Model,
     sim: &Simulation,
-    result: Result<&RunSummary, &SimError>,
+    summary: &RunSummary,
+    error: Option<&SimError>,
     wall: f64,
     samples: PlotSamples,
     out: &Path,
@@ -196,20 +200,15 @@ pub fn finish_drop(
 ) -> Result<DropOutcome> {
     let channels = sim.channels();
     if plots {
-        let timed: Vec<(String, Vec<(f64, f64)>)> = samples
-            .timed_channels
-            .iter()
-            .zip(samples.timed)
-            .map(|(&c, d)| (channels[c].clone(), d.finish()))
-            .collect();
+        let timed: Vec<(String, Vec<(f64, f64)>)> =
+            samples.timed_channels.iter().zip(samples.timed).map(|(&c, d)| (channels[c].clone(), d.finish())).collect();
         write_plots(sim, &channels, &samples.kept, &timed, out)?;
     }
-    let summary = match result {
-        Ok(s) => s,
-        Err(e) => anyhow::bail!("{e} (the output up to that time is in {})", out.display()),
-    };
-    let doc = summary_json(&model.name, summary, wall, model, sim);
-    std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&doc)?)?;
+    let mut doc = summary_json(&model.name, summary, wall, model, sim);
+    if let (Some(e), Some(map)) = (error, doc.as_object_mut()) {
+        map.insert("error".into(), json!(e.to_string()));
+    }
+    crate::files::write(&out.join("summary.json"), serde_json::to_string_pretty(&doc)?)?;
     let orbits: Vec<(String, String)> = sim
         .system
         .bearings
@@ -218,6 +217,9 @@ pub fn finish_drop(
         .collect();
     if plots {
         crate::report::write_report(out, &doc, model, &orbits)?;
+    }
+    if let Some(e) = error {
+        anyhow::bail!("{e} (the output up to that time, summary.json included, is in {})", out.display());
     }
     Ok(DropOutcome { summary: summary.clone(), wall_s: wall, doc })
 }
@@ -305,7 +307,14 @@ fn severity_json(
     m
 }
 
-/// summary.json: the run, its bearings (with the severity figures), the solver's statistics.
+/// The warnings as summary.json lists them: `{code, message, key}`, `key` null for the run as
+/// a whole (docs/warnings.md).
+pub fn warnings_json<'a>(warnings: impl IntoIterator<Item = &'a Warning>) -> serde_json::Value {
+    warnings.into_iter().map(|w| json!({ "code": w.code, "message": w.message, "key": w.key })).collect()
+}
+
+/// summary.json: the run, its bearings (with the severity figures), the solver's statistics,
+/// and the warnings of the model and of the run.
 pub fn summary_json(
     name: &str,
     s: &RunSummary,
@@ -327,6 +336,7 @@ pub fn summary_json(
             model.event.failing_ambs.iter().map(|&i| model.ambs[i].name.clone()).collect()
         },
         "spin_direction": if model.spin_direction.sign() > 0.0 { "ccw" } else { "cw" },
+        "warnings": warnings_json(model.warnings.iter().chain(&s.warnings)),
         "rotor": {
             "initial_speed_rpm": s.initial_speed_rpm,
             "final_speed_rpm": s.final_speed_rpm,

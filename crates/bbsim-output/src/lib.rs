@@ -12,11 +12,13 @@
 //! | [`sweep`] | sweeps: journal runs.jsonl, resume, shards, merge; results tables ([`results_table`]) and plots ([`sweep_plot`]) |
 //! | [`validate`] | validation studies (thesis chapter 6) |
 //! | [`report`], [`describe`] | report.html; one-line descriptions of model parts |
+//! | [`files`] | file-system calls whose errors name the path |
 //! | [`plot`] | PNG/SVG line plots, heat maps and Campbell diagrams with an embedded font |
 
 pub mod analyze;
 pub mod describe;
 pub mod drop;
+pub mod files;
 pub mod model_input;
 pub mod plot;
 pub mod record;

@@ -40,4 +40,3 @@ pub fn load_with(model: Option<&Path>, set: &[String]) -> Result<Model> {
 pub fn model_label(model: Option<&Path>) -> String {
     model.map(|p| p.display().to_string()).unwrap_or_else(|| "built-in thesis rig (examples/thesis_rig.toml)".into())
 }
-

@@ -168,6 +168,24 @@ window.addEventListener('load', function () {{
         wall = num(&summary["wall_s"], 2),
     );
 
+    // the warnings of the model and of the run, first: they qualify every figure below
+    if let Some(ws) = summary["warnings"].as_array().filter(|w| !w.is_empty()) {
+        h += "<h2>Warnings</h2>\n<ul class=\"warnings\">\n";
+        for w in ws {
+            let key = w["key"].as_str().map(|k| format!("<code>{}</code>: ", esc(k))).unwrap_or_default();
+            let _ = writeln!(
+                h,
+                "<li class=\"warn\">{key}{} <span class=\"note\">[{}]</span></li>",
+                esc(w["message"].as_str().unwrap_or("")),
+                esc(w["code"].as_str().unwrap_or(""))
+            );
+        }
+        h += "</ul>\n";
+    }
+    if let Some(e) = summary["error"].as_str() {
+        let _ = writeln!(h, "<p class=\"warn\"><b>The run stopped early:</b> {}</p>", esc(e));
+    }
+
     // model and event
     let e = &model.event;
     let failure = match &e.failure {

@@ -10,7 +10,7 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fs::{File, OpenOptions};
-use std::io::{BufRead, BufReader, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
@@ -137,9 +137,11 @@ pub fn run_one(spec: &SweepSpec, run: &Run, ts_dir: Option<&Path>) -> Value {
         let model =
             parse_model_in(&text, &spec.base_label, spec.base_dir.as_deref()).map_err(|e| anyhow::anyhow!("{e}"))?;
         let mut sim = Simulation::new(&model).map_err(|e| anyhow::anyhow!("{e}"))?;
+        // a run of a sweep is bounded like `bbsim run` (the limits of `--allow-large`)
+        crate::drop::check_size(&model, sim.channels().len(), false)?;
         let summary = match ts_dir {
             Some(dir) => {
-                std::fs::create_dir_all(dir)?;
+                crate::files::create_dir_all(dir)?;
                 let mut w = TimeSeriesWriter::create(dir, &sim.channels(), false)?;
                 let mut werr = None;
                 let s = sim.run(
@@ -161,13 +163,7 @@ pub fn run_one(spec: &SweepSpec, run: &Run, ts_dir: Option<&Path>) -> Value {
         .map_err(|e| anyhow::anyhow!("{e}"))?;
         Ok(figures(&summary))
     })();
-    // numbers in the axis' unit; a word as written
-    let params: Map<String, Value> = spec
-        .axes
-        .iter()
-        .zip(run.params.iter().zip(&run.labels))
-        .map(|(a, (v, l))| (a.name.clone(), if v.is_finite() { json!(v) } else { json!(l) }))
-        .collect();
+    let params = params_json(spec, run);
     let (status, figs) = match result {
         Ok(f) => ("ok".to_string(), f),
         Err(e) => (format!("error: {e:#}"), Map::new()),
@@ -182,36 +178,98 @@ pub fn run_one(spec: &SweepSpec, run: &Run, ts_dir: Option<&Path>) -> Value {
     })
 }
 
-/// The journal's finished runs: (id → line). A last line cut short by a kill is dropped (and
-/// cut from the file, so the next append starts clean).
-fn read_journal(path: &Path) -> Result<BTreeMap<usize, Value>> {
-    let mut done = BTreeMap::new();
-    let Ok(f) = File::open(path) else { return Ok(done) };
-    let mut good_len = 0u64;
-    let mut reader = BufReader::new(f);
-    let mut line = String::new();
-    loop {
-        line.clear();
-        let n = reader.read_line(&mut line)?;
-        if n == 0 {
-            break;
+/// A journal read back: the records that passed their check, by run id, and what was
+/// rejected (line number and why), to be rerun and reported.
+pub struct JournalRead {
+    pub done: BTreeMap<usize, Value>,
+    pub rejected: Vec<String>,
+}
+
+/// The journal's finished runs: (id → line). Each complete line is checked by `check` (its
+/// run id, or why it cannot be trusted); a line that is not JSON, fails its check or repeats a
+/// run already read is rejected, reported and dropped, and the records after it are kept. A
+/// last line cut short by a kill is dropped silently. The file is rewritten with the kept
+/// lines only when something was dropped, so the next append starts clean and a rejected run
+/// is rerun, never kept.
+fn read_journal(path: &Path, check: impl Fn(&Value) -> Result<usize, String>) -> Result<JournalRead> {
+    let mut read = JournalRead { done: BTreeMap::new(), rejected: Vec::new() };
+    let Ok(text) = std::fs::read_to_string(path) else { return Ok(read) };
+    let mut kept = String::new();
+    let mut dropped = false;
+    let lines: Vec<&str> = text.split_inclusive('\n').collect();
+    for (i, line) in lines.iter().enumerate() {
+        let at = format!("{} line {}", path.display(), i + 1);
+        if !line.ends_with('\n') {
+            dropped = true; // the last line, cut short by a kill
+            continue;
         }
-        let complete = line.ends_with('\n');
-        match serde_json::from_str::<Value>(line.trim()) {
-            Ok(v) if complete => {
-                if let Some(id) = v["run"].as_u64() {
-                    done.entry(id as usize).or_insert(v);
-                }
-                good_len += n as u64;
+        if line.trim().is_empty() {
+            dropped = true;
+            continue;
+        }
+        let verdict = serde_json::from_str::<Value>(line.trim())
+            .map_err(|e| format!("not a JSON record ({e})"))
+            .and_then(|v| check(&v).map(|id| (id, v)));
+        match verdict {
+            Ok((id, _)) if read.done.contains_key(&id) => {
+                read.rejected.push(format!("{at}: a second record of run {id} (the first is kept)"));
+                dropped = true;
             }
-            _ => break,
+            Ok((id, v)) => {
+                read.done.insert(id, v);
+                kept.push_str(line);
+            }
+            Err(why) => {
+                read.rejected.push(format!("{at}: {why}; the run is done again"));
+                dropped = true;
+            }
         }
     }
-    let f = OpenOptions::new().write(true).open(path)?;
-    if f.metadata()?.len() > good_len {
-        f.set_len(good_len)?;
+    if dropped {
+        let tmp = path.with_extension("jsonl.tmp");
+        {
+            let mut f = crate::files::create(&tmp)?;
+            f.write_all(kept.as_bytes())
+                .and_then(|_| f.sync_all())
+                .with_context(|| format!("writing {}", tmp.display()))?;
+        }
+        std::fs::rename(&tmp, path).with_context(|| format!("replacing {}", path.display()))?;
     }
-    Ok(done)
+    Ok(read)
+}
+
+/// The parameters of `run` as its journal line records them: numbers in the axis' unit, a
+/// word as written.
+fn params_json(spec: &SweepSpec, run: &Run) -> Map<String, Value> {
+    spec.axes
+        .iter()
+        .zip(run.params.iter().zip(&run.labels))
+        .map(|(a, (v, l))| (a.name.clone(), if v.is_finite() { json!(v) } else { json!(l) }))
+        .collect()
+}
+
+/// Whether journal line `v` is a record of a run of this design and shard: its id in range
+/// and in the shard, its params and sets those of that run.
+fn check_record(v: &Value, spec: &SweepSpec, all: &[Run], shard: (usize, usize)) -> Result<usize, String> {
+    let id = v["run"].as_u64().ok_or("no run id")? as usize;
+    let run = all.get(id).ok_or_else(|| format!("run {id} is out of range (the sweep has {} runs)", all.len()))?;
+    if id % shard.1 != shard.0 - 1 {
+        return Err(format!("run {id} is not in shard {}/{}", shard.0, shard.1));
+    }
+    if v["params"] != Value::Object(params_json(spec, run)) {
+        return Err(format!(
+            "run {id}'s params {} are not the design's {}",
+            v["params"],
+            json!(params_json(spec, run))
+        ));
+    }
+    if v["sets"] != json!(run.sets) {
+        return Err(format!("run {id}'s sets {} are not the design's {}", v["sets"], json!(run.sets)));
+    }
+    if !v["status"].is_string() || !v["figures"].is_object() {
+        return Err(format!("run {id}'s record has no status or figures"));
+    }
+    Ok(id)
 }
 
 /// A sweep opened in its folder: the file checked, sweep.json written, the journal read.
@@ -225,6 +283,9 @@ pub struct Sweep {
     meta: Value,
     /// Run ids recorded in the journal when the sweep was opened.
     done_before: BTreeSet<usize>,
+    /// Journal lines that could not be trusted when the sweep was opened (line and why):
+    /// dropped from the journal, their runs pending again.
+    pub journal_rejected: Vec<String>,
 }
 
 /// Opens the sweep of `file` in `out`: checks the file (every parameter error before any run)
@@ -246,7 +307,10 @@ pub fn open(file: &Path, out: &Path, resume: bool, shard: Option<(usize, usize)>
         "axes": spec.axes.iter().map(|ax| json!({"name": ax.name, "keys": ax.keys, "unit": axis_unit(ax)})).collect::<Vec<_>>(),
         "bbsim_version": env!("CARGO_PKG_VERSION"),
     });
-    if journal.exists() {
+    // an empty journal (the sweep was killed before its first run finished) holds nothing to
+    // continue or to protect
+    let has_records = std::fs::metadata(&journal).map(|m| m.len() > 0).unwrap_or(false);
+    if has_records {
         if !resume {
             bail!(
                 "{} already holds a sweep's results: --resume to continue it, or choose another --out",
@@ -262,9 +326,18 @@ pub fn open(file: &Path, out: &Path, resume: bool, shard: Option<(usize, usize)>
             );
         }
     }
-    std::fs::write(&meta_path, serde_json::to_string_pretty(&meta)?)?;
-    let done_before = read_journal(&journal)?.into_keys().collect();
-    Ok(Sweep { spec, all, shard: (shard_i, shard_n), out: out.to_path_buf(), meta, done_before })
+    crate::files::write(&meta_path, serde_json::to_string_pretty(&meta)?)?;
+    let read = read_journal(&journal, |v| check_record(v, &spec, &all, (shard_i, shard_n)))?;
+    let done_before = read.done.into_keys().collect();
+    Ok(Sweep {
+        spec,
+        all,
+        shard: (shard_i, shard_n),
+        out: out.to_path_buf(),
+        meta,
+        done_before,
+        journal_rejected: read.rejected,
+    })
 }
 
 /// The journal `runs.jsonl`, open for appending.
@@ -344,7 +417,8 @@ impl Sweep {
 
     /// results.csv and results.parquet from the journal, then the plots.
     pub fn finish(&self) -> Result<Finished> {
-        let done = read_journal(&self.out.join("runs.jsonl"))?;
+        let (spec, all, shard) = (&self.spec, &self.all, self.shard);
+        let done = read_journal(&self.out.join("runs.jsonl"), |v| check_record(v, spec, all, shard))?.done;
         let rows: Vec<&Value> = self.mine().iter().filter_map(|r| done.get(&r.id)).collect();
         write_results(&self.out, &spec_axis_names(&self.meta), &rows)?;
         let failed = rows.iter().filter(|r| r["status"] != "ok").count();
@@ -398,6 +472,8 @@ pub struct Merged {
     pub duplicates: Vec<usize>,
     /// Run ids in no folder.
     pub missing: Vec<usize>,
+    /// Journal lines that could not be trusted (folder, line and why), left out.
+    pub rejected: Vec<String>,
 }
 
 /// `bbsim sweep merge DIR... --out DIR`: joins shard folders; finds runs that are missing or
@@ -409,6 +485,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Merged> {
     let mut meta0: Option<Value> = None;
     let mut all: BTreeMap<usize, Value> = BTreeMap::new();
     let mut duplicates = Vec::new();
+    let mut rejected = Vec::new();
     for d in dirs {
         let m: Value = serde_json::from_str(
             &std::fs::read_to_string(d.join("sweep.json"))
@@ -421,7 +498,14 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Merged> {
         } else {
             meta0 = Some(m.clone());
         }
-        for (id, v) in read_journal(&d.join("runs.jsonl"))? {
+        let total = m["total_runs"].as_u64().unwrap_or(0) as usize;
+        let read = read_journal(&d.join("runs.jsonl"), |v| match v["run"].as_u64() {
+            Some(id) if (id as usize) < total => Ok(id as usize),
+            Some(id) => Err(format!("run {id} is out of range (the sweep has {total} runs)")),
+            None => Err("no run id".into()),
+        })?;
+        rejected.extend(read.rejected);
+        for (id, v) in read.done {
             match all.entry(id) {
                 std::collections::btree_map::Entry::Occupied(_) => duplicates.push(id),
                 std::collections::btree_map::Entry::Vacant(e) => {
@@ -433,15 +517,15 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Merged> {
     let meta = meta0.unwrap_or(Value::Null);
     let total = meta["total_runs"].as_u64().unwrap_or(0) as usize;
     let missing: Vec<usize> = (0..total).filter(|i| !all.contains_key(i)).collect();
-    std::fs::create_dir_all(out)?;
+    crate::files::create_dir_all(out)?;
     let mut merged = meta.clone();
     merged["shard"] = json!([1, 1]);
-    std::fs::write(out.join("sweep.json"), serde_json::to_string_pretty(&merged)?)?;
-    let mut f = File::create(out.join("runs.jsonl"))?;
+    crate::files::write(&out.join("sweep.json"), serde_json::to_string_pretty(&merged)?)?;
+    let mut f = crate::files::create(&out.join("runs.jsonl"))?;
     for v in all.values() {
         writeln!(f, "{v}")?;
     }
     let rows: Vec<&Value> = all.values().collect();
     write_results(out, &spec_axis_names(&meta), &rows)?;
-    Ok(Merged { runs: all.len(), total, duplicates, missing })
+    Ok(Merged { runs: all.len(), total, duplicates, missing, rejected })
 }

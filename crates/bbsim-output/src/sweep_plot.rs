@@ -105,7 +105,7 @@ pub fn plot_sweep(dir: &Path, figures: &[String]) -> Result<Vec<PathBuf>> {
         bail!("{}: no finished run to plot", dir.display());
     }
     let out = dir.join("plots");
-    std::fs::create_dir_all(&out)?;
+    crate::files::create_dir_all(&out)?;
     let mut written = Vec::new();
     let num = |r: &Value, k: &str| r["figures"][k].as_f64();
     // the figures to plot

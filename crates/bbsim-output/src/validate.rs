@@ -291,14 +291,14 @@ fn write_outputs(study: &StudyFile, speeds: &[f64], drops: &[Drop], out: &Path) 
             rows.push(o);
         }
     }
-    std::fs::write(out.join("validation.csv"), csv)?;
+    crate::files::write(&out.join("validation.csv"), csv)?;
     let doc = json!({
         "study": study.name,
         "bbsim_version": env!("CARGO_PKG_VERSION"),
         "speeds": study.speeds.iter().map(|s| json!({ "speed": s.speed, "figure": s.figure, "thesis": s.thesis })).collect::<Vec<_>>(),
         "runs": rows,
     });
-    std::fs::write(out.join("validation.json"), serde_json::to_string_pretty(&doc)?)?;
+    crate::files::write(&out.join("validation.json"), serde_json::to_string_pretty(&doc)?)?;
 
     // the orbit grid: one row per speed, one column per bearing, the first instant's orbit
     let nb = drops.iter().map(|d| d.orbits.len()).max().unwrap_or(0).max(1);

@@ -159,7 +159,8 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
     }
     let stations =
         read_list(&root, "stations", unique_names(|s: &Station| s.name.clone(), |t| read_station(t, &nodes)));
-    let locate = StationLocator { nodes: &nodes, stations: &stations };
+    let station_names = root.entry_names("stations");
+    let locate = StationLocator { nodes: &nodes, stations: &stations, written: &station_names };
     let unbalance = read_list(&root, "unbalance", |t| read_unbalance(t, &locate));
     let loads = read_list(&root, "loads", |t| read_load(t, &locate));
     let ambs = read_list(
@@ -446,7 +447,12 @@ fn material_ref(t: &Table<'_>, materials: &[Material]) -> Option<Material> {
 }
 
 /// The keys a [`diameter_pair`] was read from: `(key, key)` or `(left, right)`.
-fn pair_keys(t: &Table<'_>, key: &'static str, left: &'static str, right: &'static str) -> (&'static str, &'static str) {
+fn pair_keys(
+    t: &Table<'_>,
+    key: &'static str,
+    left: &'static str,
+    right: &'static str,
+) -> (&'static str, &'static str) {
     if t.has(key) {
         (key, key)
     } else {
@@ -582,12 +588,12 @@ fn read_disk(t: &Table<'_>, materials: &[Material], nodes: &NodeLocator<'_>) -> 
         let w = t.require("width", "the disk's axial width").and_then(|f| f.positive(Dim::LENGTH));
         let mat = material_ref(t, materials);
         let (od, id, w, mat) = (od?, id?, w?, mat?);
-        if id < 0.0 || id >= od {
-            t.key_error("inner_diameter", "expected a bore diameter from 0 up to the outer diameter");
-            return None;
-        }
         let issues = [ShaftElement::DIAMETER.check("outer_diameter", od), ShaftElement::LENGTH.check("width", w)];
         if t.report(issues.into_iter().flatten().collect()) {
+            return None;
+        }
+        if id < 0.0 || id >= od {
+            t.key_error("inner_diameter", "expected a bore diameter from 0 up to the outer diameter");
             return None;
         }
         Some(Disk::from_geometry(0, mat.density, od, id, w))
@@ -809,6 +815,9 @@ fn read_station(t: &Table<'_>, nodes: &NodeLocator<'_>) -> Option<Station> {
 struct StationLocator<'a> {
     nodes: &'a NodeLocator<'a>,
     stations: &'a [Station],
+    /// The station names as written, also of stations that failed to read (their error is
+    /// reported once, at the station, not again at every reference).
+    written: &'a [String],
 }
 
 impl StationLocator<'_> {
@@ -821,6 +830,10 @@ impl StationLocator<'_> {
                 }
                 self.find(&f)
             }
+            None if !t.has("node") && !t.has("z") && self.nodes.checked => {
+                t.missing(key, &format!("the station it sits at (`{key} = \"bb1\"`), or `node`/`z`"));
+                None
+            }
             None => self.nodes.read(t),
         }
     }
@@ -828,7 +841,8 @@ impl StationLocator<'_> {
     /// The station named `name`; `Err(true)` when it is unknown and should be reported,
     /// `Err(false)` when the shaft had errors (stations were not placed: say nothing).
     fn station(&self, name: &str) -> Result<&Station, bool> {
-        self.stations.iter().find(|s| s.name == name).ok_or(self.nodes.checked)
+        let report = self.nodes.checked && !self.written.iter().any(|w| w == name);
+        self.stations.iter().find(|s| s.name == name).ok_or(report)
     }
 
     /// The node of the station named by `f`.
@@ -1169,7 +1183,7 @@ fn read_event(t: &Table<'_>, bearings: &[String], ambs: &[String]) -> Option<Eve
     let (drop_speed, end_time, failure, initial_position) = (drop_speed?, end_time?, failure?, initial?);
     if let (Failure::AtTime(tf), true) = (&failure, t.has("failure_time")) {
         if *tf >= end_time {
-            t.key_error("failure_time", format!("must be before end_time ({end_time} s)"));
+            t.key_error("failure_time", format!("must be before end_time ({} s)", crate::units::short(end_time)));
             return None;
         }
     }

@@ -13,8 +13,8 @@ use toml_edit::{Item, TableLike, Value};
 
 use crate::error::ModelError;
 use crate::model::plausible::Issue;
-use crate::warning::Warning;
 use crate::units::{parse_quantity, Dim};
+use crate::warning::Warning;
 
 /// The source text and the problems found so far.
 pub struct Ctx<'s> {

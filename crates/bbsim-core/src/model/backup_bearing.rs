@@ -7,8 +7,8 @@
 //! inertia (varied in §7.4), the journal and race radii, or any Palmgren constant except Z.
 
 use crate::contact::ContactParams;
-use crate::model::plausible::{Issue, Plausible};
 use crate::model::drag::{DragTorque, RaceDrag};
+use crate::model::plausible::{Issue, Plausible};
 
 /// Housing (stator) of one backup bearing (§3.3.2, Figure 8): a mass on a spring and damper to
 /// ground in x and y, or fixed to ground.

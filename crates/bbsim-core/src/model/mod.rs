@@ -6,8 +6,8 @@ pub mod backup_bearing;
 pub mod drag;
 pub mod event;
 pub mod load;
-pub mod rotor;
 pub mod plausible;
+pub mod rotor;
 pub mod runout;
 mod station;
 pub mod unbalance;
@@ -188,13 +188,17 @@ impl Model {
                     codes::RACE_DRAG_EXCEEDS_FRICTION,
                     format!("backup_bearings[{}].race_drag", c.bearing),
                     format!(
-                        "the race drag of {} ({} N*m at the drop speed) exceeds the friction torque \
-                         mu*F*R_race = {} N*m that its static load F = {} N lets the contact transmit: \
-                         the rotor cannot spin the race up",
+                        "the race drag of {} at the drop speed, {:.3} N·m, is larger than the {:.3} N·m friction \
+                         torque that the static load lets the contact give the race (μ·F·R = {} × {:.1} N × {:.2} mm). \
+                         The race cannot reach the rotor's speed under gravity, and the endless slip drives whirl. A \
+                         drag curve measured on the whole rotor (such as the thesis' 4.8) is not a per-race law: give \
+                         this race its share, or use the Palmgren law (race_drag = {{ palmgren = {{ … }} }}).",
                         b.name,
-                        crate::units::short(c.drag_torque_n_m),
-                        crate::units::short(c.friction_torque_n_m),
-                        crate::units::short(c.static_load_n)
+                        c.drag_torque_n_m,
+                        c.friction_torque_n_m,
+                        b.contact.friction,
+                        c.static_load_n,
+                        b.contact.race_radius * 1e3
                     ),
                 ));
             }

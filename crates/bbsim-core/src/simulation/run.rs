@@ -146,7 +146,8 @@ impl Simulation {
                 p.whirl.fs = sample_rate;
                 // whip is named against the contact frequency √(K/m)/2π of a linear contact
                 if b.params.contact.normal_law == NormalLaw::Linear && m > 0.0 && b.params.contact.stiffness > 0.0 {
-                    p.whirl.contact_frequency_hz = Some((b.params.contact.stiffness / m).sqrt() / std::f64::consts::TAU);
+                    p.whirl.contact_frequency_hz =
+                        Some((b.params.contact.stiffness / m).sqrt() / std::f64::consts::TAU);
                 }
                 p.rdq = Some(RdqParams {
                     clearance: b.params.contact.clearance,

@@ -1,0 +1,280 @@
+//! No nonsense accepted (issue 12): errors that keep their place, `analyze` that refuses
+//! nonsense inputs, a sweep journal checked before it is trusted, and warnings in summary.json.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bbsim(args: &[&str]) -> (bool, String, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_bbsim")).args(args).output().unwrap();
+    (o.status.success(), String::from_utf8_lossy(&o.stdout).into(), String::from_utf8_lossy(&o.stderr).into())
+}
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("bbsim-no-nonsense-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Part 6: `--set` names what is wrong with an index; `run --set` keeps the line and column of
+/// a TOML syntax error in the model file.
+#[test]
+fn set_errors_name_the_index_and_toml_errors_keep_their_line() {
+    for (set, want) in [
+        ("backup_bearings[-1].friction=0.1", "no negative index"),
+        ("backup_bearings[a].friction=0.1", "`a` is not a whole number"),
+        ("backup_bearings[].friction=0.1", "the index is empty"),
+        ("backup_bearings[99999999999999999999].friction=0.1", "far beyond"),
+    ] {
+        let (ok, _, err) = bbsim(&["check", "--set", set]);
+        assert!(!ok && err.contains(want) && !err.contains("KEY=VALUE"), "{set}: {err}");
+    }
+    let dir = temp("toml");
+    let model = dir.join("broken.toml");
+    std::fs::write(&model, "version = 1\n\n[event\ndrop_speed = 1\n").unwrap();
+    let out = dir.join("out");
+    let m = model.to_str().unwrap();
+    for args in [
+        vec!["check", m],
+        vec!["check", m, "--set", "event.end_time=0.01"],
+        vec!["run", m, "--set", "event.end_time=0.01", "--out", out.to_str().unwrap()],
+    ] {
+        let (ok, _, err) = bbsim(&args);
+        let at_line_3 = err.contains("broken.toml:3:") || err.contains("line 3, column");
+        assert!(!ok && at_line_3 && err.contains("not valid TOML"), "{args:?}: {err}");
+    }
+}
+
+/// Part 6: a folder that cannot be written is named in the error.
+#[test]
+fn an_unwritable_out_is_named() {
+    let dir = temp("readonly");
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    // a file where the folder should be: no permissions needed to make it fail, also as root
+    let blocked = out.join("blocked");
+    std::fs::write(&blocked, "a file, not a folder").unwrap();
+    let (ok, _, err) = bbsim(&[
+        "run",
+        "--set",
+        "event.end_time=0.01",
+        "--set",
+        "event.failure_time=0.005",
+        "--no-plots",
+        "--out",
+        blocked.join("drop").to_str().unwrap(),
+    ]);
+    assert!(!ok && err.contains(blocked.join("drop").to_str().unwrap()), "{err}");
+}
+
+/// Part 7: `analyze` refuses what would give NaN or a confident number from nonsense.
+#[test]
+fn analyze_refuses_nonsense() {
+    let dir = temp("analyze");
+    let rec = dir.join("rec.csv");
+    let mut csv = String::from("t_s,x_m,y_m\n");
+    for i in 0..2000 {
+        let t = i as f64 * 1e-4;
+        csv += &format!("{t},{},{}\n", 2e-4 * (300.0 * t).cos(), 2e-4 * (300.0 * t).sin());
+    }
+    std::fs::write(&rec, csv).unwrap();
+    let r = rec.to_str().unwrap();
+    let base = ["analyze", r, "--clearance", "290 um"];
+    let with = |extra: &[&str]| {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend_from_slice(extra);
+        bbsim(&a)
+    };
+    let rdq = ["--speed", "4119 rpm", "--stiffness", "1e8 N/m", "--damping", "2000 N*s/m", "--mass", "3.5 kg"];
+    let (ok, _, err) = with(&[&rdq[..], &["--max-force", "10 kN", "--rated-speed", "14000 rpm"]].concat());
+    assert!(ok, "{err}");
+    for (extra, want) in [
+        (vec!["--window", "0"], "--window 0"),
+        (vec!["--fs", "0"], "--fs 0"),
+        ([&rdq[..], &["--max-force", "0 N", "--rated-speed", "14000 rpm"]].concat(), "--max-force 0 N"),
+        ([&rdq[..], &["--max-force", "10 kN", "--rated-speed", "0 rpm"]].concat(), "--rated-speed 0 rpm"),
+        (
+            [
+                "--speed",
+                "4119 rpm",
+                "--stiffness",
+                "1e8",
+                "--damping",
+                "0",
+                "--mass",
+                "0 kg",
+                "--max-force",
+                "1e4",
+                "--rated-speed",
+                "14000 rpm",
+            ]
+            .to_vec(),
+            "--mass 0 kg",
+        ),
+        // a negative number without `=`: read as the value, then refused for what it is
+        (
+            [
+                "--speed",
+                "4119 rpm",
+                "--stiffness",
+                "-1e8",
+                "--damping",
+                "0",
+                "--mass",
+                "3 kg",
+                "--max-force",
+                "1e4",
+                "--rated-speed",
+                "14000 rpm",
+            ]
+            .to_vec(),
+            "--stiffness -1e8",
+        ),
+    ] {
+        let (ok, out, err) = with(&extra);
+        assert!(!ok && err.contains(want) && !out.contains("NaN"), "{extra:?}: {err}");
+    }
+    let one = dir.join("one.csv");
+    std::fs::write(&one, "t_s,x_m,y_m\n0,1e-4,0\n").unwrap();
+    let (ok, _, err) = bbsim(&["analyze", one.to_str().unwrap(), "--clearance", "290 um"]);
+    assert!(!ok && err.contains("at least two samples"), "{err}");
+}
+
+fn tiny_sweep(dir: &Path) -> PathBuf {
+    let p = dir.join("sweep.toml");
+    std::fs::write(
+        &p,
+        "version = 1\nname = \"tiny\"\nbase = \"thesis_rig\"\n\
+         set = [\"rotor.kind=\\\"rigid\\\"\", \"event.end_time=0.03\", \"event.failure_time=0.01\"]\n\
+         [[axes]]\nkeys = [\"backup_bearings[0].friction\"]\nname = \"mu\"\nvalues = [0.1, 0.2, 0.3]\n",
+    )
+    .unwrap();
+    p
+}
+
+fn journal_lines(out: &Path) -> Vec<serde_json::Value> {
+    std::fs::read_to_string(out.join("runs.jsonl")).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect()
+}
+
+/// Part 8: each journal record is checked against the design before it is trusted; a bad one
+/// is reported, dropped and rerun, and the valid records after a garbage line are kept.
+#[test]
+fn a_resumed_sweep_checks_its_journal() {
+    let dir = temp("journal");
+    let file = tiny_sweep(&dir);
+    let out = dir.join("out");
+    let (f, o) = (file.to_str().unwrap(), out.to_str().unwrap());
+    let (ok, _, err) = bbsim(&["sweep", f, "--out", o]);
+    assert!(ok, "{err}");
+    let good = journal_lines(&out);
+    assert_eq!(good.len(), 3);
+    let csv0 = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let by_id = |id: u64| good.iter().find(|v| v["run"] == id).unwrap().clone();
+    // run 0 with run 1's params, a duplicate of run 2, a run out of range, garbage in the
+    // middle, then the valid record of run 1
+    let mut wrong = by_id(0);
+    wrong["params"] = by_id(1)["params"].clone();
+    let mut out_of_range = by_id(2);
+    out_of_range["run"] = serde_json::json!(99);
+    let text = [wrong.to_string(), by_id(2).to_string(), by_id(2).to_string(), out_of_range.to_string()].join("\n")
+        + "\n{ this is not json\n"
+        + &by_id(1).to_string()
+        + "\n";
+    std::fs::write(out.join("runs.jsonl"), text).unwrap();
+    let (ok, stdout, err) = bbsim(&["sweep", f, "--out", o, "--resume"]);
+    assert!(ok, "{err}");
+    assert!(err.contains("line 1: run 0's params"), "{err}");
+    assert!(err.contains("line 3: a second record of run 2"), "{err}");
+    assert!(err.contains("line 4: run 99 is out of range"), "{err}");
+    assert!(err.contains("line 5: not a JSON record"), "{err}");
+    // runs 1 and 2 kept (run 1 after the garbage line), run 0 done again
+    assert!(stdout.contains("2 done before, 1 to run"), "{stdout}");
+    let lines = journal_lines(&out);
+    assert_eq!(lines.len(), 3);
+    let mut ids: Vec<u64> = lines.iter().map(|v| v["run"].as_u64().unwrap()).collect();
+    ids.sort();
+    assert_eq!(ids, [0, 1, 2]);
+    // the tables are those of the first sweep, wall times aside
+    let strip =
+        |s: &str| -> Vec<String> { s.lines().map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a).to_string()).collect() };
+    assert_eq!(strip(&std::fs::read_to_string(out.join("results.csv")).unwrap()), strip(&csv0));
+}
+
+/// Part 6: `--resume` into a folder whose runs.jsonl is empty (killed before the first run
+/// finished) continues the sweep instead of calling it another sweep's.
+#[test]
+fn resume_with_an_empty_journal_starts_the_sweep() {
+    let dir = temp("empty");
+    let file = tiny_sweep(&dir);
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("runs.jsonl"), "").unwrap();
+    let (ok, stdout, err) = bbsim(&["sweep", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--resume"]);
+    assert!(ok && stdout.contains("0 done before, 3 to run"), "{stdout}{err}");
+}
+
+/// Part 9: the doubts of a run are in summary.json (`{code, message, key}`), on the terminal
+/// and in report.html: a soft contact (deep penetration) and a drop above the rated speed.
+#[test]
+fn warnings_reach_summary_terminal_and_report() {
+    let dir = temp("warnings");
+    let out = dir.join("drop");
+    let (ok, _, err) = bbsim(&[
+        "run",
+        "--set",
+        "rotor.kind=\"rigid\"",
+        "--set",
+        "event.end_time=0.1",
+        "--set",
+        "event.failure_time=0.02",
+        "--set",
+        "backup_bearings[0].stiffness=\"1e5 N/m\"",
+        "--set",
+        "backup_bearings[1].rated_speed=\"3000 rpm\"",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let ws = s["warnings"].as_array().unwrap();
+    let find = |code: &str| ws.iter().find(|w| w["code"] == code).unwrap_or_else(|| panic!("no {code} in {ws:?}"));
+    assert_eq!(find("deep-penetration")["key"], "backup_bearings[0].stiffness");
+    assert_eq!(find("above-rated-speed")["key"], "event.drop_speed");
+    assert!(
+        err.contains("warning: backup_bearings[0].stiffness: the rotor went") && err.contains("[deep-penetration]"),
+        "{err}"
+    );
+    let report = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(report.contains("<h2>Warnings</h2>") && report.contains("[deep-penetration]"));
+}
+
+/// The corpus's bad records for `analyze`: each refused with the file (and the column or row
+/// where there is one), none panics, none prints NaN.
+#[test]
+fn analyze_refuses_every_bad_record_of_the_corpus() {
+    let dir = temp("records");
+    let good: String = (0..200).map(|i| format!("{},{},{}\n", i as f64 * 1e-4, 1e-4, -1e-4)).collect();
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("empty", String::new(), "empty.csv"),
+        ("header only", "t_s,x_m,y_m\n".into(), "no data rows"),
+        ("one row", "t_s,x_m,y_m\n0,1e-4,0\n".into(), "at least two samples"),
+        ("no x column", format!("t_s,q_m,y_m\n{good}"), "x_m"),
+        ("NaN", format!("t_s,x_m,y_m\n{good}0.03,NaN,0\n"), "x_m"),
+        ("inf", format!("t_s,x_m,y_m\n{good}0.03,inf,0\n"), "x_m"),
+        ("a word", format!("t_s,x_m,y_m\n{good}0.03,abc,0\n"), "x_m"),
+        ("time backwards", format!("t_s,x_m,y_m\n{good}0.001,0,0\n"), "time must increase"),
+        ("uneven time", format!("t_s,x_m,y_m\n{good}0.5,0,0\n"), "not evenly spaced"),
+        ("short row", format!("t_s,x_m,y_m\n{good}0.03,0\n"), "bad.csv"),
+        ("random bytes", "\u{1}\u{2}\u{fffd}t_s,,\n\u{0}\n".into(), "bad.csv"),
+    ];
+    for (what, text, want) in cases {
+        let name = if what == "empty" { "empty.csv" } else { "bad.csv" };
+        let p = dir.join(name);
+        std::fs::write(&p, &text).unwrap();
+        let (ok, out, err) = bbsim(&["analyze", p.to_str().unwrap(), "--clearance", "290 um"]);
+        assert!(!ok, "{what}: accepted: {out}");
+        assert!(err.contains(want), "{what}: {err}");
+        assert!(!err.contains("panicked") && !out.contains("NaN"), "{what}: {err}");
+    }
+}

@@ -1,0 +1,21 @@
+//! File-system calls whose errors name the path (a read-only `--out` says which file could not
+//! be written, not only "Permission denied").
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+
+/// `std::fs::write`, with the path in the error.
+pub fn write(path: &Path, contents: impl AsRef<[u8]>) -> Result<()> {
+    std::fs::write(path, contents).with_context(|| format!("writing {}", path.display()))
+}
+
+/// `std::fs::create_dir_all`, with the path in the error.
+pub fn create_dir_all(path: &Path) -> Result<()> {
+    std::fs::create_dir_all(path).with_context(|| format!("creating the folder {}", path.display()))
+}
+
+/// `File::create`, with the path in the error.
+pub fn create(path: &Path) -> Result<std::fs::File> {
+    std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))
+}
