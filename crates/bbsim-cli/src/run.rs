@@ -247,6 +247,7 @@ fn summary_json(
         "simulated_s": s.simulated_s,
         "wall_s": wall,
         "failure_s": opt(s.failure_s),
+        "metrics_span": { "basis": s.metrics_span.basis.name(), "from_s": opt(s.metrics_span.from_s), "to_s": opt(s.metrics_span.to_s) },
         "failure_mode": model.event.failure_mode.number(),
         "failure_mode_description": model.event.failure_mode.describe(),
         "failing_ambs": if model.event.failing_ambs.is_empty() {
@@ -320,10 +321,13 @@ fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, outputs: Run
         println!("  AMBs off at {tf:.3} s");
     }
     println!("  rotor speed {} → {} rpm", fixed(s.initial_speed_rpm, 0), fixed(s.final_speed_rpm, 0));
+    if let (Some(a), Some(b)) = (s.metrics_span.from_s, s.metrics_span.to_s) {
+        println!("  figures over {a:.3}–{b:.3} s (from the {})", s.metrics_span.basis.name());
+    }
     for b in &s.bearings {
         let first = b.first_contact_s.map(|t| format!("{t:.4} s")).unwrap_or_else(|| "never".into());
         println!(
-            "  {:<8} first contact {first}, max penetration {:.1} µm, peak force {:.0} N, in contact {:.0} % of the drop, race {} rpm at the end",
+            "  {:<8} first contact {first}, max penetration {:.1} µm, peak force {:.0} N, in contact {:.0} % of the span, race {} rpm at the end",
             b.name,
             b.max_penetration_m * 1e6,
             b.peak_contact_force_n,

@@ -17,7 +17,10 @@ use crate::model::rotor::{
     ShaftDamping, ShaftElement, ShearCoefficient,
 };
 use crate::model::runout::{Harmonic, Runout, RunoutProfile, RunoutTargets};
-use crate::model::{Event, Failure, Method, Model, PlacedAmbModel, Solver, SpinDirection, Station, Unbalance};
+use crate::model::{
+    Drive, Event, Failure, Method, MetricsSpan, Model, PlacedAmbModel, Solver, SpeedProfile, SpinDirection, Station,
+    Unbalance,
+};
 use crate::units::Dim;
 
 /// The model-file versions this build reads.
@@ -181,6 +184,16 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
     let amb_names: Vec<String> = ambs.iter().map(|a| a.name.clone()).collect();
     let event = read_table(&root, "event", |t| read_event(t, &bearing_names, &amb_names));
     let solver = read_table(&root, "solver", read_solver);
+    let drive = read_table(&root, "drive", read_drive);
+    let metrics = read_table(&root, "metrics", read_metrics);
+    if drive.profile().is_some() {
+        if let Some(t) = root.get("event").and_then(|f| f.table()).filter(|t| t.has("drop_speed")) {
+            t.key_error(
+                "drop_speed",
+                "no `event.drop_speed` with a [drive] speed: the drive sets the speed (remove one)",
+            );
+        }
+    }
 
     if rotor.elements.is_empty() && rotor.disks.is_empty() && !ctx.has_errors() {
         root.missing("shaft", "at least one [[shaft]] element (or a disk, for a rigid rotor)");
@@ -204,6 +217,8 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
         rotor_drag,
         event,
         solver,
+        drive,
+        metrics,
     })
 }
 
@@ -1163,6 +1178,101 @@ fn read_event(t: &Table<'_>, bearings: &[String], ambs: &[String]) -> Option<Eve
         end_time,
         initial_position,
     })
+}
+
+/// `[drive]`: one of `speed = "1200 rpm"` (held for all time), `ramp = { from, to, start, end }`,
+/// `table = { time = [..], speed = [..] }` (piecewise linear, held beyond its ends),
+/// `free = true`, or `until_failure = true` (the default: held until the AMBs fail).
+fn read_drive(t: &Table<'_>) -> Option<Drive> {
+    const KEYS: [&str; 5] = ["speed", "ramp", "table", "free", "until_failure"];
+    let given: Vec<&'static str> = KEYS.into_iter().filter(|k| t.has(k)).collect();
+    if given.len() > 1 {
+        t.key_error(given[1], format!("give one of `{}` (`{}` is given too)", KEYS.join("`, `"), given[0]));
+        return None;
+    }
+    let only_true = |key: &'static str, drive: Drive| {
+        let f = t.get(key)?;
+        match f.bool()? {
+            true => Some(drive),
+            false => {
+                f.error("expected `true` (or leave the key out; a drive is one of `speed`, `ramp`, `table`, `free = true`, `until_failure = true`)");
+                None
+            }
+        }
+    };
+    let profile = match given.first().copied() {
+        None => return Some(Drive::UntilFailure),
+        Some("free") => return only_true("free", Drive::Free),
+        Some("until_failure") => return only_true("until_failure", Drive::UntilFailure),
+        Some("speed") => SpeedProfile::constant(t.get("speed")?.non_negative(Dim::ANGULAR_SPEED)?),
+        Some("ramp") => {
+            let f = t.get("ramp")?;
+            let r = f.table()?;
+            let from = r
+                .require("from", "the speed before and at `start`, e.g. \"0 rpm\"")
+                .and_then(|f| f.non_negative(Dim::ANGULAR_SPEED));
+            let to = r
+                .require("to", "the speed at and after `end`, e.g. \"3000 rpm\"")
+                .and_then(|f| f.non_negative(Dim::ANGULAR_SPEED));
+            let start = r.non_negative_or("start", Dim::TIME, 0.0);
+            let end =
+                r.require("end", "the time the ramp reaches `to`, e.g. \"2 s\"").and_then(|f| f.positive(Dim::TIME));
+            let (from, to, start, end) = (from, to, start, end);
+            let ok = match (start, end) {
+                (Some(s0), Some(s1)) if s1 <= s0 => {
+                    r.key_error("end", format!("must be after `start` ({s0} s)"));
+                    false
+                }
+                _ => true,
+            };
+            r.finish();
+            if !ok {
+                return None;
+            }
+            SpeedProfile { times: vec![start?, end?], speeds: vec![from?, to?] }
+        }
+        Some(_) => {
+            let f = t.get("table")?;
+            let r = f.table()?;
+            let times = r.require("time", "the times, e.g. [\"0 s\", \"1 s\"]").and_then(|f| f.quantities(Dim::TIME));
+            let speeds = r
+                .require("speed", "the speeds at those times, e.g. [\"0 rpm\", \"3000 rpm\"]")
+                .and_then(|f| f.quantities(Dim::ANGULAR_SPEED));
+            let (Some(times), Some(speeds)) = (times, speeds) else {
+                r.finish();
+                return None;
+            };
+            let problem = if times.is_empty() || times.len() != speeds.len() {
+                Some((
+                    "speed",
+                    format!("one speed per time ({} times, {} speeds, at least one)", times.len(), speeds.len()),
+                ))
+            } else if times.windows(2).any(|w| w[1] <= w[0]) || times[0] < 0.0 {
+                Some(("time", "times from 0 s up, strictly increasing".to_string()))
+            } else if speeds.iter().any(|w| *w < 0.0) {
+                Some(("speed", "speeds ≥ 0 (in the model's spin direction)".to_string()))
+            } else {
+                None
+            };
+            if let Some((key, why)) = problem {
+                r.key_error(key, why);
+                r.finish();
+                return None;
+            }
+            r.finish();
+            SpeedProfile { times, speeds }
+        }
+    };
+    Some(Drive::Profile(profile))
+}
+
+/// `[metrics] from = "0.2 s"`: the severity figures start there.
+fn read_metrics(t: &Table<'_>) -> Option<MetricsSpan> {
+    let from = match t.get("from") {
+        Some(f) => Some(f.non_negative(Dim::TIME)?),
+        None => None,
+    };
+    Some(MetricsSpan { from })
 }
 
 fn read_solver(t: &Table<'_>) -> Option<Solver> {

@@ -44,6 +44,15 @@ impl Default for Event {
     }
 }
 
+/// The part of a run's record the severity figures and contact fractions cover (thesis
+/// chapter 5 takes the drop's record from the failure on).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MetricsSpan {
+    /// Start of the span, s. Default `None`: the failure instant when the AMBs fail during the
+    /// run, else the whole record (a levitated run, a rub at steady speed).
+    pub from: Option<f64>,
+}
+
 /// The time integrator of a drop.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Method {

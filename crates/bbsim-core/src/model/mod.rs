@@ -4,6 +4,7 @@
 pub mod amb;
 pub mod backup_bearing;
 pub mod drag;
+pub mod drive;
 pub mod event;
 pub mod load;
 pub mod rotor;
@@ -11,7 +12,8 @@ pub mod runout;
 mod station;
 pub mod unbalance;
 
-pub use event::{Event, Failure, Method, Solver};
+pub use drive::{Drive, SpeedProfile};
+pub use event::{Event, Failure, Method, MetricsSpan, Solver};
 pub use station::Station;
 pub use unbalance::Unbalance;
 
@@ -82,6 +84,10 @@ pub struct Model {
     pub event: Event,
     /// Numerical settings of a run.
     pub solver: Solver,
+    /// What sets the rotor speed (`[drive]`). Default: held until the AMBs fail.
+    pub drive: Drive,
+    /// Which part of the record the severity figures cover (`[metrics]`).
+    pub metrics: MetricsSpan,
 }
 
 /// How the rotor mass of a bearing's RDQ (5.4) was chosen.
@@ -195,6 +201,17 @@ impl Model {
             ));
         }
         r
+    }
+
+    /// Rotor speed at t = 0, rad/s (magnitude): the drive's profile at 0, or `event.drop_speed`.
+    pub fn initial_speed(&self) -> f64 {
+        self.drive.profile().map_or(self.event.drop_speed, |p| p.speed(0.0))
+    }
+
+    /// The largest speed the drive prescribes (or `event.drop_speed`), rad/s: the scale of Ω's
+    /// tolerance.
+    pub fn speed_scale(&self) -> f64 {
+        self.drive.profile().map_or(self.event.drop_speed, |p| p.speeds.iter().fold(0.0, |a: f64, w| a.max(*w)))
     }
 
     /// The station with this name.

@@ -80,7 +80,7 @@ impl SubModel for Forcing {
                 p[i] += fx[i] * d_acc[0] + fy[i] * d_acc[1];
             }
         }
-        if at.failed && !self.unbalance.is_empty() {
+        if at.spin_free && !self.unbalance.is_empty() {
             let (head, tail) = jm.a.split_at_mut(si * k);
             let spin_row = &tail[..k];
             for (i, w) in p.iter().enumerate() {

@@ -29,5 +29,5 @@ pub use rotor_speed::RotorSpeed;
 pub use run::{Simulation, Stop};
 pub use sim_error::SimError;
 pub use submodel::{Channels, Jac, Point, Stage, StateLayout, SubModel, ToleranceScales, EXPLICIT};
-pub use summary::{BearingSummary, LoadSharing, RunSummary};
+pub use summary::{BearingSummary, LoadSharing, MetricsBasis, MetricsSpanReport, RunSummary};
 pub use system::{DropSystem, ProbeRunout};

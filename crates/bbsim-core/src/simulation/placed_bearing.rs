@@ -278,7 +278,7 @@ impl SubModel for PlacedBearing {
             nrows += 1;
         };
         push((o, 3, if par.race_locked() { 0.0 } else { 1.0 / par.race_inertia }));
-        if at.failed {
+        if at.spin_free {
             push((si, 2, jm.inverse_polar_inertia));
         }
         if !rigid {

@@ -5,7 +5,7 @@ use crate::metrics::{BearingSeverity, WhirlDiagnosis};
 use crate::model::Failure;
 use crate::units::RPM;
 
-use super::summary::{BearingSummary, LoadSharing, RunSummary};
+use super::summary::{BearingSummary, LoadSharing, MetricsBasis, MetricsSpanReport, RunSummary};
 use super::system::DropSystem;
 use super::{Simulation, Stop};
 
@@ -25,15 +25,16 @@ pub trait Recorder {
 pub struct SummaryRecorder<F: FnMut(&[f64])> {
     sink: F,
     summary: RunSummary,
-    /// Post-failure samples in contact, per bearing.
+    /// Samples of the metrics span in contact, per bearing, and of the span in all.
     contact_samples: Vec<u64>,
     post_failure_samples: u64,
+    /// Where the severity figures start: a fixed time, or the failure.
+    span_start: SpanStart,
     severity: Vec<BearingSeverity>,
     /// Load sharing sums per bearing: [AMB sum, AMB peak, bearing sum, bearing peak, count].
     sharing: Vec<[f64; 5]>,
     nearest_amb: Vec<Option<usize>>,
     fail_at: Option<f64>,
-    never_fails: bool,
     /// sin and cos of the rotation into the frame of gravity.
     frame: (f64, f64),
 }
@@ -67,9 +68,11 @@ impl<F: FnMut(&[f64])> SummaryRecorder<F> {
                     .collect(),
                 stats: Default::default(),
                 samples: 0,
+                metrics_span: MetricsSpanReport { basis: MetricsBasis::Failure, from_s: None, to_s: None },
             },
             contact_samples: vec![0; nb],
             post_failure_samples: 0,
+            span_start: SpanStart::of(sim),
             severity: sim.severity.iter().map(BearingSeverity::new).collect(),
             sharing: vec![[0.0; 5]; nb],
             nearest_amb: sim.nearest_amb.clone(),
@@ -77,7 +80,6 @@ impl<F: FnMut(&[f64])> SummaryRecorder<F> {
                 Failure::AtTime(t) => Some(t),
                 Failure::Never | Failure::AtAngle { .. } => None,
             },
-            never_fails: matches!(sim.event.failure, Failure::Never),
             frame: sim.gravity_frame.sin_cos(),
         }
     }
@@ -100,6 +102,7 @@ impl<F: FnMut(&[f64])> SummaryRecorder<F> {
         let sys = &sim.system;
         let s = &mut self.summary;
         s.simulated_s = t;
+        s.metrics_span.basis = self.span_start.basis(sim);
         s.final_speed_rpm = sim.spin_sign * y[sys.spin_index()] / RPM;
         for (b, bs) in s.bearings.iter_mut().enumerate() {
             bs.contact_fraction = if self.post_failure_samples > 0 {
@@ -129,16 +132,57 @@ impl<F: FnMut(&[f64])> SummaryRecorder<F> {
     }
 }
 
+/// Where a run's severity figures start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum SpanStart {
+    /// At the failure instant (thesis chapter 5: the drop's record).
+    Failure,
+    /// At a time, s: `[metrics] from`, or 0 when the AMBs do not fail during the run.
+    At(f64),
+}
+
+impl SpanStart {
+    fn of(sim: &Simulation) -> Self {
+        // without AMBs nothing fails: the whole record (as the failure at t = 0 it counts as)
+        let fails = !sim.system.ambs.is_empty()
+            && match sim.event.failure {
+                Failure::AtTime(tf) => tf <= sim.event.end_time,
+                Failure::AtAngle { .. } => true,
+                Failure::Never => false,
+            };
+        match sim.metrics.from {
+            Some(t0) => SpanStart::At(t0),
+            None if fails => SpanStart::Failure,
+            None => SpanStart::At(0.0),
+        }
+    }
+
+    fn basis(self, sim: &Simulation) -> MetricsBasis {
+        match (self, sim.metrics.from) {
+            (SpanStart::Failure, _) => MetricsBasis::Failure,
+            (SpanStart::At(_), Some(_)) => MetricsBasis::From,
+            (SpanStart::At(_), None) => MetricsBasis::WholeRecord,
+        }
+    }
+}
+
 impl<F: FnMut(&[f64])> Recorder for SummaryRecorder<F> {
     fn on_sample(&mut self, sys: &DropSystem, t: f64, y: &[f64], outputs: &[f64]) {
         (self.sink)(outputs);
         self.summary.samples += 1;
-        if sys.failed() {
+        // the drop's record for the severity figures starts at the failure instant (the
+        // contact fraction counts from the first sample after it), or at a fixed time
+        let (in_record, in_fraction) = match self.span_start {
+            SpanStart::Failure => (sys.failed() || self.fail_at.is_some_and(|tf| t >= tf - 1e-12), sys.failed()),
+            SpanStart::At(t0) => (t >= t0 - 1e-12, t >= t0 - 1e-12),
+        };
+        if in_fraction {
             self.post_failure_samples += 1;
         }
-        // the drop's record for the severity figures starts at the failure instant
-        let in_record = sys.failed() || self.fail_at.is_some_and(|tf| t >= tf - 1e-12);
-        if in_record || self.never_fails {
+        if in_record {
+            let span = &mut self.summary.metrics_span;
+            span.from_s.get_or_insert(t);
+            span.to_s = Some(t);
             for (b, acc) in self.sharing.iter_mut().enumerate() {
                 if let Some(a) = self.nearest_amb[b] {
                     let fa = sys.ambs[a].last_force;
@@ -159,7 +203,7 @@ impl<F: FnMut(&[f64])> Recorder for SummaryRecorder<F> {
         }
         self.peaks(sys);
         for (b, bb) in sys.bearings.iter().enumerate() {
-            if bb.last.in_contact && sys.failed() {
+            if bb.last.in_contact && in_fraction {
                 self.contact_samples[b] += 1;
             }
         }

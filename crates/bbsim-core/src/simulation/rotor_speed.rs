@@ -1,9 +1,11 @@
-//! The rotor's speed Ω and angle θ, as a [`SubModel`]: held by the motor until the failure,
-//! then Ip·Ω̇ = Σ contact torques + drag (3.19, 4.6), θ̇ = Ω.
+//! The rotor's speed Ω and angle θ, as a [`SubModel`]: set by the drive ([`Drive`]: held until
+//! the failure, a prescribed Ω(t), or free), and where free Ip·Ω̇ = Σ contact torques + drag
+//! (3.19, 4.6); θ̇ = Ω.
 
 use std::ops::Range;
 
 use crate::model::drag::RotorDrag;
+use crate::model::Drive;
 use crate::units::RPM;
 
 use super::submodel::{Channels, Jac, Point, Stage, StateLayout, SubModel, ToleranceScales};
@@ -19,12 +21,32 @@ pub struct RotorSpeed {
     pub initial_speed: f64,
     /// Index of Ω; θ follows it.
     pub spin: usize,
+    /// What sets Ω; a profile's speeds are signed here (negative for clockwise spin).
+    pub drive: Drive,
+    /// The prescribed Ω̇ of the profile's segment the run is in, rad/s² ([`enter`](Self::enter)):
+    /// fixed between its kinks, so that a step ending at a kink integrates the segment before
+    /// it exactly.
+    pub drive_acceleration: f64,
 }
 
 impl RotorSpeed {
     /// Ω and θ of `layout` (they follow the rotor's q and q̇).
     pub fn new(layout: &StateLayout, drag: RotorDrag, polar_inertia: f64, initial_speed: f64) -> Self {
-        RotorSpeed { drag, polar_inertia, initial_speed, spin: layout.spin_and_angle().start }
+        RotorSpeed {
+            drag,
+            polar_inertia,
+            initial_speed,
+            spin: layout.spin_and_angle().start,
+            drive: Drive::default(),
+            drive_acceleration: 0.0,
+        }
+    }
+}
+
+impl RotorSpeed {
+    /// Enters the profile's segment at `t` (the run calls it at the start and at each kink).
+    pub fn enter(&mut self, t: f64) {
+        self.drive_acceleration = self.drive.profile().map_or(0.0, |p| p.acceleration(t));
     }
 }
 
@@ -54,10 +76,10 @@ impl SubModel for RotorSpeed {
 
     fn rhs(&mut self, x: &mut Stage<'_>) {
         let spin = x.at.spin();
-        let spin_acc = if x.at.failed {
+        let spin_acc = if x.at.spin_free {
             (x.spin_torque + self.drag.torque(self.polar_inertia, spin).torque) / self.polar_inertia
         } else {
-            0.0
+            self.drive_acceleration
         };
         x.dy[self.spin] = spin_acc;
         x.dy[self.spin + 1] = spin;
@@ -66,7 +88,7 @@ impl SubModel for RotorSpeed {
 
     /// The drag's slope in Ω (forward difference); the contacts add their torques' slopes.
     fn jacobian(&self, at: &Point<'_>, jm: &mut Jac<'_>) {
-        if at.failed {
+        if at.spin_free {
             let (ip, spin) = (self.polar_inertia, at.spin());
             let dw = 1e-6 * spin.abs().max(1.0);
             let d = (self.drag.torque(ip, spin + dw).torque - self.drag.torque(ip, spin).torque) / dw;

@@ -37,6 +37,8 @@ pub struct Simulation {
     pub gravity_frame: f64,
     /// The AMB nearest each backup bearing (for the load sharing).
     pub nearest_amb: Vec<Option<usize>>,
+    /// Where the severity figures start (`[metrics]`).
+    pub metrics: crate::model::MetricsSpan,
 }
 
 impl Simulation {
@@ -63,11 +65,12 @@ impl Simulation {
             return Err(SimError::NoBackupBearings);
         }
         let spin_sign = model.spin_direction.sign();
-        let spin0 = spin_sign * model.event.drop_speed;
+        let spin0 = spin_sign * model.initial_speed();
         let reduction =
             ReductionSettings { max_frequency_hz: model.solver.max_mode_frequency, ..ReductionSettings::default() };
         let rotor = ModalRotor::new(&mats, &probes, &reduction, model.gravity, spin0)?;
         let mut system = DropSystem::new(rotor, model.rotor_drag, model.rotor.polar_inertia(), spin0);
+        system.speed.drive = model.drive.signed(spin_sign);
         for ((_, b), &p) in model.backup_bearings.iter().zip(&bearing_probes) {
             system.add_bearing(b.name.clone(), p, b.clone());
         }
@@ -125,7 +128,7 @@ impl Simulation {
             rtol: model.solver.rtol,
             clearance: system.bearings.iter().map(|b| b.params.clearance).fold(f64::INFINITY, f64::min),
             frequency: 2.0 * std::f64::consts::PI * 1000.0,
-            spin: model.event.drop_speed.max(1.0),
+            spin: model.speed_scale().max(1.0),
         });
         // severity figures: RDQ needs the bearing, the rotor mass it carries and the frame of gravity
         let (masses, mass_share) = model.bearing_mass_shares();
@@ -174,6 +177,7 @@ impl Simulation {
             mass_share,
             gravity_frame,
             nearest_amb,
+            metrics: model.metrics,
         })
     }
 
@@ -289,6 +293,7 @@ impl<'s, I: Stepper<DropSystem>, F: FnMut(&[f64])> Run<'s, I, F> {
     /// will find it); then the first sample.
     fn start(&mut self) {
         let t = self.ig.t();
+        self.sim.system.speed.enter(t);
         if let Failure::AtTime(tf) = self.sim.event.failure {
             if tf <= t && !self.sim.system.failed() {
                 self.sim.system.set_failed(true);
@@ -320,6 +325,10 @@ impl<'s, I: Stepper<DropSystem>, F: FnMut(&[f64])> Run<'s, I, F> {
             if ts > t {
                 limit = limit.min(ts);
             }
+        }
+        // a prescribed speed's kinks: its acceleration jumps there
+        if let Some(&tk) = sys.speed.drive.profile().and_then(|p| p.kinks().iter().find(|&&tk| tk > t)) {
+            limit = limit.min(tk);
         }
         limit
     }
@@ -372,6 +381,12 @@ impl<'s, I: Stepper<DropSystem>, F: FnMut(&[f64])> Run<'s, I, F> {
             self.restart_here();
             stop = Stop::UnbalanceStarted { t: now };
             self.rec.on_stop(&stop);
+        }
+        // a kink of the prescribed speed: the next segment's Ω̇ from here
+        let speed = &self.sim.system.speed;
+        if speed.drive.profile().is_some_and(|p| p.acceleration(now) != speed.drive_acceleration) {
+            self.sim.system.speed.enter(now);
+            self.restart_here();
         }
         if let Failure::AtTime(tf) = self.sim.event.failure {
             if !self.sim.system.failed() && now >= tf {

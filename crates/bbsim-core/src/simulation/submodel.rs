@@ -73,8 +73,10 @@ pub struct Point<'a> {
     pub t: f64,
     pub y: &'a [f64],
     pub rotor: &'a ModalRotor,
-    /// Whether the AMBs have failed (before it the motor holds the speed).
+    /// Whether the AMBs have failed.
     pub failed: bool,
+    /// Whether Ω is free (its equation 3.19) rather than set by the drive.
+    pub spin_free: bool,
 }
 
 impl Point<'_> {

@@ -13,12 +13,13 @@ pub struct BearingSummary {
     pub max_penetration_m: f64,
     /// Largest normal contact force, N (over every integration step).
     pub peak_contact_force_n: f64,
-    /// Fraction of the samples after the failure with the rotor in contact.
+    /// Fraction of the samples of the metrics span ([`RunSummary::metrics_span`]; after the
+    /// failure for a drop) with the rotor in contact.
     pub contact_fraction: f64,
     /// Race speed at the end, rpm, in the rotor's spin direction.
     pub final_race_speed_rpm: f64,
-    /// Severity figures (thesis chapter 5) of the samples after the failure; `None` when there
-    /// were none.
+    /// Severity figures (thesis chapter 5) of the samples of the metrics span (after the failure
+    /// for a drop); `None` when there were none.
     pub severity: Option<Severity>,
     /// Rotor mass used for this bearing's RDQ (5.4), kg.
     pub rdq_mass_kg: f64,
@@ -37,6 +38,39 @@ pub struct RunSummary {
     pub bearings: Vec<BearingSummary>,
     pub stats: StepStats,
     pub samples: u64,
+    /// Which part of the record the severity figures and contact fractions cover.
+    pub metrics_span: MetricsSpanReport,
+}
+
+/// Why the severity figures start where they do.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MetricsBasis {
+    /// At the AMB failure (a drop; thesis chapter 5).
+    Failure,
+    /// The whole record: the AMBs do not fail during the run.
+    WholeRecord,
+    /// At `[metrics] from`.
+    From,
+}
+
+impl MetricsBasis {
+    /// The name in summary.json.
+    pub fn name(self) -> &'static str {
+        match self {
+            MetricsBasis::Failure => "failure",
+            MetricsBasis::WholeRecord => "whole record",
+            MetricsBasis::From => "metrics.from",
+        }
+    }
+}
+
+/// The span of the record the severity figures cover.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MetricsSpanReport {
+    pub basis: MetricsBasis,
+    /// Time of the first and of the last sample in the span, s (`None`: no sample in it).
+    pub from_s: Option<f64>,
+    pub to_s: Option<f64>,
 }
 
 /// How the load at a bearing station is split between its AMB and its backup bearing

@@ -38,8 +38,8 @@ pub struct DropSystem {
     pub bearings: Vec<PlacedBearing>,
     pub ambs: Vec<PlacedAmb>,
     pub forcing: Forcing,
-    /// Before the failure the motor holds the speed (Ω̇ = 0) and the AMBs work
-    /// ([`set_failed`](Self::set_failed)).
+    /// Before the failure the AMBs work ([`set_failed`](Self::set_failed)); whether the speed
+    /// is then free is the drive's ([`RotorSpeed::drive`]).
     pub(super) failed: bool,
     /// Run-out profiles (sections 3.4.3, 4.7), referred to by index below
     /// ([`set_runout`](Self::set_runout)).
@@ -132,7 +132,7 @@ impl DropSystem {
     /// The point `(t, y)` as the sub-models read it.
     #[inline]
     pub fn point<'a>(&'a self, t: f64, y: &'a [f64]) -> Point<'a> {
-        Point { t, y, rotor: &self.rotor, failed: self.failed }
+        Point { t, y, rotor: &self.rotor, failed: self.failed, spin_free: self.speed.drive.spin_free(self.failed) }
     }
 
     /// Sets what each AMB does after the failure (the implicit states follow).
@@ -274,7 +274,8 @@ impl DropSystem {
     /// Evaluates only what the outputs show (the contacts, the AMB forces) at state `y`, as
     /// the right-hand side would.
     pub fn observe(&mut self, y: &[f64]) {
-        let at = Point { t: 0.0, y, rotor: &self.rotor, failed: self.failed };
+        let spin_free = self.speed.drive.spin_free(self.failed);
+        let at = Point { t: 0.0, y, rotor: &self.rotor, failed: self.failed, spin_free };
         for b in &mut self.bearings {
             b.observe(&at);
         }
@@ -322,7 +323,8 @@ impl OdeSystem for DropSystem {
         let n = self.rotor.n;
         dy[..n].copy_from_slice(&y[n..2 * n]);
         dy[n..2 * n].fill(0.0);
-        let at = Point { t, y, rotor: &self.rotor, failed: self.failed };
+        let spin_free = self.speed.drive.spin_free(self.failed);
+        let at = Point { t, y, rotor: &self.rotor, failed: self.failed, spin_free };
         let mut x = Stage { at, dy, spin_torque: 0.0, spin_acceleration: 0.0 };
         for b in &mut self.bearings {
             b.rhs(&mut x);
