@@ -8,7 +8,7 @@ bearings at 4 and 31), rub at node 12: gap 79.5 um, 1.1e6 N/m, 40 N*s/m, mu 0.3,
 Usage (ROSS 3.1 needs Python >= 3.13; the venv lives outside the repo):
 
     /work/rossenv/bin/python tools/ross/rubbing.py fixture   # writes the fixtures below
-    /work/rossenv/bin/python tools/ross/rubbing.py bench     # times ROSS, best of 3
+    /work/rossenv/bin/python tools/ross/rubbing.py bench --bbsim target/release/bbsim --save /tmp/ross_full.csv
 
 `fixture` writes to crates/bbsim-core/tests/fixtures/ross/:
     rubbing_rotor.toml     the rotor, Rotor.save() (imported into examples/ross/rubbing.toml)
@@ -98,13 +98,28 @@ def fixture():
 
 
 def bench():
+    """Best of 3, interleaved: ROSS full, ROSS pseudo-modal, then (with --bbsim PATH) the whole
+    `bbsim run examples/ross/rubbing.toml --no-plots` process. With --save CSV the full model's
+    node-12 response (t, x, y) is written for docs/ross-rubbing.md's comparison."""
+    args = sys.argv[2:]
+    bbsim = args[args.index("--bbsim") + 1] if "--bbsim" in args else None
+    save = args[args.index("--save") + 1] if "--save" in args else None
     r = rotor()
-    best = {"full": [], "modal": []}
-    for _ in range(3):
-        best["full"].append(run(r, 1e-5, END)[3])
+    best = {"full": [], "modal": [], "bbsim": []}
+    for i in range(3):
+        t, x, y, wall = run(r, 1e-5, END)
+        best["full"].append(wall)
+        if save and i == 0:
+            np.savetxt(save, np.column_stack([t, x, y]), delimiter=",", header="t_s,x_m,y_m", comments="")
         best["modal"].append(run(r, 1e-4, END, model_reduction={"num_modes": 12})[3])
-        print("full %.2f s, pseudo-modal %.2f s" % (best["full"][-1], best["modal"][-1]), flush=True)
-    print("best of 3: full %.2f s, pseudo-modal %.2f s" % (min(best["full"]), min(best["modal"])))
+        if bbsim:
+            import subprocess
+            t0 = time.perf_counter()
+            subprocess.run([bbsim, "run", str(ROOT / "examples/ross/rubbing.toml"), "--no-plots", "--out",
+                            "/tmp/bbsim_rubbing_bench"], check=True, stdout=subprocess.DEVNULL)
+            best["bbsim"].append(time.perf_counter() - t0)
+        print("run %d: " % (i + 1) + ", ".join("%s %.3f s" % (k, v[-1]) for k, v in best.items() if v), flush=True)
+    print("best of 3: " + ", ".join("%s %.3f s" % (k, min(v)) for k, v in best.items() if v))
 
 
 if __name__ == "__main__":

@@ -17,6 +17,12 @@ fn fixture(name: &str) -> String {
 /// absolute on the log decrement. (For free_free at 1500 rad/s both agree with a 40-digit
 /// mpmath solution of the lateral model to 1e-12; an unbalanced solve was off by 1.3e-8.)
 fn check(name: &str) {
+    check_with(name, 1e-8, f64::INFINITY);
+}
+
+/// [`check`] with the relative tolerance `tol` on wn and wd (absolute on the log decrement),
+/// on the modes of both lists with a damping ratio below `max_zeta`.
+fn check_with(name: &str, tol: f64, max_zeta: f64) {
     let imported = import_ross(&fixture(&format!("{name}.toml")), &format!("{name}.toml")).unwrap();
     assert!(imported.not_converted.is_empty(), "{name}: {:?}", imported.not_converted);
     let model =
@@ -28,26 +34,35 @@ fn check(name: &str) {
     for sp in reference["speeds"].as_array().unwrap() {
         let speed = sp["speed_rad_s"].as_f64().unwrap();
         let res = analysis.at_speed(speed).unwrap();
-        let ours: Vec<_> = res.modes.iter().filter(|m| !m.rigid_body && !m.overdamped).collect();
-        let theirs = sp["modes"].as_array().unwrap();
+        let ours: Vec<_> = res
+            .modes
+            .iter()
+            .filter(|m| !m.rigid_body && !m.overdamped && m.damping_ratio.is_some_and(|z| z.abs() < max_zeta))
+            .collect();
+        let theirs: Vec<&Value> = sp["modes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|m| m["damping_ratio"].as_f64().is_some_and(|z| z.abs() < max_zeta))
+            .collect();
         assert!(ours.len() >= theirs.len(), "{name} @ {speed}: {} modes, ROSS {}", ours.len(), theirs.len());
-        for (i, (a, b)) in ours.iter().zip(theirs).enumerate() {
+        for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
             let wn = b["wn_rad_s"].as_f64().unwrap();
             let wd = b["wd_rad_s"].as_f64().unwrap();
             let ld = b["log_dec"].as_f64().unwrap();
             let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
             assert!(
-                rel(a.natural_frequency, wn) < 1e-8,
+                rel(a.natural_frequency, wn) < tol,
                 "{name} @ {speed} rad/s, mode {i}: wn {} vs ROSS {wn}",
                 a.natural_frequency
             );
             assert!(
-                rel(a.damped_frequency, wd) < 1e-8,
+                rel(a.damped_frequency, wd) < tol,
                 "{name} @ {speed} rad/s, mode {i}: wd {} vs ROSS {wd}",
                 a.damped_frequency
             );
             assert!(
-                (a.log_dec.unwrap() - ld).abs() < 1e-8,
+                (a.log_dec.unwrap() - ld).abs() < tol,
                 "{name} @ {speed} rad/s, mode {i}: log dec {:?} vs ROSS {ld}",
                 a.log_dec
             );
@@ -133,5 +148,91 @@ fn ball_and_magnetic_bearings_import_as_their_coefficients() {
 fn garbage_is_an_error_not_a_panic() {
     for text in ["", "x = 1", "[[a]]\nb = 2", "[\"ShaftElement_0\"]\nL = \"long\"", "not toml ["] {
         assert!(import_ross(text, "bad.toml").is_err(), "{text:?}");
+    }
+}
+
+/// Every example rotor ROSS 3.1 ships (tools/ross/make_examples.py) imports with nothing left
+/// unconverted, and its lateral modes (the first 8 at 0, 100, 500, 1000 rad/s) agree with
+/// ROSS's run_modal to 1e-8 as above; ROSS's axial and torsional modes are not modelled and
+/// the fixtures leave them out (counted there). `compressor_example` has 91 elements on 55
+/// node pairs: a shaft and a sleeve of another material share each pair, their matrices add.
+/// The AMB examples' magnetic bearings are their coefficient tables against frequency, which
+/// ROSS's run_modal evaluates at the speed. The two with controller tables have a negative
+/// stiffness and damping there (the bias), so some of their eigenvalues are nearly real, and
+/// whether such a pair counts as overdamped (bbsim) or as a mode with a log decrement of ±10⁴
+/// (ROSS) is a matter of rounding: they are compared on their modes with ζ < 0.5, to about the
+/// agreement ROSS itself has between its full and its lateral-only model there (make_examples.py
+/// prints it per speed): amb_complex 1e-6 (ROSS 3.4e-8), amb_general 1e-5 (ROSS 4.6e-6 at
+/// 100 rad/s, 5.4e-7 at 500).
+#[test]
+fn every_ross_example_rotor_matches_ross() {
+    for (name, tol, max_zeta) in [
+        ("rotor_example", 1e-8, f64::INFINITY),
+        ("compressor_example", 1e-8, f64::INFINITY),
+        ("rotor_example_6dof", 1e-8, f64::INFINITY),
+        ("rotor_example_with_damping", 1e-8, f64::INFINITY),
+        ("rotor_example_amb_simple", 1e-8, f64::INFINITY),
+        ("rotor_example_amb_complex_controllers", 1e-6, 0.5),
+        ("rotor_example_amb_general_controllers", 1e-5, 0.5),
+    ] {
+        check_with(&format!("examples/{name}"), tol, max_zeta);
+    }
+    let r = import_ross(&fixture("examples/compressor_example.toml"), "compressor_example.toml").unwrap();
+    let m = parse_model(&r.model_toml, "compressor").unwrap();
+    assert_eq!((m.rotor.elements.len(), m.rotor.layers.len()), (55, 36));
+}
+
+/// A layer (`layer = true`) adds its matrices to the chain element before it: a Ø50 mm steel
+/// element with a Ø50/Ø70 mm sleeve layered on it has the mass of the two, and the modes of
+/// the same rotor built as one Ø70 mm element when the sleeve is the same steel (1e-12).
+/// Misplaced layers are errors at their key.
+#[test]
+fn layers_add_their_matrices() {
+    let rotor = |shaft: &str| {
+        format!(
+            "version = 1\n[[materials]]\nname = \"steel\"\nyoungs_modulus = \"211 GPa\"\nshear_modulus = \"81 GPa\"\ndensity = \"7810 kg/m^3\"\n{shaft}\n[[supports]]\nname = \"a\"\nnode = 0\nkxx = 1e7\n[[supports]]\nname = \"b\"\nnode = 3\nkxx = 1e7\n"
+        )
+    };
+    let solid =
+        (0..3).map(|_| "[[shaft]]\nlength = 0.1\nouter_diameter = 0.07\nmaterial = \"steel\"\n").collect::<String>();
+    let layered = (0..3)
+        .map(|_| "[[shaft]]\nlength = 0.1\nouter_diameter = 0.05\nmaterial = \"steel\"\n[[shaft]]\nlayer = true\nlength = 0.1\nouter_diameter = 0.07\ninner_diameter = 0.05\nmaterial = \"steel\"\n")
+        .collect::<String>();
+    let (a, b) = (parse_model(&rotor(&solid), "a").unwrap(), parse_model(&rotor(&layered), "b").unwrap());
+    assert_eq!((b.rotor.elements.len(), b.rotor.layers.len()), (3, 3));
+    assert!((a.rotor.total_mass() - b.rotor.total_mass()).abs() < 1e-12 * a.rotor.total_mass());
+    let settings = ModalSettings { num_modes: 6, reduction: Reduction::Full, ..ModalSettings::default() };
+    let modes = |m: &bbsim_core::Model| {
+        let mats = RotorMatrices::assemble(&m.rotor).unwrap();
+        ModalAnalysis::new(&mats, settings.clone()).unwrap().at_speed(300.0).unwrap().modes
+    };
+    // the shear coefficient of a solid section differs from that of a core plus a tube, so
+    // the two agree only without shear
+    let (ma, mb) = (modes(&a), modes(&b));
+    let rel =
+        ma.iter().zip(&mb).map(|(x, y)| (x.natural_frequency / y.natural_frequency - 1.0).abs()).fold(0.0, f64::max);
+    assert!(rel < 2e-2, "layered and solid differ by {rel}");
+    let noshear = |t: &str| t.replace("material = \"steel\"\n", "material = \"steel\"\nshear = false\n");
+    let (a, b) =
+        (parse_model(&rotor(&noshear(&solid)), "a").unwrap(), parse_model(&rotor(&noshear(&layered)), "b").unwrap());
+    let (ma, mb) = (modes(&a), modes(&b));
+    for (x, y) in ma.iter().zip(&mb) {
+        assert!((x.natural_frequency - y.natural_frequency).abs() < 1e-12 * y.natural_frequency);
+    }
+    for (shaft, path, expected) in [
+        ("[[shaft]]\nlayer = true\nlength = 0.1\nouter_diameter = 0.05\nmaterial = \"steel\"\n", "shaft[0].layer", "before it"),
+        (
+            "[[shaft]]\nlength = 0.1\nouter_diameter = 0.05\nmaterial = \"steel\"\n[[shaft]]\nlayer = true\nlength = 0.2\nouter_diameter = 0.05\nmaterial = \"steel\"\n",
+            "shaft[1].length",
+            "length of the element",
+        ),
+        (
+            "[[shaft]]\nlength = 0.1\nouter_diameter = 0.05\nmaterial = \"steel\"\n[[shaft]]\nlayer = true\nelements = 2\nlength = 0.1\nouter_diameter = 0.05\nmaterial = \"steel\"\n",
+            "shaft[1].elements",
+            "one element",
+        ),
+    ] {
+        let e = parse_model(&rotor(shaft).replace("node = 3", "node = 1"), "bad").unwrap_err();
+        assert!(e.errors.iter().any(|x| x.path == path && x.to_string().contains(expected)), "{path}: {e}");
     }
 }

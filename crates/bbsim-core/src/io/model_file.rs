@@ -14,7 +14,7 @@ use crate::model::drag::{RaceDrag, RotorDrag, Windage};
 use crate::model::load::ExternalLoad;
 use crate::model::rotor::{
     Attachment, Disk, Extrapolation, Interpolation, LinearSupport, Material, Pedestal, PointMass, Rotor, RotorKind,
-    ShaftDamping, ShaftElement, ShearCoefficient,
+    ShaftDamping, ShaftElement, ShaftLayer, ShearCoefficient,
 };
 use crate::model::runout::{Harmonic, Runout, RunoutProfile, RunoutTargets};
 use crate::model::{
@@ -130,8 +130,8 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
 
     let materials = read_materials(&root);
     let errors_before_shaft = ctx.error_count();
-    let elements = read_shaft(&root, &materials, shear_coefficient);
-    let mut rotor = Rotor { kind, z0, elements: elements.unwrap_or_default(), ..Rotor::default() };
+    let (elements, layers) = read_shaft(&root, &materials, shear_coefficient).unwrap_or_default();
+    let mut rotor = Rotor { kind, z0, elements, layers, ..Rotor::default() };
     let node_z = rotor.node_positions();
     // if [[shaft]] had errors, elements are missing and node numbers shifted:
     // node references are not checked (that would only give misleading errors)
@@ -475,12 +475,19 @@ fn diameter_pair(
     }
 }
 
+/// `[[shaft]]`: the chain of elements, and the layers (`layer = true`: on the same two nodes as
+/// the chain element before it, same length, matrices added).
 fn read_shaft(
     root: &Table<'_>,
     materials: &[Material],
     shear_coefficient: ShearCoefficient,
-) -> Option<Vec<ShaftElement>> {
+) -> Option<(Vec<ShaftElement>, Vec<ShaftLayer>)> {
+    // the chain element a layer lies on: its index and length (None before the first, or
+    // after an entry with errors)
+    let mut chain_end: Option<(usize, f64)> = None;
+    let mut chain_len = 0usize;
     let groups = read_list(root, "shaft", |t| {
+        let layer = t.bool_or("layer", false).unwrap_or(false);
         let length = t.require("length", "the element length, e.g. \"50 mm\"").and_then(|f| f.positive(Dim::LENGTH));
         let od = diameter_pair(t, "outer_diameter", "outer_diameter_left", "outer_diameter_right", true);
         let id = diameter_pair(t, "inner_diameter", "inner_diameter_left", "inner_diameter_right", false);
@@ -540,9 +547,38 @@ fn read_shaft(
                 }
             })
             .collect::<Vec<_>>();
-        Some(els)
+        if layer {
+            if n != 1 {
+                t.key_error("elements", "a layer (`layer = true`) is one element, on the chain element before it");
+                return None;
+            }
+            match chain_end {
+                None => {
+                    t.key_error(
+                        "layer",
+                        "a layer lies on the chain element before it: put a `[[shaft]]` without `layer` first",
+                    );
+                    return None;
+                }
+                Some((_, l)) if (l - length).abs() > 1e-9 * l => {
+                    t.key_error("length", format!("a layer has the length of the element it lies on ({l} m)"));
+                    return None;
+                }
+                Some((element, _)) => return Some((els, Some(element))),
+            }
+        }
+        chain_len += n;
+        chain_end = Some((chain_len - 1, length / n as f64));
+        Some((els, None))
     });
-    Some(groups.into_iter().flatten().collect())
+    let (mut chain, mut layers) = (Vec::new(), Vec::new());
+    for (els, on) in groups {
+        match on {
+            Some(element) => layers.extend(els.into_iter().map(|shaft| ShaftLayer { element, shaft })),
+            None => chain.extend(els),
+        }
+    }
+    Some((chain, layers))
 }
 
 fn read_disk(t: &Table<'_>, materials: &[Material], nodes: &NodeLocator<'_>) -> Option<Disk> {

@@ -6,7 +6,8 @@
 //! element name in [`RossImport::not_converted`], nothing is dropped silently.
 //!
 //! Mapping: ShaftElement → `[[shaft]]` (same Timoshenko/Genta–Gugliotta element, same flags and
-//! shear coefficient); DiskElement → `[[disks]]`; PointMass on a shaft node → `[[point_masses]]`,
+//! shear coefficient; elements sharing an `n` → `layer = true` on the first, matrices added);
+//! DiskElement → `[[disks]]`; PointMass on a shaft node → `[[point_masses]]`,
 //! on an off-shaft node → `[[pedestals]]` (named "node N"), bearings with `n_link` → supports
 //! between their two ends;
 //! BearingElement, SealElement (and the coefficient tables of BallBearingElement,
@@ -174,9 +175,26 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     for s in &shafts {
         with_n.push((s.node("n")?, *s));
     }
-    with_n.sort_by_key(|(n, _)| *n);
-    for (i, (n, s)) in with_n.iter().enumerate() {
-        if *n != i {
+    // elements sharing an `n` are layers on the same two nodes (ROSS's compressor_example: a
+    // shaft and a sleeve of another material): the first in the file is the chain element
+    with_n.sort_by_key(|(n, _)| *n); // stable: file order within an `n`
+    let mut layer_of = vec![false; with_n.len()];
+    for k in 1..with_n.len() {
+        if with_n[k].0 == with_n[k - 1].0 {
+            layer_of[k] = true;
+            let (a, b) = (with_n[k - 1].1.f64("L")?, with_n[k].1.f64("L")?);
+            if (a - b).abs() > 1e-9 * a {
+                return Err(err(
+                    &with_n[k].1.key,
+                    format!("shares node n = {} with another element of length {a} m but is {b} m long", with_n[k].0),
+                ));
+            }
+        }
+    }
+    let chain: Vec<(usize, &Elem<'_>)> =
+        with_n.iter().zip(&layer_of).filter(|(_, layer)| !**layer).map(|(&(n, s), _)| (n, s)).collect();
+    for (i, &(n, s)) in chain.iter().enumerate() {
+        if n != i {
             // an element of another class in the shaft line (a coupling) breaks the chain
             if let Some(o) = elems
                 .iter()
@@ -184,16 +202,16 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
             {
                 return Err(err(&o.key, format!("element class {} sits in the shaft line at n = {i} and is not supported; the rotor cannot be converted", o.class)));
             }
-            return Err(err(&s.key, format!("shaft elements must be numbered 0, 1, 2, … in a chain; found n = {n} where {i} was expected (parallel or missing elements are not supported)")));
+            return Err(err(&s.key, format!("shaft elements must be numbered 0, 1, 2, … in a chain; found n = {n} where {i} was expected (a missing element)")));
         }
     }
     shafts = with_n.into_iter().map(|(_, s)| s).collect();
-    let n_shaft_nodes = shafts.len() + 1;
+    let n_shaft_nodes = chain.len() + 1;
 
     let mut materials: Vec<Mat> = Vec::new();
     let mut shaft_text = String::new();
     let mut any_element_damping = false;
-    for s in &shafts {
+    for (s, &layer) in shafts.iter().zip(&layer_of) {
         let mt = s
             .table
             .get("material")
@@ -221,6 +239,9 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
         let (l, idl, odl, idr, odr) = (s.f64("L")?, s.f64("idl")?, s.f64("odl")?, s.opt_f64("idr")?, s.opt_f64("odr")?);
         let (idr, odr) = (idr.unwrap_or(idl), odr.unwrap_or(odl));
         let _ = writeln!(shaft_text, "\n[[shaft]]  # {}", s.tag());
+        if layer {
+            let _ = writeln!(shaft_text, "layer = true  # on the element before it (same ROSS n)");
+        }
         let _ = writeln!(shaft_text, "length = {}", num(l));
         if idl == idr && odl == odr {
             let _ = writeln!(shaft_text, "outer_diameter = {}", num(odl));

@@ -58,7 +58,8 @@ impl RotorMatrices {
         let mut k = Mat::<f64>::zeros(ns, ns);
         let mut g = Mat::<f64>::zeros(n, n);
         let mut c_el = Mat::<f64>::zeros(ns, ns);
-        for (e, el) in rotor.elements.iter().enumerate() {
+        let layers = rotor.layers.iter().map(|l| (l.element, &l.shaft));
+        for (e, el) in rotor.elements.iter().enumerate().chain(layers) {
             let mats = el.matrices();
             let dofs: Vec<usize> = (4 * e..4 * e + 8).collect();
             add_block(&mut m, &dofs, &mats.mass);

@@ -51,6 +51,16 @@ pub struct Pedestal {
     pub mass_y: f64,
 }
 
+/// A shaft element laid onto a chain element, on the same two nodes (a sleeve or a layer of
+/// another material, ROSS's elements sharing an `n`): its matrices add to the element's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShaftLayer {
+    /// Index of the chain element in [`Rotor::elements`] whose nodes it shares.
+    pub element: usize,
+    /// The layer; its length is the element's.
+    pub shaft: ShaftElement,
+}
+
 /// A rotor model. Node i sits at `z0 + Σ_{j<i} elements[j].length`.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Rotor {
@@ -60,6 +70,8 @@ pub struct Rotor {
     pub z0: f64,
     /// Shaft elements, left to right; element i joins nodes i and i + 1.
     pub elements: Vec<ShaftElement>,
+    /// Layers on those elements (same nodes, matrices added). Default none.
+    pub layers: Vec<ShaftLayer>,
     pub disks: Vec<Disk>,
     pub point_masses: Vec<PointMass>,
     pub supports: Vec<LinearSupport>,
@@ -88,14 +100,14 @@ impl Rotor {
 
     /// Total mass, kg (shaft, disks, and the mean of x/y point masses).
     pub fn total_mass(&self) -> f64 {
-        self.elements.iter().map(|e| e.mass()).sum::<f64>()
+        self.elements.iter().chain(self.layers.iter().map(|l| &l.shaft)).map(|e| e.mass()).sum::<f64>()
             + self.disks.iter().map(|d| d.mass).sum::<f64>()
             + self.point_masses.iter().map(|p| 0.5 * (p.mass_x + p.mass_y)).sum::<f64>()
     }
 
     /// Polar moment of inertia about the spin axis, kg·m².
     pub fn polar_inertia(&self) -> f64 {
-        self.elements.iter().map(|e| e.polar_inertia()).sum::<f64>()
+        self.elements.iter().chain(self.layers.iter().map(|l| &l.shaft)).map(|e| e.polar_inertia()).sum::<f64>()
             + self.disks.iter().map(|d| d.polar_inertia).sum::<f64>()
     }
 
@@ -104,7 +116,8 @@ impl Rotor {
         let z = self.node_positions();
         let mut m = 0.0;
         let mut mz = 0.0;
-        for (i, e) in self.elements.iter().enumerate() {
+        let laid = self.layers.iter().map(|l| (l.element, &l.shaft));
+        for (i, e) in self.elements.iter().enumerate().chain(laid) {
             m += e.mass();
             mz += e.mass() * (z[i] + e.centre_of_mass());
         }
