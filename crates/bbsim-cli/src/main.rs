@@ -3,6 +3,7 @@
 mod analyze;
 mod commands;
 mod describe;
+mod export_ross;
 mod identify;
 mod number;
 mod plot;
@@ -122,6 +123,18 @@ enum Command {
         /// The ROSS TOML file.
         ross: PathBuf,
         /// The bbsim model file to write.
+        #[arg(long, short = 'o')]
+        output: PathBuf,
+        /// Overwrite the output file if it exists.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Write a model's rotor (shaft, disks, point masses, linear bearings) as a ROSS rotor file
+    /// for `ross.Rotor.load` (ROSS 3.1).
+    ExportRoss {
+        /// The model file (default: the built-in thesis rig).
+        model: Option<PathBuf>,
+        /// The ROSS TOML file to write.
         #[arg(long, short = 'o')]
         output: PathBuf,
         /// Overwrite the output file if it exists.
@@ -341,6 +354,7 @@ fn main() -> ExitCode {
             commands::campbell(model.as_deref(), &from, &to, steps, num_modes, order, &out)
         }
         Command::ImportRoss { ross, output, force } => commands::import_ross(&ross, &output, force),
+        Command::ExportRoss { model, output, force } => export_ross::run(model.as_deref(), &output, force),
         Command::Bench { drops: true, repeat, .. } => commands::bench_drops(repeat),
         Command::Bench { elements, speeds, repeat, .. } => commands::bench(elements, speeds, repeat),
         Command::Analyze(c) => analyze::analyze(&c.into_args()),

@@ -3,6 +3,7 @@
 pub mod model_file;
 pub mod overrides;
 pub mod ross;
+pub mod ross_export;
 mod runout_csv;
 pub mod toml_reader;
 

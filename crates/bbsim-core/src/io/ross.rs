@@ -50,7 +50,7 @@ fn err(element: &str, message: impl Into<String>) -> RossImportError {
 }
 
 /// Shortest round-trip text of a float (valid TOML).
-fn num(v: f64) -> String {
+pub(crate) fn num(v: f64) -> String {
     let s = format!("{v:?}");
     if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
         s
@@ -59,7 +59,7 @@ fn num(v: f64) -> String {
     }
 }
 
-fn quote(s: &str) -> String {
+pub(crate) fn quote(s: &str) -> String {
     let mut out = String::from("\"");
     for c in s.chars() {
         match c {

@@ -1,0 +1,174 @@
+//! Export of a bbsim rotor to ROSS (`Rotor.load("rotor.toml")` of ross-rotordynamics 3.1): the
+//! way back of [`super::ross::import_ross`], for the parts both codes model the same way — the
+//! shaft (its layers as elements sharing an `n`), disks, point masses on shaft nodes, linear
+//! bearings to ground (constant, or tabulated against speed with ROSS's linear extrapolation)
+//! and Rayleigh damping. What has no faithful ROSS counterpart is refused by name, never
+//! dropped. Format: `tools/ross/ROSS_NOTES.md` §1.
+
+use std::fmt::Write;
+
+use super::ross::{num, quote};
+use crate::model::rotor::{
+    Attachment, Extrapolation, Interpolation, Rotor, RotorKind, ShaftDamping, ShaftElement, ShearCoefficient,
+};
+
+/// What cannot be exported, with the part it concerns.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{part}: {message}")]
+pub struct RossExportError {
+    /// The model part, e.g. `supports[1] (mount)`.
+    pub part: String,
+    pub message: String,
+}
+
+fn refuse(part: impl Into<String>, message: impl Into<String>) -> RossExportError {
+    RossExportError { part: part.into(), message: message.into() }
+}
+
+fn list(v: &[f64]) -> String {
+    format!("[{}]", v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", "))
+}
+
+/// The ROSS file (TOML text) of `rotor`, named `name` in its comment.
+pub fn export_ross(rotor: &Rotor, name: &str) -> Result<String, RossExportError> {
+    if rotor.kind == RotorKind::Rigid {
+        return Err(refuse(
+            "rotor.kind",
+            "a rigid rotor has no ROSS counterpart (ROSS's shaft is flexible); export it with kind = \"flexible\"",
+        ));
+    }
+    if let Some(p) = rotor.pedestals.first() {
+        return Err(refuse(
+            format!("pedestals[0] ({})", p.name),
+            "off-shaft masses are not exported (ROSS places them on extra nodes of its own numbering)",
+        ));
+    }
+    let any_element_damping = rotor.elements.iter().any(|e| e.damping_alpha != 0.0 || e.damping_beta != 0.0);
+    let (alpha, beta) = match &rotor.damping {
+        ShaftDamping::None => (0.0, 0.0),
+        ShaftDamping::Rayleigh { .. } if any_element_damping => {
+            return Err(refuse(
+                "shaft_damping",
+                "ROSS ignores the rotor-level alpha/beta when elements have their own; give one of the two",
+            ));
+        }
+        ShaftDamping::Rayleigh { alpha, beta } => (*alpha, *beta),
+        ShaftDamping::Modal { .. } => {
+            return Err(refuse(
+                "shaft_damping",
+                "modal damping ratios are not exported (ROSS's modal_damping_ratio is another model)",
+            ))
+        }
+    };
+    let mut out = String::new();
+    let _ = writeln!(out, "# ROSS rotor exported by bbsim {} from {name}", env!("CARGO_PKG_VERSION"));
+    let _ = writeln!(out, "# Load with ross.Rotor.load(\"<this file>\"). SI units.\n");
+    let _ = writeln!(
+        out,
+        "ross_version = \"3.1.0\"\n\n[parameters]\ndefault_damping_ratio = 0.0\nalpha = {}\nbeta = {}",
+        num(alpha),
+        num(beta)
+    );
+    let layers = rotor.layers.iter().map(|l| (l.element, &l.shaft));
+    let mut shafts: Vec<(usize, &ShaftElement)> = rotor.elements.iter().enumerate().chain(layers).collect();
+    shafts.sort_by_key(|(n, _)| *n); // stable: each chain element before its layers
+    for (k, (n, e)) in shafts.iter().enumerate() {
+        let method = match e.shear_coefficient {
+            ShearCoefficient::Cowper => "cowper",
+            ShearCoefficient::HutchinsonRoss => "hutchinson",
+            _ => return Err(refuse(
+                format!("shaft element {k}"),
+                "shear coefficient: ROSS knows \"cowper\" and its own Hutchinson variant (\"hutchinson-ross\") only",
+            )),
+        };
+        let tag = format!("ShaftElement {k}");
+        let _ = writeln!(out, "\n[{}]", quote(&format!("ShaftElement_{tag}")));
+        let _ = writeln!(
+            out,
+            "L = {}\nidl = {}\nodl = {}\nidr = {}\nodr = {}\nn = {n}\naxial_force = 0\ntorque = 0",
+            num(e.length),
+            num(e.inner_diameter_left),
+            num(e.outer_diameter_left),
+            num(e.inner_diameter_right),
+            num(e.outer_diameter_right)
+        );
+        let _ = writeln!(
+            out,
+            "shear_effects = {}\nrotary_inertia = {}\ngyroscopic = {}\nshear_method_calc = \"{method}\"\ntag = {}\nalpha = {}\nbeta = {}",
+            e.shear,
+            e.rotary_inertia,
+            e.gyroscopic,
+            quote(&tag),
+            num(e.damping_alpha),
+            num(e.damping_beta)
+        );
+        let m = &e.material;
+        let _ = writeln!(
+            out,
+            "\n[{}.material]\nname = {}\nrho = {}\nE = {}\nG_s = {}\ncolor = \"#525252\"",
+            quote(&format!("ShaftElement_{tag}")),
+            quote(&m.name),
+            num(m.density),
+            num(m.youngs_modulus),
+            num(m.shear_modulus)
+        );
+    }
+    for (k, d) in rotor.disks.iter().enumerate() {
+        let tag = d.name.clone().unwrap_or_else(|| format!("Disk {k}"));
+        let _ = writeln!(
+            out,
+            "\n[{}]\nn = {}\nm = {}\nId = {}\nIp = {}\ntag = {}\nscale_factor = 1.0\ncolor = \"Firebrick\"",
+            quote(&format!("DiskElement_{tag}")),
+            d.node,
+            num(d.mass),
+            num(d.diametral_inertia),
+            num(d.polar_inertia),
+            quote(&tag)
+        );
+    }
+    for (k, p) in rotor.point_masses.iter().enumerate() {
+        let tag = format!("Point Mass {k}");
+        let _ = writeln!(
+            out,
+            "\n[{}]\nn = {}\nmx = {}\nmy = {}\nmz = 0.0\ntag = {}\nscale_factor = 1.0\ncolor = \"DarkSalmon\"",
+            quote(&format!("PointMass_{tag}")),
+            p.node,
+            num(p.mass_x),
+            num(p.mass_y),
+            quote(&tag)
+        );
+    }
+    for (k, s) in rotor.supports.iter().enumerate() {
+        let part = format!("supports[{k}] ({})", s.name);
+        let (Attachment::Node(n), None) = (s.at, s.to) else {
+            return Err(refuse(part, "only supports from a shaft node to ground are exported"));
+        };
+        let _ = writeln!(
+            out,
+            "\n[{}]\nn = {n}\ntag = {}\nscale_factor = 1\ncolor = \"#355d7a\"",
+            quote(&format!("BearingElement_{}", s.name)),
+            quote(&s.name)
+        );
+        if s.speeds.len() > 1 {
+            if s.extrapolation == Extrapolation::Hold {
+                return Err(refuse(part, "extrapolation = \"hold\" has no ROSS counterpart (ROSS continues the end slopes): set extrapolation = \"linear\" to export"));
+            }
+            let interp = match s.interpolation {
+                Interpolation::Linear => "linear",
+                Interpolation::Pchip => "pchip",
+            };
+            let _ = writeln!(out, "speed = {}\ninterpolation = \"{interp}\"", list(&s.speeds));
+        }
+        let keys = [["kxx", "kxy", "kyx", "kyy"], ["cxx", "cxy", "cyx", "cyy"]];
+        for (names, table) in keys.iter().zip([s.stiffness_table(), s.damping_table()]) {
+            for (key, v) in names.iter().zip(table) {
+                let _ = writeln!(out, "{key} = {}", list(v));
+            }
+        }
+        let zeros = list(&vec![0.0; s.speeds.len().max(1)]);
+        for key in ["kzz", "czz", "mxx", "mxy", "myx", "myy", "mzz"] {
+            let _ = writeln!(out, "{key} = {zeros}");
+        }
+    }
+    Ok(out)
+}
