@@ -328,6 +328,7 @@ pub fn summary_json(
         "simulated_s": s.simulated_s,
         "wall_s": wall,
         "failure_s": opt(s.failure_s),
+        "metrics_span": { "basis": s.metrics_span.basis.name(), "from_s": opt(s.metrics_span.from_s), "to_s": opt(s.metrics_span.to_s) },
         "failure_mode": model.event.failure_mode.number(),
         "failure_mode_description": model.event.failure_mode.describe(),
         "failing_ambs": if model.event.failing_ambs.is_empty() {
