@@ -16,10 +16,12 @@ pub struct Material {
 }
 
 impl Material {
-    /// Young's modulus: 0.1 GPa … 1.5 TPa (diamond is 1.05–1.2 TPa); typically 10 GPa
-    /// (below: polymers) … 700 GPa (tungsten carbide).
+    /// Young's modulus: 1 Pa … 1.5 TPa (diamond is 1.05–1.2 TPa); typically 10 GPa (below:
+    /// polymers) … 700 GPa (tungsten carbide). The low end is open on purpose: a sleeve layered
+    /// on a shaft for its mass alone is given a token modulus (ROSS's compressor_example uses
+    /// 1 psi = 6 895 Pa), which is a warning, not an error.
     pub const YOUNGS_MODULUS: Plausible =
-        Plausible { what: "a Young's modulus", unit: ("GPa", 1e9), min: 1e8, max: 1.5e12, typical: (1e10, 7e11) };
+        Plausible { what: "a Young's modulus", unit: ("GPa", 1e9), min: 1.0, max: 1.5e12, typical: (1e10, 7e11) };
     /// Density: 100 … 25 000 kg/m³ (osmium is 22 600); typically 1 000 (below: foams) …
     /// 20 000 kg/m³ (tungsten 19 300).
     pub const DENSITY: Plausible =
