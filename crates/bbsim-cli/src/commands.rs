@@ -1,21 +1,18 @@
 //! The subcommands: load inputs, call the core library, print and write results.
 
-use crate::number::fixed;
 use std::fmt::Write as _;
 use std::io::{IsTerminal, Write};
 use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use bbsim_core::analysis::{Campbell, ModalAnalysis, ModalResult, ModalSettings, Reduction, Whirl};
+use bbsim_core::analysis::{Campbell, ModalAnalysis, ModalSettings, Reduction, Whirl};
 use bbsim_core::io::parse_model;
 use bbsim_output::model_input::{load, load_with, model_label};
 use bbsim_core::model::rotor::{
-    Attachment, Disk, LinearSupport, Material, Rotor, RotorKind, RotorMatrices, ShaftElement,
+    Disk, LinearSupport, Material, Rotor, RotorMatrices, ShaftElement,
 };
-use bbsim_core::model::SpinDirection;
 use bbsim_core::units::{parse_quantity, Dim, RPM};
-use serde_json::json;
 
 use bbsim_output::plot;
 
@@ -40,203 +37,12 @@ fn whirl_str(w: Whirl) -> &'static str {
 
 pub fn check(model_path: Option<&Path>, set: &[String], allow_large: bool) -> Result<()> {
     let model = load_with(model_path, set)?;
-    // what `run` would refuse, refused here first: the drop's setup and its size
-    let record = if model.backup_bearings.is_empty() {
-        None
-    } else {
-        let sim = bbsim_core::simulation::Simulation::new(&model)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", model_label(model_path)))?;
-        let channels = sim.channels().len();
-        bbsim_output::drop::check_size(&model, channels, allow_large)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", model_label(model_path)))?;
-        Some((bbsim_output::drop::record_size(&model, channels), channels))
-    };
-    let r = &model.rotor;
-    let z = r.node_positions();
-    println!("{}: valid", model_label(model_path));
-    println!("  name         {}", model.name);
-    if !model.description.is_empty() {
-        println!("  description  {}", model.description);
-    }
-    let kind = match r.kind {
-        RotorKind::Flexible => "flexible (Timoshenko finite elements)",
-        RotorKind::Rigid => "rigid",
-    };
-    println!(
-        "  rotor        {kind}, spin {}",
-        if model.spin_direction == SpinDirection::Cw { "clockwise" } else { "counter-clockwise" }
-    );
-    println!(
-        "  shaft        {} elements, {} nodes, length {} mm (z = {} … {} mm)",
-        r.elements.len(),
-        r.n_nodes(),
-        fixed(r.length() * 1e3, 1),
-        fixed(z[0] * 1e3, 1),
-        fixed(z[z.len() - 1] * 1e3, 1)
-    );
-    println!(
-        "  mass         {:.4} kg (shaft {:.4} kg), centre of mass at z = {:.1} mm",
-        r.total_mass(),
-        r.elements.iter().map(|e| e.mass()).sum::<f64>(),
-        r.centre_of_mass() * 1e3
-    );
-    println!("  Ip           {:.6e} kg·m²", r.polar_inertia());
-    println!("  disks        {}", r.disks.len());
-    for d in &r.disks {
-        println!(
-            "    {:<12} node {:>3} (z {:>7.1} mm)  m {:.4} kg  Ip {:.4e}  Id {:.4e} kg·m²",
-            d.name.as_deref().unwrap_or("-"),
-            d.node,
-            z[d.node] * 1e3,
-            d.mass,
-            d.polar_inertia,
-            d.diametral_inertia
-        );
-    }
-    if !r.point_masses.is_empty() {
-        println!("  point masses {}", r.point_masses.len());
-    }
-    println!("  supports     {}", r.supports.len());
-    for s in &r.supports {
-        let k = s.stiffness(0.0);
-        let c = s.damping(0.0);
-        let table =
-            if s.is_speed_dependent() { format!(", table of {} speeds", s.speeds.len()) } else { String::new() };
-        let at = match s.at {
-            Attachment::Node(n) => format!("node {n:>3} (z {:>7.1} mm)", z[n] * 1e3),
-            Attachment::Pedestal(p) => format!("pedestal {}", r.pedestals[p].name),
-        };
-        let to = s.to.map(|p| format!(" → pedestal {}", r.pedestals[p].name)).unwrap_or_default();
-        println!(
-            "    {:<12} {at}{to}  kxx {:.3e} kyy {:.3e} N/m  cxx {:.3e} cyy {:.3e} N·s/m{table}",
-            s.name, k[0][0], k[1][1], c[0][0], c[1][1]
-        );
-    }
-    if !r.pedestals.is_empty() {
-        println!("  pedestals    {}", r.pedestals.len());
-        for p in &r.pedestals {
-            println!("    {:<12} mass x {:.4} kg, y {:.4} kg", p.name, p.mass_x, p.mass_y);
-        }
-    }
-    println!("  AMBs         {}", model.ambs.len());
-    for a in &model.ambs {
-        let kind = match &a.model {
-            bbsim_core::model::amb::AmbModel::Linear { stiffness, damping } => {
-                format!("linear, k {stiffness:.3e} N/m, c {damping:.3e} N·s/m")
-            }
-            bbsim_core::model::amb::AmbModel::Controller(p) => format!(
-                "controller, k_eff {:.3e} N/m, c {:.3e} N·s/m, max force {:.0} N",
-                p.effective_stiffness(),
-                p.effective_damping(),
-                p.max_force()
-            ),
-        };
-        println!("    {:<12} actuator node {:>3}, sensor node {:>3}  {kind}", a.name, a.actuator, a.sensor);
-    }
-    println!("  backup bearings {}", model.backup_bearings.len());
-    let checks = model.race_drag_checks();
-    let mut drag_warnings = Vec::new();
-    for (i, (node, b)) in model.backup_bearings.iter().enumerate() {
-        println!(
-            "    {:<12} node {:>3} (z {:>7.1} mm)  clearance {:.1} µm  K {:.3e} N/m  C {:.3e} N·s/m  μ {}",
-            b.name,
-            node,
-            z[*node] * 1e3,
-            b.clearance * 1e6,
-            b.stiffness,
-            b.damping,
-            b.friction
-        );
-        println!("      race drag  {}", bbsim_output::describe::race_drag(&b.race_drag));
-        let Some(c) = checks.iter().find(|c| c.bearing == i) else { continue };
-        let verdict = if c.static_load_n == 0.0 {
-            "no radial gravity: only the whirl loads the contact".to_string()
-        } else if c.drag_exceeds_friction() {
-            "drag larger: the race cannot catch the rotor".to_string()
-        } else if c.drag_torque_n_m > 0.0 {
-            format!("friction {:.0}× the drag", c.friction_torque_n_m / c.drag_torque_n_m)
-        } else {
-            "no drag".to_string()
-        };
-        println!(
-            "      at the drop speed (race rolling at {:.0} rpm, static load {:.1} N): drag {:.3e} N·m, μ·F·R {:.3e} N·m ({verdict})",
-            c.race_speed_rad_s / bbsim_core::units::RPM,
-            c.static_load_n,
-            c.drag_torque_n_m,
-            c.friction_torque_n_m,
-        );
-        drag_warnings.extend(bbsim_output::describe::race_drag_warning(&model, c));
-    }
-    let at = |node: usize| bbsim_output::describe::place(&model, node);
-    if !model.unbalance.is_empty() {
-        println!("  unbalance    {}", model.unbalance.len());
-        for u in &model.unbalance {
-            let from = u.start_time.map_or(String::new(), |t| format!(", from t = {t} s (sudden)"));
-            println!("    {:<24} {:.1} g·mm at {:.2}°{from}", at(u.node), u.magnitude * 1e6, u.phase.to_degrees());
-        }
-    }
-    if !model.loads.is_empty() {
-        println!("  loads        {}", model.loads.len());
-        for l in &model.loads {
-            println!("    {:<24} {}", at(l.node), bbsim_output::describe::load(l));
-        }
-    }
-    if !model.runout.is_empty() {
-        println!("  run-out      {}", model.runout.len());
-        for r in &model.runout {
-            println!("    {}", bbsim_output::describe::runout(&model, r));
-        }
-    }
-    println!("  stations     {}", model.stations.len());
-    for s in &model.stations {
-        println!("    {:<12} node {:>3} (z {:>7.1} mm)  {}", s.name, s.node, s.z * 1e3, s.kind);
-    }
-    println!("  gravity      ({}, {}, {}) m/s²", model.gravity[0], model.gravity[1], model.gravity[2]);
-    if let Some(((samples, bytes), channels)) = record {
-        println!(
-            "  drop record  {samples:.0} samples × {channels} channels ({:.1} MB of time series), {} s simulated",
-            bytes / 1e6,
-            model.event.end_time
-        );
-    }
-    for w in drag_warnings {
+    let c = bbsim_output::check::check(&model, &model_label(model_path), allow_large)?;
+    print!("{}", c.text);
+    for w in c.warnings {
         eprintln!("{w}");
     }
     Ok(())
-}
-
-fn settings(num_modes: usize, shapes: bool, full: bool) -> ModalSettings {
-    ModalSettings {
-        num_modes,
-        shapes,
-        reduction: if full { Reduction::Full } else { Reduction::Auto },
-        ..ModalSettings::default()
-    }
-}
-
-fn mode_json(m: &bbsim_core::analysis::Mode, z: &[f64]) -> serde_json::Value {
-    let two_pi = 2.0 * std::f64::consts::PI;
-    let mut v = json!({
-        "natural_frequency_rad_s": m.natural_frequency,
-        "damped_frequency_rad_s": m.damped_frequency,
-        "natural_frequency_hz": m.natural_frequency / two_pi,
-        "damped_frequency_hz": m.damped_frequency / two_pi,
-        "damping_ratio": m.damping_ratio,
-        "log_dec": m.log_dec,
-        "whirl": whirl_str(m.whirl),
-        "rigid_body": m.rigid_body,
-        "overdamped": m.overdamped,
-    });
-    if let Some(s) = &m.shape {
-        v["shape"] = json!({
-            "z_m": z,
-            "x_abs": s.x.iter().map(|c| c.norm()).collect::<Vec<_>>(),
-            "x_phase_deg": s.x.iter().map(|c| c.im.atan2(c.re).to_degrees()).collect::<Vec<_>>(),
-            "y_abs": s.y.iter().map(|c| c.norm()).collect::<Vec<_>>(),
-            "y_phase_deg": s.y.iter().map(|c| c.im.atan2(c.re).to_degrees()).collect::<Vec<_>>(),
-        });
-    }
-    v
 }
 
 pub fn modes(
@@ -249,36 +55,21 @@ pub fn modes(
 ) -> Result<()> {
     let model = load(model_path)?;
     let speeds: Vec<f64> = speeds.iter().map(|s| parse_speed_arg(s)).collect::<Result<_>>()?;
-    let mats = RotorMatrices::assemble(&model.levitated_rotor()).context("assembling the rotor")?;
-    let analysis = ModalAnalysis::new(&mats, settings(num_modes, shapes, full)).context("modal analysis")?;
-    let sign = model.spin_direction.sign();
-    let z = model.rotor.node_positions();
-    let mut results: Vec<(f64, ModalResult)> = Vec::new();
-    for &s in &speeds {
-        results
-            .push((s, analysis.at_speed(sign * s).with_context(|| format!("modal analysis at {:.1} rpm", s / RPM))?));
-    }
+    let modes = bbsim_output::modes::modes(&model, &speeds, num_modes, shapes, full)?;
     if json_out {
-        let doc = json!({
-            "bbsim_version": env!("CARGO_PKG_VERSION"),
-            "model": model.name,
-            "spin_direction": if sign > 0.0 { "ccw" } else { "cw" },
-            "speeds": results.iter().map(|(s, r)| json!({
-                "speed_rad_s": s,
-                "speed_rpm": s / RPM,
-                "modes": r.modes.iter().map(|m| mode_json(m, &z)).collect::<Vec<_>>(),
-            })).collect::<Vec<_>>(),
-        });
-        println!("{}", serde_json::to_string_pretty(&doc)?);
+        println!("{}", serde_json::to_string_pretty(&bbsim_output::modes::modes_json(&model, &modes))?);
         return Ok(());
     }
+    let sign = model.spin_direction.sign();
+    let z = model.rotor.node_positions();
+    let results = &modes.results;
     println!(
         "Modes of {} ({} coordinates{})",
         model.name,
-        analysis.n_coordinates(),
-        if analysis.n_coordinates() < mats.n_dof() { ", modal reduction" } else { "" }
+        modes.coordinates,
+        if modes.coordinates < modes.dof { ", modal reduction" } else { "" }
     );
-    for (s, r) in &results {
+    for (s, r) in results {
         println!(
             "\nspeed {:.1} rpm ({:.2} rad/s, {})",
             s / RPM,
@@ -355,7 +146,8 @@ pub fn campbell(
     let sign = model.spin_direction.sign();
     let speeds: Vec<f64> = (0..steps).map(|i| sign * (lo + (hi - lo) * i as f64 / (steps - 1) as f64)).collect();
     let mats = RotorMatrices::assemble(&model.levitated_rotor()).context("assembling the rotor")?;
-    let analysis = ModalAnalysis::new(&mats, settings(num_modes, false, false)).context("modal analysis")?;
+    let analysis = ModalAnalysis::new(&mats, bbsim_output::modes::settings(num_modes, false, false))
+        .context("modal analysis")?;
     let bar = progress_bar(steps as u64, "speeds");
     let t0 = Instant::now();
     let campbell = Campbell::compute_with_progress(&analysis, &speeds, |_| bar.inc(1)).context("Campbell diagram")?;

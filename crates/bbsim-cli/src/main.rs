@@ -3,7 +3,6 @@
 mod analyze;
 mod commands;
 mod identify;
-mod number;
 mod run;
 mod sweep;
 mod validate;

@@ -1,7 +1,7 @@
 //! `bbsim run`: load the model, run the drop with a progress bar (bbsim_output::drop writes the
 //! files), print its summary.
 
-use crate::number::{figure, fixed};
+use bbsim_output::number::{figure, fixed};
 use std::path::Path;
 
 use anyhow::Result;

@@ -85,29 +85,103 @@ pub fn analyze(a: &AnalyzeArgs, clearance: f64) -> Result<Vec<Analysis>> {
     a.files.iter().map(|f| analyze_one(a, f, clearance)).collect()
 }
 
+/// One record of `bbsim analyze --json`.
+pub fn record_json(r: &Analysis, clearance: f64) -> serde_json::Value {
+    let mut o = json!({
+        "path": r.path.display().to_string(),
+        "rows": r.rows,
+        "fs_hz": r.fs,
+        "duration_s": r.duration,
+        "clearance_m": clearance,
+        "rdq_missing": r.rdq_missing,
+    });
+    if let Some(m) = o.as_object_mut() {
+        m.extend(severity_fields(&r.severity));
+    }
+    o
+}
+
 /// `bbsim analyze --json`: the figures of each record, and their trend.
 pub fn analysis_json(results: &[Analysis], clearance: f64) -> serde_json::Value {
-    let files: Vec<serde_json::Value> = results
-        .iter()
-        .map(|r| {
-            let mut o = json!({
-                "path": r.path.display().to_string(),
-                "rows": r.rows,
-                "fs_hz": r.fs,
-                "duration_s": r.duration,
-                "clearance_m": clearance,
-                "rdq_missing": r.rdq_missing,
-            });
-            if let Some(m) = o.as_object_mut() {
-                m.extend(severity_fields(&r.severity));
-            }
-            o
-        })
-        .collect();
+    let files: Vec<serde_json::Value> = results.iter().map(|r| record_json(r, clearance)).collect();
     json!({ "files": files, "trend": trends_json(results) })
 }
 
-fn analyze_one(a: &AnalyzeArgs, path: &Path, clearance: f64) -> Result<Analysis> {
+/// A record's columns in SI units: times, the rotor centre, and the rotor speed and contact
+/// force when there are any; with the names messages give them.
+pub struct Samples {
+    pub t: Vec<f64>,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub speed: Option<Vec<f64>>,
+    pub force: Option<Vec<f64>>,
+    /// The record (a file, or "the arrays").
+    pub source: String,
+    /// The time column's name.
+    pub t_name: String,
+    /// Row labels: "row 3 (line 4)" of a CSV file, "row 3" of Parquet, "t[2]" of arrays.
+    rows: Rows,
+    /// The file, if the samples came from one.
+    pub path: Option<PathBuf>,
+}
+
+enum Rows {
+    /// Of a file: CSV (true) or Parquet.
+    File { csv: bool },
+    Array,
+}
+
+impl Samples {
+    /// Samples from arrays (Python's `bbsim.analyze`): `t`, or `fs` for evenly spaced rows; the
+    /// lengths must agree and every value be finite.
+    pub fn from_arrays(
+        x: Vec<f64>,
+        y: Vec<f64>,
+        t: Option<Vec<f64>>,
+        speed: Option<Vec<f64>>,
+        force: Option<Vec<f64>>,
+        fs: Option<f64>,
+    ) -> Result<Samples> {
+        let n = x.len();
+        let t = match (t, fs) {
+            (Some(t), _) => t,
+            (None, Some(fs)) if fs > 0.0 && fs.is_finite() => (0..n).map(|i| i as f64 / fs).collect(),
+            (None, Some(fs)) => bail!("fs = {fs}: expected a positive sampling rate"),
+            (None, None) => bail!("t or fs: give the times of the samples, or their sampling rate"),
+        };
+        let columns = [("x", Some(&x)), ("y", Some(&y)), ("t", Some(&t)), ("speed", speed.as_ref()), ("force", force.as_ref())];
+        for (name, c) in columns {
+            let Some(c) = c else { continue };
+            if c.len() != n {
+                bail!("{name}: {} values, but x has {n}: the arrays must have one value per sample", c.len());
+            }
+            if let Some(i) = c.iter().position(|v| !v.is_finite()) {
+                bail!("{name}[{i}] = {}: expected a finite number", c[i]);
+            }
+        }
+        Ok(Samples {
+            t,
+            x,
+            y,
+            speed,
+            force,
+            source: "the arrays".into(),
+            t_name: "t".into(),
+            rows: Rows::Array,
+            path: None,
+        })
+    }
+
+    fn row_label(&self, r: usize) -> String {
+        match self.rows {
+            Rows::File { csv } => crate::record::row_label(csv, r),
+            Rows::Array => format!("{}[{r}]", self.t_name),
+        }
+    }
+}
+
+/// The columns of the record at `path` that `a` names (or the defaults).
+fn read_samples(a: &AnalyzeArgs, path: &Path) -> Result<Samples> {
     let rec = Record::read(path)?;
     let n = rec.rows();
     let (x_name, y_name) = match &a.bearing {
@@ -136,38 +210,9 @@ fn analyze_one(a: &AnalyzeArgs, path: &Path, clearance: f64) -> Result<Analysis>
         let fs = a.fs.unwrap_or(1.0);
         (0..n).map(|i| i as f64 / fs).collect()
     };
-    for i in 1..n {
-        if t[i] <= t[i - 1] {
-            bail!(
-                "{}: column `{t_name}`, {}: time {} s is not after the previous {} s (time must increase)",
-                path.display(),
-                rec.row_label(i),
-                t[i],
-                t[i - 1]
-            );
-        }
-    }
-    let fs = match a.fs {
-        Some(fs) if fs > 0.0 && fs.is_finite() => fs,
-        Some(fs) => bail!("--fs: expected a positive sampling rate, got {fs}"),
-        None if n >= 2 => {
-            let mean_dt = (t[n - 1] - t[0]) / (n - 1) as f64;
-            if let Some(i) = (1..n).find(|&i| ((t[i] - t[i - 1]) - mean_dt).abs() > 0.05 * mean_dt) {
-                bail!(
-                    "{}: column `{t_name}`, {}: step {:.3e} s against the mean {:.3e} s: the samples are not evenly spaced (resample, or give --fs to take the rows as evenly spaced)",
-                    path.display(),
-                    rec.row_label(i),
-                    t[i] - t[i - 1],
-                    mean_dt
-                );
-            }
-            1.0 / mean_dt
-        }
-        None => 10_000.0,
-    };
-    // rotor speed for RDQ: a value or a column (bbsim's own rotor_speed_rpm by default)
+    // rotor speed for RDQ: a column (bbsim's own rotor_speed_rpm by default) unless a value is given
     let speed: Option<Vec<f64>> = match (&a.speed, &a.speed_col) {
-        (Some(v), _) => Some(vec![quantity(v, Dim::ANGULAR_SPEED, "--speed")?; n]),
+        (Some(_), _) => None,
         (None, Some(c)) => Some(rec.finite_column(c, unit_factor(c, Dim::ANGULAR_SPEED).unwrap_or(1.0))?),
         (None, None) if rec.names.iter().any(|c| c == "rotor_speed_rpm") => {
             Some(rec.finite_column("rotor_speed_rpm", bbsim_core::units::RPM)?)
@@ -182,6 +227,65 @@ fn analyze_one(a: &AnalyzeArgs, path: &Path, clearance: f64) -> Result<Analysis>
         Some(c) => Some(rec.finite_column(c, 1.0)?),
         None => None,
     };
+    Ok(Samples {
+        t,
+        x,
+        y,
+        speed,
+        force,
+        source: path.display().to_string(),
+        t_name,
+        rows: Rows::File { csv: rec.csv },
+        path: Some(path.to_path_buf()),
+    })
+}
+
+fn analyze_one(a: &AnalyzeArgs, path: &Path, clearance: f64) -> Result<Analysis> {
+    analyze_samples(a, clearance, &read_samples(a, path)?)
+}
+
+/// The figures of one record's samples, with the settings of `a` (its column names aside).
+pub fn analyze_samples(a: &AnalyzeArgs, clearance: f64, s: &Samples) -> Result<Analysis> {
+    let (t, x, y, t_name) = (&s.t, &s.x, &s.y, &s.t_name);
+    let n = t.len();
+    if n == 0 {
+        bail!("{}: no data rows", s.source);
+    }
+    for i in 1..n {
+        if t[i] <= t[i - 1] {
+            bail!(
+                "{}: column `{t_name}`, {}: time {} s is not after the previous {} s (time must increase)",
+                s.source,
+                s.row_label(i),
+                t[i],
+                t[i - 1]
+            );
+        }
+    }
+    let fs = match a.fs {
+        Some(fs) if fs > 0.0 && fs.is_finite() => fs,
+        Some(fs) => bail!("--fs: expected a positive sampling rate, got {fs}"),
+        None if n >= 2 => {
+            let mean_dt = (t[n - 1] - t[0]) / (n - 1) as f64;
+            if let Some(i) = (1..n).find(|&i| ((t[i] - t[i - 1]) - mean_dt).abs() > 0.05 * mean_dt) {
+                bail!(
+                    "{}: column `{t_name}`, {}: step {:.3e} s against the mean {:.3e} s: the samples are not evenly spaced (resample, or give --fs to take the rows as evenly spaced)",
+                    s.source,
+                    s.row_label(i),
+                    t[i] - t[i - 1],
+                    mean_dt
+                );
+            }
+            1.0 / mean_dt
+        }
+        None => 10_000.0,
+    };
+    // rotor speed for RDQ: a value or a column
+    let speed: Option<Vec<f64>> = match &a.speed {
+        Some(v) => Some(vec![quantity(v, Dim::ANGULAR_SPEED, "--speed")?; n]),
+        None => s.speed.clone(),
+    };
+    let force = s.force.as_ref();
     let spin_sign = if a.spin == Spin::Cw { -1.0 } else { 1.0 };
     let mut p = SeverityParams::new(clearance, spin_sign);
     p.fs = fs;
@@ -241,7 +345,7 @@ fn analyze_one(a: &AnalyzeArgs, path: &Path, clearance: f64) -> Result<Analysis>
             let t0 = quantity(v, Dim::TIME, "--from")?;
             match t.iter().position(|&ti| ti >= t0 - 1e-12) {
                 Some(i) => i,
-                None => bail!("{}: --from {v}: the record ends at {} s", path.display(), t[n - 1]),
+                None => bail!("{}: --from {v}: the record ends at {} s", s.source, t[n - 1]),
             }
         }
         None => 0,
@@ -249,10 +353,10 @@ fn analyze_one(a: &AnalyzeArgs, path: &Path, clearance: f64) -> Result<Analysis>
     let mut acc = BearingSeverity::new(&p);
     for i in start..n {
         let w = speed.as_ref().map_or(0.0, |s| s[i]);
-        acc.push(t[i], x[i], y[i], w, force.as_ref().map(|f| f[i]));
+        acc.push(t[i], x[i], y[i], w, force.map(|f| f[i]));
     }
     Ok(Analysis {
-        path: path.to_path_buf(),
+        path: s.path.clone().unwrap_or_default(),
         rows: n - start,
         fs,
         duration: t[n - 1] - t[start],

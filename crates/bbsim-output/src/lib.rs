@@ -5,6 +5,8 @@
 //! | module | what it is |
 //! | --- | --- |
 //! | [`model_input`] | a model file (or the built-in rig) with `--set` overrides |
+//! | [`check`] | `bbsim check`'s summary of a model, as text |
+//! | [`modes`] | complex modes at speeds and `bbsim modes --json` |
 //! | [`drop`] | a drop and its files: summary.json, time series, plots, report.html |
 //! | [`timeseries`] | streaming timeseries.parquet and timeseries.csv |
 //! | [`record`] | reading a record (CSV or Parquet) with units in column names |
@@ -12,12 +14,16 @@
 //! | [`sweep`] | sweeps: journal runs.jsonl, resume, shards, merge; results tables ([`results_table`]) and plots ([`sweep_plot`]) |
 //! | [`validate`] | validation studies (thesis chapter 6) |
 //! | [`report`], [`describe`] | report.html; one-line descriptions of model parts |
+//! | [`number`] | numbers as the terminal (and the summaries) show them |
 //! | [`plot`] | PNG/SVG line plots, heat maps and Campbell diagrams with an embedded font |
 
 pub mod analyze;
+pub mod check;
 pub mod describe;
 pub mod drop;
 pub mod model_input;
+pub mod modes;
+pub mod number;
 pub mod plot;
 pub mod record;
 pub mod report;

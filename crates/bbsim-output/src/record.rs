@@ -17,7 +17,16 @@ pub struct Record {
     /// Whether each column holds numbers (a Parquet column of another type does not).
     numeric: Vec<bool>,
     /// Parquet or CSV (CSV data row r is on line r + 1 of the file).
-    csv: bool,
+    pub(crate) csv: bool,
+}
+
+/// Where data row `r` (0-based) of a record is, for messages: CSV has a header line.
+pub(crate) fn row_label(csv: bool, r: usize) -> String {
+    if csv {
+        format!("row {} (line {})", r + 1, r + 2)
+    } else {
+        format!("row {}", r + 1)
+    }
 }
 
 impl Record {
@@ -44,11 +53,7 @@ impl Record {
 
     /// Where row `r` (0-based data row) is, for messages.
     pub fn row_label(&self, r: usize) -> String {
-        if self.csv {
-            format!("row {} (line {})", r + 1, r + 2)
-        } else {
-            format!("row {}", r + 1)
-        }
+        row_label(self.csv, r)
     }
 
     /// The column `name`, or an error listing the columns there are (and the closest one).

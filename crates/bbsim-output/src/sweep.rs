@@ -129,8 +129,47 @@ fn figures(s: &RunSummary) -> Map<String, Value> {
     m
 }
 
-/// Runs one simulation of the sweep; never panics, never fails: an error becomes the status.
+/// One run of a sweep as a task for any machine: all [`run_task`] needs (the base model's text
+/// and where its file names point, the run's overrides and axis values), and where to write its
+/// time series, if anywhere. It travels as JSON.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Task {
+    pub id: usize,
+    pub base_text: String,
+    pub base_label: String,
+    pub base_dir: Option<PathBuf>,
+    pub axes: Vec<String>,
+    pub sets: Vec<String>,
+    /// The value of each axis; `None` for a word (its label is written instead).
+    pub params: Vec<Option<f64>>,
+    pub labels: Vec<String>,
+    pub timeseries_dir: Option<PathBuf>,
+}
+
+/// The task of `run` of `spec`, its time series (if any) into `ts_dir`.
+pub fn task(spec: &SweepSpec, run: &Run, ts_dir: Option<&Path>) -> Task {
+    Task {
+        id: run.id,
+        base_text: spec.base_text.clone(),
+        base_label: spec.base_label.clone(),
+        base_dir: spec.base_dir.clone(),
+        axes: spec.axes.iter().map(|a| a.name.clone()).collect(),
+        sets: run.sets.clone(),
+        params: run.params.iter().map(|v| v.is_finite().then_some(*v)).collect(),
+        labels: run.labels.clone(),
+        timeseries_dir: ts_dir.map(Path::to_path_buf),
+    }
+}
+
+/// Runs one simulation of the sweep: its journal line. Never panics, never fails: an error
+/// becomes the status.
 pub fn run_one(spec: &SweepSpec, run: &Run, ts_dir: Option<&Path>) -> Value {
+    run_task(&task(spec, run, ts_dir))
+}
+
+/// Runs one task: its journal line (run, status, params, sets, figures, wall_s).
+pub fn run_task(task: &Task) -> Value {
+    let (spec, run, ts_dir) = (task, task, task.timeseries_dir.as_deref());
     let t0 = Instant::now();
     let result = (|| -> Result<Map<String, Value>> {
         let text = apply_overrides(&spec.base_text, &run.sets).map_err(|e| anyhow::anyhow!("{e}"))?;
@@ -166,7 +205,7 @@ pub fn run_one(spec: &SweepSpec, run: &Run, ts_dir: Option<&Path>) -> Value {
         .axes
         .iter()
         .zip(run.params.iter().zip(&run.labels))
-        .map(|(a, (v, l))| (a.name.clone(), if v.is_finite() { json!(v) } else { json!(l) }))
+        .map(|(a, (v, l))| (a.clone(), v.map_or_else(|| json!(l), |v| json!(v))))
         .collect();
     let (status, figs) = match result {
         Ok(f) => ("ok".to_string(), f),
@@ -308,6 +347,16 @@ impl Sweep {
     /// Runs one run of the sweep here: its journal line (see [`run_one`]).
     pub fn run(&self, run: &Run) -> Value {
         run_one(&self.spec, run, self.timeseries_dir(run).as_deref())
+    }
+
+    /// The task of a run, for another machine ([`run_task`]).
+    pub fn task(&self, run: &Run) -> Task {
+        task(&self.spec, run, self.timeseries_dir(run).as_deref())
+    }
+
+    /// The identity of the sweep file and its base model (sweep.json's `fingerprint`).
+    pub fn fingerprint(&self) -> &str {
+        self.meta["fingerprint"].as_str().unwrap_or_default()
     }
 
     /// The journal, open for appending.

@@ -1,0 +1,183 @@
+//! `bbsim check`'s one-screen summary of a model (Python's `Model.check`), refusing first what a
+//! drop would refuse: its setup and its size.
+
+use std::fmt::Write as _;
+
+use anyhow::Result;
+use bbsim_core::model::rotor::{Attachment, RotorKind};
+use bbsim_core::model::SpinDirection;
+use bbsim_core::Model;
+
+use crate::number::fixed;
+
+/// The summary, and the warnings to show beside it (race drag that stops the race).
+pub struct Checked {
+    pub text: String,
+    pub warnings: Vec<String>,
+}
+
+/// The summary of `model`; `label` names it (a path, or the built-in rig).
+pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
+    // what `run` would refuse, refused here first: the drop's setup and its size
+    let record = if model.backup_bearings.is_empty() {
+        None
+    } else {
+        let sim = bbsim_core::simulation::Simulation::new(&model)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", label))?;
+        let channels = sim.channels().len();
+        crate::drop::check_size(&model, channels, allow_large)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", label))?;
+        Some((crate::drop::record_size(&model, channels), channels))
+    };
+    let mut out = String::new();
+    let r = &model.rotor;
+    let z = r.node_positions();
+    let _ = writeln!(out, "{}: valid", label);
+    let _ = writeln!(out, "  name         {}", model.name);
+    if !model.description.is_empty() {
+        let _ = writeln!(out, "  description  {}", model.description);
+    }
+    let kind = match r.kind {
+        RotorKind::Flexible => "flexible (Timoshenko finite elements)",
+        RotorKind::Rigid => "rigid",
+    };
+    let _ = writeln!(out, 
+        "  rotor        {kind}, spin {}",
+        if model.spin_direction == SpinDirection::Cw { "clockwise" } else { "counter-clockwise" }
+    );
+    let _ = writeln!(out, 
+        "  shaft        {} elements, {} nodes, length {} mm (z = {} … {} mm)",
+        r.elements.len(),
+        r.n_nodes(),
+        fixed(r.length() * 1e3, 1),
+        fixed(z[0] * 1e3, 1),
+        fixed(z[z.len() - 1] * 1e3, 1)
+    );
+    let _ = writeln!(out, 
+        "  mass         {:.4} kg (shaft {:.4} kg), centre of mass at z = {:.1} mm",
+        r.total_mass(),
+        r.elements.iter().map(|e| e.mass()).sum::<f64>(),
+        r.centre_of_mass() * 1e3
+    );
+    let _ = writeln!(out, "  Ip           {:.6e} kg·m²", r.polar_inertia());
+    let _ = writeln!(out, "  disks        {}", r.disks.len());
+    for d in &r.disks {
+        let _ = writeln!(out, 
+            "    {:<12} node {:>3} (z {:>7.1} mm)  m {:.4} kg  Ip {:.4e}  Id {:.4e} kg·m²",
+            d.name.as_deref().unwrap_or("-"),
+            d.node,
+            z[d.node] * 1e3,
+            d.mass,
+            d.polar_inertia,
+            d.diametral_inertia
+        );
+    }
+    if !r.point_masses.is_empty() {
+        let _ = writeln!(out, "  point masses {}", r.point_masses.len());
+    }
+    let _ = writeln!(out, "  supports     {}", r.supports.len());
+    for s in &r.supports {
+        let k = s.stiffness(0.0);
+        let c = s.damping(0.0);
+        let table =
+            if s.is_speed_dependent() { format!(", table of {} speeds", s.speeds.len()) } else { String::new() };
+        let at = match s.at {
+            Attachment::Node(n) => format!("node {n:>3} (z {:>7.1} mm)", z[n] * 1e3),
+            Attachment::Pedestal(p) => format!("pedestal {}", r.pedestals[p].name),
+        };
+        let to = s.to.map(|p| format!(" → pedestal {}", r.pedestals[p].name)).unwrap_or_default();
+        let _ = writeln!(out, 
+            "    {:<12} {at}{to}  kxx {:.3e} kyy {:.3e} N/m  cxx {:.3e} cyy {:.3e} N·s/m{table}",
+            s.name, k[0][0], k[1][1], c[0][0], c[1][1]
+        );
+    }
+    if !r.pedestals.is_empty() {
+        let _ = writeln!(out, "  pedestals    {}", r.pedestals.len());
+        for p in &r.pedestals {
+            let _ = writeln!(out, "    {:<12} mass x {:.4} kg, y {:.4} kg", p.name, p.mass_x, p.mass_y);
+        }
+    }
+    let _ = writeln!(out, "  AMBs         {}", model.ambs.len());
+    for a in &model.ambs {
+        let kind = match &a.model {
+            bbsim_core::model::amb::AmbModel::Linear { stiffness, damping } => {
+                format!("linear, k {stiffness:.3e} N/m, c {damping:.3e} N·s/m")
+            }
+            bbsim_core::model::amb::AmbModel::Controller(p) => format!(
+                "controller, k_eff {:.3e} N/m, c {:.3e} N·s/m, max force {:.0} N",
+                p.effective_stiffness(),
+                p.effective_damping(),
+                p.max_force()
+            ),
+        };
+        let _ = writeln!(out, "    {:<12} actuator node {:>3}, sensor node {:>3}  {kind}", a.name, a.actuator, a.sensor);
+    }
+    let _ = writeln!(out, "  backup bearings {}", model.backup_bearings.len());
+    let checks = model.race_drag_checks();
+    let mut drag_warnings = Vec::new();
+    for (i, (node, b)) in model.backup_bearings.iter().enumerate() {
+        let _ = writeln!(out, 
+            "    {:<12} node {:>3} (z {:>7.1} mm)  clearance {:.1} µm  K {:.3e} N/m  C {:.3e} N·s/m  μ {}",
+            b.name,
+            node,
+            z[*node] * 1e3,
+            b.clearance * 1e6,
+            b.stiffness,
+            b.damping,
+            b.friction
+        );
+        let _ = writeln!(out, "      race drag  {}", crate::describe::race_drag(&b.race_drag));
+        let Some(c) = checks.iter().find(|c| c.bearing == i) else { continue };
+        let verdict = if c.static_load_n == 0.0 {
+            "no radial gravity: only the whirl loads the contact".to_string()
+        } else if c.drag_exceeds_friction() {
+            "drag larger: the race cannot catch the rotor".to_string()
+        } else if c.drag_torque_n_m > 0.0 {
+            format!("friction {:.0}× the drag", c.friction_torque_n_m / c.drag_torque_n_m)
+        } else {
+            "no drag".to_string()
+        };
+        let _ = writeln!(out, 
+            "      at the drop speed (race rolling at {:.0} rpm, static load {:.1} N): drag {:.3e} N·m, μ·F·R {:.3e} N·m ({verdict})",
+            c.race_speed_rad_s / bbsim_core::units::RPM,
+            c.static_load_n,
+            c.drag_torque_n_m,
+            c.friction_torque_n_m,
+        );
+        drag_warnings.extend(crate::describe::race_drag_warning(&model, c));
+    }
+    let at = |node: usize| crate::describe::place(&model, node);
+    if !model.unbalance.is_empty() {
+        let _ = writeln!(out, "  unbalance    {}", model.unbalance.len());
+        for u in &model.unbalance {
+            let from = u.start_time.map_or(String::new(), |t| format!(", from t = {t} s (sudden)"));
+            let _ = writeln!(out, "    {:<24} {:.1} g·mm at {:.2}°{from}", at(u.node), u.magnitude * 1e6, u.phase.to_degrees());
+        }
+    }
+    if !model.loads.is_empty() {
+        let _ = writeln!(out, "  loads        {}", model.loads.len());
+        for l in &model.loads {
+            let _ = writeln!(out, "    {:<24} {}", at(l.node), crate::describe::load(l));
+        }
+    }
+    if !model.runout.is_empty() {
+        let _ = writeln!(out, "  run-out      {}", model.runout.len());
+        for r in &model.runout {
+            let _ = writeln!(out, "    {}", crate::describe::runout(&model, r));
+        }
+    }
+    let _ = writeln!(out, "  stations     {}", model.stations.len());
+    for s in &model.stations {
+        let _ = writeln!(out, "    {:<12} node {:>3} (z {:>7.1} mm)  {}", s.name, s.node, s.z * 1e3, s.kind);
+    }
+    let _ = writeln!(out, "  gravity      ({}, {}, {}) m/s²", model.gravity[0], model.gravity[1], model.gravity[2]);
+    if let Some(((samples, bytes), channels)) = record {
+        let _ = writeln!(out, 
+            "  drop record  {samples:.0} samples × {channels} channels ({:.1} MB of time series), {} s simulated",
+            bytes / 1e6,
+            model.event.end_time
+        );
+    }
+    Ok(Checked { text: out, warnings: drag_warnings })
+}
+

@@ -1,0 +1,293 @@
+"""bbsim: rotor drops onto the backup bearings of active-magnetic-bearing machines.
+
+The engine is bbsim's Rust core; the files are bbsim-output's, the same as the ``bbsim``
+command-line program writes. This package converts to and from Python objects (pandas
+DataFrames, NumPy arrays, dicts) and runs sweeps on a Dask cluster.
+
+    >>> import bbsim
+    >>> m = bbsim.Model.thesis_rig().with_set({"event.end_time": "1.1 s"})
+    >>> r = bbsim.run(m)
+    >>> r.summary["bearings"][0]["name"]
+    'bb1'
+
+Quantities are strings with units (``"290 um"``, ``"4119 rpm"``) or floats in SI units (m,
+rad/s, N/m, ...). Model keys and their values are those of the model file
+(docs/model-file.md); ``Model.with_set`` takes the paths of ``bbsim run --set``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Callable, Iterable, Mapping, Sequence
+
+from . import _bbsim
+from ._bbsim import Model, ModelError, SimulationError, __version__
+
+__all__ = [
+    "Model",
+    "ModelError",
+    "SimulationError",
+    "Result",
+    "run",
+    "modes",
+    "analyze",
+    "sweep",
+    "__version__",
+]
+
+Quantity = "str | float"
+
+
+def _progress_callback(progress: Any, total: float, unit: str, scale: float) -> tuple[Callable | None, Any]:
+    """(callback, bar): a callable is used as it is; True makes a tqdm bar (tqdm.auto: a
+    widget in Jupyter, text elsewhere) that the callback moves to ``value * scale``."""
+    if progress is None or progress is False:
+        return None, None
+    if callable(progress):
+        return progress, None
+    if progress is True:
+        try:
+            from tqdm.auto import tqdm
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("progress=True needs tqdm: pip install tqdm") from e
+        bar = tqdm(total=round(total * scale), unit=unit)
+
+        def move(value: float, *_: Any) -> None:
+            bar.update(round(value * scale) - bar.n)
+
+        return move, bar
+    raise TypeError(f"progress = {progress!r}: expected None, True or a callable")
+
+
+class Result:
+    """A drop that ran: its summary, its time series, and its files on request.
+
+    ``summary`` is the dict of summary.json; ``timeseries`` a pandas DataFrame with the
+    columns of timeseries.parquet (SI units, the unit in each name); ``write(out)`` writes the
+    files of ``bbsim run --out`` (byte for byte the same time series and plots).
+    """
+
+    def __init__(self, native: _bbsim.RunResult):
+        self._r = native
+        self._summary: dict | None = None
+        self._timeseries = None
+
+    @property
+    def summary(self) -> dict:
+        """summary.json as a dict (the wall time is this run's)."""
+        if self._summary is None:
+            self._summary = json.loads(self._r.summary_json())
+        return self._summary
+
+    @property
+    def channels(self) -> list[str]:
+        """The time series' column names, in order."""
+        return list(self._r.channels)
+
+    @property
+    def wall_s(self) -> float:
+        """Wall time of the drop, s."""
+        return self._r.wall_s
+
+    @property
+    def timeseries(self):
+        """The time series as a pandas DataFrame: one row per sample, float64 columns named as
+        in timeseries.parquet (``t_s``, ``bb1_x_m``, ``rotor_speed_rpm``, ...)."""
+        if self._timeseries is None:
+            import numpy as np
+            import pandas as pd
+
+            names = self.channels
+            data = np.frombuffer(self._r.columns_bytes(), dtype="<f8").reshape(len(names), self._r.rows)
+            self._timeseries = pd.DataFrame({n: data[i] for i, n in enumerate(names)}, copy=False)
+        return self._timeseries
+
+    def write(self, out: str | os.PathLike, *, csv: bool = False, plots: bool = True) -> None:
+        """Writes the files of ``bbsim run --out OUT``: summary.json, timeseries.parquet (and
+        timeseries.csv with ``csv``), and unless ``plots=False`` the orbit, speed and force plots
+        and report.html."""
+        self._r.write(os.fspath(out), csv, plots)
+
+    def __repr__(self) -> str:
+        s = self.summary
+        return f"<bbsim.Result {s['model']}: {s['simulated_s']:.3f} s simulated, {len(s['bearings'])} bearings>"
+
+
+def run(model: Model, *, progress: bool | Callable[[float, float], None] | None = None, allow_large: bool = False) -> Result:
+    """Runs the drop of ``model`` and keeps its samples in memory.
+
+    The GIL is released while it runs: drops started from several threads run in parallel.
+    ``progress`` is a callable ``progress(t_s, rotor_speed_rpm)``, called about every 10 ms
+    of simulated time, or ``True`` for a tqdm bar (a widget in Jupyter). ``allow_large`` lifts
+    the 2 GB / 600 s limits of ``bbsim run --allow-large``.
+
+    Raises ModelError (a model the simulation refuses) or SimulationError (a drop that
+    diverged; the message says when and where).
+    """
+    cb, bar = _progress_callback(progress, model.end_time_s, "ms", 1000.0)
+    try:
+        native = _bbsim.run(model, cb, allow_large)
+    finally:
+        if bar is not None:
+            bar.close()
+    return Result(native)
+
+
+def modes(model: Model, speeds: Iterable[Quantity] = (0.0,), *, num_modes: int = 12, full: bool = False):
+    """Complex modes at each speed (``bbsim modes --json``) as a pandas DataFrame, one row per
+    speed and mode: speed_rpm, speed_rad_s, mode (1-based), natural and damped frequencies
+    (Hz and rad/s), damping_ratio, log_dec, whirl, rigid_body, overdamped.
+
+    ``speeds``: strings with units ("4119 rpm") or floats in rad/s.
+    """
+    import pandas as pd
+
+    doc = json.loads(_bbsim.modes_json(model, list(speeds), num_modes, full))
+    rows = []
+    for s in doc["speeds"]:
+        for i, m in enumerate(s["modes"]):
+            row = {"speed_rpm": s["speed_rpm"], "speed_rad_s": s["speed_rad_s"], "mode": i + 1}
+            row.update({k: v for k, v in m.items() if k != "shape"})
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def analyze(
+    x: Sequence[float],
+    y: Sequence[float],
+    *,
+    clearance: Quantity,
+    fs: Quantity | None = None,
+    t: Sequence[float] | None = None,
+    spin: str = "ccw",
+    speed: Quantity | Sequence[float] | None = None,
+    force: Sequence[float] | None = None,
+    stiffness: Quantity | None = None,
+    damping: Quantity | None = None,
+    max_force: Quantity | None = None,
+    rated_speed: Quantity | None = None,
+    mass: Quantity | None = None,
+    rdq_scale: float | None = None,
+    vertical: bool = False,
+    window: int = 1000,
+    window_a: int = 60_000,
+    touch_fraction: float = 0.98,
+    whirl_contact_share: float = 0.8,
+    start: Quantity | None = None,
+) -> dict:
+    """The severity figures of one record (``bbsim analyze``): NumPy arrays (or sequences) in,
+    a dict out with the keys of one record of ``bbsim analyze --json`` (``path`` is None).
+
+    ``x``, ``y``: the rotor centre relative to the bearing centre, m. ``t``: times, s (or
+    ``fs``: the sampling rate, Hz or a string such as "10 kHz"). ``speed``: the rotor speed for
+    RDQ, a quantity or an array in rad/s; ``force``: the contact force, N (gives the
+    impulse). RDQ also needs ``stiffness``, ``damping``, ``max_force``, ``rated_speed`` and
+    ``mass``. ``start`` is ``--from``: analyse from this time on. The other keywords are the
+    flags of ``bbsim analyze`` with ``_`` for ``-``.
+    """
+    import numpy as np
+
+    def col(v: Any) -> bytes | None:
+        if v is None:
+            return None
+        return np.ascontiguousarray(v, dtype="<f8").tobytes()
+
+    speed_value, speed_array = (None, None)
+    if speed is not None:
+        if isinstance(speed, (str, float, int)):
+            speed_value = speed
+        else:
+            speed_array = col(speed)
+    doc = _bbsim.analyze_json(
+        col(x),
+        col(y),
+        clearance,
+        fs,
+        col(t),
+        spin,
+        speed_value,
+        speed_array,
+        col(force),
+        {"stiffness": stiffness, "damping": damping, "max_force": max_force, "rated_speed": rated_speed, "mass": mass},
+        rdq_scale,
+        vertical,
+        window,
+        window_a,
+        touch_fraction,
+        whirl_contact_share,
+        start,
+    )
+    return json.loads(doc)
+
+
+def sweep(
+    file: str | os.PathLike,
+    out: str | os.PathLike,
+    *,
+    client: Any = None,
+    jobs: int | None = None,
+    resume: bool = False,
+    shard: tuple[int, int] | None = None,
+    progress: bool | Callable[[int, int], None] | None = None,
+):
+    """Runs a sweep file (``bbsim sweep FILE --out OUT``) and returns its results table
+    (results.parquet, one row per run) as a pandas DataFrame.
+
+    Without ``client`` the runs go on ``jobs`` threads here (default: all cores). With a
+    ``dask.distributed.Client`` each run is a task on the cluster's workers; this process keeps
+    the journal ``runs.jsonl`` (each run appended and synced as it arrives), so a sweep stopped
+    at any moment continues with ``resume=True`` without losing or repeating a run, exactly as
+    ``bbsim sweep --resume``. The files are the CLI's: sweep.json, runs.jsonl, results.csv,
+    results.parquet, plots/. ``shard=(i, n)`` runs every n-th run from the i-th (1-based).
+    ``progress``: ``progress(done, total)`` after each run, or ``True`` for a tqdm bar.
+
+    On a cluster the workers need this package (the same version), and the files the base
+    model reads (run-out tables) and, with ``timeseries = true``, ``out`` at the same paths.
+    """
+    import pandas as pd
+
+    sw = _bbsim.Sweep.open(os.fspath(file), os.fspath(out), resume, shard)
+    pending = sw.pending_tasks()
+    total = len(pending)
+    cb, bar = _progress_callback(progress, float(total), "runs", 1.0)
+    done = 0
+
+    def tick() -> None:
+        nonlocal done
+        done += 1
+        if cb is not None:
+            cb(done, total)
+
+    try:
+        if client is None:
+            sw.run_local(jobs, tick)
+        else:
+            _sweep_on(client, sw, pending, tick)
+    finally:
+        if bar is not None:
+            bar.close()
+    sw.finish()
+    try:
+        return pd.read_parquet(os.path.join(os.fspath(out), "results.parquet"))
+    except ImportError:  # no Parquet engine (pyarrow): the CSV, numbers in shortest round-trip form
+        return pd.read_csv(os.path.join(os.fspath(out), "results.csv"))
+
+
+def _sweep_on(client: Any, sw: "_bbsim.Sweep", pending: list[str], tick: Callable[[], None]) -> None:
+    """Sends each task to the Dask cluster; journals each line as its run comes back."""
+    from dask.distributed import as_completed
+
+    # pure=False: a task is a run, never a cached value; the key names the run in the dashboard
+    futures = [
+        client.submit(_bbsim.run_task, task, key=f"bbsim-run-{json.loads(task)['id']}-{sw.fingerprint}", pure=False)
+        for task in pending
+    ]
+    try:
+        for future in as_completed(futures):
+            sw.append(future.result())
+            future.release()
+            tick()
+    finally:
+        for f in futures:
+            f.cancel()
