@@ -3,6 +3,7 @@ killed halfway resumes without losing or repeating a run."""
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -101,7 +102,10 @@ def test_dask_client_killed_halfway_resumes_without_loss_or_repeat(tmp_path):
     assert p.poll() is None, "the sweep ended before it could be killed"
     os.killpg(p.pid, signal.SIGKILL)
     p.wait()
-    before = journal(jpath) if jpath.read_text().endswith("\n") else journal(jpath)[:-1]
+    # the complete lines (a line cut by the kill is dropped on resume)
+    text = jpath.read_text()
+    complete = text if text.endswith("\n") else text[: text.rfind("\n") + 1]
+    before = [json.loads(line) for line in complete.splitlines()]
     assert 2 <= len(before) < runs, len(before)
     assert not (out / "results.csv").exists()
     # resume in a new client: the runs recorded are not run again

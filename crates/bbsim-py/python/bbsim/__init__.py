@@ -276,11 +276,15 @@ def sweep(
 
 def _sweep_on(client: Any, sw: "_bbsim.Sweep", pending: list[str], tick: Callable[[], None]) -> None:
     """Sends each task to the Dask cluster; journals each line as its run comes back."""
+    import uuid
+
     from dask.distributed import as_completed
 
-    # pure=False: a task is a run, never a cached value; the key names the run in the dashboard
+    # a key per run of this call (the dashboard shows the run ids); pure=False: a run is never
+    # taken from a cache
+    call = uuid.uuid4().hex[:8]
     futures = [
-        client.submit(_bbsim.run_task, task, key=f"bbsim-run-{json.loads(task)['id']}-{sw.fingerprint}", pure=False)
+        client.submit(_bbsim.run_task, task, key=f"bbsim-{sw.fingerprint[:8]}-{call}-run-{json.loads(task)['id']}", pure=False)
         for task in pending
     ]
     try:
