@@ -4,7 +4,6 @@ mod analyze;
 mod commands;
 mod export_ross;
 mod identify;
-mod number;
 mod run;
 mod sweep;
 mod validate;

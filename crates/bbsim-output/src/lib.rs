@@ -5,6 +5,8 @@
 //! | module | what it is |
 //! | --- | --- |
 //! | [`model_input`] | a model file (or the built-in rig) with `--set` overrides |
+//! | [`check`] | `bbsim check`'s summary of a model, as text |
+//! | [`modes`] | complex modes at speeds and `bbsim modes --json` |
 //! | [`drop`] | a drop and its files: summary.json, time series, plots, report.html |
 //! | [`timeseries`] | streaming timeseries.parquet and timeseries.csv |
 //! | [`record`] | reading a record (CSV or Parquet) with units in column names |
@@ -13,13 +15,17 @@
 //! | [`validate`] | validation studies (thesis chapter 6) |
 //! | [`report`], [`describe`] | report.html; one-line descriptions of model parts |
 //! | [`files`] | file-system calls whose errors name the path |
+//! | [`number`] | numbers as the terminal (and the summaries) show them |
 //! | [`plot`] | PNG/SVG line plots, heat maps and Campbell diagrams with an embedded font |
 
 pub mod analyze;
+pub mod check;
 pub mod describe;
 pub mod drop;
 pub mod files;
 pub mod model_input;
+pub mod modes;
+pub mod number;
 pub mod plot;
 pub mod record;
 pub mod report;
