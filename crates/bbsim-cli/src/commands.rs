@@ -37,7 +37,10 @@ fn whirl_str(w: Whirl) -> &'static str {
 
 pub fn check(model_path: Option<&Path>, set: &[String], allow_large: bool) -> Result<()> {
     let model = load_with(model_path, set)?;
-    let c = bbsim_output::check::check(&model, &model_label(model_path), allow_large)?;
+    let setup = phase_spinner("setting up the drop: assembly and modal reduction");
+    let c = bbsim_output::check::check(&model, &model_label(model_path), allow_large);
+    setup.finish_and_clear();
+    let c = c?;
     print!("{}", c.text);
     for w in c.warnings {
         eprintln!("{w}");
@@ -277,6 +280,19 @@ pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     bar
+}
+
+/// A spinner for a phase without a measure of its progress (the drop's setup: assembly and
+/// modal reduction, which takes seconds for a rotor of hundreds of elements), ticking on its
+/// own; hidden when stderr is not a terminal.
+pub fn phase_spinner(what: &str) -> indicatif::ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let s = indicatif::ProgressBar::new_spinner();
+    s.set_message(what.to_string());
+    s.enable_steady_tick(std::time::Duration::from_millis(120));
+    s
 }
 
 /// The benchmark rotor: steel shaft 1.2 m, Ø50 mm in `n` elements, two disks, two bearings.

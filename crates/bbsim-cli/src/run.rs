@@ -16,11 +16,19 @@ pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, outputs: RunOu
     for w in &model.warnings {
         eprintln!("warning: {w}");
     }
+    // the setup (assembly, modal reduction) shows a spinner until the run's first progress
+    let setup = crate::commands::phase_spinner("setting up the drop: assembly and modal reduction");
     let bar = progress_bar((model.event.end_time * 1000.0) as u64, "ms simulated");
+    let mut started = false;
     let done = run_drop(&model, &model_label(model_path), out, outputs, |t, rpm| {
+        if !started {
+            setup.finish_and_clear();
+            started = true;
+        }
         bar.set_position((t * 1000.0) as u64);
         bar.set_message(format!("{rpm:.0} rpm"));
     });
+    setup.finish_and_clear();
     bar.finish_and_clear();
     let done = done?;
     print_summary(&model.name, &done.summary, done.wall_s, out, outputs);
