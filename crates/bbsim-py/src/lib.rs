@@ -15,13 +15,13 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
 pyo3::create_exception!(
-    _bbsim,
+    bbsim,
     ModelError,
     PyValueError,
     "A model (or an argument) that bbsim refuses. `.key` is the key path (`backup_bearings[0].friction`, \"\" for the whole file), `.value` the value as written (or None), `.message` what was expected; `.errors` lists every problem found as dicts with these keys and `line`."
 );
 pyo3::create_exception!(
-    _bbsim,
+    bbsim,
     SimulationError,
     PyRuntimeError,
     "A drop that could not be completed: the message says when and where (the state and its owner)."
