@@ -338,7 +338,7 @@ impl RunResult {
                 sink.push(row);
             }
             let kept = sink.finish()?;
-            bbsim_output::drop::finish_drop(&self.model, &sim, Ok(&self.summary), self.wall_s, kept, &out, plots)?;
+            bbsim_output::drop::finish_drop(&self.model, &sim, &self.summary, None, self.wall_s, kept, &out, plots)?;
             Ok(())
         })
         .map_err(output_error)
