@@ -188,6 +188,55 @@ def rotor_speed_dependent():
     return rs.Rotor(cylindrical_shaft(), two_disks(), bearings)
 
 
+GRID_SPEED = [0.0, 300.0, 700.0, 1200.0, 2000.0]
+GRID_FREQ = [0.0, 400.0, 900.0, 1500.0]
+
+
+def _grid(base, rng, spread):
+    """A speed x frequency table around `base`, not monotone (so PCHIP's limiter acts)."""
+    return [[float(base * (1 + spread * rng.uniform(-1, 1))) for _ in GRID_FREQ] for _ in GRID_SPEED]
+
+
+def rotor_grid_tables():
+    rng = np.random.default_rng(20261219)
+    seal = dict(kxx=_grid(4e5, rng, 0.5), kyy=_grid(5e5, rng, 0.5), kxy=_grid(1e5, rng, 1.0),
+                kyx=_grid(-1e5, rng, 1.0), cxx=_grid(300.0, rng, 0.5), cyy=_grid(350.0, rng, 0.5),
+                cxy=_grid(40.0, rng, 1.0), cyx=_grid(-40.0, rng, 1.0))
+    bearings = [
+        rs.BearingElement(n=0, kxx=1e6, kyy=1.2e6, cxx=200.0, cyy=300.0),
+        rs.BearingElement(n=6, kxx=1e6, kyy=1.2e6, cxx=200.0, cyy=300.0),
+        # a seal on a 5 x 4 speed x frequency grid (PCHIP both ways), and one linear
+        rs.SealElement(n=2, speed=GRID_SPEED, frequency=GRID_FREQ, seal_leakage=0.1, **seal),
+        rs.SealElement(n=4, speed=GRID_SPEED[:3], frequency=GRID_FREQ[:2], interpolation="linear",
+                       kxx=[[2e5, 3e5], [2.5e5, 4e5], [3e5, 3.5e5]], cxx=[[50.0, 80.0], [60.0, 90.0], [70.0, 75.0]]),
+    ]
+    return rs.Rotor(cylindrical_shaft(), two_disks(), bearings)
+
+
+def rotor_added_mass():
+    bearings = [
+        # constant added mass, symmetric cross terms
+        rs.BearingElement(n=0, kxx=1e6, kyy=1.2e6, cxx=200.0, cyy=300.0, mxx=3.0, myy=4.0, mxy=0.5, myx=0.5),
+        # added mass tabulated against speed with the stiffness (PCHIP)
+        rs.BearingElement(n=6, speed=[0.0, 500.0, 1000.0, 2000.0], kxx=[8e5, 1e6, 1.3e6, 1.5e6],
+                          cxx=[150.0, 200.0, 260.0, 300.0], mxx=[1.0, 2.0, 2.5, 3.0], myy=[1.5, 2.2, 2.6, 4.0]),
+    ]
+    return rs.Rotor(cylindrical_shaft(), two_disks(), bearings)
+
+
+def rotor_axial_torque():
+    mat = steel()
+    # tension, compression and torque on different elements (buckling near 2.8e5 N and
+    # 2.7e5 N*m for this shaft pinned at its ends)
+    loads = [(2e5, 0.0), (2e5, 3e4), (-5e4, 3e4), (-5e4, 0.0), (0.0, -2e4), (1e5, 1e4)]
+    shaft = [rs.ShaftElement(L=0.25, idl=0.0, odl=0.05, material=mat, axial_force=p, torque=t) for p, t in loads]
+    bearings = [
+        rs.BearingElement(n=0, kxx=1e6, kyy=1.2e6, cxx=200.0, cyy=300.0),
+        rs.BearingElement(n=6, kxx=1e6, kyy=1.2e6, cxx=200.0, cyy=300.0),
+    ]
+    return rs.Rotor(shaft, two_disks(), bearings)
+
+
 def rotor_flags():
     mat = steel()
     L, od = 0.25, 0.05
@@ -306,6 +355,25 @@ ROTORS = {
         "cylindrical shaft+disks; bearing 0 tabulated on `frequency`, bearing 1 on "
         "`speed` (same 6-point table, pchip), SealElement at node 3 with a 5-point "
         "`frequency` table and interpolation='linear'",
+    ),
+    "grid_tables": (
+        rotor_grid_tables,
+        BASE_SPEEDS + [150.0, 650.0, 1750.0, 2600.0],
+        "cylindrical shaft+disks; SealElement at node 2 on a 5 x 4 speed x frequency grid "
+        "(pchip, random values), SealElement at node 4 on a 3 x 2 grid (linear); evaluated "
+        "at frequency = speed as run_modal does; 2600 rad/s extrapolates",
+    ),
+    "added_mass": (
+        rotor_added_mass,
+        BASE_SPEEDS + [250.0, 1500.0, 2500.0],
+        "cylindrical shaft+disks; bearing 0 with constant mxx=3 myy=4 mxy=myx=0.5 kg, bearing 6 "
+        "with mxx, myy, kxx, cxx tabulated against speed (pchip)",
+    ),
+    "axial_torque": (
+        rotor_axial_torque,
+        BASE_SPEEDS,
+        "cylindrical shaft, element axial_force/torque (N, N*m): (2e5,0) (2e5,3e4) (-5e4,3e4) "
+        "(-5e4,0) (0,-2e4) (1e5,1e4); anisotropic damped bearings",
     ),
     "flags": (
         rotor_flags,

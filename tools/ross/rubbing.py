@@ -14,6 +14,11 @@ Usage (ROSS 3.1 needs Python >= 3.13; the venv lives outside the repo):
     rubbing_rotor.toml     the rotor, Rotor.save() (imported into examples/ross/rubbing.toml)
     rubbing.json           ROSS's full-model Newmark response (dt 1e-5) at node 12: the first
                            contact time and x, y every 0.1 ms up to it
+`law` runs ROSS's full model with bbsim's contact law in place of ROSS's
+(`Rubbing.compute_rubbing_force` replaced: Fn = max(0, k*pen + c*pen_rate) along the normal,
+friction mu*Fn against the slip of the surface along the tangent, bbsim's regularised sign),
+at dt 1e-5 and 5e-6, and prints the RMS difference from bbsim's record after the first contact:
+    /work/rossenv/bin/python tools/ross/rubbing.py law --bbsim target/release/bbsim
 `bench` runs ROSS's full model (Newmark, dt 1e-5, 0.5 s) and its pseudo-modal model (12 modes,
 dt 1e-4 as test_rubbing.py), interleaved, and prints the best of 3 solve times.
 """
@@ -122,5 +127,59 @@ def bench():
     print("best of 3: " + ", ".join("%s %.3f s" % (k, min(v)) for k, v in best.items() if v))
 
 
+def smooth_sign(v, v_reg):
+    """bbsim's regularised sign (contact.rs `smooth_sign`): x(15 - 10x^2 + 3x^4)/8, x clamped."""
+    x = min(1.0, max(-1.0, v / v_reg))
+    return x * (1.875 + x * x * (-1.25 + 0.375 * x * x))
+
+
+def bbsim_law(self, y, ydot, ang_speed):
+    """bbsim's contact law (contact.rs `contact_forces`, race locked) on ROSS's element DOF."""
+    F = np.zeros_like(y)
+    s = float(np.hypot(y[0], y[1]))
+    pen = s - self.delta
+    if pen <= 0.0:
+        return F
+    n = np.array([y[0], y[1]]) / s
+    t = np.array([-n[1], n[0]])
+    rate = ydot[0] * n[0] + ydot[1] * n[1]
+    fn = max(0.0, self.contact_stiffness * pen + self.contact_damping * rate)
+    v_slip = ydot[0] * t[0] + ydot[1] * t[1] + ang_speed * self.shaft_elem.odl / 2
+    ft = -self.friction_coeff * fn * smooth_sign(v_slip, 1e-2)
+    F[0] = -fn * n[0] + ft * t[0]
+    F[1] = -fn * n[1] + ft * t[1]
+    return F
+
+
+def law():
+    """ROSS's integrator with bbsim's contact law, against bbsim's record (RMS over the record
+    from the first contact to the end, of ROSS's RMS, x and y)."""
+    import subprocess
+    import csv
+    args = sys.argv[2:]
+    bbsim = args[args.index("--bbsim") + 1]
+    out = "/tmp/bbsim_rubbing_law"
+    subprocess.run([bbsim, "run", str(ROOT / "examples/ross/rubbing.toml"), "--no-plots", "--csv", "--out", out],
+                   check=True, stdout=subprocess.DEVNULL)
+    with open(out + "/timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    tb = np.array([float(r["t_s"]) for r in rows])
+    xb = np.array([float(r["rub_x_m"]) for r in rows])
+    yb = np.array([float(r["rub_y_m"]) for r in rows])
+    first = tb[np.argmax(np.array([float(r["rub_contact"]) for r in rows]) > 0)]
+    from ross.faults.rubbing import Rubbing
+    Rubbing.compute_rubbing_force = bbsim_law
+    r = rotor()
+    for dt in (1e-5, 5e-6):
+        t, x, y, wall = run(r, dt, END)
+        keep = tb >= first
+        xr, yr = np.interp(tb[keep], t, x), np.interp(tb[keep], t, y)
+        rms = lambda a: float(np.sqrt(np.mean(a * a)))  # noqa: E731
+        print("dt %.0e: first bbsim contact %.4f s; RMS difference after it: x %.2f %%, y %.2f %% "
+              "(of ROSS's RMS); ROSS solve %.1f s" % (
+                  dt, first, 100 * rms(xb[keep] - xr) / rms(xr), 100 * rms(yb[keep] - yr) / rms(yr), wall),
+              flush=True)
+
+
 if __name__ == "__main__":
-    {"fixture": fixture, "bench": bench}[sys.argv[1] if len(sys.argv) > 1 else "fixture"]()
+    {"fixture": fixture, "bench": bench, "law": law}[sys.argv[1] if len(sys.argv) > 1 else "fixture"]()

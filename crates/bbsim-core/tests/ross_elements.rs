@@ -42,6 +42,8 @@ fn element_matrices_match_ross() {
             },
             damping_alpha: 0.0,
             damping_beta: 0.0,
+            axial_force: 0.0,
+            torque: 0.0,
         };
         assert!((el.shear_parameter() - f("phi")).abs() <= 1e-13 * f("phi").max(1e-300), "{name}: phi");
         assert!((el.mass() - f("m")).abs() <= 1e-13 * f("m"), "{name}: mass");

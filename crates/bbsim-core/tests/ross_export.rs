@@ -71,6 +71,11 @@ fn exported_rotors_import_back_with_the_same_modes() {
     round_trip("compressor", &imported("examples/compressor_example.toml"));
     // element flags and the Hutchinson variant
     round_trip("flags", &imported("flags.toml"));
+    // seals on speed × frequency grids, bearing added mass (constant and tabulated), shaft
+    // elements under axial force and torque
+    round_trip("grid_tables", &imported("grid_tables.toml"));
+    round_trip("added_mass", &imported("added_mass.toml"));
+    round_trip("axial_torque", &imported("axial_torque.toml"));
 }
 
 #[test]

@@ -236,3 +236,34 @@ fn layers_add_their_matrices() {
         assert!(e.errors.iter().any(|x| x.path == path && x.to_string().contains(expected)), "{path}: {e}");
     }
 }
+
+/// ROSS's speed × frequency tables (two seals, 5 × 4 PCHIP with values that are not monotone,
+/// and 3 × 2 linear), evaluated at frequency = speed as ROSS's run_modal does, inside and
+/// beyond the grid (2600 rad/s extrapolates on both axes): the modes agree to 1e-8 like the
+/// other fixtures.
+#[test]
+fn speed_by_frequency_tables_match_ross() {
+    check("grid_tables");
+    let r = import_ross(&fixture("grid_tables.toml"), "grid_tables.toml").unwrap();
+    let m = parse_model(&r.model_toml, "grid").unwrap();
+    assert_eq!(m.rotor.supports.iter().filter(|s| s.frequencies.len() == 4 && s.speeds.len() == 5).count(), 1);
+}
+
+/// Bearing added mass (ROSS mxx, mxy, myx, myy), constant and tabulated against speed, joins
+/// the mass matrix at each speed: modes to 1e-8. A non-symmetric added mass is listed as not
+/// converted, by name.
+#[test]
+fn bearing_added_mass_matches_ross() {
+    check("added_mass");
+    let text = fixture("added_mass.toml").replacen("myx = [ 0.5,]", "myx = [ 0.25,]", 1);
+    assert!(text.contains("myx = [ 0.25,]"), "the fixture's myx line moved");
+    let r = import_ross(&text, "asymmetric.toml").unwrap();
+    assert!(r.not_converted.iter().any(|n| n.contains("Bearing 0") && n.contains("mxy")), "{:?}", r.not_converted);
+}
+
+/// Shaft elements under axial force (tension and compression) and torque: ROSS's geometric
+/// stiffness `Kaf` and torque stiffness `Ktq` in the lateral DOF, modes to 1e-8.
+#[test]
+fn axial_force_and_torque_match_ross() {
+    check("axial_torque");
+}

@@ -365,3 +365,64 @@ fn pedestal_translation_modes() {
         );
     }
 }
+
+/// A pinned–pinned Euler–Bernoulli beam under an axial force P (tension positive):
+/// ω_n² = (nπ/L)⁴ EI/(ρA) + (nπ/L)² P/(ρA) (Timoshenko & Young, the string–beam), exact for the
+/// sine modes. 40 elements with the consistent geometric stiffness: the discretisation error
+/// of the third mode is below 1e-6 (as the unloaded beam's, euler_bernoulli_free_free_roots),
+/// checked to 1e-5. At 3/4 of the buckling load π²EI/L² the first frequency halves.
+#[test]
+fn axial_force_string_beam() {
+    let (l, d, e, rho, n) = (1.2, 0.03, 200e9, 7800.0, 40);
+    let (a, i) = (PI * d * d / 4.0, PI * d.powi(4) / 64.0);
+    let p_cr = PI * PI * e * i / (l * l);
+    let freqs = |p: f64| {
+        let mut rotor = uniform_beam(n, l, d, material(e, 0.3, rho), false);
+        for el in &mut rotor.elements {
+            el.axial_force = p;
+        }
+        let m = RotorMatrices::assemble(&rotor).unwrap();
+        pairs(&constrained_frequencies(&m, &[0, 1, 4 * n, 4 * n + 1]))
+    };
+    for p in [0.0, 5e4, -0.5 * p_cr, -0.75 * p_cr] {
+        let w = freqs(p);
+        for (k, got) in w.iter().take(3).enumerate() {
+            let b = (k + 1) as f64 * PI / l;
+            let want = (b.powi(4) * e * i / (rho * a) + b * b * p / (rho * a)).sqrt();
+            assert!(rel(*got, want) < 1e-5, "P = {p} N, mode {}: {got} vs {want}", k + 1);
+        }
+    }
+    let (w0, w75) = (freqs(0.0)[0], freqs(-0.75 * p_cr)[0]);
+    assert!(rel(w75, 0.5 * w0) < 1e-5, "{w75} vs {}", 0.5 * w0);
+}
+
+/// A support's added mass m_a adds to the mass it moves with: a rigid rotor of mass M on two
+/// equal supports (k, m_a) at equal distances from its centre of mass bounces at
+/// ω² = 2k / (M + 2 m_a), to round-off (1e-12).
+#[test]
+fn support_added_mass_bounce() {
+    use bbsim_core::model::rotor::{Extrapolation, Interpolation, SupportTables};
+    let el = ShaftElement::cylinder(0.4, 0.05, 0.0, material(200e9, 0.3, 7800.0));
+    let (k, ma) = (2e6, 1.5);
+    let support = |name: &str, node: usize| {
+        let c = |v: f64| vec![vec![v]];
+        let tables = SupportTables {
+            k: [c(k), c(0.0), c(0.0), c(k)],
+            c: [c(0.0), c(0.0), c(0.0), c(0.0)],
+            m: [c(ma), c(0.0), c(0.0), c(ma)],
+        };
+        LinearSupport::grid(name, node, vec![0.0], Vec::new(), tables, Interpolation::Linear, Extrapolation::Hold)
+    };
+    let rotor = Rotor {
+        kind: RotorKind::Rigid,
+        elements: vec![el.clone()],
+        supports: vec![support("a", 0), support("b", 1)],
+        ..Rotor::default()
+    };
+    let m = RotorMatrices::assemble(&rotor).unwrap();
+    let (w2, _) = symmetric_generalized_eigen(m.stiffness_at(0.0).as_ref(), m.mass_at(0.0).as_ref()).unwrap();
+    let want = 2.0 * k / (el.mass() + 2.0 * ma);
+    assert!(w2.iter().any(|w| rel(*w, want) < 1e-12), "{w2:?} vs {want}");
+    // and the bare mass is unchanged
+    assert!(rel(m.mass[(0, 0)], el.mass()) < 1e-12);
+}

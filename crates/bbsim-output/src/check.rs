@@ -22,11 +22,9 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
     let record = if model.backup_bearings.is_empty() {
         None
     } else {
-        let sim = bbsim_core::simulation::Simulation::new(&model)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", label))?;
+        let sim = bbsim_core::simulation::Simulation::new(&model).map_err(|e| anyhow::anyhow!("{}: {e}", label))?;
         let channels = sim.channels().len();
-        crate::drop::check_size(&model, channels, allow_large)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", label))?;
+        crate::drop::check_size(&model, channels, allow_large).map_err(|e| anyhow::anyhow!("{}: {e}", label))?;
         Some((crate::drop::record_size(&model, channels), channels))
     };
     let mut out = String::new();
@@ -41,11 +39,13 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
         RotorKind::Flexible => "flexible (Timoshenko finite elements)",
         RotorKind::Rigid => "rigid",
     };
-    let _ = writeln!(out, 
+    let _ = writeln!(
+        out,
         "  rotor        {kind}, spin {}",
         if model.spin_direction == SpinDirection::Cw { "clockwise" } else { "counter-clockwise" }
     );
-    let _ = writeln!(out, 
+    let _ = writeln!(
+        out,
         "  shaft        {} elements, {} nodes, length {} mm (z = {} … {} mm)",
         r.elements.len(),
         r.n_nodes(),
@@ -53,16 +53,29 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
         fixed(z[0] * 1e3, 1),
         fixed(z[z.len() - 1] * 1e3, 1)
     );
-    let _ = writeln!(out, 
+    let _ = writeln!(
+        out,
         "  mass         {:.4} kg (shaft {:.4} kg), centre of mass at z = {:.1} mm",
         r.total_mass(),
         r.elements.iter().map(|e| e.mass()).sum::<f64>(),
         r.centre_of_mass() * 1e3
     );
+    let loaded = r.elements.iter().filter(|e| e.axial_force != 0.0 || e.torque != 0.0).count();
+    if loaded > 0 {
+        let (p, t) =
+            r.elements.iter().fold((0.0f64, 0.0f64), |(p, t), e| (p.max(e.axial_force.abs()), t.max(e.torque.abs())));
+        let _ = writeln!(
+            out,
+            "  shaft loads  {loaded} elements under axial force or torque (largest |P| {} N, |T| {} N·m)",
+            fixed(p, 0),
+            fixed(t, 1)
+        );
+    }
     let _ = writeln!(out, "  Ip           {:.6e} kg·m²", r.polar_inertia());
     let _ = writeln!(out, "  disks        {}", r.disks.len());
     for d in &r.disks {
-        let _ = writeln!(out, 
+        let _ = writeln!(
+            out,
             "    {:<12} node {:>3} (z {:>7.1} mm)  m {:.4} kg  Ip {:.4e}  Id {:.4e} kg·m²",
             d.name.as_deref().unwrap_or("-"),
             d.node,
@@ -79,14 +92,24 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
     for s in &r.supports {
         let k = s.stiffness(0.0);
         let c = s.damping(0.0);
-        let table =
-            if s.is_speed_dependent() { format!(", table of {} speeds", s.speeds.len()) } else { String::new() };
+        let mut table = match (s.is_speed_dependent(), s.frequencies.len()) {
+            (false, _) => String::new(),
+            (true, 0) => format!(", table of {} speeds", s.speeds.len()),
+            (true, nf) => {
+                format!(", table of {} speeds × {nf} whirl frequencies (at frequency = speed)", s.speeds.len())
+            }
+        };
+        if s.has_added_mass() {
+            let m = s.added_mass(0.0);
+            table.push_str(&format!(", added mass mxx {:.3e} myy {:.3e} kg", m[0][0], m[1][1]));
+        }
         let at = match s.at {
             Attachment::Node(n) => format!("node {n:>3} (z {:>7.1} mm)", z[n] * 1e3),
             Attachment::Pedestal(p) => format!("pedestal {}", r.pedestals[p].name),
         };
         let to = s.to.map(|p| format!(" → pedestal {}", r.pedestals[p].name)).unwrap_or_default();
-        let _ = writeln!(out, 
+        let _ = writeln!(
+            out,
             "    {:<12} {at}{to}  kxx {:.3e} kyy {:.3e} N/m  cxx {:.3e} cyy {:.3e} N·s/m{table}",
             s.name, k[0][0], k[1][1], c[0][0], c[1][1]
         );
@@ -110,12 +133,14 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
                 p.max_force()
             ),
         };
-        let _ = writeln!(out, "    {:<12} actuator node {:>3}, sensor node {:>3}  {kind}", a.name, a.actuator, a.sensor);
+        let _ =
+            writeln!(out, "    {:<12} actuator node {:>3}, sensor node {:>3}  {kind}", a.name, a.actuator, a.sensor);
     }
     let _ = writeln!(out, "  backup bearings {}", model.backup_bearings.len());
     let checks = model.race_drag_checks();
     for (i, (node, b)) in model.backup_bearings.iter().enumerate() {
-        let _ = writeln!(out, 
+        let _ = writeln!(
+            out,
             "    {:<12} node {:>3} (z {:>7.1} mm)  clearance {:.1} µm  K {:.3e} N/m  C {:.3e} N·s/m  μ {}",
             b.name,
             node,
@@ -149,7 +174,13 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
         let _ = writeln!(out, "  unbalance    {}", model.unbalance.len());
         for u in &model.unbalance {
             let from = u.start_time.map_or(String::new(), |t| format!(", from t = {t} s (sudden)"));
-            let _ = writeln!(out, "    {:<24} {:.1} g·mm at {:.2}°{from}", at(u.node), u.magnitude * 1e6, u.phase.to_degrees());
+            let _ = writeln!(
+                out,
+                "    {:<24} {:.1} g·mm at {:.2}°{from}",
+                at(u.node),
+                u.magnitude * 1e6,
+                u.phase.to_degrees()
+            );
         }
     }
     if !model.loads.is_empty() {
@@ -170,7 +201,8 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
     }
     let _ = writeln!(out, "  gravity      ({}, {}, {}) m/s²", model.gravity[0], model.gravity[1], model.gravity[2]);
     if let Some(((samples, bytes), channels)) = record {
-        let _ = writeln!(out, 
+        let _ = writeln!(
+            out,
             "  drop record  {samples:.0} samples × {channels} channels ({:.1} MB of time series), {} s simulated",
             bytes / 1e6,
             model.event.end_time
@@ -178,4 +210,3 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
     }
     Ok(Checked { text: out, warnings: model.warnings.iter().map(|w| format!("warning: {w}")).collect() })
 }
-

@@ -126,7 +126,8 @@ impl ModalAnalysis {
             Some(modes) if modes < n => {
                 let k = matrices.stiffness_at(settings.reference_speed);
                 let ksym = Mat::from_fn(n, n, |i, j| 0.5 * (k[(i, j)] + k[(j, i)]));
-                let (_, phi) = symmetric_generalized_eigen(ksym.as_ref(), matrices.mass.as_ref())?;
+                let m = matrices.mass_at(settings.reference_speed);
+                let (_, phi) = symmetric_generalized_eigen(ksym.as_ref(), m.as_ref())?;
                 let basis = phi.subcols(0, modes).to_owned();
                 matrices.reduce(basis)
             }
@@ -134,7 +135,8 @@ impl ModalAnalysis {
         };
         let n = system.n_dof();
         let k = system.stiffness_at(settings.reference_speed);
-        let ratio = (0..n).map(|i| k[(i, i)].abs() / system.mass[(i, i)]).fold(0.0f64, f64::max);
+        let m = system.mass_at(settings.reference_speed);
+        let ratio = (0..n).map(|i| k[(i, i)].abs() / m[(i, i)]).fold(0.0f64, f64::max);
         Ok(ModalAnalysis { system, settings, omega_max: ratio.sqrt() })
     }
 
@@ -160,7 +162,7 @@ impl ModalAnalysis {
                 c[(i, j)] += speed * sys.gyroscopic[(i, j)];
             }
         }
-        let llt = crate::linalg::mass_cholesky(sys.mass.as_ref())?;
+        let llt = crate::linalg::mass_cholesky(sys.mass_at(speed).as_ref())?;
         let mut mk = k;
         let mut mc = c;
         llt.solve_in_place(mk.as_mut());

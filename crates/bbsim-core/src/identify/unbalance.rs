@@ -457,10 +457,10 @@ pub fn levitated_receptance(model: &Model, planes: &[ModelPlane], speed: f64) ->
             expected: format!("nodes below {nodes}"),
         });
     }
-    let (k, c) = (m.stiffness_at(speed.abs()), m.damping_at(speed.abs()));
+    let (k, c, mass) = (m.stiffness_at(speed.abs()), m.damping_at(speed.abs()), m.mass_at(speed.abs()));
     let w = speed;
     let mut d = Mat::<c64>::from_fn(n, n, |i, j| {
-        c64::new(k[(i, j)] - w * w * m.mass[(i, j)], w * (c[(i, j)] + w * m.gyroscopic[(i, j)]))
+        c64::new(k[(i, j)] - w * w * mass[(i, j)], w * (c[(i, j)] + w * m.gyroscopic[(i, j)]))
     });
     let rows = |node: usize| [m.basis_row(4 * node), m.basis_row(4 * node + 1)];
     // d += z · rᵀ(force dof) · r(displacement dof)

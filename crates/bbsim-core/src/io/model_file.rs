@@ -14,7 +14,7 @@ use crate::model::drag::{RaceDrag, RotorDrag, Windage};
 use crate::model::load::ExternalLoad;
 use crate::model::rotor::{
     Attachment, Disk, Extrapolation, Interpolation, LinearSupport, Material, Pedestal, PointMass, Rotor, RotorKind,
-    ShaftDamping, ShaftElement, ShaftLayer, ShearCoefficient,
+    ShaftDamping, ShaftElement, ShaftLayer, ShearCoefficient, SupportTables,
 };
 use crate::model::runout::{Harmonic, Runout, RunoutProfile, RunoutTargets};
 use crate::model::{
@@ -544,7 +544,10 @@ fn read_shaft(
         };
         let alpha = t.get("rayleigh_alpha").map_or(Some(0.0), |f| f.non_negative(Dim::FREQUENCY));
         let beta = t.get("rayleigh_beta").map_or(Some(0.0), |f| f.non_negative(Dim::TIME));
+        let axial_force = t.quantity_or("axial_force", Dim::FORCE, 0.0);
+        let torque = t.quantity_or("torque", Dim::TORQUE, 0.0);
         let (length, od, id, material, n) = (length?, od?, id?, material?, n?);
+        let (axial_force, torque) = (axial_force?, torque?);
         let (shear, rotary, gyro, damping_alpha, damping_beta) = (shear?, rotary?, gyro?, alpha?, beta?);
         let shear_coefficient = shear_coefficient?;
         if id.0 >= od.0 || id.1 >= od.1 {
@@ -562,6 +565,8 @@ fn read_shaft(
         let (l, r) = pair_keys(t, "outer_diameter", "outer_diameter_left", "outer_diameter_right");
         issues.extend(ShaftElement::DIAMETER.check(l, od.0));
         issues.extend(ShaftElement::DIAMETER.check(r, od.1).filter(|_| r != l));
+        issues.extend(ShaftElement::AXIAL_FORCE.check("axial_force", axial_force.abs()));
+        issues.extend(ShaftElement::TORQUE.check("torque", torque.abs()));
         if t.report(issues) {
             return None;
         }
@@ -583,6 +588,8 @@ fn read_shaft(
                     shear_coefficient,
                     damping_alpha,
                     damping_beta,
+                    axial_force,
+                    torque,
                 }
             })
             .collect::<Vec<_>>();
@@ -744,18 +751,21 @@ fn read_support(t: &Table<'_>, nodes: &NodeLocator<'_>, pedestals: &[String]) ->
         }
     }
     let name = t.get("name").and_then(|f| f.string()).map(str::to_string);
-    let speeds = match t.get("speeds") {
+    let axis = |key: &'static str, absent: Vec<f64>| match t.get(key) {
         Some(f) => {
             let s = f.quantities(Dim::ANGULAR_SPEED);
             if let Some(s) = &s {
                 if s.is_empty() || s.windows(2).any(|w| w[1] <= w[0]) {
-                    f.error("expected a non-empty list of strictly increasing speeds");
+                    f.error(format!("expected a non-empty list of strictly increasing {key}"));
                 }
             }
             s.filter(|s| !s.is_empty() && s.windows(2).all(|w| w[1] > w[0]))
         }
-        None => Some(vec![0.0]),
+        None => Some(absent),
     };
+    let speeds = axis("speeds", vec![0.0]);
+    // a speed × whirl-frequency grid (ROSS's 2-D tables), evaluated at frequency = speed
+    let frequencies = axis("frequencies", Vec::new());
     let interp = match t.get("interpolation") {
         Some(f) => f.choice(&[("linear", Interpolation::Linear), ("pchip", Interpolation::Pchip)]),
         None => Some(Interpolation::Linear),
@@ -764,24 +774,53 @@ fn read_support(t: &Table<'_>, nodes: &NodeLocator<'_>, pedestals: &[String]) ->
         Some(f) => f.choice(&[("hold", Extrapolation::Hold), ("linear", Extrapolation::Linear)]),
         None => Some(Extrapolation::Hold),
     };
-    // without valid speeds the coefficients are only marked as known
-    let n = speeds.as_ref().map_or(0, |s| s.len());
-    let coef = |key: &'static str, dim: Dim, default: Option<&Vec<f64>>| -> Option<Vec<f64>> {
-        match t.get(key) {
-            _ if n == 0 => None,
-            Some(f) => {
-                let v = f.quantity_or_list(dim)?;
-                if v.len() == 1 {
-                    Some(vec![v[0]; n])
-                } else if v.len() == n {
-                    Some(v)
-                } else {
-                    f.error(format!("expected one value or {n} values (one per entry of `speeds`)"));
+    // without valid axes the coefficients are only marked as known
+    let ns = speeds.as_ref().map_or(0, |s| s.len());
+    let nf = frequencies.as_ref().map(|f| f.len());
+    let coef = |key: &'static str, dim: Dim, default: Option<&Vec<Vec<f64>>>| -> Option<Vec<Vec<f64>>> {
+        let Some(nf) = nf.filter(|_| ns > 0) else {
+            let _ = t.get(key);
+            return None;
+        };
+        let f = match t.get(key) {
+            Some(f) => f,
+            None => return Some(default.cloned().unwrap_or_else(|| vec![vec![0.0; nf.max(1)]; ns])),
+        };
+        if nf == 0 {
+            let v = f.quantity_or_list(dim)?;
+            return match v.len() {
+                1 => Some(vec![vec![v[0]]; ns]),
+                n if n == ns => Some(v.into_iter().map(|x| vec![x]).collect()),
+                _ => {
+                    f.error(format!("expected one value or {ns} values (one per entry of `speeds`)"));
                     None
                 }
-            }
-            None => Some(default.cloned().unwrap_or_else(|| vec![0.0; n])),
+            };
         }
+        let grid = format!(
+            "one value, or {ns} rows (one per entry of `speeds`) of {nf} values (one per entry of `frequencies`)"
+        );
+        if !f.is_array() {
+            return f.quantity(dim).map(|v| vec![vec![v; nf]; ns]);
+        }
+        let rows = f.array()?;
+        if rows.len() != ns || !rows.iter().all(Field::is_array) {
+            f.error(format!("expected {grid}"));
+            return None;
+        }
+        let rows: Vec<Option<Vec<f64>>> = rows
+            .iter()
+            .map(|r| {
+                let v = r.quantities(dim)?;
+                if v.len() == nf {
+                    Some(v)
+                } else {
+                    r.error(format!("expected {nf} values (one per entry of `frequencies`)"));
+                    None
+                }
+            })
+            .collect();
+        rows.into_iter().collect()
     };
     let kxx = coef("kxx", Dim::STIFFNESS, None);
     let kxy = coef("kxy", Dim::STIFFNESS, None);
@@ -791,20 +830,25 @@ fn read_support(t: &Table<'_>, nodes: &NodeLocator<'_>, pedestals: &[String]) ->
     let cxy = coef("cxy", Dim::DAMPING, None);
     let cyx = coef("cyx", Dim::DAMPING, None);
     let cyy = coef("cyy", Dim::DAMPING, cxx.as_ref());
-    let (at, to, speeds) = (at?, to?, speeds?);
+    let mxx = coef("mxx", Dim::MASS, None);
+    let mxy = coef("mxy", Dim::MASS, None);
+    let myx = coef("myx", Dim::MASS, mxy.as_ref());
+    let myy = coef("myy", Dim::MASS, mxx.as_ref());
+    let (at, to, speeds, frequencies) = (at?, to?, speeds?, frequencies?);
+    let (mxx, mxy, myx, myy) = (mxx?, mxy?, myx?, myy?);
+    if mxy != myx {
+        t.key_error(
+            "myx",
+            "the added mass must be symmetric (myx = mxy): bbsim integrates with a symmetric positive mass matrix",
+        );
+        return None;
+    }
     let default_name = match at {
         Attachment::Node(n) => format!("support@{n}"),
         Attachment::Pedestal(p) => format!("support@{}", pedestals[p]),
     };
-    let support = LinearSupport::tabulated(
-        name.unwrap_or(default_name),
-        0,
-        speeds,
-        [kxx?, kxy?, kyx?, kyy?],
-        [cxx?, cxy?, cyx?, cyy?],
-        interp?,
-        extrap?,
-    );
+    let tables = SupportTables { k: [kxx?, kxy?, kyx?, kyy?], c: [cxx?, cxy?, cyx?, cyy?], m: [mxx, mxy, myx, myy] };
+    let support = LinearSupport::grid(name.unwrap_or(default_name), 0, speeds, frequencies, tables, interp?, extrap?);
     Some(support.between(at, to))
 }
 

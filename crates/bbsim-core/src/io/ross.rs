@@ -117,6 +117,32 @@ impl Elem<'_> {
             .unwrap_or_else(|| self.key.split_once('_').map(|x| x.1).unwrap_or("").to_string())
     }
 
+    /// A coefficient as rows: a number (one row of one), a list (one value per row) or a list
+    /// of lists (a speed × frequency grid, rows by speed); `None` when absent.
+    fn rows(&self, key: &str) -> Result<Option<Vec<Vec<f64>>>, RossImportError> {
+        let Some(arr) = self.table.get(key).and_then(Item::as_array) else {
+            return self.opt_f64(key).map(|v| v.map(|x| vec![vec![x]]));
+        };
+        if !arr.iter().any(|v| v.is_array()) {
+            return self.list(key).map(|v| v.map(|v| v.into_iter().map(|x| vec![x]).collect()));
+        }
+        let bad = || err(&self.key, format!("`{key}` must be a list of lists of finite numbers"));
+        let mut out = Vec::with_capacity(arr.len());
+        for row in arr.iter() {
+            let row = row.as_array().ok_or_else(bad)?;
+            let mut r = Vec::with_capacity(row.len());
+            for v in row.iter() {
+                match v {
+                    Value::Float(f) if f.value().is_finite() => r.push(*f.value()),
+                    Value::Integer(i) => r.push(*i.value() as f64),
+                    _ => return Err(bad()),
+                }
+            }
+            out.push(r);
+        }
+        Ok(Some(out))
+    }
+
     /// A list of numbers (ROSS writes coefficients and axes as lists); `None` when absent.
     fn list(&self, key: &str) -> Result<Option<Vec<f64>>, RossImportError> {
         let Some(item) = self.table.get(key) else { return Ok(None) };
@@ -275,11 +301,10 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
             any_element_damping = true;
             let _ = writeln!(shaft_text, "rayleigh_alpha = {}  # 1/s\nrayleigh_beta = {}  # s", num(a), num(b));
         }
-        for key in ["axial_force", "torque"] {
+        for (key, unit) in [("axial_force", "N, tension positive"), ("torque", "N*m")] {
             let v = s.opt_f64(key)?.unwrap_or(0.0);
             if v != 0.0 {
-                not_converted
-                    .push(format!("{}: {key} = {v} (its stiffening of the lateral modes is not modelled)", s.tag()));
+                let _ = writeln!(shaft_text, "{key} = {}  # {unit}", num(v));
             }
         }
     }
@@ -443,34 +468,47 @@ fn bearing(
         }
         let _ = writeln!(ends, "to = {}", quote(&format!("node {l}")));
     }
-    let (speed, freq) = (e.list("speed"), e.list("frequency"));
-    let axis = match (speed, freq) {
-        (Ok(Some(_)), Ok(Some(_))) => return Ok(Err(format!("{tag}: 2-D coefficient table (speed × frequency)"))),
-        (Ok(s), Ok(f)) => s.or(f),
+    let (speed, freq) = match (e.list("speed"), e.list("frequency")) {
+        (Ok(s), Ok(f)) => (s, f),
         (Err(x), _) | (_, Err(x)) => return Ok(Err(x.to_string())),
     };
-    let mut coef: BTreeMap<&str, Vec<f64>> = BTreeMap::new();
+    // ROSS evaluates a 1-D table against either axis at the rotor speed (synchronous whirl), so
+    // a frequency table is a speed table; both axes make a speed × frequency grid
+    let (axis, grid_freq) = match (speed, freq) {
+        (Some(s), Some(f)) => (Some(s), Some(f)),
+        (s, f) => (s.or(f), None),
+    };
+    let ns = axis.as_ref().map_or(1, |a| a.len());
+    let nf = grid_freq.as_ref().map_or(1, |f| f.len());
+    // every coefficient as ns rows of nf values
+    let mut coef: BTreeMap<&str, Vec<Vec<f64>>> = BTreeMap::new();
     for key in ["kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy", "kzz", "czz", "mxx", "mxy", "myx", "myy", "mzz"]
     {
-        match e.list(key) {
-            Ok(Some(v)) => {
-                coef.insert(key, v);
+        match e.rows(key) {
+            Ok(Some(rows)) => {
+                let shape = (rows.len(), rows.first().map_or(0, |r| r.len()));
+                let rows = match shape {
+                    (1, 1) => vec![vec![rows[0][0]; nf]; ns],
+                    (n, 1) if grid_freq.is_none() && n == ns => rows,
+                    (n, m) if grid_freq.is_some() && (n, m) == (ns, nf) && rows.iter().all(|r| r.len() == nf) => rows,
+                    _ => {
+                        return Ok(Err(format!(
+                            "{tag}: `{key}` has {} values for a table of {ns} × {nf} points",
+                            rows.iter().map(|r| r.len()).sum::<usize>()
+                        )))
+                    }
+                };
+                coef.insert(key, rows);
             }
             Ok(None) => {}
             Err(x) => return Ok(Err(x.to_string())),
         }
     }
-    let len = axis.as_ref().map(|a| a.len()).unwrap_or(1);
-    for (k, v) in &coef {
-        if v.len() != len && v.len() != 1 {
-            return Ok(Err(format!("{tag}: `{k}` has {} values for {len} table points", v.len())));
-        }
-    }
-    let nonzero = |k: &str| coef.get(k).is_some_and(|v| v.iter().any(|x| *x != 0.0));
-    for k in ["mxx", "mxy", "myx", "myy"] {
-        if nonzero(k) {
-            return Ok(Err(format!("{tag}: added-mass coefficient {k} (bearing mass matrices are not modelled)")));
-        }
+    let nonzero = |k: &str| coef.get(k).is_some_and(|v| v.iter().flatten().any(|x| *x != 0.0));
+    if coef.get("mxy") != coef.get("myx") && (nonzero("mxy") || nonzero("myx")) {
+        return Ok(Err(format!(
+            "{tag}: non-symmetric added mass (mxy ≠ myx; bbsim's time integration needs a symmetric mass matrix)"
+        )));
     }
     for k in ["kzz", "czz", "mzz"] {
         if nonzero(k) {
@@ -484,44 +522,65 @@ fn bearing(
     let t_trim = t.trim_end().to_string();
     t = t_trim + "\n";
     let list = |v: &[f64]| format!("[{}]", v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", "));
-    if let Some(ax) = &axis {
-        if ax.len() > 1 {
-            if ax.windows(2).any(|w| w[1] <= w[0]) {
-                return Ok(Err(format!("{tag}: table speeds are not strictly increasing")));
-            }
-            let interp = match e.str("interpolation").unwrap_or("pchip") {
-                "linear" => "linear",
-                _ if ax.len() == 2 => "linear",
-                "pchip" => "pchip",
-                other => return Ok(Err(format!("{tag}: interpolation \"{other}\" is not supported"))),
-            };
-            let _ = writeln!(
-                t,
-                "speeds = {}  # rad/s\ninterpolation = \"{interp}\"\nextrapolation = \"linear\"  # as ROSS",
-                list(ax)
-            );
+    let increasing = |a: &[f64]| a.windows(2).all(|w| w[1] > w[0]);
+    if ns > 1 || nf > 1 {
+        let ax = axis.as_deref().unwrap_or(&[0.0]);
+        if !increasing(ax) || !grid_freq.as_deref().is_none_or(increasing) {
+            return Ok(Err(format!("{tag}: table speeds or frequencies are not strictly increasing")));
         }
+        let longest = ns.max(nf);
+        let interp = match e.str("interpolation").unwrap_or("pchip") {
+            "linear" => "linear",
+            _ if longest == 2 => "linear",
+            "pchip" => "pchip",
+            other => return Ok(Err(format!("{tag}: interpolation \"{other}\" is not supported"))),
+        };
+        let _ = writeln!(t, "speeds = {}  # rad/s", list(ax));
+        if let Some(f) = &grid_freq {
+            let _ = writeln!(t, "frequencies = {}  # rad/s, whirl (evaluated at the speed, as ROSS)", list(f));
+        }
+        let _ = writeln!(t, "interpolation = \"{interp}\"\nextrapolation = \"linear\"  # as ROSS");
     }
-    let default_k = coef.get("kxx").cloned();
-    let default_c = coef.get("cxx").cloned();
-    for key in ["kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy"] {
+    let zero = vec![vec![0.0; nf]; ns];
+    let mut written: BTreeMap<&str, Vec<Vec<f64>>> = BTreeMap::new();
+    for key in ["kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy", "mxx", "mxy", "myx", "myy"] {
+        // ROSS's defaults (kyy = kxx, cyy = cxx, the rest 0) for absent keys
         let v = match coef.get(key) {
             Some(v) => v.clone(),
             None => match key {
-                "kyy" => default_k.clone().unwrap_or_else(|| vec![0.0]),
-                "cyy" => default_c.clone().unwrap_or_else(|| vec![0.0]),
-                _ => vec![0.0],
+                "kyy" => coef.get("kxx").cloned().unwrap_or_else(|| zero.clone()),
+                "cyy" => coef.get("cxx").cloned().unwrap_or_else(|| zero.clone()),
+                _ => zero.clone(),
             },
         };
-        if v.iter().all(|x| *x == 0.0) && !matches!(key, "kxx" | "cxx") {
+        // bbsim's defaults: kyy = kxx, cyy = cxx, myy = mxx, myx = mxy, the rest 0: a key whose
+        // value is its default is left out
+        let default = match key {
+            "kyy" => written.get("kxx"),
+            "cyy" => written.get("cxx"),
+            "myy" => written.get("mxx"),
+            "myx" => written.get("mxy"),
+            _ => None,
+        }
+        .cloned()
+        .unwrap_or_else(|| zero.clone());
+        written.insert(key, v.clone());
+        if v == default && !matches!(key, "kxx" | "cxx") {
             continue;
         }
-        let unit = if key.starts_with('k') { "N/m" } else { "N*s/m" };
-        if v.len() == 1 {
-            let _ = writeln!(t, "{key} = {}  # {unit}", num(v[0]));
+        let unit = match &key[..1] {
+            "k" => "N/m",
+            "c" => "N*s/m",
+            _ => "kg",
+        };
+        let text = if v.iter().flatten().all(|x| *x == v[0][0]) {
+            num(v[0][0])
+        } else if grid_freq.is_some() {
+            format!("[{}]", v.iter().map(|r| list(r)).collect::<Vec<_>>().join(", "))
         } else {
-            let _ = writeln!(t, "{key} = {}  # {unit}", list(&v));
-        }
+            list(&v.iter().map(|r| r[0]).collect::<Vec<_>>())
+        };
+        let _ = writeln!(t, "{key} = {text}  # {unit}");
     }
     let extra: Vec<&str> = e
         .table

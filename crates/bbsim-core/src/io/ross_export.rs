@@ -85,12 +85,14 @@ pub fn export_ross(rotor: &Rotor, name: &str) -> Result<String, RossExportError>
         let _ = writeln!(out, "\n[{}]", quote(&format!("ShaftElement_{tag}")));
         let _ = writeln!(
             out,
-            "L = {}\nidl = {}\nodl = {}\nidr = {}\nodr = {}\nn = {n}\naxial_force = 0\ntorque = 0",
+            "L = {}\nidl = {}\nodl = {}\nidr = {}\nodr = {}\nn = {n}\naxial_force = {}\ntorque = {}",
             num(e.length),
             num(e.inner_diameter_left),
             num(e.outer_diameter_left),
             num(e.inner_diameter_right),
-            num(e.outer_diameter_right)
+            num(e.outer_diameter_right),
+            num(e.axial_force),
+            num(e.torque)
         );
         let _ = writeln!(
             out,
@@ -149,7 +151,8 @@ pub fn export_ross(rotor: &Rotor, name: &str) -> Result<String, RossExportError>
             quote(&format!("BearingElement_{}", s.name)),
             quote(&s.name)
         );
-        if s.speeds.len() > 1 {
+        let grid = !s.frequencies.is_empty();
+        if s.is_speed_dependent() {
             if s.extrapolation == Extrapolation::Hold {
                 return Err(refuse(part, "extrapolation = \"hold\" has no ROSS counterpart (ROSS continues the end slopes): set extrapolation = \"linear\" to export"));
             }
@@ -158,15 +161,27 @@ pub fn export_ross(rotor: &Rotor, name: &str) -> Result<String, RossExportError>
                 Interpolation::Pchip => "pchip",
             };
             let _ = writeln!(out, "speed = {}\ninterpolation = \"{interp}\"", list(&s.speeds));
-        }
-        let keys = [["kxx", "kxy", "kyx", "kyy"], ["cxx", "cxy", "cyx", "cyy"]];
-        for (names, table) in keys.iter().zip([s.stiffness_table(), s.damping_table()]) {
-            for (key, v) in names.iter().zip(table) {
-                let _ = writeln!(out, "{key} = {}", list(v));
+            if grid {
+                let _ = writeln!(out, "frequency = {}", list(&s.frequencies));
             }
         }
-        let zeros = list(&vec![0.0; s.speeds.len().max(1)]);
-        for key in ["kzz", "czz", "mxx", "mxy", "myx", "myy", "mzz"] {
+        // a table against speed is a list; a speed × frequency grid a list of rows
+        let table = |rows: &[Vec<f64>]| {
+            if grid {
+                format!("[{}]", rows.iter().map(|r| list(r)).collect::<Vec<_>>().join(", "))
+            } else {
+                list(&rows.iter().map(|r| r[0]).collect::<Vec<_>>())
+            }
+        };
+        let t = s.tables();
+        let keys = [["kxx", "kxy", "kyx", "kyy"], ["cxx", "cxy", "cyx", "cyy"], ["mxx", "mxy", "myx", "myy"]];
+        for (names, tab) in keys.iter().zip([&t.k, &t.c, &t.m]) {
+            for (key, rows) in names.iter().zip(tab) {
+                let _ = writeln!(out, "{key} = {}", table(rows));
+            }
+        }
+        let zeros = table(&t.k[0].iter().map(|r| vec![0.0; r.len()]).collect::<Vec<_>>());
+        for key in ["kzz", "czz", "mzz"] {
             let _ = writeln!(out, "{key} = {zeros}");
         }
     }

@@ -204,6 +204,11 @@ impl<'a> Field<'a> {
         }
     }
 
+    /// Whether the value is an array (records nothing).
+    pub fn is_array(&self) -> bool {
+        matches!(self.value(), Some(Value::Array(_)))
+    }
+
     /// Whether the value is a string (records nothing).
     pub fn is_str(&self) -> bool {
         matches!(self.value(), Some(Value::String(_)))

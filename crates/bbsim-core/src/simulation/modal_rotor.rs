@@ -1,6 +1,7 @@
 //! The rotor reduced for time integration: q_phys = Φ q with Φ the undamped modes of the rotor
 //! on its linear supports (free–free if it has none) below a cutoff frequency, or the four
-//! rigid-body coordinates of a rigid rotor.
+//! rigid-body coordinates of a rigid rotor. The supports' coefficients and added mass are
+//! those at the speed the rotor is built for (the drop speed).
 //!
 //!   q̈ = −M⁻¹K q − M⁻¹(C + Ω G) q̇ + M⁻¹Φᵀ f,   M, K, C, G projected on Φ.
 //!
@@ -80,14 +81,18 @@ impl ModalRotor {
             (matrices.clone(), vec![0.0; n_full])
         } else {
             let ksym = Mat::from_fn(n_full, n_full, |i, j| 0.5 * (k_full[(i, j)] + k_full[(j, i)]));
-            let (w2, phi) = symmetric_generalized_eigen(ksym.as_ref(), matrices.mass.as_ref())?;
+            let (w2, phi) = symmetric_generalized_eigen(ksym.as_ref(), matrices.mass_at(speed).as_ref())?;
             let wmax = 2.0 * std::f64::consts::PI * settings.max_frequency_hz;
             let keep = w2.iter().filter(|w| **w <= wmax * wmax).count().max(settings.min_modes).min(n_full);
             let freqs: Vec<f64> = w2[..keep].iter().map(|w| w.max(0.0).sqrt()).collect();
             (matrices.reduce(phi.subcols(0, keep).to_owned()), freqs)
         };
         let n = reduced.n_dof();
-        let llt = crate::linalg::mass_cholesky(reduced.mass.as_ref())?;
+        let llt = crate::linalg::mass_cholesky(reduced.mass_at(speed).as_ref())?;
+        // a rigid translation is found with the structural mass (the supports' added mass acts
+        // on the motion relative to their other end, not on the rotor's own weight)
+        let llt_structure =
+            if reduced.has_added_mass() { Some(crate::linalg::mass_cholesky(reduced.mass.as_ref())?) } else { None };
         use faer::linalg::solvers::Solve;
         let solve = |m: Mat<f64>| -> Mat<f64> {
             let mut x = m;
@@ -103,7 +108,8 @@ impl ModalRotor {
             let mut g = [0.0; 3];
             g[dir] = 1.0;
             let l = reduced.gravity_load(g);
-            let x = solve(Mat::from_fn(n, 1, |i, _| l[i]));
+            let mut x = Mat::from_fn(n, 1, |i, _| l[i]);
+            llt_structure.as_ref().unwrap_or(&llt).solve_in_place(x.as_mut());
             (0..n).map(|i| x[(i, 0)]).collect()
         };
         let translation = [unit(0), unit(1)];

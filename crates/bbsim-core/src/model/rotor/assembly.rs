@@ -2,9 +2,10 @@
 //!
 //! Equation of motion, for DOF vector q (x, y, θx, θy per node):
 //!
-//!   M q̈ + (C + C_s(Ω) + Ω G) q̇ + (K + K_s(Ω)) q = f
+//!   (M + M_s(Ω)) q̈ + (C + C_s(Ω) + Ω G) q̇ + (K + K_s(Ω)) q = f
 //!
-//! with K, C the shaft stiffness and damping, K_s, C_s the linear supports at speed Ω.
+//! with K, C the shaft stiffness and damping, K_s, C_s, M_s the linear supports at speed Ω
+//! (M_s their added mass).
 
 use faer::Mat;
 
@@ -19,7 +20,7 @@ pub const DOF_PER_NODE: usize = 4;
 /// flexible rotor, the rigid-body modes for the rigid rotor).
 #[derive(Debug, Clone)]
 pub struct RotorMatrices {
-    /// Mass M.
+    /// Mass M (without the supports' added mass: [`RotorMatrices::mass_at`]).
     pub mass: Mat<f64>,
     /// Shaft stiffness K (without supports).
     pub stiffness: Mat<f64>,
@@ -185,11 +186,12 @@ impl RotorMatrices {
         }
     }
 
-    /// Adds each support's S(Ω) (stiffness or damping) on the relative motion of its two ends,
-    /// [[S, −S], [−S, S]], projected on the generalised coordinates: Σ Tᵀ S T.
-    fn add_supports(&self, target: &mut Mat<f64>, speed: f64, stiffness: bool) {
+    /// Adds each support's S(Ω) (stiffness, damping or added mass, as `which` picks it) on the
+    /// relative motion of its two ends, [[S, −S], [−S, S]], projected on the generalised
+    /// coordinates: Σ Tᵀ S T.
+    fn add_supports(&self, target: &mut Mat<f64>, speed: f64, which: fn(&LinearSupport, f64) -> [[f64; 2]; 2]) {
         for s in &self.supports {
-            let kk = if stiffness { s.stiffness(speed) } else { s.damping(speed) };
+            let kk = which(s, speed);
             if kk.iter().flatten().all(|v| *v == 0.0) {
                 continue;
             }
@@ -230,14 +232,26 @@ impl RotorMatrices {
     /// Total stiffness K + K_s(Ω).
     pub fn stiffness_at(&self, speed: f64) -> Mat<f64> {
         let mut k = self.stiffness.clone();
-        self.add_supports(&mut k, speed, true);
+        self.add_supports(&mut k, speed, LinearSupport::stiffness);
         k
+    }
+
+    /// Total mass M + M_s(Ω) (the supports' added mass at speed Ω).
+    pub fn mass_at(&self, speed: f64) -> Mat<f64> {
+        let mut m = self.mass.clone();
+        self.add_supports(&mut m, speed, LinearSupport::added_mass);
+        m
+    }
+
+    /// Whether any support has an added mass.
+    pub fn has_added_mass(&self) -> bool {
+        self.supports.iter().any(LinearSupport::has_added_mass)
     }
 
     /// Total non-gyroscopic damping C + C_s(Ω).
     pub fn damping_at(&self, speed: f64) -> Mat<f64> {
         let mut c = self.damping.clone();
-        self.add_supports(&mut c, speed, false);
+        self.add_supports(&mut c, speed, LinearSupport::damping);
         c
     }
 }

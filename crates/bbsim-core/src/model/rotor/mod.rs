@@ -13,7 +13,7 @@ pub use disk::Disk;
 pub use material::Material;
 pub use point_mass::PointMass;
 pub use shaft_element::{ElementMatrices, ShaftElement, ShearCoefficient};
-pub use support::{Attachment, Extrapolation, Interpolation, LinearSupport};
+pub use support::{Attachment, Extrapolation, Interpolation, LinearSupport, SupportTables};
 
 /// Flexible (finite elements) or rigid rotor.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

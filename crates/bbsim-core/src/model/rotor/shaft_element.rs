@@ -77,6 +77,13 @@ pub struct ShaftElement {
     pub damping_alpha: f64,
     /// Element Rayleigh damping β, s. Default 0.
     pub damping_beta: f64,
+    /// Axial force P carried by the element, N, tension positive (ROSS `axial_force`). Its
+    /// geometric stiffness stiffens the bending modes under tension, softens them under
+    /// compression ([`ShaftElement::axial_force_stiffness`]). Default 0.
+    pub axial_force: f64,
+    /// Torque T carried by the element, N·m (ROSS `torque`). Adds the circulatory (non-symmetric)
+    /// stiffness of a shaft under torque ([`ShaftElement::torque_stiffness`]). Default 0.
+    pub torque: f64,
 }
 
 /// Element matrices over the 8 DOF (x₁, y₁, θx₁, θy₁, x₂, y₂, θx₂, θy₂).
@@ -114,6 +121,19 @@ impl ShaftElement {
     /// A shaft or disk diameter: 0.1 mm … 10 m; typically 2 mm … 2 m.
     pub const DIAMETER: Plausible =
         Plausible { what: "a diameter", unit: ("mm", 1e-3), min: 1e-4, max: 10.0, typical: (2e-3, 2.0) };
+    /// Magnitude of an element's axial force: up to 1 GN (the thrust of the largest turbine
+    /// trains is ~10 MN); above 10 MN is unusual.
+    pub const AXIAL_FORCE: Plausible = Plausible {
+        what: "the magnitude of an axial force",
+        unit: ("kN", 1e3),
+        min: 0.0,
+        max: 1e9,
+        typical: (0.0, 1e7),
+    };
+    /// Magnitude of an element's torque: up to 100 MN·m (a 1.5 GW turbine-generator at 3 000 r/min
+    /// carries ~5 MN·m); above 10 MN·m is unusual.
+    pub const TORQUE: Plausible =
+        Plausible { what: "the magnitude of a torque", unit: ("kN*m", 1e3), min: 0.0, max: 1e8, typical: (0.0, 1e7) };
 }
 
 impl ShaftElement {
@@ -132,6 +152,8 @@ impl ShaftElement {
             shear_coefficient: ShearCoefficient::Cowper,
             damping_alpha: 0.0,
             damping_beta: 0.0,
+            axial_force: 0.0,
+            torque: 0.0,
         }
     }
 
@@ -306,7 +328,65 @@ impl ShaftElement {
                 }
             }
         }
+        if self.axial_force != 0.0 {
+            let kp = self.axial_force_stiffness();
+            for a in 0..4 {
+                for b in 0..4 {
+                    kk[XP[a]][XP[b]] += kp[a][b];
+                    kk[YP[a]][YP[b]] += kp[a][b] * S[a] * S[b];
+                }
+            }
+        }
+        if self.torque != 0.0 {
+            let kt = self.torque_stiffness();
+            for (r, row) in kt.iter().enumerate() {
+                for (c, v) in row.iter().enumerate() {
+                    kk[r][c] += v;
+                }
+            }
+        }
         ElementMatrices { mass: m, stiffness: kk, gyroscopic: g }
+    }
+
+    /// Planar geometric stiffness of the axial force P over (w₁, φ₁, w₂, φ₂), as ROSS 3.1's
+    /// `ShaftElement.K` (`Kaf`, the Timoshenko form of Przemieniecki's P/(30L)·[36, 3L, …]):
+    ///
+    /// P / (30 L (1+Φ)²) · [[a, 3L, −a, 3L], [3L, b, −3L, −c], [−a, −3L, a, −3L], [3L, −c, −3L, b]]
+    ///
+    /// with a = 36 + 60Φ + 30Φ², b = (4 + 5Φ + 2.5Φ²)L², c = (1 + 5Φ + 2.5Φ²)L², Φ the shear
+    /// parameter (0 without shear, the Euler–Bernoulli geometric stiffness).
+    pub fn axial_force_stiffness(&self) -> Mat4 {
+        let (l, phi) = (self.length, self.shear_parameter());
+        let f = self.axial_force / (30.0 * l * (1.0 + phi) * (1.0 + phi));
+        let a = 36.0 + 60.0 * phi + 30.0 * phi * phi;
+        let b = (4.0 + 5.0 * phi + 2.5 * phi * phi) * l * l;
+        let c = (1.0 + 5.0 * phi + 2.5 * phi * phi) * l * l;
+        let k = 3.0 * l;
+        [[a, k, -a, k], [k, b, -k, -c], [-a, -k, a, -k], [k, -c, -k, b]].map(|r| r.map(|v| v * f))
+    }
+
+    /// Stiffness of the torque T over the 8 DOF (x₁, y₁, θx₁, θy₁, x₂, y₂, θx₂, θy₂), ROSS 3.1's
+    /// `ShaftElement.Ktq()·torque` restricted to the lateral DOF (the same axes: θx = ROSS α,
+    /// θy = ROSS β). It couples the two bending planes and is not symmetric (a follower
+    /// torque does work in a whirl): T/L times
+    ///
+    /// x₁: θx₁ 1, θx₂ −1;  y₁: θy₁ 1, θy₂ −1;  θx₁: x₁ 1, θy₁ −L/2, x₂ −1, θy₂ L/2;
+    /// θy₁: y₁ 1, θx₁ L/2, y₂ −1, θx₂ −L/2;  row x₂ = −row x₁, row y₂ = −row y₁;
+    /// θx₂: x₁ −1, θy₁ −L/2, x₂ 1, θy₂ L/2;  θy₂: y₁ −1, θx₁ L/2, y₂ 1, θx₂ −L/2.
+    pub fn torque_stiffness(&self) -> [[f64; 8]; 8] {
+        let (l, t) = (self.length, self.torque / self.length);
+        let h = l / 2.0;
+        let rows: [[f64; 8]; 8] = [
+            [0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0],
+            [1.0, 0.0, 0.0, -h, -1.0, 0.0, 0.0, h],
+            [0.0, 1.0, h, 0.0, 0.0, -1.0, -h, 0.0],
+            [0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0],
+            [-1.0, 0.0, 0.0, -h, 1.0, 0.0, 0.0, h],
+            [0.0, -1.0, h, 0.0, 0.0, 1.0, -h, 0.0],
+        ];
+        rows.map(|r| r.map(|v| v * t))
     }
 
     fn rotary_mass_unflagged(&self, mr: &[[f64; 4]; 4], a: usize, b: usize) -> f64 {

@@ -127,7 +127,49 @@ fn pchip_slopes(x: &[f64], y: &[f64]) -> Vec<f64> {
     d
 }
 
-/// Index of each coefficient in [`SupportCoefficients`] arrays: xx, xy, yx, yy.
+/// One coefficient over the support's table: a [`Table1`] along the speeds for each knot of
+/// the frequency axis (a single one for a table against speed only).
+#[derive(Debug, Clone, PartialEq)]
+struct Coefficient {
+    /// `columns[j]`: the values against speed at frequency knot j.
+    columns: Vec<Table1>,
+}
+
+impl Coefficient {
+    /// From `rows[i][j]`: the value at speed i and frequency j.
+    fn new(speeds: &[f64], rows: &[Vec<f64>], interp: Interpolation) -> Self {
+        let nf = rows.first().map_or(1, |r| r.len());
+        let columns = (0..nf).map(|j| Table1::new(speeds, rows.iter().map(|r| r[j]).collect(), interp)).collect();
+        Coefficient { columns }
+    }
+
+    fn eval(&self, s: &LinearSupport, speed: f64, frequency: f64) -> f64 {
+        let along_speed = |c: &Table1| c.eval(&s.speeds, speed, s.interpolation, s.extrapolation);
+        if self.columns.len() == 1 {
+            return along_speed(&self.columns[0]);
+        }
+        // ROSS's order: along the speeds first, then along the frequencies
+        let row: Vec<f64> = self.columns.iter().map(along_speed).collect();
+        Table1::new(&s.frequencies, row, s.interpolation).eval(
+            &s.frequencies,
+            frequency,
+            s.interpolation,
+            s.extrapolation,
+        )
+    }
+
+    fn is_zero(&self) -> bool {
+        self.columns.iter().all(|c| c.values.iter().all(|v| *v == 0.0))
+    }
+
+    /// `rows[i][j]`.
+    fn rows(&self) -> Vec<Vec<f64>> {
+        let ns = self.columns.first().map_or(0, |c| c.values.len());
+        (0..ns).map(|i| self.columns.iter().map(|c| c.values[i]).collect()).collect()
+    }
+}
+
+/// Index of each coefficient in the arrays of four: xx, xy, yx, yy.
 pub const XX: usize = 0;
 pub const XY: usize = 1;
 pub const YX: usize = 2;
@@ -142,9 +184,28 @@ pub enum Attachment {
     Pedestal(usize),
 }
 
+/// The coefficients of a support as tables, `[xx, xy, yx, yy]` each `rows[i][j]`: the value
+/// at speed i and at frequency j (one column for a table against speed only).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SupportTables {
+    /// Stiffness, N/m.
+    pub k: [Vec<Vec<f64>>; 4],
+    /// Damping, N·s/m.
+    pub c: [Vec<Vec<f64>>; 4],
+    /// Added mass, kg (empty or zero: none).
+    pub m: [Vec<Vec<f64>>; 4],
+}
+
 /// A linear support (bearing, seal, foundation spring) between its attachment (a shaft node or
 /// a pedestal) and ground or a pedestal, acting on the relative motion d = u_at − u_to:
-/// f_at = −K(Ω)·d − C(Ω)·ḋ, f_to = −f_at.
+/// f_at = −K(Ω)·d − C(Ω)·ḋ − M_a(Ω)·d̈, f_to = −f_at (M_a the added mass of a fluid film or
+/// seal, ROSS's mxx … myy).
+///
+/// Coefficients are tabulated against the rotor speed, or on a grid of speed × whirl
+/// frequency (ROSS's 2-D seal and bearing tables). A grid is interpolated along the speeds
+/// first, then along the frequencies, as ROSS's `BearingCoefficient`, and evaluated at
+/// frequency = speed: the synchronous whirl, which is what ROSS's `run_modal` and time
+/// responses use by default (bbsim's modal analysis, Campbell diagram and drops alike).
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinearSupport {
     /// Name (for summaries).
@@ -155,14 +216,19 @@ pub struct LinearSupport {
     pub to: Option<usize>,
     /// Table speeds, rad/s, increasing (one entry for constant coefficients).
     pub speeds: Vec<f64>,
-    /// Interpolation between table speeds.
+    /// Table whirl frequencies, rad/s, increasing, of a speed × frequency grid; empty for a
+    /// table against speed only (the default).
+    pub frequencies: Vec<f64>,
+    /// Interpolation between table points (both axes).
     pub interpolation: Interpolation,
-    /// Behaviour outside the table.
+    /// Behaviour outside the table (both axes).
     pub extrapolation: Extrapolation,
     /// Stiffness kxx, kxy, kyx, kyy, N/m.
-    k: [Table1; 4],
+    k: [Coefficient; 4],
     /// Damping cxx, cxy, cyx, cyy, N·s/m.
-    c: [Table1; 4],
+    c: [Coefficient; 4],
+    /// Added mass mxx, mxy, myx, myy, kg (symmetric: mxy = myx).
+    m: [Coefficient; 4],
 }
 
 impl LinearSupport {
@@ -189,17 +255,39 @@ impl LinearSupport {
         interpolation: Interpolation,
         extrapolation: Extrapolation,
     ) -> Self {
-        let k = k.map(|v| Table1::new(&speeds, v, interpolation));
-        let c = c.map(|v| Table1::new(&speeds, v, interpolation));
+        let column = |v: Vec<f64>| v.into_iter().map(|x| vec![x]).collect::<Vec<_>>();
+        let tables = SupportTables { k: k.map(column), c: c.map(column), m: Default::default() };
+        Self::grid(name, node, speeds, Vec::new(), tables, interpolation, extrapolation)
+    }
+
+    /// A support tabulated on `speeds` × `frequencies` (rad/s, increasing; `frequencies`
+    /// empty for a table against speed only). Each table has `speeds.len()` rows of
+    /// `frequencies.len().max(1)` values; an empty mass table is no added mass.
+    pub fn grid(
+        name: impl Into<String>,
+        node: usize,
+        speeds: Vec<f64>,
+        frequencies: Vec<f64>,
+        tables: SupportTables,
+        interpolation: Interpolation,
+        extrapolation: Extrapolation,
+    ) -> Self {
+        let zeros = vec![vec![0.0; frequencies.len().max(1)]; speeds.len()];
+        let coef = |rows: &Vec<Vec<f64>>| {
+            Coefficient::new(&speeds, if rows.is_empty() { &zeros } else { rows }, interpolation)
+        };
+        let (k, c, m) = (tables.k.each_ref().map(coef), tables.c.each_ref().map(coef), tables.m.each_ref().map(coef));
         LinearSupport {
             name: name.into(),
             at: Attachment::Node(node),
             to: None,
             speeds,
+            frequencies,
             interpolation,
             extrapolation,
             k,
             c,
+            m,
         }
     }
 
@@ -216,34 +304,46 @@ impl LinearSupport {
         }
     }
 
-    /// Stiffness [[kxx, kxy], [kyx, kyy]] at speed Ω (rad/s), N/m. Tables are looked up at
-    /// |Ω|: they give the coefficients for the model's own spin direction.
-    pub fn stiffness(&self, speed: f64) -> [[f64; 2]; 2] {
+    fn at_speed(&self, table: &[Coefficient; 4], speed: f64) -> [[f64; 2]; 2] {
         let speed = speed.abs();
-        let v = |i: usize| self.k[i].eval(&self.speeds, speed, self.interpolation, self.extrapolation);
+        let v = |i: usize| table[i].eval(self, speed, speed);
         [[v(XX), v(XY)], [v(YX), v(YY)]]
+    }
+
+    /// Stiffness [[kxx, kxy], [kyx, kyy]] at speed Ω (rad/s), N/m. Tables are looked up at
+    /// |Ω| (and a grid at frequency |Ω|): they give the coefficients for the model's own spin
+    /// direction.
+    pub fn stiffness(&self, speed: f64) -> [[f64; 2]; 2] {
+        self.at_speed(&self.k, speed)
     }
 
     /// Damping [[cxx, cxy], [cyx, cyy]] at speed Ω (rad/s), N·s/m, looked up at |Ω|.
     pub fn damping(&self, speed: f64) -> [[f64; 2]; 2] {
-        let speed = speed.abs();
-        let v = |i: usize| self.c[i].eval(&self.speeds, speed, self.interpolation, self.extrapolation);
-        [[v(XX), v(XY)], [v(YX), v(YY)]]
+        self.at_speed(&self.c, speed)
     }
 
-    /// The tabulated stiffness values (xx, xy, yx, yy).
-    pub fn stiffness_table(&self) -> [&[f64]; 4] {
-        [&self.k[0].values, &self.k[1].values, &self.k[2].values, &self.k[3].values]
+    /// Added mass [[mxx, mxy], [myx, myy]] at speed Ω (rad/s), kg, looked up at |Ω|.
+    pub fn added_mass(&self, speed: f64) -> [[f64; 2]; 2] {
+        self.at_speed(&self.m, speed)
     }
 
-    /// The tabulated damping values (xx, xy, yx, yy).
-    pub fn damping_table(&self) -> [&[f64]; 4] {
-        [&self.c[0].values, &self.c[1].values, &self.c[2].values, &self.c[3].values]
+    /// Whether the support has an added mass anywhere in its table.
+    pub fn has_added_mass(&self) -> bool {
+        self.m.iter().any(|c| !c.is_zero())
     }
 
-    /// Whether any coefficient changes with speed.
+    /// The tables, `rows[i][j]` at speed i and frequency j.
+    pub fn tables(&self) -> SupportTables {
+        SupportTables {
+            k: self.k.each_ref().map(Coefficient::rows),
+            c: self.c.each_ref().map(Coefficient::rows),
+            m: self.m.each_ref().map(Coefficient::rows),
+        }
+    }
+
+    /// Whether any coefficient changes with speed (or whirl frequency).
     pub fn is_speed_dependent(&self) -> bool {
-        self.speeds.len() > 1
+        self.speeds.len() > 1 || self.frequencies.len() > 1
     }
 }
 
@@ -297,5 +397,39 @@ mod tests {
         let s = support(vec![0.0, 2.0, 4.0, 6.0], Interpolation::Pchip, Extrapolation::Linear);
         assert!((s.stiffness(237.0)[0][0] - 2.74).abs() < 1e-12);
         assert!((s.stiffness(500.0)[0][0] - 8.0).abs() < 1e-12);
+    }
+
+    /// A speed × frequency grid with linear interpolation reproduces a bilinear function
+    /// exactly (each pass is exact on a function linear in its axis), on the diagonal
+    /// frequency = speed, inside and (linear extrapolation) outside the grid.
+    #[test]
+    fn linear_grid_is_exact_for_bilinear_tables() {
+        let f = |s: f64, w: f64| 3.0e5 + 200.0 * s - 150.0 * w + 0.25 * s * w;
+        let (speeds, freqs) = (vec![100.0, 300.0, 700.0], vec![0.0, 250.0, 500.0, 1000.0]);
+        let rows = |f: &dyn Fn(f64, f64) -> f64| -> Vec<Vec<f64>> {
+            speeds.iter().map(|&s| freqs.iter().map(|&w| f(s, w)).collect()).collect()
+        };
+        let z = rows(&|_, _| 0.0);
+        let tables = SupportTables {
+            k: [rows(&f), z.clone(), z.clone(), rows(&|s, w| 2.0 * f(s, w))],
+            c: [z.clone(), z.clone(), z.clone(), z.clone()],
+            m: Default::default(),
+        };
+        let s = LinearSupport::grid(
+            "g",
+            0,
+            speeds.clone(),
+            freqs.clone(),
+            tables,
+            Interpolation::Linear,
+            Extrapolation::Linear,
+        );
+        for w in [100.0, 180.0, 333.0, 650.0, 900.0] {
+            let k = s.stiffness(w);
+            assert!((k[0][0] - f(w, w)).abs() < 1e-9 * f(w, w).abs(), "{w}: {} vs {}", k[0][0], f(w, w));
+            assert!((k[1][1] - 2.0 * f(w, w)).abs() < 1e-9 * f(w, w).abs());
+        }
+        assert!(!s.has_added_mass());
+        assert_eq!(s.tables().k[0], rows(&f));
     }
 }
