@@ -6,14 +6,17 @@
 //! element name in [`RossImport::not_converted`], nothing is dropped silently.
 //!
 //! Mapping: ShaftElement → `[[shaft]]` (same Timoshenko/Genta–Gugliotta element, same flags and
-//! shear coefficient; elements sharing an `n` → `layer = true` on the first, matrices added);
+//! shear coefficient, `axial_force` and `torque` with ROSS's Kaf and Ktq; elements sharing an
+//! `n` → `layer = true` on the first, matrices added);
 //! DiskElement → `[[disks]]`; PointMass on a shaft node → `[[point_masses]]`,
 //! on an off-shaft node → `[[pedestals]]` (named "node N"), bearings with `n_link` → supports
 //! between their two ends;
 //! BearingElement, SealElement (and the coefficient tables of BallBearingElement,
 //! RollerBearingElement, magnetic bearings) → `[[supports]]` with their tables against speed
-//! (ROSS evaluates both its `speed` and `frequency` axes at the rotor speed in `run_modal`),
-//! PCHIP or linear with ROSS's linear extrapolation; rotor `alpha`/`beta` → `[shaft_damping]`.
+//! (ROSS evaluates a 1-D `speed` or `frequency` table at the rotor speed in `run_modal`), or
+//! on a speed × frequency grid (`speeds` and `frequencies`, both axes given), PCHIP or linear
+//! with ROSS's linear extrapolation, with their added mass (mxx … myy, symmetric); rotor
+//! `alpha`/`beta` → `[shaft_damping]`.
 //! ROSS's axial and torsional DOF have no counterpart (bbsim is lateral, 4 DOF per node).
 
 use std::collections::BTreeMap;
