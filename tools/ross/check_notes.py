@@ -220,7 +220,8 @@ def assemble_lateral(model, speed):
     ROSS TOML dict, following ROSS_NOTES.md sections 2-4 (coefficients at speed)."""
     shafts = sorted((v for k, v in model.items() if k.startswith("ShaftElement_")),
                     key=lambda e: e["n"])
-    n_shaft_nodes = shafts[-1]["n"] + 2
+    couplings = [v for k, v in model.items() if k.startswith("CouplingElement_")]
+    n_shaft_nodes = max(e["n"] for e in shafts + couplings) + 2
     extra = sorted({v["n"] for k, v in model.items() if k.startswith("PointMass_")})
     col = {}
     for node in range(n_shaft_nodes):
@@ -241,6 +242,23 @@ def assemble_lateral(model, speed):
         K[ix] += Ke
         G[ix] += Ge
         C[ix] += e.get("alpha", 0.0) * Me + e.get("beta", 0.0) * Ke
+    for e in couplings:  # section 3.5: two disks and springs/dampers between the nodes
+        i = col[e["n"]]
+        for j, (m, ip, id_) in enumerate([(e["m_l"], e["Ip_l"], e["Id_l"] or e["Ip_l"] / 2),
+                                          (e["m_r"], e["Ip_r"], e["Id_r"] or e["Ip_r"] / 2)]):
+            b = i + 4 * j
+            M[b, b] += m
+            M[b + 1, b + 1] += m
+            M[b + 2, b + 2] += id_
+            M[b + 3, b + 3] += id_
+            G[b + 2, b + 3] += ip
+            G[b + 3, b + 2] -= ip
+        for d, (kk, cc) in enumerate([("kt_x", "ct_x"), ("kt_y", "ct_y"), ("kr_x", "cr_x"),
+                                      ("kr_y", "cr_y")]):
+            ix = np.ix_([i + d, i + 4 + d], [i + d, i + 4 + d])
+            K[ix] += e.get(kk, 0.0) * np.array([[1.0, -1.0], [-1.0, 1.0]])
+            C[ix] += e.get(cc, 0.0) * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    bearings = []
     for k, e in model.items():
         if k.startswith("DiskElement_"):
             i = col[e["n"]]
@@ -270,9 +288,15 @@ def assemble_lateral(model, speed):
                 d += [col[e["n_link"]], col[e["n_link"]] + 1]
                 kb, cb, mb = (np.block([[a, -a], [-a, a]]) for a in (kb, cb, mb))
             ix = np.ix_(d, d)
-            K[ix] += kb
-            C[ix] += cb
-            M[ix] += mb
+            bearings.append((ix, kb, cb, mb))
+    # section 4.1: the rotor-level alpha/beta, if given, replace the element damping
+    p = model.get("parameters", {})
+    if p.get("alpha", 0.0) != 0.0 or p.get("beta", 0.0) != 0.0:
+        C = p["alpha"] * M + p["beta"] * K
+    for ix, kb, cb, mb in bearings:
+        K[ix] += kb
+        C[ix] += cb
+        M[ix] += mb
     return M, C, K, G
 
 

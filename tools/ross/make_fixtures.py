@@ -252,22 +252,44 @@ def rotor_unsupported_ball():
     return rs.Rotor(cylindrical_shaft(), two_disks(), bearings)
 
 
-def rotor_unsupported_coupling():
+def coupling_between_shafts(**kw):
+    """Two shafts (3 x 0.2 m D50, 3 x 0.2 m D40) joined by a flexible coupling at n = 3."""
     mat = steel()
-    shaft = [rs.ShaftElement(L=0.25, idl=0.0, odl=0.05, material=mat, n=i) for i in range(3)]
+    shaft = [rs.ShaftElement(L=0.2, idl=0.0, odl=0.05, material=mat, n=i) for i in range(3)]
     shaft.append(
         rs.CouplingElement(
-            m_l=2.0, m_r=2.0, Ip_l=0.004, Ip_r=0.004,
-            kt_x=1e8, kt_y=1e8, kt_z=1e8, kr_x=2e5, kr_y=2e5, kr_z=1e5,
-            L=0.1, o_d=0.1, n=3,
+            # Id_l given, Id_r defaulted (ROSS: Ip_r/2); unequal x/y; axial and torsional
+            # terms too (not modelled laterally)
+            m_l=3.0, m_r=2.5, Ip_l=0.012, Ip_r=0.009, Id_l=0.008,
+            kt_x=5e7, kt_y=3e7, kt_z=1e8, kr_x=4e4, kr_y=2.5e4, kr_z=1e5,
+            ct_x=200.0, ct_y=150.0, ct_z=50.0, cr_x=5.0, cr_y=3.0, cr_z=1.0,
+            L=0.08, o_d=0.12, n=3, **kw,
         )
     )
-    shaft += [rs.ShaftElement(L=0.25, idl=0.0, odl=0.05, material=mat, n=i) for i in range(4, 7)]
-    bearings = [
-        rs.BearingElement(n=0, kxx=1e6, cxx=0.0),
-        rs.BearingElement(n=7, kxx=1e6, cxx=0.0),
+    shaft += [rs.ShaftElement(L=0.2, idl=0.0, odl=0.04, material=mat, n=i) for i in range(4, 7)]
+    disks = [
+        rs.DiskElement.from_geometry(n=1, material=mat, width=0.05, i_d=0.05, o_d=0.25),
+        rs.DiskElement(n=6, m=8.0, Id=0.03, Ip=0.05),
     ]
-    return rs.Rotor(shaft, [], bearings)
+    bearings = [
+        rs.BearingElement(n=0, kxx=2e6, kyy=1.5e6, cxx=300.0),
+        rs.BearingElement(n=2, kxx=2e6, kyy=1.5e6, cxx=300.0),
+        rs.BearingElement(n=5, kxx=1e6, kyy=1.2e6, cxx=200.0),
+        rs.BearingElement(n=7, kxx=1e6, kyy=1.2e6, cxx=200.0),
+    ]
+    return shaft, disks, bearings
+
+
+def rotor_coupling():
+    return rs.Rotor(*coupling_between_shafts())
+
+
+def rotor_coupling_rotor_damping():
+    # rotor-level alpha/beta with element damping (shaft alpha/beta, coupling dampers): ROSS
+    # warns and uses C0 = alpha*M0 + beta*K0 alone (M0, K0 with the coupling's hubs and springs)
+    shaft, disks, bearings = coupling_between_shafts()
+    shaft[0] = rs.ShaftElement(L=0.2, idl=0.0, odl=0.05, material=steel(), n=0, alpha=3.0, beta=1e-4)
+    return rs.Rotor(shaft, disks, bearings, alpha=0.5, beta=2e-5)
 
 
 def rotor_magnetic_as_bearing():
@@ -341,10 +363,20 @@ ROTORS = {
         "MagneticBearingElement at node 0: saved as section 'BearingElement_Magnetic "
         "Bearing 0' with extra AMB keys and a 5-point `frequency` table",
     ),
-    "unsupported_coupling": (
-        rotor_unsupported_coupling,
-        None,
-        "shaft with a CouplingElement (section 'CouplingElement_Shaft Element 3')",
+    "coupling": (
+        rotor_coupling,
+        BASE_SPEEDS,
+        "two shafts (3 x 0.2 m D50 with a disk at 1, 3 x 0.2 m D40 with a disk at 6) joined "
+        "by a CouplingElement at n=3: m 3.0/2.5 kg, Ip 0.012/0.009, Id_l 0.008 given, Id_r "
+        "defaulted (Ip_r/2), kt 5e7/3e7, kr 4e4/2.5e4, ct 200/150, cr 5/3 (x/y), axial and "
+        "torsional terms; anisotropic damped bearings at 0, 2, 5, 7",
+    ),
+    "coupling_rotor_damping": (
+        rotor_coupling_rotor_damping,
+        BASE_SPEEDS,
+        "coupling.toml with rotor alpha=0.5, beta=2e-5 and element alpha=3, beta=1e-4 on "
+        "shaft element 0: ROSS uses the rotor-level C0 = alpha*M0 + beta*K0 alone, dropping "
+        "the element's and the coupling's damping",
     ),
 }
 

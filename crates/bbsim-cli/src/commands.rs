@@ -240,11 +240,12 @@ pub fn import_ross(ross: &Path, output: &Path, force: bool) -> Result<()> {
     }
     std::fs::write(output, &imported.model_toml).with_context(|| format!("writing {}", output.display()))?;
     println!(
-        "converted {} (ROSS {}) → {}: {} shaft elements, {} disks, {} point masses, {} pedestals, {} supports, {:.3} kg",
+        "converted {} (ROSS {}) → {}: {} shaft elements, {} couplings, {} disks, {} point masses, {} pedestals, {} supports, {:.3} kg",
         ross.display(),
         imported.ross_version.as_deref().unwrap_or("?"),
         output.display(),
         model.rotor.elements.len(),
+        model.rotor.couplings.len(),
         model.rotor.disks.len(),
         model.rotor.point_masses.len(),
         model.rotor.pedestals.len(),

@@ -15,11 +15,12 @@ pub fn run(model: Option<&Path>, output: &Path, force: bool) -> Result<()> {
     std::fs::write(output, text).with_context(|| format!("writing {}", output.display()))?;
     let r = &m.rotor;
     println!(
-        "exported {} → {}: {} shaft elements ({} layered), {} disks, {} point masses, {} bearings; load with ross.Rotor.load",
+        "exported {} → {}: {} shaft elements ({} layered), {} couplings, {} disks, {} point masses, {} bearings; load with ross.Rotor.load",
         m.name,
         output.display(),
         r.elements.len() + r.layers.len(),
         r.layers.len(),
+        r.couplings.len(),
         r.disks.len(),
         r.point_masses.len(),
         r.supports.len()

@@ -44,6 +44,8 @@ impl Dim {
     pub const MASS_LENGTH: Dim = dim(1, 1, 0, 0);
     pub const ACCELERATION: Dim = dim(1, 0, -2, 0);
     pub const CURRENT: Dim = dim(0, 0, 0, 1);
+    /// Torque per angle (a rotational spring), N·m/rad.
+    pub const ROTARY_STIFFNESS: Dim = Dim { angular: true, ..dim(2, 1, -2, 0) };
     /// Torque per angular speed (viscous drag coefficient), N·m·s/rad.
     pub const ROTARY_DAMPING: Dim = Dim { angular: true, ..dim(2, 1, -1, 0) };
 
@@ -82,7 +84,7 @@ impl Dim {
             (Dim::PRESSURE, "a pressure or modulus"),
             (Dim::DENSITY, "a density"),
             (Dim::FORCE, "a force"),
-            (Dim::TORQUE, "a torque"),
+            (Dim::TORQUE, if self.angular { "a torque per angle (rotational stiffness)" } else { "a torque" }),
             (Dim::STIFFNESS, "a stiffness"),
             (Dim::DAMPING, "a damping coefficient"),
             (Dim::INERTIA, "a moment of inertia"),
@@ -108,7 +110,7 @@ impl Dim {
             (Dim::PRESSURE, "\"211 GPa\""),
             (Dim::DENSITY, "\"7810 kg/m^3\""),
             (Dim::FORCE, "\"100 N\""),
-            (Dim::TORQUE, "\"0.1 N*m\""),
+            (Dim::TORQUE, if self.angular { "\"2e5 N*m/rad\"" } else { "\"0.1 N*m\"" }),
             (Dim::STIFFNESS, "\"1e7 N/m\""),
             (Dim::DAMPING, "\"500 N*s/m\""),
             (Dim::INERTIA, "\"0.01 kg*m^2\""),

@@ -615,6 +615,8 @@ fn docs_unit_examples_parse() {
         ("acceleration", Dim::ACCELERATION),
         ("angular speed", Dim::ANGULAR_SPEED),
         ("stiffness", Dim::STIFFNESS),
+        ("rotational stiffness", Dim::ROTARY_STIFFNESS),
+        ("rotational damping", Dim::ROTARY_DAMPING),
         ("damping coefficient", Dim::DAMPING),
         ("frequency (1/s)", Dim::FREQUENCY),
         ("time", Dim::TIME),

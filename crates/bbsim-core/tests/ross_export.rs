@@ -28,6 +28,7 @@ fn round_trip(name: &str, model: &Model) {
     let again = parse_model(&back.model_toml, name).unwrap();
     assert_eq!(again.rotor.elements.len(), model.rotor.elements.len(), "{name}");
     assert_eq!(again.rotor.layers.len(), model.rotor.layers.len(), "{name}");
+    assert_eq!(again.rotor.couplings, model.rotor.couplings, "{name}");
     let settings = ModalSettings { num_modes: 12, reduction: Reduction::Full, ..ModalSettings::default() };
     let a = ModalAnalysis::new(&RotorMatrices::assemble(&model.rotor).unwrap(), settings.clone()).unwrap();
     let b = ModalAnalysis::new(&RotorMatrices::assemble(&again.rotor).unwrap(), settings).unwrap();
@@ -71,6 +72,8 @@ fn exported_rotors_import_back_with_the_same_modes() {
     round_trip("compressor", &imported("examples/compressor_example.toml"));
     // element flags and the Hutchinson variant
     round_trip("flags", &imported("flags.toml"));
+    // a flexible coupling between two shafts (its dampers included)
+    round_trip("coupling", &imported("coupling.toml"));
 }
 
 #[test]

@@ -23,7 +23,12 @@ fn check(name: &str) {
 /// [`check`] with the relative tolerance `tol` on wn and wd (absolute on the log decrement),
 /// on the modes of both lists with a damping ratio below `max_zeta`.
 fn check_with(name: &str, tol: f64, max_zeta: f64) {
-    let imported = import_ross(&fixture(&format!("{name}.toml")), &format!("{name}.toml")).unwrap();
+    check_text(name, &fixture(&format!("{name}.toml")), tol, max_zeta);
+}
+
+/// [`check_with`] on the ROSS file `text` (a variant of `name`.toml with the same modes).
+fn check_text(name: &str, text: &str, tol: f64, max_zeta: f64) {
+    let imported = import_ross(text, &format!("{name}.toml")).unwrap();
     assert!(imported.not_converted.is_empty(), "{name}: {:?}", imported.not_converted);
     let model =
         parse_model(&imported.model_toml, name).unwrap_or_else(|e| panic!("{name}: {e}\n{}", imported.model_toml));
@@ -31,6 +36,7 @@ fn check_with(name: &str, tol: f64, max_zeta: f64) {
     let settings = ModalSettings { num_modes: 40, reduction: Reduction::Full, ..ModalSettings::default() };
     let analysis = ModalAnalysis::new(&mats, settings).unwrap();
     let reference: Value = serde_json::from_str(&fixture(&format!("{name}.modes.json"))).unwrap();
+    let (mut worst, mut worst_ld) = (0.0f64, 0.0f64);
     for sp in reference["speeds"].as_array().unwrap() {
         let speed = sp["speed_rad_s"].as_f64().unwrap();
         let res = analysis.at_speed(speed).unwrap();
@@ -51,6 +57,8 @@ fn check_with(name: &str, tol: f64, max_zeta: f64) {
             let wd = b["wd_rad_s"].as_f64().unwrap();
             let ld = b["log_dec"].as_f64().unwrap();
             let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
+            worst = worst.max(rel(a.natural_frequency, wn)).max(rel(a.damped_frequency, wd));
+            worst_ld = worst_ld.max((a.log_dec.unwrap_or(f64::NAN) - ld).abs());
             assert!(
                 rel(a.natural_frequency, wn) < tol,
                 "{name} @ {speed} rad/s, mode {i}: wn {} vs ROSS {wn}",
@@ -76,6 +84,7 @@ fn check_with(name: &str, tol: f64, max_zeta: f64) {
             }
         }
     }
+    eprintln!("{name}: ROSS agreement wn/wd {worst:.1e} relative, log dec {worst_ld:.1e} absolute");
 }
 
 #[test]
@@ -118,11 +127,59 @@ fn linked_supports_and_off_shaft_masses_match_ross() {
     assert_eq!(m.rotor.supports.len(), 4);
 }
 
+/// A flexible coupling between two shafts (ROSS's CouplingElement: hub masses and inertias,
+/// unequal x/y translational and rotational springs and dampers) matches ROSS's lateral modes
+/// to 1e-8, also when the file leaves a diametral inertia at 0 (ROSS then takes Ip/2, as the
+/// fixture's Id_r = 0.0045 = Ip_r/2 was made). Its axial and torsional terms are named in the
+/// notes; the coupling adds one node, so the second shaft's elements start at node 4.
 #[test]
-fn unsupported_element_class_is_reported_by_name() {
-    // a coupling in the shaft line: the rotor cannot be converted, and the error names it
-    let e = import_ross(&fixture("unsupported_coupling.toml"), "unsupported_coupling.toml").unwrap_err();
-    assert!(e.to_string().contains("CouplingElement_Coupling 3"), "{e}");
+fn couplings_match_ross() {
+    check("coupling");
+    let text = fixture("coupling.toml");
+    let r = import_ross(&text, "coupling.toml").unwrap();
+    for key in ["kt_z", "kr_z", "ct_z", "cr_z"] {
+        assert!(r.notes.iter().any(|n| n.contains("Coupling 3") && n.contains(key)), "{key}: {:?}", r.notes);
+    }
+    let m = parse_model(&r.model_toml, "coupling").unwrap();
+    assert_eq!((m.rotor.elements.len(), m.rotor.couplings.len(), m.rotor.n_nodes()), (6, 1, 8));
+    assert_eq!(m.rotor.element_nodes(), vec![0, 1, 2, 4, 5, 6]);
+    let c = &m.rotor.couplings[0];
+    assert_eq!((c.node, c.diametral_inertia_left, c.diametral_inertia_right), (3, 0.008, 0.0045));
+    let z = m.rotor.node_positions();
+    assert!((z[4] - z[3] - 0.08).abs() < 1e-15 && (z[7] - 1.28).abs() < 1e-12, "{z:?}");
+    let defaulted = text.replace("Id_r = 0.0045", "Id_r = 0.0");
+    assert_ne!(defaulted, text);
+    check_text("coupling", &defaulted, 1e-8, f64::INFINITY);
+}
+
+/// ROSS's choice of C0: rotor-level alpha/beta given with element damping (a shaft element's
+/// alpha/beta, the coupling's dampers) make ROSS warn and use C0 = alpha M0 + beta K0 alone,
+/// with M0, K0 of the shaft, couplings and disks; the import does the same (1e-8).
+#[test]
+fn rotor_damping_replaces_element_and_coupling_damping_as_in_ross() {
+    check("coupling_rotor_damping");
+    let r = import_ross(&fixture("coupling_rotor_damping.toml"), "c.toml").unwrap();
+    assert!(r.notes.iter().any(|n| n.contains("alpha/beta alone")), "{:?}", r.notes);
+    let m = parse_model(&r.model_toml, "c").unwrap();
+    let c = &m.rotor.couplings[0];
+    assert_eq!((c.damping, c.rotational_damping), ([0.0; 2], [0.0; 2]));
+    assert_eq!((m.rotor.elements[0].damping_alpha, m.rotor.elements[0].damping_beta), (0.0, 0.0));
+    assert_eq!(m.rotor.damping, bbsim_core::model::rotor::ShaftDamping::Rayleigh { alpha: 0.5, beta: 2e-5 });
+}
+
+#[test]
+fn unconvertible_element_classes_are_reported_by_name() {
+    // an element class bbsim does not know in the shaft line (ROSS 1.x's ShaftTaperedElement,
+    // which ROSS 3.1 cannot load either): its matrices are unknown, the rotor is refused
+    let coupling = fixture("coupling.toml");
+    let tapered = coupling.replace("CouplingElement_Coupling 3", "ShaftTaperedElement_Coupling 3");
+    let e = import_ross(&tapered, "tapered.toml").unwrap_err();
+    assert!(e.to_string().contains("ShaftTaperedElement_Coupling 3") && e.to_string().contains("shaft line"), "{e}");
+    // a coupling on the nodes of a shaft element (sharing its n) is not a chain entry
+    let layered = coupling.replace("n = 3\ntag = \"Coupling 3\"", "n = 2\ntag = \"Coupling 3\"");
+    assert_ne!(layered, coupling);
+    let e = import_ross(&layered, "layered.toml").unwrap_err();
+    assert!(e.to_string().contains("Coupling 3") && e.to_string().contains("shares node n = 2"), "{e}");
     // an unknown element class beside the shaft is listed and the rest converted
     let mut text = fixture("cylindrical.toml");
     text.push_str("\n[\"GearElement_Gear 0\"]\nn = 2\nm = 5.0\n");

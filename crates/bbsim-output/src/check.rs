@@ -46,8 +46,13 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
         if model.spin_direction == SpinDirection::Cw { "clockwise" } else { "counter-clockwise" }
     );
     let _ = writeln!(out, 
-        "  shaft        {} elements, {} nodes, length {} mm (z = {} … {} mm)",
+        "  shaft        {} elements{}, {} nodes, length {} mm (z = {} … {} mm)",
         r.elements.len(),
+        match r.couplings.len() {
+            0 => String::new(),
+            1 => " and 1 coupling".to_string(),
+            n => format!(" and {n} couplings"),
+        },
         r.n_nodes(),
         fixed(r.length() * 1e3, 1),
         fixed(z[0] * 1e3, 1),
@@ -60,6 +65,21 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
         r.centre_of_mass() * 1e3
     );
     let _ = writeln!(out, "  Ip           {:.6e} kg·m²", r.polar_inertia());
+    for (k, c) in r.couplings.iter().enumerate() {
+        let _ = writeln!(out,
+            "  coupling     {:<12} nodes {}–{} (z {:.1} mm)  m {:.4}/{:.4} kg  k {:.3e}/{:.3e} N/m  kr {:.3e}/{:.3e} N·m/rad",
+            c.name.clone().unwrap_or_else(|| format!("#{k}")),
+            c.node,
+            c.node + 1,
+            z[c.node] * 1e3,
+            c.mass_left,
+            c.mass_right,
+            c.stiffness[0],
+            c.stiffness[1],
+            c.rotational_stiffness[0],
+            c.rotational_stiffness[1]
+        );
+    }
     let _ = writeln!(out, "  disks        {}", r.disks.len());
     for d in &r.disks {
         let _ = writeln!(out, 

@@ -13,8 +13,8 @@ use crate::model::backup_bearing::BackupBearing;
 use crate::model::drag::{RaceDrag, RotorDrag, Windage};
 use crate::model::load::ExternalLoad;
 use crate::model::rotor::{
-    Attachment, Disk, Extrapolation, Interpolation, LinearSupport, Material, Pedestal, PointMass, Rotor, RotorKind,
-    ShaftDamping, ShaftElement, ShaftLayer, ShearCoefficient,
+    Attachment, Coupling, Disk, Extrapolation, Interpolation, LinearSupport, Material, Pedestal, PointMass, Rotor,
+    RotorKind, ShaftDamping, ShaftElement, ShaftLayer, ShearCoefficient,
 };
 use crate::model::runout::{Harmonic, Runout, RunoutProfile, RunoutTargets};
 use crate::model::{
@@ -134,14 +134,14 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
 
     let materials = read_materials(&root);
     let errors_before_shaft = ctx.error_count();
-    let (elements, layers) = read_shaft(&root, &materials, shear_coefficient).unwrap_or_default();
+    let (elements, layers, couplings) = read_shaft(&root, &materials, shear_coefficient).unwrap_or_default();
     if kind == RotorKind::Flexible && !root.has("shaft") {
         root.missing(
             "shaft",
             "[[shaft]] elements: a flexible rotor needs them (or use `kind = \"rigid\"` in [rotor], with disks)",
         );
     }
-    let mut rotor = Rotor { kind, z0, elements, layers, ..Rotor::default() };
+    let mut rotor = Rotor { kind, z0, elements, layers, couplings, ..Rotor::default() };
     let node_z = rotor.node_positions();
     // if [[shaft]] had errors (or is missing), elements are missing and node numbers shifted:
     // node and station references are not checked (that would only give misleading errors)
@@ -207,7 +207,7 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
         }
     }
 
-    if rotor.elements.is_empty() && rotor.disks.is_empty() && !ctx.has_errors() {
+    if rotor.n_nodes() == 1 && rotor.disks.is_empty() && !ctx.has_errors() {
         root.missing("shaft", "at least one [[shaft]] element (or a disk, for a rigid rotor)");
     }
     root.finish();
@@ -484,41 +484,137 @@ fn diameter_pair(
     required: bool,
 ) -> Option<(f64, f64)> {
     let read = |f: Field<'_>| if required { f.positive(Dim::LENGTH) } else { f.non_negative(Dim::LENGTH) };
-    match (t.get(key), t.get(left), t.get(right)) {
+    let absent = if required {
+        Err(format!("`{key}` for a cylinder, or `{left}` and `{right}` for a cone"))
+    } else {
+        Ok((0.0, 0.0))
+    };
+    pair(t, key, left, right, read, absent)
+}
+
+/// A pair of values given once for both (`key`) or as its two parts (`a` and `b`), each read
+/// by `read`; `absent` when none of the three is given (an error: what is missing).
+fn pair(
+    t: &Table<'_>,
+    key: &'static str,
+    a: &'static str,
+    b: &'static str,
+    read: impl Fn(Field<'_>) -> Option<f64>,
+    absent: Result<(f64, f64), String>,
+) -> Option<(f64, f64)> {
+    match (t.get(key), t.get(a), t.get(b)) {
         (Some(f), None, None) => read(f).map(|d| (d, d)),
         (None, Some(l), Some(r)) => Some((read(l)?, read(r)?)),
-        (None, None, None) if !required => Some((0.0, 0.0)),
-        (None, None, None) => {
-            t.missing(key, &format!("`{key}` for a cylinder, or `{left}` and `{right}` for a cone"));
-            None
-        }
+        (None, None, None) => match absent {
+            Ok(v) => Some(v),
+            Err(what) => {
+                t.missing(key, &what);
+                None
+            }
+        },
         (Some(_), _, _) => {
-            t.key_error(key, format!("give either `{key}` or both `{left}` and `{right}`, not both forms"));
+            t.key_error(key, format!("give either `{key}` or both `{a}` and `{b}`, not both forms"));
             None
         }
         (None, Some(_), None) => {
-            t.missing(right, &format!("`{right}` together with `{left}`"));
+            t.missing(b, &format!("`{b}` together with `{a}`"));
             None
         }
         (None, None, Some(_)) => {
-            t.missing(left, &format!("`{left}` together with `{right}`"));
+            t.missing(a, &format!("`{a}` together with `{b}`"));
             None
         }
     }
 }
 
-/// `[[shaft]]`: the chain of elements, and the layers (`layer = true`: on the same two nodes as
-/// the chain element before it, same length, matrices added).
+/// A `[[shaft]]` entry with `type = "coupling"` (its node is set by the caller).
+fn read_coupling(t: &Table<'_>) -> Option<Coupling> {
+    let name = t.get("name").and_then(|f| f.string()).map(str::to_string);
+    let length = t
+        .require("length", "the coupling length (it places the nodes), e.g. \"100 mm\"")
+        .and_then(|f| f.positive(Dim::LENGTH));
+    let mass =
+        |key: &'static str| t.require(key, "the hub mass, e.g. \"2 kg\"").and_then(|f| f.non_negative(Dim::MASS));
+    let (ml, mr) = (mass("mass_left"), mass("mass_right"));
+    let inertia = |key: &'static str| {
+        t.require(key, "the hub's polar inertia, e.g. \"0.004 kg*m^2\"").and_then(|f| f.non_negative(Dim::INERTIA))
+    };
+    let (ipl, ipr) = (inertia("polar_inertia_left"), inertia("polar_inertia_right"));
+    // the diametral inertia of a hub defaults to Ip/2 (a thin disk; ROSS's default)
+    let idl = t.get("diametral_inertia_left").map(|f| f.non_negative(Dim::INERTIA));
+    let idr = t.get("diametral_inertia_right").map(|f| f.non_negative(Dim::INERTIA));
+    let xy = |key: &'static str, x: &'static str, y: &'static str, dim: Dim| {
+        pair(t, key, x, y, |f| f.non_negative(dim), Ok((0.0, 0.0))).map(|(a, b)| [a, b])
+    };
+    let k = xy("stiffness", "stiffness_x", "stiffness_y", Dim::STIFFNESS);
+    let kr = xy("rotational_stiffness", "rotational_stiffness_x", "rotational_stiffness_y", Dim::ROTARY_STIFFNESS);
+    let c = xy("damping", "damping_x", "damping_y", Dim::DAMPING);
+    let cr = xy("rotational_damping", "rotational_damping_x", "rotational_damping_y", Dim::ROTARY_DAMPING);
+    let (ipl, ipr) = (ipl?, ipr?);
+    let coupling = Coupling {
+        name,
+        node: 0,
+        length: length?,
+        mass_left: ml?,
+        mass_right: mr?,
+        polar_inertia_left: ipl,
+        polar_inertia_right: ipr,
+        diametral_inertia_left: idl.unwrap_or(Some(ipl / 2.0))?,
+        diametral_inertia_right: idr.unwrap_or(Some(ipr / 2.0))?,
+        stiffness: k?,
+        rotational_stiffness: kr?,
+        damping: c?,
+        rotational_damping: cr?,
+    };
+    let mut issues: Vec<_> = ShaftElement::LENGTH.check("length", coupling.length).into_iter().collect();
+    issues.extend(coupling.validate());
+    // an issue of `stiffness_x` is at `stiffness` when that gives both (once)
+    for issue in &mut issues {
+        for both in ["stiffness", "rotational_stiffness", "damping", "rotational_damping"] {
+            if t.has(both) && issue.key.strip_prefix(both).is_some_and(|r| r == "_x" || r == "_y") {
+                issue.key = both;
+            }
+        }
+    }
+    issues.dedup();
+    if t.report(issues) {
+        return None;
+    }
+    Some(coupling)
+}
+
+/// `[[shaft]]`: the chain of elements and couplings, and the layers (`layer = true`: on the same
+/// two nodes as the chain element before it, same length, matrices added).
 fn read_shaft(
     root: &Table<'_>,
     materials: &[Material],
     shear_coefficient: ShearCoefficient,
-) -> Option<(Vec<ShaftElement>, Vec<ShaftLayer>)> {
+) -> Option<(Vec<ShaftElement>, Vec<ShaftLayer>, Vec<Coupling>)> {
+    enum Entry {
+        Chain(Vec<ShaftElement>),
+        Layer(ShaftElement, usize),
+        Coupling(Coupling),
+    }
     // the chain element a layer lies on: its index and length (None before the first, or
-    // after an entry with errors)
+    // after an entry with errors); whether the entry before is a coupling
     let mut chain_end: Option<(usize, f64)> = None;
-    let mut chain_len = 0usize;
-    let groups = read_list(root, "shaft", |t| {
+    let mut after_coupling = false;
+    let (mut n_elements, mut n_chain) = (0usize, 0usize);
+    let entries = read_list(root, "shaft", |t| {
+        // an unknown `type` is an error; the entry is then read as an element (no false
+        // "unknown key" errors) and dropped
+        let kind = t.get("type").map(|f| f.choice(&[("element", false), ("coupling", true)]));
+        if kind == Some(Some(true)) {
+            if t.has("layer") {
+                t.key_error("layer", "a coupling is not a layer: it joins two nodes of its own");
+                return None;
+            }
+            let mut c = read_coupling(t)?;
+            c.node = n_chain;
+            n_chain += 1;
+            (chain_end, after_coupling) = (None, true);
+            return Some(Entry::Coupling(c));
+        }
         let layer = t.bool_or("layer", false).unwrap_or(false);
         let length = t.require("length", "the element length, e.g. \"50 mm\"").and_then(|f| f.positive(Dim::LENGTH));
         let od = diameter_pair(t, "outer_diameter", "outer_diameter_left", "outer_diameter_right", true);
@@ -547,6 +643,9 @@ fn read_shaft(
         let (length, od, id, material, n) = (length?, od?, id?, material?, n?);
         let (shear, rotary, gyro, damping_alpha, damping_beta) = (shear?, rotary?, gyro?, alpha?, beta?);
         let shear_coefficient = shear_coefficient?;
+        if kind == Some(None) {
+            return None;
+        }
         if id.0 >= od.0 || id.1 >= od.1 {
             let key = if t.has("inner_diameter") {
                 "inner_diameter"
@@ -592,6 +691,10 @@ fn read_shaft(
                 return None;
             }
             match chain_end {
+                None if after_coupling => {
+                    t.key_error("layer", "a layer lies on a shaft element, and the entry before it is a coupling");
+                    return None;
+                }
                 None => {
                     t.key_error(
                         "layer",
@@ -603,21 +706,23 @@ fn read_shaft(
                     t.key_error("length", format!("a layer has the length of the element it lies on ({l} m)"));
                     return None;
                 }
-                Some((element, _)) => return Some((els, Some(element))),
+                Some((element, _)) => return els.into_iter().next().map(|e| Entry::Layer(e, element)),
             }
         }
-        chain_len += n;
-        chain_end = Some((chain_len - 1, length / n as f64));
-        Some((els, None))
+        n_elements += n;
+        n_chain += n;
+        (chain_end, after_coupling) = (Some((n_elements - 1, length / n as f64)), false);
+        Some(Entry::Chain(els))
     });
-    let (mut chain, mut layers) = (Vec::new(), Vec::new());
-    for (els, on) in groups {
-        match on {
-            Some(element) => layers.extend(els.into_iter().map(|shaft| ShaftLayer { element, shaft })),
-            None => chain.extend(els),
+    let (mut chain, mut layers, mut couplings) = (Vec::new(), Vec::new(), Vec::new());
+    for entry in entries {
+        match entry {
+            Entry::Chain(els) => chain.extend(els),
+            Entry::Layer(shaft, element) => layers.push(ShaftLayer { element, shaft }),
+            Entry::Coupling(c) => couplings.push(c),
         }
     }
-    Some((chain, layers))
+    Some((chain, layers, couplings))
 }
 
 fn read_disk(t: &Table<'_>, materials: &[Material], nodes: &NodeLocator<'_>) -> Option<Disk> {

@@ -7,13 +7,19 @@
 //!
 //! Mapping: ShaftElement → `[[shaft]]` (same Timoshenko/Genta–Gugliotta element, same flags and
 //! shear coefficient; elements sharing an `n` → `layer = true` on the first, matrices added);
+//! CouplingElement → `[[shaft]] type = "coupling"` in its place in the chain (hub masses and
+//! inertias, Id = Ip/2 where ROSS has 0, x/y translational and rotational springs and dampers;
+//! its axial and torsional kt_z, kr_z, ct_z, cr_z in the notes); an element of another class in
+//! the shaft line refuses the rotor;
 //! DiskElement → `[[disks]]`; PointMass on a shaft node → `[[point_masses]]`,
 //! on an off-shaft node → `[[pedestals]]` (named "node N"), bearings with `n_link` → supports
 //! between their two ends;
 //! BearingElement, SealElement (and the coefficient tables of BallBearingElement,
 //! RollerBearingElement, magnetic bearings) → `[[supports]]` with their tables against speed
 //! (ROSS evaluates both its `speed` and `frequency` axes at the rotor speed in `run_modal`),
-//! PCHIP or linear with ROSS's linear extrapolation; rotor `alpha`/`beta` → `[shaft_damping]`.
+//! PCHIP or linear with ROSS's linear extrapolation; damping as ROSS chooses its C0: rotor
+//! `alpha`/`beta` → `[shaft_damping]` (then element and coupling damping are dropped, as ROSS
+//! drops them), else the elements' and couplings' own.
 //! ROSS's axial and torsional DOF have no counterpart (bbsim is lateral, 4 DOF per node).
 
 use std::collections::BTreeMap;
@@ -167,8 +173,10 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     }
 
     // --- shaft ---
-    let mut shafts: Vec<&Elem<'_>> = elems.iter().filter(|e| e.class == "ShaftElement").collect();
-    if shafts.is_empty() {
+    // couplings are ROSS shaft elements (a subclass placed in the shaft list): in the chain
+    let in_line = |e: &&Elem<'_>| e.class == "ShaftElement" || e.class == "CouplingElement";
+    let mut shafts: Vec<&Elem<'_>> = elems.iter().filter(in_line).collect();
+    if !shafts.iter().any(|e| e.class == "ShaftElement") {
         return Err(RossImportError::NoShaft);
     }
     let mut with_n = Vec::new();
@@ -182,6 +190,9 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     for k in 1..with_n.len() {
         if with_n[k].0 == with_n[k - 1].0 {
             layer_of[k] = true;
+            if let Some(c) = [with_n[k - 1].1, with_n[k].1].into_iter().find(|e| e.class == "CouplingElement") {
+                return Err(err(&c.key, format!("shares node n = {} with another element of the shaft line; a coupling layered on a shaft element is not supported", with_n[k].0)));
+            }
             let (a, b) = (with_n[k - 1].1.f64("L")?, with_n[k].1.f64("L")?);
             if (a - b).abs() > 1e-9 * a {
                 return Err(err(
@@ -196,9 +207,8 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     for (i, &(n, s)) in chain.iter().enumerate() {
         if n != i {
             // an element of another class in the shaft line (a coupling) breaks the chain
-            if let Some(o) = elems
-                .iter()
-                .find(|e| e.class != "ShaftElement" && e.table.contains_key("L") && e.node("n").ok() == Some(i))
+            if let Some(o) =
+                elems.iter().find(|e| !in_line(e) && e.table.contains_key("L") && e.node("n").ok() == Some(i))
             {
                 return Err(err(&o.key, format!("element class {} sits in the shaft line at n = {i} and is not supported; the rotor cannot be converted", o.class)));
             }
@@ -208,10 +218,44 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     shafts = with_n.into_iter().map(|(_, s)| s).collect();
     let n_shaft_nodes = chain.len() + 1;
 
+    // ROSS's C0 (rotor_assembly.py `_build_base_matrices`): the rotor alpha/beta if given
+    // (everything else ignored); else the element damping (shaft alpha/beta, coupling dampers)
+    // or modal_damping_ratio, but neither when both are given
+    let params = root.get("parameters").and_then(Item::as_table).map(|p| Elem {
+        key: "parameters".into(),
+        class: String::new(),
+        table: p,
+    });
+    let (a, b) = match &params {
+        Some(p) => (p.opt_f64("alpha")?.unwrap_or(0.0), p.opt_f64("beta")?.unwrap_or(0.0)),
+        None => (0.0, 0.0),
+    };
+    let modal = params.as_ref().is_some_and(|p| p.table.contains_key("modal_damping_ratio"));
+    let mut elemental = false;
+    for s in &shafts {
+        let keys: &[&str] = match s.class.as_str() {
+            "CouplingElement" => &["ct_x", "ct_y", "ct_z", "cr_x", "cr_y", "cr_z"],
+            _ => &["alpha", "beta"],
+        };
+        for k in keys {
+            elemental |= s.opt_f64(k)?.unwrap_or(0.0) != 0.0;
+        }
+    }
+    let ross_damping = match (a != 0.0 || b != 0.0, elemental, modal) {
+        (true, _, _) => RossDamping::Global(a, b),
+        (false, true, true) => RossDamping::Neither,
+        (false, true, false) => RossDamping::Elemental,
+        (false, false, true) => RossDamping::Modal,
+        (false, false, false) => RossDamping::None,
+    };
+
     let mut materials: Vec<Mat> = Vec::new();
     let mut shaft_text = String::new();
-    let mut any_element_damping = false;
     for (s, &layer) in shafts.iter().zip(&layer_of) {
+        if s.class == "CouplingElement" {
+            shaft_text.push_str(&coupling(s, ross_damping == RossDamping::Elemental, &mut notes)?);
+            continue;
+        }
         let mt = s
             .table
             .get("material")
@@ -271,8 +315,7 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
             }
         }
         let (a, b) = (s.opt_f64("alpha")?.unwrap_or(0.0), s.opt_f64("beta")?.unwrap_or(0.0));
-        if a != 0.0 || b != 0.0 {
-            any_element_damping = true;
+        if (a != 0.0 || b != 0.0) && ross_damping == RossDamping::Elemental {
             let _ = writeln!(shaft_text, "rayleigh_alpha = {}  # 1/s\nrayleigh_beta = {}  # s", num(a), num(b));
         }
         for key in ["axial_force", "torque"] {
@@ -304,7 +347,7 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     let mut sup_text = String::new();
     for e in &elems {
         match e.class.as_str() {
-            "ShaftElement" => {}
+            "ShaftElement" | "CouplingElement" => {}
             "DiskElement" => {
                 let n = e.node("n")?;
                 if n >= n_shaft_nodes {
@@ -349,27 +392,25 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
         }
     }
 
-    // --- rotor-level damping ---
+    // --- rotor-level damping (chosen above, as ROSS chooses) ---
     let mut damping_text = String::new();
-    if let Some(p) = root.get("parameters").and_then(Item::as_table) {
-        let pe = Elem { key: "parameters".into(), class: String::new(), table: p };
-        let (a, b) = (pe.opt_f64("alpha")?.unwrap_or(0.0), pe.opt_f64("beta")?.unwrap_or(0.0));
-        if p.contains_key("modal_damping_ratio") {
-            not_converted.push(
-                "parameters: modal_damping_ratio (ROSS's modal damping of the assembled rotor) is not converted".into(),
-            );
-        }
-        if a != 0.0 || b != 0.0 {
-            if any_element_damping {
-                // ROSS uses the element damping and ignores the rotor-level alpha/beta then
-                notes.push(
-                    "parameters: rotor alpha/beta ignored because shaft elements have their own (as ROSS does)".into(),
-                );
-            } else {
-                let _ = writeln!(damping_text, "\n[shaft_damping]  # C = alpha*M + beta*K of shaft, disks and point masses\ntype = \"rayleigh\"\nalpha = {}  # 1/s\nbeta = {}  # s", num(a), num(b));
+    match ross_damping {
+        RossDamping::Global(a, b) => {
+            let _ = writeln!(damping_text, "\n[shaft_damping]  # C = alpha*M + beta*K of shaft, couplings, disks and point masses\ntype = \"rayleigh\"\nalpha = {}  # 1/s\nbeta = {}  # s", num(a), num(b));
+            if elemental || modal {
+                notes.push("parameters: rotor alpha/beta given with element damping or modal_damping_ratio: ROSS uses alpha/beta alone, and so does the import".into());
             }
         }
-        if pe.opt_f64("default_damping_ratio")?.unwrap_or(0.0) != 0.0 {
+        RossDamping::Neither => notes.push(
+            "parameters: modal_damping_ratio given with element damping: ROSS then uses neither (C0 = 0), and so does the import".into(),
+        ),
+        RossDamping::Modal => not_converted.push(
+            "parameters: modal_damping_ratio (ROSS's modal damping of the assembled rotor) is not converted".into(),
+        ),
+        RossDamping::Elemental | RossDamping::None => {}
+    }
+    if let Some(p) = params {
+        if p.opt_f64("default_damping_ratio")?.unwrap_or(0.0) != 0.0 {
             notes.push("parameters: default_damping_ratio is not used by bbsim's modal analysis".into());
         }
     }
@@ -549,4 +590,72 @@ fn bearing(
         ));
     }
     Ok(Ok(t))
+}
+
+/// Which damping ROSS's rotor uses (its C0).
+#[derive(Clone, Copy, PartialEq)]
+enum RossDamping {
+    /// The rotor-level alpha, beta: C0 = alpha M0 + beta K0.
+    Global(f64, f64),
+    /// The element matrices C: shaft elements' alpha/beta, couplings' dampers.
+    Elemental,
+    /// modal_damping_ratio.
+    Modal,
+    /// Element damping and modal_damping_ratio both: ROSS warns and uses neither.
+    Neither,
+    None,
+}
+
+/// A CouplingElement as a `[[shaft]]` entry of `type = "coupling"`: hub masses and inertias,
+/// the lateral springs and (if ROSS uses the element damping) dampers; its axial and torsional
+/// terms in the notes.
+fn coupling(e: &Elem<'_>, damped: bool, notes: &mut Vec<String>) -> Result<String, RossImportError> {
+    let tag = e.tag();
+    let l = e.opt_f64("L")?.unwrap_or(0.2); // ROSS's default
+    if l <= 0.0 {
+        return Err(err(&e.key, format!("coupling length L = {l}: bbsim needs its two nodes apart (L > 0)")));
+    }
+    let (ipl, ipr) = (e.f64("Ip_l")?, e.f64("Ip_r")?);
+    // ROSS: Id = Ip/2 when Id is 0 or not given
+    let id = |key: &str, ip: f64| -> Result<f64, RossImportError> {
+        Ok(e.opt_f64(key)?.filter(|v| *v != 0.0).unwrap_or(ip / 2.0))
+    };
+    let mut t = String::new();
+    let _ = writeln!(t, "\n[[shaft]]  # ROSS CouplingElement\ntype = \"coupling\"\nname = {}", quote(&tag));
+    let _ = writeln!(t, "length = {}  # m (places the nodes)", num(l));
+    let _ = writeln!(t, "mass_left = {}  # kg\nmass_right = {}  # kg", num(e.f64("m_l")?), num(e.f64("m_r")?));
+    let _ = writeln!(t, "polar_inertia_left = {}  # kg*m^2\npolar_inertia_right = {}  # kg*m^2", num(ipl), num(ipr));
+    let _ = writeln!(
+        t,
+        "diametral_inertia_left = {}  # kg*m^2\ndiametral_inertia_right = {}  # kg*m^2",
+        num(id("Id_l", ipl)?),
+        num(id("Id_r", ipr)?)
+    );
+    let mut keys = vec![
+        ("kt_x", "stiffness_x", "N/m"),
+        ("kt_y", "stiffness_y", "N/m"),
+        ("kr_x", "rotational_stiffness_x", "N*m/rad"),
+        ("kr_y", "rotational_stiffness_y", "N*m/rad"),
+    ];
+    if damped {
+        keys.extend([
+            ("ct_x", "damping_x", "N*s/m"),
+            ("ct_y", "damping_y", "N*s/m"),
+            ("cr_x", "rotational_damping_x", "N*m*s/rad"),
+            ("cr_y", "rotational_damping_y", "N*m*s/rad"),
+        ]);
+    }
+    for (ross, ours, unit) in keys {
+        let v = e.opt_f64(ross)?.unwrap_or(0.0);
+        if v != 0.0 {
+            let _ = writeln!(t, "{ours} = {}  # {unit}", num(v));
+        }
+    }
+    for key in ["kt_z", "kr_z", "ct_z", "cr_z"] {
+        let v = e.opt_f64(key)?.unwrap_or(0.0);
+        if v != 0.0 {
+            notes.push(format!("{tag}: axial/torsional coefficient {key} = {v} ignored (no axial or torsional DOF)"));
+        }
+    }
+    Ok(t)
 }

@@ -1,6 +1,7 @@
 //! Export of a bbsim rotor to ROSS (`Rotor.load("rotor.toml")` of ross-rotordynamics 3.1): the
 //! way back of [`super::ross::import_ross`], for the parts both codes model the same way — the
-//! shaft (its layers as elements sharing an `n`), disks, point masses on shaft nodes, linear
+//! shaft (its layers as elements sharing an `n`, its couplings as `CouplingElement`s with no
+//! axial or torsional terms), disks, point masses on shaft nodes, linear
 //! bearings to ground (constant, or tabulated against speed with ROSS's linear extrapolation)
 //! and Rayleigh damping. What has no faithful ROSS counterpart is refused by name, never
 //! dropped. Format: `tools/ross/ROSS_NOTES.md` §1.
@@ -43,13 +44,14 @@ pub fn export_ross(rotor: &Rotor, name: &str) -> Result<String, RossExportError>
             "off-shaft masses are not exported (ROSS places them on extra nodes of its own numbering)",
         ));
     }
-    let any_element_damping = rotor.elements.iter().any(|e| e.damping_alpha != 0.0 || e.damping_beta != 0.0);
+    let any_element_damping = rotor.elements.iter().any(|e| e.damping_alpha != 0.0 || e.damping_beta != 0.0)
+        || rotor.couplings.iter().any(|c| c.damping.iter().chain(&c.rotational_damping).any(|v| *v != 0.0));
     let (alpha, beta) = match &rotor.damping {
         ShaftDamping::None => (0.0, 0.0),
         ShaftDamping::Rayleigh { .. } if any_element_damping => {
             return Err(refuse(
                 "shaft_damping",
-                "ROSS ignores the rotor-level alpha/beta when elements have their own; give one of the two",
+                "ROSS uses the rotor-level alpha/beta alone when elements (or couplings) have damping of their own; give one of the two",
             ));
         }
         ShaftDamping::Rayleigh { alpha, beta } => (*alpha, *beta),
@@ -69,8 +71,10 @@ pub fn export_ross(rotor: &Rotor, name: &str) -> Result<String, RossExportError>
         num(alpha),
         num(beta)
     );
-    let layers = rotor.layers.iter().map(|l| (l.element, &l.shaft));
-    let mut shafts: Vec<(usize, &ShaftElement)> = rotor.elements.iter().enumerate().chain(layers).collect();
+    rotor.check_chain().map_err(|e| refuse("shaft", e))?;
+    let nodes = rotor.element_nodes();
+    let layers = rotor.layers.iter().filter_map(|l| Some((*nodes.get(l.element)?, &l.shaft)));
+    let mut shafts: Vec<(usize, &ShaftElement)> = nodes.iter().copied().zip(&rotor.elements).chain(layers).collect();
     shafts.sort_by_key(|(n, _)| *n); // stable: each chain element before its layers
     for (k, (n, e)) in shafts.iter().enumerate() {
         let method = match e.shear_coefficient {
@@ -111,6 +115,45 @@ pub fn export_ross(rotor: &Rotor, name: &str) -> Result<String, RossExportError>
             num(m.density),
             num(m.youngs_modulus),
             num(m.shear_modulus)
+        );
+    }
+    for (k, c) in rotor.couplings.iter().enumerate() {
+        let tag = c.name.clone().unwrap_or_else(|| format!("Coupling {k}"));
+        for (id, ip) in
+            [(c.diametral_inertia_left, c.polar_inertia_left), (c.diametral_inertia_right, c.polar_inertia_right)]
+        {
+            if id == 0.0 && ip != 0.0 {
+                return Err(refuse(
+                    format!("couplings[{k}] ({tag})"),
+                    "a hub with no diametral inertia but a polar one: ROSS reads Id = 0 as Id = Ip/2",
+                ));
+            }
+        }
+        let _ = writeln!(out, "\n[{}]", quote(&format!("CouplingElement_{tag}")));
+        let _ = writeln!(
+            out,
+            "m_l = {}\nm_r = {}\nIp_l = {}\nIp_r = {}\nId_l = {}\nId_r = {}",
+            num(c.mass_left),
+            num(c.mass_right),
+            num(c.polar_inertia_left),
+            num(c.polar_inertia_right),
+            num(c.diametral_inertia_left),
+            num(c.diametral_inertia_right)
+        );
+        let (k, kr, ct, cr) = (c.stiffness, c.rotational_stiffness, c.damping, c.rotational_damping);
+        let springs = [("kt", k), ("kr", kr), ("ct", ct), ("cr", cr)];
+        for (key, v) in springs
+            .iter()
+            .flat_map(|(p, v)| [(format!("{p}_x"), v[0]), (format!("{p}_y"), v[1]), (format!("{p}_z"), 0.0)])
+        {
+            let _ = writeln!(out, "{key} = {}", num(v));
+        }
+        let _ = writeln!(
+            out,
+            "o_d = 0.2\nL = {}\nn = {}\ntag = {}\nscale_factor = 1\ncolor = \"#647e91\"",
+            num(c.length),
+            c.node,
+            quote(&tag)
         );
     }
     for (k, d) in rotor.disks.iter().enumerate() {

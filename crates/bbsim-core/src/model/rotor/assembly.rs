@@ -58,8 +58,16 @@ impl RotorMatrices {
         let mut k = Mat::<f64>::zeros(ns, ns);
         let mut g = Mat::<f64>::zeros(n, n);
         let mut c_el = Mat::<f64>::zeros(ns, ns);
-        let layers = rotor.layers.iter().map(|l| (l.element, &l.shaft));
-        for (e, el) in rotor.elements.iter().enumerate().chain(layers) {
+        rotor.check_chain().map_err(AnalysisError::Invalid)?;
+        let nodes = rotor.element_nodes();
+        let mut laid = Vec::with_capacity(rotor.layers.len());
+        for (k, l) in rotor.layers.iter().enumerate() {
+            let node = nodes.get(l.element).ok_or_else(|| {
+                AnalysisError::Invalid(format!("layer {k} lies on element {}, which does not exist", l.element))
+            })?;
+            laid.push((*node, &l.shaft));
+        }
+        for (e, el) in nodes.iter().copied().zip(&rotor.elements).chain(laid) {
             let mats = el.matrices();
             let dofs: Vec<usize> = (4 * e..4 * e + 8).collect();
             add_block(&mut m, &dofs, &mats.mass);
@@ -71,6 +79,14 @@ impl RotorMatrices {
                 });
                 add_block(&mut c_el, &dofs, &ce);
             }
+        }
+        for cp in &rotor.couplings {
+            let mats = cp.matrices();
+            let dofs: Vec<usize> = (4 * cp.node..4 * cp.node + 8).collect();
+            add_block(&mut m, &dofs, &mats.mass);
+            add_block(&mut k, &dofs, &mats.stiffness);
+            add_block(&mut g, &dofs, &mats.gyroscopic);
+            add_block(&mut c_el, &dofs, &mats.damping);
         }
         for d in &rotor.disks {
             let (dm, dg) = (d.mass_matrix(), d.gyroscopic_matrix());

@@ -1,7 +1,8 @@
-//! The rotor: shaft elements in a chain, disks, point masses, linear supports and shaft damping
-//! (thesis 3.6), and its assembly into global matrices.
+//! The rotor: shaft elements and couplings in a chain, disks, point masses, linear supports and
+//! shaft damping (thesis 3.6), and its assembly into global matrices.
 
 mod assembly;
+mod coupling;
 mod disk;
 mod material;
 mod point_mass;
@@ -9,6 +10,7 @@ mod shaft_element;
 mod support;
 
 pub use assembly::{RotorMatrices, DOF_PER_NODE};
+pub use coupling::{Coupling, CouplingMatrices};
 pub use disk::Disk;
 pub use material::Material;
 pub use point_mass::PointMass;
@@ -61,17 +63,42 @@ pub struct ShaftLayer {
     pub shaft: ShaftElement,
 }
 
-/// A rotor model. Node i sits at `z0 + Σ_{j<i} elements[j].length`.
+/// An entry of the shaft chain: entry i joins nodes i and i + 1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ChainEntry<'a> {
+    /// `elements[index]`.
+    Shaft { index: usize, element: &'a ShaftElement },
+    /// A coupling.
+    Coupling(&'a Coupling),
+}
+
+impl ChainEntry<'_> {
+    /// Axial length, m.
+    pub fn length(&self) -> f64 {
+        match self {
+            ChainEntry::Shaft { element, .. } => element.length,
+            ChainEntry::Coupling(c) => c.length,
+        }
+    }
+}
+
+/// A rotor model. The shaft chain is the shaft elements and the couplings, merged by node:
+/// coupling c joins nodes c.node and c.node + 1, the shaft elements fill the other places in
+/// order. Without couplings element i joins nodes i and i + 1. Node i sits at z0 + the lengths
+/// of chain entries 0 … i − 1.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Rotor {
     /// Flexible or rigid. Default flexible.
     pub kind: RotorKind,
     /// Axial position of node 0, m. Default 0.
     pub z0: f64,
-    /// Shaft elements, left to right; element i joins nodes i and i + 1.
+    /// Shaft elements, left to right.
     pub elements: Vec<ShaftElement>,
     /// Layers on those elements (same nodes, matrices added). Default none.
     pub layers: Vec<ShaftLayer>,
+    /// Couplings in the shaft chain, each placed by its left node (distinct nodes, below the
+    /// number of chain entries; [`Rotor::check_chain`]). Default none.
+    pub couplings: Vec<Coupling>,
     pub disks: Vec<Disk>,
     pub point_masses: Vec<PointMass>,
     pub supports: Vec<LinearSupport>,
@@ -81,9 +108,52 @@ pub struct Rotor {
 }
 
 impl Rotor {
-    /// Number of nodes (elements + 1; a rotor with no element has one node).
+    /// Number of nodes (chain entries + 1; a rotor with no element has one node).
     pub fn n_nodes(&self) -> usize {
-        self.elements.len() + 1
+        self.elements.len() + self.couplings.len() + 1
+    }
+
+    /// The shaft chain, left to right: entry i joins nodes i and i + 1. Couplings whose nodes
+    /// are not distinct or out of range ([`Rotor::check_chain`] refuses them) are placed at the
+    /// first free place after their node, so that this never fails.
+    pub fn chain(&self) -> Vec<ChainEntry<'_>> {
+        let mut couplings: Vec<&Coupling> = self.couplings.iter().collect();
+        couplings.sort_by_key(|c| c.node);
+        let (mut c, mut e) = (couplings.into_iter().peekable(), self.elements.iter().enumerate());
+        let mut out = Vec::with_capacity(self.n_nodes() - 1);
+        for i in 0..self.n_nodes() - 1 {
+            let entry = match c.peek() {
+                Some(cp) if cp.node <= i => c.next().map(ChainEntry::Coupling),
+                _ => e.next().map(|(index, element)| ChainEntry::Shaft { index, element }),
+            };
+            out.extend(entry.or_else(|| c.next().map(ChainEntry::Coupling)));
+        }
+        out
+    }
+
+    /// Errors in the placement of the couplings: two at one node, or one past the chain.
+    pub fn check_chain(&self) -> Result<(), String> {
+        let n = self.n_nodes() - 1;
+        for (k, c) in self.couplings.iter().enumerate() {
+            if c.node >= n {
+                return Err(format!("coupling {k} at node {} is past the shaft chain (nodes 0 … {n})", c.node));
+            }
+            if self.couplings[..k].iter().any(|o| o.node == c.node) {
+                return Err(format!("two couplings start at node {}", c.node));
+            }
+        }
+        Ok(())
+    }
+
+    /// Left node of each shaft element (`elements[i]` joins `nodes[i]` and `nodes[i] + 1`).
+    pub fn element_nodes(&self) -> Vec<usize> {
+        let mut nodes = vec![0; self.elements.len()];
+        for (i, entry) in self.chain().iter().enumerate() {
+            if let ChainEntry::Shaft { index, .. } = entry {
+                nodes[*index] = i;
+            }
+        }
+        nodes
     }
 
     /// Axial node positions, m.
@@ -91,16 +161,17 @@ impl Rotor {
         let mut z = Vec::with_capacity(self.n_nodes());
         let mut acc = self.z0;
         z.push(acc);
-        for e in &self.elements {
-            acc += e.length;
+        for e in self.chain() {
+            acc += e.length();
             z.push(acc);
         }
         z
     }
 
-    /// Total mass, kg (shaft, disks, and the mean of x/y point masses).
+    /// Total mass, kg (shaft, couplings, disks, and the mean of x/y point masses).
     pub fn total_mass(&self) -> f64 {
         self.elements.iter().chain(self.layers.iter().map(|l| &l.shaft)).map(|e| e.mass()).sum::<f64>()
+            + self.couplings.iter().map(|c| c.mass()).sum::<f64>()
             + self.disks.iter().map(|d| d.mass).sum::<f64>()
             + self.point_masses.iter().map(|p| 0.5 * (p.mass_x + p.mass_y)).sum::<f64>()
     }
@@ -108,27 +179,27 @@ impl Rotor {
     /// Polar moment of inertia about the spin axis, kg·m².
     pub fn polar_inertia(&self) -> f64 {
         self.elements.iter().chain(self.layers.iter().map(|l| &l.shaft)).map(|e| e.polar_inertia()).sum::<f64>()
+            + self.couplings.iter().map(|c| c.polar_inertia()).sum::<f64>()
             + self.disks.iter().map(|d| d.polar_inertia).sum::<f64>()
     }
 
     /// Axial position of the centre of mass, m.
     pub fn centre_of_mass(&self) -> f64 {
         let z = self.node_positions();
+        let nodes = self.element_nodes();
         let mut m = 0.0;
         let mut mz = 0.0;
-        let laid = self.layers.iter().map(|l| (l.element, &l.shaft));
-        for (i, e) in self.elements.iter().enumerate().chain(laid) {
+        let laid = self.layers.iter().filter_map(|l| Some((*nodes.get(l.element)?, &l.shaft)));
+        for (i, e) in nodes.iter().copied().zip(&self.elements).chain(laid) {
             m += e.mass();
             mz += e.mass() * (z[i] + e.centre_of_mass());
         }
-        for d in &self.disks {
-            m += d.mass;
-            mz += d.mass * z[d.node];
-        }
-        for p in &self.point_masses {
-            let pm = 0.5 * (p.mass_x + p.mass_y);
+        let hubs = self.couplings.iter().flat_map(|c| [(c.node, c.mass_left), (c.node + 1, c.mass_right)]);
+        let lumped = self.disks.iter().map(|d| (d.node, d.mass));
+        let points = self.point_masses.iter().map(|p| (p.node, 0.5 * (p.mass_x + p.mass_y)));
+        for (node, pm) in hubs.chain(lumped).chain(points) {
             m += pm;
-            mz += pm * z[p.node];
+            mz += pm * z.get(node).copied().unwrap_or(self.z0);
         }
         if m > 0.0 {
             mz / m
@@ -139,6 +210,6 @@ impl Rotor {
 
     /// Overall length, m.
     pub fn length(&self) -> f64 {
-        self.elements.iter().map(|e| e.length).sum()
+        self.chain().iter().map(|e| e.length()).sum()
     }
 }
