@@ -297,7 +297,67 @@ def assemble_lateral(model, speed):
         K[ix] += kb
         C[ix] += cb
         M[ix] += mb
+    if "modal_damping_ratio" in p and not np.any(C):
+        C = modal_damping(model, M, K, p["modal_damping_ratio"], p.get("default_damping_ratio", 0.0))
     return M, C, K, G
+
+
+def eigh(K, M):
+    """K phi = w2 M phi, M symmetric positive definite: w2 ascending, phi.T M phi = I."""
+    L = np.linalg.cholesky(M)
+    Li = np.linalg.inv(L)
+    w2, y = np.linalg.eigh(Li @ K @ Li.T)
+    return w2, Li.T @ y
+
+
+def axial_torsional_frequencies(model):
+    """Section 4.5: frequencies of the axial and torsional blocks of M(0), K(0) (shaft-node
+    DOF only; bars of section 2.7, disks, couplings, bearings' kzz at speed 0)."""
+    shafts = [v for k, v in model.items() if k.startswith(("ShaftElement_", "CouplingElement_"))]
+    nn = max(e["n"] for e in shafts) + 2
+    Ma, Ka, Mt, Kt = (np.zeros((nn, nn)) for _ in range(4))
+    two = np.array([[2.0, 1.0], [1.0, 2.0]])
+    spring = np.array([[1.0, -1.0], [-1.0, 1.0]])
+    for e in shafts:
+        ix = np.ix_([e["n"], e["n"] + 1], [e["n"], e["n"] + 1])
+        if "m_l" in e:
+            Ma[ix] += np.diag([e["m_l"], e["m_r"]])
+            Mt[ix] += np.diag([e["Ip_l"], e["Ip_r"]])
+            Ka[ix] += e["kt_z"] * spring
+            Kt[ix] += e["kr_z"] * spring
+            continue
+        mat, L = e["material"], e["L"]
+        Ae = (math.pi * (e["odl"]**2 - e["idl"]**2) + math.pi * (e["odr"]**2 - e["idr"]**2)) / 8
+        Je = math.pi * (e["odl"]**4 - e["idl"]**4 + e["odr"]**4 - e["idr"]**4) / 64
+        Ma[ix] += mat["rho"] * Ae * L / 6 * two
+        Ka[ix] += mat["E"] * Ae / L * spring
+        Mt[ix] += mat["rho"] * Je * L / 6 * two
+        Kt[ix] += mat["G_s"] * Je / L * spring
+    for k, e in model.items():
+        if k.startswith("DiskElement_"):
+            Ma[e["n"], e["n"]] += e["m"]
+            Mt[e["n"], e["n"]] += e["Ip"]
+        elif k.startswith(("BearingElement_", "SealElement_")):
+            axis = e.get("frequency", e.get("speed"))
+            kzz = e["kzz"][0] if axis is None else table_eval(axis, e["kzz"], 0.0, e.get("interpolation", "pchip"))
+            Ka[e["n"], e["n"]] += kzz
+    w = [np.sqrt(np.maximum(eigh(K_, M_)[0], 0.0)) for K_, M_ in ((Ka, Ma), (Kt, Mt))]
+    return np.concatenate(w)
+
+
+def modal_damping(model, M, K, ratios, default):
+    """Section 4.5: ROSS's modal damping restricted to the lateral block (M, K at speed 0)."""
+    w2, phi = eigh(K, M)
+    w_lat = np.sqrt(np.maximum(w2, 0.0))
+    one_rpm = math.pi / 30
+    counted = sorted([(w, True, i) for i, w in enumerate(w_lat) if w >= one_rpm]
+                     + [(w, False, -1) for w in axial_torsional_frequencies(model) if w >= one_rpm])
+    xi = np.zeros(len(w_lat))
+    for place, (w, lateral, i) in enumerate(counted):
+        if lateral:
+            xi[i] = ratios[place] if place < len(ratios) else default
+    Mphi = M @ phi
+    return Mphi @ np.diag(2 * xi * w_lat) @ Mphi.T
 
 
 def lateral_modes(model, speed, n):

@@ -244,6 +244,22 @@ def rotor_shaft_damping():
     return rs.Rotor(cylindrical_shaft(alpha=1.0, beta=1e-5), two_disks(), bearings)
 
 
+def rotor_modal_damping():
+    # ROSS's modal damping (_compute_modal_damping): ratios by place in the combined list of
+    # lateral, axial and torsional modes of M(0)^-1 K(0); an axial bearing stiffness puts the
+    # axial mode (96.5 rad/s) between the lateral ones, the first torsional mode (650 rad/s)
+    # too; the torsional rigid-body mode is below 1 rpm (undamped, not counted)
+    bearings = [
+        rs.BearingElement(n=0, kxx=1e6, kyy=0.8e6, kzz=1e6, cxx=0.0),
+        rs.BearingElement(n=6, kxx=1.1e6, kyy=0.7e6, cxx=0.0),
+    ]
+    return rs.Rotor(
+        cylindrical_shaft(), two_disks(), bearings,
+        modal_damping_ratio=[0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08],
+        default_damping_ratio=0.005,
+    )
+
+
 def rotor_unsupported_ball():
     bearings = [
         rs.BallBearingElement(n=0, n_balls=8, d_balls=0.03, fs=500.0, alpha=math.pi / 6),
@@ -350,6 +366,14 @@ ROTORS = {
         rotor_shaft_damping,
         BASE_SPEEDS,
         "cylindrical shaft with element alpha=1.0, beta=1e-5 (C_e = alpha M_e + beta K_e)",
+    ),
+    "modal_damping": (
+        rotor_modal_damping,
+        BASE_SPEEDS,
+        "cylindrical shaft+disks, bearings kxx 1e6/1.1e6, kyy 0.8e6/0.7e6, kzz 1e6 on bearing "
+        "0, no bearing damping; modal_damping_ratio = [0.01 ... 0.08], default_damping_ratio "
+        "= 0.005 (ROSS's C0 from the modes of M(0)^-1 K(0), lateral, axial and torsional "
+        "sorted together)",
     ),
     "unsupported": (
         rotor_unsupported_ball,

@@ -167,6 +167,76 @@ fn rotor_damping_replaces_element_and_coupling_damping_as_in_ross() {
     assert_eq!(m.rotor.damping, bbsim_core::model::rotor::ShaftDamping::Rayleigh { alpha: 0.5, beta: 2e-5 });
 }
 
+/// ROSS's modal_damping_ratio: ratios by place in its combined list of lateral, axial and
+/// torsional modes at speed 0 (here the axial mode on the bearing's kzz and the first
+/// torsional mode fall between lateral ones, the torsional rigid-body mode is below 1 rpm),
+/// converted to `type = "modal-supported"` with the lateral modes' ratios: ROSS's modes to 1e-8.
+#[test]
+fn modal_damping_ratio_matches_ross() {
+    check("modal_damping");
+    let r = import_ross(&fixture("modal_damping.toml"), "m.toml").unwrap();
+    let m = parse_model(&r.model_toml, "m").unwrap();
+    // lateral modes 0, 1 are ROSS's 0, 1; the axial mode is ROSS's 2; lateral 2.. are 3..;
+    // the torsional mode at 650 rad/s shifts the lateral ones above it by one more
+    let bbsim_core::model::rotor::ShaftDamping::Supported { zeta, default } = &m.rotor.damping else {
+        panic!("{:?}\n{}", m.rotor.damping, r.model_toml)
+    };
+    assert_eq!(&zeta[..4], &[0.01, 0.02, 0.04, 0.05], "{}", r.model_toml);
+    assert_eq!(*default, 0.005);
+    // without the axial stiffness the axial mode is rigid (not counted): the list shifts
+    let text = fixture("modal_damping.toml").replacen("kzz = [ 1000000.0,]", "kzz = [ 0.0,]", 1);
+    let r = import_ross(&text, "m.toml").unwrap();
+    let m = parse_model(&r.model_toml, "m").unwrap();
+    let bbsim_core::model::rotor::ShaftDamping::Supported { zeta, .. } = &m.rotor.damping else { panic!() };
+    assert_eq!(&zeta[..4], &[0.01, 0.02, 0.03, 0.04], "{}", r.model_toml);
+    // repeated frequencies with different ratios (an isotropic rotor) are not converted
+    let iso = fixture("modal_damping.toml")
+        .replace("kyy = [ 800000.0,]", "kyy = [ 1000000.0,]")
+        .replace("kyy = [ 700000.0,]", "kyy = [ 1100000.0,]");
+    let r = import_ross(&iso, "iso.toml").unwrap();
+    assert!(r.not_converted.iter().any(|n| n.contains("repeated frequency")), "{:?}", r.not_converted);
+    assert!(parse_model(&r.model_toml, "iso").is_ok());
+}
+
+/// `type = "modal-supported"`: at speed 0 (no gyroscopic coupling) C is diagonal in the
+/// undamped modes on the supports, so each mode's damping ratio is its ζ, the listed ones in
+/// order and `default_zeta` past the list (1e-10). Its keys are checked; a cross-coupled
+/// support stiffness is refused by the assembly.
+#[test]
+fn modal_supported_damping_gives_each_mode_its_ratio() {
+    let text = |damping: &str, kxy: &str| {
+        format!(
+            "version = 1\n[[materials]]\nname = \"steel\"\nyoungs_modulus = \"211 GPa\"\nshear_modulus = \"81 GPa\"\ndensity = \"7810 kg/m^3\"\n[[shaft]]\nlength = 1.2\nouter_diameter = 0.05\nelements = 8\n[[supports]]\nname = \"a\"\nnode = 0\nkxx = 1e6\nkyy = 2e6\n{kxy}[[supports]]\nname = \"b\"\nnode = 8\nkxx = 1.5e6\nkyy = 0.5e6\n[shaft_damping]\n{damping}\n"
+        )
+    };
+    let m =
+        parse_model(&text("type = \"modal-supported\"\nzeta = [0.01, 0.02, \"3 %\"]\ndefault_zeta = 0.005", ""), "m")
+            .unwrap();
+    let mats = RotorMatrices::assemble(&m.rotor).unwrap();
+    let settings = ModalSettings { num_modes: 8, reduction: Reduction::Full, ..ModalSettings::default() };
+    let modes = ModalAnalysis::new(&mats, settings).unwrap().at_speed(0.0).unwrap().modes;
+    let zeta: Vec<f64> = modes.iter().map(|m| m.damping_ratio.unwrap()).collect();
+    for (i, (z, want)) in zeta.iter().zip([0.01, 0.02, 0.03, 0.005, 0.005, 0.005, 0.005, 0.005]).enumerate() {
+        assert!((z - want).abs() < 1e-10, "mode {i}: ζ {z} vs {want} ({zeta:?})");
+    }
+    for (damping, path, expected) in [
+        (
+            "type = \"modal-supported\"\nzeta = 0.01\ndefault_zeta = [0.1, 0.2]",
+            "shaft_damping.default_zeta",
+            "one damping ratio",
+        ),
+        ("type = \"modal-supported\"\nzeta = 0.01\nalpha = 1", "shaft_damping.alpha", "not used"),
+        ("type = \"modal\"\nzeta = 0.01\ndefault_zeta = 0.1", "shaft_damping.default_zeta", "not used"),
+        ("type = \"modal-supported\"\nzeta = [1.5]", "shaft_damping.zeta", "below 1"),
+    ] {
+        let e = parse_model(&text(damping, ""), "bad").unwrap_err();
+        assert!(e.errors.iter().any(|x| x.path == path && x.to_string().contains(expected)), "{path}: {e}");
+    }
+    let m = parse_model(&text("type = \"modal-supported\"\nzeta = 0.01", "kxy = 1e5\n"), "m").unwrap();
+    let e = RotorMatrices::assemble(&m.rotor).unwrap_err();
+    assert!(e.to_string().contains("symmetric"), "{e}");
+}
+
 #[test]
 fn unconvertible_element_classes_are_reported_by_name() {
     // an element class bbsim does not know in the shaft line (ROSS 1.x's ShaftTaperedElement,

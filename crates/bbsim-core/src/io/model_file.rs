@@ -919,12 +919,13 @@ fn read_damping(t: &Table<'_>) -> Option<ShaftDamping> {
         None,
         Rayleigh,
         Modal,
+        Supported,
     }
-    let kind = t
-        .require("type", "\"rayleigh\", \"modal\" or \"none\"")
-        .and_then(|f| f.choice(&[("none", K::None), ("rayleigh", K::Rayleigh), ("modal", K::Modal)]));
+    let kind = t.require("type", "\"rayleigh\", \"modal\", \"modal-supported\" or \"none\"").and_then(|f| {
+        f.choice(&[("none", K::None), ("rayleigh", K::Rayleigh), ("modal", K::Modal), ("modal-supported", K::Supported)])
+    });
     let Some(kind) = kind else {
-        let _ = (t.get("alpha"), t.get("beta"), t.get("zeta"));
+        let _ = (t.get("alpha"), t.get("beta"), t.get("zeta"), t.get("default_zeta"));
         return None;
     };
     let not_here = |key: &'static str, what: &str| {
@@ -932,15 +933,24 @@ fn read_damping(t: &Table<'_>) -> Option<ShaftDamping> {
             t.key_error(key, format!("`{key}` is not used with type = \"{what}\""));
         }
     };
+    let ratios = |f: Field<'_>| -> Option<Vec<f64>> {
+        let z = f.quantity_or_list(Dim::NONE)?;
+        if z.is_empty() || z.iter().any(|v| !(0.0..1.0).contains(v)) {
+            f.error("expected damping ratios from 0 to below 1");
+            return None;
+        }
+        Some(z)
+    };
     match kind {
         K::None => {
-            not_here("alpha", "none");
-            not_here("beta", "none");
-            not_here("zeta", "none");
+            for key in ["alpha", "beta", "zeta", "default_zeta"] {
+                not_here(key, "none");
+            }
             Some(ShaftDamping::None)
         }
         K::Rayleigh => {
             not_here("zeta", "rayleigh");
+            not_here("default_zeta", "rayleigh");
             let alpha = t.non_negative_or("alpha", Dim::FREQUENCY, 0.0);
             let beta = t.non_negative_or("beta", Dim::TIME, 0.0);
             Some(ShaftDamping::Rayleigh { alpha: alpha?, beta: beta? })
@@ -948,13 +958,21 @@ fn read_damping(t: &Table<'_>) -> Option<ShaftDamping> {
         K::Modal => {
             not_here("alpha", "modal");
             not_here("beta", "modal");
+            not_here("default_zeta", "modal");
             let f = t.require("zeta", "a damping ratio, or a list of them per mode pair, e.g. 0.01")?;
-            let z = f.quantity_or_list(Dim::NONE)?;
-            if z.is_empty() || z.iter().any(|v| !(0.0..1.0).contains(v)) {
-                f.error("expected damping ratios from 0 to below 1");
+            Some(ShaftDamping::Modal { zeta: ratios(f)? })
+        }
+        K::Supported => {
+            not_here("alpha", "modal-supported");
+            not_here("beta", "modal-supported");
+            let f = t.require("zeta", "a list of damping ratios, one per mode, e.g. [0.01, 0.02]");
+            let default = t.get("default_zeta").map_or(Some(vec![0.0]), ratios);
+            let (zeta, default) = (ratios(f?)?, default?);
+            if default.len() != 1 {
+                t.key_error("default_zeta", "expected one damping ratio");
                 return None;
             }
-            Some(ShaftDamping::Modal { zeta: z })
+            Some(ShaftDamping::Supported { zeta, default: default[0] })
         }
     }
 }

@@ -19,7 +19,9 @@
 //! (ROSS evaluates both its `speed` and `frequency` axes at the rotor speed in `run_modal`),
 //! PCHIP or linear with ROSS's linear extrapolation; damping as ROSS chooses its C0: rotor
 //! `alpha`/`beta` → `[shaft_damping]` (then element and coupling damping are dropped, as ROSS
-//! drops them), else the elements' and couplings' own.
+//! drops them), else the elements' and couplings' own, else `modal_damping_ratio` →
+//! `[shaft_damping] type = "modal-supported"` with each lateral mode's ratio from its place in
+//! ROSS's combined list of lateral, axial and torsional modes ([`modal_supported`]).
 //! ROSS's axial and torsional DOF have no counterpart (bbsim is lateral, 4 DOF per node).
 
 use std::collections::BTreeMap;
@@ -404,12 +406,9 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
         RossDamping::Neither => notes.push(
             "parameters: modal_damping_ratio given with element damping: ROSS then uses neither (C0 = 0), and so does the import".into(),
         ),
-        RossDamping::Modal => not_converted.push(
-            "parameters: modal_damping_ratio (ROSS's modal damping of the assembled rotor) is not converted".into(),
-        ),
-        RossDamping::Elemental | RossDamping::None => {}
+        RossDamping::Modal | RossDamping::Elemental | RossDamping::None => {}
     }
-    if let Some(p) = params {
+    if let (Some(p), false) = (&params, ross_damping == RossDamping::Modal) {
         if p.opt_f64("default_damping_ratio")?.unwrap_or(0.0) != 0.0 {
             notes.push("parameters: default_damping_ratio is not used by bbsim's modal analysis".into());
         }
@@ -450,6 +449,17 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
         );
     }
     out.push_str(&sup_text);
+    if let (RossDamping::Modal, Some(p)) = (ross_damping, &params) {
+        match modal_supported(&out, &elems, &shafts, n_shaft_nodes, &pedestals, p)? {
+            Ok(t) => damping_text.push_str(&t),
+            Err(why) => {
+                let why = format!("parameters: modal_damping_ratio is not converted: {why}");
+                let at = out.find("version = 1\n").unwrap_or(0);
+                out.insert_str(at, &format!("# NOT CONVERTED: {why}\n"));
+                not_converted.push(why);
+            }
+        }
+    }
     out.push_str(&damping_text);
     Ok(RossImport { model_toml: out, not_converted, notes, ross_version })
 }
@@ -658,4 +668,214 @@ fn coupling(e: &Elem<'_>, damped: bool, notes: &mut Vec<String>) -> Result<Strin
         }
     }
     Ok(t)
+}
+
+/// Frequencies (rad/s, ascending) of the undamped problem K φ = ω² M φ, or why not.
+fn frequencies(k: &faer::Mat<f64>, m: &faer::Mat<f64>, what: &str) -> Result<Vec<f64>, String> {
+    let (w2, _) = crate::linalg::symmetric_generalized_eigen(k.as_ref(), m.as_ref())
+        .map_err(|e| format!("the {what} modes at speed 0 cannot be found ({e})"))?;
+    Ok(w2.iter().map(|v| v.max(0.0).sqrt()).collect())
+}
+
+/// ROSS's `modal_damping_ratio` as `[shaft_damping] type = "modal-supported"`, or why not.
+///
+/// ROSS (`_compute_modal_damping`) takes the eigenvectors of M(0)⁻¹K(0) of its whole 6-DOF
+/// model, bearings at speed 0 included, sorts lateral, axial and torsional modes together by
+/// frequency, leaves those below 1 rpm undamped and not counted, gives the j-th counted mode
+/// `modal_damping_ratio[j]` and the rest `default_damping_ratio`. At speed 0 the three blocks
+/// are decoupled, so on the lateral block C0 is the same construction over the lateral modes
+/// alone, each with the ratio of its place in the combined list: this finds the axial and
+/// torsional frequencies (ROSS_NOTES.md §2.7, §3.5: bars, disks' m and Ip, point masses' mz,
+/// bearings' kzz and mzz, couplings' kt_z and kr_z) and the lateral ones (the model so far,
+/// `model_text`), and lists the lateral modes' ratios.
+fn modal_supported(
+    model_text: &str,
+    elems: &[Elem<'_>],
+    shafts: &[&Elem<'_>],
+    n_shaft_nodes: usize,
+    pedestals: &BTreeMap<usize, (f64, f64, Vec<String>)>,
+    params: &Elem<'_>,
+) -> Result<Result<String, String>, RossImportError> {
+    use crate::model::rotor::{Extrapolation, Interpolation, LinearSupport, RotorMatrices};
+    let ratios = params.list("modal_damping_ratio")?.unwrap_or_default();
+    let default = params.opt_f64("default_damping_ratio")?.unwrap_or(0.0);
+    // axial (z) and torsional (θ) DOF: shaft nodes, then off-shaft nodes (axial only)
+    let extra: Vec<usize> = pedestals.keys().copied().collect();
+    let zdof = |n: usize| {
+        if n < n_shaft_nodes {
+            Some(n)
+        } else {
+            extra.iter().position(|&p| p == n).map(|i| n_shaft_nodes + i)
+        }
+    };
+    let (na, nt) = (n_shaft_nodes + extra.len(), n_shaft_nodes);
+    let (mut ma, mut ka) = (faer::Mat::<f64>::zeros(na, na), faer::Mat::<f64>::zeros(na, na));
+    let (mut mt, mut kt) = (faer::Mat::<f64>::zeros(nt, nt), faer::Mat::<f64>::zeros(nt, nt));
+    let bar = |a: &mut faer::Mat<f64>, i: usize, j: usize, v: [[f64; 2]; 2]| {
+        for (r, p) in [i, j].into_iter().enumerate() {
+            for (c, q) in [i, j].into_iter().enumerate() {
+                a[(p, q)] += v[r][c];
+            }
+        }
+    };
+    let spring = |k: f64| [[k, -k], [-k, k]];
+    let lumped = |m: f64| [[2.0 * m, m], [m, 2.0 * m]];
+    let pi = std::f64::consts::PI;
+    for s in shafts {
+        let n = s.node("n")?;
+        if s.class == "CouplingElement" {
+            bar(&mut ma, n, n + 1, [[s.f64("m_l")?, 0.0], [0.0, s.f64("m_r")?]]);
+            bar(&mut ka, n, n + 1, spring(s.opt_f64("kt_z")?.unwrap_or(0.0)));
+            bar(&mut mt, n, n + 1, [[s.f64("Ip_l")?, 0.0], [0.0, s.f64("Ip_r")?]]);
+            bar(&mut kt, n, n + 1, spring(s.opt_f64("kr_z")?.unwrap_or(0.0)));
+            continue;
+        }
+        let mt_ = s
+            .table
+            .get("material")
+            .and_then(Item::as_table)
+            .ok_or_else(|| err(&s.key, "missing the `material` sub-table"))?;
+        let me = Elem { key: format!("{}.material", s.key), class: String::new(), table: mt_ };
+        let (rho, e, g) = (me.f64("rho")?, me.f64("E")?, me.f64("G_s")?);
+        let (l, idl, odl) = (s.f64("L")?, s.f64("idl")?, s.f64("odl")?);
+        let (idr, odr) = (s.opt_f64("idr")?.unwrap_or(idl), s.opt_f64("odr")?.unwrap_or(odl));
+        let ae = (pi * (odl * odl - idl * idl) / 4.0 + pi * (odr * odr - idr * idr) / 4.0) / 2.0;
+        let je = pi * (odl.powi(4) - idl.powi(4)) / 64.0 + pi * (odr.powi(4) - idr.powi(4)) / 64.0;
+        bar(&mut ma, n, n + 1, lumped(rho * ae * l / 6.0));
+        bar(&mut ka, n, n + 1, spring(e * ae / l));
+        bar(&mut mt, n, n + 1, lumped(rho * je * l / 6.0));
+        bar(&mut kt, n, n + 1, spring(g * je / l));
+    }
+    for e in elems {
+        let Ok(n) = e.node("n") else { continue };
+        match e.class.as_str() {
+            "DiskElement" if n < n_shaft_nodes => {
+                ma[(n, n)] += e.f64("m")?;
+                mt[(n, n)] += e.f64("Ip")?;
+            }
+            "PointMass" => {
+                let Some(i) = zdof(n) else { continue };
+                let m = e.opt_f64("m")?;
+                let (mx, my) = (e.opt_f64("mx")?, e.opt_f64("my")?);
+                // ROSS: mz = m when none of mx, my, mz is given, else mz or 0
+                ma[(i, i)] += e.opt_f64("mz")?.or(if mx.is_none() && my.is_none() { m } else { None }).unwrap_or(0.0);
+            }
+            "BearingElement" | "SealElement" | "BallBearingElement" | "RollerBearingElement" => {
+                for key in ["mxx", "mxy", "myx", "myy"] {
+                    if e.list(key)?.is_some_and(|v| v.iter().any(|x| *x != 0.0)) {
+                        return Ok(Err(format!(
+                            "{}: a bearing with added mass (the lateral M(0) would differ)",
+                            e.tag()
+                        )));
+                    }
+                }
+                let axis = match (e.list("speed"), e.list("frequency")) {
+                    (Ok(s), Ok(f)) => s.or(f),
+                    _ => return Ok(Err(format!("{}: a 2-D coefficient table", e.tag()))),
+                };
+                let at0 = |key: &str| -> Result<Result<f64, String>, RossImportError> {
+                    let v = e.list(key)?.unwrap_or_else(|| vec![0.0]);
+                    Ok(match (&axis, v.len()) {
+                        (_, 1) => Ok(v[0]),
+                        (Some(ax), len) if len == ax.len() && ax.windows(2).all(|w| w[1] > w[0]) => {
+                            let interp = match e.str("interpolation") {
+                                Some("linear") => Interpolation::Linear,
+                                _ if len == 2 => Interpolation::Linear,
+                                _ => Interpolation::Pchip,
+                            };
+                            let z = vec![0.0; len];
+                            let t = LinearSupport::tabulated(
+                                "",
+                                0,
+                                ax.clone(),
+                                [v, z.clone(), z.clone(), z.clone()],
+                                [z.clone(), z.clone(), z.clone(), z],
+                                interp,
+                                Extrapolation::Linear,
+                            );
+                            Ok(t.stiffness(0.0)[0][0])
+                        }
+                        _ => Err(format!("{}: `{key}` does not match its table", e.tag())),
+                    })
+                };
+                let (kzz, mzz) = match (at0("kzz")?, at0("mzz")?) {
+                    (Ok(k), Ok(m)) => (k, m),
+                    (Err(w), _) | (_, Err(w)) => return Ok(Err(w)),
+                };
+                let link = if e.table.contains_key("n_link") { Some(e.node("n_link")?) } else { None };
+                let Some(i) = zdof(n) else { continue };
+                match link.map(zdof) {
+                    None => {
+                        ka[(i, i)] += kzz;
+                        ma[(i, i)] += mzz;
+                    }
+                    Some(Some(j)) => {
+                        bar(&mut ka, i, j, spring(kzz));
+                        bar(&mut ma, i, j, spring(mzz));
+                    }
+                    Some(None) => continue,
+                }
+            }
+            _ => {}
+        }
+    }
+    let axial = match frequencies(&ka, &ma, "axial") {
+        Ok(w) => w,
+        Err(w) => return Ok(Err(w)),
+    };
+    let torsional = match frequencies(&kt, &mt, "torsional") {
+        Ok(w) => w,
+        Err(w) => return Ok(Err(w)),
+    };
+    // the lateral modes of the model so far (bearings at speed 0)
+    let Ok(model) = crate::io::parse_model(model_text, "ross") else {
+        return Ok(Err("the imported model does not load".into()));
+    };
+    let mats = match RotorMatrices::assemble(&model.rotor) {
+        Ok(m) => m,
+        Err(e) => return Ok(Err(e.to_string())),
+    };
+    let k0 = mats.stiffness_at(0.0);
+    let n = k0.nrows();
+    if (0..n).any(|i| (0..i).any(|j| (k0[(i, j)] - k0[(j, i)]).abs() > 1e-12 * (k0[(i, i)].abs() + k0[(j, j)].abs()))) {
+        return Ok(Err("cross-coupled bearing stiffness at speed 0 (kxy ≠ kyx): ROSS's modes are then those of a non-symmetric problem".into()));
+    }
+    let lateral = match frequencies(&k0, &mats.mass, "lateral") {
+        Ok(w) => w,
+        Err(w) => return Ok(Err(w)),
+    };
+    // the combined list of counted modes (≥ 1 rpm), ascending: (ω, lateral)
+    let rpm = crate::units::RPM;
+    let mut all: Vec<(f64, bool)> = lateral
+        .iter()
+        .map(|w| (*w, true))
+        .chain(axial.iter().chain(&torsional).map(|w| (*w, false)))
+        .filter(|(w, _)| *w >= rpm)
+        .collect();
+    all.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let ratio = |p: usize| ratios.get(p).copied().unwrap_or(default);
+    for (p, pair) in all.windows(2).enumerate() {
+        if (pair[1].0 - pair[0].0) <= 1e-6 * pair[1].0 && ratio(p) != ratio(p + 1) {
+            return Ok(Err(format!(
+                "two modes at {:.6} rad/s get different ratios ({} and {}): ROSS's damping then depends on the arbitrary eigenvectors of a repeated frequency",
+                pair[0].0,
+                ratio(p),
+                ratio(p + 1)
+            )));
+        }
+    }
+    let zeta: Vec<(f64, usize, f64)> =
+        all.iter().enumerate().filter(|(_, (_, lat))| *lat).map(|(p, (w, _))| (ratio(p), p, *w)).collect();
+    // the lateral modes up to the last the list reaches (at least one)
+    let last = zeta.iter().rposition(|(_, p, _)| *p < ratios.len()).unwrap_or(0);
+    let mut t = String::from("\n[shaft_damping]  # ROSS's modal_damping_ratio on the lateral modes (bearings at speed 0)\ntype = \"modal-supported\"\nzeta = [");
+    let list: Vec<String> = zeta.iter().take(last + 1).map(|(z, _, _)| num(*z)).collect();
+    t.push_str(&list.join(", "));
+    let _ = writeln!(t, "]\ndefault_zeta = {}", num(default));
+    let _ =
+        writeln!(t, "# places of these lateral modes in ROSS's list of lateral, axial and torsional modes (rad/s):");
+    for (i, (_, p, w)) in zeta.iter().take(last + 1).enumerate() {
+        let _ = writeln!(t, "#   lateral {i}: {w:.6} rad/s, ROSS mode {p}");
+    }
+    Ok(Ok(t))
 }

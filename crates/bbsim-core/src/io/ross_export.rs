@@ -55,6 +55,12 @@ pub fn export_ross(rotor: &Rotor, name: &str) -> Result<String, RossExportError>
             ));
         }
         ShaftDamping::Rayleigh { alpha, beta } => (*alpha, *beta),
+        ShaftDamping::Supported { .. } => {
+            return Err(refuse(
+                "shaft_damping",
+                "modal-supported damping is not exported (ROSS counts its axial and torsional modes in the same list)",
+            ))
+        }
         ShaftDamping::Modal { .. } => {
             return Err(refuse(
                 "shaft_damping",

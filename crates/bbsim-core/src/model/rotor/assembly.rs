@@ -107,6 +107,7 @@ impl RotorMatrices {
             ShaftDamping::None => Mat::zeros(ns, ns),
             ShaftDamping::Rayleigh { alpha, beta } => Mat::from_fn(ns, ns, |i, j| alpha * m[(i, j)] + beta * k[(i, j)]),
             ShaftDamping::Modal { zeta } => modal_damping(&m, &k, zeta)?,
+            ShaftDamping::Supported { .. } => Mat::zeros(ns, ns), // below, with the supports
         };
         let embed = |a: &Mat<f64>| Mat::from_fn(n, n, |i, j| if i < ns && j < ns { a[(i, j)] } else { 0.0 });
         let damping = embed(&(rotor_damping + c_el));
@@ -121,7 +122,7 @@ impl RotorMatrices {
             (0..n).map(|i| cols.iter().map(|&j| mass[(i, j)]).sum()).collect()
         };
         let translation_load = [unit(0), unit(1)];
-        let full = RotorMatrices {
+        let mut full = RotorMatrices {
             mass,
             stiffness,
             damping,
@@ -132,6 +133,18 @@ impl RotorMatrices {
             n_pedestals: np,
             translation_load,
         };
+        if let ShaftDamping::Supported { zeta, default } = &rotor.damping {
+            let ks = full.stiffness_at(0.0);
+            let asym = (0..n)
+                .flat_map(|i| (0..i).map(move |j| (i, j)))
+                .any(|(i, j)| (ks[(i, j)] - ks[(j, i)]).abs() > 1e-12 * (ks[(i, i)].abs() + ks[(j, j)].abs()));
+            if asym {
+                return Err(AnalysisError::Invalid(
+                    "shaft_damping type = \"modal-supported\" needs a symmetric support stiffness at speed 0 (kxy = kyx)".into(),
+                ));
+            }
+            full.damping = &full.damping + supported_modal_damping(&full.mass, &ks, zeta, *default)?;
+        }
         Ok(match rotor.kind {
             RotorKind::Flexible => full,
             RotorKind::Rigid => {
@@ -275,24 +288,30 @@ pub fn rigid_body_basis(node_z: &[f64], zc: f64) -> Mat<f64> {
     t
 }
 
-/// C = M Φ diag(2 ζᵢ ωᵢ) Φᵀ M over the free–free shaft modes (Φᵀ M Φ = I).
-fn modal_damping(m: &Mat<f64>, k: &Mat<f64>, zeta: &[f64]) -> Result<Mat<f64>, AnalysisError> {
-    let n = m.nrows();
+/// 1 rpm in rad/s: ROSS's threshold of the modes [`ShaftDamping::Supported`] leaves undamped.
+const ONE_RPM: f64 = std::f64::consts::PI / 30.0;
+
+/// [`ShaftDamping::Supported`]: C = M Φ diag(2 ζᵢ ωᵢ) Φᵀ M over the modes of (K, M).
+fn supported_modal_damping(m: &Mat<f64>, k: &Mat<f64>, zeta: &[f64], default: f64) -> Result<Mat<f64>, AnalysisError> {
     let (w2, phi) = symmetric_generalized_eigen(k.as_ref(), m.as_ref())?;
-    let wmax = w2.last().copied().unwrap_or(0.0).max(0.0);
-    // rigid-body modes: ω² below 1e-10 of the largest
+    let w: Vec<f64> = w2.iter().map(|v| v.max(0.0).sqrt()).collect();
+    let counted = w.iter().filter(|v| **v >= ONE_RPM);
+    let d: Vec<f64> = counted.enumerate().map(|(i, wi)| 2.0 * zeta.get(i).copied().unwrap_or(default) * wi).collect();
+    let below = w.len() - d.len();
+    Ok(modal_sum(m, &phi, (0..w.len()).map(|i| if i < below { 0.0 } else { d[i - below] })))
+}
+
+/// M Φ diag(d) Φᵀ M.
+fn modal_sum(m: &Mat<f64>, phi: &Mat<f64>, d: impl Iterator<Item = f64>) -> Mat<f64> {
+    let n = m.nrows();
     let mut c = Mat::<f64>::zeros(n, n);
-    let mp = m * &phi; // M Φ
-    let mut flexible = 0usize;
-    for (i, &w2i) in w2.iter().enumerate() {
-        if w2i <= 1e-10 * wmax {
+    let mp = m * phi; // M Φ
+    for (i, di) in d.enumerate() {
+        if di == 0.0 {
             continue;
         }
-        let z = zeta.get(flexible / 2).or(zeta.last()).copied().unwrap_or(0.0);
-        flexible += 1;
-        let d = 2.0 * z * w2i.sqrt();
         for r in 0..n {
-            let a = mp[(r, i)] * d;
+            let a = mp[(r, i)] * di;
             if a == 0.0 {
                 continue;
             }
@@ -301,5 +320,22 @@ fn modal_damping(m: &Mat<f64>, k: &Mat<f64>, zeta: &[f64]) -> Result<Mat<f64>, A
             }
         }
     }
-    Ok(c)
+    c
+}
+
+/// C = M Φ diag(2 ζᵢ ωᵢ) Φᵀ M over the free–free shaft modes (Φᵀ M Φ = I).
+fn modal_damping(m: &Mat<f64>, k: &Mat<f64>, zeta: &[f64]) -> Result<Mat<f64>, AnalysisError> {
+    let (w2, phi) = symmetric_generalized_eigen(k.as_ref(), m.as_ref())?;
+    let wmax = w2.last().copied().unwrap_or(0.0).max(0.0);
+    // rigid-body modes: ω² below 1e-10 of the largest
+    let mut flexible = 0usize;
+    let d = w2.iter().map(|&w2i| {
+        if w2i <= 1e-10 * wmax {
+            return 0.0;
+        }
+        let z = zeta.get(flexible / 2).or(zeta.last()).copied().unwrap_or(0.0);
+        flexible += 1;
+        2.0 * z * w2i.sqrt()
+    });
+    Ok(modal_sum(m, &phi, d))
 }

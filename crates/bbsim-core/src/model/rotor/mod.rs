@@ -39,6 +39,13 @@ pub enum ShaftDamping {
     /// Damping ratio ζᵢ of the i-th pair of free–free bending modes of the shaft (the last value
     /// applies to all higher modes); rigid-body modes are undamped.
     Modal { zeta: Vec<f64> },
+    /// ROSS's `modal_damping_ratio` on the lateral model: the undamped modes of the whole model
+    /// on its supports at speed 0 (M and K + K_s(0), pedestals included; the support stiffness
+    /// must be symmetric there), ascending; modes below 1 rpm get no damping and are not
+    /// counted; the i-th counted mode gets ζᵢ = `zeta[i]`, those past the list `default`.
+    /// C = M Φ diag(2 ζᵢ ωᵢ) Φᵀ M with Φᵀ M Φ = I (ROSS's `_compute_modal_damping`; ROSS
+    /// counts its axial and torsional modes in the same list, which the import accounts for).
+    Supported { zeta: Vec<f64>, default: f64 },
 }
 
 /// A mass off the shaft (bearing housing, pedestal, foundation block) with its own x and y
