@@ -220,7 +220,8 @@ def assemble_lateral(model, speed):
     ROSS TOML dict, following ROSS_NOTES.md sections 2-4 (coefficients at speed)."""
     shafts = sorted((v for k, v in model.items() if k.startswith("ShaftElement_")),
                     key=lambda e: e["n"])
-    n_shaft_nodes = shafts[-1]["n"] + 2
+    couplings = [v for k, v in model.items() if k.startswith("CouplingElement_")]
+    n_shaft_nodes = max(e["n"] for e in shafts + couplings) + 2
     extra = sorted({v["n"] for k, v in model.items() if k.startswith("PointMass_")})
     col = {}
     for node in range(n_shaft_nodes):
@@ -241,6 +242,23 @@ def assemble_lateral(model, speed):
         K[ix] += Ke
         G[ix] += Ge
         C[ix] += e.get("alpha", 0.0) * Me + e.get("beta", 0.0) * Ke
+    for e in couplings:  # section 3.5: two disks and springs/dampers between the nodes
+        i = col[e["n"]]
+        for j, (m, ip, id_) in enumerate([(e["m_l"], e["Ip_l"], e["Id_l"] or e["Ip_l"] / 2),
+                                          (e["m_r"], e["Ip_r"], e["Id_r"] or e["Ip_r"] / 2)]):
+            b = i + 4 * j
+            M[b, b] += m
+            M[b + 1, b + 1] += m
+            M[b + 2, b + 2] += id_
+            M[b + 3, b + 3] += id_
+            G[b + 2, b + 3] += ip
+            G[b + 3, b + 2] -= ip
+        for d, (kk, cc) in enumerate([("kt_x", "ct_x"), ("kt_y", "ct_y"), ("kr_x", "cr_x"),
+                                      ("kr_y", "cr_y")]):
+            ix = np.ix_([i + d, i + 4 + d], [i + d, i + 4 + d])
+            K[ix] += e.get(kk, 0.0) * np.array([[1.0, -1.0], [-1.0, 1.0]])
+            C[ix] += e.get(cc, 0.0) * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    bearings = []
     for k, e in model.items():
         if k.startswith("DiskElement_"):
             i = col[e["n"]]
@@ -270,10 +288,76 @@ def assemble_lateral(model, speed):
                 d += [col[e["n_link"]], col[e["n_link"]] + 1]
                 kb, cb, mb = (np.block([[a, -a], [-a, a]]) for a in (kb, cb, mb))
             ix = np.ix_(d, d)
-            K[ix] += kb
-            C[ix] += cb
-            M[ix] += mb
+            bearings.append((ix, kb, cb, mb))
+    # section 4.1: the rotor-level alpha/beta, if given, replace the element damping
+    p = model.get("parameters", {})
+    if p.get("alpha", 0.0) != 0.0 or p.get("beta", 0.0) != 0.0:
+        C = p["alpha"] * M + p["beta"] * K
+    for ix, kb, cb, mb in bearings:
+        K[ix] += kb
+        C[ix] += cb
+        M[ix] += mb
+    if "modal_damping_ratio" in p and not np.any(C):
+        C = modal_damping(model, M, K, p["modal_damping_ratio"], p.get("default_damping_ratio", 0.0))
     return M, C, K, G
+
+
+def eigh(K, M):
+    """K phi = w2 M phi, M symmetric positive definite: w2 ascending, phi.T M phi = I."""
+    L = np.linalg.cholesky(M)
+    Li = np.linalg.inv(L)
+    w2, y = np.linalg.eigh(Li @ K @ Li.T)
+    return w2, Li.T @ y
+
+
+def axial_torsional_frequencies(model):
+    """Section 4.5: frequencies of the axial and torsional blocks of M(0), K(0) (shaft-node
+    DOF only; bars of section 2.7, disks, couplings, bearings' kzz at speed 0)."""
+    shafts = [v for k, v in model.items() if k.startswith(("ShaftElement_", "CouplingElement_"))]
+    nn = max(e["n"] for e in shafts) + 2
+    Ma, Ka, Mt, Kt = (np.zeros((nn, nn)) for _ in range(4))
+    two = np.array([[2.0, 1.0], [1.0, 2.0]])
+    spring = np.array([[1.0, -1.0], [-1.0, 1.0]])
+    for e in shafts:
+        ix = np.ix_([e["n"], e["n"] + 1], [e["n"], e["n"] + 1])
+        if "m_l" in e:
+            Ma[ix] += np.diag([e["m_l"], e["m_r"]])
+            Mt[ix] += np.diag([e["Ip_l"], e["Ip_r"]])
+            Ka[ix] += e["kt_z"] * spring
+            Kt[ix] += e["kr_z"] * spring
+            continue
+        mat, L = e["material"], e["L"]
+        Ae = (math.pi * (e["odl"]**2 - e["idl"]**2) + math.pi * (e["odr"]**2 - e["idr"]**2)) / 8
+        Je = math.pi * (e["odl"]**4 - e["idl"]**4 + e["odr"]**4 - e["idr"]**4) / 64
+        Ma[ix] += mat["rho"] * Ae * L / 6 * two
+        Ka[ix] += mat["E"] * Ae / L * spring
+        Mt[ix] += mat["rho"] * Je * L / 6 * two
+        Kt[ix] += mat["G_s"] * Je / L * spring
+    for k, e in model.items():
+        if k.startswith("DiskElement_"):
+            Ma[e["n"], e["n"]] += e["m"]
+            Mt[e["n"], e["n"]] += e["Ip"]
+        elif k.startswith(("BearingElement_", "SealElement_")):
+            axis = e.get("frequency", e.get("speed"))
+            kzz = e["kzz"][0] if axis is None else table_eval(axis, e["kzz"], 0.0, e.get("interpolation", "pchip"))
+            Ka[e["n"], e["n"]] += kzz
+    w = [np.sqrt(np.maximum(eigh(K_, M_)[0], 0.0)) for K_, M_ in ((Ka, Ma), (Kt, Mt))]
+    return np.concatenate(w)
+
+
+def modal_damping(model, M, K, ratios, default):
+    """Section 4.5: ROSS's modal damping restricted to the lateral block (M, K at speed 0)."""
+    w2, phi = eigh(K, M)
+    w_lat = np.sqrt(np.maximum(w2, 0.0))
+    one_rpm = math.pi / 30
+    counted = sorted([(w, True, i) for i, w in enumerate(w_lat) if w >= one_rpm]
+                     + [(w, False, -1) for w in axial_torsional_frequencies(model) if w >= one_rpm])
+    xi = np.zeros(len(w_lat))
+    for place, (w, lateral, i) in enumerate(counted):
+        if lateral:
+            xi[i] = ratios[place] if place < len(ratios) else default
+    Mphi = M @ phi
+    return Mphi @ np.diag(2 * xi * w_lat) @ Mphi.T
 
 
 def lateral_modes(model, speed, n):

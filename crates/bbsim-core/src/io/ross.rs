@@ -8,6 +8,10 @@
 //! Mapping: ShaftElement → `[[shaft]]` (same Timoshenko/Genta–Gugliotta element, same flags and
 //! shear coefficient, `axial_force` and `torque` with ROSS's Kaf and Ktq; elements sharing an
 //! `n` → `layer = true` on the first, matrices added);
+//! CouplingElement → `[[shaft]] type = "coupling"` in its place in the chain (hub masses and
+//! inertias, Id = Ip/2 where ROSS has 0, x/y translational and rotational springs and dampers;
+//! its axial and torsional kt_z, kr_z, ct_z, cr_z in the notes); an element of another class in
+//! the shaft line refuses the rotor;
 //! DiskElement → `[[disks]]`; PointMass on a shaft node → `[[point_masses]]`,
 //! on an off-shaft node → `[[pedestals]]` (named "node N"), bearings with `n_link` → supports
 //! between their two ends;
@@ -15,8 +19,11 @@
 //! RollerBearingElement, magnetic bearings) → `[[supports]]` with their tables against speed
 //! (ROSS evaluates a 1-D `speed` or `frequency` table at the rotor speed in `run_modal`), or
 //! on a speed × frequency grid (`speeds` and `frequencies`, both axes given), PCHIP or linear
-//! with ROSS's linear extrapolation, with their added mass (mxx … myy, symmetric); rotor
-//! `alpha`/`beta` → `[shaft_damping]`.
+//! with ROSS's linear extrapolation, with their added mass (mxx … myy, symmetric); damping as
+//! ROSS chooses its C0: rotor `alpha`/`beta` → `[shaft_damping]` (then element and coupling
+//! damping are dropped, as ROSS drops them), else the elements' and couplings' own, else `modal_damping_ratio` →
+//! `[shaft_damping] type = "modal-supported"` with each lateral mode's ratio from its place in
+//! ROSS's combined list of lateral, axial and torsional modes ([`modal_supported`]).
 //! ROSS's axial and torsional DOF have no counterpart (bbsim is lateral, 4 DOF per node).
 
 use std::collections::BTreeMap;
@@ -196,8 +203,10 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     }
 
     // --- shaft ---
-    let mut shafts: Vec<&Elem<'_>> = elems.iter().filter(|e| e.class == "ShaftElement").collect();
-    if shafts.is_empty() {
+    // couplings are ROSS shaft elements (a subclass placed in the shaft list): in the chain
+    let in_line = |e: &&Elem<'_>| e.class == "ShaftElement" || e.class == "CouplingElement";
+    let mut shafts: Vec<&Elem<'_>> = elems.iter().filter(in_line).collect();
+    if !shafts.iter().any(|e| e.class == "ShaftElement") {
         return Err(RossImportError::NoShaft);
     }
     let mut with_n = Vec::new();
@@ -211,6 +220,9 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     for k in 1..with_n.len() {
         if with_n[k].0 == with_n[k - 1].0 {
             layer_of[k] = true;
+            if let Some(c) = [with_n[k - 1].1, with_n[k].1].into_iter().find(|e| e.class == "CouplingElement") {
+                return Err(err(&c.key, format!("shares node n = {} with another element of the shaft line; a coupling layered on a shaft element is not supported", with_n[k].0)));
+            }
             let (a, b) = (with_n[k - 1].1.f64("L")?, with_n[k].1.f64("L")?);
             if (a - b).abs() > 1e-9 * a {
                 return Err(err(
@@ -225,9 +237,8 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     for (i, &(n, s)) in chain.iter().enumerate() {
         if n != i {
             // an element of another class in the shaft line (a coupling) breaks the chain
-            if let Some(o) = elems
-                .iter()
-                .find(|e| e.class != "ShaftElement" && e.table.contains_key("L") && e.node("n").ok() == Some(i))
+            if let Some(o) =
+                elems.iter().find(|e| !in_line(e) && e.table.contains_key("L") && e.node("n").ok() == Some(i))
             {
                 return Err(err(&o.key, format!("element class {} sits in the shaft line at n = {i} and is not supported; the rotor cannot be converted", o.class)));
             }
@@ -237,10 +248,44 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     shafts = with_n.into_iter().map(|(_, s)| s).collect();
     let n_shaft_nodes = chain.len() + 1;
 
+    // ROSS's C0 (rotor_assembly.py `_build_base_matrices`): the rotor alpha/beta if given
+    // (everything else ignored); else the element damping (shaft alpha/beta, coupling dampers)
+    // or modal_damping_ratio, but neither when both are given
+    let params = root.get("parameters").and_then(Item::as_table).map(|p| Elem {
+        key: "parameters".into(),
+        class: String::new(),
+        table: p,
+    });
+    let (a, b) = match &params {
+        Some(p) => (p.opt_f64("alpha")?.unwrap_or(0.0), p.opt_f64("beta")?.unwrap_or(0.0)),
+        None => (0.0, 0.0),
+    };
+    let modal = params.as_ref().is_some_and(|p| p.table.contains_key("modal_damping_ratio"));
+    let mut elemental = false;
+    for s in &shafts {
+        let keys: &[&str] = match s.class.as_str() {
+            "CouplingElement" => &["ct_x", "ct_y", "ct_z", "cr_x", "cr_y", "cr_z"],
+            _ => &["alpha", "beta"],
+        };
+        for k in keys {
+            elemental |= s.opt_f64(k)?.unwrap_or(0.0) != 0.0;
+        }
+    }
+    let ross_damping = match (a != 0.0 || b != 0.0, elemental, modal) {
+        (true, _, _) => RossDamping::Global(a, b),
+        (false, true, true) => RossDamping::Neither,
+        (false, true, false) => RossDamping::Elemental,
+        (false, false, true) => RossDamping::Modal,
+        (false, false, false) => RossDamping::None,
+    };
+
     let mut materials: Vec<Mat> = Vec::new();
     let mut shaft_text = String::new();
-    let mut any_element_damping = false;
     for (s, &layer) in shafts.iter().zip(&layer_of) {
+        if s.class == "CouplingElement" {
+            shaft_text.push_str(&coupling(s, ross_damping == RossDamping::Elemental, &mut notes)?);
+            continue;
+        }
         let mt = s
             .table
             .get("material")
@@ -300,8 +345,7 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
             }
         }
         let (a, b) = (s.opt_f64("alpha")?.unwrap_or(0.0), s.opt_f64("beta")?.unwrap_or(0.0));
-        if a != 0.0 || b != 0.0 {
-            any_element_damping = true;
+        if (a != 0.0 || b != 0.0) && ross_damping == RossDamping::Elemental {
             let _ = writeln!(shaft_text, "rayleigh_alpha = {}  # 1/s\nrayleigh_beta = {}  # s", num(a), num(b));
         }
         for (key, unit) in [("axial_force", "N, tension positive"), ("torque", "N*m")] {
@@ -332,7 +376,7 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     let mut sup_text = String::new();
     for e in &elems {
         match e.class.as_str() {
-            "ShaftElement" => {}
+            "ShaftElement" | "CouplingElement" => {}
             "DiskElement" => {
                 let n = e.node("n")?;
                 if n >= n_shaft_nodes {
@@ -377,27 +421,22 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
         }
     }
 
-    // --- rotor-level damping ---
+    // --- rotor-level damping (chosen above, as ROSS chooses) ---
     let mut damping_text = String::new();
-    if let Some(p) = root.get("parameters").and_then(Item::as_table) {
-        let pe = Elem { key: "parameters".into(), class: String::new(), table: p };
-        let (a, b) = (pe.opt_f64("alpha")?.unwrap_or(0.0), pe.opt_f64("beta")?.unwrap_or(0.0));
-        if p.contains_key("modal_damping_ratio") {
-            not_converted.push(
-                "parameters: modal_damping_ratio (ROSS's modal damping of the assembled rotor) is not converted".into(),
-            );
-        }
-        if a != 0.0 || b != 0.0 {
-            if any_element_damping {
-                // ROSS uses the element damping and ignores the rotor-level alpha/beta then
-                notes.push(
-                    "parameters: rotor alpha/beta ignored because shaft elements have their own (as ROSS does)".into(),
-                );
-            } else {
-                let _ = writeln!(damping_text, "\n[shaft_damping]  # C = alpha*M + beta*K of shaft, disks and point masses\ntype = \"rayleigh\"\nalpha = {}  # 1/s\nbeta = {}  # s", num(a), num(b));
+    match ross_damping {
+        RossDamping::Global(a, b) => {
+            let _ = writeln!(damping_text, "\n[shaft_damping]  # C = alpha*M + beta*K of shaft, couplings, disks and point masses\ntype = \"rayleigh\"\nalpha = {}  # 1/s\nbeta = {}  # s", num(a), num(b));
+            if elemental || modal {
+                notes.push("parameters: rotor alpha/beta given with element damping or modal_damping_ratio: ROSS uses alpha/beta alone, and so does the import".into());
             }
         }
-        if pe.opt_f64("default_damping_ratio")?.unwrap_or(0.0) != 0.0 {
+        RossDamping::Neither => notes.push(
+            "parameters: modal_damping_ratio given with element damping: ROSS then uses neither (C0 = 0), and so does the import".into(),
+        ),
+        RossDamping::Modal | RossDamping::Elemental | RossDamping::None => {}
+    }
+    if let (Some(p), false) = (&params, ross_damping == RossDamping::Modal) {
+        if p.opt_f64("default_damping_ratio")?.unwrap_or(0.0) != 0.0 {
             notes.push("parameters: default_damping_ratio is not used by bbsim's modal analysis".into());
         }
     }
@@ -437,6 +476,17 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
         );
     }
     out.push_str(&sup_text);
+    if let (RossDamping::Modal, Some(p)) = (ross_damping, &params) {
+        match modal_supported(&out, &elems, &shafts, n_shaft_nodes, &pedestals, p)? {
+            Ok(t) => damping_text.push_str(&t),
+            Err(why) => {
+                let why = format!("parameters: modal_damping_ratio is not converted: {why}");
+                let at = out.find("version = 1\n").unwrap_or(0);
+                out.insert_str(at, &format!("# NOT CONVERTED: {why}\n"));
+                not_converted.push(why);
+            }
+        }
+    }
     out.push_str(&damping_text);
     Ok(RossImport { model_toml: out, not_converted, notes, ross_version })
 }
@@ -609,6 +659,291 @@ fn bearing(
             "{tag}: converted as its coefficient table; model parameters not used: {}",
             extra.join(", ")
         ));
+    }
+    Ok(Ok(t))
+}
+
+/// Which damping ROSS's rotor uses (its C0).
+#[derive(Clone, Copy, PartialEq)]
+enum RossDamping {
+    /// The rotor-level alpha, beta: C0 = alpha M0 + beta K0.
+    Global(f64, f64),
+    /// The element matrices C: shaft elements' alpha/beta, couplings' dampers.
+    Elemental,
+    /// modal_damping_ratio.
+    Modal,
+    /// Element damping and modal_damping_ratio both: ROSS warns and uses neither.
+    Neither,
+    None,
+}
+
+/// A CouplingElement as a `[[shaft]]` entry of `type = "coupling"`: hub masses and inertias,
+/// the lateral springs and (if ROSS uses the element damping) dampers; its axial and torsional
+/// terms in the notes.
+fn coupling(e: &Elem<'_>, damped: bool, notes: &mut Vec<String>) -> Result<String, RossImportError> {
+    let tag = e.tag();
+    let l = e.opt_f64("L")?.unwrap_or(0.2); // ROSS's default
+    if l <= 0.0 {
+        return Err(err(&e.key, format!("coupling length L = {l}: bbsim needs its two nodes apart (L > 0)")));
+    }
+    let (ipl, ipr) = (e.f64("Ip_l")?, e.f64("Ip_r")?);
+    // ROSS: Id = Ip/2 when Id is 0 or not given
+    let id = |key: &str, ip: f64| -> Result<f64, RossImportError> {
+        Ok(e.opt_f64(key)?.filter(|v| *v != 0.0).unwrap_or(ip / 2.0))
+    };
+    let mut t = String::new();
+    let _ = writeln!(t, "\n[[shaft]]  # ROSS CouplingElement\ntype = \"coupling\"\nname = {}", quote(&tag));
+    let _ = writeln!(t, "length = {}  # m (places the nodes)", num(l));
+    let _ = writeln!(t, "mass_left = {}  # kg\nmass_right = {}  # kg", num(e.f64("m_l")?), num(e.f64("m_r")?));
+    let _ = writeln!(t, "polar_inertia_left = {}  # kg*m^2\npolar_inertia_right = {}  # kg*m^2", num(ipl), num(ipr));
+    let _ = writeln!(
+        t,
+        "diametral_inertia_left = {}  # kg*m^2\ndiametral_inertia_right = {}  # kg*m^2",
+        num(id("Id_l", ipl)?),
+        num(id("Id_r", ipr)?)
+    );
+    let mut keys = vec![
+        ("kt_x", "stiffness_x", "N/m"),
+        ("kt_y", "stiffness_y", "N/m"),
+        ("kr_x", "rotational_stiffness_x", "N*m/rad"),
+        ("kr_y", "rotational_stiffness_y", "N*m/rad"),
+    ];
+    if damped {
+        keys.extend([
+            ("ct_x", "damping_x", "N*s/m"),
+            ("ct_y", "damping_y", "N*s/m"),
+            ("cr_x", "rotational_damping_x", "N*m*s/rad"),
+            ("cr_y", "rotational_damping_y", "N*m*s/rad"),
+        ]);
+    }
+    for (ross, ours, unit) in keys {
+        let v = e.opt_f64(ross)?.unwrap_or(0.0);
+        if v != 0.0 {
+            let _ = writeln!(t, "{ours} = {}  # {unit}", num(v));
+        }
+    }
+    for key in ["kt_z", "kr_z", "ct_z", "cr_z"] {
+        let v = e.opt_f64(key)?.unwrap_or(0.0);
+        if v != 0.0 {
+            notes.push(format!("{tag}: axial/torsional coefficient {key} = {v} ignored (no axial or torsional DOF)"));
+        }
+    }
+    Ok(t)
+}
+
+/// Frequencies (rad/s, ascending) of the undamped problem K φ = ω² M φ, or why not.
+fn frequencies(k: &faer::Mat<f64>, m: &faer::Mat<f64>, what: &str) -> Result<Vec<f64>, String> {
+    let (w2, _) = crate::linalg::symmetric_generalized_eigen(k.as_ref(), m.as_ref())
+        .map_err(|e| format!("the {what} modes at speed 0 cannot be found ({e})"))?;
+    Ok(w2.iter().map(|v| v.max(0.0).sqrt()).collect())
+}
+
+/// ROSS's `modal_damping_ratio` as `[shaft_damping] type = "modal-supported"`, or why not.
+///
+/// ROSS (`_compute_modal_damping`) takes the eigenvectors of M(0)⁻¹K(0) of its whole 6-DOF
+/// model, bearings at speed 0 included, sorts lateral, axial and torsional modes together by
+/// frequency, leaves those below 1 rpm undamped and not counted, gives the j-th counted mode
+/// `modal_damping_ratio[j]` and the rest `default_damping_ratio`. At speed 0 the three blocks
+/// are decoupled, so on the lateral block C0 is the same construction over the lateral modes
+/// alone, each with the ratio of its place in the combined list: this finds the axial and
+/// torsional frequencies (ROSS_NOTES.md §2.7, §3.5: bars, disks' m and Ip, point masses' mz,
+/// bearings' kzz and mzz, couplings' kt_z and kr_z) and the lateral ones (the model so far,
+/// `model_text`), and lists the lateral modes' ratios.
+fn modal_supported(
+    model_text: &str,
+    elems: &[Elem<'_>],
+    shafts: &[&Elem<'_>],
+    n_shaft_nodes: usize,
+    pedestals: &BTreeMap<usize, (f64, f64, Vec<String>)>,
+    params: &Elem<'_>,
+) -> Result<Result<String, String>, RossImportError> {
+    use crate::model::rotor::{Extrapolation, Interpolation, LinearSupport, RotorMatrices};
+    let ratios = params.list("modal_damping_ratio")?.unwrap_or_default();
+    let default = params.opt_f64("default_damping_ratio")?.unwrap_or(0.0);
+    // axial (z) and torsional (θ) DOF: shaft nodes, then off-shaft nodes (axial only)
+    let extra: Vec<usize> = pedestals.keys().copied().collect();
+    let zdof = |n: usize| {
+        if n < n_shaft_nodes {
+            Some(n)
+        } else {
+            extra.iter().position(|&p| p == n).map(|i| n_shaft_nodes + i)
+        }
+    };
+    let (na, nt) = (n_shaft_nodes + extra.len(), n_shaft_nodes);
+    let (mut ma, mut ka) = (faer::Mat::<f64>::zeros(na, na), faer::Mat::<f64>::zeros(na, na));
+    let (mut mt, mut kt) = (faer::Mat::<f64>::zeros(nt, nt), faer::Mat::<f64>::zeros(nt, nt));
+    let bar = |a: &mut faer::Mat<f64>, i: usize, j: usize, v: [[f64; 2]; 2]| {
+        for (r, p) in [i, j].into_iter().enumerate() {
+            for (c, q) in [i, j].into_iter().enumerate() {
+                a[(p, q)] += v[r][c];
+            }
+        }
+    };
+    let spring = |k: f64| [[k, -k], [-k, k]];
+    let lumped = |m: f64| [[2.0 * m, m], [m, 2.0 * m]];
+    let pi = std::f64::consts::PI;
+    for s in shafts {
+        let n = s.node("n")?;
+        if s.class == "CouplingElement" {
+            bar(&mut ma, n, n + 1, [[s.f64("m_l")?, 0.0], [0.0, s.f64("m_r")?]]);
+            bar(&mut ka, n, n + 1, spring(s.opt_f64("kt_z")?.unwrap_or(0.0)));
+            bar(&mut mt, n, n + 1, [[s.f64("Ip_l")?, 0.0], [0.0, s.f64("Ip_r")?]]);
+            bar(&mut kt, n, n + 1, spring(s.opt_f64("kr_z")?.unwrap_or(0.0)));
+            continue;
+        }
+        let mt_ = s
+            .table
+            .get("material")
+            .and_then(Item::as_table)
+            .ok_or_else(|| err(&s.key, "missing the `material` sub-table"))?;
+        let me = Elem { key: format!("{}.material", s.key), class: String::new(), table: mt_ };
+        let (rho, e, g) = (me.f64("rho")?, me.f64("E")?, me.f64("G_s")?);
+        let (l, idl, odl) = (s.f64("L")?, s.f64("idl")?, s.f64("odl")?);
+        let (idr, odr) = (s.opt_f64("idr")?.unwrap_or(idl), s.opt_f64("odr")?.unwrap_or(odl));
+        let ae = (pi * (odl * odl - idl * idl) / 4.0 + pi * (odr * odr - idr * idr) / 4.0) / 2.0;
+        let je = pi * (odl.powi(4) - idl.powi(4)) / 64.0 + pi * (odr.powi(4) - idr.powi(4)) / 64.0;
+        bar(&mut ma, n, n + 1, lumped(rho * ae * l / 6.0));
+        bar(&mut ka, n, n + 1, spring(e * ae / l));
+        bar(&mut mt, n, n + 1, lumped(rho * je * l / 6.0));
+        bar(&mut kt, n, n + 1, spring(g * je / l));
+    }
+    for e in elems {
+        let Ok(n) = e.node("n") else { continue };
+        match e.class.as_str() {
+            "DiskElement" if n < n_shaft_nodes => {
+                ma[(n, n)] += e.f64("m")?;
+                mt[(n, n)] += e.f64("Ip")?;
+            }
+            "PointMass" => {
+                let Some(i) = zdof(n) else { continue };
+                let m = e.opt_f64("m")?;
+                let (mx, my) = (e.opt_f64("mx")?, e.opt_f64("my")?);
+                // ROSS: mz = m when none of mx, my, mz is given, else mz or 0
+                ma[(i, i)] += e.opt_f64("mz")?.or(if mx.is_none() && my.is_none() { m } else { None }).unwrap_or(0.0);
+            }
+            "BearingElement" | "SealElement" | "BallBearingElement" | "RollerBearingElement" => {
+                if e.table.contains_key("speed") && e.table.contains_key("frequency") {
+                    return Ok(Err(format!("{}: a speed × frequency coefficient grid", e.tag())));
+                }
+                for key in ["mxx", "mxy", "myx", "myy"] {
+                    let rows = match e.rows(key) {
+                        Ok(r) => r.unwrap_or_default(),
+                        Err(x) => return Ok(Err(x.to_string())),
+                    };
+                    if rows.iter().flatten().any(|x| *x != 0.0) {
+                        return Ok(Err(format!(
+                            "{}: a bearing with added mass (the lateral M(0) would differ)",
+                            e.tag()
+                        )));
+                    }
+                }
+                let axis = match (e.list("speed"), e.list("frequency")) {
+                    (Ok(s), Ok(f)) => s.or(f),
+                    _ => return Ok(Err(format!("{}: a 2-D coefficient table", e.tag()))),
+                };
+                let at0 = |key: &str| -> Result<Result<f64, String>, RossImportError> {
+                    let v = e.list(key)?.unwrap_or_else(|| vec![0.0]);
+                    Ok(match (&axis, v.len()) {
+                        (_, 1) => Ok(v[0]),
+                        (Some(ax), len) if len == ax.len() && ax.windows(2).all(|w| w[1] > w[0]) => {
+                            let interp = match e.str("interpolation") {
+                                Some("linear") => Interpolation::Linear,
+                                _ if len == 2 => Interpolation::Linear,
+                                _ => Interpolation::Pchip,
+                            };
+                            let z = vec![0.0; len];
+                            let t = LinearSupport::tabulated(
+                                "",
+                                0,
+                                ax.clone(),
+                                [v, z.clone(), z.clone(), z.clone()],
+                                [z.clone(), z.clone(), z.clone(), z],
+                                interp,
+                                Extrapolation::Linear,
+                            );
+                            Ok(t.stiffness(0.0)[0][0])
+                        }
+                        _ => Err(format!("{}: `{key}` does not match its table", e.tag())),
+                    })
+                };
+                let (kzz, mzz) = match (at0("kzz")?, at0("mzz")?) {
+                    (Ok(k), Ok(m)) => (k, m),
+                    (Err(w), _) | (_, Err(w)) => return Ok(Err(w)),
+                };
+                let link = if e.table.contains_key("n_link") { Some(e.node("n_link")?) } else { None };
+                let Some(i) = zdof(n) else { continue };
+                match link.map(zdof) {
+                    None => {
+                        ka[(i, i)] += kzz;
+                        ma[(i, i)] += mzz;
+                    }
+                    Some(Some(j)) => {
+                        bar(&mut ka, i, j, spring(kzz));
+                        bar(&mut ma, i, j, spring(mzz));
+                    }
+                    Some(None) => continue,
+                }
+            }
+            _ => {}
+        }
+    }
+    let axial = match frequencies(&ka, &ma, "axial") {
+        Ok(w) => w,
+        Err(w) => return Ok(Err(w)),
+    };
+    let torsional = match frequencies(&kt, &mt, "torsional") {
+        Ok(w) => w,
+        Err(w) => return Ok(Err(w)),
+    };
+    // the lateral modes of the model so far (bearings at speed 0)
+    let Ok(model) = crate::io::parse_model(model_text, "ross") else {
+        return Ok(Err("the imported model does not load".into()));
+    };
+    let mats = match RotorMatrices::assemble(&model.rotor) {
+        Ok(m) => m,
+        Err(e) => return Ok(Err(e.to_string())),
+    };
+    let k0 = mats.stiffness_at(0.0);
+    let n = k0.nrows();
+    if (0..n).any(|i| (0..i).any(|j| (k0[(i, j)] - k0[(j, i)]).abs() > 1e-12 * (k0[(i, i)].abs() + k0[(j, j)].abs()))) {
+        return Ok(Err("cross-coupled bearing stiffness at speed 0 (kxy ≠ kyx): ROSS's modes are then those of a non-symmetric problem".into()));
+    }
+    let lateral = match frequencies(&k0, &mats.mass, "lateral") {
+        Ok(w) => w,
+        Err(w) => return Ok(Err(w)),
+    };
+    // the combined list of counted modes (≥ 1 rpm), ascending: (ω, lateral)
+    let rpm = crate::units::RPM;
+    let mut all: Vec<(f64, bool)> = lateral
+        .iter()
+        .map(|w| (*w, true))
+        .chain(axial.iter().chain(&torsional).map(|w| (*w, false)))
+        .filter(|(w, _)| *w >= rpm)
+        .collect();
+    all.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let ratio = |p: usize| ratios.get(p).copied().unwrap_or(default);
+    for (p, pair) in all.windows(2).enumerate() {
+        if (pair[1].0 - pair[0].0) <= 1e-6 * pair[1].0 && ratio(p) != ratio(p + 1) {
+            return Ok(Err(format!(
+                "two modes at {:.6} rad/s get different ratios ({} and {}): ROSS's damping then depends on the arbitrary eigenvectors of a repeated frequency",
+                pair[0].0,
+                ratio(p),
+                ratio(p + 1)
+            )));
+        }
+    }
+    let zeta: Vec<(f64, usize, f64)> =
+        all.iter().enumerate().filter(|(_, (_, lat))| *lat).map(|(p, (w, _))| (ratio(p), p, *w)).collect();
+    // the lateral modes up to the last the list reaches (at least one)
+    let last = zeta.iter().rposition(|(_, p, _)| *p < ratios.len()).unwrap_or(0);
+    let mut t = String::from("\n[shaft_damping]  # ROSS's modal_damping_ratio on the lateral modes (bearings at speed 0)\ntype = \"modal-supported\"\nzeta = [");
+    let list: Vec<String> = zeta.iter().take(last + 1).map(|(z, _, _)| num(*z)).collect();
+    t.push_str(&list.join(", "));
+    let _ = writeln!(t, "]\ndefault_zeta = {}", num(default));
+    let _ =
+        writeln!(t, "# places of these lateral modes in ROSS's list of lateral, axial and torsional modes (rad/s):");
+    for (i, (_, p, w)) in zeta.iter().take(last + 1).enumerate() {
+        let _ = writeln!(t, "#   lateral {i}: {w:.6} rad/s, ROSS mode {p}");
     }
     Ok(Ok(t))
 }
