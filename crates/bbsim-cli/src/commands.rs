@@ -1,35 +1,15 @@
-//! The subcommands: load inputs, call the core library, print and write results.
+//! The subcommands: load inputs, call the core library and bbsim-output, print the results.
 
-use std::fmt::Write as _;
 use std::io::{IsTerminal, Write};
 use std::path::Path;
-use std::time::Instant;
 
-use anyhow::{bail, Context, Result};
-use bbsim_core::analysis::{Campbell, ModalAnalysis, ModalSettings, Reduction, Whirl};
-use bbsim_core::io::parse_model;
-use bbsim_core::model::rotor::{
-    Disk, LinearSupport, Material, Rotor, RotorMatrices, ShaftElement,
-};
-use bbsim_core::units::{parse_quantity, Dim, RPM};
+use anyhow::Result;
+use bbsim_core::analysis::Whirl;
+use bbsim_core::units::RPM;
 
+use bbsim_output::campbell::{CampbellDiagram, CampbellRequest};
 use bbsim_output::model_input::{load, load_with, model_label};
-use bbsim_output::plot;
-
-/// A speed argument: a quantity with units, or a bare number in rpm. Returns rad/s (≥ 0).
-pub fn parse_speed_arg(text: &str) -> Result<f64> {
-    let t = text.trim();
-    let v = match t.parse::<f64>() {
-        Ok(rpm) => rpm * RPM,
-        Err(_) => parse_quantity(t, Dim::ANGULAR_SPEED).map_err(|e| {
-            anyhow::anyhow!("speed \"{text}\": {e}; write e.g. \"4775 rpm\", \"500 rad/s\" or a bare number in rpm")
-        })?,
-    };
-    if !v.is_finite() || v < 0.0 {
-        bail!("speed \"{text}\": expected a speed that is not negative");
-    }
-    Ok(v)
-}
+use bbsim_output::speed_arg::parse_speed_arg;
 
 fn whirl_str(w: Whirl) -> &'static str {
     w.as_str()
@@ -136,81 +116,27 @@ pub fn campbell(
     out: &Path,
 ) -> Result<()> {
     let model = load(model_path)?;
-    let (lo, hi) = (parse_speed_arg(from)?, parse_speed_arg(to)?);
-    if steps < 2 {
-        bail!("--steps {steps}: expected at least 2 speeds");
-    }
-    if hi <= lo {
-        bail!("--to ({to}) must be above --from ({from})");
-    }
-    if !(order.is_finite() && order > 0.0) {
-        bail!("--order {order}: expected a positive number");
-    }
-    let sign = model.spin_direction.sign();
-    let speeds: Vec<f64> = (0..steps).map(|i| sign * (lo + (hi - lo) * i as f64 / (steps - 1) as f64)).collect();
-    let mats = RotorMatrices::assemble(&model.levitated_rotor()).context("assembling the rotor")?;
-    let analysis = ModalAnalysis::new(&mats, bbsim_output::modes::settings(num_modes, false, false))
-        .context("modal analysis")?;
     let bar = progress_bar(steps as u64, "speeds");
-    let t0 = Instant::now();
-    let campbell = Campbell::compute_with_progress(&analysis, &speeds, |_| bar.inc(1)).context("Campbell diagram")?;
+    let request = CampbellRequest { from, to, steps, num_modes, order };
+    let diagram = CampbellDiagram::compute(&model, &request, || bar.inc(1));
     bar.finish_and_clear();
-    let critical = campbell.critical_speeds(order);
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-
-    // tidy CSV: one row per (speed, mode)
+    let diagram = diagram?;
+    let files = diagram.write(out)?;
     let two_pi = 2.0 * std::f64::consts::PI;
-    let mut csv = String::from("speed_rpm,speed_rad_s,mode,whirl,natural_frequency_hz,damped_frequency_hz,natural_frequency_rad_s,damped_frequency_rad_s,damping_ratio,log_dec,rigid_body\n");
-    for r in &campbell.results {
-        for (i, m) in r.modes.iter().enumerate() {
-            let opt = |v: Option<f64>| v.map(|x| format!("{x:e}")).unwrap_or_default();
-            let _ = writeln!(
-                csv,
-                "{},{},{},{},{:e},{:e},{:e},{:e},{},{},{}",
-                r.speed.abs() / RPM,
-                r.speed.abs(),
-                i + 1,
-                whirl_str(m.whirl),
-                m.natural_frequency / two_pi,
-                m.damped_frequency / two_pi,
-                m.natural_frequency,
-                m.damped_frequency,
-                opt(m.damping_ratio),
-                opt(m.log_dec),
-                m.rigid_body
-            );
-        }
-    }
-    std::fs::write(out.join("campbell.csv"), csv)?;
-    let mut ccsv = String::from("speed_rpm,speed_rad_s,frequency_hz,whirl,branch,damping_ratio\n");
-    for c in &critical {
-        let _ = writeln!(
-            ccsv,
-            "{},{},{},{},{},{}",
-            c.speed / RPM,
-            c.speed,
-            order * c.speed / two_pi,
-            whirl_str(c.whirl),
-            c.branch + 1,
-            c.damping_ratio
-        );
-    }
-    std::fs::write(out.join("critical_speeds.csv"), ccsv)?;
-    plot::campbell::write_campbell(&campbell, &critical, order, &out.join("campbell.png"), &out.join("campbell.svg"))?;
-
+    let critical = &diagram.critical;
     println!(
         "Campbell diagram of {}: {} speeds from {:.0} to {:.0} rpm in {:.2} s",
         model.name,
         steps,
-        lo / RPM,
-        hi / RPM,
-        t0.elapsed().as_secs_f64()
+        diagram.from / RPM,
+        diagram.to / RPM,
+        diagram.compute_s
     );
     if critical.is_empty() {
         println!("no critical speeds ({order}× line) in the range");
     } else {
         println!("critical speeds ({order}× running speed):");
-        for c in &critical {
+        for c in critical {
             println!(
                 "  {:>9.1} rpm  {:>8.2} Hz  {:<8} whirl  branch {}  ζ {:.4}",
                 c.speed / RPM,
@@ -221,24 +147,14 @@ pub fn campbell(
             );
         }
     }
-    for f in ["campbell.csv", "critical_speeds.csv", "campbell.png", "campbell.svg"] {
-        println!("wrote {}", out.join(f).display());
+    for f in files {
+        println!("wrote {}", f.display());
     }
     Ok(())
 }
 
 pub fn import_ross(ross: &Path, output: &Path, force: bool) -> Result<()> {
-    let text = std::fs::read_to_string(ross).with_context(|| format!("reading {}", ross.display()))?;
-    let name = ross.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let imported =
-        bbsim_core::io::ross::import_ross(&text, &name).map_err(|e| anyhow::anyhow!("{}: {e}", ross.display()))?;
-    let stem = output.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let model = parse_model(&imported.model_toml, &stem)
-        .map_err(|e| anyhow::anyhow!("the converted model does not load (a bbsim bug, please report): {e}"))?;
-    if output.exists() && !force {
-        bail!("{} exists; pass --force to overwrite it", output.display());
-    }
-    std::fs::write(output, &imported.model_toml).with_context(|| format!("writing {}", output.display()))?;
+    let (imported, model) = bbsim_output::ross_import::import_ross_file(ross, output, force)?;
     println!(
         "converted {} (ROSS {}) → {}: {} shaft elements, {} disks, {} point masses, {} pedestals, {} supports, {:.3} kg",
         ross.display(),
@@ -295,38 +211,11 @@ pub fn phase_spinner(what: &str) -> indicatif::ProgressBar {
     s
 }
 
-/// The benchmark rotor: steel shaft 1.2 m, Ø50 mm in `n` elements, two disks, two bearings.
-fn bench_rotor(n: usize) -> Rotor {
-    let el = ShaftElement::cylinder(1.2 / n as f64, 0.05, 0.0, Material::steel());
-    let node = |f: f64| ((n as f64) * f).round() as usize;
-    Rotor {
-        elements: vec![el; n],
-        disks: vec![
-            Disk::from_geometry(node(0.35), 7810.0, 0.3, 0.05, 0.06),
-            Disk::from_geometry(node(0.7), 7810.0, 0.25, 0.05, 0.05),
-        ],
-        supports: vec![
-            LinearSupport::constant("left", node(0.05), [2e7, 0.0, 0.0, 1.5e7], [2e3, 0.0, 0.0, 2e3]),
-            LinearSupport::constant("right", node(0.95), [2e7, 0.0, 0.0, 1.5e7], [2e3, 0.0, 0.0, 2e3]),
-        ],
-        ..Rotor::default()
-    }
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    v[v.len() / 2]
-}
-
 /// `bbsim bench --drops`: whole thesis-rig drops (1 s levitated, 6 s of drop) at the chapter 6
 /// speeds and the default 4 119 rpm, on one core, the samples discarded: the median wall time of
 /// `repeat` runs, the speed against real time, and where the steps went.
 pub fn bench_drops(repeat: usize) -> Result<()> {
-    if repeat == 0 {
-        bail!("expected --repeat ≥ 1");
-    }
-    let base =
-        bbsim_core::io::parse_model(bbsim_core::THESIS_RIG_TOML, "thesis_rig").map_err(|e| anyhow::anyhow!("{e}"))?;
+    let timings = bbsim_output::bench::bench_drops(repeat)?;
     let mut out = std::io::stdout().lock();
     writeln!(
         out,
@@ -338,20 +227,9 @@ pub fn bench_drops(repeat: usize) -> Result<()> {
         "  {:>9}  {:>8}  {:>10}  {:>8}  {:>8}  {:>7}  {:<}",
         "rpm", "wall s", "× real", "steps", "rejected", "events", "regime at bb1"
     )?;
-    for rpm in [1173.0, 2201.0, 4119.0, 4589.0, 5097.0, 5547.0, 5883.0] {
-        let mut model = base.clone();
-        model.event.drop_speed = rpm * RPM;
-        let mut walls = Vec::new();
-        let mut last = None;
-        for _ in 0..repeat {
-            let mut sim = bbsim_core::simulation::Simulation::new(&model).map_err(|e| anyhow::anyhow!("{e}"))?;
-            let t = Instant::now();
-            let s = sim.run(|_| {}, |_, _| {}).map_err(|e| anyhow::anyhow!("{rpm} rpm: {e}"))?;
-            walls.push(t.elapsed().as_secs_f64());
-            last = Some(s);
-        }
-        let Some(s) = last else { continue };
-        let wall = median(walls);
+    for timing in timings {
+        let timing = timing?;
+        let (rpm, wall, s) = (timing.rpm, timing.wall_s, &timing.summary);
         let regime = s.bearings[0].severity.as_ref().map_or("—", |v| v.whirl.dominant.key());
         writeln!(
             out,
@@ -366,44 +244,18 @@ pub fn bench_drops(repeat: usize) -> Result<()> {
 }
 
 pub fn bench(elements: usize, n_speeds: usize, repeat: usize) -> Result<()> {
-    if elements == 0 || n_speeds < 2 || repeat == 0 {
-        bail!("expected --elements ≥ 1, --speeds ≥ 2, --repeat ≥ 1");
-    }
-    let rotor = bench_rotor(elements);
-    let speeds: Vec<f64> = (0..n_speeds).map(|i| 10000.0 * RPM * i as f64 / (n_speeds - 1) as f64).collect();
-    let (mut t_asm, mut t_prep, mut t_one, mut t_camp, mut t_full) = (vec![], vec![], vec![], vec![], vec![]);
-    let mut n_coord = 0;
-    for _ in 0..repeat {
-        let t = Instant::now();
-        let mats = RotorMatrices::assemble(&rotor)?;
-        t_asm.push(t.elapsed().as_secs_f64());
-        let t = Instant::now();
-        let analysis = ModalAnalysis::new(&mats, ModalSettings::default())?;
-        t_prep.push(t.elapsed().as_secs_f64());
-        n_coord = analysis.n_coordinates();
-        let t = Instant::now();
-        analysis.at_speed(5000.0 * RPM)?;
-        t_one.push(t.elapsed().as_secs_f64());
-        let t = Instant::now();
-        let a2 = ModalAnalysis::new(&mats, ModalSettings::default())?;
-        Campbell::compute(&a2, &speeds)?;
-        t_camp.push(t.elapsed().as_secs_f64());
-        let t = Instant::now();
-        let full = ModalAnalysis::new(&mats, ModalSettings { reduction: Reduction::Full, ..ModalSettings::default() })?;
-        full.at_speed(5000.0 * RPM)?;
-        t_full.push(t.elapsed().as_secs_f64());
-    }
-    let ndof = 4 * (elements + 1);
+    let t = bbsim_output::bench::bench_modal(elements, n_speeds, repeat)?;
+    let (ndof, n_coord) = (t.dof, t.coordinates);
     let mut out = std::io::stdout().lock();
     writeln!(
         out,
         "bbsim {} bench: {elements}-element rotor ({ndof} DOF), median of {repeat}",
         env!("CARGO_PKG_VERSION")
     )?;
-    writeln!(out, "  assembly (M, K, G)                         {:>9.3} ms", median(t_asm) * 1e3)?;
-    writeln!(out, "  modal reduction basis ({n_coord} modes)            {:>9.3} ms", median(t_prep) * 1e3)?;
-    writeln!(out, "  modes at one speed (reduced)               {:>9.3} ms", median(t_one) * 1e3)?;
-    writeln!(out, "  modes at one speed (full, {} states)      {:>9.3} ms", 2 * ndof, median(t_full) * 1e3)?;
-    writeln!(out, "  Campbell diagram, {n_speeds} speeds (incl. basis)     {:>9.3} ms", median(t_camp) * 1e3)?;
+    writeln!(out, "  assembly (M, K, G)                         {:>9.3} ms", t.assembly_s * 1e3)?;
+    writeln!(out, "  modal reduction basis ({n_coord} modes)            {:>9.3} ms", t.reduction_s * 1e3)?;
+    writeln!(out, "  modes at one speed (reduced)               {:>9.3} ms", t.one_speed_s * 1e3)?;
+    writeln!(out, "  modes at one speed (full, {} states)      {:>9.3} ms", 2 * ndof, t.one_speed_full_s * 1e3)?;
+    writeln!(out, "  Campbell diagram, {n_speeds} speeds (incl. basis)     {:>9.3} ms", t.campbell_s * 1e3)?;
     Ok(())
 }

@@ -19,3 +19,12 @@ pub fn create_dir_all(path: &Path) -> Result<()> {
 pub fn create(path: &Path) -> Result<std::fs::File> {
     std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))
 }
+
+/// [`write`] of a file that must not exist yet, unless `force` (the `--force` of the commands
+/// that write one file the user names).
+pub fn write_new(path: &Path, contents: impl AsRef<[u8]>, force: bool) -> Result<()> {
+    if path.exists() && !force {
+        anyhow::bail!("{} exists; pass --force to overwrite it", path.display());
+    }
+    write(path, contents)
+}

@@ -1,25 +1,12 @@
-//! `bbsim identify runout`: a probe's run-out trace against the rotor angle from a slow roll
-//! and a keyphasor (thesis §4.7, Figure 24), by `bbsim_core::identify::slow_roll_trace`, as a
-//! `[[runout]]` table with `probe = "x"|"y"`.
+//! `bbsim identify runout`'s arguments: a probe's run-out trace against the rotor angle from a
+//! slow roll and a keyphasor (thesis §4.7, Figure 24; `bbsim_output::identify::runout`).
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Context, Result};
-use bbsim_core::identify::{slow_roll_trace, SlowRollOptions};
-use bbsim_core::units::Dim;
-use serde_json::json;
-
-use super::{column_si, quantity_arg, Common, Identified, ModelKey, Row};
 use bbsim_output::analyze::Spin;
-use bbsim_output::plot::{LinePlot, PlotColor, Series};
-use bbsim_output::record::Record;
+use bbsim_output::identify::{Probe, RunoutInput};
 
-/// Which probe the trace is.
-#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Probe {
-    X,
-    Y,
-}
+use super::Common;
 
 /// The arguments of `bbsim identify runout`.
 #[derive(clap::Args, Debug, Clone)]
@@ -68,114 +55,23 @@ pub struct Args {
     pub common: Common,
 }
 
-/// Reads the record and makes the trace (`bbsim identify runout`).
-pub fn identify(a: &Args) -> Result<Identified> {
-    let spin_sign = match (a.spin, &a.common.apply) {
-        (Some(Spin::Cw), _) => -1.0,
-        (Some(Spin::Ccw), _) => 1.0,
-        (None, Some(model)) => {
-            let text = std::fs::read_to_string(model).with_context(|| format!("{}: cannot read", model.display()))?;
-            let m =
-                bbsim_core::io::parse_model(&text, &model.display().to_string()).map_err(|e| anyhow::anyhow!("{e}"))?;
-            m.spin_direction.sign()
+impl Args {
+    /// What the identification is given.
+    pub fn input(&self) -> RunoutInput {
+        RunoutInput {
+            record: self.record.clone(),
+            probe: self.probe,
+            keyphasor: self.keyphasor.clone(),
+            column: self.column.clone(),
+            amb: self.amb.clone(),
+            t: self.t.clone(),
+            length_unit: self.length_unit.clone(),
+            station: self.station.clone(),
+            spin: self.spin,
+            keyphasor_angle: self.keyphasor_angle.clone(),
+            bins: self.bins,
+            remove_1x: self.remove_1x,
+            apply: self.common.apply.clone(),
         }
-        (None, None) => bail!("identify runout: give --spin cw|ccw (or --apply MODEL, whose spin direction is used)"),
-    };
-    let rec = Record::read(&a.record)?;
-    let axis = if a.probe == Probe::X { "x" } else { "y" };
-    let col = match (&a.column, &a.amb) {
-        (Some(c), _) => c.clone(),
-        (None, Some(amb)) => {
-            rec.resolve(&format!("{amb}_sensor_{axis}_m"), &format!("{amb}_sensor_{axis}"), Dim::LENGTH)
-        }
-        (None, None) => rec.resolve(&format!("{axis}_m"), axis, Dim::LENGTH),
-    };
-    let tcol = a.t.clone().unwrap_or_else(|| rec.resolve("t_s", "t", Dim::TIME));
-    let t = column_si(&rec, &tcol, Dim::TIME)?;
-    let trace = rec.finite_column(&col, super::clearance::length_factor(&col, a.length_unit.as_deref())?)?;
-    let kp = rec.finite_column(&a.keyphasor, 1.0)?;
-    let options = SlowRollOptions {
-        bins: a.bins,
-        spin_sign,
-        keyphasor_angle: quantity_arg("--keyphasor-angle", &a.keyphasor_angle, Dim::ANGLE)?,
-        remove_1x: a.remove_1x,
-    };
-    let src = a.record.display().to_string();
-    let s =
-        slow_roll_trace(&t, &trace, &kp, &options).with_context(|| format!("identify runout: {src}, column {col}"))?;
-    let um = |v: f64| format!("{:.3} µm", v * 1e6);
-    let rpm = |w: f64| w * 60.0 / std::f64::consts::TAU;
-    let peak = s.offsets.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let std_rms = s.offset_std;
-    let h = s.first_harmonic;
-    let rows = vec![
-        Row::new("revolutions", s.revolutions.to_string(), ""),
-        Row::new("speed", format!("{:.1} – {:.1} r/min", rpm(s.speed_range[0]), rpm(s.speed_range[1])), ""),
-        Row::new("peak |m(θ)|", um(peak), ""),
-        Row::new("σ of each offset (pooled)", um(std_rms), ""),
-        Row::new("1× component", format!("{} at {:.1}°", um(h.amplitude), h.phase.to_degrees()), ""),
-        Row::new("1× removed", if s.removed_1x { "yes" } else { "no (slow roll: kept as run-out)" }, ""),
-        Row::new("repeatability (RMS)", um(s.repeatability), ""),
-        Row::new("mean removed", um(s.mean), ""),
-        Row::new("missed pulses inserted", s.pulses.inserted.len().to_string(), ""),
-    ];
-    let deg: Vec<f64> = s.angles.iter().map(|v| v.to_degrees()).collect();
-    let json = json!({
-        "probe": axis,
-        "column": col,
-        "stations": a.station,
-        "angles_deg": deg,
-        "offsets_m": s.offsets,
-        "offset_std_m": s.offset_std,
-        "offsets_std_m": s.offsets_std,
-        "repeatability_m": s.repeatability,
-        "per_revolution_m": s.per_revolution,
-        "revolutions": s.revolutions,
-        "removed_1x": s.removed_1x,
-        "first_harmonic": { "amplitude_m": h.amplitude, "phase_deg": h.phase.to_degrees() },
-        "mean_removed_m": s.mean,
-        "speed_rpm": [rpm(s.speed_range[0]), rpm(s.speed_range[1])],
-        "spin_sign": spin_sign,
-        "pulses_inserted": s.pulses.inserted.len(),
-    });
-    let list = |v: Vec<String>| v.join(", ");
-    let stations = list(a.station.iter().map(|n| format!("\"{n}\"")).collect());
-    let angles = list(deg.iter().map(|d| format!("\"{d:.2} deg\"")).collect());
-    let offsets = list(s.offsets.iter().map(|m| format!("\"{:.4} um\"", m * 1e6)).collect());
-    let value = format!(
-        "[{{ stations = [{stations}], acts_on = \"sensor\", probe = \"{axis}\", angle = [{angles}], offset = [{offsets}] }}]"
-    );
-    let keys = vec![ModelKey {
-        key: "runout".into(),
-        value,
-        comment: format!(
-            "slow-roll trace of {src}, column {col}: {} revolutions in {} bins, repeatability {} RMS, ±{} (1σ) per bin; mean {}removed",
-            s.revolutions,
-            a.bins,
-            um(s.repeatability),
-            um(std_rms),
-            if s.removed_1x { "and 1× " } else { "" }
-        ),
-    }];
-    Ok(Identified { what: "runout", rows, json, keys, plots: plots(&s), warnings: s.warnings.clone() })
-}
-
-/// Each revolution's bin values and the mean trace; each revolution's deviation from it.
-fn plots(s: &bbsim_core::identify::SlowRoll) -> Vec<(String, LinePlot)> {
-    let nb = s.angles.len();
-    let deg: Vec<f64> = s.angles.iter().map(|v| v.to_degrees()).collect();
-    let mut p = LinePlot::new("run-out trace: revolutions and their mean", "rotor angle θ (°)", "offset (µm)");
-    let revs: Vec<(f64, f64)> = s.revolution_offsets.iter().enumerate().map(|(i, m)| (deg[i % nb], m * 1e6)).collect();
-    p.series.push(Series::new("revolutions", revs, PlotColor::Palette(0)).markers_only());
-    p.series.push(Series::new(
-        "trace",
-        deg.iter().zip(&s.offsets).map(|(a, m)| (*a, m * 1e6)).collect(),
-        PlotColor::Palette(1),
-    ));
-    let mut r = LinePlot::new("run-out trace: revolutions − mean", "rotor angle θ (°)", "deviation (µm)");
-    let dev: Vec<(f64, f64)> =
-        s.revolution_offsets.iter().enumerate().map(|(i, m)| (deg[i % nb], (m - s.offsets[i % nb]) * 1e6)).collect();
-    r.series.push(Series::new("deviation", dev, PlotColor::Palette(0)).markers_only());
-    r.series.push(Series::new("0", vec![(0.0, 0.0), (360.0, 0.0)], PlotColor::Gray).dashed());
-    vec![("runout_fit".into(), p), ("runout_residuals".into(), r)]
+    }
 }
