@@ -189,3 +189,36 @@ fn a_failure_and_a_contact_at_t_zero_are_at_t_zero() {
     let s = sim.run(|_| {}, |_, _| {}).unwrap();
     assert_eq!(s.bearings[0].first_contact_s, Some(0.0), "{:?}", s.bearings[0]);
 }
+
+/// A run told to stop ends there like a run cut short, typed as interrupted (not a fault of the
+/// model), with the `cut-short` warning; its samples are the start of the uninterrupted run's,
+/// bit for bit, and a run never told to stop is that run.
+#[test]
+fn an_interrupted_run_stops_cleanly_where_it_was_told() {
+    let model = rig(&["event.end_time=\"1.05 s\""]);
+    let mut full = Vec::new();
+    let whole = Simulation::new(&model).unwrap().run(|r| full.push(r.to_vec()), |_, _| {}).unwrap();
+    let mut never = Vec::new();
+    let (same, none) =
+        Simulation::new(&model).unwrap().run_interruptible(|r| never.push(r.to_vec()), |_, _| {}, || false);
+    assert!(none.is_none() && never == full && same.stats.accepted == whole.stats.accepted);
+    let (mut part, mut steps) = (Vec::new(), 0);
+    let (summary, error) = Simulation::new(&model).unwrap().run_interruptible(
+        |r| part.push(r.to_vec()),
+        |_, _| {},
+        || {
+            steps += 1;
+            steps == 500
+        },
+    );
+    match error {
+        Some(e @ SimError::Interrupted { t }) => {
+            assert!(t > 0.0 && t < 1.05 && (t - summary.simulated_s).abs() < 1e-12, "{t} s, {summary:?}");
+            assert!(e.to_string().contains("interrupted"), "{e}");
+        }
+        other => panic!("expected Interrupted, got {other:?}"),
+    }
+    assert_eq!(summary.stats.accepted, 500);
+    assert!(summary.warnings.iter().any(|w| w.code == "cut-short"));
+    assert!(!part.is_empty() && part.len() < full.len() && part[..] == full[..part.len()]);
+}

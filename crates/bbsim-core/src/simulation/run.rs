@@ -219,6 +219,31 @@ impl Simulation {
         sink: impl FnMut(&[f64]),
         progress: impl FnMut(f64, f64),
     ) -> (RunSummary, Option<SimError>) {
+        self.run_interruptible(sink, progress, || false)
+    }
+
+    /// [`Simulation::run_partial`] that can be told to stop: `interrupt()` is asked after every
+    /// accepted step, and when it says `true` the run ends there like a run cut short, with
+    /// [`SimError::Interrupted`] (a Ctrl-C in Python, a sweep being stopped). The samples up to
+    /// that step have been delivered; nothing else changes: a run never interrupted is the same
+    /// run, bit for bit.
+    ///
+    /// ```
+    /// use bbsim_core::simulation::{SimError, Simulation};
+    /// let mut model = bbsim_core::io::parse_model(bbsim_core::THESIS_RIG_TOML, "rig").unwrap();
+    /// model.event.end_time = 0.05;
+    /// let mut sim = Simulation::new(&model).unwrap();
+    /// let mut steps = 0;
+    /// let (summary, error) = sim.run_interruptible(|_| {}, |_, _| {}, || { steps += 1; steps == 10 });
+    /// assert!(matches!(error, Some(SimError::Interrupted { t }) if t > 0.0 && t < 0.05));
+    /// assert!(summary.simulated_s < 0.05);
+    /// ```
+    pub fn run_interruptible(
+        &mut self,
+        sink: impl FnMut(&[f64]),
+        progress: impl FnMut(f64, f64),
+        interrupt: impl FnMut() -> bool,
+    ) -> (RunSummary, Option<SimError>) {
         let s = &self.solver;
         let settings = StepSettings {
             rtol: s.rtol,
@@ -230,21 +255,23 @@ impl Simulation {
         };
         let (implicit, m) = (self.system.implicit_states(), self.system.second_order());
         match self.solver.method {
-            Method::RosW => self.drive(RosW::new(settings, 0.0, &self.y0, implicit, m), sink, progress),
-            Method::Dopri5 => self.drive(Dopri5::new(settings, 0.0, &self.y0), sink, progress),
+            Method::RosW => self.drive(RosW::new(settings, 0.0, &self.y0, implicit, m), sink, progress, interrupt),
+            Method::Dopri5 => self.drive(Dopri5::new(settings, 0.0, &self.y0), sink, progress, interrupt),
             Method::Auto => {
                 let rosw = RosW::new(settings.clone(), 0.0, &self.y0, implicit, m);
-                self.drive(Switching::new(Dopri5::new(settings, 0.0, &self.y0), rosw), sink, progress)
+                self.drive(Switching::new(Dopri5::new(settings, 0.0, &self.y0), rosw), sink, progress, interrupt)
             }
         }
     }
 
-    /// The run loop, for any integrator: steps until the end, reporting progress.
+    /// The run loop, for any integrator: steps until the end (or until `interrupt()`),
+    /// reporting progress.
     fn drive<I: Stepper<DropSystem>>(
         &mut self,
         ig: I,
         sink: impl FnMut(&[f64]),
         mut progress: impl FnMut(f64, f64),
+        mut interrupt: impl FnMut() -> bool,
     ) -> (RunSummary, Option<SimError>) {
         if self.system.ambs.is_empty() {
             self.system.set_failed(true); // nothing holds the rotor: the drop starts at once
@@ -253,7 +280,13 @@ impl Simulation {
         run.start();
         let mut last_progress = -1.0;
         while run.ig.t() < run.sim.event.end_time {
-            if let Err(e) = run.step() {
+            let mut stepped = run.step().map(|_| ());
+            let now = run.ig.t();
+            // a run that has reached its end is complete, whatever `interrupt` would say
+            if stepped.is_ok() && now < run.sim.event.end_time && interrupt() {
+                stepped = Err(SimError::Interrupted { t: now });
+            }
+            if let Err(e) = stepped {
                 let mut summary = run.finish();
                 summary.warnings.push(Warning::general(
                     codes::CUT_SHORT,

@@ -41,4 +41,10 @@ pub enum SimError {
          more than the journal radius) by {diagnosis}"
     )]
     Whirl { t: f64, bearing: String, penetration_um: f64, diagnosis: WhirlDiagnosis },
+    /// The caller asked the run to stop ([`Simulation::run_interruptible`]'s `interrupt`), at
+    /// the end of the step that ended at `t`: not a fault of the model.
+    ///
+    /// [`Simulation::run_interruptible`]: crate::simulation::Simulation::run_interruptible
+    #[error("the run was interrupted at t = {t:.6} s")]
+    Interrupted { t: f64 },
 }
