@@ -164,7 +164,8 @@ pub struct DropOutcome {
 }
 
 /// Runs the drop of `model` and writes its files in `out` (`bbsim run`); `label` names the
-/// model in errors; `progress(t, rpm)` is called as the simulated time advances.
+/// model in errors; `progress(t, rpm)` is called as the simulated time advances. A drop cut
+/// short writes its files and is then an error naming the folder.
 pub fn run_drop(
     model: &Model,
     label: &str,
@@ -180,13 +181,33 @@ pub fn run_drop(
     let (summary, error) = sim.run_partial(|s| sink.push(s), progress);
     let wall = t0.elapsed().as_secs_f64();
     let plots = sink.finish()?;
-    finish_drop(model, &sim, &summary, error.as_ref(), wall, plots, out, outputs.plots)
+    let outcome = finish_drop(model, &sim, &summary, error.as_ref(), wall, plots, out, outputs.plots)?;
+    if let Some(e) = error {
+        anyhow::bail!("{e} (the output up to that time, summary.json included, is in {})", out.display());
+    }
+    Ok(outcome)
+}
+
+/// summary.json's document of a drop, with its `error` when it was cut short by one.
+pub fn summary_document(
+    model: &Model,
+    sim: &Simulation,
+    summary: &RunSummary,
+    error: Option<&SimError>,
+    wall: f64,
+) -> serde_json::Value {
+    let mut doc = summary_json(&model.name, summary, wall, model, sim);
+    if let (Some(e), Some(map)) = (error, doc.as_object_mut()) {
+        map.insert("error".into(), json!(e.to_string()));
+    }
+    doc
 }
 
 /// The files of a drop that has ended, after its time series: the plots (of what was computed,
 /// also after a divergence), then summary.json and report.html (`plots` turns the plots and
 /// the report on). A drop cut short by `error` gets the same files, its summary with the
-/// `cut-short` warning and the error, and is then an error naming the folder.
+/// `cut-short` warning and the error ([`run_drop`] is then an error naming the folder;
+/// Python's `Result.write` of the partial result a `SimulationError` carries is not).
 #[allow(clippy::too_many_arguments)]
 pub fn finish_drop(
     model: &Model,
@@ -204,10 +225,7 @@ pub fn finish_drop(
             samples.timed_channels.iter().zip(samples.timed).map(|(&c, d)| (channels[c].clone(), d.finish())).collect();
         write_plots(sim, &channels, &samples.kept, &timed, out)?;
     }
-    let mut doc = summary_json(&model.name, summary, wall, model, sim);
-    if let (Some(e), Some(map)) = (error, doc.as_object_mut()) {
-        map.insert("error".into(), json!(e.to_string()));
-    }
+    let doc = summary_document(model, sim, summary, error, wall);
     crate::files::write(&out.join("summary.json"), serde_json::to_string_pretty(&doc)?)?;
     let orbits: Vec<(String, String)> = sim
         .system
@@ -217,9 +235,6 @@ pub fn finish_drop(
         .collect();
     if plots {
         crate::report::write_report(out, &doc, model, &orbits)?;
-    }
-    if let Some(e) = error {
-        anyhow::bail!("{e} (the output up to that time, summary.json included, is in {})", out.display());
     }
     Ok(DropOutcome { summary: summary.clone(), wall_s: wall, doc })
 }

@@ -12,6 +12,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
@@ -19,7 +20,7 @@ use anyhow::{bail, Context, Result};
 use bbsim_core::io::overrides::apply_overrides;
 use bbsim_core::io::parse_model_in;
 use bbsim_core::metrics::Regime;
-use bbsim_core::simulation::{RunSummary, Simulation};
+use bbsim_core::simulation::{RunSummary, SimError, Simulation};
 use bbsim_core::sweep::{expand, Run, SweepSpec};
 use rayon::prelude::*;
 use serde_json::{json, Map, Value};
@@ -169,27 +170,39 @@ pub fn run_one(spec: &SweepSpec, run: &Run, ts_dir: Option<&Path>) -> Value {
 
 /// Runs one task: its journal line (run, status, params, sets, figures, wall_s).
 pub fn run_task(task: &Task) -> Value {
+    match run_task_until(task, &AtomicBool::new(false)) {
+        Some(line) => line,
+        // never: nothing sets the flag
+        None => json!({ "run": task.id, "status": "error: interrupted", "params": task_params(task), "sets": task.sets, "figures": {}, "wall_s": 0.0 }),
+    }
+}
+
+/// [`run_task`] that stops when `stop` is set (checked after every step of the drop): `None`
+/// then, nothing to journal, the run still to do (a sweep stopped by Ctrl-C resumes with it).
+pub fn run_task_until(task: &Task, stop: &AtomicBool) -> Option<Value> {
     let (spec, run, ts_dir) = (task, task, task.timeseries_dir.as_deref());
     let t0 = Instant::now();
-    let result = (|| -> Result<Map<String, Value>> {
+    let interrupt = || stop.load(Ordering::Relaxed);
+    let result = (|| -> Result<Option<Map<String, Value>>> {
         let text = apply_overrides(&spec.base_text, &run.sets).map_err(|e| anyhow::anyhow!("{e}"))?;
         let model =
             parse_model_in(&text, &spec.base_label, spec.base_dir.as_deref()).map_err(|e| anyhow::anyhow!("{e}"))?;
         let mut sim = Simulation::new(&model).map_err(|e| anyhow::anyhow!("{e}"))?;
         // a run of a sweep is bounded like `bbsim run` (the limits of `--allow-large`)
         crate::drop::check_size(&model, sim.channels().len(), false)?;
-        let summary = match ts_dir {
+        let (summary, error) = match ts_dir {
             Some(dir) => {
                 crate::files::create_dir_all(dir)?;
                 let mut w = TimeSeriesWriter::create(dir, &sim.channels(), false)?;
                 let mut werr = None;
-                let s = sim.run(
+                let s = sim.run_interruptible(
                     |v| {
                         if werr.is_none() {
                             werr = w.push(v).err();
                         }
                     },
                     |_, _| {},
+                    interrupt,
                 );
                 w.finish()?;
                 if let Some(e) = werr {
@@ -197,24 +210,28 @@ pub fn run_task(task: &Task) -> Value {
                 }
                 s
             }
-            None => sim.run(|_| {}, |_, _| {}),
+            None => sim.run_interruptible(|_| {}, |_, _| {}, interrupt),
+        };
+        match error {
+            None => Ok(Some(figures(&summary))),
+            Some(SimError::Interrupted { .. }) => Ok(None),
+            Some(e) => Err(anyhow::anyhow!("{e}")),
         }
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
-        Ok(figures(&summary))
     })();
     let params = task_params(task);
     let (status, figs) = match result {
-        Ok(f) => ("ok".to_string(), f),
+        Ok(Some(f)) => ("ok".to_string(), f),
+        Ok(None) => return None,
         Err(e) => (format!("error: {e:#}"), Map::new()),
     };
-    json!({
+    Some(json!({
         "run": run.id,
         "status": status,
         "params": params,
         "sets": run.sets,
         "figures": figs,
         "wall_s": t0.elapsed().as_secs_f64(),
-    })
+    }))
 }
 
 /// A journal read back: the records that passed their check, by run id, and what was
@@ -451,12 +468,28 @@ impl Sweep {
     /// Runs `runs` on `jobs` threads (default: all cores), each line journalled as its run
     /// finishes; `on_done(line)` after each.
     pub fn run_local(&self, runs: &[&Run], jobs: Option<usize>, on_done: impl Fn(&Value) + Sync) -> Result<()> {
+        self.run_local_until(runs, jobs, on_done, &AtomicBool::new(false))
+    }
+
+    /// [`Sweep::run_local`] that stops when `stop` is set: the runs in progress stop at their
+    /// next step and are not journalled, none starts after it; the journal holds the runs that
+    /// finished, so `resume` continues with the others, losing and repeating nothing.
+    pub fn run_local_until(
+        &self,
+        runs: &[&Run],
+        jobs: Option<usize>,
+        on_done: impl Fn(&Value) + Sync,
+        stop: &AtomicBool,
+    ) -> Result<()> {
         let journal = self.journal()?;
         let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.unwrap_or(0)).build()?;
         let write_errors: Mutex<Option<anyhow::Error>> = Mutex::new(None);
         pool.install(|| {
             runs.par_iter().for_each(|run| {
-                let line = self.run(run);
+                if stop.load(Ordering::Relaxed) {
+                    return;
+                }
+                let Some(line) = run_task_until(&self.task(run), stop) else { return };
                 if let Err(e) = journal.append(&line) {
                     *write_errors.lock().unwrap_or_else(|p| p.into_inner()) = Some(e.into());
                 }

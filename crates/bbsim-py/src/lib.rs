@@ -4,10 +4,11 @@
 
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
-use std::time::Instant;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 use bbsim_core::error::ModelErrors;
-use bbsim_core::simulation::{RunSummary, Simulation};
+use bbsim_core::simulation::{RunSummary, SimError, Simulation};
 use bbsim_core::units::{parse_quantity, Dim};
 use bbsim_output::model_input::{LoadError, ModelSource};
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
@@ -284,6 +285,8 @@ fn sets_of(d: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<String>> {
 struct RunResult {
     model: bbsim_core::Model,
     summary: RunSummary,
+    /// Why the drop was cut short, if it was.
+    error: Option<SimError>,
     wall_s: f64,
     channels: Vec<String>,
     samples: Vec<f64>,
@@ -312,6 +315,12 @@ impl RunResult {
         self.wall_s
     }
 
+    /// Why the drop was cut short (summary.json's `error`), or None for a drop that ran to its end.
+    #[getter]
+    fn error(&self) -> Option<String> {
+        self.error.as_ref().map(|e| e.to_string())
+    }
+
     /// The samples column by column, little-endian float64 (channels × rows).
     fn columns_bytes<'py>(&self, py: Python<'py>) -> Bound<'py, PyBytes> {
         let (nc, nr) = (self.channels.len(), self.rows());
@@ -338,23 +347,52 @@ impl RunResult {
                 sink.push(row);
             }
             let kept = sink.finish()?;
-            bbsim_output::drop::finish_drop(&self.model, &sim, &self.summary, None, self.wall_s, kept, &out, plots)?;
+            // a drop cut short: the same files as `bbsim run` writes for it, summary.json with its
+            // error, without raising it again
+            bbsim_output::drop::finish_drop(
+                &self.model,
+                &sim,
+                &self.summary,
+                self.error.as_ref(),
+                self.wall_s,
+                kept,
+                &out,
+                plots,
+            )?;
             Ok(())
         })
         .map_err(output_error)
     }
 }
 
+/// How often a run on the main thread looks for a Ctrl-C (Python's signal handlers), and a
+/// local sweep's waiting thread for a Ctrl-C or a finished run.
+const SIGNAL_POLL: Duration = Duration::from_millis(50);
+
+/// Whether this is the interpreter's main thread, the one Python's signal handlers run on (on
+/// any other, `check_signals` does nothing and is not worth the GIL).
+fn on_main_thread(py: Python<'_>) -> PyResult<bool> {
+    let threading = py.import("threading")?;
+    Ok(threading.call_method0("main_thread")?.is(&threading.call_method0("current_thread")?))
+}
+
 /// Runs the drop of `model` with the GIL released; `progress(t_s, rpm)` (with the GIL) now and
-/// then.
+/// then. On the main thread, a Ctrl-C (a KeyboardInterrupt from Python's handler) stops the drop
+/// within about `SIGNAL_POLL` and is raised; so is an exception of `progress`. A drop cut short
+/// by an error raises SimulationError with the partial result in `.result`.
 #[pyfunction]
 #[pyo3(signature = (model, progress = None, allow_large = false))]
 fn run(py: Python<'_>, model: &Model, progress: Option<PyObject>, allow_large: bool) -> PyResult<RunResult> {
     let m = model.model.clone();
     let label = model.label();
-    let callback_error: Mutex<Option<PyErr>> = Mutex::new(None);
-    // (channels, samples, wall time, the summary and summary.json's text, or the drop's error)
-    type Ran = (Vec<String>, Vec<f64>, f64, Result<(RunSummary, String), String>);
+    let watch_signals = on_main_thread(py)?;
+    // the first exception of the progress callback or of the signal handlers: it stops the run
+    let raised: Mutex<Option<PyErr>> = Mutex::new(None);
+    let keep = |e: PyErr| {
+        raised.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
+    };
+    let stopped = || raised.lock().unwrap_or_else(|p| p.into_inner()).is_some();
+    type Ran = (Simulation, Vec<String>, Vec<f64>, f64, RunSummary, Option<SimError>);
     let result = py.allow_threads(|| -> anyhow::Result<Ran> {
         let mut sim = Simulation::new(&m).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
         let channels = sim.channels();
@@ -364,34 +402,48 @@ fn run(py: Python<'_>, model: &Model, progress: Option<PyObject>, allow_large: b
             (bbsim_output::drop::record_size(&m, channels.len()).0 as usize).saturating_mul(channels.len()),
         );
         let t0 = Instant::now();
-        let r = sim.run(
+        let mut last_poll = Instant::now();
+        let (summary, error) = sim.run_interruptible(
             |s| samples.extend_from_slice(s),
             |t, rpm| {
                 if let Some(cb) = &progress {
                     Python::with_gil(|py| {
                         if let Err(e) = cb.call1(py, (t, rpm)) {
-                            callback_error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
+                            keep(e);
                         }
                     })
                 }
             },
+            || {
+                if watch_signals && last_poll.elapsed() >= SIGNAL_POLL {
+                    last_poll = Instant::now();
+                    if let Err(e) = Python::with_gil(|py| py.check_signals()) {
+                        keep(e);
+                    }
+                }
+                stopped()
+            },
         );
         let wall = t0.elapsed().as_secs_f64();
-        let done = match r {
-            Ok(summary) => {
-                let doc = bbsim_output::drop::summary_json(&m.name, &summary, wall, &m, &sim);
-                Ok((summary, serde_json::to_string_pretty(&doc)?))
-            }
-            Err(e) => Err(format!("{label}: {e}")),
-        };
-        Ok((channels, samples, wall, done))
+        Ok((sim, channels, samples, wall, summary, error))
     });
-    if let Some(e) = callback_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+    if let Some(e) = raised.into_inner().unwrap_or_else(|p| p.into_inner()) {
         return Err(e);
     }
-    let (channels, samples, wall, done) = result.map_err(|e| SimulationError::new_err(format!("{e:#}")))?;
-    let (summary, doc) = done.map_err(SimulationError::new_err)?;
-    Ok(RunResult { model: m, summary, wall_s: wall, channels, samples, doc })
+    let (sim, channels, samples, wall, summary, error) =
+        result.map_err(|e| SimulationError::new_err(format!("{e:#}")))?;
+    let doc = bbsim_output::drop::summary_document(&m, &sim, &summary, error.as_ref(), wall);
+    let doc = serde_json::to_string_pretty(&doc).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    let message = error.as_ref().map(|e| format!("{label}: {e}"));
+    let result = RunResult { model: m, summary, error, wall_s: wall, channels, samples, doc };
+    match message {
+        None => Ok(result),
+        Some(message) => {
+            let err = SimulationError::new_err(message);
+            err.value(py).setattr("result", Py::new(py, result)?)?;
+            Err(err)
+        }
+    }
 }
 
 /// `bbsim modes --json` at `speeds` (strings with units or floats in rad/s).
@@ -559,23 +611,58 @@ impl Sweep {
     }
 
     /// Runs the pending runs here on `jobs` threads (default all cores), the GIL released;
-    /// `tick()` after each.
+    /// `tick()` after each (on this thread). A Ctrl-C on the main thread (or an exception of
+    /// `tick`) stops the runs in progress within about `SIGNAL_POLL`, journals none of them and
+    /// is raised: the journal holds the runs that finished, for `resume`.
     #[pyo3(signature = (jobs = None, tick = None))]
     fn run_local(&self, py: Python<'_>, jobs: Option<usize>, tick: Option<PyObject>) -> PyResult<()> {
-        let tick_error: Mutex<Option<PyErr>> = Mutex::new(None);
+        let watch_signals = on_main_thread(py)?;
+        let stop = AtomicBool::new(false);
+        let mut raised: Option<PyErr> = None;
         let r = py.allow_threads(|| {
             let pending = self.sweep.pending();
-            self.sweep.run_local(&pending, jobs, |_| {
-                if let Some(cb) = &tick {
-                    Python::with_gil(|py| {
-                        if let Err(e) = cb.call0(py) {
-                            tick_error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
+            let (done_tx, done_rx) = std::sync::mpsc::channel::<()>();
+            std::thread::scope(|scope| {
+                let (pending, stop) = (&pending, &stop);
+                let runner = scope.spawn(move || {
+                    self.sweep.run_local_until(pending, jobs, |_| {
+                        let _ = done_tx.send(());
+                    }, stop)
+                });
+                // this thread waits: a finished run is a tick, and every `SIGNAL_POLL` it looks
+                // for a Ctrl-C; the runner's end closes the channel
+                let mut last_poll = Instant::now();
+                loop {
+                    let event = done_rx.recv_timeout(SIGNAL_POLL);
+                    if event == Err(std::sync::mpsc::RecvTimeoutError::Disconnected) {
+                        break;
+                    }
+                    let call_tick = event.is_ok() && raised.is_none();
+                    let poll = watch_signals && last_poll.elapsed() >= SIGNAL_POLL;
+                    if !(poll || call_tick && tick.is_some()) {
+                        continue;
+                    }
+                    if poll {
+                        last_poll = Instant::now();
+                    }
+                    let failed = Python::with_gil(|py| -> PyResult<()> {
+                        if let (true, Some(cb)) = (call_tick, &tick) {
+                            cb.call0(py)?;
                         }
-                    })
+                        if poll {
+                            py.check_signals()?;
+                        }
+                        Ok(())
+                    });
+                    if let Err(e) = failed {
+                        raised.get_or_insert(e);
+                        stop.store(true, Ordering::Relaxed);
+                    }
                 }
+                runner.join().unwrap_or_else(|_| Err(anyhow::anyhow!("a sweep run panicked")))
             })
         });
-        if let Some(e) = tick_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        if let Some(e) = raised {
             return Err(e);
         }
         r.map_err(output_error)

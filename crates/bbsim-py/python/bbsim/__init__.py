@@ -66,6 +66,10 @@ class Result:
     ``summary`` is the dict of summary.json; ``timeseries`` a pandas DataFrame with the
     columns of timeseries.parquet (SI units, the unit in each name); ``write(out)`` writes the
     files of ``bbsim run --out`` (byte for byte the same time series and plots).
+
+    A drop cut short by an error is a Result too, carried by the SimulationError as
+    ``err.result``: ``summary`` then has the ``error`` and the ``cut-short`` warning, the time
+    series ends at the stop, and ``write`` writes what ``bbsim run`` writes for that drop.
     """
 
     def __init__(self, native: _bbsim.RunResult):
@@ -89,6 +93,11 @@ class Result:
     def wall_s(self) -> float:
         """Wall time of the drop, s."""
         return self._r.wall_s
+
+    @property
+    def error(self) -> str | None:
+        """Why the drop was cut short (summary.json's ``error``), or None for a complete drop."""
+        return self._r.error
 
     @property
     def timeseries(self):
@@ -122,12 +131,21 @@ def run(model: Model, *, progress: bool | Callable[[float, float], None] | None 
     of simulated time, or ``True`` for a tqdm bar (a widget in Jupyter). ``allow_large`` lifts
     the 2 GB / 600 s limits of ``bbsim run --allow-large``.
 
-    Raises ModelError (a model the simulation refuses) or SimulationError (a drop that
-    diverged; the message says when and where).
+    Raises ModelError (a model the simulation refuses) or SimulationError: a drop refused before
+    it starts (``.result`` None), or one that diverged, whose message says when and where and
+    whose ``.result`` is the Result up to there (``summary`` with ``error``, ``timeseries`` to
+    the stop, ``write(out)`` the files of ``bbsim run`` for it).
+
+    Ctrl-C (KeyboardInterrupt) stops the drop within about 50 ms when it runs on the main
+    thread; an exception raised by ``progress`` stops it too and is raised.
     """
     cb, bar = _progress_callback(progress, model.end_time_s, "ms", 1000.0)
     try:
         native = _bbsim.run(model, cb, allow_large)
+    except SimulationError as e:
+        partial = getattr(e, "result", None)
+        e.result = Result(partial) if isinstance(partial, _bbsim.RunResult) else None
+        raise
     finally:
         if bar is not None:
             bar.close()
@@ -241,6 +259,9 @@ def sweep(
     ``bbsim sweep --resume``. The files are the CLI's: sweep.json, runs.jsonl, results.csv,
     results.parquet, plots/. ``shard=(i, n)`` runs every n-th run from the i-th (1-based).
     ``progress``: ``progress(done, total)`` after each run, or ``True`` for a tqdm bar.
+
+    Ctrl-C (KeyboardInterrupt) stops a local sweep within about 50 ms: the runs in progress are
+    dropped, not journalled, and ``resume=True`` runs them again, so nothing is lost or repeated.
 
     On a cluster the workers need this package (the same version), and the files the base
     model reads (run-out tables) and, with ``timeseries = true``, ``out`` at the same paths.

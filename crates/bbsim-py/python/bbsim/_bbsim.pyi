@@ -22,6 +22,10 @@ class ModelError(ValueError):
 class SimulationError(RuntimeError):
     """A drop that could not be completed (the message says when and where)."""
 
+    result: Any
+    """The drop up to the error (``bbsim.run`` makes it a ``bbsim.Result``), or None when the
+    drop was refused before it started."""
+
 Quantity = str | float
 
 class Model:
@@ -67,13 +71,18 @@ class RunResult:
     def rows(self) -> int: ...
     @property
     def wall_s(self) -> float: ...
+    @property
+    def error(self) -> str | None:
+        """Why the drop was cut short (summary.json's ``error``), or None."""
     def columns_bytes(self) -> bytes:
         """The samples column by column, little-endian float64 (channels × rows)."""
     def write(self, out: str, csv: bool, plots: bool) -> None:
-        """The files of ``bbsim run --out``."""
+        """The files of ``bbsim run --out`` (of a drop cut short too, without raising)."""
 
 def run(model: Model, progress: Callable[[float, float], Any] | None = None, allow_large: bool = False) -> RunResult:
-    """Runs the drop with the GIL released."""
+    """Runs the drop with the GIL released; a Ctrl-C on the main thread (or an exception of
+    ``progress``) stops it within ~50 ms and is raised. A drop cut short raises SimulationError
+    with the partial RunResult in ``.result``."""
 
 def modes_json(model: Model, speeds: Sequence[Quantity], num_modes: int, full: bool) -> str:
     """``bbsim modes --json`` at the speeds (strings with units, or rad/s)."""
@@ -111,7 +120,9 @@ class Sweep:
     def pending_tasks(self) -> list[str]:
         """The runs still to run, each a task (JSON text) for ``run_task``."""
     def run_local(self, jobs: int | None = None, tick: Callable[[], Any] | None = None) -> None:
-        """Runs the pending runs here, the GIL released; ``tick()`` after each."""
+        """Runs the pending runs here, the GIL released; ``tick()`` after each, on this thread.
+        A Ctrl-C (or an exception of ``tick``) stops the runs in progress, journals none of them
+        and is raised: ``resume`` continues with them."""
     def append(self, line: str) -> None:
         """Appends a journal line (from ``run_task``), synced to disk."""
     def finish(self) -> tuple[int, int, list[str] | str]:
