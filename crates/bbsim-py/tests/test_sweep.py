@@ -122,3 +122,51 @@ def test_dask_client_killed_halfway_resumes_without_loss_or_repeat(tmp_path):
 
     cli("sweep", str(f), "--out", str(cli_out))
     same_as_cli(out, cli_out)
+
+
+def test_sweep_on_a_jobqueue_cluster_is_the_cli_sweep(cli_sweep, tmp_path):
+    """The route of the README's SLURMCluster without Slurm: dask-jobqueue's local job queue
+    writes each job's script and starts its workers from it, as sbatch would; 2 jobs of one
+    single-threaded worker each."""
+    from dask.distributed import Client
+    from dask_jobqueue.local import LocalCluster as JobQueueCluster
+
+    f, cli_out = cli_sweep
+    no_dashboard = {"dashboard_address": ":0"}  # no clash with another cluster's 8787
+    with JobQueueCluster(
+        cores=1, processes=1, memory="2GB", local_directory=str(tmp_path / "dask"), scheduler_options=no_dashboard
+    ) as cluster:
+        assert "distributed.cli.dask_worker" in cluster.job_script()
+        cluster.scale(jobs=2)
+        with Client(cluster) as client:
+            client.wait_for_workers(2, timeout=120)
+            df = bbsim.sweep(f, tmp_path / "out", client=client)
+            assert len(cluster.workers) == 2
+            # the workers are the jobs' processes, not threads of this one
+            pids = client.run(os.getpid)
+            assert len(set(pids.values())) == 2 and os.getpid() not in pids.values()
+    same_as_cli(tmp_path / "out", cli_out)
+    assert list(df["run"]) == [0, 1, 2, 3]
+
+
+def test_the_readme_slurm_cluster_writes_its_job_script():
+    """The README's SLURMCluster(...) with its arguments as written there builds its sbatch
+    script (nothing is submitted)."""
+    import re
+
+    from dask_jobqueue import SLURMCluster
+
+    from conftest import REPO
+
+    readme = (REPO / "README.md").read_text()
+    call = re.search(r"cluster = SLURMCluster\((.*)\)", readme)
+    assert call, "the README's Python section shows no SLURMCluster(...)"
+    kwargs = eval(f"dict({call.group(1)})")  # noqa: S307 - the README's own literal arguments
+    assert kwargs == {"cores": 4, "processes": 4, "memory": "8GB", "walltime": "00:30:00"}
+    with SLURMCluster(**kwargs, scheduler_options={"dashboard_address": ":0"}) as cluster:
+        script = cluster.job_script()
+    assert script.startswith("#!/usr/bin/env bash")
+    lines = ["#SBATCH -n 1", "#SBATCH --cpus-per-task=4", "#SBATCH --mem=8G", "#SBATCH -t 00:30:00", "--nworkers 4", "--nthreads 1"]
+    for line in lines:
+        assert line in script, (line, script)
+    assert "distributed.cli.dask_worker" in script
