@@ -121,7 +121,7 @@ def rot_coeffs(phi, L, a2, b2, gama, delta):
 
 
 def shaft_lateral(L, idl, odl, idr, odr, rho, E, G_s, shear_effects=True,
-                  rotary_inertia=True, gyroscopic=True, method="cowper"):
+                  rotary_inertia=True, gyroscopic=True, method="cowper", axial_force=0.0, torque=0.0):
     s = section(L, idl, odl, idr, odr)
     _, phi = kappa_phi(L, idl, odl, idr, odr, E, G_s, s, shear_effects, method)
     a1, a2, b1, b2, gama, delta = (s[k] for k in ("a1", "a2", "b1", "b2", "gama", "delta"))
@@ -159,7 +159,33 @@ def shaft_lateral(L, idl, odl, idr, odr, rho, E, G_s, shear_effects=True,
     K1 = pat_rot(k1, k2, k3, k4, k5, k6) * s["Ie_l"] / 105
     K2 = pat_rot(k7, k8, k8, k9, k9, k9) * s["Ie"] * p * s["A_l"] / s["A"]
     K = E / (L**3 * (1 + p) ** 2) * (K1 + K2)
-    return M, K, G
+    return M, K + axial_force_torque(L, p, axial_force, torque), G
+
+
+def axial_force_torque(L, p, axial_force, torque):
+    """Section 2.6: Kaf + Ktq."""
+    k10, k11 = 36 + 60 * p + 30 * p**2, 3 * L
+    k12, k13 = (4 + 5 * p + 2.5 * p**2) * L**2, (1 + 5 * p + 2.5 * p**2) * L**2
+    kaf = axial_force / (30 * L * (1 + p) ** 2) * np.array([
+        [k10, 0, 0, k11, -k10, 0, 0, k11],
+        [0, k10, -k11, 0, 0, -k10, -k11, 0],
+        [0, -k11, k12, 0, 0, k11, -k13, 0],
+        [k11, 0, 0, k12, -k11, 0, 0, -k13],
+        [-k10, 0, 0, -k11, k10, 0, 0, -k11],
+        [0, -k10, k11, 0, 0, k10, k11, 0],
+        [0, -k11, -k13, 0, 0, k11, k12, 0],
+        [k11, 0, 0, -k13, -k11, 0, 0, k12]])
+    h = L / 2
+    ktq = torque / L * np.array([
+        [0, 0, 1, 0, 0, 0, -1, 0],
+        [0, 0, 0, 1, 0, 0, 0, -1],
+        [1, 0, 0, -h, -1, 0, 0, h],
+        [0, 1, h, 0, 0, -1, -h, 0],
+        [0, 0, -1, 0, 0, 0, 1, 0],
+        [0, 0, 0, -1, 0, 0, 0, 1],
+        [-1, 0, 0, -h, 1, 0, 0, h],
+        [0, -1, h, 0, 0, 1, -h, 0]])
+    return kaf + ktq
 
 
 # ---------------------------------------------------------------- tables
@@ -235,7 +261,8 @@ def assemble_lateral(model, speed):
         mat = e["material"]
         Me, Ke, Ge = shaft_lateral(e["L"], e["idl"], e["odl"], e["idr"], e["odr"],
                                    mat["rho"], mat["E"], mat["G_s"], e["shear_effects"],
-                                   e["rotary_inertia"], e["gyroscopic"], e["shear_method_calc"])
+                                   e["rotary_inertia"], e["gyroscopic"], e["shear_method_calc"],
+                                   e.get("axial_force", 0.0), e.get("torque", 0.0))
         d = list(range(col[e["n"]], col[e["n"]] + 8))
         ix = np.ix_(d, d)
         M[ix] += Me
@@ -275,9 +302,18 @@ def assemble_lateral(model, speed):
         elif k.startswith(("BearingElement_", "SealElement_")):
             axis = e.get("frequency", e.get("speed"))
             interp = e.get("interpolation", "pchip")
+            grid = "speed" in e and "frequency" in e
 
-            def val(c):
+            def val(c, e=e, axis=axis, interp=interp, grid=grid):
                 v = e[c]
+                if grid and len(v) > 1:
+                    # section 3.3: a 2-D table, along speed (each frequency column), then along
+                    # frequency, both at the rotor speed
+                    cols = [table_eval(e["speed"], [row[j] for row in v], speed, interp)
+                            for j in range(len(e["frequency"]))]
+                    return table_eval(e["frequency"], cols, speed, interp)
+                if grid:
+                    return v[0][0] if isinstance(v[0], list) else v[0]
                 return v[0] if axis is None else table_eval(axis, v, speed, interp)
 
             kb = np.array([[val("kxx"), val("kxy")], [val("kyx"), val("kyy")]])
