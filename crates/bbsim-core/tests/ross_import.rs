@@ -209,15 +209,19 @@ fn modal_supported_damping_gives_each_mode_its_ratio() {
             "version = 1\n[[materials]]\nname = \"steel\"\nyoungs_modulus = \"211 GPa\"\nshear_modulus = \"81 GPa\"\ndensity = \"7810 kg/m^3\"\n[[shaft]]\nlength = 1.2\nouter_diameter = 0.05\nelements = 8\n[[supports]]\nname = \"a\"\nnode = 0\nkxx = 1e6\nkyy = 2e6\n{kxy}[[supports]]\nname = \"b\"\nnode = 8\nkxx = 1.5e6\nkyy = 0.5e6\n[shaft_damping]\n{damping}\n"
         )
     };
-    let m =
-        parse_model(&text("type = \"modal-supported\"\nzeta = [0.01, 0.02, \"3 %\"]\ndefault_zeta = 0.005", ""), "m")
-            .unwrap();
-    let mats = RotorMatrices::assemble(&m.rotor).unwrap();
-    let settings = ModalSettings { num_modes: 8, reduction: Reduction::Full, ..ModalSettings::default() };
-    let modes = ModalAnalysis::new(&mats, settings).unwrap().at_speed(0.0).unwrap().modes;
-    let zeta: Vec<f64> = modes.iter().map(|m| m.damping_ratio.unwrap()).collect();
-    for (i, (z, want)) in zeta.iter().zip([0.01, 0.02, 0.03, 0.005, 0.005, 0.005, 0.005, 0.005]).enumerate() {
-        assert!((z - want).abs() < 1e-10, "mode {i}: ζ {z} vs {want} ({zeta:?})");
+    // the modes are those on the supports with their added mass (the second support's, here)
+    for added_mass in ["", "mxx = 4\nmyy = 6\n"] {
+        let damping = "type = \"modal-supported\"\nzeta = [0.01, 0.02, \"3 %\"]\ndefault_zeta = 0.005";
+        let text = text(damping, "").replace("kyy = 0.5e6\n", &format!("kyy = 0.5e6\n{added_mass}"));
+        let m = parse_model(&text, "m").unwrap();
+        assert_eq!(m.rotor.supports[1].has_added_mass(), !added_mass.is_empty());
+        let mats = RotorMatrices::assemble(&m.rotor).unwrap();
+        let settings = ModalSettings { num_modes: 8, reduction: Reduction::Full, ..ModalSettings::default() };
+        let modes = ModalAnalysis::new(&mats, settings).unwrap().at_speed(0.0).unwrap().modes;
+        let zeta: Vec<f64> = modes.iter().map(|m| m.damping_ratio.unwrap()).collect();
+        for (i, (z, want)) in zeta.iter().zip([0.01, 0.02, 0.03, 0.005, 0.005, 0.005, 0.005, 0.005]).enumerate() {
+            assert!((z - want).abs() < 1e-10, "{added_mass:?} mode {i}: ζ {z} vs {want} ({zeta:?})");
+        }
     }
     for (damping, path, expected) in [
         (

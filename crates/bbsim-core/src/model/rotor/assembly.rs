@@ -144,7 +144,7 @@ impl RotorMatrices {
                     "shaft_damping type = \"modal-supported\" needs a symmetric support stiffness at speed 0 (kxy = kyx)".into(),
                 ));
             }
-            full.damping = &full.damping + supported_modal_damping(&full.mass, &ks, zeta, *default)?;
+            full.damping = &full.damping + supported_modal_damping(&full.mass_at(0.0), &ks, zeta, *default)?;
         }
         Ok(match rotor.kind {
             RotorKind::Flexible => full,

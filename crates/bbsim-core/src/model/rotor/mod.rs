@@ -40,10 +40,10 @@ pub enum ShaftDamping {
     /// applies to all higher modes); rigid-body modes are undamped.
     Modal { zeta: Vec<f64> },
     /// ROSS's `modal_damping_ratio` on the lateral model: the undamped modes of the whole model
-    /// on its supports at speed 0 (M and K + K_s(0), pedestals included; the support stiffness
-    /// must be symmetric there), ascending; modes below 1 rpm get no damping and are not
-    /// counted; the i-th counted mode gets ζᵢ = `zeta[i]`, those past the list `default`.
-    /// C = M Φ diag(2 ζᵢ ωᵢ) Φᵀ M with Φᵀ M Φ = I (ROSS's `_compute_modal_damping`; ROSS
+    /// on its supports at speed 0 (M₀ = M + M_s(0) and K + K_s(0), pedestals included; the
+    /// support stiffness must be symmetric there), ascending; modes below 1 rpm get no damping
+    /// and are not counted; the i-th counted mode gets ζᵢ = `zeta[i]`, those past the list
+    /// `default`. C = M₀ Φ diag(2 ζᵢ ωᵢ) Φᵀ M₀ with Φᵀ M₀ Φ = I (ROSS's `_compute_modal_damping`; ROSS
     /// counts its axial and torsional modes in the same list, which the import accounts for).
     Supported { zeta: Vec<f64>, default: f64 },
 }
