@@ -334,7 +334,9 @@ def assemble_lateral(model, speed):
         C[ix] += cb
         M[ix] += mb
     if "modal_damping_ratio" in p and not np.any(C):
-        C = modal_damping(model, M, K, p["modal_damping_ratio"], p.get("default_damping_ratio", 0.0))
+        # section 4.5: from the modes of M(0), K(0), bearings (and their added mass) at speed 0
+        M0, _, K0, _ = assemble_lateral(model, 0.0) if speed != 0.0 else (M, C, K, G)
+        C = modal_damping(model, M0, K0, p["modal_damping_ratio"], p.get("default_damping_ratio", 0.0))
     return M, C, K, G
 
 
@@ -375,8 +377,9 @@ def axial_torsional_frequencies(model):
             Mt[e["n"], e["n"]] += e["Ip"]
         elif k.startswith(("BearingElement_", "SealElement_")):
             axis = e.get("frequency", e.get("speed"))
-            kzz = e["kzz"][0] if axis is None else table_eval(axis, e["kzz"], 0.0, e.get("interpolation", "pchip"))
-            Ka[e["n"], e["n"]] += kzz
+            for key, A in (("kzz", Ka), ("mzz", Ma)):
+                v = e.get(key, [0.0])
+                A[e["n"], e["n"]] += v[0] if axis is None else table_eval(axis, v, 0.0, e.get("interpolation", "pchip"))
     w = [np.sqrt(np.maximum(eigh(K_, M_)[0], 0.0)) for K_, M_ in ((Ka, Ma), (Kt, Mt))]
     return np.concatenate(w)
 

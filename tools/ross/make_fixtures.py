@@ -309,6 +309,21 @@ def rotor_modal_damping():
     )
 
 
+def rotor_modal_damping_added_mass():
+    # modal_damping with bearing added mass (constant, and tabulated against speed), and an
+    # axial added mass: ROSS's M(0) holds them, so its modes and its modal C0 do
+    bearings = [
+        rs.BearingElement(n=0, kxx=1e6, kyy=0.8e6, kzz=1e6, cxx=0.0, mxx=3.0, myy=4.0, mzz=2.0),
+        rs.BearingElement(n=6, speed=[0.0, 500.0, 1000.0], kxx=[1.1e6, 1.2e6, 1.4e6], kyy=[0.7e6, 0.8e6, 0.9e6],
+                          cxx=[0.0, 0.0, 0.0], mxx=[1.0, 2.0, 2.5], myy=[1.5, 2.2, 2.6]),
+    ]
+    return rs.Rotor(
+        cylindrical_shaft(), two_disks(), bearings,
+        modal_damping_ratio=[0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08],
+        default_damping_ratio=0.005,
+    )
+
+
 def rotor_unsupported_ball():
     bearings = [
         rs.BallBearingElement(n=0, n_balls=8, d_balls=0.03, fs=500.0, alpha=math.pi / 6),
@@ -442,6 +457,12 @@ ROTORS = {
         "0, no bearing damping; modal_damping_ratio = [0.01 ... 0.08], default_damping_ratio "
         "= 0.005 (ROSS's C0 from the modes of M(0)^-1 K(0), lateral, axial and torsional "
         "sorted together)",
+    ),
+    "modal_damping_added_mass": (
+        rotor_modal_damping_added_mass,
+        BASE_SPEEDS,
+        "modal_damping with bearing added mass: mxx 3, myy 4, mzz 2 kg on bearing 0, mxx/myy "
+        "tabulated against speed with kxx/kyy on bearing 6 (ROSS's M(0) and modal C0 hold them)",
     ),
     "unsupported": (
         rotor_unsupported_ball,
@@ -657,12 +678,15 @@ def write_global_matrices(out, rotor, name):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT)
+    ap.add_argument("names", nargs="*", help="only these fixtures (default: all)")
     args = ap.parse_args()
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
 
     ok = True
     for name, (build, speeds, desc) in ROTORS.items():
+        if args.names and name not in args.names:
+            continue
         path = out / f"{name}.toml"
         path.unlink(missing_ok=True)  # Element.save() merges into an existing file
         with warnings.catch_warnings():

@@ -170,7 +170,8 @@ fn rotor_damping_replaces_element_and_coupling_damping_as_in_ross() {
 /// ROSS's modal_damping_ratio: ratios by place in its combined list of lateral, axial and
 /// torsional modes at speed 0 (here the axial mode on the bearing's kzz and the first
 /// torsional mode fall between lateral ones, the torsional rigid-body mode is below 1 rpm),
-/// converted to `type = "modal-supported"` with the lateral modes' ratios: ROSS's modes to 1e-8.
+/// converted to `type = "modal-supported"` with the lateral modes' ratios: ROSS's modes to 1e-8,
+/// with bearing added mass too.
 #[test]
 fn modal_damping_ratio_matches_ross() {
     check("modal_damping");
@@ -183,6 +184,11 @@ fn modal_damping_ratio_matches_ross() {
     };
     assert_eq!(&zeta[..4], &[0.01, 0.02, 0.04, 0.05], "{}", r.model_toml);
     assert_eq!(*default, 0.005);
+    // with bearing added mass (constant, tabulated against speed, and axial): ROSS's modes and
+    // modal damping are those on M(0), added mass included
+    check("modal_damping_added_mass");
+    let r = import_ross(&fixture("modal_damping_added_mass.toml"), "m.toml").unwrap();
+    assert!(r.not_converted.is_empty(), "{:?}", r.not_converted);
     // without the axial stiffness the axial mode is rigid (not counted): the list shifts
     let text = fixture("modal_damping.toml").replacen("kzz = [ 1000000.0,]", "kzz = [ 0.0,]", 1);
     let r = import_ross(&text, "m.toml").unwrap();

@@ -10,8 +10,8 @@ use bbsim_core::metrics::{BearingSeverity, RdqParams, Severity, SeverityParams};
 use bbsim_core::units::{parse_quantity, Dim};
 use serde_json::json;
 
-use crate::record::{unit_factor, Record};
 use crate::drop::severity_fields;
+use crate::record::{unit_factor, Record};
 
 /// Spin direction of the rotor in the record's frame (x right, y up, looking along −z).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -127,7 +127,9 @@ pub struct Samples {
 
 enum Rows {
     /// Of a file: CSV (true) or Parquet.
-    File { csv: bool },
+    File {
+        csv: bool,
+    },
     Array,
 }
 
@@ -149,7 +151,8 @@ impl Samples {
             (None, Some(fs)) => bail!("fs = {fs}: expected a positive sampling rate"),
             (None, None) => bail!("t or fs: give the times of the samples, or their sampling rate"),
         };
-        let columns = [("x", Some(&x)), ("y", Some(&y)), ("t", Some(&t)), ("speed", speed.as_ref()), ("force", force.as_ref())];
+        let columns =
+            [("x", Some(&x)), ("y", Some(&y)), ("t", Some(&t)), ("speed", speed.as_ref()), ("force", force.as_ref())];
         for (name, c) in columns {
             let Some(c) = c else { continue };
             if c.len() != n {
@@ -347,7 +350,10 @@ pub fn analyze_samples(a: &AnalyzeArgs, clearance: f64, s: &Samples) -> Result<A
     ] {
         if let (Some(v), Some(text)) = (v, text) {
             if !(v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0))) {
-                bail!("{flag} {text}: expected a {} value", if zero_ok { "finite, not negative," } else { "positive, finite" });
+                bail!(
+                    "{flag} {text}: expected a {} value",
+                    if zero_ok { "finite, not negative," } else { "positive, finite" }
+                );
             }
         }
     }

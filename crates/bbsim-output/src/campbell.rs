@@ -57,11 +57,10 @@ impl CampbellDiagram {
             bail!("--order {order}: expected a positive number");
         }
         let sign = model.spin_direction.sign();
-        let speeds: Vec<f64> =
-            (0..steps).map(|i| sign * (lo + (hi - lo) * i as f64 / (steps - 1) as f64)).collect();
+        let speeds: Vec<f64> = (0..steps).map(|i| sign * (lo + (hi - lo) * i as f64 / (steps - 1) as f64)).collect();
         let mats = RotorMatrices::assemble(&model.levitated_rotor()).context("assembling the rotor")?;
-        let analysis = ModalAnalysis::new(&mats, crate::modes::settings(num_modes, false, false))
-            .context("modal analysis")?;
+        let analysis =
+            ModalAnalysis::new(&mats, crate::modes::settings(num_modes, false, false)).context("modal analysis")?;
         let t0 = Instant::now();
         let campbell =
             Campbell::compute_with_progress(&analysis, &speeds, |_| progress()).context("Campbell diagram")?;
@@ -120,8 +119,10 @@ impl CampbellDiagram {
     /// files, in that order.
     pub fn write(&self, out: &Path) -> Result<Vec<PathBuf>> {
         std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-        let files: Vec<PathBuf> =
-            ["campbell.csv", "critical_speeds.csv", "campbell.png", "campbell.svg"].iter().map(|f| out.join(f)).collect();
+        let files: Vec<PathBuf> = ["campbell.csv", "critical_speeds.csv", "campbell.png", "campbell.svg"]
+            .iter()
+            .map(|f| out.join(f))
+            .collect();
         std::fs::write(&files[0], self.modes_csv())?;
         std::fs::write(&files[1], self.critical_csv())?;
         crate::plot::campbell::write_campbell(&self.campbell, &self.critical, self.order, &files[2], &files[3])?;

@@ -22,10 +22,10 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
     let record = if model.backup_bearings.is_empty() {
         None
     } else {
-        let sim = bbsim_core::simulation::Simulation::new(&model).map_err(|e| anyhow::anyhow!("{}: {e}", label))?;
+        let sim = bbsim_core::simulation::Simulation::new(model).map_err(|e| anyhow::anyhow!("{}: {e}", label))?;
         let channels = sim.channels().len();
-        crate::drop::check_size(&model, channels, allow_large).map_err(|e| anyhow::anyhow!("{}: {e}", label))?;
-        Some((crate::drop::record_size(&model, channels), channels))
+        crate::drop::check_size(model, channels, allow_large).map_err(|e| anyhow::anyhow!("{}: {e}", label))?;
+        Some((crate::drop::record_size(model, channels), channels))
     };
     let mut out = String::new();
     let r = &model.rotor;
@@ -181,7 +181,7 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
         } else {
             "no drag".to_string()
         };
-        let _ = writeln!(out, 
+        let _ = writeln!(out,
             "      at the drop speed (race rolling at {:.0} rpm, static load {:.1} N): drag {:.3e} N·m, μ·F·R {:.3e} N·m ({verdict})",
             c.race_speed_rad_s / bbsim_core::units::RPM,
             c.static_load_n,
@@ -189,7 +189,7 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
             c.friction_torque_n_m,
         );
     }
-    let at = |node: usize| crate::describe::place(&model, node);
+    let at = |node: usize| crate::describe::place(model, node);
     if !model.unbalance.is_empty() {
         let _ = writeln!(out, "  unbalance    {}", model.unbalance.len());
         for u in &model.unbalance {
@@ -212,7 +212,7 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
     if !model.runout.is_empty() {
         let _ = writeln!(out, "  run-out      {}", model.runout.len());
         for r in &model.runout {
-            let _ = writeln!(out, "    {}", crate::describe::runout(&model, r));
+            let _ = writeln!(out, "    {}", crate::describe::runout(model, r));
         }
     }
     let _ = writeln!(out, "  stations     {}", model.stations.len());

@@ -1,7 +1,7 @@
 //! Complex modes at speeds (`bbsim modes`, Python's `bbsim.modes`) and their JSON document.
 
 use anyhow::{Context, Result};
-use bbsim_core::analysis::{Mode, ModalAnalysis, ModalResult, ModalSettings, Reduction};
+use bbsim_core::analysis::{ModalAnalysis, ModalResult, ModalSettings, Mode, Reduction};
 use bbsim_core::model::rotor::RotorMatrices;
 use bbsim_core::units::RPM;
 use bbsim_core::Model;

@@ -173,7 +173,9 @@ pub fn run_task(task: &Task) -> Value {
     match run_task_until(task, &AtomicBool::new(false)) {
         Some(line) => line,
         // never: nothing sets the flag
-        None => json!({ "run": task.id, "status": "error: interrupted", "params": task_params(task), "sets": task.sets, "figures": {}, "wall_s": 0.0 }),
+        None => {
+            json!({ "run": task.id, "status": "error: interrupted", "params": task_params(task), "sets": task.sets, "figures": {}, "wall_s": 0.0 })
+        }
     }
 }
 

@@ -3,8 +3,8 @@
 //! float64 bytes that `bbsim/__init__.py` turns into dicts, DataFrames and arrays) out.
 
 use std::path::PathBuf;
-use std::sync::{Arc, Mutex};
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use bbsim_core::error::ModelErrors;
@@ -250,7 +250,12 @@ impl Model {
     }
 
     fn __repr__(&self) -> String {
-        format!("<bbsim.Model {:?} from {}{}>", self.model.name, self.source.label, if self.sets.is_empty() { String::new() } else { format!(" with {} overrides", self.sets.len()) })
+        format!(
+            "<bbsim.Model {:?} from {}{}>",
+            self.model.name,
+            self.source.label,
+            if self.sets.is_empty() { String::new() } else { format!(" with {} overrides", self.sets.len()) }
+        )
     }
 }
 
@@ -396,8 +401,7 @@ fn run(py: Python<'_>, model: &Model, progress: Option<PyObject>, allow_large: b
     let result = py.allow_threads(|| -> anyhow::Result<Ran> {
         let mut sim = Simulation::new(&m).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
         let channels = sim.channels();
-        bbsim_output::drop::check_size(&m, channels.len(), allow_large)
-            .map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
+        bbsim_output::drop::check_size(&m, channels.len(), allow_large).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
         let mut samples = Vec::with_capacity(
             (bbsim_output::drop::record_size(&m, channels.len()).0 as usize).saturating_mul(channels.len()),
         );
@@ -448,14 +452,24 @@ fn run(py: Python<'_>, model: &Model, progress: Option<PyObject>, allow_large: b
 
 /// `bbsim modes --json` at `speeds` (strings with units or floats in rad/s).
 #[pyfunction]
-fn modes_json(py: Python<'_>, model: &Model, speeds: Vec<Bound<'_, PyAny>>, num_modes: usize, full: bool) -> PyResult<String> {
+fn modes_json(
+    py: Python<'_>,
+    model: &Model,
+    speeds: Vec<Bound<'_, PyAny>>,
+    num_modes: usize,
+    full: bool,
+) -> PyResult<String> {
     let speeds: Vec<f64> = speeds
         .iter()
         .enumerate()
         .map(|(i, s)| {
             let w = quantity(&format!("speeds[{i}]"), s, Dim::ANGULAR_SPEED, "rad/s")?;
             if w < 0.0 {
-                return Err(arg_error(&format!("speeds[{i}]"), Some(format!("{w}")), "expected a speed that is not negative".into()));
+                return Err(arg_error(
+                    &format!("speeds[{i}]"),
+                    Some(format!("{w}")),
+                    "expected a speed that is not negative".into(),
+                ));
             }
             Ok(w)
         })
@@ -625,9 +639,14 @@ impl Sweep {
             std::thread::scope(|scope| {
                 let (pending, stop) = (&pending, &stop);
                 let runner = scope.spawn(move || {
-                    self.sweep.run_local_until(pending, jobs, |_| {
-                        let _ = done_tx.send(());
-                    }, stop)
+                    self.sweep.run_local_until(
+                        pending,
+                        jobs,
+                        |_| {
+                            let _ = done_tx.send(());
+                        },
+                        stop,
+                    )
                 });
                 // this thread waits: a finished run is a tick, and every `SIGNAL_POLL` it looks
                 // for a Ctrl-C; the runner's end closes the channel
@@ -679,7 +698,9 @@ impl Sweep {
     fn finish(&self, py: Python<'_>) -> PyResult<(usize, usize, PyObject)> {
         let f = py.allow_threads(|| self.sweep.finish()).map_err(output_error)?;
         let plots = match f.plots {
-            Ok(files) => files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().into_pyobject(py)?.into_any().unbind(),
+            Ok(files) => {
+                files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().into_pyobject(py)?.into_any().unbind()
+            }
             Err(e) => format!("{e:#}").into_pyobject(py)?.into_any().unbind(),
         };
         Ok((f.rows, f.failed, plots))

@@ -966,7 +966,12 @@ fn read_damping(t: &Table<'_>) -> Option<ShaftDamping> {
         Supported,
     }
     let kind = t.require("type", "\"rayleigh\", \"modal\", \"modal-supported\" or \"none\"").and_then(|f| {
-        f.choice(&[("none", K::None), ("rayleigh", K::Rayleigh), ("modal", K::Modal), ("modal-supported", K::Supported)])
+        f.choice(&[
+            ("none", K::None),
+            ("rayleigh", K::Rayleigh),
+            ("modal", K::Modal),
+            ("modal-supported", K::Supported),
+        ])
     });
     let Some(kind) = kind else {
         let _ = (t.get("alpha"), t.get("beta"), t.get("zeta"), t.get("default_zeta"));

@@ -748,7 +748,7 @@ fn frequencies(k: &faer::Mat<f64>, m: &faer::Mat<f64>, what: &str) -> Result<Vec
 /// alone, each with the ratio of its place in the combined list: this finds the axial and
 /// torsional frequencies (ROSS_NOTES.md §2.7, §3.5: bars, disks' m and Ip, point masses' mz,
 /// bearings' kzz and mzz, couplings' kt_z and kr_z) and the lateral ones (the model so far,
-/// `model_text`), and lists the lateral modes' ratios.
+/// `model_text`, on M(0) with the bearings' added mass), and lists the lateral modes' ratios.
 fn modal_supported(
     model_text: &str,
     elems: &[Elem<'_>],
@@ -825,18 +825,6 @@ fn modal_supported(
                 if e.table.contains_key("speed") && e.table.contains_key("frequency") {
                     return Ok(Err(format!("{}: a speed × frequency coefficient grid", e.tag())));
                 }
-                for key in ["mxx", "mxy", "myx", "myy"] {
-                    let rows = match e.rows(key) {
-                        Ok(r) => r.unwrap_or_default(),
-                        Err(x) => return Ok(Err(x.to_string())),
-                    };
-                    if rows.iter().flatten().any(|x| *x != 0.0) {
-                        return Ok(Err(format!(
-                            "{}: a bearing with added mass (the lateral M(0) would differ)",
-                            e.tag()
-                        )));
-                    }
-                }
                 let axis = match (e.list("speed"), e.list("frequency")) {
                     (Ok(s), Ok(f)) => s.or(f),
                     _ => return Ok(Err(format!("{}: a 2-D coefficient table", e.tag()))),
@@ -908,7 +896,7 @@ fn modal_supported(
     if (0..n).any(|i| (0..i).any(|j| (k0[(i, j)] - k0[(j, i)]).abs() > 1e-12 * (k0[(i, i)].abs() + k0[(j, j)].abs()))) {
         return Ok(Err("cross-coupled bearing stiffness at speed 0 (kxy ≠ kyx): ROSS's modes are then those of a non-symmetric problem".into()));
     }
-    let lateral = match frequencies(&k0, &mats.mass, "lateral") {
+    let lateral = match frequencies(&k0, &mats.mass_at(0.0), "lateral") {
         Ok(w) => w,
         Err(w) => return Ok(Err(w)),
     };
