@@ -91,7 +91,17 @@ struct Elem<'a> {
     table: &'a Table,
 }
 
-impl Elem<'_> {
+impl<'a> Elem<'a> {
+    /// A shaft element's `material` sub-table.
+    fn material(&self) -> Result<Elem<'a>, RossImportError> {
+        let table = self
+            .table
+            .get("material")
+            .and_then(Item::as_table)
+            .ok_or_else(|| err(&self.key, "missing the `material` sub-table"))?;
+        Ok(Elem { key: format!("{}.material", self.key), class: String::new(), table })
+    }
+
     fn f64(&self, key: &str) -> Result<f64, RossImportError> {
         self.opt_f64(key)?.ok_or_else(|| err(&self.key, format!("missing `{key}`")))
     }
@@ -286,12 +296,7 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
             shaft_text.push_str(&coupling(s, ross_damping == RossDamping::Elemental, &mut notes)?);
             continue;
         }
-        let mt = s
-            .table
-            .get("material")
-            .and_then(Item::as_table)
-            .ok_or_else(|| err(&s.key, "missing the `material` sub-table"))?;
-        let me = Elem { key: format!("{}.material", s.key), class: String::new(), table: mt };
+        let me = s.material()?;
         let base = me.str("name").unwrap_or("material").to_string();
         let mat = Mat { name: base.clone(), e: me.f64("E")?, g: me.f64("G_s")?, rho: me.f64("rho")? };
         let name = match materials
@@ -791,12 +796,7 @@ fn modal_supported(
             bar(&mut kt, n, n + 1, spring(s.opt_f64("kr_z")?.unwrap_or(0.0)));
             continue;
         }
-        let mt_ = s
-            .table
-            .get("material")
-            .and_then(Item::as_table)
-            .ok_or_else(|| err(&s.key, "missing the `material` sub-table"))?;
-        let me = Elem { key: format!("{}.material", s.key), class: String::new(), table: mt_ };
+        let me = s.material()?;
         let (rho, e, g) = (me.f64("rho")?, me.f64("E")?, me.f64("G_s")?);
         let (l, idl, odl) = (s.f64("L")?, s.f64("idl")?, s.f64("odl")?);
         let (idr, odr) = (s.opt_f64("idr")?.unwrap_or(idl), s.opt_f64("odr")?.unwrap_or(odl));
