@@ -75,11 +75,13 @@ pub struct ContactParams {
     /// and below the journal radius.
     pub clearance: f64,
     /// Contact stiffness K of bearing and mount at the contact, N/m (N/mⁿ for Hunt–Crossley)
-    /// (3.1). Default 1e7 N/m \[assumed: the thesis never states it, §6.2]. Range
-    /// [`Self::STIFFNESS`].
+    /// (3.1). Default 1e8 N/m \[assumed: the thesis never states it, §6.2; not fixed by any
+    /// chapter-4 observation (docs/validation.md#calibration-against-chapter-4); typical of a
+    /// rolling bearing in its housing, the rig file's value]. Range [`Self::STIFFNESS`].
     pub stiffness: f64,
-    /// Contact damping C, N·s/m (linear law only) (3.1). Default 1e3 N·s/m \[assumed\]: ζ ≈ 0.08
-    /// for the 3.5 kg share of the 7 kg rotor. Not negative (a negative one feeds energy into
+    /// Contact damping C, N·s/m (linear law only) (3.1). Default 2e3 N·s/m \[assumed, as the
+    /// rig file]: ζ ≈ 0.05 for the 3.5 kg share of the 7 kg rotor on 1e8 N/m (restitution
+    /// about 0.85). Not negative (a negative one feeds energy into
     /// every contact); range [`Self::DAMPING`].
     pub damping: f64,
     /// Normal-force law. Default [`NormalLaw::Linear`], Fn = K·δ + C·δ̇ (3.1).
@@ -109,8 +111,8 @@ impl Default for ContactParams {
     fn default() -> Self {
         ContactParams {
             clearance: 290e-6,
-            stiffness: 1e7,
-            damping: 1e3,
+            stiffness: 1e8,
+            damping: 2e3,
             normal_law: NormalLaw::Linear,
             separation: Separation::ForceZero,
             friction: 0.204,

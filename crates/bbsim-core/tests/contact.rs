@@ -576,6 +576,11 @@ fn thesis_presets() {
     assert_eq!((b1.contact.clearance, b2.contact.clearance), (290e-6, 268e-6)); // §4.2
     assert_eq!((b1.contact.friction, b2.contact.friction), (0.204, 0.204)); // §4.3
     assert_eq!(b1, BackupBearing::default());
+    // one rig, not two: the presets a model file falls back to are the rig file's bearings
+    let rig = bbsim_core::io::parse_model(bbsim_core::THESIS_RIG_TOML, "thesis_rig").unwrap();
+    assert_eq!(rig.backup_bearings[0].1, b1, "examples/thesis_rig.toml bb1 against BackupBearing::thesis_rig_bb1()");
+    assert_eq!(rig.backup_bearings[1].1, b2, "examples/thesis_rig.toml bb2 against BackupBearing::thesis_rig_bb2()");
+    assert_eq!((b1.contact.stiffness, b1.contact.damping), (1e8, 2e3));
     assert!(!b1.race_locked() && b1.housing.rigid && b1.contact.whirl_slip);
     // journal + clearance = the 25 mm bore [assumed]
     assert!((b1.contact.journal_radius + b1.contact.clearance - b1.contact.race_radius).abs() < 1e-15);
