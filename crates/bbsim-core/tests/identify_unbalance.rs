@@ -118,7 +118,7 @@ fn model_balance(model: &Model) -> ForceBalance<'_> {
 fn report(tag: &str, fit: &UnbalanceFit) {
     for (j, p) in fit.planes.iter().enumerate() {
         eprintln!(
-            "{tag} plane {}: m·e = {:.3} ± {:.3} g·mm (true {:.0}), φ = {:.4} ± {:.4} rad (true {:.4}), spread {:.4}, r² = {:.6}",
+            "{tag} plane {}: m·e = {:.3} ± {:.3} g·mm (true {:.0}), φ = {:.4} ± {:.4} rad (true {:.4}), spread {:.4}, r² = {:.6}, χ²/ν = {:.3}",
             j + 1,
             p.magnitude * 1e6,
             p.magnitude_std * 1e6,
@@ -127,7 +127,8 @@ fn report(tag: &str, fit: &UnbalanceFit) {
             p.phase_std,
             TRUE_PHASE[j],
             p.phase_spread,
-            p.r2
+            p.r2,
+            p.chi2_reduced
         );
     }
 }
@@ -194,7 +195,7 @@ fn rig_unbalance_round_trip_linear_amb() {
 
 /// The rig's controller AMBs (PID, amplifiers, the force law 3.22, non-collocated sensors),
 /// one noisy seed, the model's balance with each AMB's dynamic stiffness: both planes within
-/// 3σ. (Without the static load's share in ks, ks·(1 + (i_c/i0)²) on the vertical axis, the
+/// 3σ; the thesis' balance (4.3): its σ covers its misfit. (Without the static load's share in ks, ks·(1 + (i_c/i0)²) on the vertical axis, the
 /// balance was 0.3 % and 0.6 % low: 4σ in plane 2.)
 #[test]
 fn rig_unbalance_round_trip_controller_amb() {
@@ -209,5 +210,35 @@ fn rig_unbalance_round_trip_controller_amb() {
     for (j, p) in fit.planes.iter().enumerate() {
         assert!((p.magnitude - TRUE_ME[j]).abs() < 3.0 * p.magnitude_std, "plane {j}");
         assert!((p.phase - TRUE_PHASE[j]).abs() < 3.0 * p.phase_std + KEY_TIMING, "plane {j}: {}", p.phase);
+    }
+    // The thesis' balance (4.3) on the same records, with the equivalent K and C of
+    // examples/identify/README's command: the per-speed |F|/Ω² vary 10× across the rigid-body
+    // modes, the fit says (4.4) does not hold, and its σ (the fit-weighted spread of the
+    // per-speed values) covers both their unweighted mean and the true m·e within 2σ.
+    let amb = AmbModel::Linear { stiffness: 4.012e5, damping: 594.4 };
+    let thesis = fit_unbalance(&pts, &ForceBalance::AmbForce(vec![amb.clone(), amb])).unwrap();
+    report("controller thesis (4.3)", &thesis);
+    for (j, p) in thesis.planes.iter().enumerate() {
+        let n = p.estimates.len() as f64;
+        let mean = p.estimates.iter().sum::<f64>() / n;
+        let (lo, hi) = p.estimates.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &e| (a.min(e), b.max(e)));
+        eprintln!("plane {}: per-speed {:.1}–{:.1} g·mm, mean {:.1}", j + 1, lo * 1e6, hi * 1e6, mean * 1e6);
+        assert!(!p.shape_holds && hi > 3.0 * lo, "plane {j}: {lo}–{hi}");
+        assert!(p.magnitude > lo && p.magnitude < hi, "plane {j}: {}", p.magnitude);
+        assert!((p.magnitude_std / p.fit_std - (n - 1.0).sqrt()).abs() < 1e-9, "plane {j}");
+        assert!(
+            (p.magnitude - mean).abs() < 2.0 * p.magnitude_std,
+            "plane {j}: {} ± {} vs mean {mean}",
+            p.magnitude,
+            p.magnitude_std
+        );
+        assert!(
+            (p.magnitude - TRUE_ME[j]).abs() < 2.0 * p.magnitude_std,
+            "plane {j}: {} ± {}",
+            p.magnitude,
+            p.magnitude_std
+        );
+        let tag = format!("plane {}: the shape |F| = m·e·Ω² (4.4) does not hold", j + 1);
+        assert!(thesis.warnings.iter().any(|w| w.contains(&tag)), "{:?}", thesis.warnings);
     }
 }

@@ -16,6 +16,13 @@
 //! Then (4.4) per plane: |F_p| = m·e·Ω² fitted over the speeds by least squares (σ from the
 //! residuals), and the phase φ_p = arg u_p at the lowest speed (the thesis takes the phase "at
 //! low speed in order to minimise the effect that the phase shifts of the AMBs have").
+//!
+//! The shape (4.4) is tested against the orbits' noise: when the residuals are larger than the
+//! noise explains (χ²/ν above its 0.1 % point), the per-speed estimates m̂ᵢ = |Fᵢ|/Ωᵢ² differ
+//! systematically (for the AMB-force balance: the rotor's rigid-body modes in the speed range),
+//! their deviations do not average out over the speeds, and σ(m·e) is their spread about the
+//! fit with the fit's weights Ωᵢ⁴, √(Σ Ωᵢ⁴(m̂ᵢ − m·e)²/Σ Ωᵢ⁴) (= the least-squares σ times
+//! √(n − 1)), with a warning.
 
 use faer::{c64, Mat};
 
@@ -302,8 +309,19 @@ pub struct SpeedPoint {
 pub struct PlaneFit {
     /// m·e, kg·m.
     pub magnitude: f64,
-    /// One σ of m·e from the residuals of (4.4), kg·m.
+    /// One σ of m·e, kg·m: [`PlaneFit::fit_std`] when the shape (4.4) holds, else the spread of
+    /// the per-speed estimates about the fit (module docs).
     pub magnitude_std: f64,
+    /// The least-squares σ of m·e from the residuals of (4.4), σ² = ‖r‖²/((n − 1)·Σ Ω⁴), kg·m:
+    /// the noise's share, right when the residuals are independent.
+    pub fit_std: f64,
+    /// The per-speed estimates |F|/Ω² = |u|, kg·m.
+    pub estimates: Vec<f64>,
+    /// χ²/ν of the residuals against the noise of |F| (the orbits' σ through the balance),
+    /// ν = n − 1.
+    pub chi2_reduced: f64,
+    /// Whether the residuals are within the noise (χ²/ν at most its 0.1 % point): (4.4) holds.
+    pub shape_holds: bool,
     /// φ = arg u at the lowest speed, rad in (−π, π].
     pub phase: f64,
     /// One σ of φ from the orbits' σ at that speed (propagated through the balance), rad.
@@ -403,6 +421,38 @@ pub fn fit_unbalance(points: &[SpeedPoint], balance: &ForceBalance<'_>) -> Resul
         let ls = linear_least_squares(&format!("{what}: plane {}", j + 1), &w2, 1, &mag)?;
         let ss: f64 = ls.residuals.iter().map(|r| r * r).sum();
         let tot: f64 = mag.iter().map(|m| m * m).sum();
+        let r2 = if tot > 0.0 { 1.0 - ss / tot } else { 0.0 };
+        let estimates: Vec<f64> = u.iter().map(|r| r[j].norm()).collect();
+        // the noise of |F| per speed: the orbits' σ through the balance, and a rounding floor
+        let chi2: f64 = (0..points.len())
+            .map(|i| {
+                let s2 = (w2[i] * u_std[i][j]).powi(2) + (1e-9 * mag[i]).powi(2);
+                let r2 = ls.residuals[i].powi(2);
+                if r2 == 0.0 {
+                    0.0
+                } else if s2 > 0.0 {
+                    r2 / s2
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .sum();
+        let nu = (points.len() - 1) as f64;
+        let chi2_reduced = chi2 / nu;
+        let shape_holds = chi2_reduced <= chi2_upper_point(nu);
+        let magnitude_std = if shape_holds { ls.std[0] } else { ls.std[0] * nu.sqrt() };
+        if !shape_holds {
+            let (lo, hi) = estimates.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &e| (a.min(e), b.max(e)));
+            warnings.push(format!(
+                "{what}: plane {}: the shape |F| = m·e·Ω² (4.4) does not hold over these speeds: r² = {r2:.3}, the per-speed m·e = |F|/Ω² run from {:.1} to {:.1} g·mm, the residuals' χ²/ν against the orbits' noise is {:.3e}; σ(m·e) is their spread about the fit ({:.2} g·mm), not the fit's {:.2} g·mm",
+                j + 1,
+                lo * 1e6,
+                hi * 1e6,
+                chi2_reduced,
+                magnitude_std * 1e6,
+                ls.std[0] * 1e6
+            ));
+        }
         let phase = u[lowest][j].arg();
         let phase_std = u_std[lowest][j] / u[lowest][j].norm().max(f64::MIN_POSITIVE);
         let spread = (u.iter().map(|r| wrap(r[j].arg() - phase).powi(2)).sum::<f64>() / u.len() as f64).sqrt();
@@ -411,11 +461,15 @@ pub fn fit_unbalance(points: &[SpeedPoint], balance: &ForceBalance<'_>) -> Resul
         }
         planes.push(PlaneFit {
             magnitude: ls.coefficients[0].max(0.0),
-            magnitude_std: ls.std[0],
+            magnitude_std,
+            fit_std: ls.std[0],
+            estimates,
+            chi2_reduced,
+            shape_holds,
             phase,
             phase_std: phase_std.min(std::f64::consts::PI),
             phase_spread: spread,
-            r2: if tot > 0.0 { 1.0 - ss / tot } else { 0.0 },
+            r2,
             forces,
             residuals: ls.residuals,
         });
@@ -427,6 +481,13 @@ pub fn fit_unbalance(points: &[SpeedPoint], balance: &ForceBalance<'_>) -> Resul
         );
     }
     Ok(UnbalanceFit { planes, speeds, phase_speed: points[lowest].speed, warnings })
+}
+
+/// The upper 0.1 % point of χ²/ν with ν degrees of freedom (Wilson–Hilferty: within 1 % of
+/// the exact quantile: 2 % at ν = 2, 0.6 % at ν = 9).
+fn chi2_upper_point(nu: f64) -> f64 {
+    let a = 2.0 / (9.0 * nu);
+    (1.0 - a + 3.090_232 * a.sqrt()).powi(3)
 }
 
 /// An angle wrapped into (−π, π].
@@ -681,6 +742,54 @@ mod tests {
         assert_eq!(fit.phase_speed, -100.0);
         let few = fit_unbalance(&points[..2], &ForceBalance::AmbForce(vec![amb]));
         assert!(matches!(few, Err(IdentifyError::TooFewPoints { needed: 3, got: 2, .. })), "{few:?}");
+    }
+
+    /// (4.4) tested against the noise: orbits with their stated noise give χ²/ν ≈ 1, the shape
+    /// holds and σ is the least-squares σ; a rotor with a resonance in the speed range (the
+    /// per-speed m̂ = |F|/Ω² vary by 5×) fails the test, warns, and its σ is the fit-weighted
+    /// spread of the m̂, which covers both the unweighted mean of the m̂ and the true m·e.
+    #[test]
+    fn amb_force_balance_sigma_covers_a_misfit_of_4_4() {
+        let amb = AmbModel::Linear { stiffness: 4e5, damping: 300.0 };
+        let u = c64::from_polar(163e-6, 0.4);
+        let mut r = lcg(3);
+        let speeds: Vec<f64> = (1..=10).map(|i| -60.0 * i as f64).collect();
+        let points = |gain: &dyn Fn(f64) -> c64, noise: f64, r: &mut dyn FnMut() -> f64| -> Vec<SpeedPoint> {
+            speeds
+                .iter()
+                .map(|&w| {
+                    let a = u * (w * w) / amb_dynamic_stiffness(&amb, w) * gain(w);
+                    SpeedPoint {
+                        label: format!("{w}"),
+                        speed: w,
+                        orbits: vec![a + c64::new(noise * 2.0 * 3f64.sqrt() * r(), noise * 2.0 * 3f64.sqrt() * r())],
+                        orbit_std: vec![noise],
+                    }
+                })
+                .collect()
+        };
+        let balance = ForceBalance::AmbForce(vec![amb.clone()]);
+        let fit = fit_unbalance(&points(&|_| c64::new(1.0, 0.0), 5e-8, &mut r), &balance).unwrap();
+        let p = &fit.planes[0];
+        assert!(p.shape_holds && p.chi2_reduced < 3.0, "{}", p.chi2_reduced);
+        assert_eq!(p.magnitude_std, p.fit_std);
+        assert!((p.magnitude - u.norm()).abs() < 3.0 * p.magnitude_std, "{} ± {}", p.magnitude, p.magnitude_std);
+        assert!(!fit.warnings.iter().any(|w| w.contains("(4.4) does not hold")), "{:?}", fit.warnings);
+        // a lightly damped mode at 300 rad/s between the AMB force and the unbalance force
+        let mode = |w: f64| c64::new(1.0, 0.0) / c64::new(1.0 - (w / 300.0).powi(2), 0.4 * w / 300.0);
+        let fit = fit_unbalance(&points(&mode, 5e-8, &mut r), &balance).unwrap();
+        let p = &fit.planes[0];
+        let mean = p.estimates.iter().sum::<f64>() / p.estimates.len() as f64;
+        eprintln!("{} ± {} (fit {}), mean {mean}, r² {}", p.magnitude, p.magnitude_std, p.fit_std, p.r2);
+        assert!(!p.shape_holds);
+        assert!((p.magnitude_std / (p.fit_std * 3.0) - 1.0).abs() < 1e-12);
+        assert!((p.magnitude - mean).abs() < 2.0 * p.magnitude_std);
+        assert!((p.magnitude - u.norm()).abs() < 2.0 * p.magnitude_std);
+        assert!(
+            fit.warnings.iter().any(|w| w.contains("plane 1") && w.contains("(4.4) does not hold")),
+            "{:?}",
+            fit.warnings
+        );
     }
 
     /// A rigid rotor with its centre of mass midway between two equal linear AMBs, unbalance at
