@@ -146,6 +146,129 @@ fn amb_force_balance_warns_about_the_rotor_inertia() {
     std::fs::remove_dir_all(&out).ok();
 }
 
+/// The thesis' (4.3) by hand on one record: the keyphasor's mean period over its whole
+/// revolutions gives Ω; the forward 1× orbit of a clockwise rotor A = mean of z·e^{iΩ(t − t₀)}
+/// over them (z = x + iy, t₀ the first pulse); |F| = |K + iΩC|·|A| and the per-speed
+/// m·e = |F|/Ω², kg·m, per plane.
+fn by_hand_4_3(path: &Path, k: f64, c: f64) -> (f64, [f64; 2]) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    let (t, kp) = (col("t_s"), col("keyphasor"));
+    let pulses: Vec<usize> = (1..rows.len()).filter(|&i| rows[i - 1][kp] < 0.5 && rows[i][kp] >= 0.5).collect();
+    let (i0, i1) = (pulses[0], *pulses.last().unwrap());
+    let w = std::f64::consts::TAU * (pulses.len() - 1) as f64 / (rows[i1][t] - rows[i0][t]);
+    let z = (k * k + (w * c).powi(2)).sqrt();
+    let me = ["amb1", "amb2"].map(|a| {
+        let (cx, cy) = (col(&format!("{a}_sensor_x_um")), col(&format!("{a}_sensor_y_um")));
+        let (mut re, mut im) = (0.0, 0.0);
+        for r in &rows[i0..i1] {
+            let (x, y) = (r[cx] * 1e-6, r[cy] * 1e-6);
+            let (s, co) = (w * (r[t] - rows[i0][t])).sin_cos();
+            // (x + iy)·(cos + i sin)
+            re += x * co - y * s;
+            im += x * s + y * co;
+        }
+        let n = (i1 - i0) as f64;
+        z * (re / n).hypot(im / n) / (w * w)
+    });
+    (w, me)
+}
+
+/// Issue 22 (part 5), the README's command without --model or --spin on the controller
+/// records: the thesis' (4.3)/(4.4). It reported 1.55 ± 0.77 g·mm at amb1 (r² 0.31): θ was
+/// taken counter-clockwise on a clockwise rig, and its "forward" orbit was the backward part.
+/// Now the spin follows from the orbits (cw), each speed's |F|/Ω² is the by-hand (4.3) value
+/// (37–387 g·mm at amb1), m·e lies within their range, (4.4)'s misfit is stated, and σ covers
+/// the unweighted mean of the per-speed values within 2σ.
+#[test]
+fn amb_force_balance_on_the_controller_records_is_the_thesis_method() {
+    let out = tmp("issue22");
+    let recs = records("controller");
+    let (k, c) = (4.012e5, 594.4);
+    let doc = run_json(
+        &[
+            "--keyphasor",
+            "keyphasor",
+            "--amb-stiffness",
+            "4.012e5 N/m",
+            "--amb-damping",
+            "594.4 N*s/m",
+            "--no-plots",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &recs,
+    );
+    let hand: Vec<(f64, [f64; 2])> = recs.iter().map(|r| by_hand_4_3(r, k, c)).collect();
+    // first what the old code got wrong (1.55 g·mm at amb1): m·e among the by-hand values
+    for (j, p) in doc["planes"].as_array().unwrap().iter().enumerate() {
+        let (lo, hi) = hand.iter().fold((f64::INFINITY, 0.0f64), |(a, b), h| (a.min(h.1[j]), b.max(h.1[j])));
+        let me = p["magnitude_kg_m"].as_f64().unwrap();
+        assert!(me > lo && me < hi && me > 10.0 * 1.55e-6, "plane {j}: {me} outside the per-speed {lo}–{hi}");
+    }
+    assert_eq!(doc["spin"], "cw", "{doc}");
+    assert_eq!(doc["spin_source"], "orbits");
+    let speeds: Vec<f64> = doc["speeds_rad_s"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    let warnings: Vec<&str> = doc["warnings"].as_array().unwrap().iter().map(|w| w.as_str().unwrap()).collect();
+    for (j, p) in doc["planes"].as_array().unwrap().iter().enumerate() {
+        let est: Vec<f64> = p["per_speed_kg_m"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        for (i, (w, h)) in hand.iter().enumerate() {
+            eprintln!(
+                "plane {j} {:.0} r/min: bbsim {:.2} g·mm, by hand {:.2} g·mm",
+                w * 30.0 / std::f64::consts::PI,
+                est[i] * 1e6,
+                h[j] * 1e6
+            );
+            assert!((speeds[i] / w - 1.0).abs() < 1e-3, "{} vs {w}", speeds[i]);
+            // the keyphasor's timing (half a sample) and the revolutions used differ a little
+            assert!((est[i] / h[j] - 1.0).abs() < 0.01, "plane {j} speed {i}: {} vs {}", est[i], h[j]);
+        }
+        let (lo, hi) = hand.iter().fold((f64::INFINITY, 0.0f64), |(a, b), h| (a.min(h.1[j]), b.max(h.1[j])));
+        let (me, s) = (p["magnitude_kg_m"].as_f64().unwrap(), p["magnitude_std_kg_m"].as_f64().unwrap());
+        let mean = est.iter().sum::<f64>() / est.len() as f64;
+        eprintln!(
+            "{}: {:.2} ± {:.2} g·mm, r² {:.3}, per speed {:.1}–{:.1}, mean {:.1}",
+            p["station"],
+            me * 1e6,
+            s * 1e6,
+            p["r2"],
+            lo * 1e6,
+            hi * 1e6,
+            mean * 1e6
+        );
+        assert!(me > lo && me < hi, "plane {j}: {me} outside {lo}–{hi}");
+        assert!(me > 10.0 * 1.55e-6, "plane {j}: {me}");
+        assert!((me - mean).abs() < 2.0 * s, "plane {j}: {me} ± {s} vs the mean {mean}");
+        // the fit over the by-hand forces: |F| = m·e·Ω² by least squares
+        let (num, den) = hand.iter().fold((0.0, 0.0), |(a, b), (w, h)| (a + h[j] * w.powi(4), b + w.powi(4)));
+        assert!((me / (num / den) - 1.0).abs() < 0.01, "plane {j}: {me} vs {}", num / den);
+        assert_eq!(p["shape_holds"], false);
+        let tag = format!("plane {}: the shape |F| = m·e·Ω² (4.4) does not hold", j + 1);
+        assert!(warnings.iter().any(|w| w.contains(&tag)), "{warnings:?}");
+    }
+    // --spin ccw against these clockwise orbits: the tiny backward part, with a warning
+    let doc = run_json(
+        &[
+            "--keyphasor",
+            "keyphasor",
+            "--amb-stiffness",
+            "4.012e5 N/m",
+            "--spin",
+            "ccw",
+            "--no-plots",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &recs,
+    );
+    let w: Vec<&str> = doc["warnings"].as_array().unwrap().iter().map(|w| w.as_str().unwrap()).collect();
+    assert!(w.iter().any(|w| w.contains("whirl mostly against the spin (ccw)") && w.contains("--spin")), "{w:?}");
+    std::fs::remove_dir_all(&out).ok();
+}
+
 /// Fewer than 3 speeds: an error; a record with contact: left out with a warning naming it; a
 /// keyphasor with a dropped pulse: a warning naming the time; a bad --plane: an error.
 #[test]

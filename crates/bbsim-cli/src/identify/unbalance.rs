@@ -41,7 +41,8 @@ pub struct Args {
     /// Time column.
     #[arg(long, default_value = "t_s", value_name = "COL")]
     pub time_col: String,
-    /// Spin direction, `cw` or `ccw` (default: the model's, else ccw).
+    /// Spin direction, `cw` or `ccw` (default: the model's, else the direction the 1× orbits
+    /// whirl in, as an unbalance whirls forward).
     #[arg(long, value_name = "DIR")]
     pub spin: Option<String>,
     /// Radial clearance: a record whose orbit reaches 95 % of it is left out (the bbsim

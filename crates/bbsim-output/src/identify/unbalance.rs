@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 use bbsim_core::identify::unbalance::{
     angle_from_speed, fit_unbalance, keyphasor_angle, synchronous_orbit, ForceBalance, ModelPlane, SpeedPoint,
+    SyncOrbit,
 };
 use bbsim_core::model::amb::AmbModel;
 use bbsim_core::model::Model;
@@ -40,7 +41,8 @@ pub struct UnbalanceInput {
     pub angle_col: Option<String>,
     /// Time column (`t_s`).
     pub time_col: String,
-    /// Spin direction, `cw` or `ccw` (default: the model's, else ccw).
+    /// Spin direction, `cw` or `ccw` (default: the model's, else the direction the 1× orbits
+    /// whirl in, as an unbalance whirls forward).
     pub spin: Option<String>,
     /// Radial clearance: a record whose orbit reaches 95 % of it is left out.
     pub clearance: Option<String>,
@@ -74,12 +76,13 @@ fn load_model(path: &Path) -> Result<Model> {
 /// Reads the records and fits the unbalance of each plane (`bbsim identify unbalance`).
 pub fn identify_unbalance(args: &UnbalanceInput) -> Result<Identified> {
     let model = args.model.as_deref().map(load_model).transpose()?;
-    let spin_sign = match (args.spin.as_deref(), &model) {
-        (Some("cw"), _) => -1.0,
-        (Some("ccw"), _) => 1.0,
+    // the spin direction: given, the model's, or (neither) taken from the orbits below
+    let (spin_sign, spin_source) = match (args.spin.as_deref(), &model) {
+        (Some("cw"), _) => (-1.0, "given"),
+        (Some("ccw"), _) => (1.0, "given"),
         (Some(s), _) => bail!("--spin {s:?}: expected cw or ccw"),
-        (None, Some(m)) => m.spin_direction.sign(),
-        (None, None) => 1.0,
+        (None, Some(m)) => (m.spin_direction.sign(), "model"),
+        (None, None) => (1.0, "orbits"),
     };
     let n_refs = [&args.keyphasor, &args.speed_col, &args.angle_col].iter().filter(|o| o.is_some()).count();
     if n_refs != 1 {
@@ -154,13 +157,13 @@ pub fn identify_unbalance(args: &UnbalanceInput) -> Result<Identified> {
     };
 
     let mut warnings = Vec::new();
-    let mut points = Vec::new();
+    let mut used = Vec::new();
     let mut records_json = Vec::new();
     for (k, path) in args.records.iter().enumerate() {
         let rec = if k == 0 { first.clone() } else { Record::read(path)? };
         let label = path.display().to_string();
-        let (point, contact) = record_point(&rec, &label, args, &planes, spin_sign, clearance, &mut warnings)?;
-        let speed = point.speed.abs();
+        let (orbits, contact) = record_orbits(&rec, &label, args, &planes, spin_sign, clearance, &mut warnings)?;
+        let speed = orbits.first().map_or(0.0, |o| o.speed.abs());
         match contact {
             Some(why) => {
                 warnings.push(format!("{label}: {why}; left out of the fit"));
@@ -168,10 +171,57 @@ pub fn identify_unbalance(args: &UnbalanceInput) -> Result<Identified> {
             }
             None => {
                 records_json.push(json!({ "file": label, "speed_rad_s": speed, "used": true }));
-                points.push(point);
+                used.push((label, orbits));
             }
         }
     }
+    // An unbalance whirls forward: its 1× orbit turns with the rotor (exactly so on isotropic
+    // bearings; anisotropy adds a smaller backward part). The orbits' power over all speeds
+    // and planes in each direction:
+    let power = |f: fn(&SyncOrbit) -> f64| -> f64 { used.iter().flat_map(|(_, o)| o).map(f).sum() };
+    let (forward, backward) = (power(|o| o.forward.norm_sqr()), power(|o| o.backward.norm_sqr()));
+    let dir = |s: f64| if s < 0.0 { "cw" } else { "ccw" };
+    // the sign of θ as used: an angle column's own, else the spin's
+    let mut theta_sign = match (&args.angle_col, used.first().and_then(|(_, o)| o.first())) {
+        (Some(_), Some(o)) => o.speed.signum(),
+        _ => spin_sign,
+    };
+    let (spin_source, what_sets_it) = match (args.angle_col.is_some(), spin_source) {
+        (true, _) => ("angle column", "the angle column's sign"),
+        (false, "given") => ("given", "--spin"),
+        (false, "model") => ("model", "the model's spin_direction"),
+        _ => ("orbits", ""),
+    };
+    let flip = backward > forward && spin_source == "orbits";
+    if flip {
+        // θ from an unsigned reference (keyphasor, speed) was taken ccw: θ → −θ swaps the
+        // forward and backward parts exactly and turns the speed's sign
+        for (_, orbits) in &mut used {
+            for o in orbits {
+                std::mem::swap(&mut o.forward, &mut o.backward);
+                o.speed = -o.speed;
+            }
+        }
+        theta_sign = -theta_sign;
+    } else if backward > forward {
+        warnings.push(format!(
+            "the 1× orbits whirl mostly against the spin ({}) that {what_sets_it} gives: {:.0} % of their power turns {}; an unbalance whirls forward: check {what_sets_it}",
+            dir(theta_sign),
+            100.0 * backward / (forward + backward),
+            dir(-theta_sign),
+        ));
+    }
+    // the share of the 1× power that whirls with the spin as used
+    let forward_share = (if flip { backward } else { forward }) / (forward + backward).max(f64::MIN_POSITIVE);
+    let points: Vec<SpeedPoint> = used
+        .iter()
+        .map(|(label, orbits)| SpeedPoint {
+            label: label.clone(),
+            speed: orbits.last().map_or(0.0, |o| o.speed),
+            orbits: orbits.iter().map(|o| o.forward).collect(),
+            orbit_std: orbits.iter().map(|o| o.forward_std).collect(),
+        })
+        .collect();
     let fit = fit_unbalance(&points, &balance).map_err(|e| anyhow::anyhow!("{e}"))?;
     warnings.extend(fit.warnings.clone());
 
@@ -210,10 +260,22 @@ pub fn identify_unbalance(args: &UnbalanceInput) -> Result<Identified> {
             format!("{:.2}°", p.phase_std.to_degrees()),
         ));
         rows.push(Row::new(format!("{} r²", plane.name), format!("{:.5}", p.r2), ""));
+        if !p.shape_holds {
+            let (lo, hi) = p.estimates.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &e| (a.min(e), b.max(e)));
+            rows.push(Row::new(
+                format!("{} |F|/Ω² per speed", plane.name),
+                format!("{:.2}–{:.2} g·mm", lo * 1e6, hi * 1e6),
+                "",
+            ));
+        }
         planes_json.push(json!({
             "station": plane.name,
             "magnitude_kg_m": p.magnitude,
             "magnitude_std_kg_m": p.magnitude_std,
+            "fit_std_kg_m": p.fit_std,
+            "per_speed_kg_m": p.estimates,
+            "chi2_reduced": p.chi2_reduced,
+            "shape_holds": p.shape_holds,
             "phase_rad": p.phase,
             "phase_std_rad": p.phase_std,
             "phase_spread_rad": p.phase_spread,
@@ -266,6 +328,7 @@ pub fn identify_unbalance(args: &UnbalanceInput) -> Result<Identified> {
         rows.push(Row::new("phase between planes 1 and 2", format!("{:.2}°", d.to_degrees()), ""));
     }
     rows.push(Row::new("speeds used", format!("{} of {}", points.len(), args.records.len()), ""));
+    rows.push(Row::new("spin", format!("{} ({})", dir(theta_sign), spin_source_text(spin_source, forward_share)), ""));
     let id = Identified {
         what: "unbalance",
         rows,
@@ -275,6 +338,9 @@ pub fn identify_unbalance(args: &UnbalanceInput) -> Result<Identified> {
             "amb_model": amb_model,
             "balance": if model.is_some() { "model" } else { "amb_force" },
             "phase_speed_rad_s": fit.phase_speed.abs(),
+            "spin": dir(theta_sign),
+            "spin_source": spin_source,
+            "forward_power_share": forward_share,
             "phase_difference_rad": phase_difference,
             "records": records_json,
         }),
@@ -283,6 +349,16 @@ pub fn identify_unbalance(args: &UnbalanceInput) -> Result<Identified> {
         warnings,
     };
     Ok(id)
+}
+
+/// Where the spin direction came from, for the table.
+fn spin_source_text(source: &str, share: f64) -> String {
+    match source {
+        "orbits" => format!("from the 1× orbits, {:.1} % forward", 100.0 * share),
+        "given" => "--spin".into(),
+        "model" => "the model's spin_direction".into(),
+        _ => "the angle column's sign".into(),
+    }
 }
 
 fn wrap(a: f64) -> f64 {
@@ -323,8 +399,8 @@ fn model_planes(m: &Model, planes: &[Plane]) -> Result<Vec<ModelPlane>> {
         .collect()
 }
 
-/// One record's orbits, and why it is to be left out (contact), if it is.
-fn record_point(
+/// One record's 1× orbit per plane, and why it is to be left out (contact), if it is.
+fn record_orbits(
     rec: &Record,
     label: &str,
     args: &UnbalanceInput,
@@ -332,7 +408,7 @@ fn record_point(
     spin_sign: f64,
     clearance: Option<f64>,
     warnings: &mut Vec<String>,
-) -> Result<(SpeedPoint, Option<String>)> {
+) -> Result<(Vec<SyncOrbit>, Option<String>)> {
     let t = column_si(rec, &args.time_col, Dim::TIME)?;
     let err = |e: bbsim_core::identify::IdentifyError| anyhow::anyhow!("{label}: {e}");
     let (theta, valid) = if let Some(kp) = &args.keyphasor {
@@ -355,8 +431,6 @@ fn record_point(
         (column_si(rec, col, Dim::ANGLE)?, vec![true; t.len()])
     };
     let mut orbits = Vec::new();
-    let mut orbit_std = Vec::new();
-    let mut speed = 0.0;
     let mut contact = None;
     for p in planes {
         let x = column_si(rec, &p.x, Dim::LENGTH)?;
@@ -373,9 +447,7 @@ fn record_point(
                 ));
             }
         }
-        speed = o.speed;
-        orbits.push(o.forward);
-        orbit_std.push(o.forward_std);
+        orbits.push(o);
     }
     for name in rec.names.iter().filter(|n| n.ends_with("_normal_force_n")) {
         let f = rec.finite_column(name, 1.0)?;
@@ -383,5 +455,5 @@ fn record_point(
             contact = Some(format!("`{name}` shows contact with the backup bearing"));
         }
     }
-    Ok((SpeedPoint { label: label.into(), speed, orbits, orbit_std }, contact))
+    Ok((orbits, contact))
 }
