@@ -16,6 +16,7 @@ pub fn validate(file: Option<&Path>, out: &Path, jobs: Option<usize>) -> Result<
     bar.finish_and_clear();
     let study = study?;
     print_table(&study);
+    print_checks(&study);
     println!("wrote validation.html, orbit_grid.png, validation.csv, validation.json in {}", out.display());
     Ok(())
 }
@@ -43,5 +44,27 @@ fn print_table(s: &Study) {
                 sv.vvala.vval
             );
         }
+    }
+}
+
+/// The expectations of the study's speeds, met or not.
+fn print_checks(s: &Study) {
+    let checks = s.verdicts();
+    if checks.is_empty() {
+        return;
+    }
+    let met = checks.iter().filter(|(_, v)| v.pass).count();
+    println!("the thesis' words as numbers: {met} of {} criteria met", checks.len());
+    println!("{:>9}  {:<20} {:<7} {:<10} {:<28} ", "speed", "criterion", "bearing", "expected", "measured");
+    for (i, v) in &checks {
+        println!(
+            "{:>9}  {:<20} {:<7} {:<10} {:<28} {}",
+            s.file.speeds[*i].speed,
+            v.criterion,
+            v.bearing,
+            v.expected,
+            v.measured,
+            if v.pass { "met" } else { "NOT MET" }
+        );
     }
 }

@@ -32,38 +32,51 @@
 use std::sync::OnceLock;
 
 use bbsim_core::io::parse_model;
-use bbsim_core::metrics::{Regime, WhirlSummary};
+use bbsim_core::metrics::{BearingOutcome, Expectation, Regime, WhirlSummary};
 use bbsim_core::model::Failure;
 use bbsim_core::simulation::Simulation;
 use bbsim_core::units::RPM;
 
 const SPEEDS_RPM: [f64; 6] = [1173.0, 2201.0, 4589.0, 5097.0, 5547.0, 5883.0];
-const INSTANTS: usize = 4;
+/// Failure instants per speed, an eighth of a revolution apart (issue 22: 8 per speed). The
+/// even ones are the four instants a quarter revolution apart that the tests below were first
+/// written for ([`original`]).
+const INSTANTS: usize = 8;
+/// The study file whose `expect` tables say what the thesis' words mean in numbers.
+const STUDY: &str = include_str!("../../../examples/validation/thesis_ch6.toml");
 
-/// One drop: speed, failure instant, the whirl figures of bearings one and two.
+/// One drop: speed, failure instant, the whirl figures and Vval of bearings one and two.
 struct Drop {
     rpm: f64,
+    instant: usize,
     failure_s: f64,
     whirl: [WhirlSummary; 2],
+    vval: [f64; 2],
 }
 
 /// The 24 drops, run once on two threads for all the tests of this file.
 fn drops() -> &'static [Drop] {
     static DROPS: OnceLock<Vec<Drop>> = OnceLock::new();
     DROPS.get_or_init(|| {
-        let cases: Vec<(f64, f64)> = SPEEDS_RPM
+        let cases: Vec<(f64, usize, f64)> = SPEEDS_RPM
             .iter()
-            .flat_map(|&rpm| (0..INSTANTS).map(move |k| (rpm, 1.0 + k as f64 / INSTANTS as f64 * 60.0 / rpm)))
+            .flat_map(|&rpm| (0..INSTANTS).map(move |k| (rpm, k, 1.0 + k as f64 / INSTANTS as f64 * 60.0 / rpm)))
             .collect();
-        let run = |&(rpm, tf): &(f64, f64)| -> Drop {
+        let run = |&(rpm, instant, tf): &(f64, usize, f64)| -> Drop {
             let mut model = parse_model(bbsim_core::THESIS_RIG_TOML, "thesis_rig").unwrap();
             model.event.drop_speed = rpm * RPM;
             model.event.failure = Failure::AtTime(tf);
             model.event.end_time = tf + 6.0;
             let mut sim = Simulation::new(&model).unwrap();
             let s = sim.run(|_| {}, |_, _| {}).unwrap_or_else(|e| panic!("{rpm} rpm, failure at {tf} s: {e}"));
-            let w = |i: usize| s.bearings[i].severity.as_ref().expect("severity").whirl.clone();
-            Drop { rpm, failure_s: tf, whirl: [w(0), w(1)] }
+            let sv = |i: usize| s.bearings[i].severity.as_ref().expect("severity");
+            Drop {
+                rpm,
+                instant,
+                failure_s: tf,
+                whirl: [sv(0).whirl.clone(), sv(1).whirl.clone()],
+                vval: [sv(0).vval.vval, sv(1).vval.vval],
+            }
         };
         let (even, odd): (Vec<_>, Vec<_>) = cases.iter().enumerate().partition(|(i, _)| i % 2 == 0);
         let (a, b) = std::thread::scope(|sc| {
@@ -79,6 +92,12 @@ fn drops() -> &'static [Drop] {
 
 fn at(rpm: f64) -> impl Iterator<Item = &'static Drop> {
     drops().iter().filter(move |d| d.rpm == rpm)
+}
+
+/// The drops at the four instants a quarter revolution apart (the even eighths) that the tests
+/// of issue 11 were written and measured on.
+fn original(rpm: f64) -> impl Iterator<Item = &'static Drop> {
+    at(rpm).filter(|d| d.instant % 2 == 0)
 }
 
 fn whirl_windows(w: &WhirlSummary) -> f64 {
@@ -114,7 +133,7 @@ fn low_speed_drops_rock_without_whirl() {
 #[test]
 fn no_backward_whirl_at_any_speed() {
     assert_eq!(drops().len(), SPEEDS_RPM.len() * INSTANTS);
-    for d in drops() {
+    for d in drops().iter().filter(|d| d.instant % 2 == 0) {
         for (b, w) in d.whirl.iter().enumerate() {
             let what = format!("{} rpm, failure at {:.6} s, bearing {}: {:?}", d.rpm, d.failure_s, b + 1, w.timeline);
             assert_eq!(w.fraction(Regime::BackwardWhirl), 0.0, "{what}");
@@ -122,7 +141,7 @@ fn no_backward_whirl_at_any_speed() {
     }
     for rpm in SPEEDS_RPM.into_iter().filter(|&r| r >= 4589.0) {
         for b in 0..2 {
-            let lean: f64 = at(rpm).map(|d| bouncing_lean(&d.whirl[b])).sum();
+            let lean: f64 = original(rpm).map(|d| bouncing_lean(&d.whirl[b])).sum();
             assert!(lean > 0.0, "{rpm} rpm, bearing {}: the bouncing leans {lean} revolutions", b + 1);
         }
     }
@@ -137,7 +156,7 @@ fn no_backward_whirl_at_any_speed() {
 fn bearing_one_whirls_forward_at_5547_and_5883() {
     let mut with_whirl = 0;
     for rpm in [5547.0, 5883.0] {
-        for d in at(rpm) {
+        for d in original(rpm) {
             let w = &d.whirl[0];
             assert!(bouncing_lean(w) > 5.0, "{rpm} rpm, failure at {:.6} s: {:?}", d.failure_s, w.timeline);
             if w.fraction(Regime::ForwardWhirl) > 0.0 {
@@ -149,4 +168,72 @@ fn bearing_one_whirls_forward_at_5547_and_5883() {
         }
     }
     assert!(with_whirl >= 2, "bearing one whirls forward at {with_whirl} of 8 drops");
+}
+
+/// The verdicts of the study file's `expect` tables on the 48 drops, as (speed, criterion,
+/// bearing, pass, measured).
+fn verdicts() -> Vec<(f64, &'static str, String, bool, String)> {
+    let study: toml::Table = toml::from_str(STUDY).unwrap();
+    let mut out = Vec::new();
+    for sp in study["speeds"].as_array().unwrap() {
+        let sp = sp.as_table().unwrap();
+        let rpm: f64 = sp["speed"].as_str().unwrap().trim_end_matches(" rpm").parse().unwrap();
+        let e = Expectation::from_table(sp["expect"].as_table().unwrap()).unwrap();
+        let outcomes: Vec<Vec<BearingOutcome<'_>>> = at(rpm)
+            .map(|d| {
+                (0..2)
+                    .map(|b| BearingOutcome { name: ["bb1", "bb2"][b], whirl: &d.whirl[b], vval: d.vval[b] })
+                    .collect()
+            })
+            .collect();
+        assert_eq!(outcomes.len(), INSTANTS, "{rpm} rpm");
+        out.extend(e.judge(&outcomes).into_iter().map(|v| (rpm, v.criterion, v.bearing, v.pass, v.measured)));
+    }
+    out
+}
+
+/// Issue 22, part 3: the thesis' words as numbers (examples/validation/thesis_ch6.toml's
+/// `expect`), over 8 failure instants per speed. What the rig meets today may not regress:
+/// 13 of the 26 criteria, all at 1 173 r/min, at 2 201 r/min all but bb2's Vval median (187),
+/// no backward whirl at 4 589, 5 097 and 5 883, bb1's forward whirl first at 5 883 (6 of 8), and
+/// bb1's Vval median at 5 547 and 5 883 (464, 485). The others are the departures
+/// [`chapter_6_all_criteria`] names.
+#[test]
+fn chapter_6_criteria_met_today_still_hold() {
+    let met_today: [(f64, &str, &str); 13] = [
+        (1173.0, "ends_rocking", "bb1"),
+        (1173.0, "vval_median", "bb1"),
+        (1173.0, "vval_median", "bb2"),
+        (1173.0, "no_backward_whirl", "all"),
+        (2201.0, "ends_rocking", "bb1"),
+        (2201.0, "vval_median", "bb1"),
+        (2201.0, "no_backward_whirl", "all"),
+        (4589.0, "no_backward_whirl", "all"),
+        (5097.0, "no_backward_whirl", "all"),
+        (5547.0, "vval_median", "bb1"),
+        (5883.0, "forward_whirl_first", "bb1"),
+        (5883.0, "vval_median", "bb1"),
+        (5883.0, "no_backward_whirl", "all"),
+    ];
+    let v = verdicts();
+    assert_eq!(v.len(), 26);
+    for (rpm, c, b) in met_today {
+        let (.., pass, measured) =
+            v.iter().find(|x| x.0 == rpm && x.1 == c && x.2 == b).expect("a criterion of the study");
+        assert!(pass, "{rpm} rpm, {c} at {b}: {measured}");
+    }
+}
+
+/// The validation's target (issue 22, part 3): every criterion of the study at every speed.
+/// Not met on today's rig (13 of 26): from 4 589 r/min up bb1 never ends rocking (0 of 8 at each
+/// speed), forward whirl comes first at 5 547 r/min in 0 of 8 drops, the Vval medians lie a
+/// class high (4 589: 269 / 339, 5 097: 349 / 402, 5 547 and 5 883 at bb2: 522, 523), one drop
+/// at 5 547 r/min whirls backward for 17 windows, and at 2 201 r/min bb2's median is 187. Run
+/// with `--ignored` to see where the rig stands; docs/validation.md#calibration-against-chapter-4.
+#[test]
+#[ignore = "the departures of the rig from chapter 6 (issue 22): not met yet"]
+fn chapter_6_all_criteria() {
+    let failed: Vec<String> =
+        verdicts().into_iter().filter(|v| !v.3).map(|v| format!("{} rpm {} at {}: {}", v.0, v.1, v.2, v.4)).collect();
+    assert!(failed.is_empty(), "{} not met:\n{}", failed.len(), failed.join("\n"));
 }

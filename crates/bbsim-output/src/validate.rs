@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use base64::Engine as _;
-use bbsim_core::metrics::{Regime, Severity};
+use bbsim_core::metrics::{BearingOutcome, Expectation, Regime, Severity, Verdict};
 use bbsim_core::model::Failure;
 use bbsim_core::simulation::Simulation;
 use bbsim_core::units::{Dim, RPM};
@@ -48,6 +48,16 @@ pub struct SpeedCase {
     figure: String,
     #[serde(default)]
     thesis: String,
+    /// What the drops at this speed must show ([`bbsim_core::metrics::Expectation`]).
+    #[serde(default)]
+    expect: toml::Table,
+}
+
+impl SpeedCase {
+    /// The expectations of this speed (checked when the study is read).
+    pub fn expectation(&self) -> Expectation {
+        Expectation::from_table(&self.expect).unwrap_or_default()
+    }
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -94,6 +104,32 @@ pub struct Study {
     pub drops: Vec<Drop>,
 }
 
+impl Study {
+    /// The verdicts of each speed's expectations, in the order of the file's speeds (speed index,
+    /// verdict).
+    pub fn verdicts(&self) -> Vec<(usize, Verdict)> {
+        verdicts(&self.file, &self.drops)
+    }
+}
+
+fn verdicts(study: &StudyFile, drops: &[Drop]) -> Vec<(usize, Verdict)> {
+    let mut out = Vec::new();
+    for (i, sp) in study.speeds.iter().enumerate() {
+        let outcomes: Vec<Vec<BearingOutcome<'_>>> = drops
+            .iter()
+            .filter(|d| d.speed == i)
+            .map(|d| {
+                d.bearings
+                    .iter()
+                    .map(|(name, _, sv)| BearingOutcome { name, whirl: &sv.whirl, vval: sv.vval.vval })
+                    .collect()
+            })
+            .collect();
+        out.extend(sp.expectation().judge(&outcomes).into_iter().map(|v| (i, v)));
+    }
+    out
+}
+
 /// Runs the study in `file` (or the built-in chapter 6 study) on `jobs` threads (default: all
 /// cores) and writes its page and tables; `on_drop(drops)` after each drop, with the number of drops
 /// of the study.
@@ -106,6 +142,13 @@ pub fn validate(file: Option<&Path>, out: &Path, jobs: Option<usize>, on_drop: i
     let study: StudyFile = toml::from_str(&text).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
     if study.version != 1 {
         bail!("{label}: version = {}: expected 1", study.version);
+    }
+    for (i, sp) in study.speeds.iter().enumerate() {
+        let e = Expectation::from_table(&sp.expect).map_err(|m| anyhow::anyhow!("{label}: speeds[{i}].{m}"))?;
+        let n = study.instants;
+        if e.ends_rocking.is_some_and(|k| k > n) || e.forward_whirl_first.is_some_and(|k| k > n) {
+            bail!("{label}: speeds[{i}].expect: a count above the {n} failure instants per speed");
+        }
     }
     if study.instants == 0 || study.instants > 64 {
         bail!("{label}: instants = {}: expected 1 to 64 failure instants per speed", study.instants);
@@ -155,6 +198,31 @@ pub fn validate(file: Option<&Path>, out: &Path, jobs: Option<usize>, on_drop: i
     drops.sort_by_key(|d| (d.speed, d.instant));
     write_outputs(&study, &speeds, &drops, out)?;
     Ok(Study { file: study, drops })
+}
+
+/// The table of the verdicts for validation.html (empty without expectations).
+fn checks_html(study: &StudyFile, checks: &[(usize, Verdict)]) -> String {
+    if checks.is_empty() {
+        return String::new();
+    }
+    let met = checks.iter().filter(|(_, v)| v.pass).count();
+    let mut h = format!(
+        "<h2>The thesis' words as numbers: {met} of {} criteria met</h2>\n<table><tr><th>speed</th><th>criterion</th><th>bearing</th><th>expected</th><th>measured</th><th></th></tr>\n",
+        checks.len()
+    );
+    for (i, v) in checks {
+        let _ = writeln!(
+            h,
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"n\">{}</td><td>{}</td></tr>",
+            esc(&study.speeds[*i].speed),
+            v.criterion,
+            esc(&v.bearing),
+            esc(&v.expected),
+            esc(&v.measured),
+            if v.pass { "met" } else { "<b>not met</b>" }
+        );
+    }
+    h + "</table>\n"
 }
 
 /// The built-in study (examples/validation/thesis_ch6.toml).
@@ -292,7 +360,26 @@ fn write_outputs(study: &StudyFile, speeds: &[f64], drops: &[Drop], out: &Path) 
         }
     }
     crate::files::write(&out.join("validation.csv"), csv)?;
+    let checks = verdicts(study, drops);
+    let mut ccsv = String::from("speed_rpm,criterion,bearing,expected,measured,pass\n");
+    for (i, v) in &checks {
+        let _ = writeln!(
+            ccsv,
+            "{},{},{},{},{},{}",
+            speeds[*i] / RPM,
+            v.criterion,
+            v.bearing,
+            v.expected,
+            v.measured,
+            v.pass
+        );
+    }
+    crate::files::write(&out.join("checks.csv"), ccsv)?;
     let doc = json!({
+        "checks": checks.iter().map(|(i, v)| json!({
+            "speed_rpm": speeds[*i] / RPM, "criterion": v.criterion, "bearing": v.bearing,
+            "expected": v.expected, "measured": v.measured, "pass": v.pass,
+        })).collect::<Vec<_>>(),
         "study": study.name,
         "bbsim_version": env!("CARGO_PKG_VERSION"),
         "speeds": study.speeds.iter().map(|s| json!({ "speed": s.speed, "figure": s.figure, "thesis": s.thesis })).collect::<Vec<_>>(),
@@ -371,7 +458,7 @@ img {{ max-width: 100%; border: 1px solid #eee; }}
 </head><body>
 <h1>Validation: {title}</h1>
 <p class="note">bbsim {version}. {n} drops: {ns} speeds × {ni} failure instants a quarter revolution apart (one run is one outcome). The thesis' words are for its simulation and experiment alike (§6.2). Regimes per 0.1 s window: whirl needs the rotor in contact while it goes round; bouncing that goes round is "bouncing" with its lean in revolutions (hover a band).</p>
-<h2>Orbits, speed by bearing (first failure instant)</h2>
+{checks}<h2>Orbits, speed by bearing (first failure instant)</h2>
 <img alt="orbit grid" src="data:image/png;base64,{b64}">
 <h2>Regimes, run by run, beside the thesis</h2>
 <table><tr><th>speed</th><th>thesis (§6.2)</th><th>failure (s)</th>"#,
@@ -380,6 +467,7 @@ img {{ max-width: 100%; border: 1px solid #eee; }}
         n = drops.len(),
         ns = speeds.len(),
         ni = study.instants,
+        checks = checks_html(study, &checks),
     );
     for b in 0..nb {
         let name = drops.iter().find_map(|d| d.bearings.get(b).map(|x| x.0.clone())).unwrap_or_default();

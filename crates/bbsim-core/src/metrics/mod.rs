@@ -9,6 +9,7 @@
 //! record through them.
 
 mod class_check;
+mod expectation;
 mod impulse;
 mod rdq;
 mod severity;
@@ -16,6 +17,7 @@ mod vval;
 mod whirl;
 
 pub use class_check::{observed_regime, rdq_level, vval_level, ClassCheck};
+pub use expectation::{ends_rocking, forward_whirl_then_settles, median, BearingOutcome, Expectation, Verdict};
 pub use impulse::Impulse;
 pub use rdq::{bouncing_weight, sector_angle, Rdq, RdqClass, RdqParams, RdqResult};
 pub use severity::{BearingSeverity, Severity, SeverityParams};
