@@ -8,6 +8,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod analysis;
+pub mod calibrate;
 pub mod contact;
 pub mod error;
 pub mod identify;

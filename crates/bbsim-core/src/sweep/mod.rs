@@ -7,4 +7,5 @@ mod design;
 mod spec;
 
 pub use design::{expand, Run, SplitMix64};
+pub(crate) use spec::literal;
 pub use spec::{number_unit, Axis, AxisValues, Design, Scale, SweepError, SweepSpec};

@@ -116,7 +116,7 @@ pub fn number_unit(text: &str) -> Option<(f64, String)> {
 }
 
 /// A value as the TOML literal an override takes: a string with its unit, or a bare number.
-pub(super) fn literal(v: f64, unit: &str) -> String {
+pub(crate) fn literal(v: f64, unit: &str) -> String {
     if unit.is_empty() {
         format!("{v:?}")
     } else {
