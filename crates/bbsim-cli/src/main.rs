@@ -1,6 +1,7 @@
 //! `bbsim`: the command-line program.
 
 mod analyze;
+mod calibrate;
 mod commands;
 mod export_ross;
 mod identify;
@@ -146,6 +147,25 @@ enum Command {
     /// Run a parametric study (a sweep file) on all cores: resumable, shardable; `merge` joins
     /// shard results.
     Sweep(SweepCmd),
+    /// Fit model parameters to measurements (a calibration file): simulated chapter-4
+    /// procedures against their targets, bounded least squares, resumable; the fitted values
+    /// with σ, the sensitivities and what the observations do not fix, calibrated.toml.
+    Calibrate {
+        /// The calibration file (TOML).
+        file: PathBuf,
+        /// Output folder: evaluations.jsonl, calibration.json/.md, calibrated.toml, plots.
+        #[arg(long, short = 'o', default_value = "bbsim-out/calibrate")]
+        out: PathBuf,
+        /// Parallel evaluations (default: all cores).
+        #[arg(long, short = 'j')]
+        jobs: Option<usize>,
+        /// Continue in --out: evaluations already journalled are not run again.
+        #[arg(long)]
+        resume: bool,
+        /// Only check the file against the base model and print the plan.
+        #[arg(long)]
+        check: bool,
+    },
     /// Plot a sweep's results: heat maps over two axes, lines over one, and the correlations of
     /// impulse per second with RDQ and Vval² (with the fitted K_q).
     Plot {
@@ -358,6 +378,7 @@ fn main() -> ExitCode {
         Command::Plot { dir, figures } => bbsim_output::sweep_plot::plot_sweep(&dir, &figures).map(|files| {
             println!("wrote {} plot files in {}", files.len(), dir.join("plots").display());
         }),
+        Command::Calibrate { file, out, jobs, resume, check } => calibrate::calibrate(&file, &out, jobs, resume, check),
         Command::Sweep(c) => match c.action {
             Some(SweepAction::Merge { dirs, out }) => sweep::merge(&dirs, &out),
             None => match c.file {

@@ -25,6 +25,7 @@
 
 pub mod analyze;
 pub mod bench;
+pub mod calibrate;
 pub mod campbell;
 pub mod check;
 pub mod describe;

@@ -21,6 +21,22 @@ pub fn figure(v: f64) -> String {
     }
 }
 
+/// `v` with `digits` significant digits (fixed notation from 1e-3 to 1e6, else scientific).
+pub fn significant(v: f64, digits: usize) -> String {
+    if !v.is_finite() {
+        return "—".into();
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e6).contains(&a) {
+        return format!("{v:.*e}", digits.saturating_sub(1));
+    }
+    let decimals = (digits as i32 - 1 - a.log10().floor() as i32).clamp(0, 12) as usize;
+    fixed(v, decimals)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -163,7 +163,7 @@ impl CalibrationSpec {
                 let mut vals = start.clone();
                 vals[i] = v;
                 if let Err(e) = spec.model(&vals) {
-                    errors.push(err(format!("parameters[{i}] ({}), {which} {v} {}", p.name, p.unit), e));
+                    errors.push(err(format!("parameters[{i}] ({}), {which} {}", p.name, format!("{v} {}", p.unit).trim()), e));
                 }
             }
         }

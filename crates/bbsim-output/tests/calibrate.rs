@@ -1,0 +1,270 @@
+//! `bbsim calibrate` (bbsim_output::calibrate): a synthetic round trip on a cheap model (the
+//! thesis rig reduced to a rigid rotor on linear AMBs), a parameter the observations do not
+//! see flagged, a resumed calibration after a journal cut short, and the bad files.
+
+use std::path::{Path, PathBuf};
+
+use bbsim_output::calibrate::{load_spec, open, report};
+
+/// The thesis rig as a rigid rotor on linear AMBs (k 4e5 N/m, c 300 N·s/m), never failing.
+fn rig_text() -> String {
+    let mut out = String::new();
+    for line in bbsim_core::THESIS_RIG_TOML.lines() {
+        let l = line.trim_start();
+        if l.starts_with("model = \"controller\"") {
+            out += "model = \"linear\"\nstiffness = \"4e5 N/m\"\ndamping = \"300 N*s/m\"\n";
+        } else if l.starts_with("coil_resistance") {
+        } else if l.starts_with("kind = \"flexible\"") {
+            out += "kind = \"rigid\"\n";
+        } else {
+            out += line;
+            out.push('\n');
+        }
+    }
+    out
+}
+
+fn temp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("bbsim-calibrate-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::write(d.join("rig.toml"), rig_text()).unwrap();
+    d
+}
+
+const SPEEDS: &str = r#"speeds = ["1000 rpm", "2000 rpm", "3000 rpm"]
+settle = "0.1 s"
+duration = "0.2 s"
+balance = "model""#;
+
+/// The observations of the round trip with these targets (g·mm, g·mm, deg, um).
+fn observations(t: [f64; 4]) -> String {
+    format!(
+        r#"
+[[observations]]
+name = "u1"
+kind = "unbalance"
+{SPEEDS}
+figure = "magnitude"
+plane = "amb1"
+target = "{} g*mm"
+tolerance = "2 g*mm"
+
+[[observations]]
+name = "u2"
+kind = "unbalance"
+{SPEEDS}
+figure = "magnitude"
+plane = "amb2"
+target = "{} g*mm"
+tolerance = "2 g*mm"
+
+[[observations]]
+name = "phase"
+kind = "unbalance"
+{SPEEDS}
+figure = "phase_difference"
+target = "{} deg"
+tolerance = "1 deg"
+
+[[observations]]
+name = "orbit"
+kind = "levitated_orbit"
+station = "bb1"
+speed = "2500 rpm"
+settle = "0.1 s"
+duration = "0.2 s"
+target = "{} um"
+tolerance = "5 um"
+"#,
+        t[0], t[1], t[2], t[3]
+    )
+}
+
+const PARAMETERS: &str = r#"
+[[parameters]]
+key = "unbalance[0].magnitude"
+name = "m1"
+start = "100 g*mm"
+bounds = ["50 g*mm", "400 g*mm"]
+scale = "log"
+
+[[parameters]]
+key = "unbalance[1].magnitude"
+name = "m2"
+start = "250 g*mm"
+bounds = ["50 g*mm", "400 g*mm"]
+scale = "log"
+
+[[parameters]]
+key = "unbalance[1].phase"
+name = "phi2"
+start = "0 deg"
+bounds = ["-90 deg", "150 deg"]
+"#;
+
+/// The round trip's file: observations simulated at the known values (163, 128 g·mm, 29.71°)
+/// become the targets; the fit starts at 100, 250 g·mm and 0°.
+fn round_trip_file(dir: &Path) -> PathBuf {
+    let probe = dir.join("probe.toml");
+    std::fs::write(
+        &probe,
+        format!("version = 1\nbase = \"rig.toml\"\n{PARAMETERS}{}", observations([1.0, 1.0, 1.0, 1.0])),
+    )
+    .unwrap();
+    let (spec, _) = load_spec(&probe).unwrap();
+    let truth = bbsim_core::calibrate::evaluate(&spec, &[163.0, 128.0, 29.71]);
+    let v: Vec<f64> = truth.into_iter().map(|r| r.unwrap()).collect();
+    let targets = [v[0] * 1e6, v[1] * 1e6, v[2].to_degrees(), v[3] * 1e6];
+    eprintln!("targets at the known values: {targets:?}");
+    let file = dir.join("round_trip.toml");
+    std::fs::write(
+        &file,
+        format!("version = 1\nname = \"round trip\"\nbase = \"rig.toml\"\n{PARAMETERS}{}\n[fit]\nmax_evaluations = 60\n", observations(targets)),
+    )
+    .unwrap();
+    file
+}
+
+#[test]
+fn round_trip_recovers_the_known_values_and_resumes() {
+    let dir = temp("round-trip");
+    let file = round_trip_file(&dir);
+    let out = dir.join("out");
+    let cal = open(&file, &out, false).unwrap();
+    let res = cal.run(None, |_| {}).unwrap();
+    let (files, plot_error) = report::write(&cal, &res).unwrap();
+    assert!(plot_error.is_none(), "{plot_error:?}");
+    let o = &res.outcome;
+    let values = cal.values(&o.u);
+    let truth = [163.0, 128.0, 29.71];
+    for (j, p) in cal.spec.parameters.iter().enumerate() {
+        let sigma = res.identifiability.sigma_u[j].unwrap() * p.slope(o.u[j]).abs();
+        eprintln!("{}: {} ± {sigma} (true {}, start {})", p.name, values[j], truth[j], p.start);
+        assert!((values[j] - truth[j]).abs() < sigma, "{}: {} ± {sigma}, true {}", p.name, values[j], truth[j]);
+        // the start is far outside the stated uncertainty: the fit moved it there
+        assert!((p.start - truth[j]).abs() > 10.0 * sigma, "{}", p.name);
+    }
+    assert!(o.residuals.iter().all(|r| r.abs() < 0.05), "{:?}", o.residuals);
+    assert!(o.start_residuals.iter().any(|r| r.abs() > 10.0), "{:?}", o.start_residuals);
+    assert!(res.identifiability.loose.is_empty() && res.identifiability.no_effect.is_empty());
+    for f in ["calibration.json", "calibration.md", "calibrated.toml", "residuals.png", "sensitivity.png"] {
+        assert!(files.iter().any(|p| p.ends_with(f)), "{f} not written");
+    }
+    let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("calibration.json")).unwrap()).unwrap();
+    assert!(!std::fs::read_to_string(out.join("calibration.json")).unwrap().contains("NaN"));
+    // calibrated.toml: the rig with the fitted values, its comments kept, loading
+    let calibrated = std::fs::read_to_string(out.join("calibrated.toml")).unwrap();
+    assert!(calibrated.contains("# Calibration of") || calibrated.contains("[thesis §4.4]"));
+    let m = bbsim_core::io::parse_model(&calibrated, "calibrated").unwrap();
+    assert!((m.unbalance[0].magnitude * 1e6 - values[0]).abs() < 1e-9 * values[0]);
+
+    // resume: the journal cut short in its last line and a line dropped: the same result, bit
+    // for bit, with only the lost evaluations run again
+    let journal = std::fs::read_to_string(out.join("evaluations.jsonl")).unwrap();
+    let lines: Vec<&str> = journal.lines().collect();
+    let keep = lines.len() / 2;
+    let mut cut: String = lines[..keep].iter().map(|l| format!("{l}\n")).collect();
+    cut += &lines[keep][..lines[keep].len() / 2];
+    let out2 = dir.join("out2");
+    std::fs::create_dir_all(&out2).unwrap();
+    std::fs::write(out2.join("evaluations.jsonl"), cut).unwrap();
+    std::fs::copy(out.join("calibrate.json"), out2.join("calibrate.json")).unwrap();
+    assert!(open(&file, &out2, false).is_err(), "a folder with evaluations needs --resume");
+    let cal2 = open(&file, &out2, true).unwrap();
+    assert_eq!(cal2.journalled, keep);
+    let res2 = cal2.run(None, |_| {}).unwrap();
+    assert_eq!(res2.outcome, res.outcome);
+    assert_eq!(res2.reused, keep, "every journalled evaluation reused");
+    assert_eq!(res2.simulated + keep, res.simulated);
+    report::write(&cal2, &res2).unwrap();
+    let mut doc2: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out2.join("calibration.json")).unwrap()).unwrap();
+    for k in ["simulated", "reused"] {
+        doc2[k] = doc[k].clone();
+    }
+    assert_eq!(doc2, doc);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A parameter no observation sees (bearing one's friction, levitated: no contact) is flagged
+/// as without effect and named among those the observations do not fix.
+#[test]
+fn a_parameter_without_effect_is_flagged() {
+    let dir = temp("no-effect");
+    let file = dir.join("no_effect.toml");
+    std::fs::write(
+        &file,
+        r#"version = 1
+base = "rig.toml"
+[[parameters]]
+key = "unbalance[0].magnitude"
+name = "m1"
+start = "150 g*mm"
+bounds = ["50 g*mm", "400 g*mm"]
+[[parameters]]
+key = "backup_bearings[0].friction"
+name = "mu"
+start = 0.2
+bounds = [0.1, 0.3]
+[[observations]]
+name = "u1"
+kind = "unbalance"
+speeds = ["1000 rpm", "2000 rpm", "3000 rpm"]
+settle = "0.1 s"
+duration = "0.2 s"
+balance = "model"
+figure = "magnitude"
+plane = "amb1"
+target = "163 g*mm"
+tolerance = "2 g*mm"
+[[observations]]
+name = "orbit"
+kind = "levitated_orbit"
+station = "bb1"
+speed = "2500 rpm"
+settle = "0.1 s"
+duration = "0.2 s"
+target = "50 um"
+tolerance = "5 um"
+[fit]
+max_evaluations = 30
+"#,
+    )
+    .unwrap();
+    let cal = open(&file, &dir.join("out"), false).unwrap();
+    let res = cal.run(Some(1), |_| {}).unwrap();
+    let id = &res.identifiability;
+    assert_eq!(id.no_effect, vec![1], "{id:?}");
+    assert!(id.sigma_u[1].is_none() && id.sigma_u[0].is_some(), "{id:?}");
+    let text = report::identifiability_text(&cal, &res).join("\n");
+    assert!(text.contains("these parameters are not fixed by the observations: mu"), "{text}");
+    assert!(text.contains("mu: no observation depends on it"), "{text}");
+    let (_, plot_error) = report::write(&cal, &res).unwrap();
+    assert!(plot_error.is_none());
+    let json = std::fs::read_to_string(dir.join("out/calibration.json")).unwrap();
+    assert!(!json.contains("NaN") && json.contains("\"no_effect\": true"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Each bad file carries its expected errors as `# ERROR: <text>` comments beside the bad line;
+/// every text must be in the message, and no bad file may load.
+#[test]
+fn bad_files_name_the_key_the_value_and_what_was_expected() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/calibration/bad");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    assert!(files.len() >= 10, "{files:?}");
+    for f in files {
+        let text = std::fs::read_to_string(&f).unwrap();
+        let expected: Vec<&str> = text.lines().filter_map(|l| l.split_once("# ERROR:").map(|(_, e)| e.trim())).collect();
+        assert!(!expected.is_empty(), "{}: no # ERROR: comment", f.display());
+        let e = match load_spec(&f) {
+            Ok(_) => panic!("{} loads", f.display()),
+            Err(e) => format!("{e:#}"),
+        };
+        for x in expected {
+            assert!(e.contains(x), "{}: `{x}` not in\n{e}", f.display());
+        }
+    }
+}
