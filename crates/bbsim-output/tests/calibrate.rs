@@ -34,7 +34,7 @@ fn temp(tag: &str) -> PathBuf {
 
 const SPEEDS: &str = r#"speeds = ["1000 rpm", "2000 rpm", "3000 rpm"]
 settle = "0.1 s"
-duration = "0.2 s"
+duration = "0.3 s"
 balance = "model""#;
 
 /// The observations of the round trip with these targets (g·mm, g·mm, deg, um).
@@ -73,7 +73,7 @@ kind = "levitated_orbit"
 station = "bb1"
 speed = "2500 rpm"
 settle = "0.1 s"
-duration = "0.2 s"
+duration = "0.3 s"
 target = "{} um"
 tolerance = "5 um"
 "#,
@@ -212,7 +212,7 @@ name = "u1"
 kind = "unbalance"
 speeds = ["1000 rpm", "2000 rpm", "3000 rpm"]
 settle = "0.1 s"
-duration = "0.2 s"
+duration = "0.3 s"
 balance = "model"
 figure = "magnitude"
 plane = "amb1"
@@ -224,7 +224,7 @@ kind = "levitated_orbit"
 station = "bb1"
 speed = "2500 rpm"
 settle = "0.1 s"
-duration = "0.2 s"
+duration = "0.3 s"
 target = "50 um"
 tolerance = "5 um"
 [fit]

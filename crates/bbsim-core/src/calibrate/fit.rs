@@ -4,8 +4,8 @@
 //! - Levenberg–Marquardt (the default; a short hand-written one, no crate): forward
 //!   finite-difference Jacobians of step `h` (backward at the upper bound), the damped normal
 //!   equations (JᵀJ + λ·diag(JᵀJ))·δ = −Jᵀr solved on the free parameters (a parameter at a
-//!   bound whose gradient pushes it out is held there), the step clamped into the box; λ ÷ 10
-//!   on a decrease, × 10 otherwise.
+//!   bound whose gradient pushes it out is held there), the step shortened to at most
+//!   [`MAX_STEP`] of any range and clamped into the box; λ ÷ 10 on a decrease, × 10 otherwise.
 //! - Nelder–Mead: the standard simplex (reflection 1, expansion 2, contraction ½, shrink ½)
 //!   clamped into the box, for observations too rough for derivatives.
 //!
@@ -43,6 +43,9 @@ pub struct FitOutcome {
     /// Finite-difference columns that could not be evaluated (set to 0).
     pub warnings: Vec<String>,
 }
+
+/// The largest change of a normalised parameter in one Levenberg–Marquardt step.
+pub const MAX_STEP: f64 = 0.2;
 
 fn cost(r: &[f64]) -> f64 {
     0.5 * r.iter().map(|x| x * x).sum::<f64>()
@@ -192,9 +195,13 @@ fn levenberg_marquardt(c: &mut Counter, u0: &[f64], r0: &[f64], s: &FitSettings,
                 }
                 continue;
             };
+            // a step of at most MAX_STEP of any range: far from the start the model may be
+            // another machine (contact while levitated, slow runs), and the linearisation with it
+            let big = d.iter().map(|x| x.abs()).fold(0.0, f64::max);
+            let shrink = if big > MAX_STEP { MAX_STEP / big } else { 1.0 };
             let mut un = u.clone();
             for (p, &j) in free.iter().enumerate() {
-                un[j] = (u[j] + d[p]).clamp(0.0, 1.0);
+                un[j] = (u[j] + shrink * d[p]).clamp(0.0, 1.0);
             }
             let moved = un.iter().zip(&u).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             if moved < 1e-9 {

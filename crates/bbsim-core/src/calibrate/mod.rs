@@ -21,7 +21,7 @@ pub use coast_down::CoastDown;
 pub use drop::{figure as drop_figure, BEARING_FIGURES, RUN_FIGURES};
 pub use eigen::symmetric_eigen;
 pub use evaluate::evaluate;
-pub use fit::{fit, Batch, FitOutcome, Iteration};
+pub use fit::{fit, Batch, FitOutcome, Iteration, MAX_STEP};
 pub use identifiability::{identifiability, Identifiability, LooseDirection, LOOSE};
 pub use levitated::{unbalance_figure, Balance, LevitatedRecord, LevitatedRun, UnbalanceFigure, DURATION, SETTLE};
 pub use observation::{Observation, ObservationKind};

@@ -28,6 +28,9 @@ impl Parameter {
         if u == 1.0 {
             return self.upper;
         }
+        if u == self.unit_of(self.start) {
+            return self.start; // the start exactly as written
+        }
         match self.scale {
             Scale::Linear => self.lower + u * (self.upper - self.lower),
             Scale::Log => self.lower * (self.upper / self.lower).powf(u),
