@@ -44,7 +44,13 @@ pub fn calibrate(file: &Path, out: &Path, jobs: Option<usize>, resume: bool, che
     for (j, p) in cal.spec.parameters.iter().enumerate() {
         let sigma = res.identifiability.sigma_u[j]
             .map_or("not identifiable".to_string(), |s| format!("± {}", significant(s * p.slope(o.u[j]).abs(), 2)));
-        println!("  {:<24} {} {} {sigma} (start {})", p.name, significant(values[j], 5), p.unit, significant(p.start, 5));
+        println!(
+            "  {:<24} {} {} {sigma} (start {})",
+            p.name,
+            significant(values[j], 5),
+            p.unit,
+            significant(p.start, 5)
+        );
     }
     for (i, ob) in cal.spec.observations.iter().enumerate() {
         let v = res.fitted_values[i].map_or("—".to_string(), |v| significant(ob.display(v), 4));

@@ -120,7 +120,10 @@ fn round_trip_file(dir: &Path) -> PathBuf {
     let file = dir.join("round_trip.toml");
     std::fs::write(
         &file,
-        format!("version = 1\nname = \"round trip\"\nbase = \"rig.toml\"\n{PARAMETERS}{}\n[fit]\nmax_evaluations = 60\n", observations(targets)),
+        format!(
+            "version = 1\nname = \"round trip\"\nbase = \"rig.toml\"\n{PARAMETERS}{}\n[fit]\nmax_evaluations = 60\n",
+            observations(targets)
+        ),
     )
     .unwrap();
     file
@@ -151,7 +154,8 @@ fn round_trip_recovers_the_known_values_and_resumes() {
     for f in ["calibration.json", "calibration.md", "calibrated.toml", "residuals.png", "sensitivity.png"] {
         assert!(files.iter().any(|p| p.ends_with(f)), "{f} not written");
     }
-    let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("calibration.json")).unwrap()).unwrap();
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("calibration.json")).unwrap()).unwrap();
     assert!(!std::fs::read_to_string(out.join("calibration.json")).unwrap().contains("NaN"));
     // calibrated.toml: the rig with the fitted values, its comments kept, loading
     let calibrated = std::fs::read_to_string(out.join("calibrated.toml")).unwrap();
@@ -257,7 +261,8 @@ fn bad_files_name_the_key_the_value_and_what_was_expected() {
     assert!(files.len() >= 10, "{files:?}");
     for f in files {
         let text = std::fs::read_to_string(&f).unwrap();
-        let expected: Vec<&str> = text.lines().filter_map(|l| l.split_once("# ERROR:").map(|(_, e)| e.trim())).collect();
+        let expected: Vec<&str> =
+            text.lines().filter_map(|l| l.split_once("# ERROR:").map(|(_, e)| e.trim())).collect();
         assert!(!expected.is_empty(), "{}: no # ERROR: comment", f.display());
         let e = match load_spec(&f) {
             Ok(_) => panic!("{} loads", f.display()),

@@ -36,14 +36,20 @@ impl CoastDown {
             Some(toml::Value::Boolean(b)) => *b,
             Some(v) => return Err(err(format!("{path}.rigid"), format!("`{v}`: expected true or false"))),
         };
-        if !(speed > 0.0) {
+        if speed.is_nan() || speed <= 0.0 {
             return Err(err(format!("{path}.speed"), format!("{speed} rad/s: expected a positive speed")));
         }
         if !(sleeve_clearance > 0.0 && sleeve_clearance < 1e-3) {
-            return Err(err(format!("{path}.sleeve_clearance"), format!("{sleeve_clearance} m: expected 0 < c < 1 mm")));
+            return Err(err(
+                format!("{path}.sleeve_clearance"),
+                format!("{sleeve_clearance} m: expected 0 < c < 1 mm"),
+            ));
         }
         if !(hold > 0.0 && window > 0.0 && hold + window <= 60.0) {
-            return Err(err(format!("{path}.window"), format!("hold {hold} s, window {window} s: expected both positive, together at most 60 s")));
+            return Err(err(
+                format!("{path}.window"),
+                format!("hold {hold} s, window {window} s: expected both positive, together at most 60 s"),
+            ));
         }
         Ok(CoastDown { speed, sleeve_clearance, hold, window, rigid })
     }

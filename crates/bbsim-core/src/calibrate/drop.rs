@@ -28,7 +28,11 @@ pub const RUN_FIGURES: [&str; 3] = ["simulated_s", "final_speed_rpm", "failure_s
 /// Whether `name` is a figure of a model with these bearing names.
 pub fn is_figure(name: &str, bearings: &[String]) -> bool {
     RUN_FIGURES.contains(&name)
-        || bearings.iter().any(|b| name.strip_prefix(b.as_str()).and_then(|r| r.strip_prefix('_')).is_some_and(|f| BEARING_FIGURES.contains(&f)))
+        || bearings.iter().any(|b| {
+            name.strip_prefix(b.as_str())
+                .and_then(|r| r.strip_prefix('_'))
+                .is_some_and(|f| BEARING_FIGURES.contains(&f))
+        })
 }
 
 /// The figure `name` of a run (`None`: not a figure, or none in this run, e.g. no contact).

@@ -70,7 +70,8 @@ impl Observation {
     /// (−π, π].
     pub fn residual(&self, value: f64) -> f64 {
         let mut d = value - self.target;
-        if let ObservationKind::Unbalance { figure: super::levitated::UnbalanceFigure::PhaseDifference, .. } = self.kind {
+        if let ObservationKind::Unbalance { figure: super::levitated::UnbalanceFigure::PhaseDifference, .. } = self.kind
+        {
             let tau = std::f64::consts::TAU;
             d -= tau * (d / tau).round();
         }

@@ -84,7 +84,8 @@ fn jacobian(c: &mut Counter, u: &[f64], r: &[f64], h: f64, warnings: &mut Vec<St
                     jac[i * n + j] = (rj[i] - r[i]) / dj;
                 }
             }
-            _ => warnings.push(format!("parameter {}: its finite difference could not be evaluated (column set to 0)", j + 1)),
+            _ => warnings
+                .push(format!("parameter {}: its finite difference could not be evaluated (column set to 0)", j + 1)),
         }
     }
     jac
@@ -255,14 +256,18 @@ fn nelder_mead(c: &mut Counter, u0: &[f64], r0: &[f64], s: &FitSettings, warning
         if (worst - best).abs() <= 1e-10 * (1.0 + best.abs()) {
             break "the simplex' costs agree to 1e-10".to_string();
         }
-        let size = simplex.iter().map(|(p, _)| p.iter().zip(&simplex[0].0).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)).fold(0.0, f64::max);
+        let size = simplex
+            .iter()
+            .map(|(p, _)| p.iter().zip(&simplex[0].0).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max))
+            .fold(0.0, f64::max);
         if size < 1e-7 {
             break "the simplex is below 1e-7 of the ranges".to_string();
         }
         if c.count >= s.max_evaluations {
             break format!("max_evaluations ({}) reached", s.max_evaluations);
         }
-        let centroid: Vec<f64> = (0..n).map(|j| simplex[..n].iter().map(|(p, _)| p[j]).sum::<f64>() / n as f64).collect();
+        let centroid: Vec<f64> =
+            (0..n).map(|j| simplex[..n].iter().map(|(p, _)| p[j]).sum::<f64>() / n as f64).collect();
         let along = |t: f64| -> Vec<f64> {
             (0..n).map(|j| (centroid[j] + t * (simplex[n].0[j] - centroid[j])).clamp(0.0, 1.0)).collect()
         };
@@ -282,8 +287,10 @@ fn nelder_mead(c: &mut Counter, u0: &[f64], r0: &[f64], s: &FitSettings, warning
                 simplex[n] = (xc, rc);
             } else {
                 let b = simplex[0].0.clone();
-                let pts: Vec<Vec<f64>> =
-                    simplex[1..].iter().map(|(p, _)| p.iter().zip(&b).map(|(x, y)| y + 0.5 * (x - y)).collect()).collect();
+                let pts: Vec<Vec<f64>> = simplex[1..]
+                    .iter()
+                    .map(|(p, _)| p.iter().zip(&b).map(|(x, y)| y + 0.5 * (x - y)).collect())
+                    .collect();
                 let res = c.run(&pts);
                 for (k, (p, r)) in pts.into_iter().zip(res).enumerate() {
                     simplex[k + 1] = (p, r);
@@ -317,7 +324,9 @@ mod tests {
     #[test]
     fn a_bound_holds() {
         let s = FitSettings { method: Method::LevenbergMarquardt, max_evaluations: 200, step: 1e-6 };
-        let mut eval = |us: &[Vec<f64>]| -> Vec<Option<Vec<f64>>> { us.iter().map(|u| Some(vec![u[0] - 1.5, u[1] - 0.5])).collect() };
+        let mut eval = |us: &[Vec<f64>]| -> Vec<Option<Vec<f64>>> {
+            us.iter().map(|u| Some(vec![u[0] - 1.5, u[1] - 0.5])).collect()
+        };
         let f = fit(&[0.2, 0.2], &s, &mut eval).unwrap();
         assert_eq!(f.u[0], 1.0);
         assert!((f.u[1] - 0.5).abs() < 1e-6, "{:?}", f.u);

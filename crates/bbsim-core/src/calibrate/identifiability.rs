@@ -75,9 +75,8 @@ pub fn identifiability(jac: &[f64], m: usize, n: usize, u: &[f64]) -> Identifiab
             }
         }
     }
-    let undetermined: Vec<bool> = (0..n)
-        .map(|j| singular_values.iter().zip(&vectors).any(|(s, v)| is_loose(*s) && v[j].abs() >= 0.1))
-        .collect();
+    let undetermined: Vec<bool> =
+        (0..n).map(|j| singular_values.iter().zip(&vectors).any(|(s, v)| is_loose(*s) && v[j].abs() >= 0.1)).collect();
     let sigma_u: Vec<Option<f64>> =
         (0..n).map(|j| (!undetermined[j]).then(|| cov[j * n + j].sqrt()).filter(|x| x.is_finite())).collect();
     let correlation = (0..n * n)
@@ -93,7 +92,16 @@ pub fn identifiability(jac: &[f64], m: usize, n: usize, u: &[f64]) -> Identifiab
     let cmax = column_norms.iter().copied().fold(0.0, f64::max);
     let no_effect = (0..n).filter(|&j| column_norms[j] < LOOSE || column_norms[j] < 1e-8 * cmax).collect();
     let at_bound = (0..n).filter(|&j| u[j] <= 1e-6 || u[j] >= 1.0 - 1e-6).collect();
-    Identifiability { singular_values, directions: vectors, sigma_u, correlation, loose, column_norms, no_effect, at_bound }
+    Identifiability {
+        singular_values,
+        directions: vectors,
+        sigma_u,
+        correlation,
+        loose,
+        column_norms,
+        no_effect,
+        at_bound,
+    }
 }
 
 #[cfg(test)]

@@ -34,24 +34,29 @@ impl LevitatedRun {
     }
 
     /// `speed` (or speed `j` of `speeds`), `settle`, `duration` of table `t`.
-    pub(super) fn parse(t: &toml::Table, path: &str, speed: Option<(usize, &toml::Value)>) -> Result<Self, CalibrationError> {
+    pub(super) fn parse(
+        t: &toml::Table,
+        path: &str,
+        speed: Option<(usize, &toml::Value)>,
+    ) -> Result<Self, CalibrationError> {
         let speed = match speed {
             None => quantity(t, "speed", Dim::ANGULAR_SPEED, path)?.0,
             Some((j, v)) => {
                 let one: toml::Table = [("speed".to_string(), v.clone())].into_iter().collect();
-                quantity(&one, "speed", Dim::ANGULAR_SPEED, &format!("{path}.speeds[{j}]")).map_err(|mut e| {
-                    e.path = format!("{path}.speeds[{j}]");
-                    e
-                })?
-                .0
+                quantity(&one, "speed", Dim::ANGULAR_SPEED, &format!("{path}.speeds[{j}]"))
+                    .map_err(|mut e| {
+                        e.path = format!("{path}.speeds[{j}]");
+                        e
+                    })?
+                    .0
             }
         };
-        if !(speed > 0.0) {
+        if speed.is_nan() || speed <= 0.0 {
             return Err(err(format!("{path}.speed"), format!("{speed} rad/s: expected a positive speed")));
         }
         let settle = quantity_or(t, "settle", Dim::TIME, path, SETTLE)?;
         let duration = quantity_or(t, "duration", Dim::TIME, path, DURATION)?;
-        if !(settle >= 0.0) || !(duration > 0.0) || settle + duration > 60.0 {
+        if settle.is_nan() || settle < 0.0 || duration.is_nan() || duration <= 0.0 || settle + duration > 60.0 {
             return Err(err(
                 format!("{path}.duration"),
                 format!("settle {settle} s, duration {duration} s: expected settle ≥ 0, duration > 0, together at most 60 s"),
@@ -61,7 +66,10 @@ impl LevitatedRun {
         if speed * duration < 4.0 * std::f64::consts::TAU {
             return Err(err(
                 format!("{path}.duration"),
-                format!("{duration} s at {speed:.1} rad/s is {:.1} revolutions: expected at least 4", speed * duration / std::f64::consts::TAU),
+                format!(
+                    "{duration} s at {speed:.1} rad/s is {:.1} revolutions: expected at least 4",
+                    speed * duration / std::f64::consts::TAU
+                ),
             ));
         }
         Ok(LevitatedRun { speed, settle, duration })
@@ -154,7 +162,9 @@ impl Balance {
                 stiffness: quantity(t, "amb_stiffness", Dim::STIFFNESS, path)?.0,
                 damping: quantity(t, "amb_damping", Dim::DAMPING, path)?.0,
             }),
-            Some(b) => Err(err(format!("{path}.balance"), format!("`{b}`: expected \"amb_force\" (the default) or \"model\""))),
+            Some(b) => {
+                Err(err(format!("{path}.balance"), format!("`{b}`: expected \"amb_force\" (the default) or \"model\"")))
+            }
         }
     }
 }
@@ -171,14 +181,21 @@ pub enum UnbalanceFigure {
 impl UnbalanceFigure {
     pub(super) fn parse(t: &toml::Table, path: &str) -> Result<Self, CalibrationError> {
         match t.get("figure").and_then(|v| v.as_str()) {
-            Some("magnitude") => Ok(UnbalanceFigure::Magnitude { plane: string(t, "plane", path, "an AMB name, e.g. \"amb1\"")? }),
+            Some("magnitude") => {
+                Ok(UnbalanceFigure::Magnitude { plane: string(t, "plane", path, "an AMB name, e.g. \"amb1\"")? })
+            }
             Some("phase_difference") => {
                 if t.contains_key("plane") {
-                    return Err(err(format!("{path}.plane"), "the phase difference is of the second AMB's plane minus the first's: no plane"));
+                    return Err(err(
+                        format!("{path}.plane"),
+                        "the phase difference is of the second AMB's plane minus the first's: no plane",
+                    ));
                 }
                 Ok(UnbalanceFigure::PhaseDifference)
             }
-            Some(f) => Err(err(format!("{path}.figure"), format!("`{f}`: expected \"magnitude\" or \"phase_difference\""))),
+            Some(f) => {
+                Err(err(format!("{path}.figure"), format!("`{f}`: expected \"magnitude\" or \"phase_difference\"")))
+            }
             None => Err(err(format!("{path}.figure"), "missing: expected \"magnitude\" or \"phase_difference\"")),
         }
     }
@@ -195,19 +212,25 @@ impl UnbalanceFigure {
                 }
             }
             UnbalanceFigure::PhaseDifference if model.ambs.len() >= 2 => Ok(()),
-            UnbalanceFigure::PhaseDifference => Err(format!("a phase difference needs two AMBs; the model has {}", model.ambs.len())),
+            UnbalanceFigure::PhaseDifference => {
+                Err(format!("a phase difference needs two AMBs; the model has {}", model.ambs.len()))
+            }
         }
     }
 }
 
 /// The unbalance figure from the levitated records (one per speed) of `model`: each AMB's
 /// sensor 1× orbit, [`fit_unbalance`] in the balance.
-pub fn unbalance_figure(model: &Model, records: &[&LevitatedRecord], balance: Balance, figure: &UnbalanceFigure) -> Result<f64, String> {
+pub fn unbalance_figure(
+    model: &Model,
+    records: &[&LevitatedRecord],
+    balance: Balance,
+    figure: &UnbalanceFigure,
+) -> Result<f64, String> {
     let points: Vec<SpeedPoint> = records
         .iter()
         .map(|r| {
-            let orbits: Vec<SyncOrbit> =
-                model.ambs.iter().map(|a| r.orbit(&a.name)).collect::<Result<_, _>>()?;
+            let orbits: Vec<SyncOrbit> = model.ambs.iter().map(|a| r.orbit(&a.name)).collect::<Result<_, _>>()?;
             Ok(SpeedPoint {
                 label: format!("{:.1} rad/s", r.speed),
                 speed: orbits.first().map_or(r.spin_sign * r.speed, |o| o.speed),

@@ -54,7 +54,8 @@ pub struct Observation {
 /// A quantity of `dim` at `t[k]`: (SI value, unit text, SI per unit).
 pub(super) fn quantity(t: &toml::Table, k: &str, dim: Dim, path: &str) -> Result<(f64, String, f64), CalibrationError> {
     let p = format!("{path}.{k}");
-    let v = t.get(k).ok_or_else(|| err(&p, format!("missing: expected {}, e.g. \"{}\"", dim.describe(), dim.example())))?;
+    let v =
+        t.get(k).ok_or_else(|| err(&p, format!("missing: expected {}, e.g. \"{}\"", dim.describe(), dim.example())))?;
     let text = match v {
         toml::Value::String(s) => s.clone(),
         toml::Value::Integer(n) => n.to_string(),
@@ -73,7 +74,13 @@ pub(super) fn quantity(t: &toml::Table, k: &str, dim: Dim, path: &str) -> Result
 }
 
 /// An optional quantity with a default (SI).
-pub(super) fn quantity_or(t: &toml::Table, k: &str, dim: Dim, path: &str, default: f64) -> Result<f64, CalibrationError> {
+pub(super) fn quantity_or(
+    t: &toml::Table,
+    k: &str,
+    dim: Dim,
+    path: &str,
+    default: f64,
+) -> Result<f64, CalibrationError> {
     if t.contains_key(k) {
         quantity(t, k, dim, path).map(|q| q.0)
     } else {
@@ -97,7 +104,8 @@ impl Observation {
     pub(super) fn parse(i: usize, v: &toml::Value) -> Result<Observation, CalibrationError> {
         let path = format!("observations[{i}]");
         let t = v.as_table().ok_or_else(|| err(&path, "expected a table"))?;
-        let kind = string(t, "kind", &path, "\"levitated_orbit\", \"unbalance\", \"coast_down\", \"drop\" or \"record\"")?;
+        let kind =
+            string(t, "kind", &path, "\"levitated_orbit\", \"unbalance\", \"coast_down\", \"drop\" or \"record\"")?;
         let name = match t.get("name") {
             None => format!("{kind} {i}"),
             Some(_) => string(t, "name", &path, "a name")?,
@@ -105,14 +113,18 @@ impl Observation {
         let path = format!("{path} ({name})");
         let own: &[&str] = match kind.as_str() {
             "levitated_orbit" => &["station", "speed", "settle", "duration"],
-            "unbalance" => &["speeds", "settle", "duration", "figure", "plane", "balance", "amb_stiffness", "amb_damping"],
+            "unbalance" => {
+                &["speeds", "settle", "duration", "figure", "plane", "balance", "amb_stiffness", "amb_damping"]
+            }
             "coast_down" => &["speed", "sleeve_clearance", "hold", "window", "rigid"],
             "drop" => &["figure"],
             "record" => &["file", "column", "channel", "from", "to"],
             k => {
                 return Err(err(
                     format!("{path}.kind"),
-                    format!("`{k}`: expected \"levitated_orbit\", \"unbalance\", \"coast_down\", \"drop\" or \"record\""),
+                    format!(
+                        "`{k}`: expected \"levitated_orbit\", \"unbalance\", \"coast_down\", \"drop\" or \"record\""
+                    ),
                 ))
             }
         };
@@ -135,7 +147,12 @@ impl Observation {
                     Some(toml::Value::Array(a)) => {
                         return Err(err(format!("{path}.speeds"), format!("{} speeds: expected at least 3", a.len())))
                     }
-                    _ => return Err(err(format!("{path}.speeds"), "missing: expected a list of speeds, e.g. [\"1000 rpm\", \"2000 rpm\", \"3000 rpm\"]")),
+                    _ => {
+                        return Err(err(
+                            format!("{path}.speeds"),
+                            "missing: expected a list of speeds, e.g. [\"1000 rpm\", \"2000 rpm\", \"3000 rpm\"]",
+                        ))
+                    }
                 };
                 let mut runs = Vec::new();
                 for (j, s) in speeds.iter().enumerate() {

@@ -131,12 +131,18 @@ impl CalibrationSpec {
         }
         for (i, o) in observations.iter().enumerate() {
             if observations[..i].iter().any(|p| p.name == o.name) {
-                errors.push(err(format!("observations[{i}].name"), format!("`{}` is the name of an earlier observation", o.name)));
+                errors.push(err(
+                    format!("observations[{i}].name"),
+                    format!("`{}` is the name of an earlier observation", o.name),
+                ));
             }
         }
         for (i, p) in parameters.iter().enumerate() {
             if parameters[..i].iter().any(|q| q.name == p.name) {
-                errors.push(err(format!("parameters[{i}].name"), format!("`{}` is the name of an earlier parameter", p.name)));
+                errors.push(err(
+                    format!("parameters[{i}].name"),
+                    format!("`{}` is the name of an earlier parameter", p.name),
+                ));
             }
         }
         if !errors.is_empty() {
@@ -145,7 +151,11 @@ impl CalibrationSpec {
         if fit.method == Method::LevenbergMarquardt && observations.len() < parameters.len() {
             errors.push(err(
                 "observations",
-                format!("{} observations for {} parameters: least squares needs at least as many", observations.len(), parameters.len()),
+                format!(
+                    "{} observations for {} parameters: least squares needs at least as many",
+                    observations.len(),
+                    parameters.len()
+                ),
             ));
         }
         let spec = CalibrationSpec { name, base_text, base_label, base_dir, parameters, observations, fit };
@@ -163,7 +173,10 @@ impl CalibrationSpec {
                 let mut vals = start.clone();
                 vals[i] = v;
                 if let Err(e) = spec.model(&vals) {
-                    errors.push(err(format!("parameters[{i}] ({}), {which} {}", p.name, format!("{v} {}", p.unit).trim()), e));
+                    errors.push(err(
+                        format!("parameters[{i}] ({}), {which} {}", p.name, format!("{v} {}", p.unit).trim()),
+                        e,
+                    ));
                 }
             }
         }
@@ -187,16 +200,31 @@ impl CalibrationSpec {
                     f.method = match v.as_str() {
                         Some("levenberg_marquardt") => Method::LevenbergMarquardt,
                         Some("nelder_mead") => Method::NelderMead,
-                        _ => return Err(err("fit.method", format!("`{v}`: expected \"levenberg_marquardt\" or \"nelder_mead\""))),
+                        _ => {
+                            return Err(err(
+                                "fit.method",
+                                format!("`{v}`: expected \"levenberg_marquardt\" or \"nelder_mead\""),
+                            ))
+                        }
                     }
                 }
                 "max_evaluations" => match v.as_integer() {
                     Some(n) if (1..=100_000).contains(&n) => f.max_evaluations = n as usize,
-                    _ => return Err(err("fit.max_evaluations", format!("`{v}`: expected a whole number from 1 to 100000"))),
+                    _ => {
+                        return Err(err(
+                            "fit.max_evaluations",
+                            format!("`{v}`: expected a whole number from 1 to 100000"),
+                        ))
+                    }
                 },
                 "step" => match v.as_float().or(v.as_integer().map(|n| n as f64)) {
                     Some(s) if s > 0.0 && s <= 0.25 => f.step = s,
-                    _ => return Err(err("fit.step", format!("`{v}`: expected a fraction of the parameter range, 0 < step ≤ 0.25"))),
+                    _ => {
+                        return Err(err(
+                            "fit.step",
+                            format!("`{v}`: expected a fraction of the parameter range, 0 < step ≤ 0.25"),
+                        ))
+                    }
                 },
                 _ => return Err(err(format!("fit.{k}"), "unknown key (expected method, max_evaluations, step)")),
             }
@@ -221,7 +249,12 @@ impl CalibrationSpec {
             (Some(_), Some(_)) => return Err(err(p("keys"), "give `key` or `keys`, not both")),
             (None, Some(v)) => return Err(err(p("keys"), format!("`{v}`: expected a list of model keys"))),
             (Some(v), None) => return Err(err(p("key"), format!("`{v}`: expected a model key, e.g. \"ambs[0].kp\""))),
-            (None, None) => return Err(err(p("key"), "missing: the model key this parameter sets, e.g. key = \"unbalance[0].magnitude\"")),
+            (None, None) => {
+                return Err(err(
+                    p("key"),
+                    "missing: the model key this parameter sets, e.g. key = \"unbalance[0].magnitude\"",
+                ))
+            }
         };
         let name = match t.get("name") {
             Some(toml::Value::String(s)) => s.clone(),
@@ -237,18 +270,28 @@ impl CalibrationSpec {
                 toml::Value::Float(f) => format!("{f:?}"),
                 _ => return Err(err(at, format!("`{v}`: expected a number with its unit, e.g. \"4e5 N/m\""))),
             };
-            number_unit(&text).ok_or_else(|| err(at, format!("`{text}`: expected a number with its unit, e.g. \"4e5 N/m\"")))
+            number_unit(&text)
+                .ok_or_else(|| err(at, format!("`{text}`: expected a number with its unit, e.g. \"4e5 N/m\"")))
         };
         let (lower, upper) = match t.get("bounds") {
             Some(toml::Value::Array(a)) if a.len() == 2 => (num(&a[0], p("bounds[0]"))?, num(&a[1], p("bounds[1]"))?),
-            Some(v) => return Err(err(p("bounds"), format!("`{v}`: expected [lower, upper], e.g. [\"1e5 N/m\", \"1e6 N/m\"]"))),
+            Some(v) => {
+                return Err(err(
+                    p("bounds"),
+                    format!("`{v}`: expected [lower, upper], e.g. [\"1e5 N/m\", \"1e6 N/m\"]"),
+                ))
+            }
             None => return Err(err(p("bounds"), "missing: expected [lower, upper], e.g. [\"1e5 N/m\", \"1e6 N/m\"]")),
         };
-        let start = num(t.get("start").ok_or_else(|| err(p("start"), "missing: the fit's starting value"))?, p("start"))?;
+        let start =
+            num(t.get("start").ok_or_else(|| err(p("start"), "missing: the fit's starting value"))?, p("start"))?;
         if lower.1 != upper.1 || start.1 != lower.1 {
             return Err(err(
                 p("bounds"),
-                format!("units `{}`, `{}` (bounds) and `{}` (start) differ: write them in one unit", lower.1, upper.1, start.1),
+                format!(
+                    "units `{}`, `{}` (bounds) and `{}` (start) differ: write them in one unit",
+                    lower.1, upper.1, start.1
+                ),
             ));
         }
         let scale = match t.get("scale").map(|v| v.as_str()) {
@@ -256,14 +299,17 @@ impl CalibrationSpec {
             Some(Some("log")) => Scale::Log,
             Some(_) => return Err(err(p("scale"), format!("`{}`: expected \"linear\" or \"log\"", t["scale"]))),
         };
-        if !(lower.0 < upper.0) {
+        if lower.0 >= upper.0 {
             return Err(err(p("bounds"), format!("[{}, {}]: expected lower < upper", lower.0, upper.0)));
         }
         if scale == Scale::Log && lower.0 <= 0.0 {
             return Err(err(p("bounds"), format!("[{}, {}]: a log scale needs positive bounds", lower.0, upper.0)));
         }
         if !(lower.0..=upper.0).contains(&start.0) {
-            return Err(err(p("start"), format!("{} {}: expected within the bounds [{}, {}]", start.0, start.1, lower.0, upper.0)));
+            return Err(err(
+                p("start"),
+                format!("{} {}: expected within the bounds [{}, {}]", start.0, start.1, lower.0, upper.0),
+            ));
         }
         Ok(Parameter { name, keys, start: start.0, lower: lower.0, upper: upper.0, unit: start.1, scale })
     }
@@ -297,7 +343,14 @@ impl CalibrationSpec {
             let problem = match &o.kind {
                 ObservationKind::LevitatedOrbit { station, .. } => {
                     super::levitated::LevitatedRecord::xy_channels(&channels, station).is_none().then(|| {
-                        (at("station"), format!("`{station}` has no x, y channels (a backup bearing or an AMB of the model: {}, {})", bearings.join(", "), m.ambs.iter().map(|a| a.name.as_str()).collect::<Vec<_>>().join(", ")))
+                        (
+                            at("station"),
+                            format!(
+                                "`{station}` has no x, y channels (a backup bearing or an AMB of the model: {}, {})",
+                                bearings.join(", "),
+                                m.ambs.iter().map(|a| a.name.as_str()).collect::<Vec<_>>().join(", ")
+                            ),
+                        )
                     })
                 }
                 ObservationKind::Unbalance { figure, .. } => {
@@ -309,10 +362,24 @@ impl CalibrationSpec {
                 }
                 ObservationKind::CoastDown(c) => c.model(m).err().map(|e| (at("kind"), e)),
                 ObservationKind::Drop { figure } => (!super::drop::is_figure(figure, &bearings)).then(|| {
-                    (at("figure"), format!("`{figure}` is not a drop figure (e.g. {}_vval, {}_rdq, final_speed_rpm)", bearings.first().map_or("bb1", |s| s), bearings.first().map_or("bb1", |s| s)))
+                    (
+                        at("figure"),
+                        format!(
+                            "`{figure}` is not a drop figure (e.g. {}_vval, {}_rdq, final_speed_rpm)",
+                            bearings.first().map_or("bb1", |s| s),
+                            bearings.first().map_or("bb1", |s| s)
+                        ),
+                    )
                 }),
                 ObservationKind::Record(r) => (!channels.contains(&r.channel)).then(|| {
-                    (at("channel"), format!("`{}` is not a simulated channel (e.g. {})", r.channel, channels.iter().skip(1).take(4).cloned().collect::<Vec<_>>().join(", ")))
+                    (
+                        at("channel"),
+                        format!(
+                            "`{}` is not a simulated channel (e.g. {})",
+                            r.channel,
+                            channels.iter().skip(1).take(4).cloned().collect::<Vec<_>>().join(", ")
+                        ),
+                    )
                 }),
             };
             if let Some((p, m)) = problem {

@@ -20,7 +20,8 @@ pub struct Journal {
 
 /// The journal line of an evaluation at `values` with `figures` (SI, in observation order).
 pub fn line(spec: &CalibrationSpec, values: &[f64], figures: &[Result<f64, String>], wall_s: f64) -> Value {
-    let params: Map<String, Value> = spec.parameters.iter().zip(values).map(|(p, v)| (p.name.clone(), json!(v))).collect();
+    let params: Map<String, Value> =
+        spec.parameters.iter().zip(values).map(|(p, v)| (p.name.clone(), json!(v))).collect();
     let mut obs = Map::new();
     let mut errors = Map::new();
     let mut exact = Vec::new();
@@ -63,15 +64,18 @@ impl Journal {
                 continue;
             }
             let at = format!("{} line {}", path.display(), i + 1);
-            let check = serde_json::from_str::<Value>(l.trim()).map_err(|e| format!("not a JSON record ({e})")).and_then(|v| {
-                let sets = sets_of(&v).ok_or("no sets")?;
-                let exact = v["exact"].as_array().ok_or("no exact values")?;
-                let same = v["observations"].as_object().is_some_and(|o| o.len() == names.len() && names.iter().all(|n| o.contains_key(n)));
-                if !same || exact.len() != names.len() {
-                    return Err("its observations are not this file's".to_string());
-                }
-                Ok((sets, v))
-            });
+            let check =
+                serde_json::from_str::<Value>(l.trim()).map_err(|e| format!("not a JSON record ({e})")).and_then(|v| {
+                    let sets = sets_of(&v).ok_or("no sets")?;
+                    let exact = v["exact"].as_array().ok_or("no exact values")?;
+                    let same = v["observations"]
+                        .as_object()
+                        .is_some_and(|o| o.len() == names.len() && names.iter().all(|n| o.contains_key(n)));
+                    if !same || exact.len() != names.len() {
+                        return Err("its observations are not this file's".to_string());
+                    }
+                    Ok((sets, v))
+                });
             match check {
                 Ok((sets, _)) if records.contains_key(&sets) => {
                     rejected.push(format!("{at}: a second record of the same parameters (the first is kept)"));
@@ -91,11 +95,17 @@ impl Journal {
             let tmp = path.with_extension("jsonl.tmp");
             {
                 let mut f = crate::files::create(&tmp)?;
-                f.write_all(kept.as_bytes()).and_then(|_| f.sync_all()).with_context(|| format!("writing {}", tmp.display()))?;
+                f.write_all(kept.as_bytes())
+                    .and_then(|_| f.sync_all())
+                    .with_context(|| format!("writing {}", tmp.display()))?;
             }
             std::fs::rename(&tmp, path).with_context(|| format!("replacing {}", path.display()))?;
         }
-        let file = OpenOptions::new().create(true).append(true).open(path).with_context(|| format!("opening {}", path.display()))?;
+        let file = OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+            .with_context(|| format!("opening {}", path.display()))?;
         Ok((Journal { file: Mutex::new(file), records: Mutex::new(records) }, rejected))
     }
 

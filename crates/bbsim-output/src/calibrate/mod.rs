@@ -16,7 +16,9 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use bbsim_core::calibrate::{evaluate, fit, identifiability, CalibrationSpec, FitOutcome, Identifiability, ObservationKind};
+use bbsim_core::calibrate::{
+    evaluate, fit, identifiability, CalibrationSpec, FitOutcome, Identifiability, ObservationKind,
+};
 use bbsim_core::units::{column_unit_factor, Dim};
 use rayon::prelude::*;
 use serde_json::{json, Value};
@@ -59,13 +61,17 @@ pub fn load_spec(file: &Path) -> Result<(CalibrationSpec, String)> {
             let path = dir.join(&r.file);
             let rec = crate::record::Record::read(&path).with_context(|| format!("{at}.file"))?;
             let tname = rec.resolve("t_s", "t", Dim::TIME);
-            let t = rec.finite_column(&tname, column_unit_factor(&tname, Dim::TIME).unwrap_or(1.0)).with_context(|| at.clone())?;
+            let t = rec
+                .finite_column(&tname, column_unit_factor(&tname, Dim::TIME).unwrap_or(1.0))
+                .with_context(|| at.clone())?;
             // the column in the channel's own unit
             let dim = [Dim::LENGTH, Dim::FORCE, Dim::ANGULAR_SPEED, Dim::CURRENT, Dim::TIME]
                 .into_iter()
                 .find(|d| column_unit_factor(&r.channel, *d).is_some());
             let factor = match dim {
-                Some(d) => column_unit_factor(&r.column, d).unwrap_or(1.0) / column_unit_factor(&r.channel, d).unwrap_or(1.0),
+                Some(d) => {
+                    column_unit_factor(&r.column, d).unwrap_or(1.0) / column_unit_factor(&r.channel, d).unwrap_or(1.0)
+                }
                 None => 1.0,
             };
             let y = rec.finite_column(&r.column, factor).with_context(|| format!("{at}.column"))?;
@@ -105,9 +111,13 @@ pub fn open(file: &Path, out: &Path, resume: bool) -> Result<Calibration> {
     let has = std::fs::metadata(&path).map(|m| m.len() > 0).unwrap_or(false);
     if has {
         if !resume {
-            bail!("{} already holds a calibration's evaluations: --resume to continue it, or choose another --out", out.display());
+            bail!(
+                "{} already holds a calibration's evaluations: --resume to continue it, or choose another --out",
+                out.display()
+            );
         }
-        let old: Value = serde_json::from_str(&std::fs::read_to_string(out.join(META)).unwrap_or_default()).unwrap_or(Value::Null);
+        let old: Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join(META)).unwrap_or_default()).unwrap_or(Value::Null);
         if old["fingerprint"] != json!(fp) {
             bail!("{}: the evaluations there are of another calibration (the file or its base model changed): choose another --out", out.display());
         }
@@ -117,7 +127,15 @@ pub fn open(file: &Path, out: &Path, resume: bool) -> Result<Calibration> {
     let names: Vec<String> = spec.observations.iter().map(|o| o.name.clone()).collect();
     let (journal, rejected) = Journal::open(&path, &names)?;
     let journalled = journal.len();
-    Ok(Calibration { spec, file: file.to_path_buf(), out: out.to_path_buf(), fingerprint: fp, journal, journal_rejected: rejected, journalled })
+    Ok(Calibration {
+        spec,
+        file: file.to_path_buf(),
+        out: out.to_path_buf(),
+        fingerprint: fp,
+        journal,
+        journal_rejected: rejected,
+        journalled,
+    })
 }
 
 /// The result of a calibration run.
@@ -140,9 +158,27 @@ impl Calibration {
 
     /// The plan of a checked file.
     pub fn plan_of(s: &CalibrationSpec) -> String {
-        let mut out = format!("{}: base {}, {} parameters, {} observations, {:?} (at most {} evaluations, step {})\n", s.name, s.base_label, s.parameters.len(), s.observations.len(), s.fit.method, s.fit.max_evaluations, s.fit.step);
+        let mut out = format!(
+            "{}: base {}, {} parameters, {} observations, {:?} (at most {} evaluations, step {})\n",
+            s.name,
+            s.base_label,
+            s.parameters.len(),
+            s.observations.len(),
+            s.fit.method,
+            s.fit.max_evaluations,
+            s.fit.step
+        );
         for p in &s.parameters {
-            out += &format!("  parameter {}: {} = {} in [{}, {}] {} ({:?})\n", p.name, p.keys.join(", "), p.start, p.lower, p.upper, p.unit, p.scale);
+            out += &format!(
+                "  parameter {}: {} = {} in [{}, {}] {} ({:?})\n",
+                p.name,
+                p.keys.join(", "),
+                p.start,
+                p.lower,
+                p.upper,
+                p.unit,
+                p.scale
+            );
         }
         let mut levitated: Vec<[u64; 3]> = Vec::new();
         let mut runs = 0;
@@ -162,7 +198,15 @@ impl Calibration {
                     runs += 1;
                 }
             }
-            out += &format!("  observation {} ({}): target {} ± {} {} ({} simulation(s))\n", o.name, o.kind.key(), crate::number::significant(o.display(o.target), 4), crate::number::significant(o.display(o.tolerance), 4), o.unit, n);
+            out += &format!(
+                "  observation {} ({}): target {} ± {} {} ({} simulation(s))\n",
+                o.name,
+                o.kind.key(),
+                crate::number::significant(o.display(o.target), 4),
+                crate::number::significant(o.display(o.tolerance), 4),
+                o.unit,
+                n
+            );
         }
         out += &format!("  {runs} simulations per evaluation (levitated runs shared between observations)\n");
         out
@@ -208,7 +252,8 @@ impl Calibration {
             vals.iter().map(|v| self.journal.residuals(spec, &spec.sets(v))).collect()
         };
         let u0: Vec<f64> = spec.parameters.iter().map(|p| p.unit_of(p.start)).collect();
-        let outcome = fit(&u0, &spec.fit, &mut batch).map_err(|e| anyhow::anyhow!("{e}: {}", self.journal.errors_of(&spec.sets(&self.values(&u0)))))?;
+        let outcome = fit(&u0, &spec.fit, &mut batch)
+            .map_err(|e| anyhow::anyhow!("{e}: {}", self.journal.errors_of(&spec.sets(&self.values(&u0)))))?;
         if let Some(e) = write_error.into_inner().unwrap_or(None) {
             return Err(e).context("writing evaluations.jsonl");
         }

@@ -14,7 +14,11 @@ pub fn write(cal: &Calibration, r: &Calibrated) -> Result<Vec<PathBuf>> {
     let o = &r.outcome;
     let (m, n) = (s.observations.len(), s.parameters.len());
     let mut plot = LinePlot::new(
-        format!("{}: residuals (1 … {m}: {})", s.name, s.observations.iter().map(|o| o.name.as_str()).collect::<Vec<_>>().join(", ")),
+        format!(
+            "{}: residuals (1 … {m}: {})",
+            s.name,
+            s.observations.iter().map(|o| o.name.as_str()).collect::<Vec<_>>().join(", ")
+        ),
         "Observation",
         "Residual (tolerances)",
     );

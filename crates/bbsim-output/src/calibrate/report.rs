@@ -62,7 +62,9 @@ pub fn calibration_json(cal: &Calibration, r: &Calibrated) -> Value {
                     let p = &s.parameters[j];
                     let (v, slope) = (p.value(o.u[j]), p.slope(o.u[j]));
                     let sim = r.fitted_values[i];
-                    num(sim.filter(|x| *x != 0.0).map(|sim| o.jacobian[i * n + j] * s.observations[i].tolerance * v / (slope * sim)))
+                    num(sim
+                        .filter(|x| *x != 0.0)
+                        .map(|sim| o.jacobian[i * n + j] * s.observations[i].tolerance * v / (slope * sim)))
                 })
                 .collect()
         })
@@ -100,7 +102,8 @@ pub fn identifiability_text(cal: &Calibration, r: &Calibrated) -> Vec<String> {
     let id = &r.identifiability;
     let mut out = Vec::new();
     for l in &id.loose {
-        let names: Vec<String> = l.parameters.iter().map(|&j| format!("{} ({:+.2})", s.parameters[j].name, l.direction[j])).collect();
+        let names: Vec<String> =
+            l.parameters.iter().map(|&j| format!("{} ({:+.2})", s.parameters[j].name, l.direction[j])).collect();
         out.push(format!(
             "these parameters are not fixed by the observations: {} (singular value {}: moving this combination over its whole range changes the observations by less than {} tolerance)",
             names.join(", "),
@@ -112,7 +115,10 @@ pub fn identifiability_text(cal: &Calibration, r: &Calibrated) -> Vec<String> {
         out.push(format!("{}: no observation depends on it (its column is about 0)", s.parameters[j].name));
     }
     for &j in &id.at_bound {
-        out.push(format!("{}: at a bound of its range (widen it, or the observations push it out)", s.parameters[j].name));
+        out.push(format!(
+            "{}: at a bound of its range (widen it, or the observations push it out)",
+            s.parameters[j].name
+        ));
     }
     out
 }
@@ -141,13 +147,33 @@ fn markdown(cal: &Calibration, r: &Calibrated, doc: &Value) -> String {
             flags.push("not identifiable");
         }
         let u = &s.parameters[j].unit;
-        md += &format!("| {} | `{}` | {} {u} | {} {u} | {} | [{}, {}] {u} | {} |\n", s.parameters[j].name, s.parameters[j].keys.join("`, `"), f("start"), f("fitted"), f("sigma"), f("lower"), f("upper"), flags.join(", "));
+        md += &format!(
+            "| {} | `{}` | {} {u} | {} {u} | {} | [{}, {}] {u} | {} |\n",
+            s.parameters[j].name,
+            s.parameters[j].keys.join("`, `"),
+            f("start"),
+            f("fitted"),
+            f("sigma"),
+            f("lower"),
+            f("upper"),
+            flags.join(", ")
+        );
     }
     md += "\n## Observations\n\nResiduals in tolerances: (simulated − target)/tolerance.\n\n| observation | kind | target | tolerance | start | fitted | residual before | residual after |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
     for ob in doc["observations"].as_array().into_iter().flatten() {
         let f = |k: &str, d: usize| ob[k].as_f64().map_or("—".to_string(), |v| significant(v, d));
         let u = ob["unit"].as_str().unwrap_or_default();
-        md += &format!("| {} | {} | {} {u} | {} | {} | {} | {} | {} |\n", ob["name"].as_str().unwrap_or_default(), ob["kind"].as_str().unwrap_or_default(), f("target", 5), f("tolerance", 3), f("start", 5), f("fitted", 5), f("start_residual", 3), f("residual", 3));
+        md += &format!(
+            "| {} | {} | {} {u} | {} | {} | {} | {} | {} |\n",
+            ob["name"].as_str().unwrap_or_default(),
+            ob["kind"].as_str().unwrap_or_default(),
+            f("target", 5),
+            f("tolerance", 3),
+            f("start", 5),
+            f("fitted", 5),
+            f("start_residual", 3),
+            f("residual", 3)
+        );
     }
     md += "\n## Sensitivity\n\nChange of each observation in tolerances per unit of each parameter's bounded range (log for a log scale), at the fit; in brackets the elasticity d ln(obs)/d ln(param).\n\n| observation |";
     for p in &s.parameters {
@@ -201,7 +227,13 @@ pub fn write(cal: &Calibration, r: &Calibrated) -> Result<(Vec<PathBuf>, Option<
         "# Calibrated by `bbsim calibrate {}` ({}): {}\n",
         cal.file.display(),
         cal.spec.name,
-        cal.spec.parameters.iter().zip(&values).map(|(p, v)| format!("{} = {} {}", p.name, significant(*v, 6), p.unit)).collect::<Vec<_>>().join(", ")
+        cal.spec
+            .parameters
+            .iter()
+            .zip(&values)
+            .map(|(p, v)| format!("{} = {} {}", p.name, significant(*v, 6), p.unit))
+            .collect::<Vec<_>>()
+            .join(", ")
     );
     let p = cal.out.join("calibrated.toml");
     crate::files::write(&p, header + &text)?;
