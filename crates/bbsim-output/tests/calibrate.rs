@@ -273,3 +273,39 @@ fn bad_files_name_the_key_the_value_and_what_was_expected() {
         }
     }
 }
+
+/// The sleeved coast-down (§4.6) on the thesis rig: the bearing torque is the rig's Palmgren
+/// race drag at the contact loads (2.4e-3 N·m at the static loads, docs/identify/coast.md; the
+/// unbalance's rotating force raises the mean load at 431 rad/s), and proportional to Z.
+#[test]
+fn the_sleeved_coast_down_gives_the_race_drag() {
+    let dir = temp("coast");
+    let file = dir.join("coast.toml");
+    std::fs::write(
+        &file,
+        r#"version = 1
+base = "thesis_rig"
+[[parameters]]
+keys = ["backup_bearings[0].race_drag.palmgren.z", "backup_bearings[1].race_drag.palmgren.z"]
+name = "Z"
+start = 0.001
+bounds = [1e-4, 0.1]
+scale = "log"
+[[observations]]
+name = "torque"
+kind = "coast_down"
+speed = "431 rad/s"
+window = "0.3 s"
+target = "0.29 N*m"
+tolerance = "0.02 N*m"
+"#,
+    )
+    .unwrap();
+    let (spec, _) = load_spec(&file).unwrap();
+    let t1 = bbsim_core::calibrate::evaluate(&spec, &[0.001])[0].clone().unwrap();
+    let t2 = bbsim_core::calibrate::evaluate(&spec, &[0.002])[0].clone().unwrap();
+    eprintln!("bearing torque: Z 0.001 → {t1:.4e} N·m, Z 0.002 → {t2:.4e} N·m");
+    assert!(t1 > 2.3e-3 && t1 < 3.0e-3, "{t1}");
+    assert!((t2 / t1 - 2.0).abs() < 0.05, "{t1} {t2}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
