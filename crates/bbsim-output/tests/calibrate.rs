@@ -309,3 +309,47 @@ tolerance = "0.02 N*m"
     assert!((t2 / t1 - 2.0).abs() < 0.05, "{t1} {t2}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A measured record against a simulated channel: the record made by the model itself at
+/// 163 g·mm (bearing one's x in µm) gives an RMS difference of 0 there and more elsewhere (a
+/// short drop: 0.2 s levitated, 0.2 s in the bearings).
+#[test]
+fn a_record_compares_sample_by_sample() {
+    let dir = temp("record");
+    let sets = ["event.failure_time=\"0.2 s\"".to_string(), "event.end_time=\"0.4 s\"".to_string()];
+    let text = bbsim_core::io::overrides::apply_overrides(&rig_text(), &sets).unwrap();
+    let model = bbsim_core::io::parse_model(&text, "rig").unwrap();
+    let mut sim = bbsim_core::simulation::Simulation::new(&model).unwrap();
+    let c = sim.channels().iter().position(|n| n == "bb1_x_m").unwrap();
+    let mut csv = String::from("t_s,x_um\n");
+    sim.run(|row| csv += &format!("{:?},{:?}\n", row[0], row[c] * 1e6), |_, _| {}).unwrap();
+    std::fs::write(dir.join("measured.csv"), csv).unwrap();
+    let file = dir.join("record.toml");
+    std::fs::write(
+        &file,
+        r#"version = 1
+base = "rig.toml"
+set = ['event.failure_time="0.2 s"', 'event.end_time="0.4 s"']
+[[parameters]]
+key = "unbalance[0].magnitude"
+start = "163 g*mm"
+bounds = ["50 g*mm", "400 g*mm"]
+[[observations]]
+name = "bb1 x"
+kind = "record"
+file = "measured.csv"
+column = "x_um"
+channel = "bb1_x_m"
+from = "0.1 s"
+tolerance = 1e-6
+"#,
+    )
+    .unwrap();
+    let (spec, _) = load_spec(&file).unwrap();
+    let same = bbsim_core::calibrate::evaluate(&spec, &[163.0])[0].clone().unwrap();
+    let other = bbsim_core::calibrate::evaluate(&spec, &[300.0])[0].clone().unwrap();
+    eprintln!("RMS: {same:e} m at the record's own values, {other:e} m at 300 g·mm");
+    assert!(same < 1e-12, "{same}");
+    assert!(other > 1e-6, "{other}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

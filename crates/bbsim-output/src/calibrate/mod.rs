@@ -170,13 +170,13 @@ impl Calibration {
         );
         for p in &s.parameters {
             out += &format!(
-                "  parameter {}: {} = {} in [{}, {}] {} ({:?})\n",
+                "  parameter {}: {} = {} in [{}, {}]{} ({:?})\n",
                 p.name,
                 p.keys.join(", "),
                 p.start,
                 p.lower,
                 p.upper,
-                p.unit,
+                if p.unit.is_empty() { String::new() } else { format!(" {}", p.unit) },
                 p.scale
             );
         }
