@@ -123,6 +123,15 @@ pub fn identifiability_text(cal: &Calibration, r: &Calibrated) -> Vec<String> {
     out
 }
 
+/// " unit", or nothing for a bare number.
+fn spaced(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}
+
 fn markdown(cal: &Calibration, r: &Calibrated, doc: &Value) -> String {
     let s = &cal.spec;
     let o = &r.outcome;
@@ -146,9 +155,9 @@ fn markdown(cal: &Calibration, r: &Calibrated, doc: &Value) -> String {
         if r.identifiability.sigma_u[j].is_none() {
             flags.push("not identifiable");
         }
-        let u = &s.parameters[j].unit;
+        let u = spaced(&s.parameters[j].unit);
         md += &format!(
-            "| {} | `{}` | {} {u} | {} {u} | {} | [{}, {}] {u} | {} |\n",
+            "| {} | `{}` | {}{u} | {}{u} | {} | [{}, {}]{u} | {} |\n",
             s.parameters[j].name,
             s.parameters[j].keys.join("`, `"),
             f("start"),
@@ -162,9 +171,9 @@ fn markdown(cal: &Calibration, r: &Calibrated, doc: &Value) -> String {
     md += "\n## Observations\n\nResiduals in tolerances: (simulated − target)/tolerance.\n\n| observation | kind | target | tolerance | start | fitted | residual before | residual after |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
     for ob in doc["observations"].as_array().into_iter().flatten() {
         let f = |k: &str, d: usize| ob[k].as_f64().map_or("—".to_string(), |v| significant(v, d));
-        let u = ob["unit"].as_str().unwrap_or_default();
+        let u = spaced(ob["unit"].as_str().unwrap_or_default());
         md += &format!(
-            "| {} | {} | {} {u} | {} | {} | {} | {} | {} |\n",
+            "| {} | {} | {}{u} | {} | {} | {} | {} | {} |\n",
             ob["name"].as_str().unwrap_or_default(),
             ob["kind"].as_str().unwrap_or_default(),
             f("target", 5),
