@@ -2,7 +2,7 @@
 //! Observations asking for the same levitated run (speed, settle, duration) share one
 //! simulation; all drop observations share one drop.
 
-use super::levitated::{unbalance_figure, LevitatedRecord, LevitatedRun};
+use super::levitated::{unbalance_figure, LevitatedRecord, LevitatedRun, OrbitFigure};
 use super::observation::{Observation, ObservationKind};
 use super::spec::CalibrationSpec;
 use crate::simulation::Simulation;
@@ -39,9 +39,10 @@ pub fn evaluate(spec: &CalibrationSpec, values: &[f64]) -> Vec<Result<f64, Strin
         .iter()
         .map(|o| {
             let v = match &o.kind {
-                ObservationKind::LevitatedOrbit { station, run } => {
-                    record(run).and_then(|rec| rec.orbit(station)).map(|orbit| orbit.forward.norm())
-                }
+                ObservationKind::LevitatedOrbit { station, run, figure } => record(run).and_then(|rec| match figure {
+                    OrbitFigure::Forward => rec.orbit(station).map(|orbit| orbit.forward.norm()),
+                    OrbitFigure::MaxRadius => rec.max_radius(station),
+                }),
                 ObservationKind::Unbalance { runs, balance, figure } => runs
                     .iter()
                     .map(record)

@@ -130,6 +130,20 @@ impl LevitatedRecord {
         })
     }
 
+    /// The largest radius √(x² + y²) of `station` over the window, m: how close the orbit
+    /// comes to a clearance (an elliptic orbit reaches further than its forward 1× radius).
+    pub fn max_radius(&self, station: &str) -> Result<f64, String> {
+        let (cx, cy) = Self::xy_channels(&self.names, station)
+            .ok_or_else(|| format!("no x, y channels of `{station}` (a backup bearing or an AMB)"))?;
+        let (x, y) = (self.column(&cx).unwrap_or(&[]), self.column(&cy).unwrap_or(&[]));
+        let r = x.iter().zip(y).map(|(x, y)| x.hypot(*y)).fold(f64::NEG_INFINITY, f64::max);
+        if r.is_finite() {
+            Ok(r)
+        } else {
+            Err(format!("no samples of `{station}` in the window"))
+        }
+    }
+
     /// The 1× orbit of `station`, locked to θ = s·Ω·t.
     pub fn orbit(&self, station: &str) -> Result<SyncOrbit, String> {
         let (cx, cy) = Self::xy_channels(&self.names, station)
@@ -140,11 +154,38 @@ impl LevitatedRecord {
     }
 }
 
+/// Which figure of a levitated orbit is observed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OrbitFigure {
+    /// The forward 1× radius |A| (`figure = "forward"`, the default).
+    Forward,
+    /// The largest radius over the window (`figure = "max_radius"`): whether the orbit reaches
+    /// a clearance.
+    MaxRadius,
+}
+
+impl OrbitFigure {
+    pub(super) fn parse(t: &toml::Table, path: &str) -> Result<Self, CalibrationError> {
+        match t.get("figure").map(|v| v.as_str()) {
+            None | Some(Some("forward")) => Ok(OrbitFigure::Forward),
+            Some(Some("max_radius")) => Ok(OrbitFigure::MaxRadius),
+            Some(f) => Err(err(
+                format!("{path}.figure"),
+                format!("{}: expected \"forward\" (the 1× radius) or \"max_radius\"", f.unwrap_or("not a string")),
+            )),
+        }
+    }
+}
+
 /// The force balance of an unbalance observation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Balance {
     /// The thesis' (4.3) with the AMB constants as the experimenter knew them (every AMB).
     AmbForce { stiffness: f64, damping: f64 },
+    /// The thesis' (4.3) with each AMB's own equivalent constants in the model evaluated (a
+    /// controller AMB's k_eff = ki·kp − ks and c = ki·kd, a linear AMB's k and c): the
+    /// experimenter who knows the AMBs as the model has them (`amb_constants = "model"`).
+    AmbForceOwn,
     /// The model's own levitated receptance.
     Model,
 }
@@ -157,6 +198,15 @@ impl Balance {
                     return Err(err(format!("{path}.amb_stiffness"), "the model balance uses the model's AMBs: give amb_stiffness/amb_damping only with balance = \"amb_force\""));
                 }
                 Ok(Balance::Model)
+            }
+            None | Some("amb_force") if t.get("amb_constants").and_then(|v| v.as_str()) == Some("model") => {
+                if t.contains_key("amb_stiffness") || t.contains_key("amb_damping") {
+                    return Err(err(
+                        format!("{path}.amb_constants"),
+                        "amb_constants = \"model\" takes each AMB's own constants: give it or amb_stiffness/amb_damping, not both",
+                    ));
+                }
+                Ok(Balance::AmbForceOwn)
             }
             None | Some("amb_force") => Ok(Balance::AmbForce {
                 stiffness: quantity(t, "amb_stiffness", Dim::STIFFNESS, path)?.0,
@@ -243,6 +293,18 @@ pub fn unbalance_figure(
         Balance::AmbForce { stiffness, damping } => {
             ForceBalance::AmbForce(model.ambs.iter().map(|_| AmbModel::Linear { stiffness, damping }).collect())
         }
+        Balance::AmbForceOwn => ForceBalance::AmbForce(
+            model
+                .ambs
+                .iter()
+                .map(|a| match &a.model {
+                    AmbModel::Controller(p) => {
+                        AmbModel::Linear { stiffness: p.effective_stiffness(), damping: p.effective_damping() }
+                    }
+                    linear => linear.clone(),
+                })
+                .collect(),
+        ),
         Balance::Model => ForceBalance::Model {
             model,
             planes: model

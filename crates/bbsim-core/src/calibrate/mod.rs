@@ -23,7 +23,9 @@ pub use eigen::symmetric_eigen;
 pub use evaluate::evaluate;
 pub use fit::{fit, Batch, FitOutcome, Iteration, MAX_STEP};
 pub use identifiability::{identifiability, Identifiability, LooseDirection, LOOSE};
-pub use levitated::{unbalance_figure, Balance, LevitatedRecord, LevitatedRun, UnbalanceFigure, DURATION, SETTLE};
+pub use levitated::{
+    unbalance_figure, Balance, LevitatedRecord, LevitatedRun, OrbitFigure, UnbalanceFigure, DURATION, SETTLE,
+};
 pub use observation::{Observation, ObservationKind};
 pub use parameter::Parameter;
 pub use record::RecordComparison;

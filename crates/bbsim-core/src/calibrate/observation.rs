@@ -2,7 +2,7 @@
 //! tolerance (SI), read from an `[[observations]]` table.
 
 use super::coast_down::CoastDown;
-use super::levitated::{Balance, LevitatedRun, UnbalanceFigure};
+use super::levitated::{Balance, LevitatedRun, OrbitFigure, UnbalanceFigure};
 use super::record::RecordComparison;
 use super::spec::{err, CalibrationError};
 use crate::units::{parse_quantity, Dim};
@@ -11,7 +11,7 @@ use crate::units::{parse_quantity, Dim};
 #[derive(Debug, Clone, PartialEq)]
 pub enum ObservationKind {
     /// The forward 1× orbit radius at a station, levitated at one speed, m.
-    LevitatedOrbit { station: String, run: LevitatedRun },
+    LevitatedOrbit { station: String, run: LevitatedRun, figure: OrbitFigure },
     /// The thesis' unbalance identification (4.3)/(4.4) on levitated runs at several speeds.
     Unbalance { runs: Vec<LevitatedRun>, balance: Balance, figure: UnbalanceFigure },
     /// The sleeved coast-down (§4.6): the bearings' torque on the rotor at a speed, N·m.
@@ -112,10 +112,18 @@ impl Observation {
         };
         let path = format!("{path} ({name})");
         let own: &[&str] = match kind.as_str() {
-            "levitated_orbit" => &["station", "speed", "settle", "duration"],
-            "unbalance" => {
-                &["speeds", "settle", "duration", "figure", "plane", "balance", "amb_stiffness", "amb_damping"]
-            }
+            "levitated_orbit" => &["station", "speed", "settle", "duration", "figure"],
+            "unbalance" => &[
+                "speeds",
+                "settle",
+                "duration",
+                "figure",
+                "plane",
+                "balance",
+                "amb_stiffness",
+                "amb_damping",
+                "amb_constants",
+            ],
             "coast_down" => &["speed", "sleeve_clearance", "hold", "window", "rigid"],
             "drop" => &["figure"],
             "record" => &["file", "column", "channel", "from", "to"],
@@ -139,7 +147,14 @@ impl Observation {
         let (kind, dim) = match kind.as_str() {
             "levitated_orbit" => {
                 let station = string(t, "station", &path, "a station name, e.g. \"bb1\"")?;
-                (ObservationKind::LevitatedOrbit { station, run: LevitatedRun::parse(t, &path, None)? }, Dim::LENGTH)
+                (
+                    ObservationKind::LevitatedOrbit {
+                        station,
+                        run: LevitatedRun::parse(t, &path, None)?,
+                        figure: OrbitFigure::parse(t, &path)?,
+                    },
+                    Dim::LENGTH,
+                )
             }
             "unbalance" => {
                 let speeds = match t.get("speeds") {
