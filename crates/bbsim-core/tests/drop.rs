@@ -295,24 +295,12 @@ rtol = 1e-9
 /// the 6-s Vvala of rocking moves 1.35 % (78.8 against 79.9; 79.7 at 5e-8), and RDQ's maximum 12 %.
 /// (With RosW alone Vvala converged from above, 94.8, 89.0, 82.6, 80.1 at 5e-6 … 5e-8: the order-3
 /// method's error kept the lightly damped contact mode jittering.)
-///
-/// The rig is the test bed here: the drop sets its own AMB gains (kp 6 700 A/m, kd 4 A·s/m) and
-/// unbalance (163 g·mm at 0°, 128 g·mm at 29.71°), the rig these numbers were measured on, not
-/// the built-in rig's chapter-4 calibration (on which the final race speed moves 5.3 % with the
-/// tolerance at 1 173 r/min, 1 045 against 992 r/min).
 #[test]
 fn thesis_drop_figures_converge_with_the_tolerance() {
     use bbsim_core::io::overrides::apply_overrides;
     let run = |set: &[String]| {
         let mut set = set.to_vec();
         set.push("event.drop_speed=\"1173 rpm\"".into());
-        for amb in 0..2 {
-            set.push(format!("ambs[{amb}].kp=\"6700 A/m\""));
-            set.push(format!("ambs[{amb}].kd=\"4 A*s/m\""));
-        }
-        set.push("unbalance[0].magnitude=\"163 g*mm\"".into());
-        set.push("unbalance[1].magnitude=\"128 g*mm\"".into());
-        set.push("unbalance[1].phase=\"29.71 deg\"".into());
         let text = apply_overrides(bbsim_core::THESIS_RIG_TOML, &set).unwrap();
         let model = parse_model(&text, "thesis_rig").unwrap();
         Simulation::new(&model).unwrap().run(|_| {}, |_, _| {}).unwrap()
