@@ -927,6 +927,7 @@ drop = "0.15 s"
 speed = "1173 rpm"
 figure = "Figure 34"
 thesis = "minimal rocking"
+expect = { ends_rocking = 1, vval_median = [0, 1e6], no_backward_whirl = true }
 [[speeds]]
 speed = "5547 rpm"
 thesis = "forward whirl"
@@ -945,6 +946,20 @@ thesis = "forward whirl"
         assert!(html.contains(s), "validation.html lacks {s}");
     }
     assert!(out.join("orbit_grid.png").exists() && out.join("validation.json").exists());
+    // the expectations: judged, printed, in checks.csv and on the page (ends_rocking, two
+    // bearings' Vval medians, no backward whirl)
+    assert!(stdout(&o).contains("criteria met"), "{}", stdout(&o));
+    let checks = std::fs::read_to_string(out.join("checks.csv")).unwrap();
+    assert_eq!(checks.lines().count(), 1 + 4, "{checks}");
+    assert!(checks.lines().nth(1).unwrap().starts_with("1173,ends_rocking,bb1,"), "{checks}");
+    assert!(checks.contains("vval_median,bb2") && checks.contains("no_backward_whirl,all"), "{checks}");
+    assert!(html.contains("The thesis' words as numbers"), "validation.html lacks the verdicts");
+    // a bad expectation names its key
+    let text = std::fs::read_to_string(&study).unwrap().replace("ends_rocking = 1", "rocking = 1");
+    std::fs::write(&study, text).unwrap();
+    let o = bbsim(&["validate", study.to_str().unwrap(), "--out", d.join("out2").to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("speeds[0].expect.rocking"), "{}", stderr(&o));
     // a bad study names what is wrong
     std::fs::write(&study, "version = 1\nname = \"x\"\ninstants = 2\nspeedz = []\n").unwrap();
     let o = bbsim(&["validate", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);

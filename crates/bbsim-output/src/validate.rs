@@ -457,7 +457,7 @@ img {{ max-width: 100%; border: 1px solid #eee; }}
 <script>window.addEventListener('load', function () {{ var i = document.images, ok = 0; for (var k = 0; k < i.length; k++) if (i[k].complete && i[k].naturalWidth > 0) ok++; document.documentElement.setAttribute('data-report-check', (ok === i.length ? 'ok' : 'broken') + ' images=' + ok + '/' + i.length); }});</script>
 </head><body>
 <h1>Validation: {title}</h1>
-<p class="note">bbsim {version}. {n} drops: {ns} speeds × {ni} failure instants a quarter revolution apart (one run is one outcome). The thesis' words are for its simulation and experiment alike (§6.2). Regimes per 0.1 s window: whirl needs the rotor in contact while it goes round; bouncing that goes round is "bouncing" with its lean in revolutions (hover a band).</p>
+<p class="note">bbsim {version}. {n} drops: {ns} speeds × {ni} failure instants evenly spaced over one revolution (one run is one outcome). The thesis' words are for its simulation and experiment alike (§6.2). Regimes per 0.1 s window: whirl needs the rotor in contact while it goes round; bouncing that goes round is "bouncing" with its lean in revolutions (hover a band).</p>
 {checks}<h2>Orbits, speed by bearing (first failure instant)</h2>
 <img alt="orbit grid" src="data:image/png;base64,{b64}">
 <h2>Regimes, run by run, beside the thesis</h2>
