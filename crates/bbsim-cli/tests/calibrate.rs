@@ -21,7 +21,7 @@ fn check_prints_the_plan_of_the_example() {
     let (ok, stdout, stderr) =
         bbsim(&["calibrate", &repo("examples/calibration/thesis_ch4.toml"), "--check", "--out", out.to_str().unwrap()]);
     assert!(ok, "{stderr}");
-    assert!(stdout.contains("6 parameters, 6 observations"), "{stdout}");
+    assert!(stdout.contains("5 parameters, 8 observations"), "{stdout}");
     assert!(stdout.contains("12 simulations per evaluation"), "{stdout}");
     assert!(stdout.contains(": ok"), "{stdout}");
     assert!(!out.exists(), "--check writes nothing");
