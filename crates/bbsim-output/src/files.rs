@@ -28,3 +28,17 @@ pub fn write_new(path: &Path, contents: impl AsRef<[u8]>, force: bool) -> Result
     }
     write(path, contents)
 }
+
+/// Replaces `path` with `contents` as one step: written and synced to `<path>.tmp`, then renamed
+/// over it (a journal rewritten without its bad lines is never left half written).
+pub fn replace_synced(path: &Path, contents: &[u8]) -> Result<()> {
+    use std::io::Write as _;
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".tmp");
+    let tmp = path.with_file_name(name);
+    {
+        let mut f = create(&tmp)?;
+        f.write_all(contents).and_then(|_| f.sync_all()).with_context(|| format!("writing {}", tmp.display()))?;
+    }
+    std::fs::rename(&tmp, path).with_context(|| format!("replacing {}", path.display()))
+}

@@ -55,8 +55,9 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     Ok((i, n))
 }
 
-/// FNV-1a 64 of the texts: the identity of a sweep (the same file and base model).
-fn fingerprint(parts: &[&str]) -> String {
+/// FNV-1a 64 of the texts: the identity of a sweep or a calibration (the same file and base
+/// model).
+pub(crate) fn fingerprint(parts: &[&str]) -> String {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for p in parts {
         for b in p.bytes().chain([0xff]) {
@@ -67,19 +68,23 @@ fn fingerprint(parts: &[&str]) -> String {
     format!("{h:016x}")
 }
 
+/// A study file's `base`: the built-in rig (`"thesis_rig"`) or a model file relative to the
+/// study's folder `dir`, as (text, name, the model's folder).
+pub(crate) fn resolve_base(dir: &Path, b: &str) -> Result<(String, String, Option<PathBuf>), String> {
+    if b == "thesis_rig" || b == "builtin:thesis_rig" {
+        return Ok((bbsim_core::THESIS_RIG_TOML.to_string(), "thesis_rig".to_string(), None));
+    }
+    let p = dir.join(b);
+    let t = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+    let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    Ok((t, stem, p.parent().map(Path::to_path_buf)))
+}
+
 /// Reads and checks a sweep file (every parameter error before any run).
 pub fn load_spec(file: &Path) -> Result<(SweepSpec, String)> {
     let text = std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
     let dir = file.parent().map(Path::to_path_buf).unwrap_or_default();
-    let resolve = |b: &str| -> Result<(String, String, Option<PathBuf>), String> {
-        if b == "thesis_rig" || b == "builtin:thesis_rig" {
-            return Ok((bbsim_core::THESIS_RIG_TOML.to_string(), "thesis_rig".to_string(), None));
-        }
-        let p = dir.join(b);
-        let t = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-        let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-        Ok((t, stem, p.parent().map(Path::to_path_buf)))
-    };
+    let resolve = |b: &str| resolve_base(&dir, b);
     let spec = SweepSpec::parse(&text, resolve).map_err(|errs| {
         let lines: Vec<String> = errs.iter().map(|e| format!("  {e}")).collect();
         anyhow::anyhow!("{}: {} problem(s):\n{}", file.display(), errs.len(), lines.join("\n"))
@@ -284,14 +289,7 @@ fn read_journal(path: &Path, check: impl Fn(&Value) -> Result<usize, String>) ->
         }
     }
     if dropped {
-        let tmp = path.with_extension("jsonl.tmp");
-        {
-            let mut f = crate::files::create(&tmp)?;
-            f.write_all(kept.as_bytes())
-                .and_then(|_| f.sync_all())
-                .with_context(|| format!("writing {}", tmp.display()))?;
-        }
-        std::fs::rename(&tmp, path).with_context(|| format!("replacing {}", path.display()))?;
+        crate::files::replace_synced(path, kept.as_bytes())?;
     }
     Ok(read)
 }

@@ -92,14 +92,7 @@ impl Journal {
             }
         }
         if dropped {
-            let tmp = path.with_extension("jsonl.tmp");
-            {
-                let mut f = crate::files::create(&tmp)?;
-                f.write_all(kept.as_bytes())
-                    .and_then(|_| f.sync_all())
-                    .with_context(|| format!("writing {}", tmp.display()))?;
-            }
-            std::fs::rename(&tmp, path).with_context(|| format!("replacing {}", path.display()))?;
+            crate::files::replace_synced(path, kept.as_bytes())?;
         }
         let file = OpenOptions::new()
             .create(true)

@@ -25,31 +25,11 @@ use serde_json::{json, Value};
 
 pub use journal::Journal;
 
-/// FNV-1a 64 of the texts (as a sweep's identity).
-fn fingerprint(parts: &[&str]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for p in parts {
-        for b in p.bytes().chain([0xff]) {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    }
-    format!("{h:016x}")
-}
-
 /// Reads and checks a calibration file: the spec (records loaded) and its fingerprint.
 pub fn load_spec(file: &Path) -> Result<(CalibrationSpec, String)> {
     let text = std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
     let dir = file.parent().map(Path::to_path_buf).unwrap_or_default();
-    let resolve = |b: &str| -> Result<(String, String, Option<PathBuf>), String> {
-        if b == "thesis_rig" || b == "builtin:thesis_rig" {
-            return Ok((bbsim_core::THESIS_RIG_TOML.to_string(), "thesis_rig".to_string(), None));
-        }
-        let p = dir.join(b);
-        let t = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-        let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-        Ok((t, stem, p.parent().map(Path::to_path_buf)))
-    };
+    let resolve = |b: &str| crate::sweep::resolve_base(&dir, b);
     let mut spec = CalibrationSpec::parse(&text, resolve).map_err(|errs| {
         let lines: Vec<String> = errs.iter().map(|e| format!("  {e}")).collect();
         anyhow::anyhow!("{}: {} problem(s):\n{}", file.display(), errs.len(), lines.join("\n"))
@@ -83,7 +63,7 @@ pub fn load_spec(file: &Path) -> Result<(CalibrationSpec, String)> {
         }
     }
     let refs: Vec<&str> = parts.iter().map(String::as_str).collect();
-    Ok((spec, fingerprint(&refs)))
+    Ok((spec, crate::sweep::fingerprint(&refs)))
 }
 
 /// A calibration opened in its folder.
