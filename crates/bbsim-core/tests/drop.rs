@@ -291,35 +291,55 @@ rtol = 1e-9
 /// force and contact fraction move by 3–10 % with the tolerance, as they do with the failure
 /// instant (tests/thesis_ch6.rs samples those instead). Measured at 5e-6 against 5e-7 with the
 /// default integrator (`auto`, issue 11): first contact 0.00 %, peak force 0.34 %, contact fraction
-/// 0.0 %, Vval 0.01 %, impulse 0.16 %, final race speed 0.4 %, rotor speed 0.004 %. Not asserted:
-/// the 6-s Vvala of rocking moves 1.35 % (78.8 against 79.9; 79.7 at 5e-8), and RDQ's maximum 12 %.
-/// (With RosW alone Vvala converged from above, 94.8, 89.0, 82.6, 80.1 at 5e-6 … 5e-8: the order-3
-/// method's error kept the lightly damped contact mode jittering.)
+/// 0.0 %, Vval 0.01 %, impulse 0.16 %, final race speed 0.4 %, rotor speed 0.004 %. RDQ's maximum
+/// is not asserted (it moves 12 %).
+///
+/// The 6-s Vvala of rocking is asserted at all 8 failure instants of the validation study (an
+/// eighth of a revolution apart), within 10 %: with the earlier largest step of 0.2 ms the
+/// implicit method's error in rolling contact kept the lightly damped contact mode jittering and
+/// put Vvala near 96 instead of 80 (+20 to +25 %) at 3 of the 8 instants on the built-in rig and
+/// 5 of 8 on the chapter-4 calibrated one (issue 22; RosW alone converged from above, 94.8, 89.0,
+/// 82.6, 80.1 at 5e-6 … 5e-8), an error one instant did not show. At 0.1 ms the 16 instants of
+/// both rigs lie within 7.2 % of rtol/10, median 0.4 %.
 #[test]
 fn thesis_drop_figures_converge_with_the_tolerance() {
     use bbsim_core::io::overrides::apply_overrides;
-    let run = |set: &[String]| {
+    let rev = 60.0 / 1173.0;
+    let run = |set: &[String], instant: usize| {
         let mut set = set.to_vec();
         set.push("event.drop_speed=\"1173 rpm\"".into());
+        set.push(format!("event.failure_time=\"{} s\"", 1.0 + instant as f64 * rev / 8.0));
         let text = apply_overrides(bbsim_core::THESIS_RIG_TOML, &set).unwrap();
         let model = parse_model(&text, "thesis_rig").unwrap();
         Simulation::new(&model).unwrap().run(|_| {}, |_, _| {}).unwrap()
     };
     let default_rtol = bbsim_core::model::Solver::default().rtol;
-    let (a, b) = (run(&[]), run(&[format!("solver.rtol={}", default_rtol / 10.0)]));
-    let close = |x: f64, y: f64, what: &str| assert!((x - y).abs() <= 0.01 * y.abs().max(1e-12), "{what}: {x} vs {y}");
-    assert_eq!(a.simulated_s, 7.0);
-    close(a.final_speed_rpm, b.final_speed_rpm, "final rotor speed");
-    for (p, q) in a.bearings.iter().zip(&b.bearings) {
-        close(p.first_contact_s.unwrap(), q.first_contact_s.unwrap(), "first contact");
-        close(p.peak_contact_force_n, q.peak_contact_force_n, "peak force");
-        close(p.max_penetration_m, q.max_penetration_m, "max penetration");
-        close(p.contact_fraction, q.contact_fraction, "contact fraction");
-        close(p.final_race_speed_rpm, q.final_race_speed_rpm, "race speed");
-        let (sp, sq) = (p.severity.as_ref().unwrap(), q.severity.as_ref().unwrap());
-        close(sp.vval.vval, sq.vval.vval, "Vval");
-        close(sp.impulse_n_s.unwrap(), sq.impulse_n_s.unwrap(), "impulse");
-        assert_eq!(sp.whirl.dominant, sq.whirl.dominant);
+    let finer = [format!("solver.rtol={}", default_rtol / 10.0)];
+    let within =
+        |x: f64, y: f64, tol: f64, what: &str| assert!((x - y).abs() <= tol * y.abs().max(1e-12), "{what}: {x} vs {y}");
+    for instant in 0..8 {
+        let (a, b) = (run(&[], instant), run(&finer, instant));
+        for (p, q) in a.bearings.iter().zip(&b.bearings) {
+            let (sp, sq) = (p.severity.as_ref().unwrap(), q.severity.as_ref().unwrap());
+            within(sp.vvala.vval, sq.vvala.vval, 0.10, &format!("Vvala at instant {instant} of 8"));
+        }
+        if instant > 0 {
+            continue;
+        }
+        let close = |x: f64, y: f64, what: &str| within(x, y, 0.01, what);
+        assert_eq!(a.simulated_s, 7.0);
+        close(a.final_speed_rpm, b.final_speed_rpm, "final rotor speed");
+        for (p, q) in a.bearings.iter().zip(&b.bearings) {
+            close(p.first_contact_s.unwrap(), q.first_contact_s.unwrap(), "first contact");
+            close(p.peak_contact_force_n, q.peak_contact_force_n, "peak force");
+            close(p.max_penetration_m, q.max_penetration_m, "max penetration");
+            close(p.contact_fraction, q.contact_fraction, "contact fraction");
+            close(p.final_race_speed_rpm, q.final_race_speed_rpm, "race speed");
+            let (sp, sq) = (p.severity.as_ref().unwrap(), q.severity.as_ref().unwrap());
+            close(sp.vval.vval, sq.vval.vval, "Vval");
+            close(sp.impulse_n_s.unwrap(), sq.impulse_n_s.unwrap(), "impulse");
+            assert_eq!(sp.whirl.dominant, sq.whirl.dominant);
+        }
     }
 }
 

@@ -83,8 +83,13 @@ pub struct Solver {
     pub sample_rate: f64,
     /// Flexible rotor: keep the modes below this frequency, Hz. Default 3000.
     pub max_mode_frequency: f64,
-    /// Largest integration step, s. Default 2e-4 s: a few steps per shortest contact of a
-    /// drop (π·√(m/K) ≈ 0.7 ms on the thesis rig), so that no contact falls between steps.
+    /// Largest integration step, s. Default 1e-4 s, one sample interval at 10 kHz and a
+    /// seventh of the shortest contact of a drop (π·√(m/K) ≈ 0.7 ms on the thesis rig).
+    /// Measured (issue 22, docs/validation.md#quality-bar): at 2e-4 s the implicit method's
+    /// steps in rolling contact leave an error its estimate does not see (the rocking rotor at
+    /// 1 173 r/min ends 0.4 r/min slower at every failure instant and its Vvala lands near 96
+    /// instead of 80 at 3 to 5 of 8 instants, on both rigs); at 1e-4 s all 16 lie within 7 % of
+    /// rtol 1e-7, for the same wall time over the six chapter 6 speeds.
     pub max_step: f64,
     /// Smallest integration step, s, below which the run stops as stuck
     /// ([`StepTooSmall`](crate::simulation::SimError::StepTooSmall)). Default 1e-13 s, a
@@ -102,7 +107,7 @@ impl Default for Solver {
             rtol: 5e-6,
             sample_rate: 10_000.0,
             max_mode_frequency: 3000.0,
-            max_step: 2e-4,
+            max_step: 1e-4,
             min_step: 1e-13,
             initial_step: 1e-6,
         }
