@@ -1,5 +1,7 @@
 //! `bbsim identify unbalance` on the example records of examples/identify/unbalance/ (the thesis
-//! rig levitated at 10 speeds with 163 and 128 g·mm, 29.71° apart; written by the ignored
+//! rig as a test bed, `levitated_rig::rig_text`: its own AMB gains, kp 6 700 A/m and kd 4 A·s/m
+//! or linear 4e5 N/m, not the built-in rig's calibrated ones, levitated at 10 speeds with
+//! 163 and 128 g·mm, 29.71° apart; written by the ignored
 //! `generate_unbalance_examples` below): the m·e within 3σ, the JSON keys, --apply, and the
 //! edge cases (too few speeds, a touching orbit, a dropped keyphasor pulse).
 
@@ -106,10 +108,12 @@ fn linear_amb_records_recover_the_rig_unbalance() {
     std::fs::remove_dir_all(&out).ok();
 }
 
-/// The controller AMBs of the thesis rig, with the model's dynamic stiffness.
+/// The controller AMBs of the test-bed rig (`rig_controller_amb.toml`: kp 6 700 A/m,
+/// kd 4 A·s/m, the gains the records were made with, not the built-in rig's calibrated ones),
+/// with the model's dynamic stiffness.
 #[test]
 fn controller_amb_records_recover_the_rig_unbalance() {
-    let rig = examples().join("../../thesis_rig.toml");
+    let rig = examples().join("rig_controller_amb.toml");
     let out = tmp("controller");
     let doc = run_json(
         &["--model", rig.to_str().unwrap(), "--keyphasor", "keyphasor", "--no-plots", "--out", out.to_str().unwrap()],
@@ -381,8 +385,10 @@ fn generate_unbalance_examples() {
             write_record(&path, &rig_text(linear, rpm, 0.6), rpm, 100 + i as u64 + if linear { 0 } else { 50 });
         }
     }
-    let model = rig_text(true, 4119.0, 7.0).replace("never_fail = true", "failure_time = \"1 s\"");
-    std::fs::write(ex.join("rig_linear_amb.toml"), model).unwrap();
+    for (name, linear) in [("rig_linear_amb.toml", true), ("rig_controller_amb.toml", false)] {
+        let model = rig_text(linear, 4119.0, 7.0).replace("never_fail = true", "failure_time = \"1 s\"");
+        std::fs::write(ex.join(name), model).unwrap();
+    }
     let touch =
         rig_text(true, 7000.0, 0.6).replace("\"163 g*mm\"", "\"652 g*mm\"").replace("\"128 g*mm\"", "\"512 g*mm\"");
     write_record(&ex.join("touch_7000rpm.csv"), &touch, 7000.0, 99);

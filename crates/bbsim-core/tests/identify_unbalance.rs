@@ -1,5 +1,7 @@
-//! Round trip of the unbalance identification (thesis §4.4): the thesis rig levitated at 10
-//! speeds with its two unbalance planes (163 and 128 g·mm, 29.71° apart), 2 µm RMS probe noise
+//! Round trip of the unbalance identification (thesis §4.4): the thesis rig as a test bed
+//! (`common::levitated_rig`: its text sets its own AMB gains, kp 6 700 A/m and kd 4 A·s/m, and
+//! unbalance, not the built-in rig's calibrated ones, so this tests what it always did),
+//! levitated at 10 speeds with two unbalance planes (163 and 128 g·mm, 29.71° apart), 2 µm RMS probe noise
 //! and a one-sample keyphasor pulse per revolution; the fit with the model's balance recovers
 //! both planes' m·e within the stated σ, unbiased over 5 seeds; the thesis' AMB-force balance
 //! (4.3), which neglects the rotor's inertia, is far off on this rig (its rigid-body modes,

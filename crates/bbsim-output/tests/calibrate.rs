@@ -6,14 +6,24 @@ use std::path::{Path, PathBuf};
 
 use bbsim_output::calibrate::{load_spec, open, report};
 
-/// The thesis rig as a rigid rotor on linear AMBs (k 4e5 N/m, c 300 N·s/m), never failing.
+/// The thesis rig as a rigid rotor on linear AMBs (k 4e5 N/m, c 300 N·s/m), never failing. A
+/// test bed: it sets its own AMBs and unbalance (163 g·mm at 0°, 128 g·mm at 29.71°, the values
+/// these tests were written for), not the built-in rig's calibrated gains and unbalance.
 fn rig_text() -> String {
     let mut out = String::new();
+    let mut unbalance = 0;
     for line in bbsim_core::THESIS_RIG_TOML.lines() {
         let l = line.trim_start();
+        if l.starts_with("[[unbalance]]") {
+            unbalance += 1;
+        }
         if l.starts_with("model = \"controller\"") {
             out += "model = \"linear\"\nstiffness = \"4e5 N/m\"\ndamping = \"300 N*s/m\"\n";
-        } else if l.starts_with("coil_resistance") {
+        } else if l.starts_with("coil_resistance") || l.starts_with("kp =") || l.starts_with("kd =") {
+        } else if l.starts_with("magnitude =") && unbalance > 0 {
+            out += if unbalance == 1 { "magnitude = \"163 g*mm\"\n" } else { "magnitude = \"128 g*mm\"\n" };
+        } else if l.starts_with("phase =") && unbalance > 0 {
+            out += if unbalance == 1 { "phase = \"0 deg\"\n" } else { "phase = \"29.71 deg\"\n" };
         } else if l.starts_with("kind = \"flexible\"") {
             out += "kind = \"rigid\"\n";
         } else {

@@ -1695,8 +1695,30 @@ fn read_amb(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<PlacedAmbModel
             if !ok {
                 return None;
             }
+            // each problem at its key when the file gives it (a gain written in the file is
+            // wrong there), at the table when it is the preset's
+            const KEYS: [&str; 15] = [
+                "gap",
+                "turns",
+                "pole_area",
+                "pole_half_angle",
+                "bias_current",
+                "kp",
+                "ki",
+                "kd",
+                "derivative_time_constant",
+                "amplifier_bandwidth",
+                "current_limit",
+                "coil_inductance",
+                "coil_resistance",
+                "sensor_range",
+                "saturation_flux_density",
+            ];
             for e in p.validate() {
-                t.error(e.expected);
+                match KEYS.iter().find(|k| **k == e.path && t.has(k)) {
+                    Some(k) => t.key_error(k, e.expected),
+                    None => t.error(e.expected),
+                }
             }
             AmbModel::Controller(p)
         }

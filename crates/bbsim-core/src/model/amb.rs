@@ -212,11 +212,13 @@ pub struct AmbParams {
     pub pole_half_angle: f64,
     /// Bias current i0, A. Default 2 A.
     pub bias_current: f64,
-    /// Proportional gain kp, A/m. Default 6 700 A/m.
+    /// Proportional gain kp, A/m. Default 17 944 A/m \[calibrated: `examples/calibration/thesis_ch4.toml`, O1 §6.3 + O2 §4.4;
+    /// docs/validation.md#calibration-against-chapter-4\].
     pub kp: f64,
     /// Integral gain ki, A/(m·s). Default 50 000 A/(m·s).
     pub ki: f64,
-    /// Derivative gain kd, A·s/m. Default 4 A·s/m.
+    /// Derivative gain kd, A·s/m. Default 2.635 A·s/m \[calibrated: `examples/calibration/thesis_ch4.toml`, O1 §6.3 + O2 §4.4;
+    /// docs/validation.md#calibration-against-chapter-4\].
     pub kd: f64,
     /// Time constant tf of the first-order derivative filter, s (derivative kd·s/(tf·s + 1));
     /// 0 means an ideal derivative from the sensor velocity. Default 10⁻⁴ s.
@@ -254,7 +256,9 @@ impl AmbParams {
     ///
     /// The thesis gives the structure (§3.5, Figure 14: PID, bias ± control current, two power
     /// amplifiers per axis, force law 3.22; Table 8: PWM amplifiers that can be disabled, a bias
-    /// supply) but no numbers, so every value is chosen:
+    /// supply) but no numbers, so every value is chosen, the gains kp and kd by calibration
+    /// against the thesis' chapter 4 and the rest by assumption. `examples/thesis_rig.toml` (the
+    /// built-in rig) sets the same kp and kd: one rig, not two.
     ///
     /// - g0 = 0.5 mm \[assumed\]: BB clearances are usually half the AMB air gap (§2.2), which
     ///   with 290/268 µm (§4.2) gives 0.54–0.58 mm; total air gaps of such systems are
@@ -263,12 +267,16 @@ impl AmbParams {
     ///   lamination stack of `examples/thesis_rig.toml`; i0 = 2 A \[assumed\] gives a bias flux
     ///   density μ0·N·i0/(2·g0) = 0.50 T; limit 4 A = 2·i0 \[assumed\] (1.0 T, below saturation;
     ///   297 N per axis, against 34.7 N of weight per AMB).
-    /// - kp = 6 700 A/m, ki = 50 000 A/(m·s), kd = 4 A·s/m, tf = 0.1 ms, amplifier 2 kHz
-    ///   \[assumed\]: with ki_f = 148.6 N/A and ks = 5.94·10⁵ N/m they give k_eff = 4.0·10⁵ N/m
-    ///   (the linear stiffness assumed in `examples/thesis_rig.toml`), and on half the rotor
-    ///   (3.54 kg) the pole −65 ± 331j s⁻¹ (52.7 Hz damped, damping ratio 0.19) and an integral
-    ///   pole at −19 s⁻¹ (53 ms); at 54.3 Hz the loop acts as k = 4.12·10⁵ N/m, c = 450 N·s/m
-    ///   (ki·kd = 594 N·s/m without the amplifier and filter lags).
+    /// - kp = 17 944 A/m, kd = 2.635 A·s/m \[calibrated: `examples/calibration/thesis_ch4.toml`,
+    ///   O1 §6.3 + O2 §4.4; docs/validation.md#calibration-against-chapter-4\]: the thesis'
+    ///   AMB-force unbalance method (4.3)/(4.4) on simulated levitated records at
+    ///   1 000–5 000 r/min reads its 163 / 128 g·mm, 29.71° apart, and bearing one's levitated
+    ///   orbit reaches its clearance from 6 000 r/min (the \[assumed\] gains before them were
+    ///   6 700 A/m and 4 A·s/m, k_eff = 4.0·10⁵ N/m). ki = 50 000 A/(m·s), tf = 0.1 ms,
+    ///   amplifier 2 kHz \[assumed\]. With ki_f = 148.6 N/A and ks = 5.94·10⁵ N/m they give
+    ///   k_eff = 2.07·10⁶ N/m and ki_f·kd = 392 N·s/m (without the amplifier and filter lags);
+    ///   on half the rotor (3.54 kg) the loop's dynamic stiffness equals m·ω² at 122.7 Hz, where
+    ///   it acts as k = 2.10·10⁶ N/m, c = 162 N·s/m (damping ratio 0.03).
     /// - L = 20 mH = μ0·N²·A/(2·g0), R = 1 Ω \[assumed\]: coil decay time L/R = 20 ms.
     /// - sensor range ±0.5 mm \[assumed\]: covers the whole BB clearance.
     pub fn thesis_rig() -> Self {
@@ -278,9 +286,9 @@ impl AmbParams {
             pole_area: 4.0e-4,
             pole_half_angle: std::f64::consts::FRAC_PI_8,
             bias_current: 2.0,
-            kp: 6700.0,
+            kp: 17944.0,
             ki: 50_000.0,
-            kd: 4.0,
+            kd: 2.635,
             derivative_time_constant: 1.0e-4,
             amplifier_bandwidth: 2000.0,
             current_limit: 4.0,
