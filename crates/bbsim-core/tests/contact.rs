@@ -582,17 +582,16 @@ fn thesis_presets() {
     assert_eq!(rig.backup_bearings[0].1, b1, "examples/thesis_rig.toml bb1 against BackupBearing::thesis_rig_bb1()");
     assert_eq!(rig.backup_bearings[1].1, b2, "examples/thesis_rig.toml bb2 against BackupBearing::thesis_rig_bb2()");
     // and its AMBs are AmbParams::thesis_rig(), the preset an [[ambs]] without gains falls back
-    // to, but for the coil resistance the file sets (L/R = 2 ms); the file writes the calibrated
-    // kp to four digits (1.794e4 A/m against the preset's 17 944 A/m) and kd in full
+    // to, but for the coil resistance the file sets (L/R = 2 ms)
     let amb = AmbParams::thesis_rig();
     assert_eq!((amb.kp, amb.kd), (17944.0, 2.635), "the calibrated gains (examples/calibration/thesis_ch4.toml)");
     assert_eq!(rig.ambs.len(), 2);
     for a in &rig.ambs {
         let AmbModel::Controller(p) = a.model else { panic!("{}: not the controller model", a.name) };
-        assert!((p.kp - amb.kp).abs() <= 0.5e-3 * amb.kp, "{}: kp {} against the preset's {}", a.name, p.kp, amb.kp);
+        assert_eq!(p.kp, amb.kp, "{}: kp", a.name);
         assert_eq!(p.kd, amb.kd, "{}: kd", a.name);
         assert_eq!(p.coil_resistance, 10.0, "{}: the file's coil resistance", a.name);
-        let as_preset = AmbParams { kp: amb.kp, coil_resistance: amb.coil_resistance, ..p };
+        let as_preset = AmbParams { coil_resistance: amb.coil_resistance, ..p };
         assert_eq!(as_preset, amb, "examples/thesis_rig.toml {} against AmbParams::thesis_rig()", a.name);
     }
     assert_eq!((b1.contact.stiffness, b1.contact.damping), (1e8, 2e3));

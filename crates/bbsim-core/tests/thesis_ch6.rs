@@ -7,7 +7,7 @@
 //! Nothing here is tuned to chapter 6: the contact stiffness and damping are the rig's
 //! [assumed] values, the race drag is the thesis' Palmgren law (3.18), and the AMB gains and the
 //! unbalance are those calibrated against chapter 4 (examples/calibration/thesis_ch4.toml:
-//! kp 1.794e4 A/m, kd 2.635 A·s/m; 103.0 g·mm at 0°, 74.2 g·mm at −41.5°).
+//! kp 17 944 A/m, kd 2.635 A·s/m; 103.0 g·mm at 0°, 74.2 g·mm at −41.5°).
 //!
 //! Measured on the calibrated rig (issue 22, default integrator `auto`), per speed over the
 //! eight instants, bearing one (bearing two):
