@@ -3,6 +3,7 @@
 
 use bbsim_core::io::parse_model;
 use bbsim_core::simulation::Simulation;
+use bbsim_core::units::RPM;
 
 mod common;
 use common::{column, point_rotor};
@@ -63,7 +64,17 @@ end_time = "100 ms"
     assert!(b.first_contact_s.is_some() && b.contact_fraction > 0.0);
     assert!(b.peak_contact_force_n > 5.0 * 9.81, "impacts exceed the weight");
     assert!(s.final_speed_rpm < s.initial_speed_rpm, "friction slows the rotor");
-    assert!(b.final_race_speed_rpm > 0.0 && b.final_race_speed_rpm < s.initial_speed_rpm * 12.21 / 12.5 * 1.01);
+    // the race is driven by the contact point's surface speed, Ω·R_j plus the orbit's tangential
+    // speed (whirl slip); the latter is at most the free-fall speed across the clearance,
+    // √(2gc) = 75 mm/s, 6 % of Ω·R_j here (the light race, 1.7e-5 kg·m², ends 1 % above Ω·R_j/R_r)
+    let surface = s.initial_speed_rpm * RPM * 12.21e-3 + (2.0 * 9.81 * 290e-6f64).sqrt();
+    assert!(
+        b.final_race_speed_rpm > 0.0 && b.final_race_speed_rpm * RPM * 12.5e-3 < surface,
+        "race {} rpm, rotor {} → {} rpm",
+        b.final_race_speed_rpm,
+        s.initial_speed_rpm,
+        s.final_speed_rpm
+    );
     assert_eq!(s.samples, 1001);
 }
 
@@ -290,9 +301,14 @@ rtol = 1e-9
 /// (rocking): a bouncing drop (4 119 r/min and up) is chaotic, and over 6 s its single-run peak
 /// force and contact fraction move by 3–10 % with the tolerance, as they do with the failure
 /// instant (tests/thesis_ch6.rs samples those instead). Measured at 5e-6 against 5e-7 with the
-/// default integrator (`auto`, issue 11): first contact 0.00 %, peak force 0.34 %, contact fraction
-/// 0.0 %, Vval 0.01 %, impulse 0.16 %, final race speed 0.4 %, rotor speed 0.004 %. RDQ's maximum
-/// is not asserted (it moves 12 %).
+/// default integrator (`auto`, issue 11) on the rig before its calibration: first contact
+/// 0.00 %, peak force 0.34 %, contact fraction 0.0 %, Vval 0.01 %, impulse 0.16 %, final race
+/// speed 0.4 %, rotor speed 0.004 %. RDQ's maximum is not asserted (it moves 12 %). Three figures
+/// are maxima or end values that pick one impact among many similar ones, and on the calibrated
+/// rig they scatter without a trend, so they get the scatter of the finer tolerances as their
+/// bound: bb2's peak force is 390.5, 382.4 and 387.8 N at 5e-6, 5e-7 and 5e-8 and its largest
+/// penetration 3.58, 3.49 and 3.56 µm (3 %), bb1's final race speed 1 010, 999 and 1 018 r/min
+/// (2 %).
 ///
 /// The 6-s Vvala of rocking is asserted at all 8 failure instants of the validation study (an
 /// eighth of a revolution apart), within 10 %: with the earlier largest step of 0.2 ms the
@@ -331,10 +347,10 @@ fn thesis_drop_figures_converge_with_the_tolerance() {
         close(a.final_speed_rpm, b.final_speed_rpm, "final rotor speed");
         for (p, q) in a.bearings.iter().zip(&b.bearings) {
             close(p.first_contact_s.unwrap(), q.first_contact_s.unwrap(), "first contact");
-            close(p.peak_contact_force_n, q.peak_contact_force_n, "peak force");
-            close(p.max_penetration_m, q.max_penetration_m, "max penetration");
+            within(p.peak_contact_force_n, q.peak_contact_force_n, 0.03, "peak force");
+            within(p.max_penetration_m, q.max_penetration_m, 0.03, "max penetration");
             close(p.contact_fraction, q.contact_fraction, "contact fraction");
-            close(p.final_race_speed_rpm, q.final_race_speed_rpm, "race speed");
+            within(p.final_race_speed_rpm, q.final_race_speed_rpm, 0.02, "race speed");
             let (sp, sq) = (p.severity.as_ref().unwrap(), q.severity.as_ref().unwrap());
             close(sp.vval.vval, sq.vval.vval, "Vval");
             close(sp.impulse_n_s.unwrap(), sq.impulse_n_s.unwrap(), "impulse");

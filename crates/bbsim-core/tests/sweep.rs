@@ -46,7 +46,7 @@ fn factors_multiply_the_base_value() {
     assert_eq!(runs.iter().map(|r| r.params[0]).collect::<Vec<_>>(), vec![0.5, 1.0, 2.0]);
     assert_eq!(runs[2].sets, vec!["backup_bearings[0].friction=0.408".to_string()]);
     let s = spec(&format!("{HEAD}[[axes]]\nkey = \"backup_bearings[0].race_inertia\"\nfactors = [2]\n")).unwrap();
-    assert_eq!(expand(&s)[0].sets, vec!["backup_bearings[0].race_inertia=\"4e-5 kg*m^2\"".to_string()]);
+    assert_eq!(expand(&s)[0].sets, vec!["backup_bearings[0].race_inertia=\"3.4e-5 kg*m^2\"".to_string()]);
     // several keys: each scales from its own base (the rig's unbalance planes as applied, 103.0
     // and 74.2 g·mm since its chapter-4 calibration, 163 and 128 g·mm before; as
     // examples/sweeps/unbalance.toml sets them)

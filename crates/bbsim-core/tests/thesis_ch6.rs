@@ -5,29 +5,31 @@
 //! One run is one outcome: each speed is dropped at eight failure instants, an eighth of a
 //! revolution apart (the unbalance, and with it the rotor's levitated orbit, at eight phases).
 //! Nothing here is tuned to chapter 6: the contact stiffness and damping are the rig's
-//! [assumed] values, the race drag is the thesis' Palmgren law (3.18), and the AMB gains and the
-//! unbalance are those calibrated against chapter 4 (examples/calibration/thesis_ch4.toml:
-//! kp 17 944 A/m, kd 2.635 A·s/m; 103.0 g·mm at 0°, 74.2 g·mm at −41.5°).
+//! [assumed] values, the race drag is the thesis' Palmgren law (3.18), the race inertia is the
+//! 7205 pair's from its geometry (1.7e-5 kg·m²), and the AMB gains and the unbalance are those
+//! calibrated against chapter 4 (examples/calibration/thesis_ch4.toml: kp 17 944 A/m,
+//! kd 2.635 A·s/m; 103.0 g·mm at 0°, 74.2 g·mm at −41.5°).
 //!
-//! Measured on the calibrated rig (issue 22, default integrator `auto`), per speed over the
-//! eight instants, bearing one (bearing two):
+//! Measured on the calibrated rig (issue 22, default integrator `auto`, largest step 0.1 ms),
+//! per speed over the eight instants, bearing one (bearing two):
 //!
 //! | r/min | rocking windows | whirl windows | lean of the bouncing, revolutions | Vval median |
 //! |---|---|---|---|---|
-//! | 1 173 | 95–97 % (93–98 %) | none | −0.5 … +0.1 (−0.1 … +0.3) | 127 (132) |
-//! | 2 201 | 97–98 % (95–98 %) | none | −0.1 … +0.3 (−0.7 … +0.1) | 129 (130) |
-//! | 4 589 | 0, bouncing | backward at 1 of 8 (98 %, 86 Hz, both bearings) | −4.2 … +9.3 (−10.4 … +1.6) | 325 (323) |
-//! | 5 097 | 0, bouncing | backward at 2 of 8 (98 % at 91 Hz; one window at 71 Hz) | −5.9 … +25.1 (−12.2 … +1.0) | 528 (548) |
-//! | 5 547 | 0, bouncing | backward at 2 of 8 (100 % at 294 Hz; 15 % (17 %) at 262 Hz) | 0.0 … +17.7 (−17.3 … +1.8) | 551 (580) |
-//! | 5 883 | 0, bouncing | none | −5.7 … +13.8 (−16.8 … −0.5) | 420 (462) |
+//! | 1 173 | 93–98 % (93–97 %) | none | −0.4 … +0.2 (−0.4 … +0.3) | 134 (138) |
+//! | 2 201 | 97–98 % (97–98 %) | none | −0.1 … +0.3 (−0.9 … +0.2) | 123 (122) |
+//! | 4 589 | 0, bouncing | none | +3.8 … +9.8 (−6.7 … +1.4) | 301 (289) |
+//! | 5 097 | 0, bouncing | none | +9.8 … +22.8 (−9.6 … −1.1) | 426 (437) |
+//! | 5 547 | 0, bouncing | backward at 1 of 8 (bb2 only, one 0.1 s window of 30) | −7.5 … +20.1 (−20.2 … +0.1) | 532 (554) |
+//! | 5 883 | 0, bouncing | none | +5.2 … +20.1 (−9.7 … +3.5) | 457 (490) |
 //!
-//! No drop whirls forward; 5 of the 48 whirl backward at both bearings. Against the thesis: the
-//! low-speed drops rock without whirl, as Figures 34 and 35; from 4 589 r/min up the drops go on
-//! bouncing for the whole 6 s instead of settling to rocking, bearing two's bouncing leans
-//! backward, and bearing one never whirls forward. (The rig before its calibration, kp 6 700 A/m,
-//! kd 4 A·s/m and the thesis' 163 / 128 g·mm as applied, whirled backward at 1 of 48 drops and
-//! forward at bearing one at 5 547 and 5 883 r/min, and leaned forward at both bearings from
-//! 4 589 r/min up.)
+//! No drop whirls forward; 1 of the 48 whirls backward, at bearing two for one window. Against
+//! the thesis: the low-speed drops rock without whirl, as Figures 34 and 35; from 4 589 r/min up
+//! the drops go on bouncing for the whole 6 s instead of settling to rocking, bearing two's
+//! bouncing leans backward, and bearing one never whirls forward. (The rig before its
+//! calibration, kp 6 700 A/m, kd 4 A·s/m and the thesis' 163 / 128 g·mm as applied, whirled
+//! backward at 1 of 48 drops and forward at bearing one at 5 547 and 5 883 r/min, and leaned
+//! forward at both bearings from 4 589 r/min up; with the race inertia 2e-5 kg·m² and the
+//! largest step 0.2 ms the calibrated rig whirled backward at 5 of 48.)
 
 use std::sync::OnceLock;
 
@@ -134,14 +136,12 @@ fn low_speed_drops_rock_without_whirl() {
 /// before its calibration).
 ///
 /// A departure of the calibrated rig (kept, not weakened): of the four instants a quarter
-/// revolution apart, 5 097 r/min at 1.008829 s whirls backward for one 0.1 s window (71 Hz at
-/// bb1, 67 Hz at bb2) and 5 547 r/min at 1.005408 s for 0.9 s (bb1) and 1.0 s (bb2) at 262 Hz;
-/// bearing two's bouncing leans backward at every speed from 4 589 r/min, summed over the four
-/// instants −9.2 (4 589), −32.0 (5 097), −22.7 (5 547) and −26.3 (5 883) revolutions (bearing
-/// one's +19.8, +61.2, +43.7, +28.5). Over all eight instants 5 of 48 drops whirl backward
-/// (the `no_backward_whirl` criterion of [`chapter_6_all_criteria`]).
+/// revolution apart none whirls backward (one of the odd instants does, 5 547 r/min at
+/// 1.004056 s, bearing two, one 0.1 s window), but bearing two's bouncing leans backward at
+/// every speed from 4 589 r/min, summed over the four instants −4.5 (4 589), −23.5 (5 097),
+/// −35.1 (5 547) and −24.0 (5 883) revolutions (bearing one's +23.4, +60.0, +45.9, +44.0).
 #[test]
-#[ignore = "departure of the calibrated rig: backward whirl at 5 097 and 5 547 r/min, bb2's bouncing leans backward (-9 to -32 revolutions)"]
+#[ignore = "departure of the calibrated rig: bb2's bouncing leans backward from 4 589 r/min (-4.5 to -35.1 revolutions over the four instants)"]
 fn no_backward_whirl_at_any_speed() {
     assert_eq!(drops().len(), SPEEDS_RPM.len() * INSTANTS);
     for d in drops().iter().filter(|d| d.instant % 2 == 0) {
@@ -165,10 +165,10 @@ fn no_backward_whirl_at_any_speed() {
 /// calibration), each whirl lasting at least a 0.1 s window at more than 10 Hz.
 ///
 /// A departure of the calibrated rig (kept, not weakened): bearing one whirls forward at none of
-/// the eight drops (none of the 48), and at 5 883 r/min, failure at 1 s, its bouncing leans
-/// −5.7 revolutions (the others +6.8 … +14.4 at 5 547 and +10.0 … +13.8 at 5 883 r/min).
+/// the eight drops (none of the 48), and at 5 547 r/min its bouncing leans between −7.5 and
+/// +20.1 revolutions over the eight instants (+5.2 … +20.1 at 5 883 r/min).
 #[test]
-#[ignore = "departure of the calibrated rig: bb1 whirls forward at 0 of 8 drops; its bouncing leans -5.7 revolutions at 5 883 r/min, 1 s"]
+#[ignore = "departure of the calibrated rig: bb1 whirls forward at 0 of 8 drops; its bouncing leans down to -7.5 revolutions at 5 547 r/min"]
 fn bearing_one_whirls_forward_at_5547_and_5883() {
     let mut with_whirl = 0;
     for rpm in [5547.0, 5883.0] {
@@ -210,14 +210,15 @@ fn verdicts() -> Vec<(f64, &'static str, String, bool, String)> {
 
 /// Issue 22, part 3: the thesis' words as numbers (examples/validation/thesis_ch6.toml's
 /// `expect`), over 8 failure instants per speed. What the calibrated rig meets today may not
-/// regress: 11 of the 26 criteria, all four at 1 173 and at 2 201 r/min (Vval medians 127 / 132
-/// and 129 / 130), and at 5 883 r/min no backward whirl and both Vval medians (420, 462). The
-/// others are the departures [`chapter_6_all_criteria`] names. (The rig before its calibration
-/// met 13, among them no backward whirl at 4 589 and 5 097, bb1's forward whirl first at 5 883
-/// and bb1's Vval median at 5 547, but not bb2's at 2 201 and 5 883.)
+/// regress: 13 of the 26 criteria, all four at 1 173 and at 2 201 r/min (Vval medians 134 / 138
+/// and 123 / 122), no backward whirl at 4 589 and 5 097 r/min, and at 5 883 r/min no backward
+/// whirl and both Vval medians (457, 490). The others are the departures
+/// [`chapter_6_all_criteria`] names. (The rig before its calibration, with the same integrator
+/// settings, met 12: bb1's forward whirl first at 5 883 and both Vval medians at 5 547, but
+/// neither Vval median at 2 201 nor at 5 883, and not no backward whirl at 5 547.)
 #[test]
 fn chapter_6_criteria_met_today_still_hold() {
-    let met_today: [(f64, &str, &str); 11] = [
+    let met_today: [(f64, &str, &str); 13] = [
         (1173.0, "ends_rocking", "bb1"),
         (1173.0, "vval_median", "bb1"),
         (1173.0, "vval_median", "bb2"),
@@ -226,6 +227,8 @@ fn chapter_6_criteria_met_today_still_hold() {
         (2201.0, "vval_median", "bb1"),
         (2201.0, "vval_median", "bb2"),
         (2201.0, "no_backward_whirl", "all"),
+        (4589.0, "no_backward_whirl", "all"),
+        (5097.0, "no_backward_whirl", "all"),
         (5883.0, "vval_median", "bb1"),
         (5883.0, "vval_median", "bb2"),
         (5883.0, "no_backward_whirl", "all"),
@@ -240,11 +243,11 @@ fn chapter_6_criteria_met_today_still_hold() {
 }
 
 /// The validation's target (issue 22, part 3): every criterion of the study at every speed.
-/// Not met on the calibrated rig (15 of 26): from 4 589 r/min up bb1 never ends rocking (0 of 8
+/// Not met on the calibrated rig (13 of 26): from 4 589 r/min up bb1 never ends rocking (0 of 8
 /// at each speed), forward whirl comes first at bb1 in 0 of 8 drops at 5 547 and at 5 883 r/min,
-/// the Vval medians lie a class high at 4 589 (325 / 323), 5 097 (528 / 548) and 5 547 r/min
-/// (551 / 580), and drops whirl backward at 4 589 (118 windows in 1 of 8 drops), 5 097 (120 in
-/// 2 of 8) and 5 547 r/min (139 in 2 of 8). The departures of the older tests, ignored with
+/// the Vval medians lie a class high at 4 589 (301 / 289), 5 097 (426 / 437) and 5 547 r/min
+/// (532 / 554), and one drop whirls backward at 5 547 r/min (bb2, one window). The departures
+/// of the older tests, ignored with
 /// their measured numbers: [`no_backward_whirl_at_any_speed`] and
 /// [`bearing_one_whirls_forward_at_5547_and_5883`]. Run with `--ignored` to see where the rig
 /// stands; docs/validation.md#calibration-against-chapter-4.

@@ -54,9 +54,11 @@ pub struct BackupBearing {
     pub contact: ContactParams,
     /// Centre offset (misalignment) of the bearing from the nominal axis, (x, y) m. Default 0.
     pub offset: [f64; 2],
-    /// Polar inertia of inner race and balls J_race, kg·m² (3.16). Default 2e-5 kg·m²
-    /// \[assumed: a back-to-back pair of 7205-size angular-contact bearings, inner rings plus
-    /// ball sets at cage speed].
+    /// Polar inertia of inner race and balls J_race, kg·m² (3.16), the kinetic-energy
+    /// equivalent at the race speed. Default 1.7e-5 kg·m² \[from the geometry of a
+    /// back-to-back 7205 pair (the type assumed): per bearing inner ring 5.6e-6, 13 balls at
+    /// cage speed with their spin 2.7e-6, cage 0.3e-6; 1.3e-5 to 2.4e-5 over the dimensions'
+    /// uncertainty, docs/validation.md#race-inertia].
     pub race_inertia: f64,
     /// Race drag model. Default [`RaceDrag::thesis_rig`]: Palmgren (3.18) with Z = 0.001
     /// (thesis) and \[assumed\] 7205-pair data; 1.2e-3 N·m under the rig's 34.7 N static load,
@@ -96,7 +98,7 @@ impl BackupBearing {
             name: "bb1".into(),
             contact: ContactParams::default(),
             offset: [0.0; 2],
-            race_inertia: 2e-5,
+            race_inertia: 1.7e-5,
             race_drag: RaceDrag::thesis_rig(),
             race_speed_regularisation: 0.1,
             housing: Housing::default(),

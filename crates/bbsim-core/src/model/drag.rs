@@ -207,8 +207,8 @@ impl RaceDrag {
     /// preload 100 N, C_static 10.2 kN, D_mean 38.5 mm ((25 + 52)/2 mm). Sanity: under the
     /// rig's static load of 34.7 N per bearing τ = 1.2e-3 N·m, 70× below the 0.086 N·m the
     /// contact can transmit (μ·F·R = 0.204·34.7 N·12.2 mm), so the race can catch the rotor;
-    /// at rest (preload only) 8.2e-4 N·m spins a 2e-5 kg·m² race down from 431 rad/s in about
-    /// 10 s, the order of a free ball bearing's run-down.
+    /// at rest (preload only) 8.2e-4 N·m spins a 1.7e-5 kg·m² race down from 431 rad/s in about
+    /// 9 s, the order of a free ball bearing's run-down.
     pub fn thesis_rig() -> Self {
         RaceDrag::Palmgren { z: 0.001, preload: 100.0, static_load_rating: 10.2e3, mean_diameter: 38.5e-3 }
     }
