@@ -534,11 +534,11 @@ fn levitate(p: &AmbParams, x0: [f64; 2], t_end: f64, dt: f64) -> ([f64; 4 + N_ST
 }
 
 /// Half the thesis rotor (3.54 kg) on one AMB of the preset, gravity −9.81 m/s² along y, from
-/// the centre with the AMB at bias (no integral yet): it sags (32 µm with the calibrated gains,
-/// kp 17 944 A/m, kd 2.635 A·s/m; 50–200 µm with the \[assumed\] 6 700 A/m, 4 A·s/m before
-/// them), the integral pulls it back, and after 2.5 s (9 integral time constants of 279 ms, the
-/// real pole −3.59 s⁻¹; 0.5 s with the 53 ms of the gains before) it is within 1 µm of the
-/// reference (it is at 0.002 µm), at rest, carrying its weight; it never comes near the 268 µm
+/// the centre with the AMB at bias (no integral yet): it sags (29 µm with the calibrated gains,
+/// kp 19 498 A/m, kd 2.552 A·s/m; 50–200 µm with the \[assumed\] 6 700 A/m, 4 A·s/m before
+/// them), the integral pulls it back, and after 2.5 s (8 integral time constants of 310 ms, the
+/// real pole ≈ −ki_f·ki/k_eff = −3.23 s⁻¹; 0.5 s with the 53 ms of the gains before) it is
+/// within 1 µm of the reference (it is at 0.005 µm), at rest, carrying its weight; it never comes near the 268 µm
 /// BB clearance and the currents stay inside 0 … limit without saturating. The x axis starts
 /// 50 µm off and returns. RK4 with dt = 10 µs (the fastest pole, −1.3e4 s⁻¹, gives
 /// λ·dt = 0.13); halving dt changes the final position by less than 1e-3 µm.
@@ -569,8 +569,8 @@ fn thesis_rig_preset_levitates_half_the_rotor() {
 }
 
 /// The preset's linearised dynamic stiffness at its rigid-body frequency on half the rotor is what
-/// the calibrated gains (kp 17 944 A/m, kd 2.635 A·s/m: examples/calibration/thesis_ch4.toml)
-/// give: k = 2.10e6 N/m at 122.7 Hz, damping ratio 0.030, k_eff = 2.07e6 N/m (the \[assumed\]
+/// the calibrated gains (kp 19 498 A/m, kd 2.552 A·s/m: examples/calibration/thesis_ch4.toml)
+/// give: k = 2.33e6 N/m at 129.3 Hz, damping ratio 0.023, k_eff = 2.30e6 N/m (the \[assumed\]
 /// gains before them, 6 700 A/m and 4 A·s/m, gave 4.12e5 N/m at 54.4 Hz, ratio 0.19, k_eff
 /// 4.0e5 N/m, in the brief's range 2e5–1e6 N/m, 0.1–0.3), and a free decay of the simulated
 /// loop (x axis, 1 µm, nonlinearity ~1e-5) has the frequency and damping the linearisation
@@ -586,9 +586,9 @@ fn thesis_rig_preset_stiffness_and_damping() {
     }
     let [k, c] = p.dynamic_stiffness(w);
     let zeta = c / (2.0 * (k * HALF_ROTOR).sqrt());
-    assert!((2.05e6..2.15e6).contains(&k), "k = {k}");
-    assert!((0.027..0.033).contains(&zeta), "zeta = {zeta}");
-    assert!((2.05e6..2.1e6).contains(&p.effective_stiffness()), "k_eff = {}", p.effective_stiffness());
+    assert!((2.28e6..2.39e6).contains(&k), "k = {k}");
+    assert!((0.021..0.025).contains(&zeta), "zeta = {zeta}");
+    assert!((2.28e6..2.33e6).contains(&p.effective_stiffness()), "k_eff = {}", p.effective_stiffness());
 
     // free decay: collect the x-peaks of a 1 µm release
     let dt = 1e-5;

@@ -584,7 +584,7 @@ fn thesis_presets() {
     // and its AMBs are AmbParams::thesis_rig(), the preset an [[ambs]] without gains falls back
     // to, but for the coil resistance the file sets (L/R = 2 ms)
     let amb = AmbParams::thesis_rig();
-    assert_eq!((amb.kp, amb.kd), (17944.0, 2.635), "the calibrated gains (examples/calibration/thesis_ch4.toml)");
+    assert_eq!((amb.kp, amb.kd), (19498.0, 2.552), "the calibrated gains (examples/calibration/thesis_ch4.toml)");
     assert_eq!(rig.ambs.len(), 2);
     for a in &rig.ambs {
         let AmbModel::Controller(p) = a.model else { panic!("{}: not the controller model", a.name) };

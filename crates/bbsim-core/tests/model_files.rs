@@ -524,12 +524,11 @@ fn thesis_rig() {
     assert!(m.rotor.supports.is_empty(), "no linear supports: the AMBs hold the rotor");
     let levitated = m.levitated_rotor();
 
-    // modes: with the calibrated AMB gains (kp 17 944 A/m, kd 2.635 A·s/m, k_eff 2.07e6 N/m,
-    // c 392 N·s/m) the rigid-body modes on the AMBs are at 118.1 Hz (translation) and 155.2 Hz
-    // (conical) standing, the two pairs split by the gyroscopic effect at 7000 r/min
-    // (116.7 Hz) to 118.1/118.2 and 152.6/157.9 Hz, just above the top speed (with the
-    // [assumed] gains before them, k_eff 4e5 N/m, 53/68 Hz, below it); the first bending mode,
-    // 398 Hz, well above it
+    // modes: with the calibrated AMB gains (kp 19 498 A/m, kd 2.552 A·s/m, k_eff 2.30e6 N/m,
+    // c 379 N·s/m) the rigid-body modes on the AMBs are at 124.1 Hz (translation) and 163.7 Hz
+    // (conical) standing, the pairs split by the gyroscopic effect at 7000 r/min (116.7 Hz) to
+    // 124.1/124.1 and 161.0/166.4 Hz, above the top speed (with the [assumed] gains before
+    // them, k_eff 4e5 N/m, 53/68 Hz, below it); the first bending mode, 399 Hz, well above it
     let mats = RotorMatrices::assemble(&levitated).unwrap();
     let analysis = ModalAnalysis::new(&mats, ModalSettings::default()).unwrap();
     let top = m.spin_direction.sign() * 7000.0 * PI / 30.0;
@@ -553,8 +552,8 @@ fn thesis_rig() {
                 .join(", ")
         );
         assert!(res.modes.iter().all(|md| !md.rigid_body), "the AMB supports hold every rigid-body mode");
-        assert!(f[..2].iter().all(|v| (117.5..118.8).contains(v)), "translational modes {:?}", &f[..2]);
-        assert!(f[2..4].iter().all(|v| (152.0..158.5).contains(v)), "conical modes {:?}", &f[2..4]);
+        assert!(f[..2].iter().all(|v| (123.5..124.7).contains(v)), "translational modes {:?}", &f[..2]);
+        assert!(f[2..4].iter().all(|v| (160.5..167.0).contains(v)), "conical modes {:?}", &f[2..4]);
         assert!(f[4] > 2.0 * 116.7, "first bending mode {} Hz", f[4]);
     }
 }

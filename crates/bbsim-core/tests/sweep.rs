@@ -47,8 +47,8 @@ fn factors_multiply_the_base_value() {
     assert_eq!(runs[2].sets, vec!["backup_bearings[0].friction=0.408".to_string()]);
     let s = spec(&format!("{HEAD}[[axes]]\nkey = \"backup_bearings[0].race_inertia\"\nfactors = [2]\n")).unwrap();
     assert_eq!(expand(&s)[0].sets, vec!["backup_bearings[0].race_inertia=\"3.4e-5 kg*m^2\"".to_string()]);
-    // several keys: each scales from its own base (the rig's unbalance planes as applied, 103.0
-    // and 74.2 g·mm since its chapter-4 calibration, 163 and 128 g·mm before; as
+    // several keys: each scales from its own base (the rig's unbalance planes as applied, 110.1
+    // and 79.5 g·mm since its chapter-4 calibration, 163 and 128 g·mm before; as
     // examples/sweeps/unbalance.toml sets them)
     let s = spec(&format!(
         "{HEAD}[[axes]]\nkeys = [\"unbalance[0].magnitude\", \"unbalance[1].magnitude\"]\nfactors = [2]\n"
@@ -56,7 +56,7 @@ fn factors_multiply_the_base_value() {
     .unwrap();
     assert_eq!(
         expand(&s)[0].sets,
-        vec!["unbalance[0].magnitude=\"206.0 g*mm\"".to_string(), "unbalance[1].magnitude=\"148.4 g*mm\"".to_string()]
+        vec!["unbalance[0].magnitude=\"220.2 g*mm\"".to_string(), "unbalance[1].magnitude=\"159.0 g*mm\"".to_string()]
     );
 }
 

@@ -7,29 +7,29 @@
 //! Nothing here is tuned to chapter 6: the contact stiffness and damping are the rig's
 //! [assumed] values, the race drag is the thesis' Palmgren law (3.18), the race inertia is the
 //! 7205 pair's from its geometry (1.7e-5 kg·m²), and the AMB gains and the unbalance are those
-//! calibrated against chapter 4 (examples/calibration/thesis_ch4.toml: kp 17 944 A/m,
-//! kd 2.635 A·s/m; 103.0 g·mm at 0°, 74.2 g·mm at −41.5°).
+//! calibrated against chapter 4 (examples/calibration/thesis_ch4.toml: kp 19 498 A/m,
+//! kd 2.552 A·s/m; 110.1 g·mm at 0°, 79.5 g·mm at −40.9°).
 //!
 //! Measured on the calibrated rig (issue 22, default integrator `auto`, largest step 0.1 ms),
 //! per speed over the eight instants, bearing one (bearing two):
 //!
 //! | r/min | rocking windows | whirl windows | lean of the bouncing, revolutions | Vval median |
 //! |---|---|---|---|---|
-//! | 1 173 | 93–98 % (93–97 %) | none | −0.4 … +0.2 (−0.4 … +0.3) | 134 (138) |
-//! | 2 201 | 97–98 % (97–98 %) | none | −0.1 … +0.3 (−0.9 … +0.2) | 123 (122) |
-//! | 4 589 | 0, bouncing | none | +3.8 … +9.8 (−6.7 … +1.4) | 301 (289) |
-//! | 5 097 | 0, bouncing | none | +9.8 … +22.8 (−9.6 … −1.1) | 426 (437) |
-//! | 5 547 | 0, bouncing | backward at 1 of 8 (bb2 only, one 0.1 s window of 30) | −7.5 … +20.1 (−20.2 … +0.1) | 532 (554) |
-//! | 5 883 | 0, bouncing | none | +5.2 … +20.1 (−9.7 … +3.5) | 457 (490) |
+//! | 1 173 | 95–97 % (93–97 %) | none | −0.5 … +0.1 (−0.0 … +0.3) | 135 (139) |
+//! | 2 201 | 95–98 % (97–98 %) | none | −0.1 … +0.3 (−0.7 … +0.1) | 127 (122) |
+//! | 4 589 | 0, bouncing | none | +3.2 … +16.0 (−9.6 … +2.5) | 311 (321) |
+//! | 5 097 | 0, bouncing | none | +20.0 … +35.7 (−10.5 … +4.5) | 427 (431) |
+//! | 5 547 | 0, bouncing | none | +0.9 … +35.6 (−24.9 … +7.4) | 505 (534) |
+//! | 5 883 | 0, bouncing | none | +4.3 … +34.7 (−15.7 … +15.1) | 480 (496) |
 //!
-//! No drop whirls forward; 1 of the 48 whirls backward, at bearing two for one window. Against
-//! the thesis: the low-speed drops rock without whirl, as Figures 34 and 35; from 4 589 r/min up
-//! the drops go on bouncing for the whole 6 s instead of settling to rocking, bearing two's
-//! bouncing leans backward, and bearing one never whirls forward. (The rig before its
-//! calibration, kp 6 700 A/m, kd 4 A·s/m and the thesis' 163 / 128 g·mm as applied, whirled
-//! backward at 1 of 48 drops and forward at bearing one at 5 547 and 5 883 r/min, and leaned
-//! forward at both bearings from 4 589 r/min up; with the race inertia 2e-5 kg·m² and the
-//! largest step 0.2 ms the calibrated rig whirled backward at 5 of 48.)
+//! No drop whirls, forward or backward. Against the thesis: the low-speed drops rock without
+//! whirl, as Figures 34 and 35; from 4 589 r/min up the drops go on bouncing for the whole 6 s
+//! instead of settling to rocking, bearing two's bouncing leans backward, and bearing one never
+//! whirls forward. (The rig before its calibration, kp 6 700 A/m, kd 4 A·s/m and the thesis'
+//! 163 / 128 g·mm as applied, whirled backward at 1 of 48 drops and forward at bearing one at
+//! 5 547 and 5 883 r/min, and leaned forward at both bearings from 4 589 r/min up; the first
+//! calibration, with the race inertia 2e-5 kg·m² and the largest step 0.2 ms, whirled backward
+//! at 5 of 48.)
 
 use std::sync::OnceLock;
 
@@ -135,13 +135,12 @@ fn low_speed_drops_rock_without_whirl() {
 /// the four instants of a speed, at each bearing; measured +40 revolutions and more on the rig
 /// before its calibration).
 ///
-/// A departure of the calibrated rig (kept, not weakened): of the four instants a quarter
-/// revolution apart none whirls backward (one of the odd instants does, 5 547 r/min at
-/// 1.004056 s, bearing two, one 0.1 s window), but bearing two's bouncing leans backward at
-/// every speed from 4 589 r/min, summed over the four instants −4.5 (4 589), −23.5 (5 097),
-/// −35.1 (5 547) and −24.0 (5 883) revolutions (bearing one's +23.4, +60.0, +45.9, +44.0).
+/// A departure of the calibrated rig (kept, not weakened): no drop whirls backward, but bearing
+/// two's bouncing leans backward from 4 589 r/min, summed over the four instants a quarter
+/// revolution apart −8.7 (4 589), −17.3 (5 097) and −44.1 (5 547) revolutions (+7.1 at 5 883;
+/// bearing one's +44.0, +103.2, +67.8, +93.9).
 #[test]
-#[ignore = "departure of the calibrated rig: bb2's bouncing leans backward from 4 589 r/min (-4.5 to -35.1 revolutions over the four instants)"]
+#[ignore = "departure of the calibrated rig: bb2's bouncing leans backward at 4 589-5 547 r/min (-8.7 to -44.1 revolutions over the four instants)"]
 fn no_backward_whirl_at_any_speed() {
     assert_eq!(drops().len(), SPEEDS_RPM.len() * INSTANTS);
     for d in drops().iter().filter(|d| d.instant % 2 == 0) {
@@ -165,10 +164,10 @@ fn no_backward_whirl_at_any_speed() {
 /// calibration), each whirl lasting at least a 0.1 s window at more than 10 Hz.
 ///
 /// A departure of the calibrated rig (kept, not weakened): bearing one whirls forward at none of
-/// the eight drops (none of the 48), and at 5 547 r/min its bouncing leans between −7.5 and
-/// +20.1 revolutions over the eight instants (+5.2 … +20.1 at 5 883 r/min).
+/// the eight drops (none of the 48), and its bouncing leans between +0.9 and +35.6 revolutions
+/// over the eight instants at 5 547 r/min (+4.3 … +34.7 at 5 883 r/min): below 5 at some.
 #[test]
-#[ignore = "departure of the calibrated rig: bb1 whirls forward at 0 of 8 drops; its bouncing leans down to -7.5 revolutions at 5 547 r/min"]
+#[ignore = "departure of the calibrated rig: bb1 whirls forward at 0 of 8 drops; its bouncing leans only +0.9 revolutions at one 5 547 r/min instant"]
 fn bearing_one_whirls_forward_at_5547_and_5883() {
     let mut with_whirl = 0;
     for rpm in [5547.0, 5883.0] {
@@ -210,15 +209,15 @@ fn verdicts() -> Vec<(f64, &'static str, String, bool, String)> {
 
 /// Issue 22, part 3: the thesis' words as numbers (examples/validation/thesis_ch6.toml's
 /// `expect`), over 8 failure instants per speed. What the calibrated rig meets today may not
-/// regress: 13 of the 26 criteria, all four at 1 173 and at 2 201 r/min (Vval medians 134 / 138
-/// and 123 / 122), no backward whirl at 4 589 and 5 097 r/min, and at 5 883 r/min no backward
-/// whirl and both Vval medians (457, 490). The others are the departures
-/// [`chapter_6_all_criteria`] names. (The rig before its calibration, with the same integrator
-/// settings, met 12: bb1's forward whirl first at 5 883 and both Vval medians at 5 547, but
-/// neither Vval median at 2 201 nor at 5 883, and not no backward whirl at 5 547.)
+/// regress: 14 of the 26 criteria, all four at 1 173 and at 2 201 r/min (Vval medians 135 / 139
+/// and 127 / 122), no backward whirl at every speed, and at 5 883 r/min both Vval medians (480,
+/// 496). The others are the departures [`chapter_6_all_criteria`] names. (The rig before its
+/// calibration, with the same integrator settings, met 12: bb1's forward whirl first at 5 883
+/// and both Vval medians at 5 547, but neither Vval median at 2 201 nor at 5 883, and not no
+/// backward whirl at 5 547.)
 #[test]
 fn chapter_6_criteria_met_today_still_hold() {
-    let met_today: [(f64, &str, &str); 13] = [
+    let met_today: [(f64, &str, &str); 14] = [
         (1173.0, "ends_rocking", "bb1"),
         (1173.0, "vval_median", "bb1"),
         (1173.0, "vval_median", "bb2"),
@@ -229,6 +228,7 @@ fn chapter_6_criteria_met_today_still_hold() {
         (2201.0, "no_backward_whirl", "all"),
         (4589.0, "no_backward_whirl", "all"),
         (5097.0, "no_backward_whirl", "all"),
+        (5547.0, "no_backward_whirl", "all"),
         (5883.0, "vval_median", "bb1"),
         (5883.0, "vval_median", "bb2"),
         (5883.0, "no_backward_whirl", "all"),
@@ -243,10 +243,10 @@ fn chapter_6_criteria_met_today_still_hold() {
 }
 
 /// The validation's target (issue 22, part 3): every criterion of the study at every speed.
-/// Not met on the calibrated rig (13 of 26): from 4 589 r/min up bb1 never ends rocking (0 of 8
+/// Not met on the calibrated rig (14 of 26): from 4 589 r/min up bb1 never ends rocking (0 of 8
 /// at each speed), forward whirl comes first at bb1 in 0 of 8 drops at 5 547 and at 5 883 r/min,
-/// the Vval medians lie a class high at 4 589 (301 / 289), 5 097 (426 / 437) and 5 547 r/min
-/// (532 / 554), and one drop whirls backward at 5 547 r/min (bb2, one window). The departures
+/// and the Vval medians lie a class high at 4 589 (311 / 321), 5 097 (427 / 431) and 5 547 r/min
+/// (505 / 534). The departures
 /// of the older tests, ignored with
 /// their measured numbers: [`no_backward_whirl_at_any_speed`] and
 /// [`bearing_one_whirls_forward_at_5547_and_5883`]. Run with `--ignored` to see where the rig

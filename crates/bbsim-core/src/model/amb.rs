@@ -212,12 +212,12 @@ pub struct AmbParams {
     pub pole_half_angle: f64,
     /// Bias current i0, A. Default 2 A.
     pub bias_current: f64,
-    /// Proportional gain kp, A/m. Default 17 944 A/m \[calibrated: `examples/calibration/thesis_ch4.toml`, O1 §6.3 + O2 §4.4;
+    /// Proportional gain kp, A/m. Default 19 498 A/m \[calibrated: `examples/calibration/thesis_ch4.toml`, O1 §6.3 + O2 §4.4;
     /// docs/validation.md#calibration-against-chapter-4\].
     pub kp: f64,
     /// Integral gain ki, A/(m·s). Default 50 000 A/(m·s).
     pub ki: f64,
-    /// Derivative gain kd, A·s/m. Default 2.635 A·s/m \[calibrated: `examples/calibration/thesis_ch4.toml`, O1 §6.3 + O2 §4.4;
+    /// Derivative gain kd, A·s/m. Default 2.552 A·s/m \[calibrated: `examples/calibration/thesis_ch4.toml`, O1 §6.3 + O2 §4.4;
     /// docs/validation.md#calibration-against-chapter-4\].
     pub kd: f64,
     /// Time constant tf of the first-order derivative filter, s (derivative kd·s/(tf·s + 1));
@@ -267,16 +267,16 @@ impl AmbParams {
     ///   lamination stack of `examples/thesis_rig.toml`; i0 = 2 A \[assumed\] gives a bias flux
     ///   density μ0·N·i0/(2·g0) = 0.50 T; limit 4 A = 2·i0 \[assumed\] (1.0 T, below saturation;
     ///   297 N per axis, against 34.7 N of weight per AMB).
-    /// - kp = 17 944 A/m, kd = 2.635 A·s/m \[calibrated: `examples/calibration/thesis_ch4.toml`,
+    /// - kp = 19 498 A/m, kd = 2.552 A·s/m \[calibrated: `examples/calibration/thesis_ch4.toml`,
     ///   O1 §6.3 + O2 §4.4; docs/validation.md#calibration-against-chapter-4\]: the thesis'
     ///   AMB-force unbalance method (4.3)/(4.4) on simulated levitated records at
     ///   1 000–5 000 r/min reads its 163 / 128 g·mm, 29.71° apart, and bearing one's levitated
     ///   orbit reaches its clearance from 6 000 r/min (the \[assumed\] gains before them were
     ///   6 700 A/m and 4 A·s/m, k_eff = 4.0·10⁵ N/m). ki = 50 000 A/(m·s), tf = 0.1 ms,
     ///   amplifier 2 kHz \[assumed\]. With ki_f = 148.6 N/A and ks = 5.94·10⁵ N/m they give
-    ///   k_eff = 2.07·10⁶ N/m and ki_f·kd = 392 N·s/m (without the amplifier and filter lags);
-    ///   on half the rotor (3.54 kg) the loop's dynamic stiffness equals m·ω² at 122.7 Hz, where
-    ///   it acts as k = 2.10·10⁶ N/m, c = 162 N·s/m (damping ratio 0.03).
+    ///   k_eff = 2.30·10⁶ N/m and ki_f·kd = 379 N·s/m (without the amplifier and filter lags);
+    ///   on half the rotor (3.54 kg) the loop's dynamic stiffness equals m·ω² at 129.3 Hz, where
+    ///   it acts as k = 2.33·10⁶ N/m, c = 132 N·s/m (damping ratio 0.023).
     /// - L = 20 mH = μ0·N²·A/(2·g0), R = 1 Ω \[assumed\]: coil decay time L/R = 20 ms.
     /// - sensor range ±0.5 mm \[assumed\]: covers the whole BB clearance.
     pub fn thesis_rig() -> Self {
@@ -286,9 +286,9 @@ impl AmbParams {
             pole_area: 4.0e-4,
             pole_half_angle: std::f64::consts::FRAC_PI_8,
             bias_current: 2.0,
-            kp: 17944.0,
+            kp: 19498.0,
             ki: 50_000.0,
-            kd: 2.635,
+            kd: 2.552,
             derivative_time_constant: 1.0e-4,
             amplifier_bandwidth: 2000.0,
             current_limit: 4.0,

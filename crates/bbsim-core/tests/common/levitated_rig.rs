@@ -7,11 +7,11 @@
 ///
 /// The rig is a test bed here, not the subject: the text sets its own AMB gains and unbalance,
 /// the values these round trips were written for, whatever the built-in rig holds. Controller
-/// gains kp = 6 700 A/m, kd = 4 A·s/m (the built-in rig's calibrated 1.794e4 A/m and
-/// 2.635 A·s/m put a resonance near 6 000 r/min, where bearing one's orbit reaches its
+/// gains kp = 6 700 A/m, kd = 4 A·s/m (the built-in rig's calibrated 1.950e4 A/m and
+/// 2.552 A·s/m put a resonance near 6 000 r/min, where bearing one's orbit reaches its
 /// clearance), and the unbalance 163 g·mm at 0° (amb1) and 128 g·mm at 29.71° (amb2), the
-/// `TRUE_ME` of the tests (the built-in rig applies the calibrated 103.0 g·mm at 0° and
-/// 74.2 g·mm at −41.5°).
+/// `TRUE_ME` of the tests (the built-in rig applies the calibrated 110.1 g·mm at 0° and
+/// 79.5 g·mm at −40.9°).
 pub fn rig_text(linear: bool, rpm: f64, end: f64) -> String {
     let mut out = String::from(
         "# A test bed of the unbalance round trips (crates/bbsim-core/tests/common/levitated_rig.rs):\n\
