@@ -58,6 +58,12 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
         fin.failed,
         a.out.display()
     );
+    if fin.rows > 0 && fin.failed == fin.rows {
+        anyhow::bail!(
+            "every one of the {} runs failed (their errors are in results.csv's status column and in runs.jsonl)",
+            fin.rows
+        );
+    }
     Ok(())
 }
 

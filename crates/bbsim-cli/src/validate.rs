@@ -18,6 +18,10 @@ pub fn validate(file: Option<&Path>, out: &Path, jobs: Option<usize>) -> Result<
     print_table(&study);
     print_checks(&study);
     println!("wrote validation.html, orbit_grid.png, validation.csv, validation.json in {}", out.display());
+    let failed = study.drops.iter().filter(|d| d.error.is_some()).count();
+    if !study.drops.is_empty() && failed == study.drops.len() {
+        anyhow::bail!("every one of the {failed} drops failed (their errors are above and in validation.csv)");
+    }
     Ok(())
 }
 

@@ -152,8 +152,18 @@ fn tiny_sweep(dir: &Path) -> PathBuf {
     p
 }
 
+/// The journal's records, without their checksums (a record edited by a test is then an
+/// unsealed one, checked on its contents alone).
 fn journal_lines(out: &Path) -> Vec<serde_json::Value> {
-    std::fs::read_to_string(out.join("runs.jsonl")).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect()
+    std::fs::read_to_string(out.join("runs.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let mut v: serde_json::Value = serde_json::from_str(l).unwrap();
+            v.as_object_mut().unwrap().remove("crc32");
+            v
+        })
+        .collect()
 }
 
 /// Part 8: each journal record is checked against the design before it is trusted; a bad one
@@ -277,4 +287,170 @@ fn analyze_refuses_every_bad_record_of_the_corpus() {
         assert!(err.contains(want), "{what}: {err}");
         assert!(!err.contains("panicked") && !out.contains("NaN"), "{what}: {err}");
     }
+}
+
+/// The ids of the runs a resumed sweep trusts from its journal as it stands (the journal is
+/// rewritten without the lines it rejects, as `--resume` reads it), or the error that refuses it.
+fn trusted(sw: &bbsim_output::sweep::Sweep) -> Result<Vec<usize>, String> {
+    Ok(sw.read_journal().map_err(|e| format!("{e:#}"))?.done.into_keys().collect())
+}
+
+/// Issue 25, part 1: a byte-level corpus on a real journal (three runs). Every line cut at every
+/// byte (the rest of the file after it), every byte changed to 0xff and every bit 0 flipped,
+/// 0xff inserted before every byte, and the journal re-encoded as UTF-16 or UTF-32. Each case:
+/// the journal rewritten by the resume holds only lines of the original, every run whose line is
+/// untouched is kept (a cut line runs into the next one, so that one is lost too), and
+/// a wide encoding is refused by name with the file left as it was. Then the issue's own
+/// reproduction and two more cases resume end to end to the uninterrupted results.csv, and a
+/// results.csv is never replaced by a shorter table.
+#[test]
+fn no_damaged_journal_loses_or_hides_a_result() {
+    let dir = temp("corpus");
+    let file = tiny_sweep(&dir);
+    let out = dir.join("out");
+    let (f, o) = (file.to_str().unwrap(), out.to_str().unwrap());
+    let (ok, _, err) = bbsim(&["sweep", f, "--out", o]);
+    assert!(ok, "{err}");
+    let journal = out.join("runs.jsonl");
+    let original = std::fs::read(&journal).unwrap();
+    let csv0 = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let lines: Vec<&[u8]> = original.split_inclusive(|&b| b == b'\n').collect();
+    assert_eq!(lines.len(), 3);
+    let id_of = |l: &[u8]| -> usize {
+        let v: serde_json::Value = serde_json::from_slice(l).unwrap();
+        v["run"].as_u64().unwrap() as usize
+    };
+    let ids: Vec<usize> = lines.iter().map(|l| id_of(l)).collect();
+    // the line (index) each byte of the file belongs to
+    let line_of: Vec<usize> = lines.iter().enumerate().flat_map(|(i, l)| std::iter::repeat(i).take(l.len())).collect();
+    let sw = bbsim_output::sweep::open(&file, &out, true, None).unwrap();
+    let mut cases = 0;
+    let mut check = |bytes: Vec<u8>, lost: &[usize], what: &str| {
+        std::fs::write(&journal, &bytes).unwrap();
+        let kept = trusted(&sw).unwrap_or_else(|e| panic!("{what}: {e}"));
+        for (i, id) in ids.iter().enumerate() {
+            assert!(lost.contains(&i) || kept.contains(id), "{what}: run {id} (line {}) lost; kept {kept:?}", i + 1);
+        }
+        let after = std::fs::read(&journal).unwrap();
+        for l in after.split_inclusive(|&b| b == b'\n') {
+            assert!(
+                lines.contains(&l),
+                "{what}: the journal keeps a line that is not the original's: {:?}",
+                String::from_utf8_lossy(l)
+            );
+        }
+        assert_eq!(after.split_inclusive(|&b| b == b'\n').count(), kept.len(), "{what}");
+        cases += 1;
+    };
+    // every line cut at every byte, the rest of the file after it
+    for (i, l) in lines.iter().enumerate() {
+        for k in 0..l.len() {
+            let bytes =
+                [&original[..line_of.iter().position(|&x| x == i).unwrap() + k], &lines[i + 1..].concat()[..]].concat();
+            let lost: Vec<usize> = if k == 0 { vec![i] } else { vec![i, i + 1] };
+            check(bytes, &lost, &format!("line {} cut at byte {k}", i + 1));
+        }
+    }
+    // every byte changed to 0xff, or its lowest bit flipped; 0xff inserted before every byte
+    for p in 0..original.len() {
+        let i = line_of[p];
+        let lost = if original[p] == b'\n' { vec![i, i + 1] } else { vec![i] };
+        for new in [0xff, original[p] ^ 1] {
+            let mut b = original.clone();
+            b[p] = new;
+            check(b, &lost, &format!("byte {p} set to 0x{new:02x}"));
+        }
+        let mut b = original.clone();
+        b.insert(p, 0xff);
+        check(b, &[i], &format!("0xff inserted at byte {p}"));
+    }
+    // the journal re-encoded: refused by name, nothing changed
+    let text = String::from_utf8(original.clone()).unwrap();
+    let wide: [(&str, Vec<u8>); 4] = [
+        ("UTF-16LE", [vec![0xff, 0xfe], text.encode_utf16().flat_map(|u| u.to_le_bytes()).collect()].concat()),
+        ("UTF-16BE", text.encode_utf16().flat_map(|u| u.to_be_bytes()).collect()),
+        ("UTF-16LE", text.encode_utf16().flat_map(|u| u.to_le_bytes()).collect()),
+        ("UTF-32LE", text.chars().flat_map(|c| (c as u32).to_le_bytes()).collect()),
+    ];
+    for (enc, bytes) in wide {
+        std::fs::write(&journal, &bytes).unwrap();
+        let e = trusted(&sw).expect_err(enc);
+        assert!(e.contains(enc) && e.contains("nothing was changed"), "{e}");
+        assert_eq!(std::fs::read(&journal).unwrap(), bytes, "{enc}: the file was changed");
+    }
+    assert_eq!(cases, 4 * original.len(), "a cut at every byte, two changes of it and an insertion before it");
+
+    // end to end: the issue's reproduction (a 0xff line appended to a finished sweep), a record
+    // cut in the middle, a digit changed; each resumes to the uninterrupted tables
+    let strip =
+        |s: &str| -> Vec<String> { s.lines().map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a).to_string()).collect() };
+    let digit = original.iter().position(|b| b.is_ascii_digit() && b != &b'0').unwrap();
+    let mut changed = original.clone();
+    changed[digit] = if changed[digit] == b'9' { b'8' } else { changed[digit] + 1 };
+    for (what, bytes) in [
+        ("0xff appended", [original.clone(), b"\xff\n".to_vec()].concat()),
+        ("line 2 cut", [lines[0], &lines[1][..40], lines[2]].concat()),
+        ("a digit changed", changed),
+    ] {
+        std::fs::write(&journal, &bytes).unwrap();
+        let (ok, stdout, err) = bbsim(&["sweep", f, "--out", o, "--resume"]);
+        assert!(ok, "{what}: {err}");
+        assert!(err.contains("warning:") && !stdout.contains("0 done before"), "{what}: {stdout}{err}");
+        assert_eq!(strip(&std::fs::read_to_string(out.join("results.csv")).unwrap()), strip(&csv0), "{what}");
+        assert_eq!(std::fs::read(&journal).unwrap().split(|&b| b == b'\n').filter(|l| !l.is_empty()).count(), 3);
+    }
+
+    // a results.csv with more runs than the journal is not replaced by the shorter table
+    let before = std::fs::read(out.join("results.csv")).unwrap();
+    std::fs::write(&journal, lines[0]).unwrap();
+    let sw = bbsim_output::sweep::open(&file, &out, true, None).unwrap();
+    let e = sw.finish().err().expect("refused");
+    assert!(format!("{e:#}").contains("results.csv holds 3 runs but the journal only 1"), "{e:#}");
+    assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), before, "results.csv was changed");
+}
+
+/// Issue 25, part 1: a sweep whose runs all fail exits non-zero and says so (the tables with
+/// the errors are still written).
+#[test]
+fn a_sweep_whose_runs_all_fail_exits_non_zero() {
+    let dir = temp("allfail");
+    let p = dir.join("sweep.toml");
+    std::fs::write(
+        &p,
+        "version = 1\nname = \"all fail\"\nbase = \"thesis_rig\"\n\
+         set = [\"rotor.kind=\\\"rigid\\\"\", \"event.end_time=0.05\", \"event.failure_time=0.01\", \
+         \"solver.method=\\\"dopri5\\\"\", \"solver.max_step=\\\"0.2 ms\\\"\", \"solver.min_step=\\\"0.15 ms\\\"\", \
+         \"solver.initial_step=\\\"0.2 ms\\\"\"]\n\
+         [[axes]]\nkeys = [\"backup_bearings[0].friction\"]\nname = \"mu\"\nvalues = [0.1, 0.2]\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (ok, _, err) = bbsim(&["sweep", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(!ok && err.contains("every one of the 2 runs failed"), "{err}");
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    assert_eq!(csv.lines().filter(|l| l.contains("error: the integrator got stuck")).count(), 2, "{csv}");
+}
+
+/// Issue 25, part 1: a validation study whose drops all fail exits non-zero and says so (its
+/// table, with the errors, is still written).
+#[test]
+fn a_validation_whose_drops_all_fail_exits_non_zero() {
+    let dir = temp("validate-fail");
+    let rig =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/thesis_rig.toml")).unwrap();
+    // a smallest step just under the largest: the integrator is stuck from the start
+    let rig = rig
+        + "\n[solver]\nmethod = \"dopri5\"\nmax_step = \"0.2 ms\"\nmin_step = \"0.15 ms\"\ninitial_step = \"0.2 ms\"\n";
+    std::fs::write(dir.join("rig.toml"), rig).unwrap();
+    let study = dir.join("study.toml");
+    std::fs::write(
+        &study,
+        "version = 1\nname = \"all fail\"\nbase = \"rig.toml\"\ninstants = 2\nfirst_failure = \"0.02 s\"\ndrop = \"0.02 s\"\n\
+         [[speeds]]\nspeed = \"1173 rpm\"\nfigure = \"Figure 34\"\nthesis = \"rocking\"\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (ok, stdout, err) = bbsim(&["validate", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(!ok && err.contains("every one of the 2 drops failed"), "{stdout}{err}");
+    assert!(std::fs::read_to_string(out.join("validation.csv")).unwrap().contains("stuck"));
 }

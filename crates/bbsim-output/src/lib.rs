@@ -32,6 +32,7 @@ pub mod describe;
 pub mod drop;
 pub mod files;
 pub mod identify;
+pub mod journal_lines;
 pub mod model_input;
 pub mod modes;
 pub mod number;

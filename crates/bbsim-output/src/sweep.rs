@@ -248,39 +248,33 @@ pub struct JournalRead {
     pub rejected: Vec<String>,
 }
 
-/// The journal's finished runs: (id → line). Each complete line is checked by `check` (its
-/// run id, or why it cannot be trusted); a line that is not JSON, fails its check or repeats a
-/// run already read is rejected, reported and dropped, and the records after it are kept. A
-/// last line cut short by a kill is dropped silently. The file is rewritten with the kept
-/// lines only when something was dropped, so the next append starts clean and a rejected run
-/// is rerun, never kept.
+/// The journal's finished runs: (id → line), read by [`crate::journal_lines::read`] (a cut
+/// last line or a blank one is dropped silently; a line that is not UTF-8, not JSON or fails its
+/// checksum is rejected; a UTF-16 journal is refused by name). Each record is checked by
+/// `check` (its run id, or why it cannot be trusted); a record that fails its check or repeats
+/// a run already read is rejected too. Rejected lines are reported and dropped, and the records
+/// after them are kept. The file is rewritten with the kept lines only when something was
+/// dropped, so the next append starts clean and a rejected run is rerun, never kept.
 fn read_journal(path: &Path, check: impl Fn(&Value) -> Result<usize, String>) -> Result<JournalRead> {
+    use crate::journal_lines::Line;
     let mut read = JournalRead { done: BTreeMap::new(), rejected: Vec::new() };
-    let Ok(text) = std::fs::read_to_string(path) else { return Ok(read) };
+    let journal = crate::journal_lines::read(path)?;
+    let mut dropped = journal.dropped;
     let mut kept = String::new();
-    let mut dropped = false;
-    let lines: Vec<&str> = text.split_inclusive('\n').collect();
-    for (i, line) in lines.iter().enumerate() {
-        let at = format!("{} line {}", path.display(), i + 1);
-        if !line.ends_with('\n') {
-            dropped = true; // the last line, cut short by a kill
-            continue;
-        }
-        if line.trim().is_empty() {
-            dropped = true;
-            continue;
-        }
-        let verdict = serde_json::from_str::<Value>(line.trim())
-            .map_err(|e| format!("not a JSON record ({e})"))
-            .and_then(|v| check(&v).map(|id| (id, v)));
+    for (n, line) in journal.lines {
+        let at = format!("{} line {n}", path.display());
+        let verdict = match line {
+            Line::Record { value, text } => check(&value).map(|id| (id, value, text)),
+            Line::Bad(why) => Err(why),
+        };
         match verdict {
-            Ok((id, _)) if read.done.contains_key(&id) => {
+            Ok((id, ..)) if read.done.contains_key(&id) => {
                 read.rejected.push(format!("{at}: a second record of run {id} (the first is kept)"));
                 dropped = true;
             }
-            Ok((id, v)) => {
+            Ok((id, v, text)) => {
                 read.done.insert(id, v);
-                kept.push_str(line);
+                kept.push_str(&text);
             }
             Err(why) => {
                 read.rejected.push(format!("{at}: {why}; the run is done again"));
@@ -309,9 +303,15 @@ fn params_json(spec: &SweepSpec, run: &Run) -> Map<String, Value> {
     task_params(&task(spec, run, None))
 }
 
+/// The keys of a journal record ([`run_task_until`]), its checksum aside.
+const RECORD_KEYS: [&str; 6] = ["run", "status", "params", "sets", "figures", "wall_s"];
+
 /// Whether journal line `v` is a record of a run of this design and shard: its id in range
 /// and in the shard, its params and sets those of that run.
 fn check_record(v: &Value, spec: &SweepSpec, all: &[Run], shard: (usize, usize)) -> Result<usize, String> {
+    if let Some(k) = v.as_object().and_then(|m| m.keys().find(|k| !RECORD_KEYS.contains(&k.as_str()))) {
+        return Err(format!("an unknown key {k:?} (a record has {})", RECORD_KEYS.join(", ")));
+    }
     let id = v["run"].as_u64().ok_or("no run id")? as usize;
     let run = all.get(id).ok_or_else(|| format!("run {id} is out of range (the sweep has {} runs)", all.len()))?;
     if id % shard.1 != shard.0 - 1 {
@@ -408,7 +408,7 @@ impl Journal {
     /// Appends one run's line, flushed and synced to disk before it returns.
     pub fn append(&self, line: &Value) -> std::io::Result<()> {
         let mut f = self.0.lock().unwrap_or_else(|p| p.into_inner());
-        writeln!(f, "{line}").and_then(|_| f.flush()).and_then(|_| f.sync_data())
+        writeln!(f, "{}", crate::journal_lines::seal(line)).and_then(|_| f.flush()).and_then(|_| f.sync_data())
     }
 }
 
@@ -502,16 +502,38 @@ impl Sweep {
         Ok(())
     }
 
+    /// The journal read back and checked against this sweep's design, as [`open`] reads it
+    /// (the file rewritten without the lines it rejects).
+    pub fn read_journal(&self) -> Result<JournalRead> {
+        let (spec, all, shard) = (&self.spec, &self.all, self.shard);
+        read_journal(&self.out.join("runs.jsonl"), |v| check_record(v, spec, all, shard))
+    }
+
     /// results.csv and results.parquet from the journal, then the plots.
     pub fn finish(&self) -> Result<Finished> {
-        let (spec, all, shard) = (&self.spec, &self.all, self.shard);
-        let done = read_journal(&self.out.join("runs.jsonl"), |v| check_record(v, spec, all, shard))?.done;
+        let done = self.read_journal()?.done;
         let rows: Vec<&Value> = self.mine().iter().filter_map(|r| done.get(&r.id)).collect();
+        // never replace tables with fewer rows than they hold: a journal that lost records
+        // (whatever the way) must not take the results with it
+        let had = results_rows(&self.out.join("results.csv"));
+        if had > rows.len() {
+            bail!(
+                "{}: results.csv holds {had} runs but the journal only {}: not overwriting it (see the journal \
+                 warnings above; move results.csv away to write the tables of the journal as it is)",
+                self.out.display(),
+                rows.len()
+            );
+        }
         write_results(&self.out, &spec_axis_names(&self.meta), &rows)?;
         let failed = rows.iter().filter(|r| r["status"] != "ok").count();
         let plots = crate::sweep_plot::plot_sweep(&self.out, &[]);
         Ok(Finished { rows: rows.len(), failed, plots })
     }
+}
+
+/// The data rows of an existing results.csv (0 when there is none or it cannot be read as CSV).
+fn results_rows(path: &Path) -> usize {
+    csv::Reader::from_path(path).map(|mut r| r.records().filter(|x| x.is_ok()).count()).unwrap_or(0)
 }
 
 fn spec_axis_names(meta: &Value) -> Vec<String> {
@@ -610,7 +632,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Merged> {
     crate::files::write(&out.join("sweep.json"), serde_json::to_string_pretty(&merged)?)?;
     let mut f = crate::files::create(&out.join("runs.jsonl"))?;
     for v in all.values() {
-        writeln!(f, "{v}")?;
+        writeln!(f, "{}", crate::journal_lines::seal(v))?;
     }
     let rows: Vec<&Value> = all.values().collect();
     write_results(out, &spec_axis_names(&meta), &rows)?;

@@ -45,9 +45,10 @@ def cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
 
 
 def without_wall(doc):
-    """A summary (or journal line) without its wall-time fields."""
+    """A summary (or journal line) without its wall-time fields (and a journal line's checksum,
+    which covers its wall time)."""
     if isinstance(doc, dict):
-        return {k: without_wall(v) for k, v in doc.items() if k != "wall_s"}
+        return {k: without_wall(v) for k, v in doc.items() if k not in ("wall_s", "crc32")}
     if isinstance(doc, list):
         return [without_wall(v) for v in doc]
     return doc

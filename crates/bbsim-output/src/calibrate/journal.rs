@@ -45,6 +45,9 @@ pub fn line(spec: &CalibrationSpec, values: &[f64], figures: &[Result<f64, Strin
     json!({ "sets": spec.sets(values), "params": params, "observations": obs, "exact": exact, "errors": errors, "status": status, "wall_s": wall_s })
 }
 
+/// The keys of an evaluation's record ([`line`]), its checksum aside.
+const RECORD_KEYS: [&str; 7] = ["sets", "params", "observations", "exact", "errors", "status", "wall_s"];
+
 fn sets_of(v: &Value) -> Option<Vec<String>> {
     v["sets"].as_array()?.iter().map(|s| s.as_str().map(String::from)).collect()
 }
@@ -55,35 +58,40 @@ impl Journal {
     pub fn open(path: &Path, names: &[String]) -> Result<(Journal, Vec<String>)> {
         let mut records = BTreeMap::new();
         let mut rejected = Vec::new();
-        let text = std::fs::read_to_string(path).unwrap_or_default();
+        let journal = crate::journal_lines::read(path)?;
         let mut kept = String::new();
-        let mut dropped = false;
-        for (i, l) in text.split_inclusive('\n').enumerate() {
-            if !l.ends_with('\n') || l.trim().is_empty() {
-                dropped = true; // cut short by a kill, or blank
-                continue;
-            }
-            let at = format!("{} line {}", path.display(), i + 1);
-            let check =
-                serde_json::from_str::<Value>(l.trim()).map_err(|e| format!("not a JSON record ({e})")).and_then(|v| {
-                    let sets = sets_of(&v).ok_or("no sets")?;
-                    let exact = v["exact"].as_array().ok_or("no exact values")?;
-                    let same = v["observations"]
-                        .as_object()
-                        .is_some_and(|o| o.len() == names.len() && names.iter().all(|n| o.contains_key(n)));
-                    if !same || exact.len() != names.len() {
-                        return Err("its observations are not this file's".to_string());
+        let mut dropped = journal.dropped;
+        for (n, line) in journal.lines {
+            let at = format!("{} line {n}", path.display());
+            let check = match line {
+                crate::journal_lines::Line::Bad(why) => Err(why),
+                crate::journal_lines::Line::Record { value: v, text } => {
+                    let unknown =
+                        v.as_object().and_then(|m| m.keys().find(|k| !RECORD_KEYS.contains(&k.as_str())).cloned());
+                    match unknown {
+                        Some(k) => Err(format!("an unknown key {k:?} (a record has {})", RECORD_KEYS.join(", "))),
+                        None => (|| {
+                            let sets = sets_of(&v).ok_or("no sets")?;
+                            let exact = v["exact"].as_array().ok_or("no exact values")?;
+                            let same = v["observations"]
+                                .as_object()
+                                .is_some_and(|o| o.len() == names.len() && names.iter().all(|n| o.contains_key(n)));
+                            if !same || exact.len() != names.len() {
+                                return Err("its observations are not this file's".to_string());
+                            }
+                            Ok((sets, v, text))
+                        })(),
                     }
-                    Ok((sets, v))
-                });
+                }
+            };
             match check {
-                Ok((sets, _)) if records.contains_key(&sets) => {
+                Ok((sets, ..)) if records.contains_key(&sets) => {
                     rejected.push(format!("{at}: a second record of the same parameters (the first is kept)"));
                     dropped = true;
                 }
-                Ok((sets, v)) => {
+                Ok((sets, v, text)) => {
                     records.insert(sets, v);
-                    kept.push_str(l);
+                    kept.push_str(&text);
                 }
                 Err(why) => {
                     rejected.push(format!("{at}: {why}; the evaluation is done again"));
@@ -122,7 +130,7 @@ impl Journal {
     pub fn append(&self, sets: Vec<String>, line: &Value) -> Result<()> {
         {
             let mut f = self.file.lock().unwrap_or_else(|p| p.into_inner());
-            writeln!(f, "{line}").and_then(|_| f.flush()).and_then(|_| f.sync_data())?;
+            writeln!(f, "{}", crate::journal_lines::seal(line)).and_then(|_| f.flush()).and_then(|_| f.sync_data())?;
         }
         self.lock().insert(sets, line.clone());
         Ok(())
