@@ -40,26 +40,30 @@ pub fn modes(
     let speeds: Vec<f64> = speeds.iter().map(|s| parse_speed_arg(s)).collect::<Result<_>>()?;
     let modes = bbsim_output::modes::modes(&model, &speeds, num_modes, shapes, full)?;
     if json_out {
-        println!("{}", serde_json::to_string_pretty(&bbsim_output::modes::modes_json(&model, &modes))?);
-        return Ok(());
+        return print_out(&(serde_json::to_string_pretty(&bbsim_output::modes::modes_json(&model, &modes))? + "\n"));
     }
+    use std::fmt::Write as _;
+    let mut out = String::new();
     let sign = model.spin_direction.sign();
     let z = model.rotor.node_positions();
     let results = &modes.results;
-    println!(
+    let _ = writeln!(
+        out,
         "Modes of {} ({} coordinates{})",
         model.name,
         modes.coordinates,
         if modes.coordinates < modes.dof { ", modal reduction" } else { "" }
     );
     for (s, r) in results {
-        println!(
+        let _ = writeln!(
+            out,
             "\nspeed {:.1} rpm ({:.2} rad/s, {})",
             s / RPM,
             s,
             if sign > 0.0 { "counter-clockwise" } else { "clockwise" }
         );
-        println!(
+        let _ = writeln!(
+            out,
             "  {:>3}  {:>11}  {:>11}  {:>12}  {:>10}  {:>10}  whirl",
             "#", "f_n [Hz]", "f_d [Hz]", "ω_n [rad/s]", "ζ [-]", "log dec"
         );
@@ -73,7 +77,8 @@ pub fn modes(
             } else {
                 ""
             };
-            println!(
+            let _ = writeln!(
+                out,
                 "  {:>3}  {:>11.4}  {:>11.4}  {:>12.3}  {}  {}  {}{note}",
                 i + 1,
                 m.natural_frequency / two_pi,
@@ -84,13 +89,15 @@ pub fn modes(
                 whirl_str(m.whirl)
             );
             if let Some(sh) = &m.shape {
-                println!(
+                let _ = writeln!(
+                    out,
                     "       {:>4} {:>9} {:>8} {:>8} {:>8} {:>8}",
                     "node", "z [mm]", "|x|", "∠x [°]", "|y|", "∠y [°]"
                 );
                 for (j, zj) in z.iter().enumerate() {
                     let (x, y) = (sh.x[j], sh.y[j]);
-                    println!(
+                    let _ = writeln!(
+                        out,
                         "       {:>4} {:>9.1} {:>8.4} {:>8.1} {:>8.4} {:>8.1}",
                         j,
                         zj * 1e3,
@@ -103,7 +110,7 @@ pub fn modes(
             }
         }
     }
-    Ok(())
+    print_out(&out)
 }
 
 pub fn campbell(
@@ -182,6 +189,18 @@ pub fn import_ross(ross: &Path, output: &Path, force: bool) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Writes `text` to standard output and flushes it. A write error (a full disk) is an error
+/// naming standard output, not a panic as in `print!`; a reader that stopped reading (`| head`,
+/// a closed pipe) ends the output quietly.
+pub fn print_out(text: &str) -> Result<()> {
+    use anyhow::Context as _;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        r => r.context("writing to standard output"),
+    }
 }
 
 /// A progress bar on a terminal, hidden otherwise.

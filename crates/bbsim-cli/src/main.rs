@@ -100,8 +100,8 @@ enum Command {
         /// Highest speed (a bare number is rpm).
         #[arg(long, default_value = "10000 rpm")]
         to: String,
-        /// Number of speeds (≥ 2).
-        #[arg(long, default_value_t = 51)]
+        /// Number of speeds (2 to 10 000).
+        #[arg(long, default_value_t = 51, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(2..=10_000))]
         steps: usize,
         /// Number of modes to follow.
         #[arg(long, short = 'n', default_value_t = 12)]

@@ -40,3 +40,51 @@ fn unbounded_runs_are_refused_with_the_keys_and_the_estimate() {
     assert!(ok && out.contains("drop record  70001 samples × 32 channels (17.9 MB"), "{out}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Issue 25, part 2 (in part): counts a user types are bounded before anything is allocated,
+/// with the flag named; a full disk under `--json` is an error, not a panic; a validation study
+/// whose drops would run past `run`'s 600 s is refused with its keys.
+#[test]
+fn typed_counts_are_bounded_and_output_errors_are_errors() {
+    for (args, flag) in [
+        (vec!["campbell", "--steps", "1000000000"], "--steps"),
+        (vec!["campbell", "--steps", "18446744073709551615"], "--steps"),
+        (vec!["campbell", "--steps", "1"], "--steps"),
+        (vec!["identify", "runout", "x.csv", "--bins", "100000000"], "--bins"),
+        (vec!["identify", "runout", "x.csv", "--bins", "18446744073709551615"], "--bins"),
+        (vec!["identify", "bearing-friction", "x.csv", "--windage", "0", "--per-race", "1000000000"], "--per-race"),
+    ] {
+        let (ok, _, err) = bbsim(&args);
+        assert!(!ok && err.contains(flag) && err.contains("is not in"), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+    // stdout on a full device
+    if std::path::Path::new("/dev/full").exists() {
+        for args in [vec!["modes", "--json"], vec!["modes"]] {
+            let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+            let o = Command::new(env!("CARGO_BIN_EXE_bbsim")).args(&args).stdout(full).output().unwrap();
+            let err = String::from_utf8_lossy(&o.stderr);
+            if args.len() == 2 {
+                assert!(!o.status.success() && err.contains("writing to standard output"), "{args:?}: {err}");
+            }
+            assert!(!err.contains("panicked"), "{args:?}: {err}");
+        }
+    }
+    // a validation study past 600 s of simulation per drop
+    let dir = std::env::temp_dir().join(format!("bbsim-limits-validate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for first in ["700 s", "1e300 s"] {
+        let study = dir.join("study.toml");
+        std::fs::write(
+            &study,
+            format!(
+                "version = 1\nname = \"long\"\nbase = \"thesis_rig\"\ninstants = 1\nfirst_failure = \"{first}\"\ndrop = \"6 s\"\n\
+                 [[speeds]]\nspeed = \"1173 rpm\"\nfigure = \"Figure 34\"\nthesis = \"rocking\"\n"
+            ),
+        )
+        .unwrap();
+        let (ok, _, err) = bbsim(&["validate", study.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap()]);
+        assert!(!ok && err.contains("first_failure") && err.contains("600 s"), "{first}: {err}");
+        assert!(!dir.join("out").join("validation.csv").exists(), "{first}: ran");
+    }
+}

@@ -161,6 +161,17 @@ pub fn validate(file: Option<&Path>, out: &Path, jobs: Option<usize>, on_drop: i
     if !(first >= 0.0 && drop > 0.0 && drop <= 60.0) {
         bail!("{label}: first_failure must not be negative and drop must be from 0 to 60 s");
     }
+    // each drop simulates up to first_failure + one revolution + drop: bounded as `bbsim run` is
+    let most = crate::drop::MAX_SIMULATED_S;
+    if !(first + drop <= most) {
+        bail!(
+            "{label}: first_failure = {:?} with drop = {:?}: each drop would simulate {:.3e} s, more than the {most} s \
+             that `bbsim run` allows (the AMBs settle in about 1 s: first_failure = \"1 s\")",
+            study.first_failure,
+            study.drop,
+            first + drop
+        );
+    }
     let mut speeds = Vec::new();
     for (i, s) in study.speeds.iter().enumerate() {
         let w = quantity(&s.speed, Dim::ANGULAR_SPEED, &format!("speeds[{i}].speed"))?;

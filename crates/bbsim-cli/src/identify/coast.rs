@@ -106,8 +106,8 @@ pub struct BearingArgs {
     /// Degree of the bearings' torque in ω: 1 (breakaway + viscous) or 2.
     #[arg(long, default_value_t = 1)]
     pub degree: usize,
-    /// Convert to a per-race law for N races sharing the torque (needs --load).
-    #[arg(long, value_name = "N")]
+    /// Convert to a per-race law for N races sharing the torque (needs --load), 1 to 64.
+    #[arg(long, value_name = "N", value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=64))]
     pub per_race: Option<usize>,
     /// The load (per race) the coast-down was measured at, stated with the law.
     #[arg(long)]

@@ -70,9 +70,9 @@ pub fn finish(found: &Identified, common: &Common) -> Result<()> {
     let outputs = IdentifyOutputs { out: common.out.clone(), apply: common.apply.clone(), plots: !common.no_plots };
     let written = write_identified(found, &outputs)?;
     if common.json {
-        println!("{}", serde_json::to_string_pretty(&found.json_document())?);
+        crate::commands::print_out(&(serde_json::to_string_pretty(&found.json_document())? + "\n"))?;
     } else {
-        print!("{}", table(found));
+        crate::commands::print_out(&table(found))?;
         for f in &written {
             println!("wrote {}", f.display());
         }

@@ -44,8 +44,8 @@ pub struct Args {
     /// The rotor angle θ at a keyphasor pulse (the mark's angle from the rotor's zero mark).
     #[arg(long, default_value = "0 deg", value_name = "ANGLE")]
     pub keyphasor_angle: String,
-    /// Angle bins per revolution (the table's points).
-    #[arg(long, default_value_t = 72)]
+    /// Angle bins per revolution (the table's points), 4 to 3 600 (0.1°).
+    #[arg(long, default_value_t = 72, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(4..=3600))]
     pub bins: usize,
     /// Subtract the trace's mean 1× component: it is the rotor's orbit (a levitated or not so
     /// slow roll), not run-out. Default: kept (at slow roll the rotor's own 1× is negligible).
