@@ -156,6 +156,62 @@ pub fn read(path: &Path) -> Result<JournalLines> {
     Ok(out)
 }
 
+/// What [`keep`] kept: the records by key, and the rejected lines (line and why).
+pub struct Kept<K> {
+    pub records: std::collections::BTreeMap<K, Value>,
+    pub rejected: Vec<String>,
+}
+
+/// Reads the journal at `path` ([`read`]) and keeps the records that pass `check` (their key,
+/// or why they cannot be trusted) and whose key was not seen before. A rejected line is
+/// reported as `"<path> line <n>: <why>; <again>"` (a second record of a key as "a second
+/// record of <second(key)> (the first is kept)"); the file is rewritten with the kept lines
+/// (synced, as one step) when anything was left out, so the next append starts clean.
+pub fn keep<K: Ord>(
+    path: &Path,
+    check: impl Fn(&Value) -> std::result::Result<K, String>,
+    again: &str,
+    second: impl Fn(&K) -> String,
+) -> Result<Kept<K>> {
+    let journal = read(path)?;
+    let mut out = Kept { records: std::collections::BTreeMap::new(), rejected: Vec::new() };
+    let mut dropped = journal.dropped;
+    let mut kept = String::new();
+    for (n, line) in journal.lines {
+        let at = format!("{} line {n}", path.display());
+        let verdict = match line {
+            Line::Record { value, text } => check(&value).map(|k| (k, value, text)),
+            Line::Bad(why) => Err(why),
+        };
+        match verdict {
+            Ok((k, ..)) if out.records.contains_key(&k) => {
+                out.rejected.push(format!("{at}: a second record of {} (the first is kept)", second(&k)));
+                dropped = true;
+            }
+            Ok((k, v, text)) => {
+                out.records.insert(k, v);
+                kept.push_str(&text);
+            }
+            Err(why) => {
+                out.rejected.push(format!("{at}: {why}; {again}"));
+                dropped = true;
+            }
+        }
+    }
+    if dropped {
+        crate::files::replace_synced(path, kept.as_bytes())?;
+    }
+    Ok(out)
+}
+
+/// Refuses a record with a top-level key outside `keys` (and its checksum), naming the key.
+pub fn only_keys(v: &Value, keys: &[&str]) -> std::result::Result<(), String> {
+    match v.as_object().and_then(|m| m.keys().find(|k| !keys.contains(&k.as_str()))) {
+        Some(k) => Err(format!("an unknown key {k:?} (a record has {})", keys.join(", "))),
+        None => Ok(()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

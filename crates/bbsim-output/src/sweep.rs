@@ -256,36 +256,8 @@ pub struct JournalRead {
 /// after them are kept. The file is rewritten with the kept lines only when something was
 /// dropped, so the next append starts clean and a rejected run is rerun, never kept.
 fn read_journal(path: &Path, check: impl Fn(&Value) -> Result<usize, String>) -> Result<JournalRead> {
-    use crate::journal_lines::Line;
-    let mut read = JournalRead { done: BTreeMap::new(), rejected: Vec::new() };
-    let journal = crate::journal_lines::read(path)?;
-    let mut dropped = journal.dropped;
-    let mut kept = String::new();
-    for (n, line) in journal.lines {
-        let at = format!("{} line {n}", path.display());
-        let verdict = match line {
-            Line::Record { value, text } => check(&value).map(|id| (id, value, text)),
-            Line::Bad(why) => Err(why),
-        };
-        match verdict {
-            Ok((id, ..)) if read.done.contains_key(&id) => {
-                read.rejected.push(format!("{at}: a second record of run {id} (the first is kept)"));
-                dropped = true;
-            }
-            Ok((id, v, text)) => {
-                read.done.insert(id, v);
-                kept.push_str(&text);
-            }
-            Err(why) => {
-                read.rejected.push(format!("{at}: {why}; the run is done again"));
-                dropped = true;
-            }
-        }
-    }
-    if dropped {
-        crate::files::replace_synced(path, kept.as_bytes())?;
-    }
-    Ok(read)
+    let kept = crate::journal_lines::keep(path, check, "the run is done again", |id| format!("run {id}"))?;
+    Ok(JournalRead { done: kept.records, rejected: kept.rejected })
 }
 
 /// The parameters of a task as its journal line records them: numbers in the axis' unit, a
@@ -309,9 +281,7 @@ const RECORD_KEYS: [&str; 6] = ["run", "status", "params", "sets", "figures", "w
 /// Whether journal line `v` is a record of a run of this design and shard: its id in range
 /// and in the shard, its params and sets those of that run.
 fn check_record(v: &Value, spec: &SweepSpec, all: &[Run], shard: (usize, usize)) -> Result<usize, String> {
-    if let Some(k) = v.as_object().and_then(|m| m.keys().find(|k| !RECORD_KEYS.contains(&k.as_str()))) {
-        return Err(format!("an unknown key {k:?} (a record has {})", RECORD_KEYS.join(", ")));
-    }
+    crate::journal_lines::only_keys(v, &RECORD_KEYS)?;
     let id = v["run"].as_u64().ok_or("no run id")? as usize;
     let run = all.get(id).ok_or_else(|| format!("run {id} is out of range (the sweep has {} runs)", all.len()))?;
     if id % shard.1 != shard.0 - 1 {

@@ -56,52 +56,21 @@ impl Journal {
     /// Opens (creates) the journal at `path` for observations `names`: the records that pass
     /// their check; rejected lines (line and why) are dropped from the file and reported.
     pub fn open(path: &Path, names: &[String]) -> Result<(Journal, Vec<String>)> {
-        let mut records = BTreeMap::new();
-        let mut rejected = Vec::new();
-        let journal = crate::journal_lines::read(path)?;
-        let mut kept = String::new();
-        let mut dropped = journal.dropped;
-        for (n, line) in journal.lines {
-            let at = format!("{} line {n}", path.display());
-            let check = match line {
-                crate::journal_lines::Line::Bad(why) => Err(why),
-                crate::journal_lines::Line::Record { value: v, text } => {
-                    let unknown =
-                        v.as_object().and_then(|m| m.keys().find(|k| !RECORD_KEYS.contains(&k.as_str())).cloned());
-                    match unknown {
-                        Some(k) => Err(format!("an unknown key {k:?} (a record has {})", RECORD_KEYS.join(", "))),
-                        None => (|| {
-                            let sets = sets_of(&v).ok_or("no sets")?;
-                            let exact = v["exact"].as_array().ok_or("no exact values")?;
-                            let same = v["observations"]
-                                .as_object()
-                                .is_some_and(|o| o.len() == names.len() && names.iter().all(|n| o.contains_key(n)));
-                            if !same || exact.len() != names.len() {
-                                return Err("its observations are not this file's".to_string());
-                            }
-                            Ok((sets, v, text))
-                        })(),
-                    }
-                }
-            };
-            match check {
-                Ok((sets, ..)) if records.contains_key(&sets) => {
-                    rejected.push(format!("{at}: a second record of the same parameters (the first is kept)"));
-                    dropped = true;
-                }
-                Ok((sets, v, text)) => {
-                    records.insert(sets, v);
-                    kept.push_str(&text);
-                }
-                Err(why) => {
-                    rejected.push(format!("{at}: {why}; the evaluation is done again"));
-                    dropped = true;
-                }
+        let check = |v: &Value| -> Result<Vec<String>, String> {
+            crate::journal_lines::only_keys(v, &RECORD_KEYS)?;
+            let sets = sets_of(v).ok_or("no sets")?;
+            let exact = v["exact"].as_array().ok_or("no exact values")?;
+            let same = v["observations"]
+                .as_object()
+                .is_some_and(|o| o.len() == names.len() && names.iter().all(|n| o.contains_key(n)));
+            if !same || exact.len() != names.len() {
+                return Err("its observations are not this file's".to_string());
             }
-        }
-        if dropped {
-            crate::files::replace_synced(path, kept.as_bytes())?;
-        }
+            Ok(sets)
+        };
+        let kept =
+            crate::journal_lines::keep(path, check, "the evaluation is done again", |_| "the same parameters".into())?;
+        let (records, rejected) = (kept.records, kept.rejected);
         let file = OpenOptions::new()
             .create(true)
             .append(true)
