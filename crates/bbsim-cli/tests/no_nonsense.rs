@@ -152,6 +152,22 @@ fn tiny_sweep(dir: &Path) -> PathBuf {
     p
 }
 
+/// The tiny sweep, run to its end in a fresh folder: (sweep file, out folder).
+fn finished_tiny_sweep(name: &str) -> (PathBuf, PathBuf) {
+    let dir = temp(name);
+    let file = tiny_sweep(&dir);
+    let out = dir.join("out");
+    let (ok, _, err) = bbsim(&["sweep", file.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    (file, out)
+}
+
+/// A results.csv's lines without their last column (`wall_s`, the only one that differs
+/// between identical runs).
+fn without_wall_column(csv: &str) -> Vec<String> {
+    csv.lines().map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a).to_string()).collect()
+}
+
 /// The journal's records, without their checksums (a record edited by a test is then an
 /// unsealed one, checked on its contents alone).
 fn journal_lines(out: &Path) -> Vec<serde_json::Value> {
@@ -170,12 +186,8 @@ fn journal_lines(out: &Path) -> Vec<serde_json::Value> {
 /// is reported, dropped and rerun, and the valid records after a garbage line are kept.
 #[test]
 fn a_resumed_sweep_checks_its_journal() {
-    let dir = temp("journal");
-    let file = tiny_sweep(&dir);
-    let out = dir.join("out");
+    let (file, out) = finished_tiny_sweep("journal");
     let (f, o) = (file.to_str().unwrap(), out.to_str().unwrap());
-    let (ok, _, err) = bbsim(&["sweep", f, "--out", o]);
-    assert!(ok, "{err}");
     let good = journal_lines(&out);
     assert_eq!(good.len(), 3);
     let csv0 = std::fs::read_to_string(out.join("results.csv")).unwrap();
@@ -205,9 +217,10 @@ fn a_resumed_sweep_checks_its_journal() {
     ids.sort();
     assert_eq!(ids, [0, 1, 2]);
     // the tables are those of the first sweep, wall times aside
-    let strip =
-        |s: &str| -> Vec<String> { s.lines().map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a).to_string()).collect() };
-    assert_eq!(strip(&std::fs::read_to_string(out.join("results.csv")).unwrap()), strip(&csv0));
+    assert_eq!(
+        without_wall_column(&std::fs::read_to_string(out.join("results.csv")).unwrap()),
+        without_wall_column(&csv0)
+    );
 }
 
 /// Part 6: `--resume` into a folder whose runs.jsonl is empty (killed before the first run
@@ -292,7 +305,7 @@ fn analyze_refuses_every_bad_record_of_the_corpus() {
 /// The ids of the runs a resumed sweep trusts from its journal as it stands (the journal is
 /// rewritten without the lines it rejects, as `--resume` reads it), or the error that refuses it.
 fn trusted(sw: &bbsim_output::sweep::Sweep) -> Result<Vec<usize>, String> {
-    Ok(sw.read_journal().map_err(|e| format!("{e:#}"))?.done.into_keys().collect())
+    Ok(sw.read_journal().map_err(|e| format!("{e:#}"))?.records.into_keys().collect())
 }
 
 /// Issue 25, part 1: a byte-level corpus on a real journal (three runs). Every line cut at every
@@ -305,12 +318,8 @@ fn trusted(sw: &bbsim_output::sweep::Sweep) -> Result<Vec<usize>, String> {
 /// results.csv is never replaced by a shorter table.
 #[test]
 fn no_damaged_journal_loses_or_hides_a_result() {
-    let dir = temp("corpus");
-    let file = tiny_sweep(&dir);
-    let out = dir.join("out");
+    let (file, out) = finished_tiny_sweep("corpus");
     let (f, o) = (file.to_str().unwrap(), out.to_str().unwrap());
-    let (ok, _, err) = bbsim(&["sweep", f, "--out", o]);
-    assert!(ok, "{err}");
     let journal = out.join("runs.jsonl");
     let original = std::fs::read(&journal).unwrap();
     let csv0 = std::fs::read_to_string(out.join("results.csv")).unwrap();
@@ -382,8 +391,6 @@ fn no_damaged_journal_loses_or_hides_a_result() {
 
     // end to end: the issue's reproduction (a 0xff line appended to a finished sweep), a record
     // cut in the middle, a digit changed; each resumes to the uninterrupted tables
-    let strip =
-        |s: &str| -> Vec<String> { s.lines().map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a).to_string()).collect() };
     let digit = original.iter().position(|b| b.is_ascii_digit() && b != &b'0').unwrap();
     let mut changed = original.clone();
     changed[digit] = if changed[digit] == b'9' { b'8' } else { changed[digit] + 1 };
@@ -396,7 +403,11 @@ fn no_damaged_journal_loses_or_hides_a_result() {
         let (ok, stdout, err) = bbsim(&["sweep", f, "--out", o, "--resume"]);
         assert!(ok, "{what}: {err}");
         assert!(err.contains("warning:") && !stdout.contains("0 done before"), "{what}: {stdout}{err}");
-        assert_eq!(strip(&std::fs::read_to_string(out.join("results.csv")).unwrap()), strip(&csv0), "{what}");
+        assert_eq!(
+            without_wall_column(&std::fs::read_to_string(out.join("results.csv")).unwrap()),
+            without_wall_column(&csv0),
+            "{what}"
+        );
         assert_eq!(std::fs::read(&journal).unwrap().split(|&b| b == b'\n').filter(|l| !l.is_empty()).count(), 3);
     }
 

@@ -241,23 +241,15 @@ pub fn run_task_until(task: &Task, stop: &AtomicBool) -> Option<Value> {
     }))
 }
 
-/// A journal read back: the records that passed their check, by run id, and what was
+/// A sweep's journal read back: the records that passed their check, by run id, and what was
 /// rejected (line number and why), to be rerun and reported.
-pub struct JournalRead {
-    pub done: BTreeMap<usize, Value>,
-    pub rejected: Vec<String>,
-}
+pub type JournalRead = crate::journal_lines::Kept<usize>;
 
-/// The journal's finished runs: (id → line), read by [`crate::journal_lines::read`] (a cut
-/// last line or a blank one is dropped silently; a line that is not UTF-8, not JSON or fails its
-/// checksum is rejected; a UTF-16 journal is refused by name). Each record is checked by
-/// `check` (its run id, or why it cannot be trusted); a record that fails its check or repeats
-/// a run already read is rejected too. Rejected lines are reported and dropped, and the records
-/// after them are kept. The file is rewritten with the kept lines only when something was
-/// dropped, so the next append starts clean and a rejected run is rerun, never kept.
+/// The journal's finished runs by id, read by [`crate::journal_lines::keep`]: a record that
+/// fails `check` (its run id, or why it cannot be trusted) or repeats a run is rejected, and
+/// its run is done again.
 fn read_journal(path: &Path, check: impl Fn(&Value) -> Result<usize, String>) -> Result<JournalRead> {
-    let kept = crate::journal_lines::keep(path, check, "the run is done again", |id| format!("run {id}"))?;
-    Ok(JournalRead { done: kept.records, rejected: kept.rejected })
+    crate::journal_lines::keep(path, check, "the run is done again", |id| format!("run {id}"))
 }
 
 /// The parameters of a task as its journal line records them: numbers in the axis' unit, a
@@ -359,7 +351,7 @@ pub fn open(file: &Path, out: &Path, resume: bool, shard: Option<(usize, usize)>
     }
     crate::files::write(&meta_path, serde_json::to_string_pretty(&meta)?)?;
     let read = read_journal(&journal, |v| check_record(v, &spec, &all, (shard_i, shard_n)))?;
-    let done_before = read.done.into_keys().collect();
+    let done_before = read.records.into_keys().collect();
     Ok(Sweep {
         spec,
         all,
@@ -481,7 +473,7 @@ impl Sweep {
 
     /// results.csv and results.parquet from the journal, then the plots.
     pub fn finish(&self) -> Result<Finished> {
-        let done = self.read_journal()?.done;
+        let done = self.read_journal()?.records;
         let rows: Vec<&Value> = self.mine().iter().filter_map(|r| done.get(&r.id)).collect();
         // never replace tables with fewer rows than they hold: a journal that lost records
         // (whatever the way) must not take the results with it
@@ -584,7 +576,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Merged> {
             None => Err("no run id".into()),
         })?;
         rejected.extend(read.rejected);
-        for (id, v) in read.done {
+        for (id, v) in read.records {
             match all.entry(id) {
                 std::collections::btree_map::Entry::Occupied(_) => duplicates.push(id),
                 std::collections::btree_map::Entry::Vacant(e) => {
