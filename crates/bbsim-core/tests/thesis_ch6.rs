@@ -244,9 +244,9 @@ fn chapter_6_criteria_met_today_still_hold() {
 
 /// The validation's target (issue 22, part 3): every criterion of the study at every speed.
 /// Not met on the calibrated rig (14 of 26): from 4 589 r/min up bb1 never ends rocking (0 of 8
-/// at each speed), forward whirl comes first at bb1 in 0 of 8 drops at 5 547 and at 5 883 r/min,
-/// and the Vval medians lie a class high at 4 589 (311 / 321), 5 097 (427 / 431) and 5 547 r/min
-/// (505 / 534). The departures
+/// at each speed), forward whirl comes first at bb1 in 1 of 8 drops at 5 547 and 0 of 8 at 5 883 r/min,
+/// and the Vval medians lie a class high at 4 589 (311 / 321), 5 097 (445 / 453) and 5 547 r/min
+/// (509 / 535). The departures
 /// of the older tests, ignored with
 /// their measured numbers: [`no_backward_whirl_at_any_speed`] and
 /// [`bearing_one_whirls_forward_at_5547_and_5883`]. Run with `--ignored` to see where the rig

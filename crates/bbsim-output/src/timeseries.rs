@@ -34,12 +34,95 @@ pub struct TimeSeriesWriter {
 
 struct Inner {
     channels: Vec<String>,
-    parquet: SerializedFileWriter<BufWriter<File>>,
-    parquet_path: PathBuf,
+    parquet: ParquetWorker,
     /// Column-major buffer of the current row group.
     columns: Vec<Vec<f64>>,
     csv: Option<CsvOut>,
     rows: u64,
+}
+
+/// The Parquet file, encoded and written on a thread of its own while the simulation runs on
+/// (a drop's 70 000 samples of 30 channels take about a tenth of its wall time to encode): full
+/// row groups go to it through a channel of [`IN_FLIGHT`] groups, so memory stays bounded; the
+/// bytes are those the same writer makes in line.
+struct ParquetWorker {
+    path: PathBuf,
+    to_writer: Option<std::sync::mpsc::SyncSender<Vec<Vec<f64>>>>,
+    /// Emptied buffers coming back, to be filled again.
+    spare: std::sync::mpsc::Receiver<Vec<Vec<f64>>>,
+    thread: Option<std::thread::JoinHandle<Result<()>>>,
+}
+
+/// Row groups queued for the Parquet thread at most.
+const IN_FLIGHT: usize = 2;
+
+impl ParquetWorker {
+    fn start(parquet: SerializedFileWriter<BufWriter<File>>, path: PathBuf) -> Result<Self> {
+        let (to_writer, groups) = std::sync::mpsc::sync_channel::<Vec<Vec<f64>>>(IN_FLIGHT);
+        let (give_back, spare) = std::sync::mpsc::channel();
+        let p = path.clone();
+        let thread = std::thread::Builder::new()
+            .name("bbsim-parquet".into())
+            .spawn(move || -> Result<()> {
+                let mut parquet = parquet;
+                let at = || format!("writing {}", p.display());
+                for mut columns in groups {
+                    write_row_group(&mut parquet, &mut columns).with_context(at)?;
+                    let _ = give_back.send(columns);
+                }
+                let w = parquet.into_inner().with_context(at)?;
+                w.into_inner().map_err(|e| e.into_error()).and_then(|f| f.sync_all()).with_context(at)
+            })
+            .context("starting the Parquet writer thread")?;
+        Ok(ParquetWorker { path, to_writer: Some(to_writer), spare, thread: Some(thread) })
+    }
+
+    /// Hands a full row group over, and gives back an empty buffer for the next one. A closed
+    /// channel means the thread stopped on an error, which [`finish`](Self::finish) returns.
+    fn send(&mut self, columns: &mut Vec<Vec<f64>>) -> Result<()> {
+        let next = match self.spare.try_recv() {
+            Ok(v) => v,
+            Err(_) => vec![Vec::with_capacity(ROW_GROUP_ROWS); columns.len()],
+        };
+        let full = std::mem::replace(columns, next);
+        let sent = self.to_writer.as_ref().is_some_and(|tx| tx.send(full).is_ok());
+        if !sent {
+            self.to_writer = None;
+            return self.join().and_then(|()| bail!("writing {}: the writer thread stopped", self.path.display()));
+        }
+        Ok(())
+    }
+
+    /// Closes the channel and waits for the file's footer and sync.
+    fn finish(mut self) -> Result<()> {
+        self.join()
+    }
+
+    fn join(&mut self) -> Result<()> {
+        self.to_writer = None;
+        match self.thread.take() {
+            Some(t) => t.join().map_err(|_| anyhow::anyhow!("writing {}: the writer thread panicked", self.path.display()))?,
+            None => Ok(()),
+        }
+    }
+}
+
+/// One row group of `columns` (one buffer per column, all of one length), the buffers emptied.
+fn write_row_group(parquet: &mut SerializedFileWriter<BufWriter<File>>, columns: &mut [Vec<f64>]) -> Result<()> {
+    let mut rg = parquet.next_row_group()?;
+    for data in columns.iter_mut() {
+        let mut col = rg.next_column()?.expect("one Parquet column per channel");
+        match col.untyped() {
+            ColumnWriter::DoubleColumnWriter(w) => {
+                w.write_batch(data, None, None)?;
+            }
+            _ => unreachable!("every column is DOUBLE"),
+        }
+        col.close()?;
+        data.clear();
+    }
+    rg.close()?;
+    Ok(())
 }
 
 struct CsvOut {
@@ -105,8 +188,7 @@ impl TimeSeriesWriter {
         Ok(Self {
             inner: Some(Inner {
                 channels: channels.to_vec(),
-                parquet,
-                parquet_path,
+                parquet: ParquetWorker::start(parquet, parquet_path)?,
                 columns: vec![Vec::with_capacity(ROW_GROUP_ROWS); channels.len()],
                 csv,
                 rows: 0,
@@ -138,7 +220,7 @@ impl std::fmt::Debug for TimeSeriesWriter {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let mut d = f.debug_struct("TimeSeriesWriter");
         if let Some(i) = &self.inner {
-            d.field("parquet", &i.parquet_path)
+            d.field("parquet", &i.parquet.path)
                 .field("csv", &i.csv.as_ref().map(|c| &c.path))
                 .field("channels", &i.channels.len())
                 .field("rows", &i.rows);
@@ -194,36 +276,12 @@ impl Inner {
         if self.columns[0].is_empty() {
             return Ok(());
         }
-        let path = &self.parquet_path;
-        let mut rg = self.parquet.next_row_group().with_context(|| format!("writing {}", path.display()))?;
-        for data in &mut self.columns {
-            let mut col = rg
-                .next_column()
-                .with_context(|| format!("writing {}", path.display()))?
-                .expect("one Parquet column per channel");
-            match col.untyped() {
-                ColumnWriter::DoubleColumnWriter(w) => {
-                    w.write_batch(data, None, None).with_context(|| format!("writing {}", path.display()))?;
-                }
-                _ => unreachable!("every column is DOUBLE"),
-            }
-            col.close().with_context(|| format!("writing {}", path.display()))?;
-            data.clear();
-        }
-        rg.close().with_context(|| format!("writing {}", path.display()))?;
-        Ok(())
+        self.parquet.send(&mut self.columns)
     }
 
     fn finish(mut self) -> Result<u64> {
         // close both files even if one of them fails; report the first error
-        let parquet = self.flush_row_group().and_then(|()| {
-            let path = &self.parquet_path;
-            let w = self.parquet.into_inner().with_context(|| format!("writing {}", path.display()))?;
-            w.into_inner()
-                .map_err(|e| e.into_error())
-                .and_then(|f| f.sync_all())
-                .with_context(|| format!("writing {}", path.display()))
-        });
+        let parquet = self.flush_row_group().and_then(|()| self.parquet.finish());
         let csv = match self.csv {
             Some(csv) => csv
                 .w

@@ -162,32 +162,33 @@ impl Dopri5 {
         loop {
             let trial = Trial::new(&self.settings, self.h, self.t, t_limit)?;
             let (t, h) = (trial.t, trial.h);
-            let y = &self.y;
-            let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
-            let ys = &mut self.y_stage;
-            for i in 0..n {
-                ys[i] = y[i] + h * A21 * k1[i];
+            let y = &self.y[..n];
+            let [k1, k2, k3, k4, k5, k6, k7] = self.k.each_mut().map(|k| &mut k[..n]);
+            let ys = &mut self.y_stage[..n];
+            // the stages: ys = y + h·Σ a_ij·k_j (zipped slices of one length: no bounds checks)
+            for (ys, (y, k1)) in ys.iter_mut().zip(y.iter().zip(k1.iter())) {
+                *ys = y + h * A21 * k1;
             }
             sys.rhs(t + C2 * h, ys, k2);
-            for i in 0..n {
-                ys[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+            for (i, ys) in ys.iter_mut().enumerate() {
+                *ys = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
             }
             sys.rhs(t + C3 * h, ys, k3);
-            for i in 0..n {
-                ys[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+            for (i, ys) in ys.iter_mut().enumerate() {
+                *ys = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
             }
             sys.rhs(t + C4 * h, ys, k4);
-            for i in 0..n {
-                ys[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+            for (i, ys) in ys.iter_mut().enumerate() {
+                *ys = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
             }
             sys.rhs(t + C5 * h, ys, k5);
-            for i in 0..n {
-                ys[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+            for (i, ys) in ys.iter_mut().enumerate() {
+                *ys = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
             }
             sys.rhs(t + h, ys, k6);
-            let yn = &mut self.y_new;
-            for i in 0..n {
-                yn[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+            let yn = &mut self.y_new[..n];
+            for (i, yn) in yn.iter_mut().enumerate() {
+                *yn = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
             }
             sys.rhs(t + h, yn, k7);
             self.stats.rhs_evaluations += 6;
@@ -220,14 +221,15 @@ impl Dopri5 {
                 }
             }
             // dense output coefficients of this step
+            let [r0, r1, r2, r3, r4] = self.rcont.each_mut().map(|r| &mut r[..n]);
             for i in 0..n {
                 let ydiff = yn[i] - y[i];
                 let bspl = h * k1[i] - ydiff;
-                self.rcont[0][i] = y[i];
-                self.rcont[1][i] = ydiff;
-                self.rcont[2][i] = bspl;
-                self.rcont[3][i] = ydiff - h * k7[i] - bspl;
-                self.rcont[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+                r0[i] = y[i];
+                r1[i] = ydiff;
+                r2[i] = bspl;
+                r3[i] = ydiff - h * k7[i] - bspl;
+                r4[i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
             }
             self.t_old = t;
             self.h_old = h;
@@ -243,9 +245,10 @@ impl Dopri5 {
     pub fn dense(&self, t: f64, out: &mut [f64]) {
         let th = if self.h_old > 0.0 { ((t - self.t_old) / self.h_old).clamp(0.0, 1.0) } else { 1.0 };
         let th1 = 1.0 - th;
-        let r = &self.rcont;
-        for i in 0..out.len() {
-            out[i] = r[0][i] + th * (r[1][i] + th1 * (r[2][i] + th * (r[3][i] + th1 * r[4][i])));
+        let n = out.len();
+        let [r0, r1, r2, r3, r4] = self.rcont.each_ref().map(|r| &r[..n]);
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = r0[i] + th * (r1[i] + th1 * (r2[i] + th * (r3[i] + th1 * r4[i])));
         }
     }
 

@@ -24,7 +24,13 @@ impl Unbalance {
     /// Force (x, y) on the rotor, N, at rotor angle θ, speed Ω and acceleration Ω̇.
     #[inline]
     pub fn force(&self, angle: f64, speed: f64, acceleration: f64) -> [f64; 2] {
-        let (s, c) = (angle + self.phase).sin_cos();
+        self.force_at((angle + self.phase).sin_cos(), speed, acceleration)
+    }
+
+    /// [`force`](Self::force) from (sin ψ, cos ψ) of ψ = θ + φ, found by the caller (who may
+    /// turn one sin/cos of θ by each plane's phase).
+    #[inline]
+    pub fn force_at(&self, (s, c): (f64, f64), speed: f64, acceleration: f64) -> [f64; 2] {
         let me = self.magnitude;
         [me * (speed * speed * c + acceleration * s), me * (speed * speed * s - acceleration * c)]
     }

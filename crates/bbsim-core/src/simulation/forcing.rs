@@ -12,19 +12,23 @@ use super::submodel::{Jac, Point, Stage, SubModel};
 /// The loads and unbalance planes, each with its probe index.
 #[derive(Debug, Clone, Default)]
 pub struct Forcing {
-    /// Unbalance planes with their probe index.
-    pub unbalance: Vec<(usize, Unbalance)>,
+    /// Unbalance planes with their probe index (set by [`Forcing::new`], with their phases).
+    unbalance: Vec<(usize, Unbalance)>,
     /// Whether each unbalance plane acts now (a sudden one from its start time on).
     pub unbalance_active: Vec<bool>,
     /// External loads, static or harmonic, with their probe index.
     pub loads: Vec<(usize, ExternalLoad)>,
+    /// (sin φ, cos φ) of each plane's phase, so that a right-hand side takes one sin/cos (of θ)
+    /// for all planes.
+    phase: Vec<(f64, f64)>,
 }
 
 impl Forcing {
     /// Planes acting from the start (no start time, or one at or before 0) are active.
     pub fn new(unbalance: Vec<(usize, Unbalance)>, loads: Vec<(usize, ExternalLoad)>) -> Self {
         let unbalance_active = unbalance.iter().map(|(_, u)| u.start_time.is_none_or(|t| t <= 0.0)).collect();
-        Forcing { unbalance, unbalance_active, loads }
+        let phase = unbalance.iter().map(|(_, u)| u.phase.sin_cos()).collect();
+        Forcing { unbalance, unbalance_active, loads, phase }
     }
 
     /// The active planes with their probes.
@@ -58,8 +62,14 @@ impl SubModel for Forcing {
             x.add_force(*p, l.force_at(t));
         }
         let acc = x.spin_acceleration;
-        for (p, u) in self.active() {
-            x.add_force(*p, u.force(angle, spin, acc));
+        if self.unbalance_active.iter().any(|on| *on) {
+            let (st, ct) = angle.sin_cos();
+            for (((p, u), on), (sp, cp)) in self.unbalance.iter().zip(&self.unbalance_active).zip(&self.phase) {
+                if *on {
+                    // ψ = θ + φ: sin ψ = sin θ cos φ + cos θ sin φ, cos ψ = cos θ cos φ − sin θ sin φ
+                    x.add_force(*p, u.force_at((st * cp + ct * sp, ct * cp - st * sp), spin, acc));
+                }
+            }
         }
     }
 

@@ -94,15 +94,11 @@ impl LinearlyImplicit for DropSystem {
         {
             // rotor: q̇ = v, q̈ = −MK q − (MC + Ω MG) q̇ + ...
             for i in 0..n {
-                let src = i * n;
                 let row = &mut jac[(vi + i) * k..(vi + i) * k + 2 * n + 1];
-                let mut g_v = 0.0;
-                for j in 0..n {
-                    row[j] = -r.mk[src + j];
-                    row[n + j] = -(r.mc[src + j] + spin * r.mg[src + j]);
-                    g_v += r.mg[src + j] * y[vi + j];
-                }
-                row[2 * n] = -g_v;
+                r.mk.for_row(i, |j, a| row[j] = -a);
+                r.mc.for_row(i, |j, a| row[n + j] = -a);
+                r.mg.for_row(i, |j, a| row[n + j] -= spin * a);
+                row[2 * n] = -r.mg.row_dot(i, &y[vi..vi + n]);
             }
         }
         let at = self.point(t, y);

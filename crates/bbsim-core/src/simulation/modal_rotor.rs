@@ -14,17 +14,20 @@ use crate::error::AnalysisError;
 use crate::linalg::symmetric_generalized_eigen;
 use crate::model::rotor::RotorMatrices;
 
-/// Reduced rotor matrices, row-major n×n, already multiplied by M⁻¹.
+use super::RowMatrix;
+
+/// Reduced rotor matrices, n×n, already multiplied by M⁻¹, by their kept entries
+/// ([`RowMatrix`]: dense, or by their entries, as M⁻¹K and a modal M⁻¹C without linear supports).
 #[derive(Debug, Clone)]
 pub struct ModalRotor {
     /// Number of generalised coordinates.
     pub n: usize,
     /// M⁻¹K (with the linear supports at the speed the rotor was built for).
-    pub mk: Vec<f64>,
+    pub mk: RowMatrix,
     /// M⁻¹C (shaft damping and supports).
-    pub mc: Vec<f64>,
+    pub mc: RowMatrix,
     /// M⁻¹G.
-    pub mg: Vec<f64>,
+    pub mg: RowMatrix,
     /// M⁻¹Φᵀ M r g: the generalised acceleration of gravity.
     pub gravity: Vec<f64>,
     /// Coordinates of a unit rigid translation of the rotor in x and in y (M⁻¹ΦᵀM r).
@@ -50,17 +53,6 @@ impl Default for ReductionSettings {
     fn default() -> Self {
         ReductionSettings { max_frequency_hz: 3000.0, min_modes: 8 }
     }
-}
-
-fn row_major(m: &Mat<f64>) -> Vec<f64> {
-    let n = m.nrows();
-    let mut v = Vec::with_capacity(n * m.ncols());
-    for i in 0..n {
-        for j in 0..m.ncols() {
-            v.push(m[(i, j)]);
-        }
-    }
-    v
 }
 
 impl ModalRotor {
@@ -125,9 +117,9 @@ impl ModalRotor {
         }
         Ok(ModalRotor {
             n,
-            mk: row_major(&mk),
-            mc: row_major(&mc),
-            mg: row_major(&mg),
+            mk: RowMatrix::new(&mk),
+            mc: RowMatrix::new(&mc),
+            mg: RowMatrix::new(&mg),
             gravity: (0..n).map(|i| gravity_acc[(i, 0)]).collect(),
             translation,
             frequencies,
@@ -140,21 +132,15 @@ impl ModalRotor {
     #[inline]
     pub fn probe_position(&self, p: usize, q: &[f64]) -> [f64; 2] {
         let [rx, ry] = &self.probe_rows[p];
-        [dot(rx, q), dot(ry, q)]
+        dot2(rx, ry, q)
     }
 
     /// Generalised accelerations q̈ for forces already accumulated in `f` (M⁻¹Φᵀf), written
     /// into `acc`: acc = f + gravity − M⁻¹K q − M⁻¹(C + ΩG) q̇.
     #[inline]
     pub fn accelerations(&self, q: &[f64], v: &[f64], spin: f64, acc: &mut [f64]) {
-        let n = self.n;
-        for i in 0..n {
-            let (k, c, g) = (&self.mk[i * n..(i + 1) * n], &self.mc[i * n..(i + 1) * n], &self.mg[i * n..(i + 1) * n]);
-            let mut s = self.gravity[i];
-            for j in 0..n {
-                s -= k[j] * q[j] + (c[j] + spin * g[j]) * v[j];
-            }
-            acc[i] += s;
+        for (i, a) in acc[..self.n].iter_mut().enumerate() {
+            *a += self.gravity[i] - self.mk.row_dot(i, q) - self.mc.row_dot(i, v) - spin * self.mg.row_dot(i, v);
         }
     }
 
@@ -168,7 +154,23 @@ impl ModalRotor {
     }
 }
 
+/// (a·x, b·x), in four independent sums each (the additions of one long chain would wait on
+/// each other).
 #[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+fn dot2(a: &[f64], b: &[f64], x: &[f64]) -> [f64; 2] {
+    let n = x.len().min(a.len()).min(b.len());
+    let (a, b, x) = (&a[..n], &b[..n], &x[..n]);
+    let (mut sa, mut sb) = ([0.0; 4], [0.0; 4]);
+    let m = n - n % 4;
+    for i in (0..m).step_by(4) {
+        for k in 0..4 {
+            sa[k] += a[i + k] * x[i + k];
+            sb[k] += b[i + k] * x[i + k];
+        }
+    }
+    for i in m..n {
+        sa[0] += a[i] * x[i];
+        sb[0] += b[i] * x[i];
+    }
+    [(sa[0] + sa[1]) + (sa[2] + sa[3]), (sb[0] + sb[1]) + (sb[2] + sb[3])]
 }
