@@ -694,3 +694,99 @@ fn race_drag_forms() {
         assert_eq!(m.backup_bearings[3].1.race_drag, law, "{word}");
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// examples/compressor_drop.toml (issue 23, part 4)
+
+/// ROSS's `compressor_example` on two AMBs: the rotor is the import of ROSS's saved file with
+/// its two tilting-pad bearings left out (91 shaft elements as 55 + 36 layers, 7 disks, the 12
+/// seals), and the setup is what the file's comments say: 246.87 kg, AMBs of 1.5e7 N/m whose
+/// PD sag stays inside the backup bearings' clearance, every levitated mode damped at rest and
+/// at the 11 000 r/min drop speed with the first pair near 70 Hz, and the modes the drop keeps
+/// for each cutoff of the benchmark (BENCHMARKS.md). Setup only: no drop is run here.
+#[test]
+fn compressor_drop() {
+    use bbsim_core::io::ross::import_ross;
+    use bbsim_core::model::amb::AmbModel;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let m = load_model(&root.join("../../examples/compressor_drop.toml")).unwrap_or_else(|e| panic!("{e}"));
+
+    // the rotor is the import, less ROSS's two bearings
+    let ross = std::fs::read_to_string(root.join("tests/fixtures/ross/examples/compressor_example.toml")).unwrap();
+    let imported = import_ross(&ross, "compressor_example.toml").unwrap();
+    let mut want = parse_model(&imported.model_toml, "compressor_example").unwrap().rotor;
+    let bearings: Vec<String> =
+        want.supports.iter().filter(|s| s.name.starts_with("Bearing")).map(|s| s.name.clone()).collect();
+    assert_eq!(bearings, ["Bearing 0", "Bearing 13"]);
+    want.supports.retain(|s| !s.name.starts_with("Bearing"));
+    assert_eq!(m.rotor, want, "the example's rotor is the import of ROSS's file without its bearings");
+    assert_eq!(
+        (m.rotor.elements.len() + m.rotor.layers.len(), m.rotor.disks.len(), m.rotor.supports.len()),
+        (91, 7, 12)
+    );
+    let mass = m.rotor.total_mass();
+    assert_close("rotor mass", mass, 246.87, 1e-4);
+    // the only warnings are ROSS's token modulus of the sleeves (mass only)
+    assert!(
+        m.warnings.iter().all(|w| w.key.as_deref().is_some_and(|k| k.starts_with("materials[2]"))),
+        "{:?}",
+        m.warnings
+    );
+
+    // AMBs where ROSS's bearings were, backup bearings 50.5 mm outboard, k = ki*kp - ks
+    let node = |n: &str| m.station(n).unwrap_or_else(|| panic!("station {n}")).node;
+    assert_eq!((node("bb1"), node("amb1"), node("amb2"), node("bb2")), (5, 7, 48, 49));
+    let g = 9.81;
+    for a in &m.ambs {
+        let AmbModel::Controller(p) = &a.model else { panic!("{}: a controller AMB", a.name) };
+        assert_close(&format!("{} k_eff", a.name), p.effective_stiffness(), 1.5e7, 2e-3);
+        assert_close(&format!("{} c", a.name), p.effective_damping(), 1.40e4, 2e-3);
+        // the magnets hold the static load with margin
+        assert!(p.saturation_force() > 3.5 * mass * g / 2.0, "{}: {} N", a.name, p.saturation_force());
+    }
+    let AmbModel::Controller(p) = &m.ambs[0].model else { unreachable!() };
+    let sag = mass * g / (2.0 * p.effective_stiffness());
+    for (_, b) in &m.backup_bearings {
+        assert_close("clearance", b.contact.clearance, 250e-6, 1e-12);
+        assert!(sag < 0.5 * b.contact.clearance, "PD sag {sag} m against the clearance {}", b.contact.clearance);
+    }
+    assert_close("drop speed", m.event.drop_speed, 11000.0 * PI / 30.0, 1e-12);
+
+    // levitated modes (the AMBs' PD equivalent, the seals at each speed)
+    let mats = RotorMatrices::assemble(&m.levitated_rotor()).unwrap();
+    let analysis = ModalAnalysis::new(&mats, ModalSettings::default()).unwrap();
+    for rpm in [0.0, 11000.0] {
+        let res = analysis.at_speed(rpm * PI / 30.0).unwrap();
+        let f: Vec<f64> = res.modes.iter().map(|md| md.natural_frequency / (2.0 * PI)).collect();
+        let zeta: Vec<f64> = res.modes.iter().map(|md| md.damping_ratio.unwrap_or(0.0)).collect();
+        println!("compressor at {rpm} r/min: {:?} Hz, zeta {:?}", &f[..8], &zeta[..8]);
+        assert!(res.modes.iter().all(|md| !md.rigid_body), "the AMBs hold every rigid-body mode");
+        assert!(zeta.iter().all(|z| *z > 0.0), "every levitated mode is damped at {rpm} r/min: {zeta:?}");
+        assert!(f[..2].iter().all(|v| (69.0..77.0).contains(v)), "first pair {:?}", &f[..2]);
+        assert!(zeta[..4].iter().all(|z| *z > 0.1), "the rigid-body pairs are well damped: {:?}", &zeta[..4]);
+    }
+
+    // the modes the drop keeps for each cutoff of the benchmark
+    let kept: Vec<usize> = [1000.0, 3000.0, 10000.0, 30000.0]
+        .iter()
+        .map(|&hz| {
+            let mut mm = m.clone();
+            mm.solver.max_mode_frequency = hz;
+            bbsim_core::simulation::Simulation::new(&mm).unwrap().system.rotor.n
+        })
+        .collect();
+    println!("compressor: modes kept at 1, 3, 10, 30 kHz: {kept:?} of {} DOF", mats.n_dof());
+    assert_eq!(kept, [10, 20, 58, 128], "of {} DOF", mats.n_dof());
+    // the same cutoffs on the thesis rig, for the benchmark's comparison
+    let rig = load_model(&thesis_rig_path()).unwrap();
+    let rig_kept: Vec<usize> = [1000.0, 3000.0, 10000.0, 30000.0]
+        .iter()
+        .map(|&hz| {
+            let mut mm = rig.clone();
+            mm.solver.max_mode_frequency = hz;
+            bbsim_core::simulation::Simulation::new(&mm).unwrap().system.rotor.n
+        })
+        .collect();
+    println!("thesis rig: modes kept at 1, 3, 10, 30 kHz: {rig_kept:?} of {} DOF", 4 * rig.rotor.n_nodes());
+    assert!(rig_kept.windows(2).all(|w| w[0] <= w[1]), "{rig_kept:?}");
+}
