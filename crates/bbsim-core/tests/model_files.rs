@@ -766,27 +766,23 @@ fn compressor_drop() {
         assert!(zeta[..4].iter().all(|z| *z > 0.1), "the rigid-body pairs are well damped: {:?}", &zeta[..4]);
     }
 
-    // the modes the drop keeps for each cutoff of the benchmark
-    let kept: Vec<usize> = [1000.0, 3000.0, 10000.0, 30000.0]
-        .iter()
-        .map(|&hz| {
-            let mut mm = m.clone();
-            mm.solver.max_mode_frequency = hz;
-            bbsim_core::simulation::Simulation::new(&mm).unwrap().system.rotor.n
-        })
-        .collect();
+    // the modes the drop keeps for each cutoff of the benchmark (BENCHMARKS.md), and the
+    // thesis rig's beside them
+    let modes_kept = |model: &Model| -> Vec<usize> {
+        [1000.0, 3000.0, 10000.0, 30000.0]
+            .iter()
+            .map(|&hz| {
+                let mut mm = model.clone();
+                mm.solver.max_mode_frequency = hz;
+                bbsim_core::simulation::Simulation::new(&mm).unwrap().system.rotor.n
+            })
+            .collect()
+    };
+    let kept = modes_kept(&m);
     println!("compressor: modes kept at 1, 3, 10, 30 kHz: {kept:?} of {} DOF", mats.n_dof());
     assert_eq!(kept, [10, 20, 58, 128], "of {} DOF", mats.n_dof());
-    // the same cutoffs on the thesis rig, for the benchmark's comparison
     let rig = load_model(&thesis_rig_path()).unwrap();
-    let rig_kept: Vec<usize> = [1000.0, 3000.0, 10000.0, 30000.0]
-        .iter()
-        .map(|&hz| {
-            let mut mm = rig.clone();
-            mm.solver.max_mode_frequency = hz;
-            bbsim_core::simulation::Simulation::new(&mm).unwrap().system.rotor.n
-        })
-        .collect();
+    let rig_kept = modes_kept(&rig);
     println!("thesis rig: modes kept at 1, 3, 10, 30 kHz: {rig_kept:?} of {} DOF", 4 * rig.rotor.n_nodes());
-    assert!(rig_kept.windows(2).all(|w| w[0] <= w[1]), "{rig_kept:?}");
+    assert_eq!(rig_kept, [8, 12, 20, 36]);
 }
