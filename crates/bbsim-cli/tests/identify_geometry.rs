@@ -1,7 +1,7 @@
 //! `bbsim identify clearance` and `bbsim identify runout` on the example records
 //! (examples/identify/clearance, examples/identify/runout), which the ignored test
 //! `generate_examples` makes with bbsim itself:
-//! `cargo test -p bbsim-cli --test identify_geometry -- --ignored generate_examples`.
+//! `cargo test -p bbsim-cli --test suite -- --ignored identify_geometry::generate_examples`.
 
 use std::f64::consts::TAU;
 use std::path::{Path, PathBuf};

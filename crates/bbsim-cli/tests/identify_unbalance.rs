@@ -372,7 +372,7 @@ fn write_record(path: &Path, text: &str, rpm: f64, seed: u64) {
 /// `controller/` (the same with the rig's controller AMBs), `rig_linear_amb.toml` (the model
 /// of the linear records) and `touch_7000rpm.csv` (the rig with 4× its unbalance at
 /// 7 000 r/min: the orbit touches BB1, the thesis' case). Run with
-/// `cargo test -p bbsim-cli --test identify_unbalance -- --ignored generate_unbalance_examples`.
+/// `cargo test -p bbsim-cli --test suite -- --ignored identify_unbalance::generate_unbalance_examples`.
 #[test]
 #[ignore]
 fn generate_unbalance_examples() {

@@ -379,7 +379,7 @@ fn coast_down_fixture() {
 }
 
 /// Writes the example records of examples/identify/coast/ (run with `cargo test -p bbsim-core
-/// --test identify_coast -- --ignored write_example_records`), CSV `t_s,rotor_speed_rpm`, the
+/// --test suite -- --ignored identify_coast::write_example_records`), CSV `t_s,rotor_speed_rpm`, the
 /// pickup with seed 1: the locked drop of the friction round trip (30 marks, the held signal
 /// sampled at 10 kHz); the rig's own levitated coast-down ([`levitated_rig`]) and sleeved
 /// coast-down ([`sleeved_rig`] from 3 000 r/min, 110 s), once-per-revolution pickup, written as

@@ -1,0 +1,21 @@
+//! The integration tests of the bbsim program, one test binary: each file below is a module, so that
+//! cargo compiles and links one executable instead of one per file (each linked the whole
+//! dependency tree with its debug info). Run one file's tests by its module path, e.g.
+//! `cargo test -p bbsim-cli --test suite calibrate::`.
+
+#[path = "calibrate.rs"]
+mod calibrate;
+#[path = "cli.rs"]
+mod cli;
+#[path = "identify_coast.rs"]
+mod identify_coast;
+#[path = "identify_geometry.rs"]
+mod identify_geometry;
+#[path = "identify_unbalance.rs"]
+mod identify_unbalance;
+#[path = "identify_walkthrough.rs"]
+mod identify_walkthrough;
+#[path = "limits.rs"]
+mod limits;
+#[path = "no_nonsense.rs"]
+mod no_nonsense;
