@@ -28,7 +28,7 @@
 //! m_eq·v_reg/(1.875·μ·Fn), with m_eq the effective mass of the slip coordinate
 //! (1/m_eq = R_rotor²/J_rotor + R_race²/J_race): a smaller v_reg is closer to Coulomb and stiffer.
 
-use crate::model::plausible::{Issue, Plausible};
+use crate::plausible::{Issue, Plausible};
 
 /// Normal-force law while the surfaces overlap (δ > 0).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

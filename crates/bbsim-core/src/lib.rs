@@ -17,6 +17,7 @@ pub mod io;
 pub mod linalg;
 pub mod metrics;
 pub mod model;
+pub mod plausible;
 pub mod simulation;
 pub mod sweep;
 pub mod units;

@@ -29,6 +29,8 @@ mod loads;
 mod metrics;
 #[path = "model_files.rs"]
 mod model_files;
+#[path = "module_graph.rs"]
+mod module_graph;
 #[path = "mutation_corpus.rs"]
 mod mutation_corpus;
 #[path = "ross_elements.rs"]

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use toml_edit::{Item, TableLike, Value};
 
 use crate::error::ModelError;
-use crate::model::plausible::Issue;
+use crate::plausible::Issue;
 use crate::units::{parse_quantity, Dim};
 use crate::warning::Warning;
 

@@ -8,7 +8,7 @@
 
 use crate::contact::ContactParams;
 use crate::model::drag::{DragTorque, RaceDrag};
-use crate::model::plausible::{Issue, Plausible};
+use crate::plausible::{Issue, Plausible};
 
 /// Housing (stator) of one backup bearing (§3.3.2, Figure 8): a mass on a spring and damper to
 /// ground in x and y, or fixed to ground.

@@ -7,7 +7,6 @@ pub mod drag;
 pub mod drive;
 pub mod event;
 pub mod load;
-pub mod plausible;
 pub mod rotor;
 pub mod runout;
 mod station;

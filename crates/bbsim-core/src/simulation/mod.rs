@@ -7,15 +7,16 @@
 
 mod events;
 mod forcing;
+mod forward_difference;
 mod jacobian;
 mod modal_rotor;
 mod placed_amb;
 mod placed_bearing;
 mod recorder;
 mod rotor_speed;
+mod row_matrix;
 mod run;
 mod sim_error;
-mod row_matrix;
 mod submodel;
 mod summary;
 mod system;

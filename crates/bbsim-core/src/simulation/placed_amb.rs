@@ -9,7 +9,7 @@ use std::ops::Range;
 use crate::model::amb::{AmbModel, AmbState, AmbSwitches, CURRENT_FLOOR};
 use crate::model::runout::RunoutProfile;
 
-use super::jacobian::forward_jacobian;
+use super::forward_difference::forward_jacobian;
 use super::submodel::{Channels, Jac, Point, Stage, StateLayout, SubModel, ToleranceScales};
 
 /// A run-out on one probe's reading: the surface profile r(ψ), or a measured trace m(θ) of

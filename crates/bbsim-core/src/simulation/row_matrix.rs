@@ -14,7 +14,7 @@ pub const NEGLIGIBLE: f64 = 1e-13;
 /// A matrix is stored by its kept entries when they are at most this fraction of all entries.
 pub const SPARSE_BELOW: f64 = 0.25;
 
-/// A row-major matrix, dense or by its kept entries ([`NEGLIGIBLE`], [`SPARSE_BELOW`]).
+/// A row-major matrix, dense or by its kept entries (this module's `NEGLIGIBLE` and `SPARSE_BELOW`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RowMatrix {
     rows: usize,

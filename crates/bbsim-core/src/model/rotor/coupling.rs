@@ -1,6 +1,6 @@
 //! Couplings: a flexible joint between two shafts in the shaft line (ROSS's `CouplingElement`).
 
-use crate::model::plausible::{Issue, Plausible};
+use crate::plausible::{Issue, Plausible};
 
 use super::Disk;
 

@@ -1,6 +1,6 @@
 //! Rigid disks on the shaft.
 
-use crate::model::plausible::{Issue, Plausible};
+use crate::plausible::{Issue, Plausible};
 
 /// A rigid disk attached to one node (thesis 3.6: mass, polar and diametral inertia).
 #[derive(Debug, Clone, PartialEq)]

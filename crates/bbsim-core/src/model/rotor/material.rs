@@ -1,6 +1,6 @@
 //! Shaft and disk materials.
 
-use crate::model::plausible::{Issue, Plausible};
+use crate::plausible::{Issue, Plausible};
 
 /// An isotropic elastic material.
 #[derive(Debug, Clone, PartialEq)]

@@ -14,7 +14,7 @@
 //! *Dynamics of Rotating Machines*, eq. (5.110)–(5.117).
 
 use super::material::Material;
-use crate::model::plausible::Plausible;
+use crate::plausible::Plausible;
 
 /// How the shear coefficient κ of a circular (hollow) section is found.
 #[derive(Debug, Clone, Copy, PartialEq)]
