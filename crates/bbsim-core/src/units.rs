@@ -6,22 +6,35 @@
 //! dimensionless; cycle-counting units (`Hz`, `rpm`, `r/min`, `rev`) are converted to radians when
 //! the expected quantity is an angle or an angular speed, and counted as plain cycles otherwise
 //! (`"10 kHz"` as a sampling rate is 1e4 1/s, as a spin speed 2π·1e4 rad/s).
+//!
+//! Temperatures are in kelvin. `°C` (`degC`, `℃`) and `°F` (`degF`) are affine: a quantity
+//! that is a temperature ([`Dim::TEMPERATURE`]) written in one of them alone is shifted,
+//! T = (t + 273.15) K or (t + 459.67)·5/9 K; anywhere else (a temperature difference, or in
+//! a product or quotient such as `W/°C`) they are intervals, 1 °C = 1 K and 1 °F = 5/9 K.
 
 use std::fmt;
 
-/// Dimension exponents over (length, mass, time, current).
+/// Dimension exponents over (length, mass, time, current, temperature).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Dim {
     pub length: i8,
     pub mass: i8,
     pub time: i8,
     pub current: i8,
+    pub temperature: i8,
     /// True for angles and angular speeds: cycles count 2π rad.
     pub angular: bool,
+    /// True for an absolute temperature: `°C` and `°F` alone are shifted to kelvin.
+    pub absolute: bool,
 }
 
 const fn dim(length: i8, mass: i8, time: i8, current: i8) -> Dim {
-    Dim { length, mass, time, current, angular: false }
+    Dim { length, mass, time, current, temperature: 0, angular: false, absolute: false }
+}
+
+/// Per kelvin: `dim(…)` with temperature exponent −1.
+const fn per_kelvin(d: Dim) -> Dim {
+    Dim { temperature: -1, ..d }
 }
 
 impl Dim {
@@ -48,33 +61,57 @@ impl Dim {
     pub const ROTARY_STIFFNESS: Dim = Dim { angular: true, ..dim(2, 1, -2, 0) };
     /// Torque per angular speed (viscous drag coefficient), N·m·s/rad.
     pub const ROTARY_DAMPING: Dim = Dim { angular: true, ..dim(2, 1, -1, 0) };
+    /// Power, W.
+    pub const POWER: Dim = dim(2, 1, -3, 0);
+    /// A temperature, K (`"25 °C"` is 298.15 K).
+    pub const TEMPERATURE: Dim = Dim { temperature: 1, absolute: true, ..Dim::NONE };
+    /// A temperature difference, K (`"10 °C"` is 10 K).
+    pub const TEMPERATURE_DIFFERENCE: Dim = Dim { temperature: 1, ..Dim::NONE };
+    /// A heat capacity, J/K.
+    pub const HEAT_CAPACITY: Dim = per_kelvin(dim(2, 1, -2, 0));
+    /// A thermal conductance, W/K.
+    pub const THERMAL_CONDUCTANCE: Dim = per_kelvin(dim(2, 1, -3, 0));
+    /// A film (heat transfer) coefficient, W/(m²·K).
+    pub const FILM_COEFFICIENT: Dim = per_kelvin(dim(0, 1, -3, 0));
+    /// A thermal expansion coefficient, 1/K.
+    pub const EXPANSION: Dim = per_kelvin(Dim::NONE);
 
     fn same_exponents(&self, o: &Dim) -> bool {
-        self.length == o.length && self.mass == o.mass && self.time == o.time && self.current == o.current
+        self.length == o.length
+            && self.mass == o.mass
+            && self.time == o.time
+            && self.current == o.current
+            && self.temperature == o.temperature
     }
 
     // Saturating: absurd powers (`"3 W^100"`) must give a dimension error, not an overflow panic.
     fn pow(self, p: i8) -> Dim {
-        dim(
-            self.length.saturating_mul(p),
-            self.mass.saturating_mul(p),
-            self.time.saturating_mul(p),
-            self.current.saturating_mul(p),
-        )
+        Dim {
+            temperature: self.temperature.saturating_mul(p),
+            ..dim(
+                self.length.saturating_mul(p),
+                self.mass.saturating_mul(p),
+                self.time.saturating_mul(p),
+                self.current.saturating_mul(p),
+            )
+        }
     }
 
     fn mul(self, o: Dim) -> Dim {
-        dim(
-            self.length.saturating_add(o.length),
-            self.mass.saturating_add(o.mass),
-            self.time.saturating_add(o.time),
-            self.current.saturating_add(o.current),
-        )
+        Dim {
+            temperature: self.temperature.saturating_add(o.temperature),
+            ..dim(
+                self.length.saturating_add(o.length),
+                self.mass.saturating_add(o.mass),
+                self.time.saturating_add(o.time),
+                self.current.saturating_add(o.current),
+            )
+        }
     }
 
     /// A human name of the quantity, for error messages.
     pub fn describe(&self) -> &'static str {
-        let table: [(Dim, &str); 19] = [
+        let table: [(Dim, &str); 25] = [
             (Dim::NONE, if self.angular { "an angle" } else { "a plain number" }),
             (Dim::LENGTH, "a length"),
             (Dim::AREA, "an area"),
@@ -94,13 +131,19 @@ impl Dim {
             (dim(-2, 0, 0, 0), "an inverse area"),
             (dim(0, 0, -2, 0), "an angular acceleration"),
             (Dim::ROTARY_DAMPING, "a torque per angular speed"),
+            (Dim::POWER, "a power"),
+            (Dim::TEMPERATURE, if self.absolute { "a temperature" } else { "a temperature difference" }),
+            (Dim::HEAT_CAPACITY, "a heat capacity"),
+            (Dim::THERMAL_CONDUCTANCE, "a thermal conductance"),
+            (Dim::FILM_COEFFICIENT, "a film coefficient"),
+            (Dim::EXPANSION, "an expansion coefficient (per kelvin)"),
         ];
         table.iter().find(|(d, _)| d.same_exponents(self)).map(|(_, s)| *s).unwrap_or("a quantity")
     }
 
     /// An example of a valid value, for error messages.
     pub fn example(&self) -> &'static str {
-        let table: [(Dim, &str); 16] = [
+        let table: [(Dim, &str); 22] = [
             (Dim::NONE, if self.angular { "\"30 deg\"" } else { "0.3" }),
             (Dim::LENGTH, "\"30 mm\""),
             (Dim::AREA, "\"1e-4 m^2\""),
@@ -117,6 +160,12 @@ impl Dim {
             (Dim::MASS_LENGTH, "\"163 g*mm\""),
             (Dim::ACCELERATION, "\"9.81 m/s^2\""),
             (Dim::ROTARY_DAMPING, "\"1e-6 N*m*s/rad\""),
+            (Dim::POWER, "\"150 W\""),
+            (Dim::TEMPERATURE, if self.absolute { "\"25 °C\"" } else { "\"10 K\"" }),
+            (Dim::HEAT_CAPACITY, "\"460 J/K\""),
+            (Dim::THERMAL_CONDUCTANCE, "\"2.5 W/K\""),
+            (Dim::FILM_COEFFICIENT, "\"15 W/m^2/K\""),
+            (Dim::EXPANSION, "\"1.2e-5 1/K\""),
         ];
         table.iter().find(|(d, _)| d.same_exponents(self)).map(|(_, s)| *s).unwrap_or("a number in SI units")
     }
@@ -131,7 +180,7 @@ impl Dim {
         }
         let mut num = Vec::new();
         let mut den = Vec::new();
-        for (e, s) in [(self.mass, "kg"), (self.length, "m"), (self.time, "s"), (self.current, "A")] {
+        for (e, s) in [(self.mass, "kg"), (self.length, "m"), (self.time, "s"), (self.current, "A"), (self.temperature, "K")] {
             let part = |p: i8| if p == 1 { s.to_string() } else { format!("{s}^{p}") };
             if e > 0 {
                 num.push(part(e));
@@ -177,6 +226,8 @@ struct Unit {
     factor: f64,
     dim: Dim,
     cycles: bool,
+    /// For an affine temperature unit, the kelvin at its zero (273.15 for °C).
+    zero: f64,
 }
 
 /// Symbols that take SI prefixes.
@@ -199,8 +250,9 @@ const PREFIXABLE: &[(&str, f64, Dim)] = &[
 /// Symbols without prefixes (checked first, so `min` is a minute, not a milli-inch).
 fn plain_unit(sym: &str) -> Option<Unit> {
     use std::f64::consts::PI;
-    let u = |factor: f64, dim: Dim| Some(Unit { factor, dim, cycles: false });
-    let c = |factor: f64, dim: Dim| Some(Unit { factor, dim, cycles: true });
+    let u = |factor: f64, dim: Dim| Some(Unit { factor, dim, cycles: false, zero: 0.0 });
+    let c = |factor: f64, dim: Dim| Some(Unit { factor, dim, cycles: true, zero: 0.0 });
+    let affine = |factor: f64, zero: f64| Some(Unit { factor, dim: Dim::TEMPERATURE_DIFFERENCE, cycles: false, zero });
     match sym {
         "rad" => u(1.0, Dim::NONE),
         "deg" | "°" => u(PI / 180.0, Dim::NONE),
@@ -219,6 +271,9 @@ fn plain_unit(sym: &str) -> Option<Unit> {
         "lbf" => u(4.4482216152605, Dim::FORCE),
         "psi" => u(6894.757293168, Dim::PRESSURE),
         "%" => u(0.01, Dim::NONE),
+        "K" => u(1.0, Dim::TEMPERATURE_DIFFERENCE),
+        "°C" | "degC" | "℃" => affine(1.0, 273.15),
+        "°F" | "degF" => affine(5.0 / 9.0, 459.67 * 5.0 / 9.0),
         _ => None,
     }
 }
@@ -229,7 +284,7 @@ fn lookup_unit(sym: &str) -> Option<Unit> {
     }
     for &(s, f, d) in PREFIXABLE {
         if sym == s {
-            return Some(Unit { factor: f, dim: d, cycles: false });
+            return Some(Unit { factor: f, dim: d, cycles: false, zero: 0.0 });
         }
     }
     const PREFIXES: &[(&str, f64)] = &[
@@ -247,7 +302,7 @@ fn lookup_unit(sym: &str) -> Option<Unit> {
         if let Some(rest) = sym.strip_prefix(p) {
             for &(s, f, d) in PREFIXABLE {
                 if rest == s {
-                    return Some(Unit { factor: pf * f, dim: d, cycles: false });
+                    return Some(Unit { factor: pf * f, dim: d, cycles: false, zero: 0.0 });
                 }
             }
         }
@@ -274,16 +329,18 @@ fn split_power(term: &str) -> (&str, Option<i8>) {
     (term, None)
 }
 
-/// Parses a unit expression into its SI factor for the expected dimension.
-fn parse_unit_expr(expr: &str, expected: Dim) -> Result<(f64, Dim), UnitError> {
+/// Parses a unit expression into its SI factor for the expected dimension, and the SI value of
+/// its zero (0 but for one affine temperature unit alone, power 1: `°C` → 273.15 K).
+fn parse_unit_expr(expr: &str, expected: Dim) -> Result<(f64, Dim, f64), UnitError> {
     use std::f64::consts::PI;
     let mut factor = 1.0;
     let mut total = Dim::NONE;
+    let mut terms: Vec<(f64, i8)> = Vec::new(); // each term's zero and power
     // r/min is a common way to write rpm; normalise it before splitting at '/'.
     let expr = expr.replace("r/min", "rpm").replace("rev/min", "rpm").replace("**", "^");
     let mut sign: i8 = 1;
     let mut token = String::new();
-    let flush = |token: &mut String, sign: i8, factor: &mut f64, total: &mut Dim| -> Result<(), UnitError> {
+    let mut flush = |token: &mut String, sign: i8, factor: &mut f64, total: &mut Dim| -> Result<(), UnitError> {
         if token.is_empty() {
             return Ok(());
         }
@@ -293,12 +350,13 @@ fn parse_unit_expr(expr: &str, expected: Dim) -> Result<(f64, Dim), UnitError> {
             return Err(UnitError::UnknownUnit(token.clone()));
         }
         let unit = if sym == "1" {
-            Unit { factor: 1.0, dim: Dim::NONE, cycles: false }
+            Unit { factor: 1.0, dim: Dim::NONE, cycles: false, zero: 0.0 }
         } else {
             lookup_unit(sym).ok_or_else(|| UnitError::UnknownUnit(sym.to_string()))?
         };
         let cycle = if unit.cycles && expected.angular { 2.0 * PI } else { 1.0 };
         let e = p * sign;
+        terms.push((unit.zero, e));
         *factor *= (unit.factor * cycle).powi(e as i32);
         *total = total.mul(unit.dim.pow(e));
         token.clear();
@@ -326,7 +384,11 @@ fn parse_unit_expr(expr: &str, expected: Dim) -> Result<(f64, Dim), UnitError> {
         }
     }
     flush(&mut token, sign, &mut factor, &mut total)?;
-    Ok((factor, total))
+    let zero = match terms[..] {
+        [(zero, 1)] => zero,
+        _ => 0.0,
+    };
+    Ok((factor, total, zero))
 }
 
 /// Parses `"30 mm"` (or `"30mm"`, `"-9.81 m/s^2"`, `"0.3"`) as a quantity of dimension `expected`,
@@ -345,11 +407,13 @@ pub fn parse_quantity(text: &str, expected: Dim) -> Result<f64, UnitError> {
     if unit.is_empty() {
         return Ok(number);
     }
-    let (factor, d) = parse_unit_expr(unit, expected)?;
+    let (factor, d, zero) = parse_unit_expr(unit, expected)?;
     if !d.same_exponents(&expected) {
-        return Err(UnitError::WrongDimension { found: Dim { angular: expected.angular, ..d }.describe() });
+        let found = Dim { angular: expected.angular, absolute: expected.absolute, ..d };
+        return Err(UnitError::WrongDimension { found: found.describe() });
     }
-    let v = number * factor;
+    // an affine unit alone shifts an absolute temperature; it is an interval anywhere else
+    let v = number * factor + if expected.absolute { zero } else { 0.0 };
     if v.is_finite() {
         Ok(v)
     } else {
@@ -450,6 +514,36 @@ mod tests {
         assert_eq!(parse_quantity("mm", Dim::LENGTH), Err(UnitError::NoNumber));
         assert_eq!(parse_quantity("3 furlong", Dim::LENGTH), Err(UnitError::UnknownUnit("furlong".into())));
         assert_eq!(parse_quantity("3 kg", Dim::LENGTH), Err(UnitError::WrongDimension { found: "a mass" }));
+    }
+
+    /// °C and °F are shifted only where the quantity is a temperature and the unit stands
+    /// alone; as differences and inside derived units they are intervals. Exact to round-off
+    /// (1e-12 relative: one addition and one multiplication).
+    #[test]
+    fn temperatures() {
+        let t = |s: &str| parse_quantity(s, Dim::TEMPERATURE).unwrap();
+        let dt = |s: &str| parse_quantity(s, Dim::TEMPERATURE_DIFFERENCE).unwrap();
+        assert!(close(t("25 °C"), 298.15) && close(t("25 degC"), 298.15) && close(t("25 ℃"), 298.15));
+        assert!(t("-273.15 °C").abs() < 1e-12 && close(t("300 K"), 300.0) && close(t("300"), 300.0));
+        assert!(close(t("32 °F"), 273.15) && close(t("212 degF"), 373.15));
+        assert!(close(dt("10 °C"), 10.0) && close(dt("10 K"), 10.0) && close(dt("9 °F"), 5.0));
+        // derived units: intervals
+        assert!(close(parse_quantity("2.5 W/°C", Dim::THERMAL_CONDUCTANCE).unwrap(), 2.5));
+        assert!(close(parse_quantity("460 J/K", Dim::HEAT_CAPACITY).unwrap(), 460.0));
+        assert!(close(parse_quantity("15 W/m^2/K", Dim::FILM_COEFFICIENT).unwrap(), 15.0));
+        assert!(close(parse_quantity("1.2e-5 1/°C", Dim::EXPANSION).unwrap(), 1.2e-5));
+        assert!(close(parse_quantity("1e-5 1/°F", Dim::EXPANSION).unwrap(), 1.8e-5));
+        assert!(close(parse_quantity("150 W", Dim::POWER).unwrap(), 150.0));
+        // the messages
+        assert_eq!(parse_quantity("25 s", Dim::TEMPERATURE), Err(UnitError::WrongDimension { found: "a time" }));
+        assert_eq!(parse_quantity("25 °C", Dim::LENGTH), Err(UnitError::WrongDimension { found: "a temperature difference" }));
+        assert_eq!(Dim::TEMPERATURE.describe(), "a temperature");
+        assert_eq!(Dim::TEMPERATURE.example(), "\"25 °C\"");
+        assert_eq!(Dim::EXPANSION.si_unit(), "1/K");
+        assert_eq!(Dim::FILM_COEFFICIENT.si_unit(), "kg/s^3/K");
+        // no temperature before: every other dimension is unchanged
+        assert_eq!(Dim::LENGTH.temperature, 0);
+        assert!(close(parse_quantity("30 mm", Dim::LENGTH).unwrap(), 0.03));
     }
 }
 

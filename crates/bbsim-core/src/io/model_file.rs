@@ -1673,14 +1673,14 @@ fn read_amb(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<PlacedAmbModel
             ok &= set(
                 t,
                 "coil_inductance",
-                Dim { length: 2, mass: 1, time: -2, current: -2, angular: false },
+                Dim { length: 2, mass: 1, time: -2, current: -2, ..Dim::NONE },
                 true,
                 &mut p.coil_inductance,
             );
             ok &= set(
                 t,
                 "coil_resistance",
-                Dim { length: 2, mass: 1, time: -3, current: -2, angular: false },
+                Dim { length: 2, mass: 1, time: -3, current: -2, ..Dim::NONE },
                 true,
                 &mut p.coil_resistance,
             );
@@ -1688,7 +1688,7 @@ fn read_amb(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<PlacedAmbModel
             ok &= set(
                 t,
                 "saturation_flux_density",
-                Dim { length: 0, mass: 1, time: -2, current: -1, angular: false },
+                Dim { length: 0, mass: 1, time: -2, current: -1, ..Dim::NONE },
                 true,
                 &mut p.saturation_flux_density,
             );
