@@ -42,9 +42,9 @@ struct Inner {
 }
 
 /// The Parquet file, encoded and written on a thread of its own while the simulation runs on
-/// (a drop's 70 000 samples of 30 channels take about a tenth of its wall time to encode): full
-/// row groups go to it through a channel of [`IN_FLIGHT`] groups, so memory stays bounded; the
-/// bytes are those the same writer makes in line.
+/// (the run does not wait for the encoding): full row groups go to it through a channel of
+/// [`IN_FLIGHT`] groups, so memory stays bounded; the bytes are those the same writer makes in
+/// line.
 struct ParquetWorker {
     path: PathBuf,
     to_writer: Option<std::sync::mpsc::SyncSender<Vec<Vec<f64>>>>,

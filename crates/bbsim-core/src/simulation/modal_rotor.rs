@@ -14,7 +14,7 @@ use crate::error::AnalysisError;
 use crate::linalg::symmetric_generalized_eigen;
 use crate::model::rotor::RotorMatrices;
 
-use super::RowMatrix;
+use super::row_matrix::{dot, RowMatrix};
 
 /// Reduced rotor matrices, n×n, already multiplied by M⁻¹, by their kept entries
 /// ([`RowMatrix`]: dense, or by their entries, as M⁻¹K and a modal M⁻¹C without linear supports).
@@ -132,7 +132,7 @@ impl ModalRotor {
     #[inline]
     pub fn probe_position(&self, p: usize, q: &[f64]) -> [f64; 2] {
         let [rx, ry] = &self.probe_rows[p];
-        dot2(rx, ry, q)
+        [dot(rx, q), dot(ry, q)]
     }
 
     /// Generalised accelerations q̈ for forces already accumulated in `f` (M⁻¹Φᵀf), written
@@ -154,23 +154,3 @@ impl ModalRotor {
     }
 }
 
-/// (a·x, b·x), in four independent sums each (the additions of one long chain would wait on
-/// each other).
-#[inline]
-fn dot2(a: &[f64], b: &[f64], x: &[f64]) -> [f64; 2] {
-    let n = x.len().min(a.len()).min(b.len());
-    let (a, b, x) = (&a[..n], &b[..n], &x[..n]);
-    let (mut sa, mut sb) = ([0.0; 4], [0.0; 4]);
-    let m = n - n % 4;
-    for i in (0..m).step_by(4) {
-        for k in 0..4 {
-            sa[k] += a[i + k] * x[i + k];
-            sb[k] += b[i + k] * x[i + k];
-        }
-    }
-    for i in m..n {
-        sa[0] += a[i] * x[i];
-        sb[0] += b[i] * x[i];
-    }
-    [(sa[0] + sa[1]) + (sa[2] + sa[3]), (sb[0] + sb[1]) + (sb[2] + sb[3])]
-}
