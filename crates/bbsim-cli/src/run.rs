@@ -5,7 +5,7 @@ use bbsim_output::number::{figure, fixed};
 use std::path::Path;
 
 use anyhow::Result;
-use bbsim_core::simulation::RunSummary;
+use bbsim_core::simulation::{RunSummary, FINAL_RACE_SPEED, MAX_PENETRATION, PEAK_CONTACT_FORCE};
 use bbsim_output::drop::{run_drop, RunOutputs};
 use bbsim_output::model_input::{load_with, model_label};
 
@@ -47,19 +47,20 @@ fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, outputs: Run
     if let Some(tf) = s.failure_s {
         println!("  AMBs off at {tf:.3} s");
     }
-    println!("  rotor speed {} → {} rpm", fixed(s.initial_speed_rpm, 0), fixed(s.final_speed_rpm, 0));
+    println!("  rotor speed {} → {} rpm", fixed(s.initial_speed_rpm(), 0), fixed(s.final_speed_rpm(), 0));
     if let (Some(a), Some(b)) = (s.metrics_span.from_s, s.metrics_span.to_s) {
         println!("  figures over {a:.3}–{b:.3} s (from the {})", s.metrics_span.basis.name());
     }
     for b in &s.bearings {
+        let part = |f| s.part_value(&b.name, f).unwrap_or(0.0);
         let first = b.first_contact_s.map(|t| format!("{t:.4} s")).unwrap_or_else(|| "never".into());
         println!(
             "  {:<8} first contact {first}, max penetration {:.1} µm, peak force {:.0} N, in contact {:.0} % of the span, race {} rpm at the end",
             b.name,
-            b.max_penetration_m * 1e6,
-            b.peak_contact_force_n,
+            part(&MAX_PENETRATION) * 1e6,
+            part(&PEAK_CONTACT_FORCE),
             100.0 * b.contact_fraction,
-            fixed(b.final_race_speed_rpm, 0)
+            fixed(part(&FINAL_RACE_SPEED), 0)
         );
         if let Some(sv) = &b.severity {
             let rdq = sv.rdq.map_or("—".to_string(), |r| format!("{} ({})", figure(r.rdq), r.class().describe().0));

@@ -248,11 +248,11 @@ fn run_writes_summary_timeseries_and_plots() {
     assert!(o.status.success(), "{}", stderr(&o));
     let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
-    for k in ["bbsim_version", "model", "simulated_s", "wall_s", "rotor", "bearings"] {
+    for k in ["bbsim_version", "model", "simulated_s", "wall_s", "final_speed_rpm", "bearings", "ambs"] {
         assert!(doc.get(k).is_some(), "summary.json lacks {k}");
     }
     assert!((doc["simulated_s"].as_f64().unwrap() - 0.06).abs() < 1e-12);
-    assert!((doc["rotor"]["initial_speed_rpm"].as_f64().unwrap() - 4119.0).abs() < 1e-9);
+    assert!((doc["initial_speed_rpm"].as_f64().unwrap() - 4119.0).abs() < 1e-9);
     let bearings = doc["bearings"].as_array().unwrap();
     assert_eq!(bearings.len(), 2);
     for b in bearings {
@@ -274,9 +274,10 @@ fn run_writes_summary_timeseries_and_plots() {
         ] {
             assert!(b.get(k).is_some(), "bearing lacks {k}");
         }
-        for k in ["dominant_regime", "forward_fraction", "backward_fraction", "max_whirl_frequency_hz"] {
-            assert!(b["whirl"].get(k).is_some(), "bearing whirl lacks {k}");
+        for k in ["dominant_regime", "forward_whirl_fraction", "backward_whirl_fraction", "max_whirl_frequency_hz"] {
+            assert!(b.get(k).is_some(), "bearing lacks {k}");
         }
+        assert!(b["whirl"]["timeline"].is_array());
         assert!(b["rdq"].as_f64().unwrap().is_finite() && b["vval"].as_f64().unwrap() >= 0.0);
         assert!(b["rdq_details"]["rotor_mass"].as_str().unwrap().contains("lever rule"));
         // 30 ms of drop: shorter than both windows, and the summary says so
@@ -355,8 +356,8 @@ fn analyze_a_circular_orbit() {
         let exact = std::f64::consts::TAU * 50.0;
         assert!((vval - exact).abs() < 1e-4 * exact, "Vval {vval} vs {exact}");
         assert!((r["fs_hz"].as_f64().unwrap() - 10_000.0).abs() < 1e-6);
-        assert_eq!(r["whirl"]["dominant_regime"], regime);
-        assert!((r["whirl"]["max_whirl_frequency_hz"].as_f64().unwrap() - 50.0).abs() < 1e-6);
+        assert_eq!(r["dominant_regime"], regime);
+        assert!((r["max_whirl_frequency_hz"].as_f64().unwrap() - 50.0).abs() < 1e-6);
         assert_eq!(r["vvala_details"], serde_json::Value::Null);
         assert_eq!(r["vval_details"]["vvala_short_record"], true, "2 s is shorter than the 60 000-sample window");
         assert!(r["rdq"].is_null() && r["rdq_missing"].as_array().unwrap().len() == 6);
@@ -414,7 +415,7 @@ fn analyze_reads_bbsims_own_time_series() {
     assert!(o.status.success(), "{}", stderr(&o));
     let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     let r = &doc["files"][0];
-    for k in ["vval", "vvala", "impulse_n_s", "impulse_per_second_n"] {
+    for k in ["vval", "vvala", "impulse_n_s", "impulse_per_second_n", "dominant_regime", "forward_whirl_fraction"] {
         assert_eq!(r[k], b[k], "{k}: analyze {} vs run {}", r[k], b[k]);
     }
     // RDQ's speed factor reads the speed column, stored in rpm: rad/s → rpm → rad/s may round
@@ -639,21 +640,20 @@ fn sweep_rows_match_single_runs() {
     let single: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("single/summary.json")).unwrap()).unwrap();
     let fig = &run3["figures"];
-    assert_eq!(fig["final_speed_rpm"], single["rotor"]["final_speed_rpm"]);
-    for b in single["bearings"].as_array().unwrap() {
-        let name = b["name"].as_str().unwrap();
-        for k in [
-            "peak_contact_force_n",
-            "max_penetration_m",
-            "contact_fraction",
-            "final_race_speed_rpm",
-            "impulse_n_s",
-            "rdq",
-            "vval",
-            "vvala",
-        ] {
-            assert_eq!(fig[format!("{name}_{k}")], b[k], "{name}_{k}");
-        }
+    // one name per figure: each of the sweep's figures is summary.json's, the run's at the top,
+    // a part's under its key in the part's object
+    let parts: Vec<&serde_json::Value> =
+        single["bearings"].as_array().unwrap().iter().chain(single["ambs"].as_array().unwrap()).collect();
+    assert!(fig.as_object().unwrap().len() > 40);
+    for (name, v) in fig.as_object().unwrap() {
+        let at = parts
+            .iter()
+            .find_map(|p| name.strip_prefix(&format!("{}_", p["name"].as_str().unwrap())).map(|k| &p[k]))
+            .unwrap_or(&single[name]);
+        assert_eq!(v, at, "{name}");
+    }
+    for k in ["final_speed_rpm", "bb1_vval", "bb2_forward_whirl_fraction", "amb1_peak_force_n"] {
+        assert!(fig[k].is_number(), "{k}: {}", fig[k]);
     }
     // the CSV holds the same numbers
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();

@@ -11,6 +11,7 @@ pub mod analysis;
 pub mod calibrate;
 pub mod contact;
 pub mod error;
+pub mod figures;
 pub mod identify;
 pub mod integrate;
 pub mod io;

@@ -47,7 +47,7 @@ fn a_held_speed_is_held_in_a_rub() {
         s.bearings[0].contact_fraction
     );
     let (_, _, free) = record(&rubbing_point_rotor("", end));
-    assert!(free.final_speed_rpm < 3000.0 - 1.0, "free rotor kept {} rpm", free.final_speed_rpm);
+    assert!(free.final_speed_rpm() < 3000.0 - 1.0, "free rotor kept {} rpm", free.final_speed_rpm());
 }
 
 /// A ramp and a table are followed to their closed form (piecewise linear in t) at every
@@ -94,7 +94,7 @@ fn a_free_rotor_decelerates_by_its_drag() {
         assert!((r[w] * RPM - (w0 - 10.0 * r[0])).abs() < 1e-9, "t = {}: {} rad/s", r[0], r[w] * RPM);
     }
     let (_, _, held) = record(&point_rotor(&format!("{amb}{drag}{event}")));
-    assert!((held.final_speed_rpm - 3000.0).abs() < 3000.0 * 1e-12, "held: {}", held.final_speed_rpm);
+    assert!((held.final_speed_rpm() - 3000.0).abs() < 3000.0 * 1e-12, "held: {}", held.final_speed_rpm());
 }
 
 /// The failure turns the AMBs off and leaves a prescribed speed alone: the point rotor on
@@ -111,8 +111,8 @@ fn the_failure_only_turns_the_ambs_off() {
         assert_eq!(s.failure_s, Some(0.05));
         assert!(s.bearings[0].first_contact_s.is_some_and(|t| t > 0.05), "no drop: {:?}", s.bearings[0]);
     }
-    assert!((held.final_speed_rpm - 3000.0).abs() < 3000.0 * 1e-12, "held: {}", held.final_speed_rpm);
-    assert!(free.final_speed_rpm < 3000.0 - 0.1, "released: {}", free.final_speed_rpm);
+    assert!((held.final_speed_rpm() - 3000.0).abs() < 3000.0 * 1e-12, "held: {}", held.final_speed_rpm());
+    assert!(free.final_speed_rpm() < 3000.0 - 0.1, "released: {}", free.final_speed_rpm());
 }
 
 /// Without a failure the figures cover the whole record; `[metrics] from` moves their start;

@@ -2,7 +2,7 @@
 //! (docs/validation.md#closed-form-checks).
 
 use bbsim_core::io::parse_model;
-use bbsim_core::simulation::Simulation;
+use bbsim_core::simulation::{Simulation, FINAL_RACE_SPEED, MAX_PENETRATION, PEAK_CONTACT_FORCE};
 use bbsim_core::units::RPM;
 
 mod common;
@@ -62,18 +62,20 @@ end_time = "100 ms"
     assert!(min_force >= 0.0, "a contact never pulls");
     let b = &s.bearings[0];
     assert!(b.first_contact_s.is_some() && b.contact_fraction > 0.0);
-    assert!(b.peak_contact_force_n > 5.0 * 9.81, "impacts exceed the weight");
-    assert!(s.final_speed_rpm < s.initial_speed_rpm, "friction slows the rotor");
+    let part = |f| s.part_value(&b.name, f).unwrap();
+    assert!(part(&PEAK_CONTACT_FORCE) > 5.0 * 9.81, "impacts exceed the weight");
+    assert!(s.final_speed_rpm() < s.initial_speed_rpm(), "friction slows the rotor");
     // the race is driven by the contact point's surface speed, Ω·R_j plus the orbit's tangential
     // speed (whirl slip); the latter is at most the free-fall speed across the clearance,
     // √(2gc) = 75 mm/s, 6 % of Ω·R_j here (the light race, 1.7e-5 kg·m², ends 1 % above Ω·R_j/R_r)
-    let surface = s.initial_speed_rpm * RPM * 12.21e-3 + (2.0 * 9.81 * 290e-6f64).sqrt();
+    let surface = s.initial_speed_rpm() * RPM * 12.21e-3 + (2.0 * 9.81 * 290e-6f64).sqrt();
+    let race = part(&FINAL_RACE_SPEED);
     assert!(
-        b.final_race_speed_rpm > 0.0 && b.final_race_speed_rpm * RPM * 12.5e-3 < surface,
+        race > 0.0 && race * RPM * 12.5e-3 < surface,
         "race {} rpm, rotor {} → {} rpm",
-        b.final_race_speed_rpm,
-        s.initial_speed_rpm,
-        s.final_speed_rpm
+        race,
+        s.initial_speed_rpm(),
+        s.final_speed_rpm()
     );
     assert_eq!(s.samples, 1001);
 }
@@ -189,7 +191,7 @@ end_time = "1 s"
     let s = sim.run(|_| {}, |_, _| {}).unwrap();
     let w0 = 3000.0 * std::f64::consts::PI / 30.0;
     let expected = (w0 - 0.05 * 1.0 / ip) * 30.0 / std::f64::consts::PI;
-    assert!((s.final_speed_rpm - expected).abs() < 1e-6 * expected, "{} vs {expected} rpm", s.final_speed_rpm);
+    assert!((s.final_speed_rpm() - expected).abs() < 1e-6 * expected, "{} vs {expected} rpm", s.final_speed_rpm());
 }
 
 /// A levitated rotor on linear AMBs runs at constant speed with an unbalance: the orbit at
@@ -344,13 +346,16 @@ fn thesis_drop_figures_converge_with_the_tolerance() {
         }
         let close = |x: f64, y: f64, what: &str| within(x, y, 0.01, what);
         assert_eq!(a.simulated_s, 7.0);
-        close(a.final_speed_rpm, b.final_speed_rpm, "final rotor speed");
+        close(a.final_speed_rpm(), b.final_speed_rpm(), "final rotor speed");
         for (p, q) in a.bearings.iter().zip(&b.bearings) {
             close(p.first_contact_s.unwrap(), q.first_contact_s.unwrap(), "first contact");
-            within(p.peak_contact_force_n, q.peak_contact_force_n, 0.03, "peak force");
-            within(p.max_penetration_m, q.max_penetration_m, 0.03, "max penetration");
+            let both = |f| (a.part_value(&p.name, f).unwrap(), b.part_value(&q.name, f).unwrap());
+            let ((fa, fb), (da, db)) = (both(&PEAK_CONTACT_FORCE), both(&MAX_PENETRATION));
+            within(fa, fb, 0.03, "peak force");
+            within(da, db, 0.03, "max penetration");
             close(p.contact_fraction, q.contact_fraction, "contact fraction");
-            within(p.final_race_speed_rpm, q.final_race_speed_rpm, 0.02, "race speed");
+            let (ra, rb) = both(&FINAL_RACE_SPEED);
+            within(ra, rb, 0.02, "race speed");
             let (sp, sq) = (p.severity.as_ref().unwrap(), q.severity.as_ref().unwrap());
             close(sp.vval.vval, sq.vval.vval, "Vval");
             close(sp.impulse_n_s.unwrap(), sq.impulse_n_s.unwrap(), "impulse");
@@ -380,11 +385,12 @@ fn implicit_and_explicit_integrators_agree() {
     let b = run(&["solver.method=\"dopri5\"", "solver.rtol=1e-7"]);
     assert!(a.stats.jacobians > 0 && b.stats.jacobians == 0, "{:?} vs {:?}", a.stats, b.stats);
     let close = |x: f64, y: f64, what: &str| assert!((x - y).abs() <= 0.01 * y.abs(), "{what}: {x} vs {y}");
-    close(a.final_speed_rpm, b.final_speed_rpm, "final rotor speed");
+    close(a.final_speed_rpm(), b.final_speed_rpm(), "final rotor speed");
     for (p, q) in a.bearings.iter().zip(&b.bearings) {
         let (tp, tq) = (p.first_contact_s.unwrap(), q.first_contact_s.unwrap());
         assert!((tp - tq).abs() < 1e-5, "first contact {tp} vs {tq}");
-        close(p.final_race_speed_rpm, q.final_race_speed_rpm, "race speed");
+        let race = |s: &bbsim_core::simulation::RunSummary| s.part_value(&p.name, &FINAL_RACE_SPEED).unwrap();
+        close(race(&a), race(&b), "race speed");
     }
 }
 

@@ -276,13 +276,9 @@ fn the_mutation_corpus_gives_its_expected_outcomes() {
             Err(_) => failures.push(format!("{name}: the run panicked")),
             Ok(Err(e)) => failures.push(format!("{name}: check accepted it, the run refused it: {e}")),
             Ok(Ok((nan, (summary, _)))) => {
-                let figures = [summary.final_speed_rpm, summary.simulated_s].into_iter().chain(
-                    summary
-                        .bearings
-                        .iter()
-                        .flat_map(|b| [b.max_penetration_m, b.peak_contact_force_n, b.contact_fraction]),
-                );
-                if nan || figures.into_iter().any(f64::is_nan) {
+                // every figure of the run, as the files write them
+                let figures = summary.figures();
+                if nan || figures.iter().any(|e| e.number().is_some_and(f64::is_nan)) {
                     failures.push(format!("{name}: NaN in the output"));
                 }
             }

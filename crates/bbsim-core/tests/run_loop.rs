@@ -165,7 +165,7 @@ fn a_deep_bounded_penetration_is_a_warning_not_an_error() {
     let s = Simulation::new(&model).unwrap().run(|_| {}, |_, _| {}).unwrap();
     assert!((s.simulated_s - 0.3).abs() < 1e-12);
     // the first bounce overshoots the static depth (damping ratio 0.34): between 1× and 2×
-    let d = s.bearings[0].max_penetration_m;
+    let d = s.part_value("bb1", &bbsim_core::simulation::MAX_PENETRATION).unwrap();
     assert!(d > depth && d < 2.0 * depth, "{d} m against {depth} m static");
     let w: Vec<_> = s.warnings.iter().filter(|w| w.code == "deep-penetration").collect();
     assert_eq!(w.len(), 1, "{:?}", s.warnings);

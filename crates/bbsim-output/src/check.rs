@@ -25,7 +25,7 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
         let sim = bbsim_core::simulation::Simulation::new(model).map_err(|e| anyhow::anyhow!("{}: {e}", label))?;
         let channels = sim.channels().len();
         crate::drop::check_size(model, channels, allow_large).map_err(|e| anyhow::anyhow!("{}: {e}", label))?;
-        Some((crate::drop::record_size(model, channels), channels))
+        Some((crate::drop::record_size(model, channels), channels, sim.figures()))
     };
     let mut out = String::new();
     let r = &model.rotor;
@@ -220,13 +220,19 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
         let _ = writeln!(out, "    {:<12} node {:>3} (z {:>7.1} mm)  {}", s.name, s.node, s.z * 1e3, s.kind);
     }
     let _ = writeln!(out, "  gravity      ({}, {}, {}) m/s²", model.gravity[0], model.gravity[1], model.gravity[2]);
-    if let Some(((samples, bytes), channels)) = record {
+    if let Some(((samples, bytes), channels, figures)) = record {
         let _ = writeln!(
             out,
             "  drop record  {samples:.0} samples × {channels} channels ({:.1} MB of time series), {} s simulated",
             bytes / 1e6,
             model.event.end_time
         );
+        let _ = writeln!(
+            out,
+            "  figures      {} per drop, by these names in summary.json, a sweep's columns and a calibration:",
+            figures.len()
+        );
+        out.push_str(&crate::figures::describe(&figures));
     }
     Ok(Checked { text: out, warnings: model.warnings.iter().map(|w| format!("warning: {w}")).collect() })
 }

@@ -8,7 +8,8 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use bbsim_core::metrics::Severity;
+use bbsim_core::figures::{Figures, Owner};
+use bbsim_core::metrics::{severity_figures, Severity};
 use bbsim_core::model::Model;
 use bbsim_core::simulation::{RunSummary, SimError, Simulation};
 use bbsim_core::warning::Warning;
@@ -234,7 +235,7 @@ pub fn finish_drop(
         .map(|b| (format!("orbit_{}.png", b.name), format!("orbit at {} (µm, clearance circle)", b.name)))
         .collect();
     if plots {
-        crate::report::write_report(out, &doc, model, &orbits)?;
+        crate::report::write_report(out, &doc, &summary.figures(), model, &orbits)?;
     }
     Ok(DropOutcome { summary: summary.clone(), wall_s: wall, doc })
 }
@@ -243,24 +244,18 @@ pub fn opt(v: Option<f64>) -> serde_json::Value {
     v.map(|x| json!(x)).unwrap_or(serde_json::Value::Null)
 }
 
-/// The severity figures (thesis chapter 5) as JSON keys: the figures the issue names, and their
-/// details. Shared by `bbsim run` (per bearing) and `bbsim analyze` (per record).
-pub fn severity_fields(sv: &Severity) -> serde_json::Map<String, serde_json::Value> {
-    use bbsim_core::metrics::Regime;
+/// The details of the severity figures (thesis chapter 5) beside the figures themselves
+/// ([`severity_figures`]): RDQ's parts, Vval's windows, the classes against the motion, the
+/// whirl windows and regime timeline. Shared by `bbsim run` (per bearing) and `bbsim analyze`
+/// (per record).
+pub fn severity_details(sv: &Severity) -> serde_json::Map<String, serde_json::Value> {
     let mut m = serde_json::Map::new();
-    m.insert("impulse_n_s".into(), opt(sv.impulse_n_s));
-    m.insert("impulse_per_second_n".into(), opt(sv.impulse_per_second_n));
-    m.insert("rdq".into(), opt(sv.rdq.map(|r| r.rdq)));
-    m.insert("rdq_class".into(), sv.rdq.map_or(serde_json::Value::Null, |r| json!(r.class().key())));
     if let Some(r) = &sv.rdq {
         m.insert(
             "rdq_details".into(),
             json!({ "bouncing_factor": r.bouncing_factor, "mean": r.mean, "max": r.max, "rdq_si": r.rdq_si, "scale": r.scale }),
         );
     }
-    m.insert("vval".into(), json!(sv.vval.vval));
-    m.insert("vvala".into(), json!(sv.vvala.vval));
-    m.insert("vval_class".into(), json!(sv.vval_class.key()));
     m.insert(
         "vval_details".into(),
         json!({
@@ -285,12 +280,6 @@ pub fn severity_fields(sv: &Severity) -> serde_json::Map<String, serde_json::Val
     m.insert(
         "whirl".into(),
         json!({
-            "dominant_regime": w.dominant.key(),
-            "forward_fraction": w.fraction(Regime::ForwardWhirl),
-            "backward_fraction": w.fraction(Regime::BackwardWhirl),
-            "whip_fraction": w.fraction(Regime::Whip),
-            "max_whirl_frequency_hz": w.max_whirl_frequency_hz,
-            "fractions": Regime::ALL.iter().map(|r| (r.key().to_string(), json!(w.fraction(*r)))).collect::<serde_json::Map<_, _>>(),
             "windows": w.windows,
             "timeline": w.timeline.iter().map(|s| json!({
                 "regime": s.regime.key(),
@@ -305,13 +294,23 @@ pub fn severity_fields(sv: &Severity) -> serde_json::Map<String, serde_json::Val
     m
 }
 
+/// A record's severity figures by key and their details: `bbsim analyze`'s per record, named
+/// as a drop's bearing names them.
+pub fn severity_fields(sv: &Severity) -> serde_json::Map<String, serde_json::Value> {
+    let mut f = Figures::new();
+    severity_figures(Some(sv), &mut f);
+    let mut m = crate::figures::of_owner(&f, &Owner::Run);
+    m.extend(severity_details(sv));
+    m
+}
+
 /// The severity keys of one bearing of a run, with the RDQ inputs the run chose.
 fn severity_json(
     b: &bbsim_core::simulation::BearingSummary,
     sim: &Simulation,
 ) -> serde_json::Map<String, serde_json::Value> {
     let Some(sv) = &b.severity else { return serde_json::Map::new() };
-    let mut m = severity_fields(sv);
+    let mut m = severity_details(sv);
     let bearing = sim.system.bearings.iter().find(|p| p.name == b.name);
     if let Some(serde_json::Value::Object(d)) = m.get_mut("rdq_details") {
         d.insert("rotor_mass_kg".into(), json!(b.rdq_mass_kg));
@@ -328,8 +327,9 @@ pub fn warnings_json<'a>(warnings: impl IntoIterator<Item = &'a Warning>) -> ser
     warnings.into_iter().map(|w| json!({ "code": w.code, "message": w.message, "key": w.key })).collect()
 }
 
-/// summary.json: the run, its bearings (with the severity figures), the solver's statistics,
-/// and the warnings of the model and of the run.
+/// summary.json: the run, its bearings (with the severity figures), its AMBs, the solver's
+/// statistics, and the warnings of the model and of the run. Every figure of
+/// [`RunSummary::figures`] is there under its key: the run's at the top, a part's in its object.
 pub fn summary_json(
     name: &str,
     s: &RunSummary,
@@ -337,12 +337,11 @@ pub fn summary_json(
     model: &bbsim_core::Model,
     sim: &Simulation,
 ) -> serde_json::Value {
-    json!({
+    let figures = s.figures();
+    let mut doc = json!({
         "bbsim_version": env!("CARGO_PKG_VERSION"),
         "model": name,
-        "simulated_s": s.simulated_s,
         "wall_s": wall,
-        "failure_s": opt(s.failure_s),
         "metrics_span": { "basis": s.metrics_span.basis.name(), "from_s": opt(s.metrics_span.from_s), "to_s": opt(s.metrics_span.to_s) },
         "failure_mode": model.event.failure_mode.number(),
         "failure_mode_description": model.event.failure_mode.describe(),
@@ -353,38 +352,33 @@ pub fn summary_json(
         },
         "spin_direction": if model.spin_direction.sign() > 0.0 { "ccw" } else { "cw" },
         "warnings": warnings_json(model.warnings.iter().chain(&s.warnings)),
-        "rotor": {
-            "initial_speed_rpm": s.initial_speed_rpm,
-            "final_speed_rpm": s.final_speed_rpm,
-        },
         "bearings": s.bearings.iter().map(|b| {
-            let mut o = json!({
-                "name": b.name,
-                "first_contact_s": opt(b.first_contact_s),
-                "max_penetration_m": b.max_penetration_m,
-                "peak_contact_force_n": b.peak_contact_force_n,
-                "contact_fraction": b.contact_fraction,
-                "final_race_speed_rpm": b.final_race_speed_rpm,
-            });
-            if let Some(map) = o.as_object_mut() {
-                map.extend(severity_json(b, sim));
-                if let Some(l) = &b.load_sharing {
-                    map.insert(
-                        "load_sharing".into(),
-                        json!({
-                            "amb": l.amb,
-                            "amb_force_mean_n": l.amb_mean_n,
-                            "amb_force_peak_n": l.amb_peak_n,
-                            "bb_force_mean_n": l.bb_mean_n,
-                            "bb_force_peak_n": l.bb_peak_n,
-                            "bb_share_of_mean": if l.amb_mean_n + l.bb_mean_n > 0.0 { l.bb_mean_n / (l.amb_mean_n + l.bb_mean_n) } else { 0.0 },
-                            "amb_force_final_n": l.amb_final_n,
-                            "bb_force_final_n": l.bb_final_n,
-                        }),
-                    );
-                }
+            let mut o = serde_json::Map::new();
+            o.insert("name".into(), json!(b.name));
+            o.extend(crate::figures::of_owner(&figures, &Owner::bearing(&b.name)));
+            o.extend(severity_json(b, sim));
+            if let Some(l) = &b.load_sharing {
+                o.insert(
+                    "load_sharing".into(),
+                    json!({
+                        "amb": l.amb,
+                        "amb_force_mean_n": l.amb_mean_n,
+                        "amb_force_peak_n": l.amb_peak_n,
+                        "bb_force_mean_n": l.bb_mean_n,
+                        "bb_force_peak_n": l.bb_peak_n,
+                        "bb_share_of_mean": if l.amb_mean_n + l.bb_mean_n > 0.0 { l.bb_mean_n / (l.amb_mean_n + l.bb_mean_n) } else { 0.0 },
+                        "amb_force_final_n": l.amb_final_n,
+                        "bb_force_final_n": l.bb_final_n,
+                    }),
+                );
             }
-            o
+            serde_json::Value::Object(o)
+        }).collect::<Vec<_>>(),
+        "ambs": crate::figures::parts(&figures, "ambs").into_iter().map(|o| {
+            let mut m = serde_json::Map::new();
+            m.insert("name".into(), json!(o.name()));
+            m.extend(crate::figures::of_owner(&figures, o));
+            serde_json::Value::Object(m)
         }).collect::<Vec<_>>(),
         "solver": {
             "method": match model.solver.method {
@@ -395,14 +389,18 @@ pub fn summary_json(
             "rtol": model.solver.rtol,
             "max_step_s": model.solver.max_step,
             "sample_rate_hz": model.solver.sample_rate,
-            "steps": s.stats.accepted,
             "rejected_steps": s.stats.rejected,
             "rhs_evaluations": s.stats.rhs_evaluations,
             "jacobians": s.stats.jacobians,
             "contact_events": s.stats.events,
             "samples": s.samples,
         },
-    })
+    });
+    // the run's own figures at the top (simulated_s, failure_s, steps, the rotor speeds)
+    if let Some(m) = doc.as_object_mut() {
+        m.extend(crate::figures::of_owner(&figures, &Owner::Run));
+    }
+    doc
 }
 
 fn write_plots(

@@ -30,6 +30,7 @@ pub mod campbell;
 pub mod check;
 pub mod describe;
 pub mod drop;
+pub mod figures;
 pub mod files;
 pub mod identify;
 pub mod journal_lines;

@@ -11,6 +11,8 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use base64::Engine as _;
+use bbsim_core::figures::{Figures, Owner, Value as FigureValue};
+use bbsim_core::metrics::{Regime, REGIME_FRACTIONS};
 use serde_json::Value;
 
 /// HTML-escapes text.
@@ -24,6 +26,11 @@ fn num(v: &Value, digits: usize) -> String {
         Some(x) => format!("{x:.digits$}"),
         None => "—".to_string(),
     }
+}
+
+/// Whether a class name has a badge (the RDQ and Vval classes of Tables 5 and 6).
+fn is_badge(key: &str) -> bool {
+    badge(&Value::from(key)) != badge(&Value::Null)
 }
 
 /// Colour of a class badge by its degradation level.
@@ -122,6 +129,7 @@ fn image(out: &Path, file: &str, alt: &str) -> Result<String> {
 pub fn write_report(
     out: &Path,
     summary: &Value,
+    figures: &Figures,
     model: &bbsim_core::Model,
     orbit_files: &[(String, String)],
 ) -> Result<()> {
@@ -222,20 +230,20 @@ window.addEventListener('load', function () {{
             "spin",
             format!(
                 "{} rpm, {}",
-                num(&summary["rotor"]["initial_speed_rpm"], 0),
+                num(&summary["initial_speed_rpm"], 0),
                 summary["spin_direction"].as_str().unwrap_or("")
             ),
         ),
         ("failure", failure),
         ("end of the run", format!("{} s", e.end_time)),
-        ("final rotor speed", format!("{} rpm", num(&summary["rotor"]["final_speed_rpm"], 0))),
+        ("final rotor speed", format!("{} rpm", num(&summary["final_speed_rpm"], 0))),
         (
             "solver",
             format!(
                 "{} rtol {:e}, {} steps, {} contact events, {} samples at {} Hz",
                 solver["method"].as_str().unwrap_or(""),
                 solver["rtol"].as_f64().unwrap_or(f64::NAN),
-                solver["steps"],
+                summary["steps"],
                 solver["contact_events"],
                 solver["samples"],
                 num(&solver["sample_rate_hz"], 0)
@@ -273,38 +281,47 @@ window.addEventListener('load', function () {{
         }
         h.push_str("</tr>\n");
     };
-    row(&mut h, "first contact (s)", &|b| num(&b["first_contact_s"], 4));
-    row(&mut h, "max penetration (µm)", &|b| {
-        b["max_penetration_m"].as_f64().map_or("—".into(), |v| format!("{:.1}", v * 1e6))
-    });
-    row(&mut h, "peak contact force (N)", &|b| num(&b["peak_contact_force_n"], 0));
-    row(&mut h, "in contact (% of the drop)", &|b| {
-        b["contact_fraction"].as_f64().map_or("—".into(), |v| format!("{:.1}", 100.0 * v))
-    });
-    row(&mut h, "final race speed (rpm)", &|b| num(&b["final_race_speed_rpm"], 0));
-    row(&mut h, "impulse (N·s), (5.1)", &|b| num(&b["impulse_n_s"], 2));
-    row(&mut h, "impulse per second (N), (5.2)", &|b| num(&b["impulse_per_second_n"], 0));
-    row(&mut h, "RDQ (5.9)", &|b| num(&b["rdq"], 1));
-    row(&mut h, "RDQ class (Table 5)", &|b| badge(&b["rdq_class"]));
-    row(&mut h, "Vval (5.15), n = 1 000", &|b| num(&b["vval"], 1));
-    row(&mut h, "Vval class (Table 6)", &|b| badge(&b["vval_class"]));
-    row(&mut h, "Vvala, n = 60 000", &|b| num(&b["vvala"], 1));
-    row(&mut h, "whirl (dominant)", &|b| esc(&b["whirl"]["dominant_regime"].as_str().unwrap_or("—").replace('_', " ")));
-    row(&mut h, "forward / backward whirl / whip (% of windows)", &|b| {
-        let w = &b["whirl"];
-        match (w["forward_fraction"].as_f64(), w["backward_fraction"].as_f64()) {
-            (Some(f), Some(k)) => {
-                format!(
-                    "{:.0} / {:.0} / {:.0}",
-                    100.0 * f,
-                    100.0 * k,
-                    100.0 * w["whip_fraction"].as_f64().unwrap_or(0.0)
-                )
-            }
-            _ => "—".into(),
+    // every figure of the bearings, in the order the run writes them (a row none has is left
+    // out); the regime shares in one row
+    let owners = crate::figures::parts(figures, "bearings");
+    let cell = |o: &Owner, key: &str| -> String {
+        match figures.of(o).find(|e| e.figure.key == key) {
+            Some(e) if e.figure.is_class() => match &e.value {
+                FigureValue::Class(c) if is_badge(c) => badge(&Value::from(c.as_str())),
+                _ => esc(&crate::figures::shown(e)),
+            },
+            Some(e) => crate::figures::shown(e),
+            None => "—".into(),
         }
-    });
-    row(&mut h, "max whirl frequency (Hz)", &|b| num(&b["whirl"]["max_whirl_frequency_hz"], 1));
+    };
+    if let Some(first) = owners.first() {
+        for e in figures.of(first) {
+            let key = e.figure.key;
+            if REGIME_FRACTIONS.iter().any(|f| f.key == key) {
+                if key == REGIME_FRACTIONS[0].key {
+                    row(&mut h, "whirl windows by regime (%)", &|b| {
+                        let o = Owner::bearing(b["name"].as_str().unwrap_or(""));
+                        let shares: Vec<String> = REGIME_FRACTIONS
+                            .iter()
+                            .zip(Regime::ALL)
+                            .filter_map(|(f, r)| {
+                                let v = figures.part_value(o.name()?, f.key)?;
+                                (v > 0.0).then(|| format!("{} {:.0}", r.key().replace('_', " "), 100.0 * v))
+                            })
+                            .collect();
+                        if shares.is_empty() { "—".into() } else { esc(&shares.join(" · ")) }
+                    });
+                }
+                continue;
+            }
+            if owners.iter().all(|o| figures.of(o).any(|x| x.figure.key == key && x.value == FigureValue::None)) {
+                continue;
+            }
+            row(&mut h, &crate::figures::shown_label(e), &|b| {
+                cell(&Owner::bearing(b["name"].as_str().unwrap_or("")), key)
+            });
+        }
+    }
     row(&mut h, "classes agree with the motion", &|b| {
         let c = &b["class_check"];
         let yes = |v: &Value| match v.as_bool() {
@@ -348,6 +365,25 @@ window.addEventListener('load', function () {{
     );
     for n in notes {
         let _ = writeln!(h, "<p class=\"note\">{}</p>", esc(&n));
+    }
+
+    // the AMBs' figures
+    let ambs = crate::figures::parts(figures, "ambs");
+    if let Some(first) = ambs.first() {
+        h += "<h2>AMBs</h2>\n<table>\n<tr><th>figure</th>";
+        for o in &ambs {
+            let _ = write!(h, "<th>{}</th>", esc(o.name().unwrap_or("")));
+        }
+        h += "</tr>\n";
+        for e in figures.of(first) {
+            let _ = write!(h, "<tr><th>{}</th>", esc(&crate::figures::shown_label(e)));
+            for o in &ambs {
+                let v = figures.of(o).find(|x| x.figure.key == e.figure.key).map_or("—".into(), crate::figures::shown);
+                let _ = write!(h, "<td class=\"n\">{}</td>", esc(&v));
+            }
+            h += "</tr>\n";
+        }
+        h += "</table>\n";
     }
 
     // plots

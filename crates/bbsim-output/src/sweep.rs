@@ -19,7 +19,6 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use bbsim_core::io::overrides::apply_overrides;
 use bbsim_core::io::parse_model_in;
-use bbsim_core::metrics::Regime;
 use bbsim_core::simulation::{RunSummary, SimError, Simulation};
 use bbsim_core::sweep::{expand, Run, SweepSpec};
 use rayon::prelude::*;
@@ -101,38 +100,9 @@ pub fn load_spec(file: &Path) -> Result<(SweepSpec, String)> {
     Ok((spec, fp))
 }
 
-/// The figures of one run, flat: numbers and class names.
+/// The figures of one run, flat by name ([`RunSummary::figures`]): numbers and class names.
 fn figures(s: &RunSummary) -> Map<String, Value> {
-    let mut m = Map::new();
-    m.insert("simulated_s".into(), json!(s.simulated_s));
-    m.insert("final_speed_rpm".into(), json!(s.final_speed_rpm));
-    m.insert("steps".into(), json!(s.stats.accepted));
-    m.insert("failure_s".into(), crate::drop::opt(s.failure_s));
-    for b in &s.bearings {
-        let mut put = |k: &str, v: Value| {
-            m.insert(format!("{}_{k}", b.name), v);
-        };
-        put("first_contact_s", crate::drop::opt(b.first_contact_s));
-        put("max_penetration_m", json!(b.max_penetration_m));
-        put("peak_contact_force_n", json!(b.peak_contact_force_n));
-        put("contact_fraction", json!(b.contact_fraction));
-        put("final_race_speed_rpm", json!(b.final_race_speed_rpm));
-        if let Some(sv) = &b.severity {
-            put("impulse_n_s", crate::drop::opt(sv.impulse_n_s));
-            put("impulse_per_second_n", crate::drop::opt(sv.impulse_per_second_n));
-            put("rdq", crate::drop::opt(sv.rdq.map(|r| r.rdq)));
-            put("rdq_class", sv.rdq.map_or(Value::Null, |r| json!(r.class().key())));
-            put("vval", json!(sv.vval.vval));
-            put("vvala", json!(sv.vvala.vval));
-            put("vval_class", json!(sv.vval_class.key()));
-            put("forward_whirl_fraction", json!(sv.whirl.fraction(Regime::ForwardWhirl)));
-            put("backward_whirl_fraction", json!(sv.whirl.fraction(Regime::BackwardWhirl)));
-            put("whip_fraction", json!(sv.whirl.fraction(Regime::Whip)));
-            put("max_whirl_frequency_hz", json!(sv.whirl.max_whirl_frequency_hz));
-            put("dominant_regime", json!(sv.whirl.dominant.key()));
-        }
-    }
-    m
+    crate::figures::flat(&s.figures())
 }
 
 /// One run of a sweep as a task for any machine: all [`run_task`] needs (the base model's text

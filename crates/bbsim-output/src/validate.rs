@@ -291,7 +291,7 @@ fn run_one(base: &bbsim_core::Model, speed: usize, instant: usize, w: f64, tf: f
     d.orbits = orbits;
     match r {
         Ok(s) => {
-            d.final_rpm = s.final_speed_rpm;
+            d.final_rpm = s.final_speed_rpm();
             d.bearings = s
                 .bearings
                 .iter()

@@ -305,6 +305,25 @@ impl RunResult {
         self.doc.clone()
     }
 
+    /// Every figure of the run by name (`bb1_vval`, `final_speed_rpm`), as a sweep's columns
+    /// name them, with its unit and meaning: a JSON list of `{name, value, unit, label}`.
+    fn figures_json(&self) -> String {
+        let list: Vec<serde_json::Value> = self
+            .summary
+            .figures()
+            .iter()
+            .map(|e| {
+                serde_json::json!({
+                    "name": e.name(),
+                    "value": bbsim_output::figures::value_json(&e.value),
+                    "unit": e.figure.unit,
+                    "label": e.figure.label,
+                })
+            })
+            .collect();
+        serde_json::Value::Array(list).to_string()
+    }
+
     #[getter]
     fn channels(&self) -> Vec<String> {
         self.channels.clone()

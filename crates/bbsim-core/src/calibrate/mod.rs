@@ -18,7 +18,7 @@ mod record;
 mod spec;
 
 pub use coast_down::CoastDown;
-pub use drop::{figure as drop_figure, BEARING_FIGURES, RUN_FIGURES};
+pub use drop::{figure as drop_figure, figure_names as drop_figure_names};
 pub use eigen::symmetric_eigen;
 pub use evaluate::evaluate;
 pub use fit::{fit, Batch, FitOutcome, Iteration, MAX_STEP};

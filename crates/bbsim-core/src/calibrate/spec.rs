@@ -332,8 +332,8 @@ impl CalibrationSpec {
 
     /// What each observation needs of the model (its station, plane, figure, channel).
     fn check_observations(&self, m: &Model) -> Vec<CalibrationError> {
-        let channels = match crate::simulation::Simulation::new(m) {
-            Ok(s) => s.channels(),
+        let (channels, figures) = match crate::simulation::Simulation::new(m) {
+            Ok(s) => (s.channels(), super::drop::figure_names(&s)),
             Err(e) => return vec![err("base", format!("cannot be simulated: {e}"))],
         };
         let bearings: Vec<String> = m.backup_bearings.iter().map(|(_, b)| b.name.clone()).collect();
@@ -361,7 +361,7 @@ impl CalibrationSpec {
                     }
                 }
                 ObservationKind::CoastDown(c) => c.model(m).err().map(|e| (at("kind"), e)),
-                ObservationKind::Drop { figure } => (!super::drop::is_figure(figure, &bearings)).then(|| {
+                ObservationKind::Drop { figure } => (!figures.contains(figure)).then(|| {
                     (
                         at("figure"),
                         format!(

@@ -20,6 +20,9 @@ pub use class_check::{observed_regime, rdq_level, vval_level, ClassCheck};
 pub use expectation::{ends_rocking, forward_whirl_then_settles, median, BearingOutcome, Expectation, Verdict};
 pub use impulse::Impulse;
 pub use rdq::{bouncing_weight, sector_angle, Rdq, RdqClass, RdqParams, RdqResult};
-pub use severity::{BearingSeverity, Severity, SeverityParams};
+pub use severity::{
+    severity_figures, BearingSeverity, Severity, SeverityParams, DOMINANT_REGIME, IMPULSE, IMPULSE_PER_SECOND,
+    MAX_WHIRL_FREQUENCY, RDQ, RDQ_CLASS, REGIME_FRACTIONS, VVAL, VVALA, VVAL_CLASS,
+};
 pub use vval::{vval, Vval, VvalClass, VvalResult};
 pub use whirl::{Regime, RegimeSpan, Whirl, WhirlDiagnosis, WhirlParams, WhirlSummary};

@@ -1,7 +1,9 @@
 //! All the severity figures of one backup bearing, from one pass over its record.
 
+use crate::figures::{Figure, Figures};
+
 use super::{
-    Impulse, Rdq, RdqParams, RdqResult, Vval, VvalClass, VvalResult, Whirl, WhirlDiagnosis, WhirlParams, WhirlSummary,
+    Impulse, Regime, Rdq, RdqParams, RdqResult, Vval, VvalClass, VvalResult, Whirl, WhirlDiagnosis, WhirlParams, WhirlSummary,
 };
 
 /// Settings of the severity figures of one bearing.
@@ -115,5 +117,74 @@ impl BearingSeverity {
             whirl: self.whirl.summary(),
             samples: self.samples,
         }
+    }
+}
+
+/// Impulse (5.1), N·s.
+pub const IMPULSE: Figure = Figure::number("impulse_n_s", "N·s", "impulse (5.1)", 2);
+/// Impulse per second (5.2), N.
+pub const IMPULSE_PER_SECOND: Figure = Figure::number("impulse_per_second_n", "N", "impulse per second (5.2)", 0);
+/// RDQ (5.9) on its Table 5 scale.
+pub const RDQ: Figure = Figure::number("rdq", "", "RDQ (5.9)", 1);
+/// The RDQ's class (Table 5).
+pub const RDQ_CLASS: Figure = Figure::class("rdq_class", "RDQ class (Table 5)");
+/// Vval (5.15), n = `vval_window` (1 000).
+pub const VVAL: Figure = Figure::number("vval", "1/s", "Vval (5.15), n = 1 000", 1);
+/// Vval's class (Table 6).
+pub const VVAL_CLASS: Figure = Figure::class("vval_class", "Vval class (Table 6)");
+/// Vvala, n = `vvala_window` (60 000).
+pub const VVALA: Figure = Figure::number("vvala", "1/s", "Vvala, n = 60 000", 1);
+/// The regime of the most whirl windows.
+pub const DOMINANT_REGIME: Figure = Figure::class("dominant_regime", "whirl (dominant regime)");
+/// The fraction of the whirl windows in each regime, in the order of [`Regime::ALL`].
+pub const REGIME_FRACTIONS: [Figure; 6] = [
+    Figure::number("free_fraction", "", "free (share of the windows)", 3).shown(100.0, "%", 0),
+    Figure::number("rocking_fraction", "", "rocking (share of the windows)", 3).shown(100.0, "%", 0),
+    Figure::number("bouncing_fraction", "", "bouncing (share of the windows)", 3).shown(100.0, "%", 0),
+    Figure::number("forward_whirl_fraction", "", "forward whirl (share of the windows)", 3).shown(100.0, "%", 0),
+    Figure::number("backward_whirl_fraction", "", "backward whirl (share of the windows)", 3).shown(100.0, "%", 0),
+    Figure::number("whip_fraction", "", "whip (share of the windows)", 3).shown(100.0, "%", 0),
+];
+/// The largest whirl frequency of a whirl window, Hz.
+pub const MAX_WHIRL_FREQUENCY: Figure = Figure::number("max_whirl_frequency_hz", "Hz", "max whirl frequency", 1);
+
+/// Writes the severity figures of a record (`None`: no samples in its span, every figure
+/// without a value), under the owner `out` has: the same names for a drop's bearing and for
+/// a measured record.
+pub fn severity_figures(sv: Option<&Severity>, out: &mut Figures) {
+    let rdq = sv.and_then(|s| s.rdq);
+    out.number(&IMPULSE, sv.and_then(|s| s.impulse_n_s));
+    out.number(&IMPULSE_PER_SECOND, sv.and_then(|s| s.impulse_per_second_n));
+    out.number(&RDQ, rdq.map(|r| r.rdq));
+    out.class(&RDQ_CLASS, rdq.map(|r| r.class().key()));
+    out.number(&VVAL, sv.map(|s| s.vval.vval));
+    out.class(&VVAL_CLASS, sv.map(|s| s.vval_class.key()));
+    out.number(&VVALA, sv.map(|s| s.vvala.vval));
+    out.class(&DOMINANT_REGIME, sv.map(|s| s.whirl.dominant.key()));
+    for (f, r) in REGIME_FRACTIONS.iter().zip(Regime::ALL) {
+        out.number(f, sv.map(|s| s.whirl.fraction(r)));
+    }
+    out.number(&MAX_WHIRL_FREQUENCY, sv.map(|s| s.whirl.max_whirl_frequency_hz));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fractions' keys follow the regimes' own.
+    #[test]
+    fn regime_fraction_keys() {
+        for (f, r) in REGIME_FRACTIONS.iter().zip(Regime::ALL) {
+            assert_eq!(f.key, format!("{}_fraction", r.key()));
+        }
+    }
+
+    /// Without samples every figure is written, none with a value.
+    #[test]
+    fn names_without_a_record() {
+        let mut f = Figures::new();
+        severity_figures(None, &mut f);
+        assert_eq!(f.len(), 15);
+        assert!(f.iter().all(|e| e.value == crate::figures::Value::None));
     }
 }

@@ -24,13 +24,18 @@ mod system;
 pub use events::EventKind;
 pub use forcing::Forcing;
 pub use modal_rotor::{ModalRotor, ReductionSettings};
-pub use placed_amb::{PlacedAmb, ReadingRunout};
-pub use placed_bearing::{BearingStates, PlacedBearing, BB_STATES};
+pub use placed_amb::{PlacedAmb, ReadingRunout, PEAK_FORCE};
+pub use placed_bearing::{
+    BearingStates, ContactPeaks, PlacedBearing, BB_STATES, FINAL_RACE_SPEED, MAX_PENETRATION, PEAK_CONTACT_FORCE,
+};
 pub use recorder::{Recorder, SummaryRecorder};
-pub use rotor_speed::RotorSpeed;
+pub use rotor_speed::{RotorSpeed, FINAL_SPEED, INITIAL_SPEED};
 pub use run::{Simulation, Stop};
 pub use sim_error::SimError;
 pub use row_matrix::RowMatrix;
 pub use submodel::{Channels, Jac, Point, Stage, StateLayout, SubModel, ToleranceScales, EXPLICIT};
-pub use summary::{BearingSummary, LoadSharing, MetricsBasis, MetricsSpanReport, RunSummary};
+pub use summary::{
+    BearingSummary, LoadSharing, MetricsBasis, MetricsSpanReport, RunSummary, CONTACT_FRACTION, FAILURE, FIRST_CONTACT,
+    SIMULATED, STEPS,
+};
 pub use system::{DropSystem, ProbeRunout};

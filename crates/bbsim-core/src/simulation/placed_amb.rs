@@ -6,6 +6,7 @@
 use std::f64::consts::FRAC_PI_2;
 use std::ops::Range;
 
+use crate::figures::{Figure, Figures, Owner};
 use crate::model::amb::{AmbModel, AmbState, AmbSwitches, CURRENT_FLOOR};
 use crate::model::runout::RunoutProfile;
 
@@ -36,7 +37,13 @@ pub struct PlacedAmb {
     pub runout: [Option<ReadingRunout>; 2],
     /// Its force of the last right-hand side or `observe`, (x, y) N.
     pub last_force: [f64; 2],
+    /// The largest magnitude of its force so far, N ([`SubModel::record`]).
+    pub peak_force: f64,
 }
+
+/// The largest magnitude of an AMB's force over the run, N (every accepted step's end and
+/// every sample): against its force limit, how hard it held before the failure.
+pub const PEAK_FORCE: Figure = Figure::number("peak_force_n", "N", "peak AMB force", 0);
 
 impl PlacedAmb {
     /// An AMB, its states taken from `layout`.
@@ -51,6 +58,7 @@ impl PlacedAmb {
             failure: AmbSwitches::ALL_OFF,
             runout: [None, None],
             last_force: [0.0; 2],
+            peak_force: 0.0,
         }
     }
 
@@ -266,6 +274,15 @@ impl SubModel for PlacedAmb {
             }
         }
         *jm.p = p;
+    }
+
+    fn record(&mut self, _t: f64) {
+        self.peak_force = self.peak_force.max(self.last_force[0].hypot(self.last_force[1]));
+    }
+
+    fn figures(&self, _at: &Point<'_>, _spin_sign: f64, out: &mut Figures) {
+        out.owner(Owner::amb(&self.name));
+        out.number(&PEAK_FORCE, Some(self.peak_force));
     }
 
     fn channels(&self, at: &Point<'_>, _spin_sign: f64, out: &mut Channels<'_>) {

@@ -19,6 +19,7 @@
 use std::ops::Range;
 
 use crate::contact::{contact_forces_with_runout, contact_jacobian_with_runout, ContactForces, ContactParams};
+use crate::figures::{Figure, Figures, Owner};
 use crate::model::backup_bearing::BackupBearing;
 use crate::model::runout::RunoutProfile;
 use crate::units::RPM;
@@ -68,14 +69,43 @@ pub struct PlacedBearing {
     pub runout: Option<RunoutProfile>,
     /// The contact of the last right-hand side or `observe` (for the outputs and the peaks).
     pub last: ContactForces,
+    /// The peaks of the contact so far ([`SubModel::record`]).
+    pub peaks: ContactPeaks,
 }
+
+/// The peaks of a bearing's contact over the run: every accepted step's end and every sample,
+/// not only the samples.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ContactPeaks {
+    /// Largest penetration, m.
+    pub penetration: f64,
+    /// Largest normal contact force, N.
+    pub normal_force: f64,
+}
+
+/// The largest penetration of the run, m.
+pub const MAX_PENETRATION: Figure =
+    Figure::number("max_penetration_m", "m", "max penetration", 2).shown(1e6, "µm", 1);
+/// The largest normal contact force of the run, N.
+pub const PEAK_CONTACT_FORCE: Figure = Figure::number("peak_contact_force_n", "N", "peak contact force", 0);
+/// The inner race's speed at the end of the run, rpm, in the rotor's spin direction.
+pub const FINAL_RACE_SPEED: Figure = Figure::number("final_race_speed_rpm", "rpm", "final race speed", 0);
 
 impl PlacedBearing {
     /// A bearing at `probe`, its states taken from `layout`.
     pub fn new(name: String, probe: usize, params: BackupBearing, layout: &mut StateLayout) -> Self {
         let contact = params.contact_params();
         let states = BearingStates::take(layout);
-        PlacedBearing { name, probe, params, contact, states, runout: None, last: ContactForces::default() }
+        PlacedBearing {
+            name,
+            probe,
+            params,
+            contact,
+            states,
+            runout: None,
+            last: ContactForces::default(),
+            peaks: ContactPeaks::default(),
+        }
     }
 
     /// Rotor centre relative to the bearing (housing) centre and offset, and its velocity.
@@ -327,5 +357,18 @@ impl SubModel for PlacedBearing {
             out.put("housing_x_m", at.y[hx]);
             out.put("housing_y_m", at.y[hy]);
         }
+    }
+
+    fn record(&mut self, _t: f64) {
+        let p = &mut self.peaks;
+        p.penetration = p.penetration.max(self.last.penetration);
+        p.normal_force = p.normal_force.max(self.last.normal_force);
+    }
+
+    fn figures(&self, at: &Point<'_>, spin_sign: f64, out: &mut Figures) {
+        out.owner(Owner::bearing(&self.name));
+        out.number(&MAX_PENETRATION, Some(self.peaks.penetration));
+        out.number(&PEAK_CONTACT_FORCE, Some(self.peaks.normal_force));
+        out.number(&FINAL_RACE_SPEED, Some(spin_sign * at.y[self.states.race] / RPM));
     }
 }

@@ -3,7 +3,6 @@
 
 use crate::metrics::{BearingSeverity, WhirlDiagnosis};
 use crate::model::Failure;
-use crate::units::RPM;
 use crate::warning::{codes, Warning};
 
 use super::summary::{BearingSummary, LoadSharing, MetricsBasis, MetricsSpanReport, RunSummary};
@@ -59,8 +58,6 @@ impl<F: FnMut(&[f64])> SummaryRecorder<F> {
             summary: RunSummary {
                 simulated_s: 0.0,
                 failure_s: None,
-                initial_speed_rpm: sim.spin_sign * sim.y0[sim.system.spin_index()] / RPM,
-                final_speed_rpm: 0.0,
                 bearings: sim
                     .system
                     .bearings
@@ -68,10 +65,7 @@ impl<F: FnMut(&[f64])> SummaryRecorder<F> {
                     .map(|b| BearingSummary {
                         name: b.name.clone(),
                         first_contact_s: None,
-                        max_penetration_m: 0.0,
-                        peak_contact_force_n: 0.0,
                         contact_fraction: 0.0,
-                        final_race_speed_rpm: 0.0,
                         severity: None,
                         rdq_mass_kg: 0.0,
                         load_sharing: None,
@@ -81,6 +75,7 @@ impl<F: FnMut(&[f64])> SummaryRecorder<F> {
                 samples: 0,
                 warnings: Vec::new(),
                 metrics_span: MetricsSpanReport { basis: MetricsBasis::Failure, from_s: None, to_s: None },
+                parts: Default::default(),
             },
             contact_samples: vec![0; nb],
             post_failure_samples: 0,
@@ -105,16 +100,17 @@ impl<F: FnMut(&[f64])> SummaryRecorder<F> {
         let us = |m: f64| crate::units::short(m * 1e6);
         for (b, (s, bb)) in self.summary.bearings.iter().zip(&sim.system.bearings).enumerate() {
             let c = bb.params.contact.clearance;
-            if s.max_penetration_m > DEEP_PENETRATION_FRACTION * c {
+            let depth = bb.peaks.penetration;
+            if depth > DEEP_PENETRATION_FRACTION * c {
                 w.push(Warning::at(
                     codes::DEEP_PENETRATION,
                     format!("backup_bearings[{b}].stiffness"),
                     format!(
                         "the rotor went {} µm into backup bearing {}, {:.0} % of its {} µm clearance (more than {:.0} %): \
                          the contact stiffness {} N/m is soft for these loads and the linear contact law is stretched",
-                        us(s.max_penetration_m),
+                        us(depth),
                         s.name,
-                        100.0 * s.max_penetration_m / c,
+                        100.0 * depth / c,
                         us(c),
                         100.0 * DEEP_PENETRATION_FRACTION,
                         crate::units::short(bb.params.contact.stiffness)
@@ -166,28 +162,19 @@ impl<F: FnMut(&[f64])> SummaryRecorder<F> {
         self.severity[b].growing_backward_whirl()
     }
 
-    /// The peaks of bearing `b`'s contact (every step's end, not only the samples).
-    fn peaks(&mut self, sys: &DropSystem) {
-        for (s, bb) in self.summary.bearings.iter_mut().zip(&sys.bearings) {
-            s.max_penetration_m = s.max_penetration_m.max(bb.last.penetration);
-            s.peak_contact_force_n = s.peak_contact_force_n.max(bb.last.normal_force);
-        }
-    }
-
     /// The summary at the end of the run, with the system observed at the final state `y`.
     pub fn finish(mut self, sim: &Simulation, t: f64, y: &[f64], stats: crate::integrate::StepStats) -> RunSummary {
         let sys = &sim.system;
         let s = &mut self.summary;
         s.simulated_s = t;
         s.metrics_span.basis = self.span_start.basis(sim);
-        s.final_speed_rpm = sim.spin_sign * y[sys.spin_index()] / RPM;
+        s.parts = sys.figures(t, y, sim.spin_sign);
         for (b, bs) in s.bearings.iter_mut().enumerate() {
             bs.contact_fraction = if self.post_failure_samples > 0 {
                 self.contact_samples[b] as f64 / self.post_failure_samples as f64
             } else {
                 0.0
             };
-            bs.final_race_speed_rpm = sim.spin_sign * y[sys.bearings[b].states.race] / RPM;
             let sv = self.severity[b].result();
             bs.severity = (sv.samples > 0).then_some(sv);
             bs.rdq_mass_kg = sim.severity[b].rdq.map_or(0.0, |p| p.rotor_mass);
@@ -279,7 +266,6 @@ impl<F: FnMut(&[f64])> Recorder for SummaryRecorder<F> {
                 acc.push(t, x, y, spin, Some(sys.bearings[b].last.normal_force));
             }
         }
-        self.peaks(sys);
         for (b, bb) in sys.bearings.iter().enumerate() {
             if bb.last.in_contact && in_fraction {
                 self.contact_samples[b] += 1;
@@ -292,10 +278,6 @@ impl<F: FnMut(&[f64])> Recorder for SummaryRecorder<F> {
             let speed = &sys.speed;
             self.windage_guard |= speed.drag.torque(speed.polar_inertia, y[sys.spin_index()]).clamped;
         }
-    }
-
-    fn on_step(&mut self, sys: &DropSystem) {
-        self.peaks(sys);
     }
 
     fn on_stop(&mut self, stop: &Stop) {

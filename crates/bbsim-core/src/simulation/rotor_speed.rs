@@ -4,11 +4,17 @@
 
 use std::ops::Range;
 
+use crate::figures::{Figure, Figures, Owner};
 use crate::model::drag::RotorDrag;
 use crate::model::Drive;
 use crate::units::RPM;
 
 use super::submodel::{Channels, Jac, Point, Stage, StateLayout, SubModel, ToleranceScales};
+
+/// The rotor speed at the start of the run, rpm, in its spin direction.
+pub const INITIAL_SPEED: Figure = Figure::number("initial_speed_rpm", "rpm", "rotor speed at the start", 0);
+/// The rotor speed at the end of the run, rpm, in its spin direction.
+pub const FINAL_SPEED: Figure = Figure::number("final_speed_rpm", "rpm", "rotor speed at the end", 0);
 
 /// The rotor speed and angle.
 #[derive(Debug, Clone)]
@@ -99,5 +105,11 @@ impl SubModel for RotorSpeed {
     fn channels(&self, at: &Point<'_>, spin_sign: f64, out: &mut Channels<'_>) {
         out.prefix("");
         out.put("rotor_speed_rpm", spin_sign * at.spin() / RPM);
+    }
+
+    fn figures(&self, at: &Point<'_>, spin_sign: f64, out: &mut Figures) {
+        out.owner(Owner::Run);
+        out.number(&INITIAL_SPEED, Some(spin_sign * self.initial_speed / RPM));
+        out.number(&FINAL_SPEED, Some(spin_sign * at.spin() / RPM));
     }
 }

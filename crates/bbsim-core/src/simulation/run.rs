@@ -2,6 +2,7 @@
 //! at a fixed rate from the dense output; a summary accumulated on the fly (memory stays flat).
 
 use crate::contact::NormalLaw;
+use crate::figures::Figures;
 use crate::integrate::{Dopri5, LinearlyImplicit, OdeSystem, RosW, StepError, StepSettings, Stepper, Switching};
 use crate::metrics::{RdqParams, SeverityParams};
 use crate::model::load::ExternalLoad;
@@ -181,6 +182,14 @@ impl Simulation {
             nearest_amb,
             metrics: model.metrics,
         })
+    }
+
+    /// The figures a run of this simulation reports, without values: their names, units and
+    /// meanings ([`RunSummary::figures`] of a run that has not started; the same functions
+    /// write a run's).
+    pub fn figures(&self) -> Figures {
+        let rec = SummaryRecorder::new(self, |_: &[f64]| {});
+        rec.finish(self, 0.0, &self.y0, Default::default()).figures()
     }
 
     /// Names of the sampled channels, with units.
@@ -399,6 +408,7 @@ impl<'s, I: Stepper<DropSystem>, F: FnMut(&[f64])> Run<'s, I, F> {
         let limit = self.next_stop();
         let t1 = self.ig.step(&mut self.sim.system, limit).map_err(|e| self.step_error(e))?.t();
         // peaks between samples: the contacts of the last right-hand side are the step end's
+        self.sim.system.record(t1);
         self.rec.on_step(&self.sim.system);
         self.check_penetrations()?;
         let mut stop = Stop::Stepped { t: t1 };
@@ -519,6 +529,7 @@ impl<'s, I: Stepper<DropSystem>, F: FnMut(&[f64])> Run<'s, I, F> {
             }
             let sys = &mut self.sim.system;
             sys.outputs(ts, &self.y, self.sim.spin_sign, &mut self.out);
+            sys.record(ts);
             self.rec.on_sample(sys, ts, &self.y, &self.out);
             self.next_sample += 1;
         }

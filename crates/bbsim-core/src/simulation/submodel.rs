@@ -5,12 +5,14 @@
 //! A sub-model owns its states (named ranges from the layout, never offset arithmetic
 //! elsewhere), writes their derivatives and adds its forces on the rotor, adds its block of
 //! the Jacobian, and names and fills its output channels from one function, so that the names
-//! and the values cannot drift apart. ROSS's element contract (`M()`, `C()`, `K()`, `G()`,
+//! and the values cannot drift apart; its summary figures likewise ([`SubModel::record`] keeps
+//! what they need during the run, [`SubModel::figures`] names and writes them). ROSS's element contract (`M()`, `C()`, `K()`, `G()`,
 //! `dof_mapping()`) is the model for the idea; here it is for the transient's states.
 
 use std::ops::Range;
 
 use super::ModalRotor;
+use crate::figures::Figures;
 
 /// Hands out the states of the flat state vector: q (n), q̇ (n), Ω, θ first, then each
 /// sub-model's states in the order they are taken.
@@ -273,4 +275,12 @@ pub trait SubModel {
     /// Names or fills its sampled channels at `at` (after `rhs` or `observe` there).
     /// `spin_sign` is +1 for counter-clockwise spin (speeds are recorded in its direction).
     fn channels(&self, _at: &Point<'_>, _spin_sign: f64, _out: &mut Channels<'_>) {}
+    /// Keeps what its figures need of the run so far (a peak, a sum), after each accepted
+    /// step and each sample at `t`, with the values of its last evaluation (`rhs` at the
+    /// step's end, or `observe` at the sample). It must not change the trajectory.
+    fn record(&mut self, _t: f64) {}
+    /// Writes its summary figures ([`Figures`]) at the run's final point `at`, under its
+    /// owner: every figure always, with no value when the run gave none, so that the names
+    /// are known before a run.
+    fn figures(&self, _at: &Point<'_>, _spin_sign: f64, _out: &mut Figures) {}
 }

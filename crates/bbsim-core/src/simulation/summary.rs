@@ -1,7 +1,10 @@
 //! What a run reports: per backup bearing and for the whole run.
 
+use crate::figures::{Figure, Figures, Owner};
 use crate::integrate::StepStats;
-use crate::metrics::Severity;
+use crate::metrics::{severity_figures, Severity};
+
+use super::rotor_speed::{FINAL_SPEED, INITIAL_SPEED};
 use crate::warning::Warning;
 
 /// Severity-free summary of one backup bearing over the run.
@@ -10,15 +13,9 @@ pub struct BearingSummary {
     pub name: String,
     /// Time of the first contact, s (located as an event), if any.
     pub first_contact_s: Option<f64>,
-    /// Largest penetration, m (over every integration step, not only the samples).
-    pub max_penetration_m: f64,
-    /// Largest normal contact force, N (over every integration step).
-    pub peak_contact_force_n: f64,
     /// Fraction of the samples of the metrics span ([`RunSummary::metrics_span`]; after the
     /// failure for a drop) with the rotor in contact.
     pub contact_fraction: f64,
-    /// Race speed at the end, rpm, in the rotor's spin direction.
-    pub final_race_speed_rpm: f64,
     /// Severity figures (thesis chapter 5) of the samples of the metrics span (after the failure
     /// for a drop); `None` when there were none.
     pub severity: Option<Severity>,
@@ -34,8 +31,6 @@ pub struct RunSummary {
     pub simulated_s: f64,
     /// Time of the AMB failure, s.
     pub failure_s: Option<f64>,
-    pub initial_speed_rpm: f64,
-    pub final_speed_rpm: f64,
     pub bearings: Vec<BearingSummary>,
     pub stats: StepStats,
     pub samples: u64,
@@ -44,6 +39,71 @@ pub struct RunSummary {
     pub warnings: Vec<Warning>,
     /// Which part of the record the severity figures and contact fractions cover.
     pub metrics_span: MetricsSpanReport,
+    /// The sub-models' own figures ([`SubModel::figures`](super::SubModel::figures)): the
+    /// rotor speed's, each bearing's, each AMB's.
+    pub parts: Figures,
+}
+
+/// Simulated time, s.
+pub const SIMULATED: Figure = Figure::number("simulated_s", "s", "simulated time", 3);
+/// Time of the AMB failure, s.
+pub const FAILURE: Figure = Figure::number("failure_s", "s", "AMB failure", 4);
+/// Accepted integration steps.
+pub const STEPS: Figure = Figure::number("steps", "", "integration steps", 0);
+/// Time of a bearing's first contact, s.
+pub const FIRST_CONTACT: Figure = Figure::number("first_contact_s", "s", "first contact", 4);
+/// Share of the metrics span a bearing is in contact.
+pub const CONTACT_FRACTION: Figure =
+    Figure::number("contact_fraction", "", "in contact (share of the drop)", 3).shown(100.0, "%", 1);
+
+impl RunSummary {
+    /// Every figure of the run, each under its one name: the run's (simulated time, failure,
+    /// steps, the rotor speed's), then per bearing its contact's, its sub-model's and its
+    /// severity figures, then the other parts' (the AMBs').
+    pub fn figures(&self) -> Figures {
+        let mut f = Figures::new();
+        f.owner(Owner::Run);
+        f.number(&SIMULATED, Some(self.simulated_s));
+        f.number(&FAILURE, self.failure_s);
+        f.number(&STEPS, Some(self.stats.accepted as f64));
+        f.extend_owned(&self.parts, &Owner::Run);
+        for b in &self.bearings {
+            let owner = Owner::bearing(&b.name);
+            f.owner(owner.clone());
+            f.number(&FIRST_CONTACT, b.first_contact_s);
+            f.number(&CONTACT_FRACTION, Some(b.contact_fraction));
+            f.extend_owned(&self.parts, &owner);
+            f.owner(owner);
+            severity_figures(b.severity.as_ref(), &mut f);
+        }
+        for owner in self.parts.owners() {
+            let bearing = owner.name().is_some_and(|n| self.bearings.iter().any(|b| b.name == n));
+            if *owner != Owner::Run && !bearing {
+                f.extend_owned(&self.parts, owner);
+            }
+        }
+        f
+    }
+
+    /// The figure `name`'s number (`final_speed_rpm`, `bb1_vval`), if the run has one.
+    pub fn figure(&self, name: &str) -> Option<f64> {
+        self.figures().value(name)
+    }
+
+    /// The rotor speed at the start, rpm, in its spin direction.
+    pub fn initial_speed_rpm(&self) -> f64 {
+        self.parts.value(INITIAL_SPEED.key).unwrap_or(0.0)
+    }
+
+    /// The rotor speed at the end, rpm, in its spin direction.
+    pub fn final_speed_rpm(&self) -> f64 {
+        self.parts.value(FINAL_SPEED.key).unwrap_or(0.0)
+    }
+
+    /// A part's own figure (`("bb1", &MAX_PENETRATION)`), if the run has one.
+    pub fn part_value(&self, part: &str, f: &Figure) -> Option<f64> {
+        self.parts.part_value(part, f.key)
+    }
 }
 
 /// Why the severity figures start where they do.

@@ -6,6 +6,7 @@
 //! [`BearingStates`], then per AMB its `AmbModel::n_states` states.
 
 use crate::contact::ContactForces;
+use crate::figures::Figures;
 use crate::integrate::OdeSystem;
 use crate::model::amb::AmbSwitches;
 use crate::model::backup_bearing::BackupBearing;
@@ -127,6 +128,32 @@ impl DropSystem {
             .chain(self.bearings.iter().map(|b| b as &dyn SubModel))
             .chain(self.ambs.iter().map(|a| a as &dyn SubModel))
             .chain(std::iter::once(&self.forcing as &dyn SubModel))
+    }
+
+    /// The sub-models, to change: in the same order.
+    fn submodels_mut(&mut self) -> impl Iterator<Item = &mut dyn SubModel> {
+        std::iter::once(&mut self.speed as &mut dyn SubModel)
+            .chain(self.bearings.iter_mut().map(|b| b as &mut dyn SubModel))
+            .chain(self.ambs.iter_mut().map(|a| a as &mut dyn SubModel))
+            .chain(std::iter::once(&mut self.forcing as &mut dyn SubModel))
+    }
+
+    /// Each sub-model keeps what its figures need, after an accepted step or a sample at `t`
+    /// ([`SubModel::record`]).
+    pub fn record(&mut self, t: f64) {
+        for m in self.submodels_mut() {
+            m.record(t);
+        }
+    }
+
+    /// The sub-models' figures at the final state `y` ([`SubModel::figures`]).
+    pub fn figures(&self, t: f64, y: &[f64], spin_sign: f64) -> Figures {
+        let mut out = Figures::new();
+        let at = self.point(t, y);
+        for m in self.submodels() {
+            m.figures(&at, spin_sign, &mut out);
+        }
+        out
     }
 
     /// The point `(t, y)` as the sub-models read it.

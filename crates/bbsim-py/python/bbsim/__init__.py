@@ -75,6 +75,7 @@ class Result:
     def __init__(self, native: _bbsim.RunResult):
         self._r = native
         self._summary: dict | None = None
+        self._figures: list | None = None
         self._timeseries = None
 
     @property
@@ -83,6 +84,24 @@ class Result:
         if self._summary is None:
             self._summary = json.loads(self._r.summary_json())
         return self._summary
+
+    @property
+    def figures(self) -> dict:
+        """Every figure of the drop by name, as a sweep's result columns name them:
+        ``{"final_speed_rpm": 3837.2, "bb1_vval": 310.4, "bb1_vval_class": "...", ...}``
+        (None where the drop has none, e.g. no contact). ``figure_units`` gives their units."""
+        return {f["name"]: f["value"] for f in self._figure_list()}
+
+    @property
+    def figure_units(self) -> dict:
+        """The unit of each figure by name (``"1/s"``, ``"N"``; ``""`` for a ratio, ``"class"``
+        for a class name)."""
+        return {f["name"]: f["unit"] for f in self._figure_list()}
+
+    def _figure_list(self) -> list:
+        if self._figures is None:
+            self._figures = json.loads(self._r.figures_json())
+        return self._figures
 
     @property
     def channels(self) -> list[str]:

@@ -65,6 +65,8 @@ class RunResult:
     """A drop that ran, its samples in memory."""
 
     def summary_json(self) -> str: ...
+    def figures_json(self) -> str:
+        """Every figure by name: a JSON list of ``{name, value, unit, label}``."""
     @property
     def channels(self) -> list[str]: ...
     @property
