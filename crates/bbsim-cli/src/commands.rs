@@ -234,13 +234,14 @@ pub fn phase_spinner(what: &str) -> indicatif::ProgressBar {
 /// `bbsim bench --drops`: whole thesis-rig drops (1 s levitated, 6 s of drop) at the chapter 6
 /// speeds and the default 4 119 rpm, on one core, the samples discarded: the median wall time of
 /// `repeat` runs, the speed against real time, and where the steps went.
-pub fn bench_drops(repeat: usize) -> Result<()> {
-    let timings = bbsim_output::bench::bench_drops(repeat)?;
+pub fn bench_drops(repeat: usize, sets: &[String]) -> Result<()> {
+    let timings = bbsim_output::bench::bench_drops(repeat, sets)?;
     let mut out = std::io::stdout().lock();
     writeln!(
         out,
-        "bbsim {} bench --drops: thesis rig, 7 s simulated (6 s of drop), one core, median of {repeat}",
-        env!("CARGO_PKG_VERSION")
+        "bbsim {} bench --drops: thesis rig{}, 7 s simulated (6 s of drop), one core, median of {repeat}",
+        env!("CARGO_PKG_VERSION"),
+        if sets.is_empty() { String::new() } else { format!(" with --set {}", sets.join(" --set ")) }
     )?;
     writeln!(
         out,

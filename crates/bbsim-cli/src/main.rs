@@ -191,6 +191,10 @@ enum Command {
         /// 4119 rpm, 1 s levitated + 6 s, one core, no output files.
         #[arg(long)]
         drops: bool,
+        /// With --drops: override a key of the rig, as `run --set` does (e.g.
+        /// --set 'backup_bearings[0].thermal="thesis"'). Repeatable.
+        #[arg(long = "set", value_name = "KEY=VALUE", requires = "drops")]
+        sets: Vec<String>,
     },
 }
 
@@ -368,7 +372,7 @@ fn main() -> ExitCode {
         }
         Command::ImportRoss { ross, output, force } => commands::import_ross(&ross, &output, force),
         Command::ExportRoss { model, output, force } => export_ross::run(model.as_deref(), &output, force),
-        Command::Bench { drops: true, repeat, .. } => commands::bench_drops(repeat),
+        Command::Bench { drops: true, repeat, sets, .. } => commands::bench_drops(repeat, &sets),
         Command::Bench { elements, speeds, repeat, .. } => commands::bench(elements, speeds, repeat),
         Command::Analyze(c) => {
             let json = c.json;

@@ -225,6 +225,40 @@ pub struct ContactForces {
     pub in_contact: bool,
 }
 
+/// The heat a backup bearing's contact and race produce, W, each ≥ 0: what the bearing's stage
+/// offers to later ones (a thermal network) through `Stage::offered`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BearingHeat {
+    /// Friction at the contact, −F_t·v_s.
+    pub friction: f64,
+    /// The race drag, −τ_d·ω.
+    pub race_drag: f64,
+    /// The contact's damping loss, (Fn − F_elastic)·δ̇: C·δ̇² for the linear law, λ·δⁿ·δ̇² for
+    /// Hunt–Crossley, and the spring's power K·δ·|δ̇| when the surfaces part faster than it
+    /// recovers (Fn = 0).
+    pub damping: f64,
+}
+
+impl BearingHeat {
+    /// The heat of contact `c` under law `p`, with the race drag torque `drag` (N·m, on the race)
+    /// at race speed `race_speed` (rad/s).
+    #[inline]
+    pub fn of(p: &ContactParams, c: &ContactForces, drag: f64, race_speed: f64) -> Self {
+        let damping = if c.in_contact {
+            (c.normal_force - p.elastic_force(c.penetration)) * c.penetration_rate
+        } else {
+            0.0
+        };
+        BearingHeat { friction: -c.friction_force * c.slip_velocity, race_drag: -drag * race_speed, damping }
+    }
+
+    /// Their sum, W.
+    #[inline]
+    pub fn total(&self) -> f64 {
+        self.friction + self.race_drag + self.damping
+    }
+}
+
 /// Regularised sign S(v/v_reg): x·(15 − 10x² + 3x⁴)/8 with x = v/v_reg clamped to [−1, 1].
 ///
 /// Odd, monotone, C², S(0) = 0, S'(0) = 15/(8·v_reg), and exactly ±1 for |v| ≥ v_reg.
@@ -408,6 +442,15 @@ pub fn contact_jacobian_with_runout(
 }
 
 impl ContactParams {
+    /// The spring part of the normal law at penetration δ > 0, N: K·δ, or K·δⁿ (Hunt–Crossley).
+    #[inline]
+    pub fn elastic_force(&self, delta: f64) -> f64 {
+        match self.normal_law {
+            NormalLaw::Linear => self.stiffness * delta,
+            NormalLaw::HuntCrossley { exponent, .. } => self.stiffness * delta.max(0.0).powf(exponent),
+        }
+    }
+
     /// [`contact_forces`] with these parameters.
     #[inline]
     pub fn evaluate(&self, e: [f64; 2], e_dot: [f64; 2], spin: f64, race_speed: f64) -> ContactForces {

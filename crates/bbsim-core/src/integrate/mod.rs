@@ -28,7 +28,8 @@ pub struct StepSettings {
     /// Relative tolerance (dimensionless). Default 1e-6.
     pub rtol: f64,
     /// Absolute tolerance per state (same length as the state; the unit of each state).
-    /// Default empty: filled by the caller.
+    /// `f64::INFINITY` carries a state without controlling its error (a slow sub-model's, so
+    /// that it does not change the steps). Default empty: filled by the caller.
     pub atol: Vec<f64>,
     /// Largest step, s. Default 1e-3.
     pub h_max: f64,

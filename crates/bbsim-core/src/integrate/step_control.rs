@@ -86,16 +86,22 @@ impl Trial {
 }
 
 /// The weighted RMS norm of the error estimate e (e_i = `e(i)`) of a step from y to `y_new`:
-/// sqrt(Σ (e_i/sc_i)²/n), sc_i = atol_i + rtol·max(|y_i|, |y_new_i|).
+/// sqrt(Σ (e_i/sc_i)²/n), sc_i = atol_i + rtol·max(|y_i|, |y_new_i|), over the states whose
+/// atol is finite (an infinite atol carries a state without controlling it: it neither limits
+/// the steps nor dilutes the others' error).
 pub(super) fn error_norm(s: &StepSettings, y: &[f64], y_new: &[f64], e: impl Fn(usize) -> f64) -> f64 {
-    let n = y.len();
     let mut err = 0.0;
-    for i in 0..n {
+    let mut n = 0usize;
+    for i in 0..y.len() {
+        if s.atol[i] == f64::INFINITY {
+            continue;
+        }
         let sc = s.atol[i] + s.rtol * y[i].abs().max(y_new[i].abs());
         let r = e(i) / sc;
         err += r * r;
+        n += 1;
     }
-    (err / n as f64).sqrt()
+    (err / n.max(1) as f64).sqrt()
 }
 
 /// `Err(NotFinite)` at t for the first NaN or infinity of `v` (`index` maps its position to a
@@ -110,6 +116,16 @@ pub(super) fn check_finite(t: f64, v: &[f64], index: impl Fn(usize) -> usize) ->
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A state with an infinite atol is left out: the norm is that of the others alone.
+    #[test]
+    fn an_infinite_atol_is_carried_not_controlled() {
+        let mut s = settings();
+        let (y, e) = ([1.0, 2.0], [3e-9, 7.0]);
+        let alone = error_norm(&StepSettings { atol: vec![1e-9], ..s.clone() }, &y[..1], &y[..1], |i| e[i]);
+        s.atol[1] = f64::INFINITY;
+        assert_eq!(error_norm(&s, &y, &y, |i| e[i]), alone);
+    }
 
     fn settings() -> StepSettings {
         StepSettings { atol: vec![1e-9; 2], ..Default::default() }

@@ -88,6 +88,9 @@ impl LinearlyImplicit for DropSystem {
         for a in &self.ambs {
             a.jacobian(&at, &mut jm);
         }
+        for m in &self.later {
+            m.jacobian(&at, &mut jm);
+        }
         self.jac_scratch = p;
     }
 }

@@ -2,7 +2,9 @@
 //! friction, inner-race spin-up and rotor coast-down, integrated in time.
 //!
 //! The equations ([`DropSystem`]) are assembled from sub-models that keep one contract
-//! ([`SubModel`]): [`PlacedBearing`], [`PlacedAmb`], [`RotorSpeed`], [`Forcing`]. The run
+//! ([`SubModel`]): [`PlacedBearing`], [`PlacedAmb`], [`RotorSpeed`], [`Forcing`], and the later
+//! sub-models a feature registers ([`DropSystem::add_submodel`], such as
+//! [`crate::thermal`]'s network). The run
 //! ([`Simulation`]) drives an integrator over them, stopping at events.
 
 mod events;
@@ -17,9 +19,9 @@ mod rotor_speed;
 mod row_matrix;
 mod run;
 mod sim_error;
-mod submodel;
+pub mod submodel;
 mod summary;
-mod system;
+pub mod system;
 
 pub use events::EventKind;
 pub use forcing::Forcing;
@@ -33,7 +35,7 @@ pub use rotor_speed::{RotorSpeed, FINAL_SPEED, INITIAL_SPEED};
 pub use run::{Simulation, Stop};
 pub use sim_error::SimError;
 pub use row_matrix::RowMatrix;
-pub use submodel::{Channels, Jac, Point, Stage, StateLayout, SubModel, ToleranceScales, EXPLICIT};
+pub use submodel::{Channels, Jac, Offered, Point, Stage, StateLayout, SubModel, ToleranceScales, EXPLICIT};
 pub use summary::{
     BearingSummary, LoadSharing, MetricsBasis, MetricsSpanReport, RunSummary, CONTACT_FRACTION, FAILURE, FIRST_CONTACT,
     SIMULATED, STEPS,

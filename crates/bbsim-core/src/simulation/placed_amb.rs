@@ -11,7 +11,7 @@ use crate::model::amb::{AmbModel, AmbState, AmbSwitches, CURRENT_FLOOR};
 use crate::model::runout::RunoutProfile;
 
 use super::forward_difference::forward_jacobian;
-use super::submodel::{Channels, Jac, Point, Stage, StateLayout, SubModel, ToleranceScales};
+use super::submodel::{Channels, Jac, Offered, Point, Stage, StateLayout, SubModel, ToleranceScales};
 
 /// A run-out on one probe's reading: the surface profile r(ψ), or a measured trace m(θ) of
 /// that probe.
@@ -168,7 +168,7 @@ impl SubModel for PlacedAmb {
         }
     }
 
-    fn observe(&mut self, at: &Point<'_>) {
+    fn observe(&mut self, at: &Point<'_>, _offered: &mut Offered) {
         let [_, _, act, act_v] = self.inputs(at);
         self.last_force = self.model.force(&at.y[self.states.clone()], self.switches(at.failed), act, act_v);
     }

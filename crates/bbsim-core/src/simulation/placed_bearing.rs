@@ -18,13 +18,13 @@
 
 use std::ops::Range;
 
-use crate::contact::{contact_forces_with_runout, contact_jacobian_with_runout, ContactForces, ContactParams};
+use crate::contact::{contact_forces_with_runout, contact_jacobian_with_runout, BearingHeat, ContactForces, ContactParams};
 use crate::figures::{Figure, Figures, Owner};
 use crate::model::backup_bearing::BackupBearing;
 use crate::model::runout::RunoutProfile;
 use crate::units::RPM;
 
-use super::submodel::{combine, Channels, Jac, Point, Stage, StateLayout, SubModel, ToleranceScales};
+use super::submodel::{combine, Channels, Jac, Offered, Point, Stage, StateLayout, SubModel, ToleranceScales};
 
 /// Number of states of a backup bearing.
 pub const BB_STATES: usize = 5;
@@ -58,6 +58,8 @@ impl BearingStates {
 #[derive(Debug, Clone)]
 pub struct PlacedBearing {
     pub name: String,
+    /// Its index among the backup bearings (its entry of [`Offered::bearings`]).
+    pub index: usize,
     /// Probe index of its node.
     pub probe: usize,
     pub params: BackupBearing,
@@ -92,12 +94,13 @@ pub const PEAK_CONTACT_FORCE: Figure = Figure::number("peak_contact_force_n", "N
 pub const FINAL_RACE_SPEED: Figure = Figure::number("final_race_speed_rpm", "rpm", "final race speed", 0);
 
 impl PlacedBearing {
-    /// A bearing at `probe`, its states taken from `layout`.
-    pub fn new(name: String, probe: usize, params: BackupBearing, layout: &mut StateLayout) -> Self {
+    /// Bearing number `index`, at `probe`, its states taken from `layout`.
+    pub fn new(name: String, index: usize, probe: usize, params: BackupBearing, layout: &mut StateLayout) -> Self {
         let contact = params.contact_params();
         let states = BearingStates::take(layout);
         PlacedBearing {
             name,
+            index,
             probe,
             params,
             contact,
@@ -208,12 +211,16 @@ impl SubModel for PlacedBearing {
         }
     }
 
-    fn observe(&mut self, at: &Point<'_>) {
+    fn observe(&mut self, at: &Point<'_>, offered: &mut Offered) {
         self.last = self.contact_at(at);
+        let race = at.y[self.states.race];
+        let drag = if self.params.race_locked() { 0.0 } else { self.params.race_drag_torque(race, self.last.normal_force).torque };
+        offered.bearings[self.index] = BearingHeat::of(&self.contact, &self.last, drag, race);
     }
 
     /// The contact forces on the rotor and their torque on its spin; the race, ω̇ = (τ_race +
     /// τ_drag)/J (3.18); the housing, m·ḧ = mount force − (force on the rotor) (3.8), (3.9).
+    /// Offers its heat ([`BearingHeat::of`]).
     fn rhs(&mut self, x: &mut Stage<'_>) {
         let cf = self.contact_at(&x.at);
         let y = x.at.y;
@@ -221,11 +228,9 @@ impl SubModel for PlacedBearing {
         x.add_force(self.probe, cf.force_on_rotor);
         x.spin_torque += cf.torque_on_rotor;
         let p = &self.params;
-        x.dy[self.states.race] = if p.race_locked() {
-            0.0
-        } else {
-            (cf.torque_on_race + p.race_drag_torque(race, cf.normal_force).torque) / p.race_inertia
-        };
+        let drag = if p.race_locked() { 0.0 } else { p.race_drag_torque(race, cf.normal_force).torque };
+        x.dy[self.states.race] = if p.race_locked() { 0.0 } else { (cf.torque_on_race + drag) / p.race_inertia };
+        x.offered.bearings[self.index] = BearingHeat::of(&self.contact, &cf, drag, race);
         let h = &p.housing;
         let [px, py] = self.states.housing_position;
         let [vx, vy] = self.states.housing_velocity;

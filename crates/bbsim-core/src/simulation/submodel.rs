@@ -12,6 +12,7 @@
 use std::ops::Range;
 
 use super::ModalRotor;
+use crate::contact::BearingHeat;
 use crate::figures::Figures;
 
 /// Hands out the states of the flat state vector: q (n), q̇ (n), Ω, θ first, then each
@@ -95,8 +96,20 @@ impl Point<'_> {
     }
 }
 
+/// What the stages offer to the later ones, beside the rotor's forces and the spin: per backup
+/// bearing (in their order) the heat its contact and race produce. Written by each bearing in
+/// its `rhs` and `observe`, read by the sub-models that come after ([`DropSystem`]'s later
+/// sub-models, such as a thermal network).
+///
+/// [`DropSystem`]: super::system::DropSystem
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Offered {
+    /// Per backup bearing, its heat, W.
+    pub bearings: Vec<BearingHeat>,
+}
+
 /// The right-hand side being assembled: the point, its derivative, and what the stages pass
-/// on (the torque on the rotor's spin, the spin acceleration).
+/// on (the torque on the rotor's spin, the spin acceleration, [`Offered`]).
 pub struct Stage<'a> {
     pub at: Point<'a>,
     /// The whole derivative ẏ; the rotor's accelerations (M⁻¹Φᵀf, forces so far) at
@@ -106,6 +119,8 @@ pub struct Stage<'a> {
     pub spin_torque: f64,
     /// Ω̇, rad/s², once the rotor-speed stage has run (the unbalance reads it).
     pub spin_acceleration: f64,
+    /// What the stages so far offer ([`Offered`]).
+    pub offered: &'a mut Offered,
 }
 
 impl Stage<'_> {
@@ -265,8 +280,8 @@ pub trait SubModel {
     /// (`failed` false) or after the failure.
     fn implicit_states(&self, _failed: bool, _out: &mut Vec<usize>) {}
     /// Evaluates only what its channels show at `at`, as `rhs` would (the contact forces,
-    /// the AMB force).
-    fn observe(&mut self, _at: &Point<'_>) {}
+    /// the AMB force), offering what its `rhs` offers.
+    fn observe(&mut self, _at: &Point<'_>, _offered: &mut Offered) {}
     /// Adds its terms to the right-hand side: its states' derivatives, its forces on the
     /// rotor, its torque on the spin.
     fn rhs(&mut self, x: &mut Stage<'_>);

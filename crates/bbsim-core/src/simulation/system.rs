@@ -3,7 +3,10 @@
 //! the AMBs, the rotor speed, the forcing (loads, unbalance), the rotor's accelerations.
 //!
 //! State layout ([`StateLayout`]): q (n), q̇ (n), Ω, θ, then per backup bearing its
-//! [`BearingStates`], then per AMB its `AmbModel::n_states` states.
+//! [`BearingStates`], then per AMB its `AmbModel::n_states` states, then the states of the later
+//! sub-models ([`DropSystem::add_submodel`]) in the order they were added.
+//!
+//! [`BearingStates`]: super::placed_bearing::BearingStates
 
 use crate::contact::ContactForces;
 use crate::figures::Figures;
@@ -19,7 +22,7 @@ use super::forcing::Forcing;
 use super::placed_amb::{PlacedAmb, ReadingRunout};
 use super::placed_bearing::PlacedBearing;
 use super::rotor_speed::RotorSpeed;
-use super::submodel::{Channels, Point, Stage, StateLayout, SubModel, ToleranceScales};
+use super::submodel::{Channels, Offered, Point, Stage, StateLayout, SubModel, ToleranceScales};
 use super::ModalRotor;
 
 /// A run-out on one probe's reading: the surface profile r(ψ) (index into
@@ -39,6 +42,11 @@ pub struct DropSystem {
     pub bearings: Vec<PlacedBearing>,
     pub ambs: Vec<PlacedAmb>,
     pub forcing: Forcing,
+    /// The sub-models a feature adds after the built-in ones ([`add_submodel`](Self::add_submodel)):
+    /// their stage comes last, and reads what the others offer.
+    pub later: Vec<Box<dyn SubModel + Send>>,
+    /// What the stages offer the later ones ([`Offered`]), refilled by every right-hand side.
+    pub offered: Offered,
     /// Before the failure the AMBs work ([`set_failed`](Self::set_failed)); whether the speed
     /// is then free is the drive's ([`RotorSpeed::drive`]).
     pub(super) failed: bool,
@@ -69,6 +77,8 @@ impl DropSystem {
             bearings: Vec::new(),
             ambs: Vec::new(),
             forcing: Forcing::default(),
+            later: Vec::new(),
+            offered: Offered::default(),
             failed: false,
             runout: Vec::new(),
             amb_runout: Vec::new(),
@@ -84,7 +94,9 @@ impl DropSystem {
     /// Places a backup bearing at probe `probe`.
     pub fn add_bearing(&mut self, name: String, probe: usize, params: BackupBearing) {
         assert!(self.ambs.is_empty(), "the backup bearings' states come before the AMBs'");
-        self.bearings.push(PlacedBearing::new(name, probe, params, &mut self.layout));
+        let index = self.bearings.len();
+        self.bearings.push(PlacedBearing::new(name, index, probe, params, &mut self.layout));
+        self.offered.bearings.push(Default::default());
         self.bearing_runout.push(None);
         self.relayout();
     }
@@ -93,6 +105,14 @@ impl DropSystem {
     pub fn add_amb(&mut self, name: String, actuator: usize, sensor: usize, model: crate::model::amb::AmbModel) {
         self.ambs.push(PlacedAmb::new(name, actuator, sensor, model, &mut self.layout));
         self.amb_runout.push([None; 2]);
+        self.relayout();
+    }
+
+    /// Adds a sub-model after the built-in ones, its states taken from [`Self::layout`] (after
+    /// the AMBs'): its stage runs last in the right-hand side and in `observe`, reading
+    /// [`Self::offered`]; its Jacobian block, channels and figures follow the others'.
+    pub fn add_submodel(&mut self, m: Box<dyn SubModel + Send>) {
+        self.later.push(m);
         self.relayout();
     }
 
@@ -128,6 +148,7 @@ impl DropSystem {
             .chain(self.bearings.iter().map(|b| b as &dyn SubModel))
             .chain(self.ambs.iter().map(|a| a as &dyn SubModel))
             .chain(std::iter::once(&self.forcing as &dyn SubModel))
+            .chain(self.later.iter().map(|m| &**m as &dyn SubModel))
     }
 
     /// The sub-models, to change: in the same order.
@@ -136,6 +157,7 @@ impl DropSystem {
             .chain(self.bearings.iter_mut().map(|b| b as &mut dyn SubModel))
             .chain(self.ambs.iter_mut().map(|a| a as &mut dyn SubModel))
             .chain(std::iter::once(&mut self.forcing as &mut dyn SubModel))
+            .chain(self.later.iter_mut().map(|m| &mut **m as &mut dyn SubModel))
     }
 
     /// Each sub-model keeps what its figures need, after an accepted step or a sample at `t`
@@ -304,10 +326,13 @@ impl DropSystem {
         let spin_free = self.speed.drive.spin_free(self.failed);
         let at = Point { t: 0.0, y, rotor: &self.rotor, failed: self.failed, spin_free };
         for b in &mut self.bearings {
-            b.observe(&at);
+            b.observe(&at, &mut self.offered);
         }
         for a in &mut self.ambs {
-            a.observe(&at);
+            a.observe(&at, &mut self.offered);
+        }
+        for m in &mut self.later {
+            m.observe(&at, &mut self.offered);
         }
     }
 
@@ -345,14 +370,15 @@ impl OdeSystem for DropSystem {
 
     /// The stages, in this order: the rotor's kinematics (q̇ = v); the backup bearings; the
     /// AMBs; the rotor speed (it needs the contacts' torques); the loads and unbalance (it
-    /// needs Ω̇); the rotor's accelerations (3.1).
+    /// needs Ω̇); the later sub-models (they read what the others offer); the rotor's
+    /// accelerations (3.1).
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
         let n = self.rotor.n;
         dy[..n].copy_from_slice(&y[n..2 * n]);
         dy[n..2 * n].fill(0.0);
         let spin_free = self.speed.drive.spin_free(self.failed);
         let at = Point { t, y, rotor: &self.rotor, failed: self.failed, spin_free };
-        let mut x = Stage { at, dy, spin_torque: 0.0, spin_acceleration: 0.0 };
+        let mut x = Stage { at, dy, spin_torque: 0.0, spin_acceleration: 0.0, offered: &mut self.offered };
         for b in &mut self.bearings {
             b.rhs(&mut x);
         }
@@ -361,6 +387,9 @@ impl OdeSystem for DropSystem {
         }
         self.speed.rhs(&mut x);
         self.forcing.rhs(&mut x);
+        for m in &mut self.later {
+            m.rhs(&mut x);
+        }
         let (q, v) = (&y[..n], &y[n..2 * n]);
         self.rotor.accelerations(q, v, y[2 * n], &mut x.dy[n..2 * n]);
     }

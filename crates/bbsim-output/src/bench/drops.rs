@@ -18,14 +18,16 @@ pub struct DropTiming {
     pub summary: RunSummary,
 }
 
-/// The timings of `repeat` drops of the thesis rig at each of [`BENCH_SPEEDS_RPM`], one speed
-/// at a time as the iterator is advanced (the arguments and the rig are checked at once).
-pub fn bench_drops(repeat: usize) -> Result<impl Iterator<Item = Result<DropTiming>>> {
+/// The timings of `repeat` drops of the thesis rig (with the model-key overrides `sets`, as
+/// `--set` writes them) at each of [`BENCH_SPEEDS_RPM`], one speed at a time as the iterator is
+/// advanced (the arguments and the rig are checked at once).
+pub fn bench_drops(repeat: usize, sets: &[String]) -> Result<impl Iterator<Item = Result<DropTiming>>> {
     if repeat == 0 {
         bail!("expected --repeat ≥ 1");
     }
-    let base =
-        bbsim_core::io::parse_model(bbsim_core::THESIS_RIG_TOML, "thesis_rig").map_err(|e| anyhow::anyhow!("{e}"))?;
+    let text = bbsim_core::io::overrides::apply_overrides(bbsim_core::THESIS_RIG_TOML, sets)
+        .map_err(|e| anyhow::anyhow!("--set: {e}"))?;
+    let base = bbsim_core::io::parse_model(&text, "thesis_rig").map_err(|e| anyhow::anyhow!("{e}"))?;
     Ok(BENCH_SPEEDS_RPM.into_iter().map(move |rpm| time_speed(&base, rpm, repeat)))
 }
 
