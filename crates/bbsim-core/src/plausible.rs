@@ -38,7 +38,10 @@ impl Issue {
 
 impl Plausible {
     fn show(&self, v: f64) -> String {
-        format!("{} {}", crate::units::short(v / self.unit.1), self.unit.0)
+        match self.unit.0 {
+            "" => crate::units::short(v / self.unit.1),
+            unit => format!("{} {unit}", crate::units::short(v / self.unit.1)),
+        }
     }
 
     /// The issue of value `v` at `key`, if any: NaN, or outside [min, max], is an error;
