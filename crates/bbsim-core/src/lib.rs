@@ -21,6 +21,7 @@ pub mod model;
 pub mod plausible;
 pub mod simulation;
 pub mod sweep;
+pub mod thermal;
 pub mod units;
 pub mod warning;
 

@@ -219,7 +219,8 @@ fn file_graph() -> Graph {
             // its own files whose items its code uses: a bare path (`x::f()`), or a name it
             // re-exports used outside the re-export (a `pub use` alone is the folder's
             // namespace, not a use)
-            let body: String = text.split(';').filter(|s| !s.trim_start().starts_with("pub use ")).collect::<Vec<_>>().join(";");
+            let body: String =
+                text.split(';').filter(|s| !s.trim_start().starts_with("pub use ")).collect::<Vec<_>>().join(";");
             for child in nodes.iter().filter(|n| Path::new(n.as_str()).parent() == Some(Path::new(&node))) {
                 let name = child.rsplit('/').next().unwrap();
                 if !module_paths(&body, &format!("{name}::")).is_empty() {
@@ -297,8 +298,12 @@ fn the_parser_reads_paths_and_groups() {
     let text = "use crate::model::x;\nuse crate::{contact::smooth_sign, units::{self, Dim}, error};\nlet a = my_crate::nope;\nuse crate::{\n    linalg,\n};";
     let names: Vec<String> = first_names(text, "crate::").into_iter().collect();
     assert_eq!(names, ["contact", "error", "linalg", "model", "units"]);
-    let paths = module_paths("use crate::simulation::submodel::{A, B};\nuse crate::{thermal::params, units::{self, Dim}, error};", "crate::");
-    let want: Vec<Vec<&str>> = vec![vec!["simulation", "submodel"], vec!["thermal", "params"], vec!["units"], vec!["error"]];
+    let paths = module_paths(
+        "use crate::simulation::submodel::{A, B};\nuse crate::{thermal::params, units::{self, Dim}, error};",
+        "crate::",
+    );
+    let want: Vec<Vec<&str>> =
+        vec![vec!["simulation", "submodel"], vec!["thermal", "params"], vec!["units"], vec!["error"]];
     assert_eq!(paths, want);
     let mut g = Graph::new();
     g.entry("a".into()).or_default().insert("b".into());
@@ -314,7 +319,12 @@ fn the_files_of_the_library_import_without_a_circle() {
     // the two that were tangled are read, with the edges that remain
     assert!(g["model/backup_bearing"].contains("contact") && g["contact"].contains("plausible"), "{g:?}");
     assert!(g["simulation/system"].contains("simulation/placed_amb"), "{g:?}");
+    assert!(g["thermal"].contains("thermal/bearing_thermal"), "a mod.rs reaches the files whose items its code uses");
     assert!(!g["simulation"].contains("simulation/run"), "a re-export alone is not a use");
+    // the thermal feature's folder spans the layers without a circle
+    assert!(g["model/backup_bearing"].contains("thermal/params"), "{g:?}");
+    assert!(g["thermal/bearing_thermal"].contains("simulation/submodel"), "{g:?}");
+    assert!(g["simulation/run"].iter().any(|d| d.starts_with("thermal")), "{g:?}");
     let known = |n: &str| KNOWN_CIRCLES.iter().any(|(d, _)| n == *d || n.starts_with(&format!("{d}/")));
     let mut rest = g.clone();
     for (a, b, why) in KNOWN_FILE_CIRCLES {

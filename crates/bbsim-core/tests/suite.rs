@@ -49,6 +49,8 @@ mod run_loop;
 mod runout;
 #[path = "sweep.rs"]
 mod sweep;
+#[path = "thermal.rs"]
+mod thermal;
 #[path = "thesis_ch6.rs"]
 mod thesis_ch6;
 #[path = "whip.rs"]

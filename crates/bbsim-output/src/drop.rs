@@ -15,7 +15,7 @@ use bbsim_core::simulation::{RunSummary, SimError, Simulation};
 use bbsim_core::warning::Warning;
 use serde_json::json;
 
-use crate::plot::{write_png_plot, write_svg_plot, LinePlot, PixelDecimator, PlotColor, Series, WIDTH};
+use crate::plot::{write_png_plot, write_svg_plot, LinePlot, LineStyle, PixelDecimator, PlotColor, Series, WIDTH};
 use crate::timeseries::TimeSeriesWriter;
 
 /// At most this many points per plotted series (the time series on disk is complete).
@@ -89,7 +89,11 @@ impl PlotSamples {
             .iter()
             .enumerate()
             .filter(|(_, c)| {
-                c.as_str() == "rotor_speed_rpm" || c.ends_with("_race_speed_rpm") || c.ends_with("_normal_force_n")
+                c.as_str() == "rotor_speed_rpm"
+                    || c.ends_with("_race_speed_rpm")
+                    || c.ends_with("_normal_force_n")
+                    || c.ends_with("_journal_temp_c")
+                    || c.ends_with("_race_temp_c")
             })
             .map(|(i, _)| i)
             .collect();
@@ -403,6 +407,10 @@ pub fn summary_json(
     doc
 }
 
+/// The temperature plot's file name (without extension), drawn when a bearing has a thermal
+/// network.
+pub const TEMPERATURE_PLOT: &str = "temperatures";
+
 fn write_plots(
     sim: &Simulation,
     channels: &[String],
@@ -452,6 +460,20 @@ fn write_plots(
         }
     }
     jobs.push((p, "contact_forces".into()));
+    // the thermal networks' journal and inner-race temperatures, when a bearing has one
+    let mut p = LinePlot::new("Backup-bearing temperatures", "time (s)", "temperature (°C)");
+    for (i, b) in sim.system.bearings.iter().enumerate() {
+        for (node, what, line) in
+            [("journal_temp_c", "journal", LineStyle::Solid), ("race_temp_c", "inner race", LineStyle::Dashed)]
+        {
+            if let Some(w) = timed(&format!("{}_{node}", b.name)) {
+                p.series.push(Series { line, ..Series::new(format!("{} {what}", b.name), w, PlotColor::Palette(i)) });
+            }
+        }
+    }
+    if !p.series.is_empty() {
+        jobs.push((p, TEMPERATURE_PLOT.into()));
+    }
     // the plots are independent: drawn on all cores
     use rayon::prelude::*;
     // each PNG and each SVG is a job of its own, so that two cores share eight similar jobs

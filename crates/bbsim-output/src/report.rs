@@ -309,7 +309,11 @@ window.addEventListener('load', function () {{
                                 (v > 0.0).then(|| format!("{} {:.0}", r.key().replace('_', " "), 100.0 * v))
                             })
                             .collect();
-                        if shares.is_empty() { "—".into() } else { esc(&shares.join(" · ")) }
+                        if shares.is_empty() {
+                            "—".into()
+                        } else {
+                            esc(&shares.join(" · "))
+                        }
                     });
                 }
                 continue;
@@ -395,6 +399,11 @@ window.addEventListener('load', function () {{
     h += "\n<h2>Speeds and contact forces</h2>\n";
     h += &image(out, "speeds.png", "rotor and inner-race speeds")?;
     h += &image(out, "contact_forces.png", "backup-bearing contact forces")?;
+    let temperatures = format!("{}.png", crate::drop::TEMPERATURE_PLOT);
+    if out.join(&temperatures).exists() {
+        h += "\n<h2>Temperatures</h2>\n";
+        h += &image(out, &temperatures, "journal (solid) and inner-race (dashed) temperatures of the backup bearings")?;
+    }
     h += "\n<p class=\"note\">Data: summary.json, timeseries.parquet (pandas: <code>pd.read_parquet</code>; MATLAB: <code>parquetread</code>).</p>\n</body>\n</html>\n";
     std::fs::write(out.join("report.html"), h).context("writing report.html")?;
     Ok(())

@@ -1778,6 +1778,7 @@ fn read_backup_bearing(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<(us
     ok &= set(t, "rated_speed", Dim::ANGULAR_SPEED, true, &mut b.rated_speed);
     ok &= set(t, "max_force", Dim::FORCE, true, &mut b.max_force);
     ok &= set(t, "rdq_scale", Dim::NONE, true, &mut b.rdq_scale);
+    ok &= t.get("thermal").is_none_or(|f| crate::thermal::read_thermal(&f, b.contact.journal_radius, &mut b.thermal));
     if let Some(h) = t.get("housing").and_then(|f| f.table()) {
         b.housing.rigid = false;
         ok &= set(&h, "mass", Dim::MASS, true, &mut b.housing.mass);

@@ -80,6 +80,8 @@ pub struct BackupBearing {
     /// 20 \[assumed\]: reconstructed from the classes of the thesis' own drops for F_max = C0
     /// and Ω_rated = the reference speed (docs/severity.md#rdq).
     pub rdq_scale: f64,
+    /// Its thermal network ([`crate::thermal`]), if modelled. Default none.
+    pub thermal: Option<crate::thermal::params::ThermalParams>,
 }
 
 impl Default for BackupBearing {
@@ -105,6 +107,7 @@ impl BackupBearing {
             rated_speed: 14_000.0 * crate::units::RPM,
             max_force: 10_000.0,
             rdq_scale: crate::metrics::RdqParams::TABLE5_SCALE,
+            thermal: None,
         }
     }
 

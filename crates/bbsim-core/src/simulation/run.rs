@@ -80,6 +80,7 @@ impl Simulation {
             system.add_amb(a.name.clone(), actuator, sensor, a.model.clone());
         }
         system.set_forcing(unbalance, loads);
+        crate::thermal::place(model, &mut system);
         // Table 8: the failing AMBs take the mode's switches, the others keep working
         let mode = model.event.failure_mode.switches();
         let per_amb = (0..system.ambs.len())
