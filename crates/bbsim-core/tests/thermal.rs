@@ -55,15 +55,16 @@ fn spin_up_heat_is_the_closed_form() {
     assert!(lost >= 0.0 && lost < 0.01 * heat, "lost {lost} J of {heat} J");
 }
 
-/// The network is a one-way pass: the drop with it is the drop without it, bit for bit, in every
-/// channel they share and in every figure but the thermal ones.
+/// Without its growth the network is a one-way pass: the drop with it is the drop without it,
+/// bit for bit, in every channel they share and in every figure but the thermal ones.
 #[test]
 fn the_drop_is_unchanged_by_the_network() {
     let base =
         bbsim_core::io::overrides::apply_overrides(bbsim_core::THESIS_RIG_TOML, &["event.end_time=\"1.3 s\"".into()])
             .unwrap();
     let with =
-        bbsim_core::io::overrides::apply_overrides(&base, &["backup_bearings[0].thermal=\"thesis\"".into()]).unwrap();
+        bbsim_core::io::overrides::apply_overrides(&base, &["backup_bearings[0].thermal={ growth = false }".into()])
+            .unwrap();
     assert_ne!(base, with);
     let run = |text: &str| {
         let mut sim = Simulation::new(&parse_model(text, "rig").unwrap()).unwrap();
@@ -79,7 +80,8 @@ fn the_drop_is_unchanged_by_the_network() {
         let k1 = c1.iter().position(|c| c == name).unwrap();
         assert!(r0.iter().zip(&r1).all(|(a, b)| a[k].to_bits() == b[k1].to_bits()), "{name} differs");
     }
-    let thermal = ["heat_j", "heat_lost_j", "max_journal_temp_c", "max_race_temp_c"];
+    let thermal =
+        ["heat_j", "heat_lost_j", "max_journal_temp_c", "max_race_temp_c", "min_clearance_m", "max_preload_n"];
     let (f0, f1) = (s0.figures(), s1.figures());
     for e in f1.iter() {
         let name = e.name();
@@ -125,4 +127,109 @@ fn thermal_keys_are_read_and_checked() {
         let text = errors.to_string();
         assert!(text.contains(path) && text.contains(says), "{bad}: {text}");
     }
+}
+
+/// A point rotor at rest dropped into `bb1` (no AMBs, no spin), its network `thermal`.
+fn resting(thermal: &str) -> String {
+    point_rotor(&format!(
+        r#"[[backup_bearings]]
+name = "bb1"
+clearance = "100 um"
+stiffness = "1e8 N/m"
+damping = "2000 N*s/m"
+friction = 0.2
+race_drag = "none"
+thermal = {thermal}
+[event]
+drop_speed = "0 rpm"
+end_time = "0.3 s"
+"#
+    ))
+}
+
+/// Uniform heating scales every length by 1 + α·ΔT, so the clearance grows by α·ΔT·c and the pair's radial interference, α·ΔT·(r_i + D_w − r_o), is nil (r_o − r_i = D_w): the
+/// rig's network started 50 K above its ambient gives that clearance at t = 0 and its preload
+/// unchanged, to rounding (1e-12 relative). And the contact law sees the grown clearance: a rotor
+/// at rest sits lower by it, to 1 % of Δc (its penetration m·g/K is the same in both; the
+/// clearance moves by a few nm as the network cools unevenly, and the rotor follows it).
+#[test]
+fn uniform_heating_grows_the_clearance_by_alpha_dt() {
+    let text = bbsim_core::io::overrides::apply_overrides(
+        bbsim_core::THESIS_RIG_TOML,
+        &[
+            "event.end_time=\"0.01 s\"".into(),
+            "event.failure_time=\"0.005 s\"".into(),
+            "backup_bearings[0].thermal={ initial = \"70 °C\" }".into(),
+        ],
+    )
+    .unwrap();
+    let model = parse_model(&text, "rig").unwrap();
+    let bb = &model.backup_bearings[0].1;
+    let p = bb.thermal.clone().unwrap();
+    let want = p.growth.expansion * 50.0 * bb.contact.clearance;
+    let mut sim = Simulation::new(&model).unwrap();
+    let ch = sim.channels();
+    let mut rows = Vec::new();
+    let s = sim.run(|r| rows.push(r.to_vec()), |_, _| {}).unwrap();
+    let c = rows[0][common::column(&ch, "bb1_clearance_m")];
+    assert!(
+        (c - bb.contact.clearance - want).abs() < 1e-12 * bb.contact.clearance,
+        "Δc {} against {want}",
+        c - bb.contact.clearance
+    );
+    let preload = rows[0][common::column(&ch, "bb1_preload_n")];
+    assert!((preload - 100.0).abs() < 1e-9, "preload {preload} N");
+    let max_preload = s.figures().value("bb1_max_preload_n").unwrap();
+    assert!(max_preload >= preload && max_preload < 100.01, "max preload {max_preload} N"); // the network cools unevenly
+
+    // the contact sees it
+    let rest = |thermal: &str| {
+        let mut sim = Simulation::new(&parse_model(&resting(thermal), "rest").unwrap()).unwrap();
+        let ch = sim.channels();
+        let mut last = Vec::new();
+        sim.run(|r| last = r.to_vec(), |_, _| {}).unwrap();
+        let (x, y) = (last[common::column(&ch, "bb1_x_m")], last[common::column(&ch, "bb1_y_m")]);
+        ((x * x + y * y).sqrt(), last[common::column(&ch, "bb1_clearance_m")])
+    };
+    let (cold, c_cold) = rest("\"thesis\"");
+    let (hot, c_hot) = rest("{ initial = \"70 °C\" }");
+    // the impacts' damping heat grows both a little (6.5 pm), the 50 K by 57.5 nm
+    let dc = c_hot - c_cold;
+    assert!(dc > 0.99 * 50.0 * 11.5e-6 * 100e-6 && c_cold > 100e-6, "Δc {dc}, {c_cold}");
+    assert!((hot - cold - dc).abs() < 0.01 * dc, "the rotor sits {} m lower, Δc {dc} m", hot - cold);
+}
+
+/// A clearance the growth closes is a seizure: the run stops with it, at its time and bearing,
+/// as [`SimError::Stopped`], not as a divergence. A journal layer of 10 mJ/K that takes all the
+/// friction heat, cut from the rotor, with α = 1e-4 1/K over the whole section: 8 K close the
+/// 10 µm.
+#[test]
+fn a_closed_clearance_is_a_seizure() {
+    let text = spin_up(3000.0, 0.6).replace("clearance = \"100 um\"", "clearance = \"10 um\"").replace(
+        "thermal = \"thesis\"",
+        "thermal = { journal_share = 1, capacity = { journal = \"0.01 J/K\" }, conductance = { journal_rotor = 0 }, \
+             growth = { expansion = \"1e-4 1/K\", layer_share = 1 } }",
+    );
+    let mut sim = Simulation::new(&parse_model(&text, "seizing").unwrap()).unwrap();
+    let ch = sim.channels();
+    let mut rows = Vec::new();
+    let (summary, error) = sim.run_partial(|r| rows.push(r.to_vec()), |_, _| {});
+    match error {
+        Some(bbsim_core::simulation::SimError::Stopped { t, owner, reason }) => {
+            assert!(t > 0.0 && t < 0.6, "at {t} s");
+            assert!(owner.contains("bb1") && reason.contains("bb1 seized"), "{owner}: {reason}");
+            let text = bbsim_core::simulation::SimError::Stopped { t, owner, reason }.to_string();
+            assert!(text.contains("stopped the run at t ="), "{text}");
+        }
+        other => panic!("expected a seizure, got {other:?}"),
+    }
+    // the output up to it is kept, the clearance closing to it
+    let c = common::column(&ch, "bb1_clearance_m");
+    let closing: Vec<f64> = rows.iter().map(|r| r[c]).collect();
+    assert!(
+        rows.len() > 10 && (closing[0] - 10e-6).abs() < 1e-18 && closing.windows(2).all(|w| w[1] <= w[0]),
+        "{closing:?}"
+    );
+    assert!(*closing.last().unwrap() < 0.8 * 10e-6, "{closing:?}");
+    assert!(summary.figures().value("bb1_min_clearance_m").unwrap() <= 0.0);
 }

@@ -32,10 +32,12 @@ pub use placed_bearing::{
 };
 pub use recorder::{Recorder, SummaryRecorder};
 pub use rotor_speed::{RotorSpeed, FINAL_SPEED, INITIAL_SPEED};
+pub use row_matrix::RowMatrix;
 pub use run::{Simulation, Stop};
 pub use sim_error::SimError;
-pub use row_matrix::RowMatrix;
-pub use submodel::{Channels, Jac, Offered, Point, Stage, StateLayout, SubModel, ToleranceScales, EXPLICIT};
+pub use submodel::{
+    BearingAdjustment, Channels, Jac, Offered, Point, Stage, StateLayout, SubModel, ToleranceScales, EXPLICIT,
+};
 pub use summary::{
     BearingSummary, LoadSharing, MetricsBasis, MetricsSpanReport, RunSummary, CONTACT_FRACTION, FAILURE, FIRST_CONTACT,
     SIMULATED, STEPS,

@@ -18,13 +18,18 @@
 
 use std::ops::Range;
 
-use crate::contact::{contact_forces_with_runout, contact_jacobian_with_runout, BearingHeat, ContactForces, ContactParams};
+use crate::contact::{
+    contact_forces_with_runout, contact_jacobian_with_runout, BearingHeat, ContactForces, ContactParams,
+};
 use crate::figures::{Figure, Figures, Owner};
 use crate::model::backup_bearing::BackupBearing;
+use crate::model::drag::{DragTorque, RaceDrag};
 use crate::model::runout::RunoutProfile;
 use crate::units::RPM;
 
-use super::submodel::{combine, Channels, Jac, Offered, Point, Stage, StateLayout, SubModel, ToleranceScales};
+use super::submodel::{
+    combine, BearingAdjustment, Channels, Jac, Offered, Point, Stage, StateLayout, SubModel, ToleranceScales,
+};
 
 /// Number of states of a backup bearing.
 pub const BB_STATES: usize = 5;
@@ -63,8 +68,13 @@ pub struct PlacedBearing {
     /// Probe index of its node.
     pub probe: usize,
     pub params: BackupBearing,
-    /// The contact law's parameters (from `params`, prepared once).
+    /// The contact law's parameters (from `params`, prepared once; the clearance as adjusted,
+    /// [`adjust`](Self::adjust)).
     pub contact: ContactParams,
+    /// The race drag (`params.race_drag`, its preload as adjusted).
+    pub race_drag: RaceDrag,
+    /// What the later sub-models change in it for the coming steps ([`BearingAdjustment`]).
+    pub adjustment: BearingAdjustment,
     /// Its states.
     pub states: BearingStates,
     /// The run-out profile on its contact gap, if any (`DropSystem::set_runout`).
@@ -86,8 +96,7 @@ pub struct ContactPeaks {
 }
 
 /// The largest penetration of the run, m.
-pub const MAX_PENETRATION: Figure =
-    Figure::number("max_penetration_m", "m", "max penetration", 2).shown(1e6, "µm", 1);
+pub const MAX_PENETRATION: Figure = Figure::number("max_penetration_m", "m", "max penetration", 2).shown(1e6, "µm", 1);
 /// The largest normal contact force of the run, N.
 pub const PEAK_CONTACT_FORCE: Figure = Figure::number("peak_contact_force_n", "N", "peak contact force", 0);
 /// The inner race's speed at the end of the run, rpm, in the rotor's spin direction.
@@ -102,6 +111,8 @@ impl PlacedBearing {
             name,
             index,
             probe,
+            race_drag: params.race_drag,
+            adjustment: BearingAdjustment::default(),
             params,
             contact,
             states,
@@ -109,6 +120,29 @@ impl PlacedBearing {
             last: ContactForces::default(),
             peaks: ContactPeaks::default(),
         }
+    }
+
+    /// Applies what the later sub-models change for the coming steps: the clearance the contact
+    /// law sees, c + Δc, and the Palmgren drag's preload, F_pre + ΔF (at least 0).
+    pub fn adjust(&mut self, a: BearingAdjustment) {
+        if a == self.adjustment {
+            return;
+        }
+        self.adjustment = a;
+        self.contact.clearance = self.params.contact.clearance + a.clearance;
+        self.race_drag = match self.params.race_drag {
+            RaceDrag::Palmgren { z, preload, static_load_rating, mean_diameter } => {
+                RaceDrag::Palmgren { z, preload: (preload + a.preload).max(0.0), static_load_rating, mean_diameter }
+            }
+            other => other,
+        };
+    }
+
+    /// The race drag torque at race speed `race_speed` (rad/s) and normal force `normal_force`
+    /// (N), with the preload as adjusted.
+    #[inline]
+    pub fn race_drag_torque(&self, race_speed: f64, normal_force: f64) -> DragTorque {
+        self.race_drag.torque(race_speed, normal_force, self.params.race_speed_regularisation)
     }
 
     /// Rotor centre relative to the bearing (housing) centre and offset, and its velocity.
@@ -155,7 +189,7 @@ impl PlacedBearing {
     pub fn penetration(&self, at: &Point<'_>) -> f64 {
         let (e, ev) = self.kinematics(at);
         let (r, _) = self.contact_runout(e, ev, at);
-        (e[0] * e[0] + e[1] * e[1]).sqrt() - self.params.contact.clearance + r
+        (e[0] * e[0] + e[1] * e[1]).sqrt() - self.contact.clearance + r
     }
 
     /// The switch function of the contact force's kink inside the contact, and δ: a linear
@@ -214,7 +248,8 @@ impl SubModel for PlacedBearing {
     fn observe(&mut self, at: &Point<'_>, offered: &mut Offered) {
         self.last = self.contact_at(at);
         let race = at.y[self.states.race];
-        let drag = if self.params.race_locked() { 0.0 } else { self.params.race_drag_torque(race, self.last.normal_force).torque };
+        let drag =
+            if self.params.race_locked() { 0.0 } else { self.race_drag_torque(race, self.last.normal_force).torque };
         offered.bearings[self.index] = BearingHeat::of(&self.contact, &self.last, drag, race);
     }
 
@@ -228,7 +263,7 @@ impl SubModel for PlacedBearing {
         x.add_force(self.probe, cf.force_on_rotor);
         x.spin_torque += cf.torque_on_rotor;
         let p = &self.params;
-        let drag = if p.race_locked() { 0.0 } else { p.race_drag_torque(race, cf.normal_force).torque };
+        let drag = if p.race_locked() { 0.0 } else { self.race_drag_torque(race, cf.normal_force).torque };
         x.dy[self.states.race] = if p.race_locked() { 0.0 } else { (cf.torque_on_race + drag) / p.race_inertia };
         x.offered.bearings[self.index] = BearingHeat::of(&self.contact, &cf, drag, race);
         let h = &p.housing;
@@ -265,7 +300,7 @@ impl SubModel for PlacedBearing {
         // race drag τ_d(ω, Fn): its slopes by central differences
         let (w0, dw) = (y[o], 1e-6 * y[o].abs().max(1.0));
         let dfn = 1e-6 * cf.normal_force.abs().max(1.0);
-        let drag = |w: f64, f: f64| par.race_drag_torque(w, f).torque;
+        let drag = |w: f64, f: f64| self.race_drag_torque(w, f).torque;
         let drag_w = (drag(w0 + dw, cf.normal_force) - drag(w0 - dw, cf.normal_force)) / (2.0 * dw);
         let drag_fn = if cf.in_contact {
             (drag(w0, cf.normal_force + dfn) - drag(w0, (cf.normal_force - dfn).max(0.0)))

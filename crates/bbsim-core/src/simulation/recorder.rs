@@ -271,8 +271,7 @@ impl<F: FnMut(&[f64])> Recorder for SummaryRecorder<F> {
                 self.contact_samples[b] += 1;
             }
             let race = y[bb.states.race];
-            self.race_guard[b] |=
-                !bb.params.race_locked() && bb.params.race_drag_torque(race, bb.last.normal_force).clamped;
+            self.race_guard[b] |= !bb.params.race_locked() && bb.race_drag_torque(race, bb.last.normal_force).clamped;
         }
         if sys.failed() {
             let speed = &sys.speed;

@@ -410,6 +410,9 @@ impl<'s, I: Stepper<DropSystem>, F: FnMut(&[f64])> Run<'s, I, F> {
         let t1 = self.ig.step(&mut self.sim.system, limit).map_err(|e| self.step_error(e))?.t();
         // peaks between samples: the contacts of the last right-hand side are the step end's
         self.sim.system.record(t1);
+        if let Some((owner, reason)) = self.sim.system.stop(t1) {
+            return Err(SimError::Stopped { t: t1, owner, reason });
+        }
         self.rec.on_step(&self.sim.system);
         self.check_penetrations()?;
         let mut stop = Stop::Stepped { t: t1 };

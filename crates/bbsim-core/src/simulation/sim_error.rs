@@ -41,6 +41,11 @@ pub enum SimError {
          more than the journal radius) by {diagnosis}"
     )]
     Whirl { t: f64, bearing: String, penetration_um: f64, diagnosis: WhirlDiagnosis },
+    /// A sub-model stopped the run after the step that ended at `t`, for the reason it gives
+    /// ([`SubModel::stop`](crate::simulation::SubModel::stop)): an event it owns, such as a
+    /// seizure, not a divergence.
+    #[error("{owner} stopped the run at t = {t:.6} s: {reason}")]
+    Stopped { t: f64, owner: String, reason: String },
     /// The caller asked the run to stop ([`Simulation::run_interruptible`]'s `interrupt`), at
     /// the end of the step that ended at `t`: not a fault of the model.
     ///

@@ -108,6 +108,18 @@ pub struct Offered {
     pub bearings: Vec<BearingHeat>,
 }
 
+/// What a sub-model changes in a backup bearing between steps: a slow coupling (thermal
+/// growth) that holds for the next step. Zero by default; the bearing applies the sum of every
+/// sub-model's ([`SubModel::adjust`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BearingAdjustment {
+    /// Change of the radial clearance the contact law sees, m (negative: it closes).
+    pub clearance: f64,
+    /// Change of the axial preload of an angular-contact pair, N: the F_pre of the Palmgren
+    /// drag (3.18); other drag laws do not read it.
+    pub preload: f64,
+}
+
 /// The right-hand side being assembled: the point, its derivative, and what the stages pass
 /// on (the torque on the rotor's spin, the spin acceleration, [`Offered`]).
 pub struct Stage<'a> {
@@ -294,6 +306,16 @@ pub trait SubModel {
     /// step and each sample at `t`, with the values of its last evaluation (`rhs` at the
     /// step's end, or `observe` at the sample). It must not change the trajectory.
     fn record(&mut self, _t: f64) {}
+    /// Adds what it changes in each backup bearing for the steps that follow (`out`, one per
+    /// bearing, in their order), after its [`record`](Self::record): a slow coupling such as
+    /// thermal growth.
+    fn adjust(&self, _out: &mut [BearingAdjustment]) {}
+    /// Why the run stops after the step that ended at `t`, if it must: an event the sub-model
+    /// owns, such as a seizure ("its thermal growth closed the clearance …"), reported with the
+    /// time and the sub-model's label and the output so far kept.
+    fn stop(&self, _t: f64) -> Option<String> {
+        None
+    }
     /// Writes its summary figures ([`Figures`]) at the run's final point `at`, under its
     /// owner: every figure always, with no value when the run gave none, so that the names
     /// are known before a run.

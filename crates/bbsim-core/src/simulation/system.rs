@@ -22,7 +22,7 @@ use super::forcing::Forcing;
 use super::placed_amb::{PlacedAmb, ReadingRunout};
 use super::placed_bearing::PlacedBearing;
 use super::rotor_speed::RotorSpeed;
-use super::submodel::{Channels, Offered, Point, Stage, StateLayout, SubModel, ToleranceScales};
+use super::submodel::{BearingAdjustment, Channels, Offered, Point, Stage, StateLayout, SubModel, ToleranceScales};
 use super::ModalRotor;
 
 /// A run-out on one probe's reading: the surface profile r(ψ) (index into
@@ -62,6 +62,7 @@ pub struct DropSystem {
     pub(super) implicit: Vec<usize>,
     pub(super) pos: Vec<usize>,
     pub(super) jac_scratch: Vec<f64>,
+    adjust_scratch: Vec<BearingAdjustment>,
 }
 
 impl DropSystem {
@@ -86,6 +87,7 @@ impl DropSystem {
             implicit: Vec::new(),
             pos: Vec::new(),
             jac_scratch: Vec::new(),
+            adjust_scratch: Vec::new(),
         };
         sys.relayout();
         sys
@@ -166,6 +168,26 @@ impl DropSystem {
         for m in self.submodels_mut() {
             m.record(t);
         }
+        if self.later.is_empty() {
+            return;
+        }
+        // the slow couplings for the coming steps ([`SubModel::adjust`])
+        let mut adjust = std::mem::take(&mut self.adjust_scratch);
+        adjust.clear();
+        adjust.resize(self.bearings.len(), BearingAdjustment::default());
+        for m in &self.later {
+            m.adjust(&mut adjust);
+        }
+        for (b, a) in self.bearings.iter_mut().zip(&adjust) {
+            b.adjust(*a);
+        }
+        self.adjust_scratch = adjust;
+    }
+
+    /// The first sub-model that stops the run after the step that ended at `t`
+    /// ([`SubModel::stop`]): its label and its reason.
+    pub fn stop(&self, t: f64) -> Option<(String, String)> {
+        self.later.iter().find_map(|m| m.stop(t).map(|reason| (m.label(), reason)))
     }
 
     /// The sub-models' figures at the final state `y` ([`SubModel::figures`]).

@@ -28,7 +28,11 @@ use std::ops::Range;
 
 use crate::contact::BearingHeat;
 use crate::figures::{Figure, Figures, Owner};
-use crate::simulation::submodel::{Channels, Offered, Point, Stage, StateLayout, SubModel, ToleranceScales};
+use crate::model::backup_bearing::BackupBearing;
+use crate::model::drag::RaceDrag;
+use crate::simulation::submodel::{
+    BearingAdjustment, Channels, Offered, Point, Stage, StateLayout, SubModel, ToleranceScales,
+};
 
 use super::network::temperature_rates;
 use super::params::{Node, ThermalParams, NODES};
@@ -44,6 +48,11 @@ pub const MAX_JOURNAL_TEMP: Figure = Figure::number("max_journal_temp_c", "°C",
 pub const MAX_RACE_TEMP: Figure = Figure::number("max_race_temp_c", "°C", "max race temperature", 2);
 /// The heat the network lost to the ambient over the run, J (the rest is stored in it).
 pub const HEAT_LOST: Figure = Figure::number("heat_lost_j", "J", "heat lost to ambient", 2);
+/// The smallest clearance the thermal growth left, m.
+pub const MIN_CLEARANCE: Figure =
+    Figure::number("min_clearance_m", "m", "min clearance (thermal growth)", 8).shown(1e6, "µm", 2);
+/// The largest preload of the angular-contact pair with its thermal growth, N (Palmgren drag only).
+pub const MAX_PRELOAD: Figure = Figure::number("max_preload_n", "N", "max preload (thermal growth)", 1);
 
 /// The thermal network of backup bearing `bearing`.
 #[derive(Debug, Clone)]
@@ -53,6 +62,9 @@ pub struct BearingThermal {
     /// Its bearing's name (the prefix of its channels, the owner of its figures).
     pub name: String,
     pub params: ThermalParams,
+    /// Its bearing's geometry, as placed: the journal radius R_j and the clearance c (m), and,
+    /// for a Palmgren drag, the preload (N), at the ambient.
+    bearing_geometry: BearingGeometry,
     /// Its states: the heat of the contact (friction and damping) and of the race drag so far,
     /// J.
     pub states: Range<usize>,
@@ -64,6 +76,15 @@ pub struct BearingThermal {
     last: (BearingHeat, [f64; 2]),
     /// Highest temperature of each node so far, K.
     peaks: [f64; NODES],
+    /// The smallest clearance (m) and the largest preload (N) so far.
+    extremes: (f64, f64),
+}
+
+#[derive(Debug, Clone, Copy)]
+struct BearingGeometry {
+    journal_radius: f64,
+    clearance: f64,
+    preload: Option<f64>,
 }
 
 /// The network at a time: t (s), node temperatures (K), the contact's and the drag's heat (J).
@@ -75,22 +96,60 @@ struct Pass {
 }
 
 impl BearingThermal {
-    /// The network of bearing `bearing` (named `name`), at its initial temperatures at t = 0,
-    /// its two heat states taken from `layout`.
-    pub fn new(bearing: usize, name: &str, params: ThermalParams, layout: &mut StateLayout) -> Self {
+    /// The network `params` of backup bearing number `bearing`, `bb`, at its initial
+    /// temperatures at t = 0, its two heat states taken from `layout`.
+    pub fn new(bearing: usize, bb: &BackupBearing, params: ThermalParams, layout: &mut StateLayout) -> Self {
         let start = Pass { t: 0.0, temperatures: [params.initial; NODES], heat: [0.0; 2] };
         let peaks = [params.initial; NODES];
         let states = layout.take(2);
-        BearingThermal {
+        let preload = match bb.race_drag {
+            RaceDrag::Palmgren { preload, .. } => Some(preload),
+            _ => None,
+        };
+        let bearing_geometry =
+            BearingGeometry { journal_radius: bb.contact.journal_radius, clearance: bb.contact.clearance, preload };
+        let mut th = BearingThermal {
             bearing,
-            name: name.to_string(),
+            name: bb.name.clone(),
             params,
+            bearing_geometry,
             states,
             done: start,
             before: start,
             last: (BearingHeat::default(), [0.0; 2]),
             peaks,
+            extremes: (f64::INFINITY, f64::NEG_INFINITY),
+        };
+        th.extremes = th.clearance_and_preload();
+        th
+    }
+
+    /// What the growth at the pass changes in the bearing ([`Growth`](super::params::Growth)):
+    /// the clearance (m) and the preload (N); zero when the growth is off.
+    pub fn growth(&self) -> BearingAdjustment {
+        let g = &self.params.growth;
+        if !g.enabled {
+            return BearingAdjustment::default();
         }
+        let dt = |n: Node| self.done.temperatures[n as usize] - self.params.ambient;
+        let journal = g.layer_share * dt(Node::Journal) + (1.0 - g.layer_share) * dt(Node::Rotor);
+        let b = &self.bearing_geometry;
+        // the inner race's bore is R_j + c (the contact's race_radius sets only its surface speed)
+        let bore = b.journal_radius + b.clearance;
+        let clearance = g.expansion * (bore * dt(Node::InnerRace) - b.journal_radius * journal);
+        let interference = g.expansion
+            * (g.inner_raceway_radius * dt(Node::InnerRace) + g.ball_diameter * dt(Node::Balls)
+                - g.outer_raceway_radius * dt(Node::OuterRace));
+        let preload = g.axial_stiffness * interference / g.contact_angle.tan();
+        BearingAdjustment { clearance, preload }
+    }
+
+    /// The clearance (m) and the preload (N; NaN without a Palmgren drag) with the growth at
+    /// the pass.
+    pub fn clearance_and_preload(&self) -> (f64, f64) {
+        let a = self.growth();
+        let b = &self.bearing_geometry;
+        (b.clearance + a.clearance, b.preload.map_or(f64::NAN, |p| (p + a.preload).max(0.0)))
     }
 
     /// The node temperatures at `t`, K: linear between the last two passes (a sample lies
@@ -194,6 +253,11 @@ impl SubModel for BearingThermal {
         ] {
             out.put(name, t[node as usize] - ZERO_CELSIUS);
         }
+        let (clearance, preload) = self.clearance_and_preload();
+        out.put("clearance_m", clearance);
+        if self.bearing_geometry.preload.is_some() {
+            out.put("preload_n", preload);
+        }
     }
 
     /// The pass: after an accepted step (the last evaluation is at its end) it moves to `t`; a
@@ -201,7 +265,33 @@ impl SubModel for BearingThermal {
     fn record(&mut self, t: f64) {
         if t > self.done.t {
             self.advance(t, self.last.1);
+            let (c, p) = self.clearance_and_preload();
+            self.extremes = (self.extremes.0.min(c), self.extremes.1.max(p));
         }
+    }
+
+    fn adjust(&self, out: &mut [BearingAdjustment]) {
+        let a = self.growth();
+        let o = &mut out[self.bearing];
+        o.clearance += a.clearance;
+        o.preload += a.preload;
+    }
+
+    /// A seizure: the growth has closed the clearance.
+    fn stop(&self, _t: f64) -> Option<String> {
+        let (c, _) = self.clearance_and_preload();
+        (c <= 0.0).then(|| {
+            let a = self.growth();
+            format!(
+                "backup bearing {} seized: the thermal growth closed its clearance of {:.1} µm by {:.1} µm (the journal \
+                 at {:.1} °C, the inner race at {:.1} °C)",
+                self.name,
+                self.bearing_geometry.clearance * 1e6,
+                -a.clearance * 1e6,
+                self.done.temperatures[Node::Journal as usize] - ZERO_CELSIUS,
+                self.done.temperatures[Node::InnerRace as usize] - ZERO_CELSIUS
+            )
+        })
     }
 
     fn figures(&self, _at: &Point<'_>, _spin_sign: f64, out: &mut Figures) {
@@ -210,5 +300,7 @@ impl SubModel for BearingThermal {
         out.number(&HEAT_LOST, Some(self.heat_lost()));
         out.number(&MAX_JOURNAL_TEMP, Some(self.peaks[Node::Journal as usize] - ZERO_CELSIUS));
         out.number(&MAX_RACE_TEMP, Some(self.peaks[Node::InnerRace as usize] - ZERO_CELSIUS));
+        out.number(&MIN_CLEARANCE, Some(self.extremes.0));
+        out.number(&MAX_PRELOAD, self.bearing_geometry.preload.map(|_| self.extremes.1));
     }
 }

@@ -8,9 +8,13 @@
 //!   between the inner race and the balls.
 //! - **Network** ([`network`]): journal layer — rotor section, inner race — balls — outer race
 //!   — housing; the rotor section and the housing lose heat to the ambient by conduction,
-//!   convection and radiation. Advanced one way after each accepted step from the heat the
-//!   drop integrates ([`BearingThermal`]): the drop stays the same with the network or
-//!   without.
+//!   convection and radiation. Advanced after each accepted step from the heat the drop
+//!   integrates ([`BearingThermal`]).
+//! - **Growth** ([`Growth`]): the journal and the races expand by α·ΔT·r, which changes the
+//!   clearance the contact law sees and the pair's preload, handed to the bearing between steps
+//!   (`SubModel::adjust`); a clearance closed to zero stops the run as a seizure
+//!   (`SubModel::stop`). With `growth = false` the drop stays the same, bit for bit, with the
+//!   network or without.
 //! - **Parameters** ([`ThermalParams`], read by [`read_thermal`] from the bearing's `thermal`
 //!   key): the rig's from its bearings' geometry and steel data, every one \[assumed].
 //!
@@ -24,9 +28,11 @@ pub mod network;
 pub mod params;
 pub mod read;
 
-pub use bearing_thermal::{BearingThermal, HEAT, HEAT_LOST, MAX_JOURNAL_TEMP, MAX_RACE_TEMP};
+pub use bearing_thermal::{
+    BearingThermal, HEAT, HEAT_LOST, MAX_JOURNAL_TEMP, MAX_PRELOAD, MAX_RACE_TEMP, MIN_CLEARANCE,
+};
 pub use network::{loss_to_ambient, temperature_rates};
-pub use params::{Node, PairGeometry, Surface, ThermalParams, NODES};
+pub use params::{Growth, Node, PairGeometry, Surface, ThermalParams, NODES};
 pub use read::read_thermal;
 
 use crate::model::Model;
@@ -37,7 +43,7 @@ use crate::simulation::system::DropSystem;
 pub fn place(model: &Model, system: &mut DropSystem) {
     for (b, (_, bb)) in model.backup_bearings.iter().enumerate() {
         if let Some(p) = &bb.thermal {
-            let th = BearingThermal::new(b, &bb.name, p.clone(), &mut system.layout);
+            let th = BearingThermal::new(b, bb, p.clone(), &mut system.layout);
             system.add_submodel(Box::new(th));
         }
     }

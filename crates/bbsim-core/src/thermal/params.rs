@@ -94,10 +94,44 @@ pub struct ThermalParams {
     /// Share of the race drag's heat (the balls rolling and spinning, the lubricant) that goes
     /// into the inner races, the rest into the balls. Rig: 0.5.
     pub race_drag_share: f64,
-    /// Ambient temperature T_a, K. Rig: 293.15 (20 °C).
+    /// Ambient temperature T_a, K, at which the model's clearance and preload hold. Rig: 293.15
+    /// (20 °C).
     pub ambient: f64,
     /// Temperature of every node at the start of the run, K. Rig: the ambient.
     pub initial: f64,
+    /// The thermal growth of the journal and the races ([`Growth`]).
+    pub growth: Growth,
+}
+
+/// One degree, rad.
+const DEGREE: f64 = std::f64::consts::PI / 180.0;
+
+/// Thermal growth (`docs/physics.md#thermal-growth`): the journal and the inner races expand by
+/// α·ΔT·r, which changes the clearance the contact law sees, Δc = α·((R_j + c)·ΔT_I − R_j·ΔT_j)
+/// with ΔT_j = s·ΔT_J + (1 − s)·ΔT_R the journal's mean and R_j + c the inner race's bore; and the rings and balls of the
+/// angular-contact pair by α·ΔT, which changes its preload, ΔF = K_a·α·(r_i·ΔT_I + D_w·ΔT_B −
+/// r_o·ΔT_O)/tan β, and with it the Palmgren drag (3.18). ΔT from the ambient.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Growth {
+    /// Whether the growth acts on the drop. Default true.
+    pub enabled: bool,
+    /// Linear expansion coefficient α, 1/K. Rig: 11.5e-6 (steel).
+    pub expansion: f64,
+    /// The surface layer's share s of the journal's cross-section (the rest is the rotor
+    /// section's node), for its mean temperature. Rig: 0.30 (the 2 mm layer of a 12.21 mm
+    /// journal, 1 − (10.21/12.21)²).
+    pub layer_share: f64,
+    /// Inner raceway radius r_i, m. Rig: 15.28 mm ((d_m − D_w)/2).
+    pub inner_raceway_radius: f64,
+    /// Outer raceway radius r_o, m. Rig: 23.22 mm ((d_m + D_w)/2).
+    pub outer_raceway_radius: f64,
+    /// Ball diameter D_w, m. Rig: 7.938 mm (5/16 in).
+    pub ball_diameter: f64,
+    /// Contact angle β, rad. Rig: 40° (the 7205 B series).
+    pub contact_angle: f64,
+    /// Axial stiffness K_a of the preloaded pair, N/m. Rig: 3e7 (30 N/µm \[assumed]: a
+    /// light-preloaded 7205 pair at 100 N).
+    pub axial_stiffness: f64,
 }
 
 /// The bearing pair's geometry the rig values are derived from ([`ThermalParams::from_geometry`]).
@@ -197,6 +231,16 @@ impl ThermalParams {
             race_drag_share: 0.5,
             ambient,
             initial: ambient,
+            growth: Growth {
+                enabled: true,
+                expansion: STEEL_EXPANSION,
+                layer_share: 1.0 - (core / r).powi(2),
+                inner_raceway_radius: 0.5 * (g.pitch_diameter - g.ball_diameter),
+                outer_raceway_radius: 0.5 * (g.pitch_diameter + g.ball_diameter),
+                ball_diameter: g.ball_diameter,
+                contact_angle: 40.0 * DEGREE,
+                axial_stiffness: 3e7,
+            },
         }
     }
 
@@ -216,6 +260,20 @@ impl ThermalParams {
     /// Surface area: 0 … 100 m²; typically up to 1 m².
     pub const AREA: Plausible =
         Plausible { what: "an area", unit: ("m^2", 1.0), min: 0.0, max: 100.0, typical: (0.0, 1.0) };
+    /// Expansion coefficient: 0 … 1e-4 1/K; typically 1e-6 (ceramics) … 3e-5 (aluminium).
+    pub const EXPANSION: Plausible =
+        Plausible { what: "an expansion coefficient", unit: ("1/K", 1.0), min: 0.0, max: 1e-4, typical: (1e-6, 3e-5) };
+    /// Axial stiffness of a preloaded pair: 0 … 1e10 N/m; typically 1e6 … 1e9 N/m.
+    pub const AXIAL_STIFFNESS: Plausible =
+        Plausible { what: "an axial stiffness", unit: ("N/m", 1.0), min: 0.0, max: 1e10, typical: (1e6, 1e9) };
+    /// Contact angle: 1° … 89° (an angular-contact bearing: 15° … 40°).
+    pub const CONTACT_ANGLE: Plausible = Plausible {
+        what: "a contact angle",
+        unit: ("deg", DEGREE),
+        min: DEGREE,
+        max: 89.0 * DEGREE,
+        typical: (15.0 * DEGREE, 40.0 * DEGREE),
+    };
     /// A share or an emissivity: 0 … 1.
     pub const FRACTION: Plausible =
         Plausible { what: "a fraction", unit: ("", 1.0), min: 0.0, max: 1.0, typical: (0.0, 1.0) };
@@ -249,6 +307,10 @@ impl ThermalParams {
             ("journal_share", Self::FRACTION, self.journal_share),
             ("race_drag_share", Self::FRACTION, self.race_drag_share),
             ("ambient", Self::TEMPERATURE, self.ambient),
+            ("growth.expansion", Self::EXPANSION, self.growth.expansion),
+            ("growth.layer_share", Self::FRACTION, self.growth.layer_share),
+            ("growth.axial_stiffness", Self::AXIAL_STIFFNESS, self.growth.axial_stiffness),
+            ("growth.contact_angle", Self::CONTACT_ANGLE, self.growth.contact_angle),
         ]);
         // by default the ambient, checked there
         if self.initial != self.ambient {

@@ -8,6 +8,7 @@
 //! capacity = { housing = "900 J/K" }      # journal, rotor, inner_race, balls, outer_race, housing
 //! conductance = { housing_frame = "3 W/K" }
 //! housing_surface = { area = "0.05 m^2", film = "0 W/m^2/K", emissivity = 0.3 }  # and rotor_surface
+//! growth = false                          # or { expansion = "1.2e-5 1/K", contact_angle = "25 deg", axial_stiffness = "50 N/um", … }
 //! ```
 
 use crate::io::toml_reader::{Field, Table};
@@ -70,6 +71,28 @@ fn read(f: &Field<'_>, journal_radius: f64) -> Option<Option<ThermalParams>> {
             ok &= set(&c, key, Dim::THERMAL_CONDUCTANCE, v);
         }
         c.finish();
+    }
+    if let Some(f) = t.get("growth") {
+        if !f.is_table() {
+            match f.bool() {
+                Some(on) => p.growth.enabled = on,
+                None => ok = false,
+            }
+        } else if let Some(g) = sub_table(&t, "growth", &mut ok) {
+            let growth = &mut p.growth;
+            growth.enabled = g.bool_or("enabled", true).unwrap_or_else(|| {
+                ok = false;
+                true
+            });
+            ok &= set(&g, "expansion", Dim::EXPANSION, &mut growth.expansion);
+            ok &= set(&g, "layer_share", Dim::NONE, &mut growth.layer_share);
+            ok &= set(&g, "inner_raceway_radius", Dim::LENGTH, &mut growth.inner_raceway_radius);
+            ok &= set(&g, "outer_raceway_radius", Dim::LENGTH, &mut growth.outer_raceway_radius);
+            ok &= set(&g, "ball_diameter", Dim::LENGTH, &mut growth.ball_diameter);
+            ok &= set(&g, "contact_angle", Dim::ANGLE, &mut growth.contact_angle);
+            ok &= set(&g, "axial_stiffness", Dim::STIFFNESS, &mut growth.axial_stiffness);
+            g.finish();
+        }
     }
     for (key, s) in [("rotor_surface", &mut p.rotor_surface), ("housing_surface", &mut p.housing_surface)] {
         if let Some(c) = sub_table(&t, key, &mut ok) {
