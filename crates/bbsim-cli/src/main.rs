@@ -2,6 +2,7 @@
 
 mod analyze;
 mod calibrate;
+mod campaign;
 mod commands;
 mod export_ross;
 mod identify;
@@ -58,6 +59,24 @@ enum Command {
         /// Run even when the time series would exceed 2 GB or the simulated time 600 s.
         #[arg(long)]
         allow_large: bool,
+    },
+    /// A campaign of repeated drops: the model's drop `drops` times, `interval` apart, the
+    /// backup bearings' heat carried from one to the next (the model's [campaign] table,
+    /// docs/campaigns.md). Resumable after a kill.
+    Campaign {
+        /// Model file (TOML) with a `thermal` network on a backup bearing; the built-in thesis
+        /// rig (with the rig's networks on both bearings) if omitted.
+        model: Option<PathBuf>,
+        /// Override a model key by its path, as for `run`, e.g. --set campaign.drops=20. Repeatable.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Output folder: campaign.csv, campaign.parquet, campaign.json, the plots, drops.jsonl.
+        #[arg(long, short = 'o', default_value = "bbsim-out/campaign")]
+        out: PathBuf,
+        /// Continue the campaign in --out from its last journalled drop (also after raising
+        /// campaign.drops).
+        #[arg(long)]
+        resume: bool,
     },
     /// Validate a model file and print a one-screen summary.
     Check {
@@ -359,6 +378,7 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Campaign { model, set, out, resume } => campaign::campaign(model.as_deref(), &set, &out, resume),
         Command::Check { model, set, allow_large } => commands::check(model.as_deref(), &set, allow_large),
         Command::Validate { file, out, jobs } => validate::validate(file.as_deref(), &out, jobs),
         Command::Run { model, set, out, csv, no_plots, allow_large } => {

@@ -5,6 +5,8 @@
 
 #[path = "calibrate.rs"]
 mod calibrate;
+#[path = "campaign.rs"]
+mod campaign;
 #[path = "cli.rs"]
 mod cli;
 #[path = "identify_coast.rs"]

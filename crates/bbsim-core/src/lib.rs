@@ -9,6 +9,7 @@
 
 pub mod analysis;
 pub mod calibrate;
+pub mod campaign;
 pub mod contact;
 pub mod error;
 pub mod figures;

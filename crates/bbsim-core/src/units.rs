@@ -14,6 +14,9 @@
 
 use std::fmt;
 
+/// 0 °C in kelvin.
+pub const ZERO_CELSIUS: f64 = 273.15;
+
 /// Dimension exponents over (length, mass, time, current, temperature).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Dim {
@@ -272,7 +275,7 @@ fn plain_unit(sym: &str) -> Option<Unit> {
         "psi" => u(6894.757293168, Dim::PRESSURE),
         "%" => u(0.01, Dim::NONE),
         "K" => u(1.0, Dim::TEMPERATURE_DIFFERENCE),
-        "°C" | "degC" | "℃" => affine(1.0, 273.15),
+        "°C" | "degC" | "℃" => affine(1.0, ZERO_CELSIUS),
         "°F" | "degF" => affine(5.0 / 9.0, 459.67 * 5.0 / 9.0),
         _ => None,
     }

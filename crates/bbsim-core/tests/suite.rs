@@ -5,6 +5,8 @@
 
 #[path = "amb.rs"]
 mod amb;
+#[path = "campaign.rs"]
+mod campaign;
 #[path = "contact.rs"]
 mod contact;
 #[path = "coupling.rs"]

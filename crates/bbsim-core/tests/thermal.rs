@@ -109,7 +109,7 @@ fn thermal_keys_are_read_and_checked() {
     assert!(m.backup_bearings[0].1.thermal.is_none());
     let m = parse_model(&rig("{ ambient = \"40 °C\", capacity = { housing = \"900 J/K\" } }"), "rig").unwrap();
     let p = m.backup_bearings[0].1.thermal.clone().unwrap();
-    assert!((p.ambient - 313.15).abs() < 1e-9 && (p.initial - 313.15).abs() < 1e-9, "{}", p.ambient);
+    assert!((p.ambient - 313.15).abs() < 1e-9 && p.initial.iter().all(|t| (t - 313.15).abs() < 1e-9), "{}", p.ambient);
     assert_eq!(p.capacity[bbsim_core::thermal::Node::Housing as usize], 900.0);
     for (bad, path, says) in [
         ("\"hot\"", "backup_bearings[0].thermal", "thesis"),

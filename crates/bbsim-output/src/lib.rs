@@ -26,6 +26,7 @@
 pub mod analyze;
 pub mod bench;
 pub mod calibrate;
+pub mod campaign;
 pub mod campbell;
 pub mod check;
 pub mod describe;

@@ -198,6 +198,14 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
     let solver = read_table(&root, "solver", read_solver);
     let drive = read_table(&root, "drive", read_drive);
     let metrics = read_table(&root, "metrics", read_metrics);
+    let campaign = root.get("campaign").and_then(|f| f.table()).and_then(|t| {
+        let c = crate::campaign::read_campaign(&t);
+        if c.is_some() && backup_bearings.iter().all(|(_, b)| b.thermal.is_none()) {
+            t.error("a campaign carries the backup bearings' heat from drop to drop: give at least one a `thermal` network");
+        }
+        t.finish();
+        c
+    });
     if drive.profile().is_some() {
         if let Some(t) = root.get("event").and_then(|f| f.table()).filter(|t| t.has("drop_speed")) {
             t.key_error(
@@ -229,6 +237,7 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
         warnings: Vec::new(),
         drive,
         metrics,
+        campaign,
     })
 }
 

@@ -92,6 +92,8 @@ pub struct Model {
     pub drive: Drive,
     /// Which part of the record the severity figures cover (`[metrics]`).
     pub metrics: MetricsSpan,
+    /// The campaign of repeated drops (`[campaign]`, [`crate::campaign`]), if any.
+    pub campaign: Option<crate::campaign::CampaignParams>,
 }
 
 /// How the rotor mass of a bearing's RDQ (5.4) was chosen.

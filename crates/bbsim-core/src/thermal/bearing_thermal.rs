@@ -30,15 +30,13 @@ use crate::contact::BearingHeat;
 use crate::figures::{Figure, Figures, Owner};
 use crate::model::backup_bearing::BackupBearing;
 use crate::model::drag::RaceDrag;
+use crate::units::ZERO_CELSIUS;
 use crate::simulation::submodel::{
     BearingAdjustment, Channels, Offered, Point, Stage, StateLayout, SubModel, ToleranceScales,
 };
 
 use super::network::temperature_rates;
 use super::params::{Node, ThermalParams, NODES};
-
-/// Kelvin at 0 °C.
-const ZERO_CELSIUS: f64 = 273.15;
 
 /// The heat the bearing's contact and race produced over the run, J.
 pub const HEAT: Figure = Figure::number("heat_j", "J", "heat", 2);
@@ -53,6 +51,16 @@ pub const MIN_CLEARANCE: Figure =
     Figure::number("min_clearance_m", "m", "min clearance (thermal growth)", 8).shown(1e6, "µm", 2);
 /// The largest preload of the angular-contact pair with its thermal growth, N (Palmgren drag only).
 pub const MAX_PRELOAD: Figure = Figure::number("max_preload_n", "N", "max preload (thermal growth)", 1);
+
+/// The channel of each node's temperature, °C (after the bearing's name: `bb1_journal_temp_c`).
+pub const TEMPERATURE_CHANNELS: [(&str, Node); NODES] = [
+    ("journal_temp_c", Node::Journal),
+    ("rotor_temp_c", Node::Rotor),
+    ("race_temp_c", Node::InnerRace),
+    ("balls_temp_c", Node::Balls),
+    ("outer_race_temp_c", Node::OuterRace),
+    ("housing_temp_c", Node::Housing),
+];
 
 /// The thermal network of backup bearing `bearing`.
 #[derive(Debug, Clone)]
@@ -99,8 +107,8 @@ impl BearingThermal {
     /// The network `params` of backup bearing number `bearing`, `bb`, at its initial
     /// temperatures at t = 0, its two heat states taken from `layout`.
     pub fn new(bearing: usize, bb: &BackupBearing, params: ThermalParams, layout: &mut StateLayout) -> Self {
-        let start = Pass { t: 0.0, temperatures: [params.initial; NODES], heat: [0.0; 2] };
-        let peaks = [params.initial; NODES];
+        let start = Pass { t: 0.0, temperatures: params.initial, heat: [0.0; 2] };
+        let peaks = params.initial;
         let states = layout.take(2);
         let preload = match bb.race_drag {
             RaceDrag::Palmgren { preload, .. } => Some(preload),
@@ -171,8 +179,8 @@ impl BearingThermal {
     /// The heat lost to the ambient up to the pass, J: the heat produced less what the network
     /// stores, Σ C·(T − T₀).
     pub fn heat_lost(&self) -> f64 {
-        let stored: f64 =
-            self.params.capacity.iter().zip(self.done.temperatures).map(|(c, t)| c * (t - self.params.initial)).sum();
+        let p = &self.params;
+        let stored: f64 = (0..NODES).map(|i| p.capacity[i] * (self.done.temperatures[i] - p.initial[i])).sum();
         self.heat() - stored
     }
 
@@ -243,14 +251,7 @@ impl SubModel for BearingThermal {
         out.put("friction_heat_w", q.friction);
         out.put("drag_heat_w", q.race_drag);
         out.put("damping_heat_w", q.damping);
-        for (name, node) in [
-            ("journal_temp_c", Node::Journal),
-            ("rotor_temp_c", Node::Rotor),
-            ("race_temp_c", Node::InnerRace),
-            ("balls_temp_c", Node::Balls),
-            ("outer_race_temp_c", Node::OuterRace),
-            ("housing_temp_c", Node::Housing),
-        ] {
+        for (name, node) in TEMPERATURE_CHANNELS {
             out.put(name, t[node as usize] - ZERO_CELSIUS);
         }
         let (clearance, preload) = self.clearance_and_preload();

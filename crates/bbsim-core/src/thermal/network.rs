@@ -4,6 +4,7 @@
 //! ε·σ·A·(T⁴ − T_a⁴)).
 
 use crate::contact::BearingHeat;
+use crate::integrate::{Dopri5, OdeSystem, StepEnd, StepSettings};
 
 use super::params::{Node, Surface, ThermalParams, NODES, STEFAN_BOLTZMANN};
 
@@ -56,25 +57,42 @@ pub fn loss_to_ambient(p: &ThermalParams, t: &[f64]) -> f64 {
         + surface_loss(&p.housing_surface, t[h], ta)
 }
 
+/// The network alone, fed a constant heat `q`: for the cooling between drops and the closed
+/// forms.
+struct Alone<'a> {
+    p: &'a ThermalParams,
+    q: BearingHeat,
+}
+
+impl OdeSystem for Alone<'_> {
+    fn dim(&self) -> usize {
+        NODES
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        temperature_rates(self.p, y, &self.q, dy);
+    }
+}
+
+/// Advances the temperatures `t` (K) of network `p` over `duration` (s) with no heat coming in:
+/// the cooling between two drops of a campaign, by Dopri5 to 1e-10 relative (3e-8 K at
+/// 300 K; the network's fastest time constant, 0.32 s on the rig, limits its steps, some 10⁴ an
+/// hour). A duration of 0 leaves `t` as it is.
+pub fn cool(p: &ThermalParams, t: &mut [f64; NODES], duration: f64) {
+    if duration <= 0.0 {
+        return;
+    }
+    let settings = StepSettings { rtol: 1e-10, atol: vec![1e-8; NODES], h_max: duration, ..StepSettings::default() };
+    let mut ig = Dopri5::new(settings, 0.0, t.as_slice());
+    let mut sys = Alone { p, q: BearingHeat::default() };
+    // the network is smooth and its rates bounded: a step error cannot happen on valid params;
+    // should one, the temperatures reached so far are kept
+    while let Ok(StepEnd::Accepted { .. }) = ig.step(&mut sys, duration) {}
+    t.copy_from_slice(&ig.y);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::integrate::{Dopri5, OdeSystem, StepEnd, StepSettings};
-
-    /// The network alone, for the closed forms.
-    struct Alone {
-        p: ThermalParams,
-        q: BearingHeat,
-    }
-
-    impl OdeSystem for Alone {
-        fn dim(&self) -> usize {
-            NODES
-        }
-        fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
-            temperature_rates(&self.p, y, &self.q, dy);
-        }
-    }
 
     fn isolated() -> ThermalParams {
         let off = Surface { area: 0.0, film: 0.0, emissivity: 0.0 };
@@ -108,7 +126,7 @@ mod tests {
         p.housing_frame = g;
         let ta = p.ambient;
         p.ambient = ta + power / g;
-        let mut sys = Alone { p, q: BearingHeat::default() };
+        let mut sys = Alone { p: &p, q: BearingHeat::default() };
         for t in [10.0, 230.0, 1000.0] {
             let y = integrate(&mut sys, [ta; NODES], t);
             let want = ta + power / g * (1.0 - (-t * g / c).exp());
@@ -126,7 +144,7 @@ mod tests {
         let mut p = isolated();
         p.journal_rotor = 47.4;
         let (c1, c2) = (p.capacity[0], p.capacity[1]);
-        let mut sys = Alone { p, q: BearingHeat::default() };
+        let mut sys = Alone { p: &p, q: BearingHeat::default() };
         let mut y0 = [293.15; NODES];
         y0[0] = 393.15;
         for t in [0.05, 0.3, 2.0] {

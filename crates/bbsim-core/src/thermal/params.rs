@@ -97,8 +97,10 @@ pub struct ThermalParams {
     /// Ambient temperature T_a, K, at which the model's clearance and preload hold. Rig: 293.15
     /// (20 °C).
     pub ambient: f64,
-    /// Temperature of every node at the start of the run, K. Rig: the ambient.
-    pub initial: f64,
+    /// Temperature of each node at the start of the run (in [`Node`] order), K: the model
+    /// file's `initial` sets every node; a campaign carries each node's from the drop before.
+    /// Rig: the ambient.
+    pub initial: [f64; NODES],
     /// The thermal growth of the journal and the races ([`Growth`]).
     pub growth: Growth,
 }
@@ -230,7 +232,7 @@ impl ThermalParams {
             journal_share: 0.5,
             race_drag_share: 0.5,
             ambient,
-            initial: ambient,
+            initial: [ambient; NODES],
             growth: Growth {
                 enabled: true,
                 expansion: STEEL_EXPANSION,
@@ -313,8 +315,8 @@ impl ThermalParams {
             ("growth.contact_angle", Self::CONTACT_ANGLE, self.growth.contact_angle),
         ]);
         // by default the ambient, checked there
-        if self.initial != self.ambient {
-            checks.push(("initial", Self::TEMPERATURE, self.initial));
+        if let Some(&t) = self.initial.iter().find(|t| **t != self.ambient) {
+            checks.push(("initial", Self::TEMPERATURE, t));
         }
         checks.into_iter().filter_map(|(key, p, v)| p.check(key, v)).collect()
     }

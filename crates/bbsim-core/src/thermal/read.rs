@@ -47,8 +47,9 @@ fn read(f: &Field<'_>, journal_radius: f64) -> Option<Option<ThermalParams>> {
     let mut p = rig;
     let mut ok = true;
     ok &= set(&t, "ambient", Dim::TEMPERATURE, &mut p.ambient);
-    p.initial = p.ambient;
-    ok &= set(&t, "initial", Dim::TEMPERATURE, &mut p.initial);
+    let mut initial = p.ambient;
+    ok &= set(&t, "initial", Dim::TEMPERATURE, &mut initial);
+    p.initial = [initial; NODES];
     ok &= set(&t, "journal_share", Dim::NONE, &mut p.journal_share);
     ok &= set(&t, "race_drag_share", Dim::NONE, &mut p.race_drag_share);
     if let Some(c) = sub_table(&t, "capacity", &mut ok) {
