@@ -12,13 +12,18 @@ use common::point_rotor;
 /// A point rotor held at `rpm` by the drive, dropped from the centre into `bb1` (no AMBs), its
 /// race free of drag, the contact undamped and without whirl slip: all the heat is friction.
 fn spin_up(rpm: f64, end: f64) -> String {
+    spin_up_with(rpm, end, 0.2)
+}
+
+/// [`spin_up`] with the friction coefficient `mu`.
+fn spin_up_with(rpm: f64, end: f64, mu: f64) -> String {
     point_rotor(&format!(
         r#"[[backup_bearings]]
 name = "bb1"
 clearance = "100 um"
 stiffness = "1e8 N/m"
 damping = 0
-friction = 0.2
+friction = {mu}
 whirl_slip = false
 race_drag = "none"
 thermal = "thesis"
@@ -53,6 +58,26 @@ fn spin_up_heat_is_the_closed_form() {
     // what the network did not lose it stores: the loss is small and not negative
     let lost = f.value("bb1_heat_lost_j").unwrap();
     assert!(lost >= 0.0 && lost < 0.01 * heat, "lost {lost} J of {heat} J");
+}
+
+/// Once the race rolls with the journal, ω = Ω·R_j/R_r, the slip heat is the kinetic energy
+/// it gained, ½·J·ω², whatever μ is (μ sets only how fast it gets there: 77 ms at μ = 0.1, 19
+/// ms at 0.4). Measured at 0.6 s: the race rolls to 6e-16, the heat is ½·J·ω² to 1.7e-5 (μ 0.1)
+/// and 1.0e-5 (μ 0.4), the integrator's tolerance on the heat; held to 1e-4.
+#[test]
+fn a_race_spun_up_to_rolling_takes_its_kinetic_energy_as_heat_whatever_mu() {
+    for mu in [0.1, 0.4] {
+        let model = parse_model(&spin_up_with(3000.0, 0.6, mu), "spin-up").unwrap();
+        let bb = &model.backup_bearings[0].1;
+        let lock = 3000.0 * RPM * bb.contact.journal_radius / bb.contact.race_radius;
+        let mut sim = Simulation::new(&model).unwrap();
+        let f = sim.run(|_| {}, |_, _| {}).unwrap().figures();
+        let omega = f.value("bb1_final_race_speed_rpm").unwrap() * RPM;
+        assert!((omega / lock - 1.0).abs() < 1e-4, "μ {mu}: the race at {omega} rad/s, rolling at {lock}");
+        let want = 0.5 * bb.race_inertia * lock * lock;
+        let heat = f.value("bb1_heat_j").unwrap();
+        assert!((heat / want - 1.0).abs() < 1e-4, "μ {mu}: heat {heat} J against ½·J·ω² = {want} J");
+    }
 }
 
 /// Without its growth the network is a one-way pass: the drop with it is the drop without it,
@@ -232,4 +257,68 @@ fn a_closed_clearance_is_a_seizure() {
     );
     assert!(*closing.last().unwrap() < 0.8 * 10e-6, "{closing:?}");
     assert!(summary.figures().value("bb1_min_clearance_m").unwrap() <= 0.0);
+}
+
+/// The energy of a whole drop: a rigid rotor spinning at 1 000 r/min dropped from the centre
+/// through 1 mm into `bb1` (at its centre of mass: no tilt), with windage, friction, contact
+/// damping, the Palmgren race drag and whirl slip. The spin and gravity energy it loses is
+/// the windage's work, the heat the network takes (friction, damping, race drag), the race's
+/// kinetic energy, and what the rotor keeps (its lateral kinetic energy, the contact's
+/// spring energy) at the end. Of the 2.44 J lost (2.39 J of spin, 0.054 J of height): windage
+/// 2.06 J, heat 0.29 J, race 0.076 J, lateral 0.012 J, spring 3e-5 J. Measured residual
+/// 4.4e-5 J (2e-5 of the loss: the lateral speed differenced over the last sample interval, the
+/// integrator's rtol 5e-6); held to 2e-4 J, so that leaving out any term but the spring's fails.
+#[test]
+fn the_energy_of_a_drop_balances() {
+    let text = point_rotor(
+        r#"[[backup_bearings]]
+name = "bb1"
+clearance = "1 mm"
+stiffness = "1e8 N/m"
+damping = "2000 N*s/m"
+friction = 0.2
+thermal = { growth = false }
+[event]
+drop_speed = "1000 rpm"
+end_time = "1 s"
+"#,
+    );
+    let model = parse_model(&text, "energy").unwrap();
+    let mut sim = Simulation::new(&model).unwrap();
+    let ch = sim.channels();
+    let mut rows = Vec::new();
+    let s = sim.run(|r| rows.push(r.to_vec()), |_, _| {}).unwrap();
+    let f = s.figures();
+    let col = |n: &str| common::column(&ch, n);
+    let (ip, m) = (model.rotor.polar_inertia(), model.rotor.total_mass());
+    let g = -model.gravity[1];
+    let bb = &model.backup_bearings[0].1;
+    let (w0, w1) = (1000.0 * RPM, rows.last().unwrap()[col("rotor_speed_rpm")] * RPM);
+    let spin = 0.5 * ip * (w0 * w0 - w1 * w1);
+    // the windage's work, −∫τ·Ω dt, by the trapezoidal rule on the 10 kHz samples (τ smooth in
+    // Ω, Ω smooth between impacts: 1e-7 of it)
+    let power = |r: &Vec<f64>| {
+        let w = r[col("rotor_speed_rpm")] * RPM;
+        -model.rotor_drag.torque(ip, w).torque * w
+    };
+    let windage: f64 = rows.windows(2).map(|p| 0.5 * (power(&p[0]) + power(&p[1])) * (p[1][0] - p[0][0])).sum();
+    let last = rows.last().unwrap();
+    let before = &rows[rows.len() - 2];
+    let gravity = -m * g * last[col("bb1_y_m")];
+    let dt = last[0] - before[0];
+    let (vx, vy) = ((last[col("bb1_x_m")] - before[col("bb1_x_m")]) / dt, (last[col("bb1_y_m")] - before[col("bb1_y_m")]) / dt);
+    let lateral = 0.5 * m * (vx * vx + vy * vy);
+    let spring = 0.5 * bb.contact.stiffness * last[col("bb1_penetration_m")].max(0.0).powi(2);
+    let race = 0.5 * bb.race_inertia * (f.value("bb1_final_race_speed_rpm").unwrap() * RPM).powi(2);
+    let heat = f.value("bb1_heat_j").unwrap();
+    let lost = spin + gravity;
+    let accounted = windage + heat + race + lateral + spring;
+    let terms = [("windage", windage), ("heat", heat), ("race", race), ("lateral", lateral), ("gravity", gravity)];
+    assert!(
+        (lost - accounted).abs() < 2e-4,
+        "lost {lost} J, accounted {accounted} J: {terms:?}, spin {spin}, spring {spring}"
+    );
+    for (name, t) in terms {
+        assert!(t > 1e-3, "{name} {t} J: each term is above the tolerance");
+    }
 }
