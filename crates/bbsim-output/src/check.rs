@@ -171,6 +171,27 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
             b.contact.friction
         );
         let _ = writeln!(out, "      race drag  {}", crate::describe::race_drag(&b.race_drag));
+        if let Some(p) = &b.thermal {
+            let c = |n: bbsim_core::thermal::Node| p.capacity[n as usize];
+            use bbsim_core::thermal::Node::*;
+            let growth = if p.growth.enabled {
+                format!("growth α {:.3e} 1/K, K_a {:.0} N/µm", p.growth.expansion, p.growth.axial_stiffness * 1e-6)
+            } else {
+                "no growth".into()
+            };
+            let _ = writeln!(
+                out,
+                "      thermal    C {:.1} / {:.0} / {:.1} / {:.1} / {:.1} / {:.0} J/K (journal layer, rotor section, inner races, balls, outer races, housing); layer into rotor C/G {:.2} s; ambient {:.1} °C; {growth}",
+                c(Journal),
+                c(Rotor),
+                c(InnerRace),
+                c(Balls),
+                c(OuterRace),
+                c(Housing),
+                c(Journal) / p.journal_rotor,
+                p.ambient - bbsim_core::units::ZERO_CELSIUS,
+            );
+        }
         let Some(c) = checks.iter().find(|c| c.bearing == i) else { continue };
         let verdict = if c.static_load_n == 0.0 {
             "no radial gravity: only the whirl loads the contact".to_string()

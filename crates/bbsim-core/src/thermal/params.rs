@@ -183,6 +183,51 @@ impl PairGeometry {
     }
 }
 
+impl PairGeometry {
+    /// The problems of the geometry, by key (relative to the `pair` table): every length
+    /// positive, the rings' radii in order (journal ≤ bore/2 < pitch circle ± ball < outer
+    /// diameter/2), the layer inside the journal.
+    pub fn validate(&self) -> Vec<crate::plausible::Issue> {
+        use crate::plausible::Issue;
+        let mut out = Vec::new();
+        for (key, v) in [
+            ("bore", self.bore),
+            ("outer_diameter", self.outer_diameter),
+            ("width", self.width),
+            ("pitch_diameter", self.pitch_diameter),
+            ("ball_diameter", self.ball_diameter),
+            ("layer", self.layer),
+            ("section_length", self.section_length),
+            ("housing_mass", self.housing_mass),
+        ] {
+            if !(v > 0.0 && v.is_finite()) {
+                out.push(Issue::error(key, "expected a positive value"));
+            }
+        }
+        if !out.is_empty() {
+            return out;
+        }
+        let (inner, outer) = (0.5 * (self.pitch_diameter - self.ball_diameter), 0.5 * (self.pitch_diameter + self.ball_diameter));
+        if !(0.5 * self.bore < inner && outer < 0.5 * self.outer_diameter) {
+            out.push(Issue::error(
+                "pitch_diameter",
+                format!(
+                    "expected the ball circle between the bore and the outer diameter: raceways at {:.2} mm and {:.2} mm, \
+                     bore {:.2} mm and outer diameter {:.2} mm",
+                    2e3 * inner,
+                    2e3 * outer,
+                    1e3 * self.bore,
+                    1e3 * self.outer_diameter
+                ),
+            ));
+        }
+        if self.layer >= self.journal_radius {
+            out.push(Issue::error("layer", format!("expected a layer thinner than the journal radius {:.2} mm", 1e3 * self.journal_radius)));
+        }
+        out
+    }
+}
+
 impl Default for ThermalParams {
     fn default() -> Self {
         ThermalParams::thesis_rig(crate::contact::ContactParams::default().journal_radius)

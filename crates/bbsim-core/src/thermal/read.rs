@@ -8,13 +8,14 @@
 //! capacity = { housing = "900 J/K" }      # journal, rotor, inner_race, balls, outer_race, housing
 //! conductance = { housing_frame = "3 W/K" }
 //! housing_surface = { area = "0.05 m^2", film = "0 W/m^2/K", emissivity = 0.3 }  # and rotor_surface
+//! pair = { bore = "90 mm", outer_diameter = "160 mm", width = "30 mm", pitch_diameter = "125 mm", ball_diameter = "22.225 mm", balls = 15 }  # another pair: its network from its geometry
 //! growth = false                          # or { expansion = "1.2e-5 1/K", contact_angle = "25 deg", axial_stiffness = "50 N/um", … }
 //! ```
 
 use crate::io::toml_reader::{Field, Table};
 use crate::units::Dim;
 
-use super::params::{Node, Surface, ThermalParams, NODES};
+use super::params::{Node, PairGeometry, Surface, ThermalParams, NODES};
 
 const FORMS: &str = "\"thesis\" (the rig's network, from its bearings' geometry), \"none\", or a table of the keys that differ from it (docs/model-file.md#thermal)";
 
@@ -44,8 +45,23 @@ fn read(f: &Field<'_>, journal_radius: f64) -> Option<Option<ThermalParams>> {
         return None;
     }
     let t = f.table()?;
-    let mut p = rig;
     let mut ok = true;
+    // the network of another pair, from its geometry, before the keys that override it
+    let mut p = match sub_table(&t, "pair", &mut ok) {
+        Some(g) => {
+            let mut pair = PairGeometry::thesis_rig(journal_radius);
+            let read = read_pair(&g, &mut pair);
+            g.finish();
+            ok &= read;
+            // a geometry that does not hold together derives nothing (the rig's then)
+            if read {
+                ThermalParams::from_geometry(&pair)
+            } else {
+                rig
+            }
+        }
+        None => rig,
+    };
     ok &= set(&t, "ambient", Dim::TEMPERATURE, &mut p.ambient);
     let mut initial = p.ambient;
     ok &= set(&t, "initial", Dim::TEMPERATURE, &mut initial);
@@ -105,6 +121,35 @@ fn read(f: &Field<'_>, journal_radius: f64) -> Option<Option<ThermalParams>> {
     let invalid = t.report(p.validate());
     t.finish();
     (ok && !invalid).then_some(Some(p))
+}
+
+/// The `pair` table: the bearing pair's geometry ([`PairGeometry`]), the rig's where not given.
+fn read_pair(t: &Table<'_>, g: &mut PairGeometry) -> bool {
+    let mut ok = true;
+    for (key, field) in [
+        ("bore", &mut g.bore),
+        ("outer_diameter", &mut g.outer_diameter),
+        ("width", &mut g.width),
+        ("pitch_diameter", &mut g.pitch_diameter),
+        ("ball_diameter", &mut g.ball_diameter),
+        ("layer", &mut g.layer),
+        ("section_length", &mut g.section_length),
+    ] {
+        ok &= set(t, key, Dim::LENGTH, field);
+    }
+    ok &= set(t, "housing_mass", Dim::MASS, &mut g.housing_mass);
+    if let Some(f) = t.get("balls") {
+        match f.index() {
+            Some(n) if (1..=200).contains(&n) => g.balls = n as u32,
+            Some(_) => {
+                f.error("expected 1 to 200 balls per bearing");
+                ok = false;
+            }
+            None => ok = false,
+        }
+    }
+    let invalid = t.report(g.validate());
+    ok && !invalid
 }
 
 fn read_surface(t: &Table<'_>, s: &mut Surface) -> bool {
