@@ -210,6 +210,17 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
             c.friction_torque_n_m,
         );
     }
+    if let Some(c) = &model.campaign {
+        let _ = writeln!(
+            out,
+            "  campaign     {} drops, {} s apart ({} s each; `bbsim campaign`), temperature limit {:.0} °C{}",
+            c.drops,
+            c.interval,
+            model.event.end_time,
+            c.temperature_limit - bbsim_core::units::ZERO_CELSIUS,
+            c.ambient.map_or(String::new(), |a| format!(", ambient {:.1} °C", a - bbsim_core::units::ZERO_CELSIUS))
+        );
+    }
     let at = |node: usize| crate::describe::place(model, node);
     if !model.unbalance.is_empty() {
         let _ = writeln!(out, "  unbalance    {}", model.unbalance.len());
