@@ -96,3 +96,59 @@ fn a_seizure_ends_the_campaign() {
     assert!(summary["ended"].as_str().unwrap().starts_with("early, at drop 2"), "{summary}");
     assert_eq!(summary["first_over_limit"]["drop"], 1);
 }
+
+/// Campaigns are sweep axes: a sweep whose base has a `[campaign]` runs a campaign per point,
+/// its columns the last drop's figures and the campaign's own, the same as `bbsim campaign`'s.
+#[test]
+fn a_campaign_is_a_sweep_run() {
+    let d = tmp("sweep");
+    std::fs::create_dir_all(&d).unwrap();
+    let rig = std::fs::read_to_string(format!("{}/../../examples/thesis_rig.toml", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let rig = rig.replacen("[[backup_bearings]]\nname = \"bb1\"\n", "[[backup_bearings]]\nname = \"bb1\"\nthermal = \"thesis\"\n", 1);
+    std::fs::write(d.join("rig.toml"), rig + "\n[campaign]\ndrops = 3\n").unwrap();
+    std::fs::write(
+        d.join("sweep.toml"),
+        r#"version = 1
+name = "campaigns"
+base = "rig.toml"
+[[axes]]
+keys = ["event.end_time"]
+values = ["1.3 s"]
+[[axes]]
+keys = ["campaign.interval"]
+values = ["60 s", "600 s"]
+"#,
+    )
+    .unwrap();
+    let out = d.join("out");
+    let o = bbsim(&["sweep", d.join("sweep.toml").to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    let csv = read(out.join("results.csv"));
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|c| *c == name).unwrap_or_else(|| panic!("{name} in {header:?}"));
+    let rows: Vec<Vec<String>> = lines.map(|l| l.split(',').map(str::to_string).collect()).collect();
+    assert_eq!(rows.len(), 2);
+    for r in &rows {
+        assert_eq!(r[col("campaign_drops_run")], "3");
+        assert_eq!(r[col("campaign_first_over_limit")], "");
+    }
+    let peak = |r: &Vec<String>| r[col("bb1_campaign_max_race_temp_c")].parse::<f64>().unwrap();
+    assert!(peak(&rows[0]) > peak(&rows[1]), "a shorter interval leaves the race warmer");
+
+    // the 60 s point is `bbsim campaign`'s
+    let c = tmp("sweep-campaign");
+    let o = bbsim(&[
+        "campaign",
+        d.join("rig.toml").to_str().unwrap(),
+        "-o",
+        c.to_str().unwrap(),
+        "--set",
+        "event.end_time=\"1.3 s\"",
+        "--set",
+        "campaign.interval=\"60 s\"",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let summary: serde_json::Value = serde_json::from_str(&read(c.join("campaign.json"))).unwrap();
+    assert_eq!(summary["peaks"]["bb1"]["max_race_temp_c"].as_f64().unwrap(), peak(&rows[0]));
+}

@@ -23,24 +23,12 @@ fn rig(sets: &[&str]) -> bbsim_core::Model {
 
 fn drops(c: &Campaign) -> Vec<CampaignDrop> {
     let mut out = Vec::new();
-    c.run((0, c.initial_state()), |_, _, _| {}, |d| {
-        out.push(clone_drop(d));
+    c.run((0, c.initial_state()), |_, _, _| {}, || false, |d| {
+        out.push(d);
         true
     })
     .unwrap();
     out
-}
-
-/// A copy of a drop that ran to its end (its error, none, is not `Clone`).
-fn clone_drop(d: &CampaignDrop) -> CampaignDrop {
-    CampaignDrop {
-        index: d.index,
-        start_s: d.start_s,
-        start: d.start.clone(),
-        end: d.end.clone(),
-        summary: d.summary.clone(),
-        error: None,
-    }
 }
 
 /// The capacity-weighted mean of the journal layer and the rotor section of BB1, K.

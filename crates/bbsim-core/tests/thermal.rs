@@ -193,6 +193,9 @@ fn uniform_heating_grows_the_clearance_by_alpha_dt() {
     let p = bb.thermal.clone().unwrap();
     let want = p.growth.expansion * 50.0 * bb.contact.clearance;
     let mut sim = Simulation::new(&model).unwrap();
+    // the contact sees the warm clearance from the start, before any step
+    let seen = sim.system.bearings[0].contact.clearance;
+    assert!((seen - bb.contact.clearance - want).abs() < 1e-12 * bb.contact.clearance, "at t = 0: {seen}");
     let ch = sim.channels();
     let mut rows = Vec::new();
     let s = sim.run(|r| rows.push(r.to_vec()), |_, _| {}).unwrap();

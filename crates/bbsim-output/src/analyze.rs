@@ -407,26 +407,7 @@ pub fn analyze_samples(a: &AnalyzeArgs, clearance: f64, s: &Samples) -> Result<A
     })
 }
 
-/// Least-squares slope of `v` against the record index, and the rise it makes over the
-/// records relative to their mean. An upward trend: three records or more, a positive slope,
-/// and a rise of at least 10 % of the mean.
-pub fn trend(v: &[f64]) -> Option<(f64, f64, bool)> {
-    let n = v.len();
-    if n < 2 {
-        return None;
-    }
-    let mean_i = (n - 1) as f64 / 2.0;
-    let mean_v = v.iter().sum::<f64>() / n as f64;
-    let (mut sxy, mut sxx) = (0.0, 0.0);
-    for (i, vi) in v.iter().enumerate() {
-        let dx = i as f64 - mean_i;
-        sxy += dx * (vi - mean_v);
-        sxx += dx * dx;
-    }
-    let slope = sxy / sxx;
-    let rise = if mean_v.abs() > 0.0 { slope * (n - 1) as f64 / mean_v.abs() } else { 0.0 };
-    Some((slope, rise, n >= 3 && slope > 0.0 && rise >= 0.10))
-}
+pub use bbsim_core::metrics::trend;
 
 fn trends_json(rs: &[Analysis]) -> serde_json::Value {
     let mut m = serde_json::Map::new();

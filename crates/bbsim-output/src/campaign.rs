@@ -209,8 +209,9 @@ impl CampaignRun {
         c.run(
             from,
             |i, t, rpm| progress(i, t, rpm),
+            || false,
             |d| {
-                let line = drop_line(c, d);
+                let line = drop_line(c, &d);
                 let wrote = writeln!(file, "{}", journal_lines::seal(&line))
                     .and_then(|_| file.flush())
                     .and_then(|_| file.sync_data());

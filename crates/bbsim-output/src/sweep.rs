@@ -164,6 +164,23 @@ pub fn run_task_until(task: &Task, stop: &AtomicBool) -> Option<Value> {
         let text = apply_overrides(&spec.base_text, &run.sets).map_err(|e| anyhow::anyhow!("{e}"))?;
         let model =
             parse_model_in(&text, &spec.base_label, spec.base_dir.as_deref()).map_err(|e| anyhow::anyhow!("{e}"))?;
+        // a model with a [campaign] is a campaign: the run's figures are its last drop's and
+        // its own (bbsim_core::campaign::Campaign::figures); no time series
+        if let Some(params) = model.campaign.clone() {
+            let c = bbsim_core::campaign::Campaign::new(&model, params).map_err(anyhow::Error::msg)?;
+            let mut drops = Vec::new();
+            let mut interrupted = false;
+            c.run((0, c.initial_state()), |_, _, _| {}, &interrupt, |d| {
+                interrupted |= matches!(d.error, Some(SimError::Interrupted { .. }));
+                drops.push(d);
+                true
+            })
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+            if interrupted {
+                return Ok(None);
+            }
+            return Ok(Some(crate::figures::flat(&c.figures(&drops))));
+        }
         let mut sim = Simulation::new(&model).map_err(|e| anyhow::anyhow!("{e}"))?;
         // a run of a sweep is bounded like `bbsim run` (the limits of `--allow-large`)
         crate::drop::check_size(&model, sim.channels().len(), false)?;

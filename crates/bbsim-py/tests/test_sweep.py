@@ -69,6 +69,29 @@ def test_sweep_on_dask_is_the_cli_sweep(cli_sweep, cluster, tmp_path):
     assert list(df["run"]) == [0, 1, 2, 3]
 
 
+def test_campaigns_on_dask_are_the_cli_sweep(cluster, tmp_path):
+    """A sweep over a campaign's interval: each run a campaign (issue 24), as Dask tasks, the
+    same results as `bbsim sweep`."""
+    from dask.distributed import Client
+
+    from conftest import RIG, SHORT, cli
+
+    d = tmp_path / "in"
+    d.mkdir()
+    base = bbsim.Model.load(RIG).with_set(SHORT).with_set({"backup_bearings[0].thermal": '"thesis"'}).toml
+    (d / "base.toml").write_text(base + "\n[campaign]\ndrops = 2\n")
+    f = d / "sweep.toml"
+    f.write_text(
+        'version = 1\nname = "campaigns"\nbase = "base.toml"\n[[axes]]\nkeys = ["campaign.interval"]\nvalues = ["60 s", "600 s"]\n'
+    )
+    cli("sweep", str(f), "--out", str(tmp_path / "cli"))
+    with Client(cluster) as client:
+        df = bbsim.sweep(f, tmp_path / "out", client=client)
+    same_as_cli(tmp_path / "out", tmp_path / "cli")
+    assert list(df["campaign_drops_run"]) == [2, 2]
+    assert df["bb1_campaign_max_race_temp_c"][0] > df["bb1_campaign_max_race_temp_c"][1]
+
+
 CLIENT_SCRIPT = textwrap.dedent(
     """
     import sys

@@ -1,6 +1,8 @@
 //! The runner of a campaign ([`crate::campaign`]): one drop from a thermal state, the cooling
 //! between drops, the temperature limit.
 
+use crate::figures::{Figure, Figures, Owner};
+use crate::metrics::trend;
 use crate::model::Model;
 use crate::simulation::{RunSummary, SimError, Simulation};
 use crate::thermal::bearing_thermal::{MAX_JOURNAL_TEMP, MAX_RACE_TEMP, TEMPERATURE_CHANNELS};
@@ -9,6 +11,23 @@ use crate::thermal::NODES;
 use crate::units::ZERO_CELSIUS;
 
 use super::params::CampaignParams;
+
+/// The drops a campaign ran (fewer than asked when one was cut short).
+pub const DROPS_RUN: Figure = Figure::number("campaign_drops_run", "", "drops run (campaign)", 0);
+/// The first drop, numbered from 1, whose journal layer or inner race passed the limit; none if
+/// none did.
+pub const FIRST_OVER_LIMIT: Figure =
+    Figure::number("campaign_first_over_limit", "", "first drop over the temperature limit", 0);
+/// Per bearing: the campaign's peak journal-layer temperature, °C.
+pub const PEAK_JOURNAL_TEMP: Figure =
+    Figure::number("campaign_max_journal_temp_c", "°C", "campaign's max journal temperature", 2);
+/// Per bearing: the campaign's peak inner-race temperature, °C.
+pub const PEAK_RACE_TEMP: Figure =
+    Figure::number("campaign_max_race_temp_c", "°C", "campaign's max race temperature", 2);
+/// Per bearing: RDQ's rise over the drops, a fraction of its mean (the least-squares slope
+/// times the drops less one, [`trend`]); ≥ 0.10 over three drops or more flags bearings that
+/// degrade (§5.2.3.1).
+pub const RDQ_RISE: Figure = Figure::number("campaign_rdq_rise", "", "RDQ's rise over the campaign", 3);
 
 /// What a campaign carries from drop to drop: per backup bearing (in the model's order) the
 /// temperatures of its network's nodes (in [`Node`](crate::thermal::Node) order), K; `None`
@@ -117,6 +136,18 @@ impl Campaign {
         state: &ThermalState,
         progress: impl FnMut(f64, f64),
     ) -> Result<CampaignDrop, SimError> {
+        self.run_drop_until(index, state, progress, || false)
+    }
+
+    /// [`Campaign::run_drop`] that stops when `interrupt()` says so (asked after every step):
+    /// the drop then ends with [`SimError::Interrupted`].
+    pub fn run_drop_until(
+        &self,
+        index: usize,
+        state: &ThermalState,
+        progress: impl FnMut(f64, f64),
+        interrupt: impl FnMut() -> bool,
+    ) -> Result<CampaignDrop, SimError> {
         let model = self.model_from(state);
         let mut sim = Simulation::new(&model)?;
         let channels = sim.channels();
@@ -134,7 +165,7 @@ impl Campaign {
             })
             .collect();
         let mut last: Vec<f64> = Vec::new();
-        let (summary, error) = sim.run_partial(|row| last = row.to_vec(), progress);
+        let (summary, error) = sim.run_interruptible(|row| last = row.to_vec(), progress, interrupt);
         // the node temperatures of the last sample, K (the channels' °C back: exact to 1e-13 K)
         let end = ThermalState {
             bearings: columns
@@ -182,23 +213,49 @@ impl Campaign {
         worst
     }
 
+    /// A campaign's figures: the last drop's, then the campaign's own ([`DROPS_RUN`],
+    /// [`FIRST_OVER_LIMIT`], and per bearing with a network its peaks and [`RDQ_RISE`]).
+    pub fn figures(&self, drops: &[CampaignDrop]) -> Figures {
+        let mut f = drops.last().map(|d| d.summary.figures()).unwrap_or_default();
+        let all: Vec<Figures> = drops.iter().map(|d| d.summary.figures()).collect();
+        f.owner(Owner::Run);
+        f.number(&DROPS_RUN, Some(drops.len() as f64));
+        let first = drops.iter().find_map(|d| self.limit_passed(d)).map(|l| (l.drop + 1) as f64);
+        f.number(&FIRST_OVER_LIMIT, first);
+        for (_, b) in self.model.backup_bearings.iter().filter(|(_, b)| b.thermal.is_some()) {
+            let series = |figure: &Figure| -> Vec<f64> {
+                all.iter().filter_map(|x| x.value(&format!("{}_{}", b.name, figure.key))).collect()
+            };
+            let peak = |figure: &Figure| series(figure).into_iter().reduce(f64::max);
+            f.owner(Owner::bearing(&b.name));
+            f.number(&PEAK_JOURNAL_TEMP, peak(&MAX_JOURNAL_TEMP));
+            f.number(&PEAK_RACE_TEMP, peak(&MAX_RACE_TEMP));
+            let rdq = series(&crate::metrics::RDQ);
+            f.number(&RDQ_RISE, (rdq.len() == drops.len()).then(|| trend(&rdq)).flatten().map(|t| t.1));
+        }
+        f
+    }
+
     /// Runs drops `from.0 ..` from the state `from.1` (the first drop's, or the cooled state
     /// after the last one journalled), handing each to `on_drop`, which says whether to go on;
-    /// the campaign ends after its last drop or a drop cut short.
+    /// `interrupt()` is asked after every step of a drop (a stopped sweep). The campaign ends
+    /// after its last drop or a drop cut short (interrupted too).
     pub fn run(
         &self,
         from: (usize, ThermalState),
         mut progress: impl FnMut(usize, f64, f64),
-        mut on_drop: impl FnMut(&CampaignDrop) -> bool,
+        mut interrupt: impl FnMut() -> bool,
+        mut on_drop: impl FnMut(CampaignDrop) -> bool,
     ) -> Result<(), SimError> {
         let (mut index, mut state) = from;
         while index < self.params.drops {
-            let d = self.run_drop(index, &state, |t, rpm| progress(index, t, rpm))?;
+            let d = self.run_drop_until(index, &state, |t, rpm| progress(index, t, rpm), &mut interrupt)?;
             let stop = d.error.is_some();
-            if !on_drop(&d) || stop {
+            let next = self.cool(&d.end);
+            if !on_drop(d) || stop {
                 return Ok(());
             }
-            state = self.cool(&d.end);
+            state = next;
             index += 1;
         }
         Ok(())

@@ -13,6 +13,7 @@ mod expectation;
 mod impulse;
 mod rdq;
 mod severity;
+mod trend;
 mod vval;
 mod whirl;
 
@@ -24,5 +25,6 @@ pub use severity::{
     severity_figures, BearingSeverity, Severity, SeverityParams, DOMINANT_REGIME, IMPULSE, IMPULSE_PER_SECOND,
     MAX_WHIRL_FREQUENCY, RDQ, RDQ_CLASS, REGIME_FRACTIONS, VVAL, VVALA, VVAL_CLASS,
 };
+pub use trend::trend;
 pub use vval::{vval, Vval, VvalClass, VvalResult};
 pub use whirl::{Regime, RegimeSpan, Whirl, WhirlDiagnosis, WhirlParams, WhirlSummary};

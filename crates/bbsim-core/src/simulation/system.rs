@@ -116,6 +116,8 @@ impl DropSystem {
     pub fn add_submodel(&mut self, m: Box<dyn SubModel + Send>) {
         self.later.push(m);
         self.relayout();
+        // what it changes holds from the start (a campaign's warm network at t = 0)
+        self.apply_adjustments();
     }
 
     /// Sets the loads and the unbalance planes, each with its probe index.
@@ -168,10 +170,15 @@ impl DropSystem {
         for m in self.submodels_mut() {
             m.record(t);
         }
+        self.apply_adjustments();
+    }
+
+    /// Applies the later sub-models' slow couplings to the bearings for the coming steps
+    /// ([`SubModel::adjust`]).
+    fn apply_adjustments(&mut self) {
         if self.later.is_empty() {
             return;
         }
-        // the slow couplings for the coming steps ([`SubModel::adjust`])
         let mut adjust = std::mem::take(&mut self.adjust_scratch);
         adjust.clear();
         adjust.resize(self.bearings.len(), BearingAdjustment::default());

@@ -312,6 +312,19 @@ impl SweepSpec {
             if lits.len() != arr.len() {
                 return Err(vec![err(p("values"), "expected strings with units, numbers or booleans")]);
             }
+            // the axis' column holds each value's number in the first one's unit: one unit for all
+            let units: Vec<Option<String>> = lits.iter().map(|l| number_unit(l.trim_matches('"')).map(|x| x.1)).collect();
+            if let Some(Some(first)) = units.first() {
+                if let Some((i, Some(other))) = units.iter().enumerate().find(|(_, u)| u.as_ref().is_some_and(|u| u != first)) {
+                    return Err(vec![err(
+                        p("values"),
+                        format!(
+                            "value {} is in `{other}`, the first in `{first}`: write every value of a list in one unit (the axis' column is in it)",
+                            i + 1
+                        ),
+                    )]);
+                }
+            }
             AxisValues::List(lits)
         } else if let Some(f) = t.get("factors") {
             let factors: Vec<f64> = match f {
