@@ -106,6 +106,8 @@ fn parameter_errors_before_any_run() {
         ("[[axes]]\nkey = \"backup_bearings[0].housing.mass\"\nfactors = [2]\n", "not set in the base model"),
         ("[design]\nkind = \"sobol\"\n[[axes]]\nkey = \"event.drop_speed\"\nvalues = [\"1 rpm\"]\n", "design.kind"),
         ("", "at least one [[axes]]"),
+        // the axis' column is in one unit: a list in two is refused, not mislabelled
+        ("[[axes]]\nkey = \"event.drop_speed\"\nvalues = [\"1000 rpm\", \"50 Hz\"]\n", "value 2 is in `Hz`"),
     ];
     for (body, expected) in cases {
         let errs = spec(&format!("{HEAD}{body}")).expect_err(body);
