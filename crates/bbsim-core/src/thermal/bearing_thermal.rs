@@ -86,6 +86,9 @@ pub struct BearingThermal {
     peaks: [f64; NODES],
     /// The smallest clearance (m) and the largest preload (N) so far.
     extremes: (f64, f64),
+    /// The growth at the pass ([`BearingThermal::growth`]), computed once per pass for
+    /// `record`, `adjust`, `stop` and the channels.
+    grown: BearingAdjustment,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -127,7 +130,9 @@ impl BearingThermal {
             last: (BearingHeat::default(), [0.0; 2]),
             peaks,
             extremes: (f64::INFINITY, f64::NEG_INFINITY),
+            grown: BearingAdjustment::default(),
         };
+        th.grown = th.growth_now();
         th.extremes = th.clearance_and_preload();
         th
     }
@@ -135,6 +140,11 @@ impl BearingThermal {
     /// What the growth at the pass changes in the bearing ([`Growth`](super::params::Growth)):
     /// the clearance (m) and the preload (N); zero when the growth is off.
     pub fn growth(&self) -> BearingAdjustment {
+        self.grown
+    }
+
+    /// [`BearingThermal::growth`] from the pass's temperatures.
+    fn growth_now(&self) -> BearingAdjustment {
         let g = &self.params.growth;
         if !g.enabled {
             return BearingAdjustment::default();
@@ -266,6 +276,7 @@ impl SubModel for BearingThermal {
     fn record(&mut self, t: f64) {
         if t > self.done.t {
             self.advance(t, self.last.1);
+            self.grown = self.growth_now();
             let (c, p) = self.clearance_and_preload();
             self.extremes = (self.extremes.0.min(c), self.extremes.1.max(p));
         }
