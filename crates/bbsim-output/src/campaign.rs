@@ -208,7 +208,7 @@ impl CampaignRun {
         let done = &mut self.done;
         c.run(
             from,
-            |i, t, rpm| progress(i, t, rpm),
+            &mut progress,
             || false,
             |d| {
                 let line = drop_line(c, &d);
@@ -274,18 +274,18 @@ impl CampaignRun {
         let bearings = self.thermal_bearings();
         let mut trend = Map::new();
         let mut rdq_rising = Vec::new();
-        for (figure, key) in [("rdq", "rdq"), ("vval", "vval")] {
+        for figure in ["rdq", "vval"] {
             let mut per = Map::new();
             for b in self.campaign.model().backup_bearings.iter().map(|(_, b)| &b.name) {
                 let v: Option<Vec<f64>> = rows.iter().map(|r| r["figures"][format!("{b}_{figure}")].as_f64()).collect();
                 if let Some((slope, rise, up)) = v.as_deref().and_then(crate::analyze::trend) {
                     per.insert(b.clone(), json!({ "slope_per_drop": slope, "rise_fraction": rise, "upward": up }));
-                    if up && key == "rdq" {
+                    if up && figure == "rdq" {
                         rdq_rising.push(b.clone());
                     }
                 }
             }
-            trend.insert(key.into(), Value::Object(per));
+            trend.insert(figure.into(), Value::Object(per));
         }
         let ended_early = self.ended_early();
         let peak = |b: &str, f: &str| -> Option<f64> {

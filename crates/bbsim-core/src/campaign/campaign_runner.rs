@@ -7,7 +7,7 @@ use crate::model::Model;
 use crate::simulation::{RunSummary, SimError, Simulation};
 use crate::thermal::bearing_thermal::{MAX_JOURNAL_TEMP, MAX_RACE_TEMP, TEMPERATURE_CHANNELS};
 use crate::thermal::network::cool;
-use crate::thermal::NODES;
+use crate::thermal::{ThermalParams, NODES};
 use crate::units::ZERO_CELSIUS;
 
 use super::params::CampaignParams;
@@ -184,18 +184,22 @@ impl Campaign {
     /// for `interval` with no heat coming in.
     pub fn cool(&self, state: &ThermalState) -> ThermalState {
         let bearings = self
-            .model_from(state)
+            .model
             .backup_bearings
             .iter()
             .zip(&state.bearings)
             .map(|((_, b), s)| {
                 let (p, mut t) = (b.thermal.as_ref()?, (*s)?);
-                cool(p, &mut t, self.params.interval);
+                match self.params.ambient {
+                    Some(ambient) => cool(&ThermalParams { ambient, ..p.clone() }, &mut t, self.params.interval),
+                    None => cool(p, &mut t, self.params.interval),
+                }
                 Some(t)
             })
             .collect();
         ThermalState { bearings }
     }
+
 
     /// Where drop `d`'s peaks pass the limit: the hottest journal layer or inner race above it.
     pub fn limit_passed(&self, d: &CampaignDrop) -> Option<LimitPassed> {
