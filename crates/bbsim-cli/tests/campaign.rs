@@ -15,9 +15,12 @@ fn tmp(name: &str) -> PathBuf {
 }
 
 /// The built-in rig's campaign, its drops cut to 1.3 s (0.3 s in the bearings), `drops` of them
-/// 60 s apart, into `out`.
+/// 60 s apart, the rotor spun up again over 20 s with 5 W into each rotor section at speed (a
+/// resume then also carries the drops' speeds), into `out`.
 fn campaign(out: &Path, drops: usize, extra: &[&str]) -> Output {
-    let drops = format!("campaign={{ drops = {drops}, interval = \"60 s\" }}");
+    let drops = format!(
+        "campaign={{ drops = {drops}, interval = \"60 s\", spin_up = {{ time = \"20 s\", rotor_loss = \"5 W\" }} }}"
+    );
     let mut args = vec!["campaign", "-o", out.to_str().unwrap(), "--set", "event.end_time=\"1.3 s\"", "--set", &drops];
     args.extend(extra);
     bbsim(&args)

@@ -2,7 +2,7 @@
 //! geometric series of a linear network, an interval of zero as one long record, the
 //! temperature limit, and the `[campaign]` keys.
 
-use bbsim_core::campaign::{Campaign, CampaignDrop, CampaignParams};
+use bbsim_core::campaign::{Campaign, CampaignDrop, CampaignParams, SpinUp};
 use bbsim_core::io::overrides::apply_overrides;
 use bbsim_core::io::parse_model;
 use bbsim_core::thermal::Node;
@@ -83,7 +83,7 @@ fn an_interval_of_zero_carries_the_state_as_it_is() {
     let warm = d[2].end.bearings[0].unwrap();
     let cooled = Campaign::new(&model, CampaignParams { interval: 3600.0, ..CampaignParams::default() })
         .unwrap()
-        .cool(&d[2].end)
+        .cool(&d[2].end, Campaign::speeds(&d[2].summary.figures()))
         .bearings[0]
         .unwrap();
     let ta = model.backup_bearings[0].1.thermal.as_ref().unwrap().ambient;
@@ -94,6 +94,44 @@ fn an_interval_of_zero_carries_the_state_as_it_is() {
     }
     // the bearing without a network carries nothing
     assert!(d[0].end.bearings[1].is_none());
+}
+
+/// The rotor's losses between drops: with every loss of the network to the ambient cut, the heat
+/// the interval leaves in it, Σ C·ΔT, is the ramp's closed form L·[t_s·(ω₀² + ω₀Ω + Ω²)/(3Ω²)
+/// + (interval − t_s)]; on the rig's network the rotor section and the journal layer it feeds
+/// come out warmer than without the losses, the races not (they are clear of the rotor).
+#[test]
+fn the_spin_up_heats_the_rotor_sections_by_its_closed_form() {
+    let mut model = rig(&[]);
+    let spin = SpinUp { time: 120.0, rotor_loss: 80.0 };
+    let params = CampaignParams { interval: 600.0, spin_up: Some(spin.clone()), ..CampaignParams::default() };
+    let c = Campaign::new(&model, params.clone()).unwrap();
+    let d = drops(&Campaign::new(&model, CampaignParams { drops: 1, ..params.clone() }).unwrap()).remove(0);
+    let speeds = Campaign::speeds(&d.summary.figures());
+    assert!(speeds.0 < speeds.1 && speeds.0 > 0.5 * speeds.1, "the rig's drop slows the rotor: {speeds:?}");
+    let warm = c.cool(&d.end, speeds).bearings[0].unwrap();
+    let cold = Campaign::new(&model, CampaignParams { spin_up: None, ..params.clone() }).unwrap().cool(&d.end, speeds).bearings[0]
+        .unwrap();
+    for n in [Node::Rotor, Node::Journal] {
+        assert!(warm[n as usize] > cold[n as usize] + 0.1, "{n:?}: {} against {} K", warm[n as usize], cold[n as usize]);
+    }
+    // the network's losses cut: all of the rotor's heat stays
+    let p = model.backup_bearings[0].1.thermal.as_mut().unwrap();
+    p.rotor_shaft = 0.0;
+    p.housing_frame = 0.0;
+    p.rotor_surface.film = 0.0;
+    p.rotor_surface.emissivity = 0.0;
+    p.housing_surface.film = 0.0;
+    p.housing_surface.emissivity = 0.0;
+    let p = p.clone();
+    let closed = Campaign::new(&model, params).unwrap();
+    let after = closed.cool(&d.end, speeds).bearings[0].unwrap();
+    let before = d.end.bearings[0].unwrap();
+    let stored: f64 = (0..6).map(|i| p.capacity[i] * (after[i] - before[i])).sum();
+    let expected = spin.heat(600.0, speeds.0, speeds.1);
+    assert!(expected > 80.0 * 480.0 && expected < 80.0 * 600.0, "{expected} J");
+    // Dopri5 to 1e-10 relative on ~300 K states, ×Σ C (~1.4 kJ/K on the rig): ~5e-5 J
+    assert!((stored - expected).abs() < 1e-4, "stored {stored} J against the closed form {expected} J");
 }
 
 /// The first drop whose journal layer or inner race passes the limit is named, with its peak.
@@ -130,6 +168,8 @@ fn campaign_keys_are_read_and_checked() {
     assert!((c.interval - 120.0).abs() < 1e-12 && (c.ambient.unwrap() - 303.15).abs() < 1e-9);
     assert!((c.temperature_limit - 393.15).abs() < 1e-9);
     assert_eq!(parse_model(&with("{}"), "c").unwrap().campaign, Some(CampaignParams::default()));
+    let spin = parse_model(&with("{ spin_up = { time = \"90 s\", rotor_loss = \"0.2 kW\" } }"), "c").unwrap();
+    assert_eq!(spin.campaign.unwrap().spin_up, Some(SpinUp { time: 90.0, rotor_loss: 200.0 }));
     for (bad, path, says) in [
         ("{ drops = 0 }", "campaign.drops", "1 to 10000 drops"),
         ("{ drops = 1000000000 }", "campaign.drops", "1 to 10000 drops"),
@@ -139,6 +179,11 @@ fn campaign_keys_are_read_and_checked() {
         ("{ temperature_limit = \"5000 K\" }", "campaign.temperature_limit", "temperature"),
         ("{ ambient = \"hot\" }", "campaign.ambient", "temperature"),
         ("{ drop = 3 }", "campaign.drop", "drops"),
+        ("{ interval = \"1 min\", spin_up = { time = \"2 min\" } }", "campaign.spin_up.time", "at most the interval"),
+        ("{ spin_up = { rotor_loss = \"-5 W\" } }", "campaign.spin_up.rotor_loss", "rotor loss"),
+        ("{ spin_up = { rotor_loss = \"5 N\" } }", "campaign.spin_up.rotor_loss", "power"),
+        ("{ spin_up = { tme = \"5 s\" } }", "campaign.spin_up.tme", "time"),
+        ("{ spin_up = 5 }", "campaign.spin_up", "table"),
     ] {
         let text = parse_model(&with(bad), "c").expect_err(bad).to_string();
         assert!(text.contains(path) && text.contains(says), "{bad}: {text}");

@@ -227,6 +227,37 @@ fn uniform_heating_grows_the_clearance_by_alpha_dt() {
     assert!((hot - cold - dc).abs() < 0.01 * dc, "the rotor sits {} m lower, Δc {dc} m", hot - cold);
 }
 
+/// A drop that starts with a warm rotor (a campaign's, after the spin-up) sees a smaller
+/// clearance, and its severity figures read the rotor's position against that clearance, not
+/// the cold one: the rig's BB1 with its journal layer and rotor section 120 K above the races
+/// (Δc = −α·R_j·120 K, −16.8 µm of 290 µm, more than the contact's 10 µm penetration) keeps an RDQ of
+/// the cold drop's order, where against the cold clearance RDQ's force (5.5) would be nil
+/// (measured on the compressor's campaign: RDQ 0 instead of 8 000 before the fix).
+#[test]
+fn the_figures_read_the_position_against_the_grown_clearance() {
+    let text = bbsim_core::io::overrides::apply_overrides(
+        bbsim_core::THESIS_RIG_TOML,
+        &["event.end_time=\"1.4 s\"".into(), "backup_bearings[0].thermal=\"thesis\"".into()],
+    )
+    .unwrap();
+    let cold = parse_model(&text, "rig").unwrap();
+    let mut warm = cold.clone();
+    let p = warm.backup_bearings[0].1.thermal.as_mut().unwrap();
+    for n in [bbsim_core::thermal::Node::Journal, bbsim_core::thermal::Node::Rotor] {
+        p.initial[n as usize] += 120.0;
+    }
+    let (c0, r) = (cold.backup_bearings[0].1.contact.clearance, cold.backup_bearings[0].1.contact.journal_radius);
+    let dc = Simulation::new(&warm).unwrap().system.bearings[0].contact.clearance - c0;
+    assert!((dc + 11.5e-6 * r * 120.0).abs() < 1e-3 * dc.abs(), "Δc {dc} m");
+    let rdq = |m: &bbsim_core::Model| {
+        let s = Simulation::new(m).unwrap().run(|_| {}, |_, _| {}).unwrap();
+        (s.figures().value("bb1_rdq").unwrap(), s.figures().value("bb1_max_penetration_m").unwrap())
+    };
+    let ((rdq_cold, _), (rdq_warm, pen)) = (rdq(&cold), rdq(&warm));
+    assert!(pen < -dc, "the penetration {pen} m stays inside the clearance's change {dc} m");
+    assert!(rdq_cold > 1.0 && rdq_warm > 0.3 * rdq_cold && rdq_warm < 3.0 * rdq_cold, "RDQ {rdq_warm} warm, {rdq_cold} cold");
+}
+
 /// A clearance the growth closes is a seizure: the run stops with it, at its time and bearing,
 /// as [`SimError::Stopped`], not as a divergence. A journal layer of 10 mJ/K that takes all the
 /// friction heat, cut from the rotor, with α = 1e-4 1/K over the whole section: 8 K close the

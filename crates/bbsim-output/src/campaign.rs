@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 use bbsim_core::campaign::{Campaign, CampaignDrop, CampaignParams, LimitPassed, ThermalState};
 use bbsim_core::thermal::NODES;
+use bbsim_core::simulation::{FINAL_SPEED, INITIAL_SPEED};
 use bbsim_core::units::ZERO_CELSIUS;
 use bbsim_core::Model;
 use serde_json::{json, Map, Value};
@@ -194,7 +195,9 @@ impl CampaignRun {
             None => (0, self.campaign.initial_state()),
             Some(v) => {
                 let end = state_of(&v["end_state"]).map_err(anyhow::Error::msg)?;
-                (self.done.len(), self.campaign.cool(&end))
+                let rpm = |k: &str| v["figures"][k].as_f64().unwrap_or(0.0);
+                let speeds = (rpm(FINAL_SPEED.key), rpm(INITIAL_SPEED.key));
+                (self.done.len(), self.campaign.cool(&end, speeds))
             }
         };
         let path = self.out.join(JOURNAL);
@@ -241,6 +244,7 @@ impl CampaignRun {
             "interval_s": p.interval,
             "ambient_c": p.ambient.map(|a| a - ZERO_CELSIUS),
             "temperature_limit_c": p.temperature_limit - ZERO_CELSIUS,
+            "spin_up": p.spin_up.as_ref().map(|s| json!({ "time_s": s.time, "rotor_loss_w": s.rotor_loss })),
             "drop_duration_s": self.campaign.model().event.end_time,
             "bbsim_version": env!("CARGO_PKG_VERSION"),
         });

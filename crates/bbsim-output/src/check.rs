@@ -220,6 +220,29 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
             c.temperature_limit - bbsim_core::units::ZERO_CELSIUS,
             c.ambient.map_or(String::new(), |a| format!(", ambient {:.1} °C", a - bbsim_core::units::ZERO_CELSIUS))
         );
+        if let Some(s) = &c.spin_up {
+            // the sanity number: the rotor section's rise if the loss ran for ever, L/G with G its
+            // conductance to the ambient (the shaft and the surface's film, radiation linearised)
+            let rise: Vec<String> = model
+                .backup_bearings
+                .iter()
+                .filter_map(|(_, b)| {
+                    let p = b.thermal.as_ref()?;
+                    let r = &p.rotor_surface;
+                    let radiation = 4.0 * r.emissivity * bbsim_core::thermal::params::STEFAN_BOLTZMANN * p.ambient.powi(3);
+                    let g = p.rotor_shaft + (r.film + radiation) * r.area;
+                    Some(format!("{} {:.0} K", b.name, s.rotor_loss / g))
+                })
+                .collect();
+            let _ = writeln!(
+                out,
+                "  spin-up      {} s to the drop speed, rotor loss {} W per bearing at it (∝ ω²); \
+                 held for ever it would lift each rotor section by L/G: {}",
+                s.time,
+                s.rotor_loss,
+                rise.join(", ")
+            );
+        }
     }
     let at = |node: usize| crate::describe::place(model, node);
     if !model.unbalance.is_empty() {

@@ -4,9 +4,9 @@
 use crate::figures::{Figure, Figures, Owner};
 use crate::metrics::trend;
 use crate::model::Model;
-use crate::simulation::{RunSummary, SimError, Simulation};
+use crate::simulation::{RunSummary, SimError, Simulation, FINAL_SPEED, INITIAL_SPEED};
 use crate::thermal::bearing_thermal::{MAX_JOURNAL_TEMP, MAX_RACE_TEMP, TEMPERATURE_CHANNELS};
-use crate::thermal::network::cool;
+use crate::thermal::network::{advance, cool};
 use crate::thermal::{ThermalParams, NODES};
 use crate::units::ZERO_CELSIUS;
 
@@ -181,8 +181,11 @@ impl Campaign {
     }
 
     /// The state after the interval that follows a drop ending at `state`: each network cooled
-    /// for `interval` with no heat coming in.
-    pub fn cool(&self, state: &ThermalState) -> ThermalState {
+    /// for `interval`, with the rotor's losses into its rotor section where the campaign has a
+    /// [`SpinUp`](super::SpinUp) (the ramp from the drop's end speed to its start speed, `speeds` = (end,
+    /// start) in rpm, [`Campaign::speeds`]; nothing comes in without one).
+    pub fn cool(&self, state: &ThermalState, speeds: (f64, f64)) -> ThermalState {
+        let interval = self.params.interval;
         let bearings = self
             .model
             .backup_bearings
@@ -190,9 +193,22 @@ impl Campaign {
             .zip(&state.bearings)
             .map(|((_, b), s)| {
                 let (p, mut t) = (b.thermal.as_ref()?, (*s)?);
-                match self.params.ambient {
-                    Some(ambient) => cool(&ThermalParams { ambient, ..p.clone() }, &mut t, self.params.interval),
-                    None => cool(p, &mut t, self.params.interval),
+                let owned;
+                let p = match self.params.ambient {
+                    Some(ambient) => {
+                        owned = ThermalParams { ambient, ..p.clone() };
+                        &owned
+                    }
+                    None => p,
+                };
+                match &self.params.spin_up {
+                    // the ramp and the hold apart: P(t) has a kink at the end of the ramp
+                    Some(spin) => {
+                        let (from, to) = speeds;
+                        advance(p, &mut t, spin.time, |s| spin.rotor_heat(s, from, to));
+                        advance(p, &mut t, interval - spin.time, |s| spin.rotor_heat(spin.time + s, from, to));
+                    }
+                    None => cool(p, &mut t, interval),
                 }
                 Some(t)
             })
@@ -200,6 +216,11 @@ impl Campaign {
         ThermalState { bearings }
     }
 
+    /// The speeds of a drop's end and start (rpm), from its figures, for [`Campaign::cool`].
+    pub fn speeds(figures: &Figures) -> (f64, f64) {
+        let rpm = |f: &Figure| figures.value(f.key).unwrap_or(0.0);
+        (rpm(&FINAL_SPEED), rpm(&INITIAL_SPEED))
+    }
 
     /// Where drop `d`'s peaks pass the limit: the hottest journal layer or inner race above it.
     pub fn limit_passed(&self, d: &CampaignDrop) -> Option<LimitPassed> {
@@ -255,7 +276,7 @@ impl Campaign {
         while index < self.params.drops {
             let d = self.run_drop_until(index, &state, |t, rpm| progress(index, t, rpm), &mut interrupt)?;
             let stop = d.error.is_some();
-            let next = self.cool(&d.end);
+            let next = self.cool(&d.end, Self::speeds(&d.summary.figures()));
             if !on_drop(d) || stop {
                 return Ok(());
             }

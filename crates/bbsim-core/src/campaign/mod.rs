@@ -19,4 +19,4 @@ pub mod params;
 pub use campaign_runner::{
     Campaign, CampaignDrop, LimitPassed, ThermalState, DROPS_RUN, FIRST_OVER_LIMIT, PEAK_JOURNAL_TEMP, PEAK_RACE_TEMP, RDQ_RISE,
 };
-pub use params::{read_campaign, CampaignParams};
+pub use params::{read_campaign, CampaignParams, SpinUp};

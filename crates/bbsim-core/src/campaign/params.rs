@@ -6,6 +6,7 @@
 //! interval = "10 min"           # from the end of one drop's record to the start of the next
 //! ambient = "25 °C"             # optional: every network's ambient (and start), for the whole campaign
 //! temperature_limit = "150 °C"  # the first drop whose journal or race passes it is reported
+//! spin_up = { time = "2 min", rotor_loss = "150 W" }  # optional: the levitated rotor's losses between drops
 //! ```
 
 use crate::io::toml_reader::Table;
@@ -29,11 +30,70 @@ pub struct CampaignParams {
     /// of 100Cr6 bearing steel (150–180 °C after hardening; standard rings are stabilised for
     /// 120–150 °C), above which the hardness and the dimensions of the surfaces start to go.
     pub temperature_limit: f64,
+    /// How the rotor runs between drops; `None`: its losses are not modelled (no heat comes in
+    /// during the interval). Default none.
+    pub spin_up: Option<SpinUp>,
 }
 
 impl Default for CampaignParams {
     fn default() -> Self {
-        CampaignParams { drops: 10, interval: 600.0, ambient: None, temperature_limit: 150.0 + ZERO_CELSIUS }
+        CampaignParams {
+            drops: 10,
+            interval: 600.0,
+            ambient: None,
+            temperature_limit: 150.0 + ZERO_CELSIUS,
+            spin_up: None,
+        }
+    }
+}
+
+/// The rotor between two drops: re-levitated at once at the end of a drop's record, spun up
+/// on its AMBs linearly from the speed it ended at to the drop speed Ω over `time`, then held
+/// at Ω until the next drop. Its own losses (the AMBs' eddy currents and hysteresis in its
+/// laminations, windage, the motor's rotor) heat each backup bearing's rotor section by
+/// P(ω) = `rotor_loss`·(ω/Ω)² (the eddy-current law of a laminated rotor, ∝ f²); no heat
+/// comes into the races, which stand clear of the levitated rotor.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpinUp {
+    /// Time of the spin-up to the drop speed, s, at most the interval. Default 60 s.
+    pub time: f64,
+    /// The rotor's losses at the drop speed that reach each backup bearing's rotor section
+    /// (its network's `Rotor` node), W. Default 0 W \[assumed]: nothing pins it; for scale, a
+    /// large AMB machine loses of the order of 1 kW in its rotor at rated speed, shared over
+    /// its bearing journals, laminations and motor.
+    pub rotor_loss: f64,
+}
+
+impl Default for SpinUp {
+    fn default() -> Self {
+        SpinUp { time: 60.0, rotor_loss: 0.0 }
+    }
+}
+
+impl SpinUp {
+    /// Rotor loss: 0 … 1 MW; typically up to 5 kW per bearing.
+    pub const ROTOR_LOSS: Plausible =
+        Plausible { what: "a rotor loss", unit: ("W", 1.0), min: 0.0, max: 1e6, typical: (0.0, 5e3) };
+
+    /// The heat into each rotor section at time `s` (s) after a drop that ended at speed
+    /// `from` (rad/s), the drop speed being `to` (rad/s), W.
+    pub fn rotor_heat(&self, s: f64, from: f64, to: f64) -> f64 {
+        if to == 0.0 {
+            return 0.0;
+        }
+        let w = if s < self.time { from + (to - from) * (s / self.time) } else { to };
+        self.rotor_loss * (w / to).powi(2)
+    }
+
+    /// ∫ P dt over the interval `interval` (s, at least `time`) after a drop that ended at
+    /// `from` (rad/s), drop speed `to`, J: L·[t_s·(ω₀² + ω₀Ω + Ω²)/(3Ω²) + (interval − t_s)],
+    /// the closed form the tests check the networks against.
+    pub fn heat(&self, interval: f64, from: f64, to: f64) -> f64 {
+        if to == 0.0 {
+            return 0.0;
+        }
+        let ramp = self.time * (from * from + from * to + to * to) / (3.0 * to * to);
+        self.rotor_loss * (ramp + (interval - self.time))
     }
 }
 
@@ -55,6 +115,16 @@ impl CampaignParams {
         out.extend(ThermalParams::TEMPERATURE.check("temperature_limit", self.temperature_limit));
         if let Some(a) = self.ambient {
             out.extend(ThermalParams::TEMPERATURE.check("ambient", a));
+        }
+        if let Some(s) = &self.spin_up {
+            out.extend(Self::INTERVAL.check("spin_up.time", s.time));
+            if s.time > self.interval {
+                out.push(Issue::error("spin_up.time", format!(
+                    "expected at most the interval ({} s): the spin-up is part of the time between drops",
+                    crate::units::short(self.interval)
+                )));
+            }
+            out.extend(SpinUp::ROTOR_LOSS.check("spin_up.rotor_loss", s.rotor_loss));
         }
         out
     }
@@ -84,6 +154,26 @@ pub fn read_campaign(t: &Table<'_>) -> Option<CampaignParams> {
     if let Some(f) = t.get("ambient") {
         match f.quantity(Dim::TEMPERATURE) {
             Some(v) => c.ambient = Some(v),
+            None => ok = false,
+        }
+    }
+    if let Some(f) = t.get("spin_up") {
+        match f.table() {
+            Some(s) => {
+                let mut spin = SpinUp::default();
+                for (key, dim, field) in
+                    [("time", Dim::TIME, &mut spin.time), ("rotor_loss", Dim::POWER, &mut spin.rotor_loss)]
+                {
+                    if let Some(f) = s.get(key) {
+                        match f.quantity(dim) {
+                            Some(v) => *field = v,
+                            None => ok = false,
+                        }
+                    }
+                }
+                s.finish();
+                c.spin_up = Some(spin);
+            }
             None => ok = false,
         }
     }

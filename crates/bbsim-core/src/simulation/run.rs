@@ -146,7 +146,12 @@ impl Simulation {
             .iter()
             .zip(&masses)
             .map(|(b, &m)| {
-                let mut p = SeverityParams::new(b.params.contact.clearance, spin_sign);
+                // the clearance the contact sees at the start, with a thermal growth already
+                // applied (a campaign's warm rotor): RDQ's force (5.5) and the whirl's contact
+                // test read the rotor's position against it (its change during one drop, below
+                // 1 µm on the compressor's, is left)
+                let clearance = b.contact.clearance;
+                let mut p = SeverityParams::new(clearance, spin_sign);
                 p.fs = sample_rate;
                 p.whirl.fs = sample_rate;
                 // whip is named against the contact frequency √(K/m)/2π of a linear contact
@@ -155,7 +160,7 @@ impl Simulation {
                         Some((b.params.contact.stiffness / m).sqrt() / std::f64::consts::TAU);
                 }
                 p.rdq = Some(RdqParams {
-                    clearance: b.params.contact.clearance,
+                    clearance,
                     stiffness: b.params.contact.stiffness,
                     damping: b.params.contact.damping,
                     rotor_mass: m,

@@ -57,19 +57,22 @@ pub fn loss_to_ambient(p: &ThermalParams, t: &[f64]) -> f64 {
         + surface_loss(&p.housing_surface, t[h], ta)
 }
 
-/// The network alone, fed a constant heat `q`: for the cooling between drops and the closed
-/// forms.
-struct Alone<'a> {
+/// The network alone, fed a constant heat `q` and the heat `rotor(t)` (W) into its rotor
+/// section: for the time between drops and the closed forms.
+struct Alone<'a, R> {
     p: &'a ThermalParams,
     q: BearingHeat,
+    rotor: R,
 }
 
-impl OdeSystem for Alone<'_> {
+impl<R: Fn(f64) -> f64> OdeSystem for Alone<'_, R> {
     fn dim(&self) -> usize {
         NODES
     }
-    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
         temperature_rates(self.p, y, &self.q, dy);
+        let r = Node::Rotor as usize;
+        dy[r] += (self.rotor)(t) / self.p.capacity[r];
     }
 }
 
@@ -78,12 +81,18 @@ impl OdeSystem for Alone<'_> {
 /// 300 K; the network's fastest time constant, 0.32 s on the rig, limits its steps, some 10⁴ an
 /// hour). A duration of 0 leaves `t` as it is.
 pub fn cool(p: &ThermalParams, t: &mut [f64; NODES], duration: f64) {
+    advance(p, t, duration, |_| 0.0);
+}
+
+/// [`cool`] with the heat `rotor(s)` (W) coming into the rotor section at time `s` from the
+/// start, smooth over the whole `duration` (a kink in it is a separate call).
+pub fn advance(p: &ThermalParams, t: &mut [f64; NODES], duration: f64, rotor: impl Fn(f64) -> f64) {
     if duration <= 0.0 {
         return;
     }
     let settings = StepSettings { rtol: 1e-10, atol: vec![1e-8; NODES], h_max: duration, ..StepSettings::default() };
     let mut ig = Dopri5::new(settings, 0.0, t.as_slice());
-    let mut sys = Alone { p, q: BearingHeat::default() };
+    let mut sys = Alone { p, q: BearingHeat::default(), rotor };
     // the network is smooth and its rates bounded: a step error cannot happen on valid params;
     // should one, the temperatures reached so far are kept
     while let Ok(StepEnd::Accepted { .. }) = ig.step(&mut sys, duration) {}
@@ -109,7 +118,7 @@ mod tests {
         }
     }
 
-    fn integrate(sys: &mut Alone, y0: [f64; NODES], t1: f64) -> Vec<f64> {
+    fn integrate<R: Fn(f64) -> f64>(sys: &mut Alone<R>, y0: [f64; NODES], t1: f64) -> Vec<f64> {
         let settings = StepSettings { rtol: 1e-10, atol: vec![1e-10; NODES], h_max: 10.0, ..StepSettings::default() };
         let mut ig = Dopri5::new(settings, 0.0, &y0);
         while let StepEnd::Accepted { .. } = ig.step(sys, t1).expect("integrates") {}
@@ -126,7 +135,7 @@ mod tests {
         p.housing_frame = g;
         let ta = p.ambient;
         p.ambient = ta + power / g;
-        let mut sys = Alone { p: &p, q: BearingHeat::default() };
+        let mut sys = Alone { p: &p, q: BearingHeat::default(), rotor: |_| 0.0 };
         for t in [10.0, 230.0, 1000.0] {
             let y = integrate(&mut sys, [ta; NODES], t);
             let want = ta + power / g * (1.0 - (-t * g / c).exp());
@@ -144,7 +153,7 @@ mod tests {
         let mut p = isolated();
         p.journal_rotor = 47.4;
         let (c1, c2) = (p.capacity[0], p.capacity[1]);
-        let mut sys = Alone { p: &p, q: BearingHeat::default() };
+        let mut sys = Alone { p: &p, q: BearingHeat::default(), rotor: |_| 0.0 };
         let mut y0 = [293.15; NODES];
         y0[0] = 393.15;
         for t in [0.05, 0.3, 2.0] {
