@@ -59,6 +59,9 @@ fn print_table(rs: &[Analysis], clearance: f64) {
         if let Some(i) = s.impulse_per_second_n {
             line += &format!("; impulse per second {i:.0} N");
         }
+        for (f, t) in &r.temperatures {
+            line += &format!("; {} {:.2} °C", f.label, t - bbsim_core::units::ZERO_CELSIUS);
+        }
         println!("{line}");
         for n in notes {
             println!("    note: {n}");

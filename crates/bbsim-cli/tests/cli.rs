@@ -368,6 +368,40 @@ fn analyze_a_circular_orbit() {
     assert!(out.contains("Vval class") && out.contains("no RDQ: it needs --stiffness"), "{out}");
 }
 
+/// A measured record's thermocouples: temperature columns in °F and K (affine units, the
+/// parser converts them with their zero) give the same peak figures as a simulated drop's
+/// network, in °C: a race at 212 °F is 100 °C, a journal at 350 K is 76.85 °C; `--from` cuts
+/// the rows before it; a temperature column that states no unit is refused by name.
+#[test]
+fn analyze_reads_temperature_columns_in_any_unit() {
+    let d = tmp("analyze-temperatures");
+    let f = d.join("thermo.csv");
+    let mut s = String::from("t_s,x_um,y_um,race_temp [degF],journal_temp_k\n");
+    for i in 0..20_000 {
+        let t = i as f64 / 10_000.0;
+        let a = std::f64::consts::TAU * 50.0 * t;
+        // the race peaks at 212 °F at the end; the journal's 400 K lies before --from
+        let journal = if i == 10 { 400.0 } else { 300.0 + 50.0 * t / 2.0 };
+        s += &format!("{t:.6},{:.6},{:.6},{:.6},{journal:.6}\n", 290.0 * a.cos(), 290.0 * a.sin(), 68.0 + 144.0 * t / 1.9999);
+    }
+    std::fs::write(&f, s).unwrap();
+    let o = bbsim(&["analyze", f.to_str().unwrap(), "--clearance", "290 um", "--from", "0.5 s", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let r = &doc["files"][0];
+    let race = r["max_race_temp_c"].as_f64().unwrap();
+    let journal = r["max_journal_temp_c"].as_f64().unwrap();
+    assert!((race - 100.0).abs() < 1e-4, "race {race} °C");
+    assert!((journal - (349.9975 - 273.15)).abs() < 1e-4, "journal {journal} °C");
+    let o = bbsim(&["analyze", f.to_str().unwrap(), "--clearance", "290 um"]);
+    assert!(stdout(&o).contains("max race temperature 100.00 °C"), "{}", stdout(&o));
+    // no unit: refused, the column named
+    let g = d.join("bare.csv");
+    std::fs::write(&g, "t_s,x_um,y_um,race_temp\n0,1,0,20\n0.0001,0,1,21\n").unwrap();
+    let o = bbsim(&["analyze", g.to_str().unwrap(), "--clearance", "290 um"]);
+    assert!(!o.status.success() && stderr(&o).contains("`race_temp` states no temperature unit"), "{}", stderr(&o));
+}
+
 /// The run's own time series, analysed from the failure on, gives the run's figures exactly.
 #[test]
 fn analyze_reads_bbsims_own_time_series() {

@@ -427,8 +427,15 @@ pub fn parse_quantity(text: &str, expected: Dim) -> Result<f64, UnitError> {
 /// Length of the leading floating-point literal of `s` (sign, digits, point, exponent).
 /// The unit a column name states, as a factor to SI: a suffix `_m`, `_mm`, `_um`, `_deg`, `_s`,
 /// `_ms` … (bbsim's own names), or a unit in brackets, `x [um]`, `t (ms)`. `None` if it states
-/// none (or one of another dimension).
+/// none (or one of another dimension), or an affine temperature unit (°C, °F), which takes
+/// [`column_unit`].
 pub fn column_unit_factor(name: &str, dim: Dim) -> Option<f64> {
+    column_unit(name, dim).filter(|c| c.offset == 0.0).map(|c| c.factor)
+}
+
+/// The unit a column name states, as a conversion to SI ([`column_unit_factor`]'s names, and a
+/// temperature's suffix `_c`, `_k`, `_f` for °C, K and °F: `bb1_race_temp_c`, `T [degF]`).
+pub fn column_unit(name: &str, dim: Dim) -> Option<Conversion> {
     let bracket = name
         .rfind(['[', '('])
         .and_then(|i| name[i + 1..].find([']', ')']).map(|j| name[i + 1..i + 1 + j].trim().to_string()));
@@ -436,8 +443,31 @@ pub fn column_unit_factor(name: &str, dim: Dim) -> Option<f64> {
         Some(u) => u,
         None => name.rsplit_once('_').map(|(_, u)| u.to_string())?,
     };
-    let unit = if unit == "um" || unit == "µm" { "um".to_string() } else { unit };
-    parse_quantity(&format!("1 {unit}"), dim).ok()
+    let unit = match unit.as_str() {
+        "um" | "µm" => "um",
+        "c" | "C" if dim.temperature != 0 => "°C",
+        "k" if dim.temperature != 0 => "K",
+        "f" | "F" if dim.temperature != 0 => "°F",
+        u => u,
+    };
+    let at = |v: f64| parse_quantity(&format!("{v} {unit}"), dim).ok();
+    let (zero, one) = (at(0.0)?, at(1.0)?);
+    Some(Conversion { factor: one - zero, offset: zero })
+}
+
+/// A unit's conversion to SI: SI = value·`factor` + `offset` (the offset is 0 but for an affine
+/// temperature: 273.15 K for °C).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Conversion {
+    pub factor: f64,
+    pub offset: f64,
+}
+
+impl Conversion {
+    /// `v` in SI units.
+    pub fn si(&self, v: f64) -> f64 {
+        v * self.factor + self.offset
+    }
 }
 
 fn number_prefix_len(s: &str) -> usize {
@@ -510,6 +540,23 @@ mod tests {
         assert!(close(parse_quantity("10 kHz", Dim::FREQUENCY).unwrap(), 1e4));
         assert!(close(parse_quantity("90 deg", Dim::ANGLE).unwrap(), PI / 2.0));
         assert!(close(parse_quantity("1 rev", Dim::ANGLE).unwrap(), 2.0 * PI));
+    }
+
+    /// Column names state their unit; a temperature's is affine: 20 °C is 293.15 K, not 20 × a
+    /// factor, and °F's zero and step both differ.
+    #[test]
+    fn column_units_convert_temperatures_with_their_zero() {
+        let t = |name: &str, v: f64| column_unit(name, Dim::TEMPERATURE).map(|c| c.si(v));
+        assert!(close(t("bb1_race_temp_c", 20.0).unwrap(), 293.15) && close(t("T [°C]", 20.0).unwrap(), 293.15));
+        assert!(close(t("race_temp_k", 300.0).unwrap(), 300.0) && close(t("T (K)", 300.0).unwrap(), 300.0));
+        assert!(close(t("race_temp_f", 212.0).unwrap(), 373.15) && close(t("T [degF]", 32.0).unwrap(), 273.15));
+        assert_eq!(t("race_temp", 1.0), None);
+        // a factor alone cannot say °C: the factor form refuses it, keeps kelvin and lengths
+        assert_eq!(column_unit_factor("bb1_race_temp_c", Dim::TEMPERATURE), None);
+        assert_eq!(column_unit_factor("race_temp_k", Dim::TEMPERATURE), Some(1.0));
+        assert!(close(column_unit_factor("x_um", Dim::LENGTH).unwrap(), 1e-6));
+        // `_c` is a temperature's suffix only where a temperature is asked for
+        assert_eq!(column_unit("speed_c", Dim::LENGTH), None);
     }
 
     #[test]

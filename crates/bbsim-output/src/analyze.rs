@@ -11,7 +11,10 @@ use bbsim_core::units::{parse_quantity, Dim};
 use serde_json::json;
 
 use crate::drop::severity_fields;
-use crate::record::{unit_factor, Record};
+use crate::record::{column_unit, unit_factor, Record};
+use bbsim_core::figures::Figure;
+use bbsim_core::thermal::bearing_thermal::{MAX_JOURNAL_TEMP, MAX_RACE_TEMP};
+use bbsim_core::units::ZERO_CELSIUS;
 
 /// Spin direction of the rotor in the record's frame (x right, y up, looking along −z).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,6 +64,10 @@ pub struct Analysis {
     pub severity: Severity,
     /// What RDQ lacked, if it was left out.
     pub rdq_missing: Vec<&'static str>,
+    /// The highest journal and inner-race temperatures over the analysed rows, K, where the
+    /// record has them ([`Samples::temperatures`]), under the figures a simulated drop's
+    /// network writes ([`MAX_JOURNAL_TEMP`], [`MAX_RACE_TEMP`]).
+    pub temperatures: Vec<(&'static Figure, f64)>,
 }
 
 /// A quantity from the command line or a study file, with the flag or key it came from in the error.
@@ -97,6 +104,9 @@ pub fn record_json(r: &Analysis, clearance: f64) -> serde_json::Value {
     });
     if let Some(m) = o.as_object_mut() {
         m.extend(severity_fields(&r.severity));
+        for (f, t) in &r.temperatures {
+            m.insert(f.key.into(), json!(t - ZERO_CELSIUS));
+        }
     }
     o
 }
@@ -115,6 +125,10 @@ pub struct Samples {
     pub y: Vec<f64>,
     pub speed: Option<Vec<f64>>,
     pub force: Option<Vec<f64>>,
+    /// Temperature columns, K: the journal's and the inner race's, each under the figure of
+    /// its peak, where the record has them (`bb1_journal_temp_c` with `--bearing bb1`, else
+    /// `journal_temp` and `race_temp` in any temperature unit: `_c`, `_k`, `_f`, `[°C]`, …).
+    pub temperatures: Vec<(&'static Figure, Vec<f64>)>,
     /// The record (a file, or "the arrays").
     pub source: String,
     /// The time column's name.
@@ -168,6 +182,7 @@ impl Samples {
             y,
             speed,
             force,
+            temperatures: Vec::new(),
             source: "the arrays".into(),
             t_name: "t".into(),
             rows: Rows::Array,
@@ -247,12 +262,30 @@ fn read_samples(a: &AnalyzeArgs, path: &Path) -> Result<Samples> {
         Some(c) => Some(rec.finite_column(c, 1.0)?),
         None => None,
     };
+    // temperatures: bbsim's own names, or a stem with any temperature unit (affine: °C, °F)
+    let mut temperatures = Vec::new();
+    for (figure, stem) in [(&MAX_JOURNAL_TEMP, "journal_temp"), (&MAX_RACE_TEMP, "race_temp")] {
+        let base = a.bearing.as_ref().map_or(stem.to_string(), |b| format!("{b}_{stem}"));
+        let name = rec.resolve(&format!("{base}_c"), &base, Dim::TEMPERATURE);
+        if !rec.names.contains(&name) {
+            continue;
+        }
+        let Some(unit) = column_unit(&name, Dim::TEMPERATURE) else {
+            bail!(
+                "{}: column `{name}` states no temperature unit: name it `{base}_c`, `{base}_k` or `{base} [°F]`",
+                path.display()
+            );
+        };
+        let column = rec.finite_column(&name, 1.0)?;
+        temperatures.push((figure, column.into_iter().map(|v| unit.si(v)).collect()));
+    }
     Ok(Samples {
         t,
         x,
         y,
         speed,
         force,
+        temperatures,
         source: path.display().to_string(),
         t_name,
         rows: Rows::File { csv: rec.csv },
@@ -404,6 +437,11 @@ pub fn analyze_samples(a: &AnalyzeArgs, clearance: f64, s: &Samples) -> Result<A
         duration: t[n - 1] - t[start],
         severity: acc.result(),
         rdq_missing: if p.rdq.is_some() { vec![] } else { missing },
+        temperatures: s
+            .temperatures
+            .iter()
+            .map(|(f, c)| (*f, c[start..].iter().copied().fold(f64::NEG_INFINITY, f64::max)))
+            .collect(),
     })
 }
 

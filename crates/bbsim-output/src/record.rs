@@ -90,7 +90,7 @@ impl Record {
                 return n[..i].trim().to_string();
             }
             match n.rsplit_once('_') {
-                Some((s, _)) if unit_factor(n, dim).is_some() => s.to_string(),
+                Some((s, _)) if column_unit(n, dim).is_some() => s.to_string(),
                 _ => n.to_string(),
             }
         };
@@ -117,7 +117,7 @@ impl Record {
     }
 }
 
-pub use bbsim_core::units::column_unit_factor as unit_factor;
+pub use bbsim_core::units::{column_unit, column_unit_factor as unit_factor};
 
 fn read_csv(path: &Path) -> Result<Record> {
     let mut rd = csv::ReaderBuilder::new()
