@@ -1,7 +1,9 @@
 //! Campaigns of repeated drops (issue 24): a machine dropped `drops` times in a row, `interval`
 //! apart, its backup bearings' heat carried from one drop to the next. Between drops the rotor
-//! is re-levitated and spun up on its AMBs: no contact, so no heat into the backup bearings,
-//! and the networks cool ([`crate::thermal::network::cool`]). Each drop is the model's drop
+//! is re-levitated and spun up on its AMBs: no contact, so no heat into the backup bearings'
+//! races, and the networks cool ([`crate::thermal::network::cool`]), their rotor sections fed
+//! by the rotor's own losses where the campaign has a [`SpinUp`]
+//! ([`crate::thermal::network::advance`]). Each drop is the model's drop
 //! (its levitated settle, failure and drop), started from the temperatures the one before left.
 //!
 //! - [`CampaignParams`]: the `[campaign]` table of the model file, read and checked
