@@ -465,3 +465,16 @@ fn a_validation_whose_drops_all_fail_exits_non_zero() {
     assert!(!ok && err.contains("every one of the 2 drops failed"), "{stdout}{err}");
     assert!(std::fs::read_to_string(out.join("validation.csv")).unwrap().contains("stuck"));
 }
+
+/// Issue 25, part 4: `check` of a rotor without backup bearings no longer says "valid" as if
+/// `run` would take it: it is valid for `modes` and `campbell`, and not a drop, which `run`
+/// then refuses too.
+#[test]
+fn check_says_a_rotor_alone_is_not_a_drop() {
+    let m = concat!(env!("CARGO_MANIFEST_DIR"), "/../bbsim-core/tests/fixtures/models/good/conical_hollow.toml");
+    let (ok, out, _) = bbsim(&["check", m]);
+    assert!(ok && out.contains("valid for `modes` and `campbell`; not a drop: no [[backup_bearings]]"), "{out}");
+    let dir = temp("no-bearings");
+    let (ok, _, err) = bbsim(&["run", m, "--no-plots", "--out", dir.join("o").to_str().unwrap()]);
+    assert!(!ok && err.contains("backup"), "{err}");
+}

@@ -108,6 +108,38 @@ fn parameter_errors_before_any_run() {
         ("", "at least one [[axes]]"),
         // the axis' column is in one unit: a list in two is refused, not mislabelled
         ("[[axes]]\nkey = \"event.drop_speed\"\nvalues = [\"1000 rpm\", \"50 Hz\"]\n", "value 2 is in `Hz`"),
+        // issue 25, part 4: what a sweep would ignore or hide is refused
+        ("axes = []\n", "at least one [[axes]]"),
+        (
+            "[[axes]]\nkey = \"event.drop_speed\"\nvalues = [\"1000 rpm\"]\nfrom = \"1 rpm\"\nto = \"2 rpm\"\nsteps = 2\n",
+            "give one of values and from/to/steps, not both",
+        ),
+        ("[[axes]]\nkey = \"backup_bearings[0].friction\"\nvalues = [0.1]\nfactors = [2]\n", "values and factors"),
+        (
+            "[[axes]]\nkey = \"event.drop_speed\"\nname = \"speed\"\nvalues = [\"1000 rpm\"]\n\
+             [[axes]]\nkey = \"backup_bearings[0].friction\"\nname = \"speed\"\nvalues = [0.1]\n",
+            "`speed` is axes[0]'s name too",
+        ),
+        (
+            "[[axes]]\nkey = \"event.drop_speed\"\nname = \"a\"\nvalues = [\"1000 rpm\"]\n\
+             [[axes]]\nkeys = [\"backup_bearings[0].friction\", \"event.drop_speed\"]\nname = \"b\"\nvalues = [0.1]\n",
+            "`event.drop_speed` is set by axes[0] too",
+        ),
+        ("[outputs]\ntimeseries = \"yes\"\n[[axes]]\nkey = \"event.drop_speed\"\nvalues = [\"1 rpm\"]\n", "expected true or false"),
+        // every count a user can type is bounded before it is laid out (part 2)
+        (
+            "[[axes]]\nkey = \"event.drop_speed\"\nfrom = \"1 rpm\"\nto = \"2 rpm\"\nsteps = 1000000000\n",
+            "expected at most 1000000 steps",
+        ),
+        (
+            "[design]\nkind = \"monte_carlo\"\nsamples = 1000000000000\n[[axes]]\nkey = \"event.drop_speed\"\nfrom = \"1 rpm\"\nto = \"2 rpm\"\n",
+            "expected at most 1000000 samples",
+        ),
+        (
+            "[[axes]]\nkey = \"event.drop_speed\"\nfrom = \"1 rpm\"\nto = \"2 rpm\"\nsteps = 1000\n\
+             [[axes]]\nkey = \"backup_bearings[0].friction\"\nfrom = 0.1\nto = 0.2\nsteps = 1001\n",
+            "a grid of 1.001e6 runs",
+        ),
     ];
     for (body, expected) in cases {
         let errs = spec(&format!("{HEAD}{body}")).expect_err(body);

@@ -30,7 +30,16 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
     let mut out = String::new();
     let r = &model.rotor;
     let z = r.node_positions();
-    let _ = writeln!(out, "{}: valid", label);
+    if model.backup_bearings.is_empty() {
+        // a rotor alone is a model for `modes` and `campbell`, not a drop: say so first
+        let _ = writeln!(
+            out,
+            "{label}: valid for `modes` and `campbell`; not a drop: no [[backup_bearings]] (`run`, `sweep`, \
+             `campaign` and `validate` need at least one)"
+        );
+    } else {
+        let _ = writeln!(out, "{}: valid", label);
+    }
     let _ = writeln!(out, "  name         {}", model.name);
     if !model.description.is_empty() {
         let _ = writeln!(out, "  description  {}", model.description);

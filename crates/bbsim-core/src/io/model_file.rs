@@ -198,6 +198,17 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
     let solver = read_table(&root, "solver", read_solver);
     let drive = read_table(&root, "drive", read_drive);
     let metrics = read_table(&root, "metrics", read_metrics);
+    if let (Some(from), Some(t)) = (metrics.from, root.get("metrics").and_then(|f| f.table())) {
+        if from >= event.end_time {
+            t.key_error(
+                "from",
+                format!(
+                    "expected a time before event.end_time ({} s): the figures would cover no sample",
+                    crate::units::short(event.end_time)
+                ),
+            );
+        }
+    }
     let campaign = root.get("campaign").and_then(|f| f.table()).and_then(|t| {
         let c = crate::campaign::read_campaign(&t);
         if c.is_some() && backup_bearings.iter().all(|(_, b)| b.thermal.is_none()) {
@@ -1576,6 +1587,8 @@ fn read_solver(t: &Table<'_>) -> Option<Solver> {
     let hmin = t.positive_or("min_step", Dim::TIME, d.min_step);
     let h0 = t.positive_or("initial_step", Dim::TIME, d.initial_step);
     let (hmax, hmin, h0) = (hmax?, hmin?, h0?);
+    // a default first step longer than a given largest one is that one
+    let h0 = if t.has("initial_step") { h0 } else { h0.min(hmax) };
     let mut ok = true;
     let checks = [
         ("min_step", hmin >= hmax, format!("expected a step smaller than solver.max_step ({hmax:e} s)")),
@@ -1586,10 +1599,17 @@ fn read_solver(t: &Table<'_>) -> Option<Solver> {
         ),
     ];
     for (key, bad, expected) in checks {
-        if let (true, Some(f)) = (bad, t.get(key)) {
-            f.error(expected);
-            ok = false;
+        // a default first step follows max_step: only a given one can be out of the bounds
+        if !bad || (key == "initial_step" && !t.has(key)) {
+            continue;
         }
+        // the key given is to blame; a default one (not written) blames max_step, which is
+        match (t.get(key), t.get("max_step")) {
+            (Some(f), _) => f.error(expected),
+            (None, Some(f)) => f.error(format!("expected a step larger than solver.{key} ({hmin:e} s, its default)")),
+            (None, None) => t.error(expected),
+        }
+        ok = false;
     }
     ok.then_some(Solver {
         method: method?,
@@ -1770,7 +1790,20 @@ fn read_backup_bearing(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<(us
     }
     if let Some(f) = t.get("offset") {
         match f.quantities(Dim::LENGTH) {
-            Some(v) if v.len() == 2 => b.offset = [v[0], v[1]],
+            Some(v) if v.len() == 2 => {
+                b.offset = [v[0], v[1]];
+                // an offset of the clearance or more starts the rotor inside the race
+                let (r, c) = (v[0].hypot(v[1]), b.contact.clearance);
+                if r >= c && c > 0.0 {
+                    f.error(format!(
+                        "expected an offset smaller than the clearance ({} µm; this one is {} µm off the rotor's \
+                         centre): the rotor would start inside the race",
+                        crate::units::short(c * 1e6),
+                        crate::units::short(r * 1e6)
+                    ));
+                    ok = false;
+                }
+            }
             Some(_) => {
                 f.error("expected two components [x, y]");
                 ok = false;

@@ -39,6 +39,11 @@ pub struct SweepError {
     pub message: String,
 }
 
+/// The most runs a sweep lays out: a million drops, days of work on a large machine (the 1 200
+/// of the thesis' section 7.1 take minutes); more is a typing slip, refused before any
+/// allocation.
+pub const MAX_RUNS: usize = 1_000_000;
+
 fn err(path: impl Into<String>, message: impl Into<String>) -> SweepError {
     SweepError { path: path.into(), message: message.into() }
 }
@@ -193,6 +198,10 @@ impl SweepSpec {
             let samples = d.get("samples").and_then(|v| v.as_integer());
             let seed = d.get("seed").and_then(|v| v.as_integer()).unwrap_or(1);
             let need_samples = |errors: &mut Vec<SweepError>| match samples {
+                Some(n) if n as u64 > MAX_RUNS as u64 => {
+                    errors.push(err("design.samples", format!("{n}: expected at most {MAX_RUNS} samples")));
+                    0
+                }
                 Some(n) if n > 0 => n as usize,
                 _ => {
                     errors.push(err("design.samples", "expected a positive number of samples"));
@@ -212,16 +221,21 @@ impl SweepSpec {
                 }
             };
         }
-        let timeseries = doc
-            .get("outputs")
-            .and_then(|o| o.as_table())
-            .and_then(|o| o.get("timeseries"))
-            .and_then(|v| v.as_bool())
-            .unwrap_or(false);
+        let timeseries = match doc.get("outputs").and_then(|o| o.as_table()).and_then(|o| o.get("timeseries")) {
+            None => false,
+            Some(v) => v.as_bool().unwrap_or_else(|| {
+                errors.push(err("outputs.timeseries", format!("{v}: expected true or false")));
+                false
+            }),
+        };
         // axes
         let mut axes = Vec::new();
         let empty = Vec::new();
         let list = match doc.get("axes") {
+            Some(toml::Value::Array(a)) if a.is_empty() => {
+                errors.push(err("axes", "empty: at least one [[axes]] table"));
+                &empty
+            }
             Some(toml::Value::Array(a)) => a,
             Some(_) => {
                 errors.push(err("axes", "expected [[axes]] tables"));
@@ -236,6 +250,24 @@ impl SweepSpec {
             match Self::axis(i, a, &base_text, &design) {
                 Ok(ax) => axes.push(ax),
                 Err(e) => errors.extend(e),
+            }
+        }
+        // one name and one key per axis: a column or a key given twice would hide a value
+        for (i, ax) in axes.iter().enumerate() {
+            if let Some(j) = axes[..i].iter().position(|o| o.name == ax.name) {
+                errors.push(err(format!("axes[{i}].name"), format!("`{}` is axes[{j}]'s name too: give each axis its own", ax.name)));
+            }
+            for k in &ax.keys {
+                if let Some(j) = axes[..i].iter().position(|o| o.keys.contains(k)) {
+                    errors.push(err(format!("axes[{i}].keys"), format!("`{k}` is set by axes[{j}] too: the later axis would overwrite it")));
+                }
+            }
+        }
+        // a design of more runs than any study takes is refused before it is laid out
+        if matches!(design, Design::Grid) {
+            let runs = axes.iter().map(|a| a.len() as f64).product::<f64>();
+            if runs > MAX_RUNS as f64 {
+                errors.push(err("axes", format!("a grid of {runs:e} runs: expected at most {MAX_RUNS} (fewer steps or values, or a sampled design)")));
             }
         }
         // each value of each axis must make a valid model, together with the first values of
@@ -294,6 +326,23 @@ impl SweepSpec {
             return Err(errors);
         }
         let name = t.get("name").and_then(|v| v.as_str()).map(String::from).unwrap_or_else(|| keys[0].clone());
+        // one form of values per axis: a list, a range or factors, never two (the other would
+        // be ignored)
+        let forms: Vec<&str> = [
+            ("values", t.contains_key("values")),
+            ("from/to/steps", ["from", "to", "steps", "scale"].iter().any(|k| t.contains_key(*k))),
+            ("factors", t.contains_key("factors")),
+        ]
+        .into_iter()
+        .filter_map(|(f, given)| given.then_some(f))
+        .collect();
+        if forms.len() > 1 {
+            errors.push(err(
+                format!("axes[{i}]"),
+                format!("give one of {}, not both: the axis would ignore one", forms.join(" and ")),
+            ));
+            return Err(errors);
+        }
         let literal_of = |v: &toml::Value| -> Option<String> {
             match v {
                 toml::Value::String(s) => Some(format!("{s:?}")),
@@ -380,6 +429,9 @@ impl SweepSpec {
                 return Err(vec![err(p("from"), "a log range needs positive ends")]);
             }
             let steps = match (t.get("steps").and_then(|v| v.as_integer()), design) {
+                (Some(n), _) if n as u64 > MAX_RUNS as u64 => {
+                    return Err(vec![err(p("steps"), format!("{n}: expected at most {MAX_RUNS} steps"))])
+                }
                 (Some(n), _) if n >= 1 => n as usize,
                 (Some(n), _) => return Err(vec![err(p("steps"), format!("{n}: expected at least 1"))]),
                 (None, Design::Grid) => return Err(vec![err(p("steps"), "missing: a grid range needs steps")]),
@@ -401,6 +453,20 @@ impl SweepSpec {
 }
 
 impl Axis {
+    /// The number of values of a grid axis (without laying them out).
+    pub fn len(&self) -> usize {
+        match &self.values {
+            AxisValues::List(l) => l.len(),
+            AxisValues::Range { steps, .. } => *steps,
+            AxisValues::Factors { factors, .. } => factors.len(),
+        }
+    }
+
+    /// Whether the axis has no values (never, once read).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
     /// The values of a grid axis, as (override literal, number in the axis unit).
     pub fn grid_values(&self) -> Vec<(String, f64)> {
         match &self.values {
