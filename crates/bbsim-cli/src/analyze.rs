@@ -15,6 +15,16 @@ pub fn analyze(a: &AnalyzeArgs, json: bool) -> Result<()> {
     Ok(())
 }
 
+/// `v` to `decimals`, or in exponent form when it would print more than 8 digits (a glitch's
+/// 1e300 is not 300 digits).
+fn short(v: f64, decimals: usize) -> String {
+    if v.is_finite() && v.abs() >= 1e7 {
+        format!("{v:.3e}")
+    } else {
+        format!("{v:.decimals$}")
+    }
+}
+
 fn print_table(rs: &[Analysis], clearance: f64) {
     println!(
         "{:<32} {:>8} {:>9} {:>8} {:>8} {:>9}  {:<16} {:>9} {:>8}",
@@ -23,17 +33,17 @@ fn print_table(rs: &[Analysis], clearance: f64) {
     for r in rs {
         let s = &r.severity;
         let name = r.path.file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default();
-        let rdq = s.rdq.map_or("—".to_string(), |q| format!("{:.1}", q.rdq));
+        let rdq = s.rdq.map_or("—".to_string(), |q| short(q.rdq, 1));
         println!(
-            "{:<32} {:>8} {:>9.0} {:>8.1} {:>8.1} {:>9.2}  {:<16} {:>9.1} {:>8}",
+            "{:<32} {:>8} {:>9.0} {:>8} {:>8} {:>9}  {:<16} {:>9} {:>8}",
             name,
             r.rows,
             r.fs,
-            s.vval.vval,
-            s.vvala.vval,
-            s.vval.dval,
+            short(s.vval.vval, 1),
+            short(s.vvala.vval, 1),
+            short(s.vval.dval, 2),
             s.whirl.dominant.key().replace('_', " "),
-            s.whirl.max_whirl_frequency_hz,
+            short(s.whirl.max_whirl_frequency_hz, 1),
             rdq
         );
     }
@@ -50,6 +60,7 @@ fn print_table(rs: &[Analysis], clearance: f64) {
         if !r.rdq_missing.is_empty() {
             notes.push(format!("no RDQ: it needs {}", r.rdq_missing.join(", ")));
         }
+        notes.extend(r.warnings.iter().cloned());
         let (motion, degradation) = s.vval_class.describe();
         let mut line = format!("  {}: Vval class: {motion} (degradation {degradation})", r.path.display());
         if let Some(q) = &s.rdq {

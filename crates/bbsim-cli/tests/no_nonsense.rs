@@ -478,3 +478,29 @@ fn check_says_a_rotor_alone_is_not_a_drop() {
     let (ok, _, err) = bbsim(&["run", m, "--no-plots", "--out", dir.join("o").to_str().unwrap()]);
     assert!(!ok && err.contains("backup"), "{err}");
 }
+
+/// Issue 25, part 4: `analyze --clearance 290` (metres, while a bare speed is rpm) is refused
+/// with the unit asked for; a single sample glitched to 1e300 m is warned about by its row,
+/// and the table prints its figures short, not with 300 digits.
+#[test]
+fn analyze_asks_for_the_clearance_unit_and_names_a_glitch() {
+    let dir = temp("glitch");
+    let rec = dir.join("rec.csv");
+    let mut csv = String::from("t_s,x_m,y_m\n");
+    for i in 0..2000 {
+        let t = i as f64 * 1e-4;
+        let (x, y) = if i == 700 { (1e300, 0.0) } else { (2e-4 * (300.0 * t).cos(), 2e-4 * (300.0 * t).sin()) };
+        csv += &format!("{t},{x},{y}\n");
+    }
+    std::fs::write(&rec, csv).unwrap();
+    let r = rec.to_str().unwrap();
+    let (ok, _, err) = bbsim(&["analyze", r, "--clearance", "290"]);
+    assert!(!ok && err.contains("--clearance 290: give its unit, e.g. --clearance \"290 um\""), "{err}");
+    let (ok, out, err) = bbsim(&["analyze", r, "--clearance", "290 um"]);
+    assert!(ok, "{err}");
+    assert!(out.contains("clearances out at row 701 (line 702)") && out.contains("a glitch or a unit slip"), "{out}");
+    assert!(out.lines().all(|l| l.len() < 400), "a number printed in full: {out}");
+    let (ok, json, _) = bbsim(&["analyze", r, "--clearance", "290 um", "--json"]);
+    let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert!(ok && doc["files"][0]["warnings"][0].as_str().unwrap().contains("glitch"), "{json}");
+}

@@ -68,7 +68,13 @@ pub struct Analysis {
     /// record has them ([`Samples::temperatures`]), under the figures a simulated drop's
     /// network writes ([`MAX_JOURNAL_TEMP`], [`MAX_RACE_TEMP`]).
     pub temperatures: Vec<(&'static Figure, f64)>,
+    /// What looks wrong in the record (a sample far outside the clearance: a glitch or a unit
+    /// slip).
+    pub warnings: Vec<String>,
 }
+
+/// A sample this many clearances from the centre is no rotor's in its bearing.
+pub const GLITCH_RADII: f64 = 10.0;
 
 /// A quantity from the command line or a study file, with the flag or key it came from in the error.
 pub fn quantity(text: &str, dim: Dim, what: &str) -> Result<f64> {
@@ -77,6 +83,13 @@ pub fn quantity(text: &str, dim: Dim, what: &str) -> Result<f64> {
 
 /// The radial clearance `--clearance` gives, checked positive.
 pub fn clearance(a: &AnalyzeArgs) -> Result<f64> {
+    if a.clearance.trim().parse::<f64>().is_ok() {
+        bail!(
+            "--clearance {}: give its unit, e.g. --clearance \"{} um\" (a bare number would be metres)",
+            a.clearance,
+            a.clearance.trim()
+        );
+    }
     let clearance = quantity(&a.clearance, Dim::LENGTH, "--clearance")?;
     if clearance <= 0.0 {
         bail!("--clearance: expected a positive length, got `{}`", a.clearance);
@@ -101,6 +114,7 @@ pub fn record_json(r: &Analysis, clearance: f64) -> serde_json::Value {
         "duration_s": r.duration,
         "clearance_m": clearance,
         "rdq_missing": r.rdq_missing,
+        "warnings": r.warnings,
     });
     if let Some(m) = o.as_object_mut() {
         m.extend(severity_fields(&r.severity));
@@ -425,6 +439,18 @@ pub fn analyze_samples(a: &AnalyzeArgs, clearance: f64, s: &Samples) -> Result<A
         }
         None => 0,
     };
+    let mut warnings = Vec::new();
+    let far = (start..n).map(|i| (i, x[i].hypot(y[i]))).max_by(|a, b| a.1.total_cmp(&b.1));
+    if let Some((i, r)) = far.filter(|(_, r)| *r > GLITCH_RADII * clearance) {
+        warnings.push(format!(
+            "{}: the rotor centre is {} clearances out at {} ({} m): a glitch or a unit slip? The \
+             figures take it as it is",
+            s.source,
+            bbsim_core::units::short(r / clearance),
+            s.row_label(i),
+            bbsim_core::units::short(r)
+        ));
+    }
     let mut acc = BearingSeverity::new(&p);
     for i in start..n {
         let w = speed.as_ref().map_or(0.0, |s| s[i]);
@@ -437,6 +463,7 @@ pub fn analyze_samples(a: &AnalyzeArgs, clearance: f64, s: &Samples) -> Result<A
         duration: t[n - 1] - t[start],
         severity: acc.result(),
         rdq_missing: if p.rdq.is_some() { vec![] } else { missing },
+        warnings,
         temperatures: s
             .temperatures
             .iter()

@@ -83,7 +83,9 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
     // version first: a file of an unknown version is not read further
     match root.get("version") {
         None => {
-            root.missing("version", "`version = 1` as the first line");
+            if !root.misspelled("version", "expected `version = 1` as the first line") {
+                root.missing("version", "`version = 1` as the first line");
+            }
             return None;
         }
         Some(f) => match f.index() {

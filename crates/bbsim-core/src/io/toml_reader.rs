@@ -493,6 +493,22 @@ impl<'a> Table<'a> {
         }
     }
 
+    /// For a required key that is missing: a key written in its place, misspelled (`verison`
+    /// for `version`), reported at its own line as unknown, with `want` suggested; false if
+    /// there is none.
+    pub fn misspelled(&self, want: &str, expected: &str) -> bool {
+        let best = self
+            .t
+            .iter()
+            .map(|(k, item)| (strsim::jaro_winkler(k, want), k, item))
+            .filter(|(s, _, _)| *s > 0.8)
+            .max_by(|a, b| a.0.total_cmp(&b.0));
+        let Some((_, key, item)) = best else { return false };
+        let span = self.t.key(key).and_then(|k| k.span()).or_else(|| item.span());
+        self.ctx.error(&self.child_path(key), span, None, format!("unknown key; did you mean `{want}`? ({expected})"));
+        true
+    }
+
     /// Reports every key that no reader asked for, with the closest valid key.
     pub fn finish(self) {
         let asked = self.asked.borrow();
