@@ -137,6 +137,16 @@ impl ContactParams {
     /// Contact damping: 0 … 1e9 N·s/m; typically up to 1e6 N·s/m.
     pub const DAMPING: Plausible =
         Plausible { what: "a contact damping", unit: ("N*s/m", 1.0), min: 0.0, max: 1e9, typical: (0.0, 1e6) };
+    /// Hunt–Crossley damping over the stiffness, λ/K = 3(1 − e)/(2·v) (Hunt & Crossley; e the
+    /// restitution at impact speed v): 0 … 1e4 s/m (e = 0 at 0.15 mm/s); typically up to
+    /// 100 s/m (e = 0.3 at 1 cm/s). Checked as the ratio, so that it holds for any exponent.
+    pub const HUNT_CROSSLEY: Plausible = Plausible {
+        what: "a Hunt–Crossley damping over the stiffness, λ/K,",
+        unit: ("s/m", 1.0),
+        min: 0.0,
+        max: 1e4,
+        typical: (0.0, 100.0),
+    };
     /// Journal and race radii: 0.1 mm … 5 m; typically 2 mm … 1 m.
     pub const RADIUS: Plausible =
         Plausible { what: "a radius", unit: ("mm", 1e-3), min: 1e-4, max: 5.0, typical: (2e-3, 1.0) };
@@ -187,6 +197,9 @@ impl ContactParams {
             ));
         } else {
             issues.extend(Self::DAMPING.check("damping", self.damping));
+        }
+        if let NormalLaw::HuntCrossley { lambda, .. } = self.normal_law {
+            issues.extend(Self::HUNT_CROSSLEY.check("hunt_crossley", lambda / self.stiffness));
         }
         if !(0.0..=2.0).contains(&self.friction) {
             issues.push(Issue::error("friction", "expected a friction coefficient from 0 to 2"));

@@ -786,3 +786,33 @@ fn compressor_drop() {
     println!("thesis rig: modes kept at 1, 3, 10, 30 kHz: {rig_kept:?} of {} DOF", 4 * rig.rotor.n_nodes());
     assert_eq!(rig_kept, [8, 12, 20, 36]);
 }
+
+/// Issue 25, part 4: values that made the drop diverge at t = 0 "in the rotor", with no key,
+/// are refused by their plausibility range at their key (each 1e300 the issue listed, and a
+/// drive's speed checked like the drop speed).
+#[test]
+fn values_no_machine_has_are_refused_at_their_key() {
+    use bbsim_core::io::overrides::apply_overrides;
+    let cases: [(&[&str], &str, &str); 6] = [
+        (&["unbalance[0].magnitude=\"1e300 g*mm\""], "unbalance[0].magnitude", "expected an unbalance"),
+        (&["ambs[0].coil_resistance=\"1e300 V/A\""], "ambs[0].coil_resistance", "10 kohm"),
+        (&["environment.gravity=[0, \"-1e300 m/s^2\", 0]"], "environment.gravity", "gravity component"),
+        (&["event.drop_speed=\"1e300 rpm\""], "event.drop_speed", "rotor speed"),
+        (
+            &["backup_bearings[0].exponent=1.5", "backup_bearings[0].stiffness=\"1e10 N/m\"", "backup_bearings[0].hunt_crossley=1e300"],
+            "backup_bearings[0].hunt_crossley",
+            "Hunt–Crossley",
+        ),
+        (&["drive={ ramp = { from = \"0 rpm\", to = \"1e300 rpm\", end = \"1 s\" } }"], "drive.ramp", "rotor speed"),
+    ];
+    for (sets, path, says) in cases {
+        let mut all: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        if path.starts_with("drive") {
+            all.push("event.drop_speed=\"0 rpm\"".into());
+        }
+        let text = apply_overrides(bbsim_core::THESIS_RIG_TOML, &all).unwrap();
+        let text = if path.starts_with("drive") { text.replace("drop_speed = \"0 rpm\"", "") } else { text };
+        let e = parse_model(&text, "rig").expect_err(path).to_string();
+        assert!(e.contains(path) && e.contains(says), "{sets:?}: {e}");
+    }
+}

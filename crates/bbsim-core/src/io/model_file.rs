@@ -126,7 +126,12 @@ fn read_model(ctx: &Ctx<'_>, root: Table<'_>, default_name: &str) -> Option<Mode
     if let Some(t) = root.get("environment").and_then(|f| f.table()) {
         if let Some(f) = t.get("gravity") {
             match f.quantities(Dim::ACCELERATION) {
-                Some(g) if g.len() == 3 => gravity = [g[0], g[1], g[2]],
+                Some(g) if g.len() == 3 => {
+                    gravity = [g[0], g[1], g[2]];
+                    // the largest component, at the key
+                    let worst = g.iter().copied().max_by(|a, b| a.abs().total_cmp(&b.abs())).unwrap_or(0.0);
+                    t.report(Model::GRAVITY.check("gravity", worst).into_iter().collect());
+                }
                 Some(_) => f.error("expected three components [gx, gy, gz], e.g. [0, \"-9.81 m/s^2\", 0]"),
                 None => {}
             }
@@ -1111,8 +1116,10 @@ impl StationLocator<'_> {
 
 fn read_unbalance(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<Unbalance> {
     let node = locate.read(t, "station");
-    let magnitude =
-        t.require("magnitude", "the unbalance m·e, e.g. \"163 g*mm\"").and_then(|f| f.non_negative(Dim::MASS_LENGTH));
+    let magnitude = t
+        .require("magnitude", "the unbalance m·e, e.g. \"163 g*mm\"")
+        .and_then(|f| f.non_negative(Dim::MASS_LENGTH))
+        .filter(|m| !t.report(Unbalance::MAGNITUDE.check("magnitude", *m).into_iter().collect()));
     let phase = t.quantity_or("phase", Dim::ANGLE, 0.0);
     let start_time = match t.get("start_time") {
         Some(f) => Some(Some(f.non_negative(Dim::TIME)?)),
@@ -1375,7 +1382,9 @@ fn check_runout_overlap(root: &Table<'_>, runout: &[Runout], placed: &Placed<'_>
 
 fn read_event(t: &Table<'_>, bearings: &[String], ambs: &[String]) -> Option<Event> {
     let d = Event::default();
-    let drop_speed = t.non_negative_or("drop_speed", Dim::ANGULAR_SPEED, d.drop_speed);
+    let drop_speed = t
+        .non_negative_or("drop_speed", Dim::ANGULAR_SPEED, d.drop_speed)
+        .filter(|w| !t.report(Event::SPEED.check("drop_speed", *w).into_iter().collect()));
     let end_time = t.positive_or("end_time", Dim::TIME, d.end_time);
     let failure = match (t.get("failure_time"), t.get("never_fail"), t.get("failure_angle")) {
         (None, None, Some(f)) => {
@@ -1555,6 +1564,11 @@ fn read_drive(t: &Table<'_>) -> Option<Drive> {
             SpeedProfile { times, speeds }
         }
     };
+    // the fastest speed of the profile, at the profile's key
+    let fastest = profile.speeds.iter().copied().fold(0.0, f64::max);
+    if t.report(Event::SPEED.check(given[0], fastest).into_iter().collect()) {
+        return None;
+    }
     Some(Drive::Profile(profile))
 }
 

@@ -426,7 +426,14 @@ impl AmbParams {
             "a bias current not above the current limit",
         );
         check("coil_inductance", self.coil_inductance, pos(self.coil_inductance), "an inductance > 0 H");
-        check("coil_resistance", self.coil_resistance, nonneg(self.coil_resistance), "a resistance >= 0 ohm");
+        // a bearing coil has 0.1-100 ohm; 10 kohm is a fine-wire coil's most, beyond it the coil's
+        // L/R is a time scale no amplifier drives (and the integrator stalls on it at t = 0)
+        check(
+            "coil_resistance",
+            self.coil_resistance,
+            nonneg(self.coil_resistance) && self.coil_resistance <= 1e4,
+            "a resistance from 0 to 10 kohm (a bearing coil has 0.1-100 ohm)",
+        );
         check("sensor_range", self.sensor_range, pos(self.sensor_range), "a sensor range > 0 m");
         check("reference[0]", self.reference[0], self.reference[0].is_finite(), "a finite position in m");
         check("reference[1]", self.reference[1], self.reference[1].is_finite(), "a finite position in m");

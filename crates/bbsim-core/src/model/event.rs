@@ -1,5 +1,7 @@
 //! The delevitation event (thesis section 7.1): settle levitated, fail, drop.
 
+use crate::plausible::Plausible;
+
 /// When the AMBs fail.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Failure {
@@ -10,6 +12,19 @@ pub enum Failure {
     AtAngle { bearing: usize, angle: f64, not_before: f64 },
     /// Never (a levitated run).
     Never,
+}
+
+impl Event {
+    /// A rotor speed (the drop speed, a drive's): 0 … 10⁶ rpm; typically up to 2·10⁵ rpm (small
+    /// turbomachines run at 10⁵–5·10⁵ rpm, ultracentrifuges at 1.5·10⁵). Beyond it no rotor
+    /// holds together, and the drop diverges at t = 0.
+    pub const SPEED: Plausible = Plausible {
+        what: "a rotor speed",
+        unit: ("rpm", crate::units::RPM),
+        min: 0.0,
+        max: 1e6 * crate::units::RPM,
+        typical: (0.0, 2e5 * crate::units::RPM),
+    };
 }
 
 /// The event of a run.

@@ -54,6 +54,18 @@ pub struct PlacedAmbModel {
     pub model: amb::AmbModel,
 }
 
+impl Model {
+    /// A component of gravity: ±10⁴ m/s² (a thousand g: a shock test's most); typically up to
+    /// 100 m/s² (a ship's or a vehicle's machine under load).
+    pub const GRAVITY: crate::plausible::Plausible = crate::plausible::Plausible {
+        what: "a gravity component",
+        unit: ("m/s^2", 1.0),
+        min: -1e4,
+        max: 1e4,
+        typical: (-100.0, 100.0),
+    };
+}
+
 /// A validated model, in SI units.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Model {

@@ -1,5 +1,7 @@
 //! Unbalance planes (thesis section 4.4).
 
+use crate::plausible::Plausible;
+
 /// An unbalance m·e at a node with a phase relative to the rotor's angle reference.
 ///
 /// The force on the rotor with ψ = θ + φ (θ = ∫Ω dt) is the d'Alembert force of the eccentric
@@ -21,6 +23,11 @@ pub struct Unbalance {
 }
 
 impl Unbalance {
+    /// Magnitude m·e: 0 … 1 000 kg·m; typically up to 10 kg·m (a 10 t rotor's blade loss at
+    /// 1 mm). Beyond it no rotor holds together.
+    pub const MAGNITUDE: Plausible =
+        Plausible { what: "an unbalance", unit: ("g*mm", 1e-6), min: 0.0, max: 1e3, typical: (0.0, 10.0) };
+
     /// Force (x, y) on the rotor, N, at rotor angle θ, speed Ω and acceleration Ω̇.
     #[inline]
     pub fn force(&self, angle: f64, speed: f64, acceleration: f64) -> [f64; 2] {
