@@ -410,3 +410,14 @@ fn write_example_records() {
         std::fs::write(dir.join(name), s).unwrap();
     }
 }
+
+/// Issue 25, part 4: a time that does not increase, or a sample that is not finite, is named
+/// by its sample (the record's data row) and its values, not only "time = not increasing".
+#[test]
+fn bad_samples_are_named_by_their_row() {
+    let t = [0.0, 0.1, 0.1, 0.3];
+    let e = speed_from_samples(&t, &[100.0, 99.0, 98.0, 97.0], 1).unwrap_err().to_string();
+    assert!(e.contains("time of sample 3 (data row 3) = 0.1 s") && e.contains("after the sample before's 0.1 s"), "{e}");
+    let e = speed_from_samples(&[0.0, 0.1, 0.2], &[100.0, f64::NAN, 98.0], 1).unwrap_err().to_string();
+    assert!(e.contains("sample 2 (data row 2) is not finite"), "{e}");
+}

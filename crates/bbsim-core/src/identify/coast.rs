@@ -30,14 +30,18 @@ fn check_samples(what: &str, t: &[f64], v: &[f64]) -> Result<(), IdentifyError> 
             expected: "one value per time".into(),
         });
     }
-    if t.iter().chain(v).any(|x| !x.is_finite()) {
-        return Err(IdentifyError::Degenerate { what: what.into(), why: "a sample is not finite".into() });
+    // the samples are the record's data rows, numbered from 1 as a table's
+    if let Some(i) = (0..t.len()).find(|&i| !(t[i].is_finite() && v[i].is_finite())) {
+        return Err(IdentifyError::Degenerate {
+            what: what.into(),
+            why: format!("sample {} (data row {}) is not finite: t = {}, value {}", i + 1, i + 1, t[i], v[i]),
+        });
     }
-    if t.windows(2).any(|w| w[1] <= w[0]) {
+    if let Some(i) = (1..t.len()).find(|&i| t[i] <= t[i - 1]) {
         return Err(IdentifyError::Invalid {
-            what: format!("{what}: time"),
-            value: "not increasing".into(),
-            expected: "strictly increasing sample times".into(),
+            what: format!("{what}: time of sample {} (data row {})", i + 1, i + 1),
+            value: format!("{} s", t[i]),
+            expected: format!("a time after the sample before's {} s (strictly increasing sample times)", t[i - 1]),
         });
     }
     Ok(())
