@@ -298,3 +298,34 @@ fn generate_examples() {
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("slow_roll.csv"), s).unwrap();
 }
+
+/// Issue 25, part 4: column units in `identify` are checked, not guessed. A column whose name
+/// states a unit of another dimension (`x_kg`) is refused by name; `--length-unit` that
+/// contradicts the unit a name states (`x_um` with `--length-unit mm`) is refused; and µm data
+/// in columns without a unit (read as metres) fit a 290 m "clearance", which is refused with
+/// the way out.
+#[test]
+fn identify_checks_the_column_units() {
+    let d = tmp("units");
+    let text = std::fs::read_to_string(examples().join("clearance/pushed_round.csv")).unwrap();
+    let write = |name: &str, header: &str| -> String {
+        let p = d.join(name);
+        std::fs::write(&p, text.replacen("t_s,x_um,y_um", header, 1)).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let err = |o: &Output| String::from_utf8_lossy(&o.stderr).to_string();
+    let kg = write("kg.csv", "t_s,x_kg,y_kg");
+    let o = bbsim(&["identify", "clearance", &kg, "--x", "x_kg", "--y", "y_kg"]);
+    assert!(!o.status.success() && err(&o).contains("`x_kg` states the unit `kg`, which measures a mass"), "{}", err(&o));
+    let um = examples().join("clearance/pushed_round.csv");
+    let o = bbsim(&["identify", "clearance", um.to_str().unwrap(), "--length-unit", "mm"]);
+    assert!(!o.status.success() && err(&o).contains("--length-unit mm contradicts column `x_um`"), "{}", err(&o));
+    let bare = write("bare.csv", "t_s,x,y");
+    let o = bbsim(&["identify", "clearance", &bare, "--x", "x", "--y", "y"]);
+    assert!(!o.status.success() && err(&o).contains("--length-unit um"), "{}", err(&o));
+    // the way out works, and the stated unit given again is no contradiction
+    let o = bbsim(&["identify", "clearance", &bare, "--x", "x", "--y", "y", "--length-unit", "um"]);
+    assert!(o.status.success(), "{}", err(&o));
+    let o = bbsim(&["identify", "clearance", um.to_str().unwrap(), "--length-unit", "um"]);
+    assert!(o.status.success(), "{}", err(&o));
+}

@@ -436,13 +436,7 @@ pub fn column_unit_factor(name: &str, dim: Dim) -> Option<f64> {
 /// The unit a column name states, as a conversion to SI ([`column_unit_factor`]'s names, and a
 /// temperature's suffix `_c`, `_k`, `_f` for °C, K and °F: `bb1_race_temp_c`, `T [degF]`).
 pub fn column_unit(name: &str, dim: Dim) -> Option<Conversion> {
-    let bracket = name
-        .rfind(['[', '('])
-        .and_then(|i| name[i + 1..].find([']', ')']).map(|j| name[i + 1..i + 1 + j].trim().to_string()));
-    let unit = match bracket {
-        Some(u) => u,
-        None => name.rsplit_once('_').map(|(_, u)| u.to_string())?,
-    };
+    let unit = column_unit_text(name)?;
     let unit = match unit.as_str() {
         "um" | "µm" => "um",
         "c" | "C" if dim.temperature != 0 => "°C",
@@ -453,6 +447,18 @@ pub fn column_unit(name: &str, dim: Dim) -> Option<Conversion> {
     let at = |v: f64| parse_quantity(&format!("{v} {unit}"), dim).ok();
     let (zero, one) = (at(0.0)?, at(1.0)?);
     Some(Conversion { factor: one - zero, offset: zero })
+}
+
+/// The unit text a column name states, if any: the text in its last brackets (`x [um]`,
+/// `t (ms)`), else the part after its last underscore (`x_um`), whatever it measures.
+pub fn column_unit_text(name: &str) -> Option<String> {
+    let bracket = name
+        .rfind(['[', '('])
+        .and_then(|i| name[i + 1..].find([']', ')']).map(|j| name[i + 1..i + 1 + j].trim().to_string()));
+    match bracket {
+        Some(u) => Some(u),
+        None => name.rsplit_once('_').map(|(_, u)| u.to_string()),
+    }
 }
 
 /// A unit's conversion to SI: SI = value·`factor` + `offset` (the offset is 0 but for an affine

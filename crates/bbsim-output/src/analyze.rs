@@ -240,10 +240,7 @@ fn read_samples(a: &AnalyzeArgs, path: &Path) -> Result<Samples> {
     let x_name = a.x.clone().unwrap_or(x_name);
     let y_name = a.y.clone().unwrap_or(y_name);
     let length_factor = |name: &str| -> Result<f64> {
-        match &a.length_unit {
-            Some(u) => quantity(&format!("1 {u}"), Dim::LENGTH, "--length-unit"),
-            None => Ok(unit_factor(name, Dim::LENGTH).unwrap_or(1.0)),
-        }
+        crate::record::column_factor(name, Dim::LENGTH, a.length_unit.as_deref().map(|u| ("--length-unit", u)))
     };
     let x = rec.finite_column(&x_name, length_factor(&x_name)?)?;
     let y = rec.finite_column(&y_name, length_factor(&y_name)?)?;

@@ -119,6 +119,37 @@ impl Record {
 
 pub use bbsim_core::units::{column_unit, column_unit_factor as unit_factor};
 
+/// The SI factor of column `name` in `dim`: `unit` if the user gave one (`(flag, unit)`, e.g.
+/// `("--length-unit", "um")`), else the unit the name states (`x_um`, `y [mm]`), else 1 (SI).
+/// An error when the name states a unit of another dimension (`x_kg` as a length), or one that
+/// the given unit contradicts (`x_mm` with `--length-unit um`): a silent choice would misread
+/// the record by orders of magnitude.
+pub fn column_factor(name: &str, dim: Dim, unit: Option<(&str, &str)>) -> Result<f64> {
+    use bbsim_core::units::{parse_quantity, UnitError};
+    let stated = bbsim_core::units::column_unit_text(name).map(|u| if u == "µm" { "um".to_string() } else { u });
+    let stated_factor = match stated.as_deref().map(|u| (u, parse_quantity(&format!("1 {u}"), dim))) {
+        Some((u, Err(UnitError::WrongDimension { found }))) => bail!(
+            "column `{name}` states the unit `{u}`, which measures {found}: expected {} (name it with one, as `x_um` or \
+             `x [mm]`, or choose another column)",
+            dim.describe()
+        ),
+        Some((_, Ok(f))) => Some(f),
+        _ => None,
+    };
+    match unit {
+        Some((flag, u)) => {
+            let f = parse_quantity(&format!("1 {u}"), dim).map_err(|e| anyhow::anyhow!("{flag} {u}: {e}"))?;
+            if let (Some(s), Some(text)) = (stated_factor, &stated) {
+                if (s - f).abs() > 1e-12 * s.abs() {
+                    bail!("{flag} {u} contradicts column `{name}`, whose name states `{text}`: give one of them");
+                }
+            }
+            Ok(f)
+        }
+        None => Ok(stated_factor.unwrap_or(1.0)),
+    }
+}
+
 fn read_csv(path: &Path) -> Result<Record> {
     let mut rd = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)

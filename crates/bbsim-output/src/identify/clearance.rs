@@ -10,7 +10,7 @@ use serde_json::json;
 
 use super::{quantity_arg, Identified, ModelKey, Row};
 use crate::plot::{LinePlot, PlotColor, Series};
-use crate::record::{unit_factor, Record};
+use crate::record::Record;
 
 /// What `bbsim identify clearance` is given.
 #[derive(Debug, Clone, Default)]
@@ -39,10 +39,7 @@ pub struct ClearanceInput {
 /// The SI factor of a length column: `--length-unit` if given, else the unit its name states
 /// (`x_um`), else 1 (m).
 pub fn length_factor(name: &str, length_unit: Option<&str>) -> Result<f64> {
-    match length_unit {
-        Some(u) => quantity_arg("--length-unit", &format!("1 {u}"), Dim::LENGTH),
-        None => Ok(unit_factor(name, Dim::LENGTH).unwrap_or(1.0)),
-    }
+    crate::record::column_factor(name, Dim::LENGTH, length_unit.map(|u| ("--length-unit", u)))
 }
 
 /// Reads the records and fits the circle (`bbsim identify clearance`).
@@ -77,6 +74,18 @@ pub fn identify_clearance(a: &ClearanceInput) -> Result<Identified> {
             "identify clearance: the fitted radius {:.2} µm less --deflection {:.2} µm is not a clearance",
             f.radius * 1e6,
             deflection * 1e6
+        );
+    }
+    // no bearing has such a clearance: a record in µm read as metres, most likely
+    let range = bbsim_core::contact::ContactParams::CLEARANCE;
+    if clearance > range.max || clearance < range.min {
+        bail!(
+            "identify clearance: a clearance of {} m fitted to {source}, where a backup bearing's lies between {} and \
+             {} m: are the columns in another unit than their names say? Name them with it (x_um, `x [mm]`) or give \
+             --length-unit um",
+            bbsim_core::units::short(clearance),
+            bbsim_core::units::short(range.min),
+            bbsim_core::units::short(range.max)
         );
     }
     let um = |v: f64| format!("{:.2} µm", v * 1e6);

@@ -24,7 +24,7 @@ use std::path::Path;
 use anyhow::{bail, Context, Result};
 use bbsim_core::units::{parse_quantity, Dim};
 
-use crate::record::{unit_factor, Record};
+use crate::record::Record;
 
 pub mod bearing_friction;
 pub mod clearance;
@@ -51,7 +51,7 @@ pub use windage::{identify_windage, WindageInput};
 /// The column `name` of `rec` in SI units of `dim`: the unit its name states (`x_um`,
 /// `t [ms]`), or SI when it states none.
 pub fn column_si(rec: &Record, name: &str, dim: Dim) -> Result<Vec<f64>> {
-    rec.finite_column(name, unit_factor(name, dim).unwrap_or(1.0))
+    rec.finite_column(name, crate::record::column_factor(name, dim, None)?)
 }
 
 /// A quantity argument (`"290 um"`, `"0.0225 kg*m^2"`) in SI units of `dim`; `what` names
