@@ -137,6 +137,13 @@ impl ContactParams {
     /// Contact damping: 0 … 1e9 N·s/m; typically up to 1e6 N·s/m.
     pub const DAMPING: Plausible =
         Plausible { what: "a contact damping", unit: ("N*s/m", 1.0), min: 0.0, max: 1e9, typical: (0.0, 1e6) };
+    /// A Hertzian contact's stiffness, K in N/mⁿ, checked as its tangent stiffness n·K·δⁿ⁻¹ at
+    /// δ = [`HERTZ_PENETRATION`](Self::HERTZ_PENETRATION) against the linear law's range (a
+    /// steel ball's K ≈ 1e10 N/m^1.5 gives 5e7 N/m).
+    pub const HERTZ_STIFFNESS: Plausible =
+        Plausible { what: "a Hertzian contact's tangent stiffness n·K·δⁿ⁻¹ at δ = 10 µm", ..Self::STIFFNESS };
+    /// The penetration at which a Hertzian stiffness is checked, m.
+    pub const HERTZ_PENETRATION: f64 = 1e-5;
     /// Hunt–Crossley damping over the stiffness, λ/K = 3(1 − e)/(2·v) (Hunt & Crossley; e the
     /// restitution at impact speed v): 0 … 1e4 s/m (e = 0 at 0.15 mm/s); typically up to
     /// 100 s/m (e = 0.3 at 1 cm/s). Checked as the ratio, so that it holds for any exponent.
@@ -156,9 +163,17 @@ impl ContactParams {
     /// journal radius, and the journal sits inside the race (R_journal < R_race, the rolling
     /// ratio of the race speed); the damping dissipates; μ lies in [0, 2].
     pub fn validate(&self) -> Vec<Issue> {
+        // a Hertzian K is in N/mⁿ: its range is the linear one's for its tangent stiffness
+        // n·K·δⁿ⁻¹ at a typical penetration of 10 µm
+        let stiffness = match self.normal_law {
+            NormalLaw::Linear => Self::STIFFNESS.check("stiffness", self.stiffness),
+            NormalLaw::HuntCrossley { exponent: n, .. } => {
+                Self::HERTZ_STIFFNESS.check("stiffness", n * self.stiffness * Self::HERTZ_PENETRATION.powf(n - 1.0))
+            }
+        };
         let mut issues: Vec<Issue> = [
             Self::CLEARANCE.check("clearance", self.clearance),
-            Self::STIFFNESS.check("stiffness", self.stiffness),
+            stiffness,
             Self::RADIUS.check("journal_radius", self.journal_radius),
             Self::RADIUS.check("race_radius", self.race_radius),
         ]

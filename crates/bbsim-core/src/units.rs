@@ -449,6 +449,31 @@ pub fn column_unit(name: &str, dim: Dim) -> Option<Conversion> {
     Some(Conversion { factor: one - zero, offset: zero })
 }
 
+/// A quantity in a unit over a fractional power of a length, as a Hertzian law's constants
+/// are: `"1e10 N/m^1.5"`, `"3e5 N/mm^1.5"`, `"1e9 N*s/m^2.5"` (`m**1.5` too). The numerator
+/// has dimension `numerator`, the denominator is a length to the power `power` (checked: a
+/// `"1e10 N/m"` for n = 1.5 is refused); the value in SI units. A bare number is SI.
+pub fn parse_power_law(text: &str, numerator: Dim, power: f64) -> Result<f64, String> {
+    let t = text.trim();
+    let n = number_prefix_len(t);
+    let value: f64 = t[..n].replace('_', "").parse().map_err(|_| "no number".to_string())?;
+    let unit = t[n..].trim();
+    if unit.is_empty() {
+        return Ok(value);
+    }
+    let (num, den) = unit.rsplit_once('/').ok_or_else(|| format!("`{unit}` is not a unit over a length to the power {power}"))?;
+    let (length, p) = match den.split_once("**").or_else(|| den.split_once('^')) {
+        Some((l, p)) => (l.trim(), p.trim().parse::<f64>().map_err(|_| format!("`{p}` is not a power"))?),
+        None => (den.trim(), 1.0),
+    };
+    if (p - power).abs() > 1e-9 {
+        return Err(format!("the unit's length is to the power {p}, where the law's exponent asks for {power}"));
+    }
+    let l = parse_quantity(&format!("1 {length}"), Dim::LENGTH).map_err(|e| format!("`{length}`: {e}"))?;
+    let f = parse_quantity(&format!("1 {}", num.trim()), numerator).map_err(|e| format!("`{}`: {e}", num.trim()))?;
+    Ok(value * f / l.powf(p))
+}
+
 /// The unit text a column name states, if any: the text in its last brackets (`x [um]`,
 /// `t (ms)`), else the part after its last underscore (`x_um`), whatever it measures.
 pub fn column_unit_text(name: &str) -> Option<String> {
@@ -563,6 +588,19 @@ mod tests {
         assert!(close(column_unit_factor("x_um", Dim::LENGTH).unwrap(), 1e-6));
         // `_c` is a temperature's suffix only where a temperature is asked for
         assert_eq!(column_unit("speed_c", Dim::LENGTH), None);
+    }
+
+    /// A Hertzian law's constants: a length to a fractional power, the power checked.
+    #[test]
+    fn power_law_units() {
+        let k = |s: &str| parse_power_law(s, Dim::FORCE, 1.5);
+        assert!(close(k("1e10 N/m^1.5").unwrap(), 1e10) && close(k("1e10 N/m**1.5").unwrap(), 1e10));
+        assert!(close(k("1 N/mm^1.5").unwrap(), 1e-3f64.powf(-1.5)) && close(k("2e10").unwrap(), 2e10));
+        assert!(close(k("3 kN/m^1.5").unwrap(), 3e3));
+        assert!(k("1e10 N/m").unwrap_err().contains("power 1"));
+        assert!(k("1e10 kg/m^1.5").is_err());
+        let lambda = parse_power_law("1e9 N*s/m^2.5", Dim { time: -1, ..Dim::FORCE }, 2.5).unwrap();
+        assert!(close(lambda, 1e9));
     }
 
     #[test]

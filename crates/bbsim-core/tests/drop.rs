@@ -1,6 +1,7 @@
 //! Whole-drop checks of the simulation against closed forms
 //! (docs/validation.md#closed-form-checks).
 
+use bbsim_core::contact::NormalLaw;
 use bbsim_core::io::parse_model;
 use bbsim_core::simulation::{Simulation, FINAL_RACE_SPEED, MAX_PENETRATION, PEAK_CONTACT_FORCE};
 use bbsim_core::units::RPM;
@@ -458,6 +459,34 @@ end_time = "0.3 s"
     sim.run(|v| last = v[pc], |_, _| {}).unwrap();
     let expected = (m * 9.81 / 2e10f64).powf(1.0 / 1.5);
     assert!((last - expected).abs() < 1e-3 * expected, "penetration {last} m, expected {expected} m");
+}
+
+/// Issue 25, part 4: the Hertzian law's constants in their own units. K in N/m^1.5 and λ in
+/// N·s/m^2.5 parse (also with prefixes: 1 N/mm^1.5 is 3.16e4 N/m^1.5), a K in N/m (the linear
+/// law's unit) is refused for n = 1.5, a `damping` is refused (the law does not use it), and
+/// K's range is the linear one's for its tangent stiffness at 10 µm.
+#[test]
+fn hertzian_constants_take_their_units() {
+    let model = |lines: &str| {
+        point_rotor(&format!(
+            "[[backup_bearings]]\nname = \"bb1\"\nclearance = \"290 um\"\nexponent = 1.5\n{lines}\n[event]\ndrop_speed = 0\nend_time = \"0.01 s\"\n"
+        ))
+    };
+    let m = parse_model(&model("stiffness = \"2e10 N/m^1.5\"\nhunt_crossley = \"1e12 N*s/m^2.5\""), "h").unwrap();
+    let c = &m.backup_bearings[0].1.contact;
+    assert!((c.stiffness - 2e10).abs() < 1.0, "{}", c.stiffness);
+    assert!(matches!(c.normal_law, NormalLaw::HuntCrossley { lambda, .. } if (lambda - 1e12).abs() < 1.0));
+    let m = parse_model(&model("stiffness = \"632.45553 N/mm^1.5\""), "h").unwrap();
+    assert!((m.backup_bearings[0].1.contact.stiffness / 2e7 - 1.0).abs() < 1e-6, "{}", m.backup_bearings[0].1.contact.stiffness);
+    for (lines, path, says) in [
+        ("stiffness = \"2e10 N/m\"", "backup_bearings[0].stiffness", "to the power 1, where the law's exponent asks for 1.5"),
+        ("stiffness = 2e10\ndamping = \"100 N*s/m\"", "backup_bearings[0].damping", "not used by the Hertzian law"),
+        ("stiffness = \"1e20 N/m^1.5\"", "backup_bearings[0].stiffness", "tangent stiffness"),
+        ("stiffness = 2e10\nhunt_crossley = \"1e12 N*s/m^1.5\"", "backup_bearings[0].hunt_crossley", "asks for 2.5"),
+    ] {
+        let e = parse_model(&model(lines), "h").expect_err(lines).to_string();
+        assert!(e.contains(path) && e.contains(says), "{lines}: {e}");
+    }
 }
 
 /// A backup bearing in a flexible housing (Figure 8): the rotor resting in it settles with the

@@ -799,7 +799,7 @@ fn values_no_machine_has_are_refused_at_their_key() {
         (&["environment.gravity=[0, \"-1e300 m/s^2\", 0]"], "environment.gravity", "gravity component"),
         (&["event.drop_speed=\"1e300 rpm\""], "event.drop_speed", "rotor speed"),
         (
-            &["backup_bearings[0].exponent=1.5", "backup_bearings[0].stiffness=\"1e10 N/m\"", "backup_bearings[0].hunt_crossley=1e300"],
+            &["backup_bearings[0].exponent=1.5", "backup_bearings[0].stiffness=\"1e10 N/m^1.5\"", "backup_bearings[0].hunt_crossley=1e300"],
             "backup_bearings[0].hunt_crossley",
             "Hunt–Crossley",
         ),
@@ -812,6 +812,8 @@ fn values_no_machine_has_are_refused_at_their_key() {
         }
         let text = apply_overrides(bbsim_core::THESIS_RIG_TOML, &all).unwrap();
         let text = if path.starts_with("drive") { text.replace("drop_speed = \"0 rpm\"", "") } else { text };
+        // the Hertzian law takes no `damping` (the rig's bb1 has one)
+        let text = if path.contains("hunt_crossley") { text.replacen("damping = \"2000 N*s/m\"", "", 1) } else { text };
         let e = parse_model(&text, "rig").expect_err(path).to_string();
         assert!(e.contains(path) && e.contains(says), "{sets:?}: {e}");
     }

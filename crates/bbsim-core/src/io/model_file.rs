@@ -1652,6 +1652,38 @@ fn set(t: &Table<'_>, key: &'static str, dim: Dim, positive: bool, field: &mut f
     }
 }
 
+/// Reads `key`, a Hertzian law's constant, into `field` if given: `unit`/m^`power` (a string,
+/// [`parse_power_law`](crate::units::parse_power_law)) or a bare number in SI; false after
+/// recording a problem.
+fn power_law(t: &Table<'_>, key: &'static str, numerator: Dim, unit: &str, power: f64, field: &mut f64) -> bool {
+    let Some(f) = t.get(key) else { return true };
+    let what = if key == "stiffness" { "the Hertzian stiffness K" } else { "the Hunt–Crossley damping λ" };
+    let expected = format!("expected {what} in {unit}/m^{power}, e.g. \"1e10 {unit}/m^{power}\", or a number in SI units");
+    let v = if f.is_str() {
+        let s = f.string().unwrap_or_default();
+        crate::units::parse_power_law(s, numerator, power).map_err(|e| format!("{expected}; {e}"))
+    } else {
+        // a bare number, in SI (its own message if it is not a number)
+        f.quantity(Dim::NONE).ok_or_else(String::new)
+    };
+    match v {
+        Ok(v) if v.is_finite() && v >= 0.0 => {
+            *field = v;
+            true
+        }
+        Ok(_) => {
+            f.error(format!("{expected} that is not negative"));
+            false
+        }
+        Err(e) => {
+            if !e.is_empty() {
+                f.error(e);
+            }
+            false
+        }
+    }
+}
+
 /// A station reference: `station = "name"`, or `node`/`z`; by default the station named like
 /// the component.
 fn component_node(t: &Table<'_>, locate: &StationLocator<'_>, key: &'static str, name: Option<&str>) -> Option<usize> {
@@ -1779,18 +1811,40 @@ fn read_backup_bearing(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<(us
     let mut ok = true;
     ok &= t.require("clearance", "the radial clearance, e.g. \"290 um\"").is_some();
     ok &= set(t, "clearance", Dim::LENGTH, true, &mut c.clearance);
-    ok &= set(t, "stiffness", Dim::STIFFNESS, true, &mut c.stiffness);
-    ok &= set(t, "damping", Dim::DAMPING, false, &mut c.damping);
+    // the Hertzian law's exponent first: it sets the stiffness's unit, N/mⁿ
+    let exponent = match t.get("exponent") {
+        Some(f) => match f.positive(Dim::NONE) {
+            Some(n) => Some(n),
+            None => {
+                ok = false;
+                None
+            }
+        },
+        None => None,
+    };
+    match exponent {
+        None => {
+            ok &= set(t, "stiffness", Dim::STIFFNESS, true, &mut c.stiffness);
+            ok &= set(t, "damping", Dim::DAMPING, false, &mut c.damping);
+        }
+        Some(n) => {
+            ok &= power_law(t, "stiffness", Dim::FORCE, "N", n, &mut c.stiffness);
+            if t.has("damping") {
+                t.key_error("damping", "not used by the Hertzian law (`exponent`): its damping is `hunt_crossley`");
+                ok = false;
+            }
+        }
+    }
     ok &= set(t, "friction", Dim::NONE, false, &mut c.friction);
     ok &= set(t, "slip_regularisation", Dim { length: 1, time: -1, ..Dim::NONE }, true, &mut c.slip_regularisation);
     ok &= set(t, "journal_radius", Dim::LENGTH, true, &mut c.journal_radius);
     ok &= set(t, "race_radius", Dim::LENGTH, true, &mut c.race_radius);
     ok &= set(t, "race_inertia", Dim::INERTIA, true, &mut b.race_inertia);
     c.whirl_slip = t.bool_or("whirl_slip", true).unwrap_or(true);
-    if let Some(f) = t.get("exponent") {
-        let n = f.positive(Dim::NONE);
-        let lambda = t.quantity_or("hunt_crossley", Dim::NONE, 0.0);
-        match (n, lambda) {
+    if let Some(n) = exponent {
+        let mut lambda = 0.0;
+        let read = power_law(t, "hunt_crossley", Dim { time: -1, ..Dim::FORCE }, "N*s", n + 1.0, &mut lambda);
+        match (Some(n), read.then_some(lambda)) {
             (Some(exponent), Some(lambda)) if lambda >= 0.0 => {
                 c.normal_law = NormalLaw::HuntCrossley { exponent, lambda }
             }
@@ -1800,7 +1854,7 @@ fn read_backup_bearing(t: &Table<'_>, locate: &StationLocator<'_>) -> Option<(us
             }
             _ => ok = false,
         }
-    } else if t.has("hunt_crossley") {
+    } else if t.has("hunt_crossley") && !t.has("exponent") {
         t.key_error("hunt_crossley", "`hunt_crossley` needs the Hertzian `exponent`");
         ok = false;
     }
