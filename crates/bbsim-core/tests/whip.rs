@@ -227,3 +227,25 @@ fn deep_whip_band_rolls_deep_and_steady_with_a_warning() {
     assert_eq!(deep.len(), 1, "{:?}", summary.warnings);
     assert_eq!(deep[0].key.as_deref(), Some("backup_bearings[0].stiffness"));
 }
+
+/// Issue 25, part 5: a whip whose rolling orbit lies deeper than the journal radius (Λ = 15:
+/// ρ − 1 = 14.5 clearances, 14.5 mm into a 10 mm journal) passes through the bearing while it
+/// grows, and the run says so by the orbit's diagnosis, `SimError::Whirl` (a growing backward
+/// whirl or whip at the contact frequency), not as a contact too soft for the loads.
+#[test]
+fn a_whip_deeper_than_the_journal_is_named_by_its_diagnosis() {
+    let lambda = 15.0;
+    let (_, r, _) = closed_form(mass(), spin_for(lambda));
+    assert!(r - C > R, "the steady orbit's depth {} m lies beyond the journal radius", r - C);
+    let model = parse_model(&model_text(spin_for(lambda), 0.0, 0.5, 10_000.0), "whip").unwrap();
+    let err = Simulation::new(&model).unwrap().run(|_| {}, |_, _| {}).expect_err("the whip passes through");
+    match &err {
+        bbsim_core::simulation::SimError::Whirl { bearing, penetration_um, diagnosis, .. } => {
+            assert_eq!(bearing, "bb1");
+            assert!(*penetration_um > R * 1e6, "{penetration_um} µm");
+            assert!(diagnosis.growth_rate_per_s > 0.0, "{diagnosis:?}");
+        }
+        other => panic!("expected the whirl's diagnosis, got: {other}"),
+    }
+    assert!(err.to_string().contains("more than the journal radius) by"), "{err}");
+}
