@@ -173,3 +173,14 @@ fn bearing_friction_from_a_sleeved_coast_down() {
     assert!(!ok && err.contains("--windage"), "{err}");
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// Issue 25, part 4: a fitting window that holds none of the record's readings is named by its
+/// flags, with where the readings are, instead of "0 usable points".
+#[test]
+fn a_window_beside_the_record_is_named_by_its_flags() {
+    let rec = example("levitated_coast_down.csv");
+    let r = rec.to_str().unwrap();
+    let (ok, _, err) = bbsim(&["identify", "windage", r, "--inertia", "0.0225 kg*m^2", "--from", "500 s", "--to", "600 s"]);
+    assert!(!ok && err.contains("--from 500 s --to 600 s: the window holds none of the record's"), "{err}");
+    assert!(err.contains("they span") && !err.contains("usable points"), "{err}");
+}

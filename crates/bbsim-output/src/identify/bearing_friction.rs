@@ -55,7 +55,7 @@ pub fn identify_bearing_friction(a: &BearingFrictionInput) -> Result<Identified>
     let known = move |w: f64| drag.torque(ip_rotor, w).torque / ip;
     let terms = CoastTerms { fit, transition_speed: 0.1 };
     let f =
-        fit_coast_down(&rec, terms, Some(&known), window(&a.speed)?).map_err(|e| anyhow::anyhow!("{source}: {e}"))?;
+        fit_coast_down(&rec, terms, Some(&known), window(&a.speed, &rec)?).map_err(|e| anyhow::anyhow!("{source}: {e}"))?;
     let mut warnings = rec.warnings.clone();
     warnings.extend(f.warnings.iter().cloned());
     let (lo, hi) = f.range;

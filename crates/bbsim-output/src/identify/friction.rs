@@ -62,7 +62,7 @@ pub fn identify_friction(a: &FrictionInput) -> Result<Identified> {
     let drag = a.windage.as_deref().map(windage_arg).transpose()?;
     let wind = drag.as_ref().map(|(d, _)| move |w: f64| d.torque(ip, w).torque / ip);
     let wref: Option<&dyn Fn(f64) -> f64> = wind.as_ref().map(|f| f as &dyn Fn(f64) -> f64);
-    let s = steady_deceleration(&rec, window(&a.speed)?, wref).map_err(|e| anyhow::anyhow!("{source}: {e}"))?;
+    let s = steady_deceleration(&rec, window(&a.speed, &rec)?, wref).map_err(|e| anyhow::anyhow!("{source}: {e}"))?;
     let f = friction_factor(s.deceleration, s.std, ip, r, weight).map_err(|e| anyhow::anyhow!("{source}: {e}"))?;
     let mut warnings = rec.warnings.clone();
     warnings.extend(s.warnings.iter().cloned());

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::Result;
+use anyhow::{bail, Result};
 use bbsim_core::identify::coast::{speed_from_keyphasor, speed_from_samples};
 use bbsim_core::identify::SpeedRecord;
 use bbsim_core::units::Dim;
@@ -56,12 +56,30 @@ pub fn read_speed(a: &SpeedInput) -> Result<(SpeedRecord, String)> {
     Ok((sr, what))
 }
 
-/// The fitting window `from`–`to` asks for, if any.
-pub fn window(a: &SpeedInput) -> Result<Option<(f64, f64)>> {
+/// The fitting window `from`–`to` asks for, if any; an error naming the flags when it holds
+/// none of the record's speed readings (a fit would only say "0 usable points").
+pub fn window(a: &SpeedInput, rec: &SpeedRecord) -> Result<Option<(f64, f64)>> {
     let from = a.from.as_deref().map(|s| quantity_arg("--from", s, Dim::TIME)).transpose()?;
     let to = a.to.as_deref().map(|s| quantity_arg("--to", s, Dim::TIME)).transpose()?;
-    Ok(match (from, to) {
-        (None, None) => None,
-        (f, t) => Some((f.unwrap_or(f64::NEG_INFINITY), t.unwrap_or(f64::INFINITY))),
-    })
+    let w = match (from, to) {
+        (None, None) => return Ok(None),
+        (f, t) => (f.unwrap_or(f64::NEG_INFINITY), t.unwrap_or(f64::INFINITY)),
+    };
+    let inside = rec.t.iter().filter(|&&t| t >= w.0 && t <= w.1).count();
+    if inside == 0 {
+        let flags: Vec<String> = [("--from", &a.from), ("--to", &a.to)]
+            .iter()
+            .filter_map(|(f, v)| v.as_ref().map(|v| format!("{f} {v}")))
+            .collect();
+        let span = match (rec.t.first(), rec.t.last()) {
+            (Some(a), Some(b)) => format!("they span {} … {} s", bbsim_core::units::short(*a), bbsim_core::units::short(*b)),
+            _ => "there are none".into(),
+        };
+        bail!(
+            "{}: the window holds none of the record's {} speed readings ({span}): move it onto them",
+            flags.join(" "),
+            rec.t.len()
+        );
+    }
+    Ok(Some(w))
 }

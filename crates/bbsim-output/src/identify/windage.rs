@@ -56,7 +56,7 @@ pub fn identify_windage(a: &WindageInput) -> Result<Identified> {
     let ts =
         a.transition_speed.as_deref().map(|s| positive("--transition-speed", s, Dim::ANGULAR_SPEED)).transpose()?;
     let terms = CoastTerms { fit, transition_speed: ts.unwrap_or(default_ts) };
-    let f = fit_coast_down(&rec, terms, None, window(&a.speed)?).map_err(|e| anyhow::anyhow!("{source}: {e}"))?;
+    let f = fit_coast_down(&rec, terms, None, window(&a.speed, &rec)?).map_err(|e| anyhow::anyhow!("{source}: {e}"))?;
     let mut warnings = rec.warnings.clone();
     warnings.extend(f.warnings.iter().cloned());
     let (lo, hi) = f.range;
