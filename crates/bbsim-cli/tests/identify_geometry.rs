@@ -329,3 +329,17 @@ fn identify_checks_the_column_units() {
     let o = bbsim(&["identify", "clearance", um.to_str().unwrap(), "--length-unit", "um"]);
     assert!(o.status.success(), "{}", err(&o));
 }
+
+/// Issue 25, part 4: a keyphasor angle of 1e300 deg was blamed on `--bins`; it is refused as
+/// itself.
+#[test]
+fn runout_refuses_a_keyphasor_angle_beyond_a_turn() {
+    let rec = examples().join("runout/slow_roll.csv");
+    let o = bbsim(&[
+        "identify", "runout", rec.to_str().unwrap(), "--probe", "x", "--keyphasor", "keyphasor_V", "--amb", "amb1",
+        "--station", "sensor1", "--spin", "cw", "--keyphasor-angle", "1e300 deg", "--no-plots",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("--keyphasor-angle 1e300 deg: expected an angle within ±360 deg"), "{err}");
+    assert!(!err.contains("bins"), "{err}");
+}

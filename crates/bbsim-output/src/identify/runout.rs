@@ -81,10 +81,16 @@ pub fn identify_runout(a: &RunoutInput) -> Result<Identified> {
     let t = column_si(&rec, &tcol, Dim::TIME)?;
     let trace = rec.finite_column(&col, super::clearance::length_factor(&col, a.length_unit.as_deref())?)?;
     let kp = rec.finite_column(&a.keyphasor, 1.0)?;
+    let keyphasor_angle = quantity_arg("--keyphasor-angle", &a.keyphasor_angle, Dim::ANGLE)?;
+    // an angle is a place on the rotor: beyond a turn either way it is a slip (and 1e300° has
+    // no digits left for the bins)
+    if keyphasor_angle.abs() > std::f64::consts::TAU {
+        anyhow::bail!("--keyphasor-angle {}: expected an angle within ±360 deg", a.keyphasor_angle);
+    }
     let options = SlowRollOptions {
         bins: a.bins,
         spin_sign,
-        keyphasor_angle: quantity_arg("--keyphasor-angle", &a.keyphasor_angle, Dim::ANGLE)?,
+        keyphasor_angle,
         remove_1x: a.remove_1x,
     };
     let src = a.record.display().to_string();
