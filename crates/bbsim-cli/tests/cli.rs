@@ -204,6 +204,22 @@ fn import_ross_reports_what_it_could_not_convert() {
     assert!(std::fs::read_to_string(&out).unwrap().contains("# NOT CONVERTED: GearElement_Gear 0"));
 }
 
+/// Issue 25, part 4: a ROSS value that passes the import but that bbsim's model refuses (a
+/// 1e12 kg disk) is named with its ROSS element and the key, and no file is written; not "a
+/// bbsim bug" pointing at a line of a file that was never written.
+#[test]
+fn import_ross_names_the_element_of_a_value_bbsim_refuses() {
+    let d = tmp("ross-bad");
+    let src = d.join("heavy_disk.toml");
+    let text = std::fs::read_to_string(fixture("ross/conical.toml")).unwrap().replacen("m = 25.0", "m = 1e12", 1);
+    std::fs::write(&src, text).unwrap();
+    let out = d.join("h.toml");
+    let o = bbsim(&["import-ross", src.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let err = stderr(&o);
+    assert!(!o.status.success() && err.contains("a ROSS value that bbsim refuses (in Disk 0): disks[0].mass"), "{err}");
+    assert!(!err.contains("bbsim bug") && !out.exists(), "{err}");
+}
+
 #[test]
 fn bad_model_file_fails_with_path_value_and_line() {
     let d = tmp("bad");

@@ -404,3 +404,28 @@ fn bearing_added_mass_matches_ross() {
 fn axial_force_and_torque_match_ross() {
     check("axial_torque");
 }
+
+/// Issue 25, part 4: bad ROSS values are named by their ROSS element and key, not reported as
+/// a converted model that does not load; a flag that is not a boolean is refused, not read as
+/// its default; a BearingElement without `kxx` is refused, not imported as 0.
+#[test]
+fn bad_ross_values_are_named_by_their_element_and_key() {
+    let base = fixture("conical.toml");
+    let cases: [(&str, &str, &str); 9] = [
+        ("L = 0.2", "L = -0.2", "`L` = -0.2: expected a positive length"),
+        ("odl = 0.06", "odl = 0.0", "`odl` = 0: expected a positive diameter"),
+        ("idl = 0.0", "idl = 0.07", "`idl` = 0.07 is not below `odl`"),
+        ("E = ", "E = -1.0 #", "`E` = -1: expected a positive Young's modulus"),
+        ("rho = ", "rho = 0.0 #", "`rho` = 0: expected a positive density"),
+        ("shear_effects = true", "shear_effects = \"yes\"", "`shear_effects` = \"yes\": expected true or false"),
+        ("Ip = ", "Ip = 1e6 #", "is more than twice `Id`"),
+        ("m = ", "m = -1.0 #", "`m` = -1: expected a mass"),
+        ("kxx = ", "kxx_gone = ", "missing `kxx`"),
+    ];
+    for (from, to, says) in cases {
+        assert!(base.contains(from), "{from} not in the fixture");
+        let text = base.replacen(from, to, 1);
+        let e = bbsim_core::io::ross::import_ross(&text, "bad.toml").expect_err(to).to_string();
+        assert!(e.contains(says) && e.contains('_'), "{to}: {e}");
+    }
+}

@@ -16,8 +16,27 @@ pub fn import_ross_file(ross: &Path, output: &Path, force: bool) -> Result<(Ross
     let imported =
         bbsim_core::io::ross::import_ross(&text, &name).map_err(|e| anyhow::anyhow!("{}: {e}", ross.display()))?;
     let stem = output.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let model = parse_model(&imported.model_toml, &stem)
-        .map_err(|e| anyhow::anyhow!("the converted model does not load (a bbsim bug, please report): {e}"))?;
+    let model = parse_model(&imported.model_toml, &stem).map_err(|e| {
+        // each error's table in the converted text names its ROSS element in its header's comment
+        let lines: Vec<&str> = imported.model_toml.lines().collect();
+        let mut from: Vec<String> = e
+            .errors
+            .iter()
+            .filter_map(|m| {
+                let (line, _) = m.line?;
+                let header = lines[..line.min(lines.len())].iter().rev().find(|l| l.starts_with('['))?;
+                let comment = header.split_once('#').map(|c| c.1.trim().to_string());
+                Some(comment.unwrap_or_else(|| header.trim().to_string()))
+            })
+            .collect();
+        from.dedup();
+        anyhow::anyhow!(
+            "{}: a ROSS value that bbsim refuses ({}): {}",
+            ross.display(),
+            if from.is_empty() { "see the errors".to_string() } else { format!("in {}", from.join(", ")) },
+            e.errors.iter().map(|m| m.body()).collect::<Vec<_>>().join("; ")
+        )
+    })?;
     crate::files::write_new(output, &imported.model_toml, force)?;
     Ok((imported, model))
 }

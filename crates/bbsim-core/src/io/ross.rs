@@ -123,8 +123,36 @@ impl<'a> Elem<'a> {
         }
     }
 
-    fn bool_or(&self, key: &str, default: bool) -> bool {
-        self.table.get(key).and_then(Item::as_bool).unwrap_or(default)
+    /// A flag, `default` when absent; anything but true or false is refused (`"yes"` would
+    /// be read as the default otherwise).
+    fn bool_or(&self, key: &str, default: bool) -> Result<bool, RossImportError> {
+        match self.table.get(key) {
+            None => Ok(default),
+            Some(i) => i.as_bool().ok_or_else(|| {
+                err(&self.key, format!("`{key}` = {}: expected true or false", i.to_string().trim()))
+            }),
+        }
+    }
+
+    /// [`f64`](Self::f64), which must be positive (`what`: its quantity and unit, for the
+    /// message).
+    fn positive(&self, key: &str, what: &str) -> Result<f64, RossImportError> {
+        let v = self.f64(key)?;
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(err(&self.key, format!("`{key}` = {v}: expected a positive {what}")))
+        }
+    }
+
+    /// [`f64`](Self::f64), which must not be negative.
+    fn non_negative(&self, key: &str, what: &str) -> Result<f64, RossImportError> {
+        let v = self.f64(key)?;
+        if v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(err(&self.key, format!("`{key}` = {v}: expected a {what} that is not negative")))
+        }
     }
 
     fn str(&self, key: &str) -> Option<&str> {
@@ -298,7 +326,12 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
         }
         let me = s.material()?;
         let base = me.str("name").unwrap_or("material").to_string();
-        let mat = Mat { name: base.clone(), e: me.f64("E")?, g: me.f64("G_s")?, rho: me.f64("rho")? };
+        let mat = Mat {
+            name: base.clone(),
+            e: me.positive("E", "Young's modulus (Pa)")?,
+            g: me.positive("G_s", "shear modulus (Pa)")?,
+            rho: me.positive("rho", "density (kg/m³)")?,
+        };
         let name = match materials
             .iter()
             .find(|m| m.e == mat.e && m.g == mat.g && m.rho == mat.rho && m.name.starts_with(&base))
@@ -315,8 +348,20 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
                 name
             }
         };
-        let (l, idl, odl, idr, odr) = (s.f64("L")?, s.f64("idl")?, s.f64("odl")?, s.opt_f64("idr")?, s.opt_f64("odr")?);
+        let (l, idl, odl) =
+            (s.positive("L", "length (m)")?, s.non_negative("idl", "diameter (m)")?, s.positive("odl", "diameter (m)")?);
+        let (idr, odr) = (s.opt_f64("idr")?, s.opt_f64("odr")?);
         let (idr, odr) = (idr.unwrap_or(idl), odr.unwrap_or(odl));
+        for (key, v) in [("odr", odr), ("idr", idr + f64::MIN_POSITIVE)] {
+            if v <= 0.0 {
+                return Err(err(&s.key, format!("`{key}` = {v}: expected a positive diameter (m)")));
+            }
+        }
+        for (side, id, od) in [("l", idl, odl), ("r", idr, odr)] {
+            if id >= od {
+                return Err(err(&s.key, format!("`id{side}` = {id} is not below `od{side}` = {od}: the bore must be inside the shaft")));
+            }
+        }
         let _ = writeln!(shaft_text, "\n[[shaft]]  # {}", s.tag());
         if layer {
             let _ = writeln!(shaft_text, "layer = true  # on the element before it (same ROSS n)");
@@ -335,7 +380,7 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
         for (ross, ours) in
             [("shear_effects", "shear"), ("rotary_inertia", "rotary_inertia"), ("gyroscopic", "gyroscopic")]
         {
-            if !s.bool_or(ross, true) {
+            if !s.bool_or(ross, true)? {
                 let _ = writeln!(shaft_text, "{ours} = false");
             }
         }
@@ -388,13 +433,25 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
                     not_converted.push(format!("{}: disk on off-shaft node {n}", e.tag()));
                     continue;
                 }
-                let _ = writeln!(disk_text, "\n[[disks]]\nname = {}\nnode = {n}", quote(&e.tag()));
+                let (m, ip, id) = (
+                    e.non_negative("m", "mass (kg)")?,
+                    e.non_negative("Ip", "polar inertia (kg·m²)")?,
+                    e.non_negative("Id", "diametral inertia (kg·m²)")?,
+                );
+                // any body symmetric about its axis has Ip ≤ 2·Id (perpendicular axes)
+                if ip > 2.0 * id * (1.0 + 1e-9) {
+                    return Err(err(
+                        &e.key,
+                        format!("`Ip` = {ip} is more than twice `Id` = {id}: no body symmetric about its axis has that"),
+                    ));
+                }
+                let _ = writeln!(disk_text, "\n[[disks]]  # {}\nname = {}\nnode = {n}", e.tag(), quote(&e.tag()));
                 let _ = writeln!(
                     disk_text,
                     "mass = {}  # kg\npolar_inertia = {}  # kg*m^2\ndiametral_inertia = {}  # kg*m^2",
-                    num(e.f64("m")?),
-                    num(e.f64("Ip")?),
-                    num(e.f64("Id")?)
+                    num(m),
+                    num(ip),
+                    num(id)
                 );
             }
             "PointMass" => {
@@ -505,6 +562,11 @@ fn bearing(
 ) -> Result<Result<String, String>, RossImportError> {
     let tag = e.tag();
     let n = e.node("n")?;
+    // ROSS's BearingElement requires kxx (kyy and the rest default from it): a file without it
+    // is not one ROSS wrote
+    if !e.table.contains_key("kxx") {
+        return Err(err(&e.key, "missing `kxx` (ROSS's BearingElement requires it; kyy and cyy default from kxx and cxx)"));
+    }
     let link = if e.table.contains_key("n_link") { Some(e.node("n_link")?) } else { None };
     // ends: a shaft node or an off-shaft node (pedestal), then a pedestal or ground
     let mut ends = String::new();
@@ -576,7 +638,7 @@ fn bearing(
     let scale = e.opt_f64("scale_factor")?;
     let _ = scale; // ROSS uses scale_factor only to draw the element
     let mut t = String::new();
-    let _ = writeln!(t, "\n[[supports]]  # ROSS {}\nname = {}\n{ends}", e.class, quote(&tag));
+    let _ = writeln!(t, "\n[[supports]]  # ROSS {} {tag}\nname = {}\n{ends}", e.class, quote(&tag));
     let t_trim = t.trim_end().to_string();
     t = t_trim + "\n";
     let list = |v: &[f64]| format!("[{}]", v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", "));
