@@ -504,3 +504,22 @@ fn analyze_asks_for_the_clearance_unit_and_names_a_glitch() {
     let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert!(ok && doc["files"][0]["warnings"][0].as_str().unwrap().contains("glitch"), "{json}");
 }
+
+/// Issue 25, part 4: a `set` that makes every run fail at its setup (here 700 s, over `run`'s
+/// 600 s rule) is caught before any run, as the sweep docs promise: no run starts, no journal
+/// is written.
+#[test]
+fn a_sweep_whose_runs_cannot_be_set_up_is_refused_before_any_run() {
+    let dir = temp("setup-fail");
+    let p = dir.join("sweep.toml");
+    std::fs::write(
+        &p,
+        "version = 1\nname = \"too long\"\nbase = \"thesis_rig\"\nset = [\"event.end_time=\\\"700 s\\\"\"]\n\
+         [[axes]]\nkeys = [\"backup_bearings[0].friction\"]\nvalues = [0.1, 0.2]\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (ok, _, err) = bbsim(&["sweep", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(!ok && err.contains("its runs cannot be set up") && err.contains("more than 600 s"), "{err}");
+    assert!(!out.join("runs.jsonl").exists(), "a run started");
+}

@@ -154,6 +154,19 @@ pub fn run_task(task: &Task) -> Value {
     }
 }
 
+/// Sets up the drop (or the campaign) of `task` as its run does, without running it: the
+/// model, its size against `run`'s limits, the system.
+fn set_up(task: &Task) -> Result<()> {
+    let text = apply_overrides(&task.base_text, &task.sets).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let model = parse_model_in(&text, &task.base_label, task.base_dir.as_deref()).map_err(|e| anyhow::anyhow!("{e}"))?;
+    if let Some(params) = model.campaign.clone() {
+        bbsim_core::campaign::Campaign::new(&model, params).map_err(anyhow::Error::msg)?;
+        return Ok(());
+    }
+    let sim = Simulation::new(&model).map_err(|e| anyhow::anyhow!("{e}"))?;
+    crate::drop::check_size(&model, sim.channels().len(), false)
+}
+
 /// [`run_task`] that stops when `stop` is set (checked after every step of the drop): `None`
 /// then, nothing to journal, the run still to do (a sweep stopped by Ctrl-C resumes with it).
 pub fn run_task_until(task: &Task, stop: &AtomicBool) -> Option<Value> {
@@ -304,6 +317,20 @@ pub struct Sweep {
 pub fn open(file: &Path, out: &Path, resume: bool, shard: Option<(usize, usize)>) -> Result<Sweep> {
     let (spec, fp) = load_spec(file)?;
     let all = expand(&spec);
+    // what makes every run fail at its setup (a `set` beyond `run`'s limits, a model that
+    // parses but cannot be set up) is refused before any run: the first and the last run of
+    // the design are set up, and when both fail the sweep is not started
+    if let (Some(first), Some(last)) = (all.first(), all.last()) {
+        let (a, b) = (set_up(&task(&spec, first, None)), set_up(&task(&spec, last, None)));
+        if let (Err(a), Err(_)) = (a, b) {
+            bail!(
+                "{}: its runs cannot be set up (the first and the last of the {} were tried; no run started): run {}: {a:#}",
+                file.display(),
+                all.len(),
+                first.id + 1
+            );
+        }
+    }
     let (shard_i, shard_n) = shard.unwrap_or((1, 1));
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let meta_path = out.join("sweep.json");
