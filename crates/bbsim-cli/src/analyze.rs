@@ -8,7 +8,7 @@ pub fn analyze(a: &AnalyzeArgs, json: bool) -> Result<()> {
     let clearance = clearance(a)?;
     let results = bbsim_output::analyze::analyze(a, clearance)?;
     if json {
-        println!("{}", serde_json::to_string_pretty(&analysis_json(&results, clearance))?);
+        outln!("{}", serde_json::to_string_pretty(&analysis_json(&results, clearance))?);
         return Ok(());
     }
     print_table(&results, clearance);
@@ -26,7 +26,7 @@ fn short(v: f64, decimals: usize) -> String {
 }
 
 fn print_table(rs: &[Analysis], clearance: f64) {
-    println!(
+    outln!(
         "{:<32} {:>8} {:>9} {:>8} {:>8} {:>9}  {:<16} {:>9} {:>8}",
         "record", "rows", "fs (Hz)", "Vval", "Vvala", "Dval", "whirl", "whirl Hz", "RDQ"
     );
@@ -34,7 +34,7 @@ fn print_table(rs: &[Analysis], clearance: f64) {
         let s = &r.severity;
         let name = r.path.file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default();
         let rdq = s.rdq.map_or("—".to_string(), |q| short(q.rdq, 1));
-        println!(
+        outln!(
             "{:<32} {:>8} {:>9.0} {:>8} {:>8} {:>9}  {:<16} {:>9} {:>8}",
             name,
             r.rows,
@@ -47,7 +47,7 @@ fn print_table(rs: &[Analysis], clearance: f64) {
             rdq
         );
     }
-    println!("clearance {:.1} µm", clearance * 1e6);
+    outln!("clearance {:.1} µm", clearance * 1e6);
     for r in rs {
         let s = &r.severity;
         let mut notes = Vec::new();
@@ -73,22 +73,22 @@ fn print_table(rs: &[Analysis], clearance: f64) {
         for (f, t) in &r.temperatures {
             line += &format!("; {} {:.2} °C", f.label, t - bbsim_core::units::ZERO_CELSIUS);
         }
-        println!("{line}");
+        outln!("{line}");
         for n in notes {
-            println!("    note: {n}");
+            outln!("    note: {n}");
         }
     }
     if rs.len() >= 2 {
         let vval: Vec<f64> = rs.iter().map(|r| r.severity.vval.vval).collect();
         if let Some((_, rise, up)) = trend(&vval) {
             if up {
-                println!(
+                outln!(
                     "upward trend in Vval across the {} records ({:+.0} % of the mean, least squares): the bearings may be degrading (thesis §5.2.3.1)",
                     rs.len(),
                     100.0 * rise
                 );
             } else {
-                println!(
+                outln!(
                     "no upward trend in Vval across the {} records ({:+.0} % of the mean)",
                     rs.len(),
                     100.0 * rise
@@ -98,7 +98,7 @@ fn print_table(rs: &[Analysis], clearance: f64) {
         let rdq: Option<Vec<f64>> = rs.iter().map(|r| r.severity.rdq.map(|q| q.rdq)).collect();
         if let Some((_, rise, up)) = rdq.as_deref().and_then(trend) {
             if up {
-                println!(
+                outln!(
                     "upward trend in RDQ across the records ({:+.0} % of the mean): the bearings may be degrading",
                     100.0 * rise
                 );

@@ -11,17 +11,17 @@ pub fn calibrate(file: &Path, out: &Path, jobs: Option<usize>, resume: bool, che
     if check {
         let (spec, _) = bbsim_output::calibrate::load_spec(file)?;
         // the plan only: no folder is written
-        print!("{}", bbsim_output::calibrate::Calibration::plan_of(&spec));
-        println!("{}: ok", file.display());
+        out!("{}", bbsim_output::calibrate::Calibration::plan_of(&spec));
+        outln!("{}: ok", file.display());
         return Ok(());
     }
     let cal = bbsim_output::calibrate::open(file, out, resume)?;
     for r in &cal.journal_rejected {
         eprintln!("warning: {r}");
     }
-    print!("{}", cal.plan());
+    out!("{}", cal.plan());
     if cal.journalled > 0 {
-        println!("  {} evaluations in the journal", cal.journalled);
+        outln!("  {} evaluations in the journal", cal.journalled);
     }
     let bar = crate::commands::progress_bar(cal.spec.fit.max_evaluations as u64, "evaluations");
     let failed = AtomicUsize::new(0);
@@ -36,7 +36,7 @@ pub fn calibrate(file: &Path, out: &Path, jobs: Option<usize>, resume: bool, che
     let res = res?;
     let (files, plot_error) = bbsim_output::calibrate::report::write(&cal, &res)?;
     let o = &res.outcome;
-    println!(
+    outln!(
         "{} evaluations ({} simulated, {} from the journal); stopped: {}",
         o.evaluations, res.simulated, res.reused, o.stop
     );
@@ -44,7 +44,7 @@ pub fn calibrate(file: &Path, out: &Path, jobs: Option<usize>, resume: bool, che
     for (j, p) in cal.spec.parameters.iter().enumerate() {
         let sigma = res.identifiability.sigma_u[j]
             .map_or("not identifiable".to_string(), |s| format!("± {}", significant(s * p.slope(o.u[j]).abs(), 2)));
-        println!(
+        outln!(
             "  {:<24} {} {} {sigma} (start {})",
             p.name,
             significant(values[j], 5),
@@ -54,7 +54,7 @@ pub fn calibrate(file: &Path, out: &Path, jobs: Option<usize>, resume: bool, che
     }
     for (i, ob) in cal.spec.observations.iter().enumerate() {
         let v = res.fitted_values[i].map_or("—".to_string(), |v| significant(ob.display(v), 4));
-        println!(
+        outln!(
             "  {:<24} {v} {u} (target {} ± {} {u}), residual {} → {}",
             ob.name,
             significant(ob.display(ob.target), 4),
@@ -64,12 +64,12 @@ pub fn calibrate(file: &Path, out: &Path, jobs: Option<usize>, resume: bool, che
             u = ob.unit
         );
     }
-    println!(
+    outln!(
         "  singular values: {}",
         res.identifiability.singular_values.iter().map(|v| significant(*v, 3)).collect::<Vec<_>>().join(", ")
     );
     for t in bbsim_output::calibrate::report::identifiability_text(&cal, &res) {
-        println!("  note: {t}");
+        outln!("  note: {t}");
     }
     for w in &o.warnings {
         eprintln!("warning: {w}");
@@ -77,6 +77,6 @@ pub fn calibrate(file: &Path, out: &Path, jobs: Option<usize>, resume: bool, che
     if let Some(e) = plot_error {
         eprintln!("warning: no plots: {e:#}");
     }
-    println!("wrote {} files in {}", files.len(), out.display());
+    outln!("wrote {} files in {}", files.len(), out.display());
     Ok(())
 }

@@ -24,7 +24,7 @@ pub fn campaign(model_path: Option<&Path>, set: &[String], out: &Path, resume: b
     }
     let p = run.campaign.params.clone();
     let (pending, before) = (run.pending(), run.done.len());
-    println!(
+    outln!(
         "{}: a campaign of {} drops {} s apart ({} s each), {} done before, {} to run",
         model.name,
         p.drops,
@@ -49,7 +49,7 @@ pub fn campaign(model_path: Option<&Path>, set: &[String], out: &Path, resume: b
     ran?;
     let wall = t0.elapsed().as_secs_f64();
     let fin = run.finish()?;
-    println!("{} drops in {wall:.1} s; {} in the table", fin.drops - before, fin.drops);
+    outln!("{} drops in {wall:.1} s; {} in the table", fin.drops - before, fin.drops);
     let bearings: Vec<String> = model
         .backup_bearings
         .iter()
@@ -62,7 +62,7 @@ pub fn campaign(model_path: Option<&Path>, set: &[String], out: &Path, resume: b
         let peak = |k: &str| {
             run.done.iter().filter_map(|l| l["figures"][format!("{b}_{k}")].as_f64()).fold(f64::NEG_INFINITY, f64::max)
         };
-        println!(
+        outln!(
             "  {b:<8} peaks over the campaign: journal {:.2} °C, inner race {:.2} °C; last drop: heat {:.2} J, RDQ {}",
             peak("max_journal_temp_c"),
             peak("max_race_temp_c"),
@@ -71,7 +71,7 @@ pub fn campaign(model_path: Option<&Path>, set: &[String], out: &Path, resume: b
         );
     }
     match &fin.over_limit {
-        Some(l) => println!(
+        Some(l) => outln!(
             "  the limit of {:.0} °C is first passed at drop {} ({} {} at {:.1} °C)",
             p.temperature_limit - bbsim_core::units::ZERO_CELSIUS,
             l["drop"],
@@ -79,18 +79,18 @@ pub fn campaign(model_path: Option<&Path>, set: &[String], out: &Path, resume: b
             l["part"].as_str().unwrap_or(""),
             l["temperature_c"].as_f64().unwrap_or(f64::NAN)
         ),
-        None => println!("  no drop passes the limit of {:.0} °C", p.temperature_limit - bbsim_core::units::ZERO_CELSIUS),
+        None => outln!("  no drop passes the limit of {:.0} °C", p.temperature_limit - bbsim_core::units::ZERO_CELSIUS),
     }
     if !fin.rdq_rising.is_empty() {
-        println!("  RDQ rises over the drops at {} (§5.2.3.1: the bearings degrade)", fin.rdq_rising.join(", "));
+        outln!("  RDQ rises over the drops at {} (§5.2.3.1: the bearings degrade)", fin.rdq_rising.join(", "));
     }
     if let Some(why) = &fin.ended_early {
-        println!("  the campaign ended early, at {why}");
+        outln!("  the campaign ended early, at {why}");
     }
     let plots = match fin.plots {
         Ok(files) => format!(", {} plot files", files.len()),
         Err(e) => format!(" (no plots: {e:#})"),
     };
-    println!("wrote campaign.csv, campaign.parquet, campaign.json and drops.jsonl in {}{plots}", out.display());
+    outln!("wrote campaign.csv, campaign.parquet, campaign.json and drops.jsonl in {}{plots}", out.display());
     Ok(())
 }

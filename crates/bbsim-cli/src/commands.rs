@@ -21,7 +21,7 @@ pub fn check(model_path: Option<&Path>, set: &[String], allow_large: bool) -> Re
     let c = bbsim_output::check::check(&model, &model_label(model_path), allow_large);
     setup.finish_and_clear();
     let c = c?;
-    print!("{}", c.text);
+    out!("{}", c.text);
     for w in c.warnings {
         eprintln!("{w}");
     }
@@ -131,7 +131,7 @@ pub fn campbell(
     let files = diagram.write(out)?;
     let two_pi = 2.0 * std::f64::consts::PI;
     let critical = &diagram.critical;
-    println!(
+    outln!(
         "Campbell diagram of {}: {} speeds from {:.0} to {:.0} rpm in {:.2} s",
         model.name,
         steps,
@@ -140,11 +140,11 @@ pub fn campbell(
         diagram.compute_s
     );
     if critical.is_empty() {
-        println!("no critical speeds ({order}× line) in the range");
+        outln!("no critical speeds ({order}× line) in the range");
     } else {
-        println!("critical speeds ({order}× running speed):");
+        outln!("critical speeds ({order}× running speed):");
         for c in critical {
-            println!(
+            outln!(
                 "  {:>9.1} rpm  {:>8.2} Hz  {:<8} whirl  branch {}  ζ {:.4}",
                 c.speed / RPM,
                 order * c.speed / two_pi,
@@ -155,14 +155,14 @@ pub fn campbell(
         }
     }
     for f in files {
-        println!("wrote {}", f.display());
+        outln!("wrote {}", f.display());
     }
     Ok(())
 }
 
 pub fn import_ross(ross: &Path, output: &Path, force: bool) -> Result<()> {
     let (imported, model) = bbsim_output::ross_import::import_ross_file(ross, output, force)?;
-    println!(
+    outln!(
         "converted {} (ROSS {}) → {}: {} shaft elements, {} couplings, {} disks, {} point masses, {} pedestals, {} supports, {:.3} kg",
         ross.display(),
         imported.ross_version.as_deref().unwrap_or("?"),
@@ -176,7 +176,7 @@ pub fn import_ross(ross: &Path, output: &Path, force: bool) -> Result<()> {
         model.rotor.total_mass()
     );
     for n in &imported.notes {
-        println!("note: {n}");
+        outln!("note: {n}");
     }
     if !imported.not_converted.is_empty() {
         eprintln!(

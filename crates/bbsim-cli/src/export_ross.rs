@@ -10,7 +10,7 @@ pub fn run(model: Option<&Path>, output: &Path, force: bool) -> Result<()> {
     let m = bbsim_output::model_input::load(model)?;
     bbsim_output::ross_export::export_ross_file(&m, output, force)?;
     let r = &m.rotor;
-    println!(
+    outln!(
         "exported {} → {}: {} shaft elements ({} layered), {} couplings, {} disks, {} point masses, {} bearings; load with ross.Rotor.load",
         m.name,
         output.display(),

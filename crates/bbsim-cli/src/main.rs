@@ -1,5 +1,53 @@
 //! `bbsim`: the command-line program.
 
+/// `println!` that does not panic when standard output cannot be written (`> /dev/full`): the
+/// first error is kept ([`stdout::failed`]) and `main` exits 1 with it; a closed pipe ends
+/// the process quietly (SIGPIPE, as for any Unix tool).
+macro_rules! outln {
+    () => {
+        $crate::stdout::write(format_args!("\n"))
+    };
+    ($($arg:tt)*) => {
+        $crate::stdout::write(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
+
+/// `print!` that does not panic ([`outln!`]).
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::stdout::write(format_args!($($arg)*))
+    };
+}
+
+mod stdout {
+    use std::io::Write;
+    use std::sync::Mutex;
+
+    static FAILED: Mutex<Option<String>> = Mutex::new(None);
+
+    /// Writes to standard output; the first error is kept for [`failed`].
+    pub fn write(args: std::fmt::Arguments<'_>) {
+        let r = std::io::stdout().lock().write_fmt(args);
+        if let Err(e) = r {
+            let mut f = FAILED.lock().unwrap_or_else(|p| p.into_inner());
+            f.get_or_insert_with(|| e.to_string());
+        }
+    }
+
+    /// The first error writing standard output, after flushing it.
+    pub fn failed() -> Option<String> {
+        if let Err(e) = std::io::stdout().lock().flush() {
+            write_error(e);
+        }
+        FAILED.lock().unwrap_or_else(|p| p.into_inner()).clone()
+    }
+
+    fn write_error(e: std::io::Error) {
+        let mut f = FAILED.lock().unwrap_or_else(|p| p.into_inner());
+        f.get_or_insert_with(|| e.to_string());
+    }
+}
+
 mod analyze;
 mod calibrate;
 mod campaign;
@@ -400,7 +448,7 @@ fn main() -> ExitCode {
         }
         Command::Identify(c) => identify::identify(c),
         Command::Plot { dir, figures } => bbsim_output::sweep_plot::plot_sweep(&dir, &figures).map(|files| {
-            println!("wrote {} plot files in {}", files.len(), dir.join("plots").display());
+            outln!("wrote {} plot files in {}", files.len(), dir.join("plots").display());
         }),
         Command::Calibrate { file, out, jobs, resume, check } => calibrate::calibrate(&file, &out, jobs, resume, check),
         Command::Sweep(c) => match c.action {
@@ -413,6 +461,10 @@ fn main() -> ExitCode {
             },
         },
     };
+    let result = result.and_then(|()| match stdout::failed() {
+        Some(e) => Err(anyhow::anyhow!("writing to standard output: {e}")),
+        None => Ok(()),
+    });
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -36,7 +36,7 @@ pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, outputs: RunOu
 }
 
 fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, outputs: RunOutputs) {
-    println!(
+    outln!(
         "{name}: {:.3} s simulated in {:.2} s ({:.1}× real time), {} steps, {} contact events",
         s.simulated_s,
         wall,
@@ -45,16 +45,16 @@ fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, outputs: Run
         s.stats.events
     );
     if let Some(tf) = s.failure_s {
-        println!("  AMBs off at {tf:.3} s");
+        outln!("  AMBs off at {tf:.3} s");
     }
-    println!("  rotor speed {} → {} rpm", fixed(s.initial_speed_rpm(), 0), fixed(s.final_speed_rpm(), 0));
+    outln!("  rotor speed {} → {} rpm", fixed(s.initial_speed_rpm(), 0), fixed(s.final_speed_rpm(), 0));
     if let (Some(a), Some(b)) = (s.metrics_span.from_s, s.metrics_span.to_s) {
-        println!("  figures over {a:.3}–{b:.3} s (from the {})", s.metrics_span.basis.name());
+        outln!("  figures over {a:.3}–{b:.3} s (from the {})", s.metrics_span.basis.name());
     }
     for b in &s.bearings {
         let part = |f| s.part_value(&b.name, f).unwrap_or(0.0);
         let first = b.first_contact_s.map(|t| format!("{t:.4} s")).unwrap_or_else(|| "never".into());
-        println!(
+        outln!(
             "  {:<8} first contact {first}, max penetration {:.1} µm, peak force {:.0} N, in contact {:.0} % of the span, race {} rpm at the end",
             b.name,
             part(&MAX_PENETRATION) * 1e6,
@@ -64,7 +64,7 @@ fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, outputs: Run
         );
         if let Some(sv) = &b.severity {
             let rdq = sv.rdq.map_or("—".to_string(), |r| format!("{} ({})", figure(r.rdq), r.class().describe().0));
-            println!(
+            outln!(
                 "           impulse {:.2} N·s ({:.0} N per second), RDQ {rdq}, Vval {:.0} ({}), Vvala {:.0}, {} (max whirl {:.1} Hz)",
                 sv.impulse_n_s.unwrap_or(0.0),
                 sv.impulse_per_second_n.unwrap_or(0.0),
@@ -74,9 +74,9 @@ fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, outputs: Run
                 sv.whirl.dominant.key().replace('_', " "),
                 sv.whirl.max_whirl_frequency_hz
             );
-            println!("           regimes {}", timeline_text(&sv.whirl.timeline, 8));
+            outln!("           regimes {}", timeline_text(&sv.whirl.timeline, 8));
             for n in bbsim_core::metrics::ClassCheck::of(sv).notes {
-                println!("           note: {n}");
+                outln!("           note: {n}");
             }
         }
     }
@@ -90,7 +90,7 @@ fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, outputs: Run
     if outputs.plots {
         files.extend(["orbit_*.png/svg", "speeds.png/svg", "contact_forces.png/svg", "report.html"]);
     }
-    println!("wrote {} in {}", files.join(", "), out.display());
+    outln!("wrote {} in {}", files.join(", "), out.display());
 }
 
 /// `bouncing 1.00–1.40 s, rocking 1.40–7.00 s`: the first `max` spans of a regime timeline.

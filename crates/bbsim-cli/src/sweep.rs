@@ -24,7 +24,7 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     for r in &sw.journal_rejected {
         eprintln!("warning: {r}");
     }
-    println!(
+    outln!(
         "{}: {} runs{}, {} done before, {} to run",
         sw.spec.name,
         mine,
@@ -50,7 +50,7 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
         Ok(files) => format!(", {} plot files in plots/", files.len()),
         Err(e) => format!(" (no plots: {e:#})"),
     };
-    println!(
+    outln!(
         "{} runs in {:.1} s ({:.2} runs/s), {} failed; wrote results.csv, results.parquet and runs.jsonl in {}{plots}",
         pending.len(),
         wall,
@@ -71,22 +71,22 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
 /// present twice.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<()> {
     let m = bbsim_output::sweep::merge(dirs, out)?;
-    println!("merged {} runs of {} from {} folders into {}", m.runs, m.total, dirs.len(), out.display());
+    outln!("merged {} runs of {} from {} folders into {}", m.runs, m.total, dirs.len(), out.display());
     let list = |v: &[usize]| {
         v.iter().take(20).map(|i| i.to_string()).collect::<Vec<_>>().join(", ")
             + if v.len() > 20 { ", …" } else { "" }
     };
     if !m.duplicates.is_empty() {
-        println!("  duplicated runs ({}, the first kept): {}", m.duplicates.len(), list(&m.duplicates));
+        outln!("  duplicated runs ({}, the first kept): {}", m.duplicates.len(), list(&m.duplicates));
     }
     if !m.missing.is_empty() {
-        println!("  missing runs ({}): {}", m.missing.len(), list(&m.missing));
+        outln!("  missing runs ({}): {}", m.missing.len(), list(&m.missing));
     }
     for r in &m.rejected {
-        println!("  left out: {r}");
+        outln!("  left out: {r}");
     }
     if m.missing.is_empty() && m.duplicates.is_empty() {
-        println!("  complete: no run missing or duplicated");
+        outln!("  complete: no run missing or duplicated");
     }
     Ok(())
 }

@@ -17,7 +17,7 @@ pub fn validate(file: Option<&Path>, out: &Path, jobs: Option<usize>) -> Result<
     let study = study?;
     print_table(&study);
     print_checks(&study);
-    println!("wrote validation.html, orbit_grid.png, validation.csv, validation.json in {}", out.display());
+    outln!("wrote validation.html, orbit_grid.png, validation.csv, validation.json in {}", out.display());
     let failed = study.drops.iter().filter(|d| d.error.is_some()).count();
     if !study.drops.is_empty() && failed == study.drops.len() {
         anyhow::bail!("every one of the {failed} drops failed (their errors are above and in validation.csv)");
@@ -27,20 +27,20 @@ pub fn validate(file: Option<&Path>, out: &Path, jobs: Option<usize>) -> Result<
 
 fn print_table(s: &Study) {
     let (study, drops) = (&s.file, &s.drops);
-    println!("{}: {} drops", study.name, drops.len());
-    println!(
+    outln!("{}: {} drops", study.name, drops.len());
+    outln!(
         "{:>9} {:>10}  {:<6} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7}",
         "speed", "failure", "bearing", "rock %", "bounce %", "fwd %", "bwd %", "lean", "Vval", "Vvala"
     );
     for d in drops {
         let sp = &study.speeds[d.speed].speed;
         if let Some(e) = &d.error {
-            println!("{sp:>9} {:>10.6}  failed: {e}", d.failure_s);
+            outln!("{sp:>9} {:>10.6}  failed: {e}", d.failure_s);
             continue;
         }
         for (name, _, sv) in &d.bearings {
             let [r, b, fw, bw] = regime_shares(sv).map(|x| 100.0 * x);
-            println!(
+            outln!(
                 "{sp:>9} {:>10.6}  {name:<6} {r:>7.0} {b:>7.0} {fw:>7.0} {bw:>7.0} {:>+7.1} {:>7.0} {:>7.0}",
                 d.failure_s,
                 lean(sv),
@@ -58,10 +58,10 @@ fn print_checks(s: &Study) {
         return;
     }
     let met = checks.iter().filter(|(_, v)| v.pass).count();
-    println!("the thesis' words as numbers: {met} of {} criteria met", checks.len());
-    println!("{:>9}  {:<20} {:<7} {:<10} {:<28} ", "speed", "criterion", "bearing", "expected", "measured");
+    outln!("the thesis' words as numbers: {met} of {} criteria met", checks.len());
+    outln!("{:>9}  {:<20} {:<7} {:<10} {:<28} ", "speed", "criterion", "bearing", "expected", "measured");
     for (i, v) in &checks {
-        println!(
+        outln!(
             "{:>9}  {:<20} {:<7} {:<10} {:<28} {}",
             s.file.speeds[*i].speed,
             v.criterion,

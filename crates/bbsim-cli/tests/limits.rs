@@ -60,13 +60,24 @@ fn typed_counts_are_bounded_and_output_errors_are_errors() {
     }
     // stdout on a full device
     if std::path::Path::new("/dev/full").exists() {
-        for args in [vec!["modes", "--json"], vec!["modes"]] {
+        // every command's printing: the report, not a panic (issue 25, part 2: `println!` of
+        // check, campbell, analyze and run panicked)
+        let out = std::env::temp_dir().join(format!("bbsim-limits-full-{}", std::process::id()));
+        let (o1, o2) = (out.join("campbell"), out.join("run"));
+        let rec = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/identify/clearance/pushed_round.csv");
+        let cases: Vec<Vec<&str>> = vec![
+            vec!["modes", "--json"],
+            vec!["modes"],
+            vec!["check"],
+            vec!["campbell", "--steps", "3", "-o", o1.to_str().unwrap()],
+            vec!["analyze", rec, "--clearance", "290 um"],
+            vec!["run", "--set", "event.end_time=0.05", "--set", "event.failure_time=0.01", "--no-plots", "-o", o2.to_str().unwrap()],
+        ];
+        for args in cases {
             let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
             let o = Command::new(env!("CARGO_BIN_EXE_bbsim")).args(&args).stdout(full).output().unwrap();
             let err = String::from_utf8_lossy(&o.stderr);
-            if args.len() == 2 {
-                assert!(!o.status.success() && err.contains("writing to standard output"), "{args:?}: {err}");
-            }
+            assert!(!o.status.success() && err.contains("writing to standard output"), "{args:?}: {err}");
             assert!(!err.contains("panicked"), "{args:?}: {err}");
         }
     }
