@@ -27,22 +27,21 @@ mod stdout {
 
     /// Writes to standard output; the first error is kept for [`failed`].
     pub fn write(args: std::fmt::Arguments<'_>) {
-        let r = std::io::stdout().lock().write_fmt(args);
-        if let Err(e) = r {
-            let mut f = FAILED.lock().unwrap_or_else(|p| p.into_inner());
-            f.get_or_insert_with(|| e.to_string());
+        if let Err(e) = std::io::stdout().lock().write_fmt(args) {
+            keep(e);
         }
     }
 
     /// The first error writing standard output, after flushing it.
     pub fn failed() -> Option<String> {
         if let Err(e) = std::io::stdout().lock().flush() {
-            write_error(e);
+            keep(e);
         }
         FAILED.lock().unwrap_or_else(|p| p.into_inner()).clone()
     }
 
-    fn write_error(e: std::io::Error) {
+    /// Keeps `e` unless an earlier error is kept.
+    fn keep(e: std::io::Error) {
         let mut f = FAILED.lock().unwrap_or_else(|p| p.into_inner());
         f.get_or_insert_with(|| e.to_string());
     }
