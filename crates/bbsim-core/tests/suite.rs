@@ -19,6 +19,8 @@ mod drop;
 mod failure_modes;
 #[path = "identify_clearance.rs"]
 mod identify_clearance;
+#[path = "identify_honesty.rs"]
+mod identify_honesty;
 #[path = "identify_coast.rs"]
 mod identify_coast;
 #[path = "identify_runout.rs"]

@@ -8,14 +8,17 @@
 //! 2. geometric: min Σ wᵢ·(‖pᵢ − (a, b)‖ − R)² by Gauss–Newton from the algebraic fit (the
 //!    algebraic fit is biased towards small radii on a short arc; the geometric one is the
 //!    maximum-likelihood estimate for isotropic probe noise);
-//! 3. optionally robust: iteratively reweighted, Huber weights (k = 1.345 s) to convergence and
-//!    then Tukey's biweight (c = 4.685 s), s = 1.4826·MAD of the residuals, so that points
-//!    far from the circle (a probe glitch, a bounce off the wall) get weight 0.
+//! 3. optionally robust: from the least-median-of-squares circle (of 400 circles through
+//!    triples of points, the one with the least median distance: one glitch, or up to half the
+//!    points, cannot capture it), iteratively reweighted, Huber weights (k = 1.345 s) to
+//!    convergence and then Tukey's biweight (c = 4.685 s), s = 1.4826·MAD of the residuals, so
+//!    that points far from the circle (a probe glitch, a bounce off the wall) get weight 0.
 //!
 //! The uncertainty is the geometric fit's covariance σ²·(JᵀWJ)⁻¹ at the solution, σ² = Σwr²/(m − 3)
-//! (m: the points with a weight). It assumes independent noise: the residual of a slowly
-//! pushed rotor is correlated from sample to sample (drift, the surface's run-out), and the
-//! stated σ is then too small by about √(samples per correlation length).
+//! (m: the points with a weight). The residuals are checked in record order
+//! ([`super::ResidualCheck`]): outliers are warned (try the robust fit), and residuals
+//! correlated from sample to sample (a drift, the surface's run-out of a slowly pushed rotor)
+//! widen the covariance to the AR(1) sandwich, with a warning.
 
 use std::f64::consts::TAU;
 
@@ -54,6 +57,8 @@ pub struct CircleFit {
     pub arc_deg: f64,
     /// The algebraic (Kåsa) circle the geometric fit started from: (a, b, R), m.
     pub algebraic: [f64; 3],
+    /// What the residuals say about the fit (their scale in the fit's normalised units).
+    pub check: super::ResidualCheck,
     pub warnings: Vec<String>,
 }
 
@@ -116,24 +121,25 @@ pub fn fit_circle(x: &[f64], y: &[f64], robust: bool) -> Result<CircleFit, Ident
     }
     let algebraic = [ca, cb, r2.sqrt()];
 
-    // 2. geometric fit, 3. reweighting
+    // 2. geometric fit, 3. reweighting (from a start no outlier can capture)
     let mut p = algebraic;
     let mut w = vec![1.0; n];
-    let mut fit = gauss_newton(&u, &v, &w, &mut p)?;
+    let mut fit = None;
     if robust {
+        p = least_median_start(&u, &v).filter(|s| median_abs(&distances(&u, &v, s)) < median_abs(&distances(&u, &v, &p))).unwrap_or(p);
         for stage in [Weight::Huber, Weight::Tukey] {
             for _ in 0..50 {
-                let s = 1.4826 * median_abs(&distances(&u, &v, &p));
+                let res = distances(&u, &v, &p);
+                let s = 1.4826 * median_abs(&res);
                 if s.is_nan() || s <= 0.0 {
                     break;
                 }
-                let res = distances(&u, &v, &p);
                 let nw: Vec<f64> = res.iter().map(|r| stage.weight(r / s)).collect();
                 if nw.iter().filter(|&&q| q > 0.0).count() < MIN_POINTS {
                     break;
                 }
                 let before = p;
-                fit = gauss_newton(&u, &v, &nw, &mut p)?;
+                fit = Some(gauss_newton(&u, &v, &nw, &mut p)?);
                 let moved = (0..3).map(|i| (p[i] - before[i]).abs()).fold(0.0, f64::max);
                 w = nw;
                 if moved < 1e-10 * p[2] {
@@ -142,6 +148,12 @@ pub fn fit_circle(x: &[f64], y: &[f64], robust: bool) -> Result<CircleFit, Ident
             }
         }
     }
+    let (mut fit, rows) = match fit {
+        Some(f) => f,
+        None => gauss_newton(&u, &v, &w, &mut p)?,
+    };
+    // the residuals in record order: outliers, correlation, and σ widened for it
+    let check = fit.check_residuals(&rows);
     let res = distances(&u, &v, &p);
     let used = w.iter().filter(|&&q| q > 0.0).count();
     let ss: f64 = res.iter().zip(&w).map(|(r, q)| q * r * r).sum();
@@ -164,6 +176,11 @@ pub fn fit_circle(x: &[f64], y: &[f64], robust: bool) -> Result<CircleFit, Ident
         warnings
             .push(format!("the robust fit gave weight 0 to {rejected} of {n} points (beyond 4.685 σ of the circle)"));
     }
+    warnings.extend(check.warnings(
+        WHAT,
+        if robust { "" } else { "; try --robust, which gives the far points weight 0" },
+        "; a slow drift of the probes, or the bearing's own out-of-roundness, correlates the residuals",
+    ));
     let std = |i: usize| covariance[i * 4].max(0.0).sqrt();
     Ok(CircleFit {
         radius,
@@ -178,6 +195,7 @@ pub fn fit_circle(x: &[f64], y: &[f64], robust: bool) -> Result<CircleFit, Ident
         rejected,
         arc_deg,
         algebraic: unscale(&algebraic),
+        check,
         warnings,
     })
 }
@@ -233,7 +251,12 @@ fn median_abs(r: &[f64]) -> f64 {
 
 /// Gauss–Newton on the weighted distances from `p` (a, b, R); returns the last linearised
 /// fit (its covariance is the estimate's).
-fn gauss_newton(u: &[f64], v: &[f64], w: &[f64], p: &mut [f64; 3]) -> Result<super::LeastSquares, IdentifyError> {
+fn gauss_newton(
+    u: &[f64],
+    v: &[f64],
+    w: &[f64],
+    p: &mut [f64; 3],
+) -> Result<(super::LeastSquares, Vec<f64>), IdentifyError> {
     const WHAT: &str = "clearance circle fit (geometric)";
     let mut last = None;
     for _ in 0..100 {
@@ -257,7 +280,7 @@ fn gauss_newton(u: &[f64], v: &[f64], w: &[f64], p: &mut [f64; 3]) -> Result<sup
             *pi += di;
         }
         let size = step.coefficients.iter().fold(0.0f64, |m, d| m.max(d.abs()));
-        last = Some(step);
+        last = Some((step, a));
         if !p.iter().all(|q| q.is_finite()) || p[2] > 1e6 {
             return Err(IdentifyError::Degenerate { what: WHAT.into(), why: "the iteration diverged".into() });
         }
@@ -266,7 +289,7 @@ fn gauss_newton(u: &[f64], v: &[f64], w: &[f64], p: &mut [f64; 3]) -> Result<sup
         }
     }
     // the covariance at the solution (one more linearisation, zero step)
-    let mut fit = last.expect("at least one iteration");
+    let (mut fit, mut rows) = last.expect("at least one iteration");
     let (mut a, mut b) = (Vec::new(), Vec::new());
     for ((x, y), &wi) in u.iter().zip(v).zip(w) {
         let (dx, dy) = (x - p[0], y - p[1]);
@@ -278,10 +301,47 @@ fn gauss_newton(u: &[f64], v: &[f64], w: &[f64], p: &mut [f64; 3]) -> Result<sup
         }
     }
     if let Ok(f) = linear_least_squares(WHAT, &a, 3, &b) {
-        fit = f;
+        (fit, rows) = (f, a);
     }
     p[2] = p[2].abs();
-    Ok(fit)
+    Ok((fit, rows))
+}
+
+/// The least-median-of-squares circle (Rousseeuw): of the circles through 400 triples of
+/// points (drawn by a fixed-seed generator: deterministic), the one whose median |distance| to
+/// all the points is least. Up to half the points can be anywhere without capturing it: the
+/// start of the robust fit. `None` when every triple is (nearly) collinear.
+fn least_median_start(u: &[f64], v: &[f64]) -> Option<[f64; 3]> {
+    let n = u.len();
+    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    let mut pick = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((seed >> 33) as usize) % n
+    };
+    let mut best: Option<(f64, [f64; 3])> = None;
+    for _ in 0..400 {
+        let (i, j, k) = (pick(), pick(), pick());
+        let Some(c) = circumcircle([u[i], v[i]], [u[j], v[j]], [u[k], v[k]]) else { continue };
+        let score = median_abs(&distances(u, v, &c));
+        if best.is_none_or(|(b, _)| score < b) {
+            best = Some((score, c));
+        }
+    }
+    best.map(|(_, c)| c)
+}
+
+/// The circle (a, b, R) through three points, `None` when they are (nearly) collinear or the
+/// circle is far larger than the points' normalised spread.
+fn circumcircle(p: [f64; 2], q: [f64; 2], r: [f64; 2]) -> Option<[f64; 3]> {
+    let d = 2.0 * (p[0] * (q[1] - r[1]) + q[0] * (r[1] - p[1]) + r[0] * (p[1] - q[1]));
+    if d.abs() < 1e-9 {
+        return None;
+    }
+    let (pp, qq, rr) = (p[0] * p[0] + p[1] * p[1], q[0] * q[0] + q[1] * q[1], r[0] * r[0] + r[1] * r[1]);
+    let a = (pp * (q[1] - r[1]) + qq * (r[1] - p[1]) + rr * (p[1] - q[1])) / d;
+    let b = (pp * (r[0] - q[0]) + qq * (p[0] - r[0]) + rr * (q[0] - p[0])) / d;
+    let radius = (p[0] - a).hypot(p[1] - b);
+    (radius.is_finite() && radius < 1e3).then_some([a, b, radius])
 }
 
 /// 360° less the largest angular gap between the weighted points seen from the centre.

@@ -11,7 +11,7 @@
 
 use crate::contact::smooth_sign;
 
-use super::{linear_least_squares, IdentifyError};
+use super::{linear_least_squares, IdentifyError, ResidualCheck};
 
 /// Speed readings: times (s) and rotor speeds (rad/s, magnitude).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -192,6 +192,8 @@ pub struct SteadyDeceleration {
     pub rms: f64,
     /// The noise level the window was chosen against, rad/s.
     pub noise: f64,
+    /// What the line's residuals say (σ is widened for their correlation).
+    pub check: ResidualCheck,
     pub warnings: Vec<String>,
 }
 
@@ -297,8 +299,15 @@ pub fn steady_deceleration(
             }
         }
     };
-    let (f, tm) = line(a, b)?;
-    let mut warnings = Vec::new();
+    let (mut f, tm) = line(a, b)?;
+    let rows: Vec<f64> = t[a..b].iter().flat_map(|&x| [1.0, x - tm]).collect();
+    let check = f.check_residuals(&rows);
+    let mut warnings = check.warnings(
+        WHAT,
+        "",
+        "; a ripple of the speed pickup (once per revolution), or a window that is not one steady slide: \
+         look at the fit plot, and give --from/--to",
+    );
     let alpha = -f.coefficients[1];
     if alpha <= 0.0 || alpha.is_nan() {
         return Err(IdentifyError::NoValidWindow {
@@ -317,6 +326,7 @@ pub fn steady_deceleration(
         intercept: f.coefficients[0] + alpha * tm,
         rms: f.rms,
         noise,
+        check,
         warnings,
     })
 }
@@ -417,6 +427,8 @@ pub struct CoastFit {
     /// The deceleration from block means of the speed (about 60 blocks): (ω, α) with α the
     /// whole measured deceleration (rad/s², negative), for the plot and the torque residuals.
     pub derivative: Vec<(f64, f64)>,
+    /// What the speed residuals of the law kept say (σ is widened for their correlation).
+    pub check: ResidualCheck,
     pub warnings: Vec<String>,
 }
 
@@ -493,13 +505,14 @@ pub fn fit_coast_down(
     let kint = known.map(|f| integral(t, w, f));
     let y: Vec<f64> = (0..t.len()).map(|i| w[i] - kint.as_ref().map_or(0.0, |c| c[i])).collect();
     let phi = &phi;
-    let fit_subset = |cols: &[usize]| {
-        let rows: Vec<f64> =
-            (0..t.len()).flat_map(|i| std::iter::once(1.0).chain(cols.iter().map(move |&k| -phi[k][i]))).collect();
-        linear_least_squares(WHAT, &rows, cols.len() + 1, &y)
+    let design = |cols: &[usize]| -> Vec<f64> {
+        (0..t.len()).flat_map(|i| std::iter::once(1.0).chain(cols.iter().map(move |&k| -phi[k][i]))).collect()
     };
+    let fit_subset = |cols: &[usize]| linear_least_squares(WHAT, &design(cols), cols.len() + 1, &y);
     let active: Vec<usize> = (0..3).filter(|&k| terms.fit[k]).collect();
-    let full = fit_subset(&active)?;
+    let mut full = fit_subset(&active)?;
+    // σ from the unconstrained fit, widened for its residuals' correlation
+    let widened = full.check_residuals(&design(&active));
     // non-negative least squares by enumeration of the subsets of the active terms
     let mut best: Option<(f64, Vec<usize>, super::LeastSquares)> = None;
     for mask in 1u32..(1 << active.len()) {
@@ -538,6 +551,15 @@ pub fn fit_coast_down(
             warnings.push(format!("the term {name} would be negative (accelerating): held at 0"));
         }
     }
+    // the law kept, judged by its own residuals
+    let check = ResidualCheck { widening: widened.widening, rho: widened.rho, ..ResidualCheck::of(&f.residuals) };
+    let missing = if terms.fit.iter().all(|&f| f) {
+        "; the law a + b·ω + c·ω² misses the record: look at the fit plot, narrow the window (--from/--to)"
+    } else {
+        "; a term the law leaves out may be there: try the form with all three terms (windage: --form quadratic; \
+         bearing-friction: --degree 2), or narrow the window (--from/--to)"
+    };
+    warnings.extend(check.warnings(WHAT, "", missing));
     let fitted: Vec<f64> = (0..t.len()).map(|i| w[i] - f.residuals[i]).collect();
     let lo = w.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = w.iter().copied().fold(0.0, f64::max);
@@ -567,6 +589,7 @@ pub fn fit_coast_down(
         fitted,
         rms_speed: f.rms,
         derivative,
+        check,
         warnings,
     })
 }

@@ -2,7 +2,7 @@
 
 use faer::Mat;
 
-use super::IdentifyError;
+use super::{IdentifyError, ResidualCheck};
 
 /// The solution of min ‖A·x − b‖₂ and what it says about its own accuracy.
 #[derive(Debug, Clone, PartialEq)]
@@ -17,6 +17,16 @@ pub struct LeastSquares {
     pub residuals: Vec<f64>,
     /// RMS of the residuals, √(‖r‖²/m).
     pub rms: f64,
+}
+
+impl LeastSquares {
+    /// Checks the residuals (record order) and widens the covariance and σ for their
+    /// correlation ([`ResidualCheck::widen`]); `a` is the m×n design the fit was made with.
+    pub fn check_residuals(&mut self, a: &[f64]) -> ResidualCheck {
+        let mut c = ResidualCheck::of(&self.residuals);
+        c.widen(a, self.coefficients.len(), &mut self.covariance, &mut self.std);
+        c
+    }
 }
 
 /// Solves min ‖A·x − b‖₂ for the m×n matrix `a` (row-major) by QR; `what` names the fit in

@@ -96,8 +96,12 @@ pub fn synchronous_orbit(
     }
     let bx: Vec<f64> = used.iter().map(|&i| x[i]).collect();
     let by: Vec<f64> = used.iter().map(|&i| y[i]).collect();
-    let fx = linear_least_squares(&format!("{what}: 1× fit of x"), &a, 3, &bx)?;
-    let fy = linear_least_squares(&format!("{what}: 1× fit of y"), &a, 3, &by)?;
+    let mut fx = linear_least_squares(&format!("{what}: 1× fit of x"), &a, 3, &bx)?;
+    let mut fy = linear_least_squares(&format!("{what}: 1× fit of y"), &a, 3, &by)?;
+    // σ widened for residuals correlated in time (a slow drift averages out of the 1× terms,
+    // a noise correlated over a revolution does not: the AR(1) sandwich keeps both apart)
+    fx.check_residuals(&a);
+    fy.check_residuals(&a);
     let p = c64::new(fx.coefficients[1], fy.coefficients[1]);
     let q = c64::new(fx.coefficients[2], fy.coefficients[2]);
     let i = c64::new(0.0, 1.0);
@@ -348,12 +352,30 @@ pub struct UnbalanceFit {
     pub warnings: Vec<String>,
 }
 
+/// Two records' speeds within this fraction of each other are one speed for the fit (1 %).
+pub const DISTINCT_SPEED: f64 = 0.01;
+
 /// The unbalance per plane from the orbits at several speeds (module docs). Needs at least 3
-/// speeds; every point must have one orbit per plane.
+/// distinct speeds ([`DISTINCT_SPEED`]); every point must have one orbit per plane.
 pub fn fit_unbalance(points: &[SpeedPoint], balance: &ForceBalance<'_>) -> Result<UnbalanceFit, IdentifyError> {
     let what = "unbalance";
     if points.len() < 3 {
         return Err(IdentifyError::TooFewPoints { what: format!("{what}: speeds"), needed: 3, got: points.len() });
+    }
+    // (4.4) is a curve in Ω: three records at one speed give it no shape, and a zero spread
+    let mut distinct: Vec<f64> = points.iter().map(|p| p.speed.abs()).collect();
+    distinct.sort_by(f64::total_cmp);
+    distinct.dedup_by(|b, a| (*b - *a).abs() <= DISTINCT_SPEED * a.abs());
+    if distinct.len() < 3 {
+        return Err(IdentifyError::TooFewPoints {
+            what: format!(
+                "{what}: distinct speeds (records within {:.0} % of each other's speed count once; given: {})",
+                DISTINCT_SPEED * 100.0,
+                points.iter().map(|p| format!("{:.1} rad/s", p.speed.abs())).collect::<Vec<_>>().join(", ")
+            ),
+            needed: 3,
+            got: distinct.len(),
+        });
     }
     let np = match balance {
         ForceBalance::AmbForce(a) => a.len(),
