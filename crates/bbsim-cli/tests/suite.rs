@@ -13,6 +13,8 @@ mod cli;
 mod identify_coast;
 #[path = "identify_geometry.rs"]
 mod identify_geometry;
+#[path = "identify_honesty.rs"]
+mod identify_honesty;
 #[path = "identify_unbalance.rs"]
 mod identify_unbalance;
 #[path = "identify_walkthrough.rs"]

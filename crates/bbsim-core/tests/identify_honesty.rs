@@ -89,7 +89,8 @@ fn clearance_honesty() {
     };
     clearance("clearance, 20 % of points 10–60 µm inside", false, false, inside);
     clearance("clearance, 20 % of points 10–60 µm inside, --robust", false, true, inside);
-    let spikes = |i: usize, g: &mut Gauss| NOISE * g.next() + if i % 20 == 3 { 30e-6 * g.uniform() + 10e-6 } else { 0.0 };
+    let spikes =
+        |i: usize, g: &mut Gauss| NOISE * g.next() + if i % 20 == 3 { 30e-6 * g.uniform() + 10e-6 } else { 0.0 };
     clearance("clearance, 5 % outward spikes", false, false, spikes);
     clearance("clearance, 5 % outward spikes, --robust", false, true, spikes);
     // AR(1) of ρ = 0.98 with a marginal σ of 1 µm: one state per seed
@@ -232,7 +233,10 @@ fn coast_case(
                 let rec = coast(seed, law, known, w0, duration, 0.05);
                 let terms = CoastTerms { fit, transition_speed: TS };
                 let f = fit_coast_down(&rec, terms, Some(known), None).unwrap();
-                Outcome { z: (f.coefficients[k] - law[k]) / f.std[k].max(f64::MIN_POSITIVE), warned: !f.warnings.is_empty() }
+                Outcome {
+                    z: (f.coefficients[k] - law[k]) / f.std[k].max(f64::MIN_POSITIVE),
+                    warned: !f.warnings.is_empty(),
+                }
             })
             .collect();
         judge(&format!("{name}: {term}"), clean, &out);
@@ -255,14 +259,30 @@ fn windage_honesty() {
         60.0,
     );
     // the quadratic form on it fits
-    coast_case("windage, quadratic form, white noise", true, [2.0, 0.02, 2e-5], [true, true, true], &none, 1000.0, 60.0);
+    coast_case(
+        "windage, quadratic form, white noise",
+        true,
+        [2.0, 0.02, 2e-5],
+        [true, true, true],
+        &none,
+        1000.0,
+        60.0,
+    );
 }
 
 #[test]
 fn bearing_friction_honesty() {
     // the windage known, the bearings' drag a + b·ω (degree 1)
     let windage = |w: f64| -(0.02 * w + 2e-5 * w * w);
-    coast_case("bearing-friction, degree 1, white noise", true, [5.0, 0.05, 0.0], [true, true, false], &windage, 600.0, 40.0);
+    coast_case(
+        "bearing-friction, degree 1, white noise",
+        true,
+        [5.0, 0.05, 0.0],
+        [true, true, false],
+        &windage,
+        600.0,
+        40.0,
+    );
     // degree 1 on a drag with a quadratic part
     coast_case(
         "bearing-friction, degree 1 on a drag with a ω² part",
@@ -322,7 +342,12 @@ fn unbalance_honesty() {
     judge("unbalance, 5 speeds, white noise", true, &out);
     // one speed given three times: refused, not 164.42 ± 1.4e-14 g·mm
     let o = orbit_record(1, 1200.0, &amb, 2e-6);
-    let point = SpeedPoint { label: "1200 rpm".into(), speed: o.speed, orbits: vec![o.forward], orbit_std: vec![o.forward_std] };
+    let point = SpeedPoint {
+        label: "1200 rpm".into(),
+        speed: o.speed,
+        orbits: vec![o.forward],
+        orbit_std: vec![o.forward_std],
+    };
     let three = vec![point.clone(), point.clone(), point];
     let e = fit_unbalance(&three, &balance).unwrap_err();
     assert!(e.to_string().contains("distinct speeds"), "{e}");
@@ -349,7 +374,9 @@ fn runout_honesty() {
         let truth: Vec<f64> = r
             .angles
             .iter()
-            .map(|&c| (0..100).map(|k| surface(c - 0.5 * width + width * (k as f64 + 0.5) / 100.0)).sum::<f64>() / 100.0)
+            .map(|&c| {
+                (0..100).map(|k| surface(c - 0.5 * width + width * (k as f64 + 0.5) / 100.0)).sum::<f64>() / 100.0
+            })
             .collect();
         let mean = truth.iter().sum::<f64>() / truth.len() as f64;
         let warned = !r.warnings.is_empty();

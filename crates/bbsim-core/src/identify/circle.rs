@@ -126,7 +126,9 @@ pub fn fit_circle(x: &[f64], y: &[f64], robust: bool) -> Result<CircleFit, Ident
     let mut w = vec![1.0; n];
     let mut fit = None;
     if robust {
-        p = least_median_start(&u, &v).filter(|s| median_abs(&distances(&u, &v, s)) < median_abs(&distances(&u, &v, &p))).unwrap_or(p);
+        p = least_median_start(&u, &v)
+            .filter(|s| median_abs(&distances(&u, &v, s)) < median_abs(&distances(&u, &v, &p)))
+            .unwrap_or(p);
         for stage in [Weight::Huber, Weight::Tukey] {
             for _ in 0..50 {
                 let res = distances(&u, &v, &p);

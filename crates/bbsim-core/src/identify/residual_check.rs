@@ -170,8 +170,9 @@ impl ResidualCheck {
         let mut out = Vec::new();
         if self.outliers() {
             out.push(format!(
-                "{what}: the residuals have outliers: their RMS is {:.1}× their robust scale (1.4826·MAD), where \
-                 Gaussian noise gives 1 (± {:.2}); the estimate leans towards them and its σ is not to be trusted{outlier_advice}",
+                "{what}: the residuals have heavier tails than Gaussian noise: their RMS is {:.1}× their robust \
+                 scale (1.4826·MAD), where Gaussian noise gives 1 (± {:.2}). Outliers pull the estimate, and a noise \
+                 whose size changes along the record makes the least-squares σ approximate{outlier_advice}",
                 self.rms / self.robust_scale.max(f64::MIN_POSITIVE),
                 1.36 / (self.points as f64).sqrt()
             ));
@@ -299,8 +300,7 @@ mod tests {
     #[test]
     fn outliers_and_a_misfit_are_flagged() {
         let mut seed = 3;
-        let r: Vec<f64> =
-            (0..1000).map(|i| gauss(&mut seed) + if i % 20 == 7 { 20.0 } else { 0.0 }).collect();
+        let r: Vec<f64> = (0..1000).map(|i| gauss(&mut seed) + if i % 20 == 7 { 20.0 } else { 0.0 }).collect();
         let c = ResidualCheck::of(&r);
         assert!(c.outliers(), "{c:?}");
         assert!(c.warnings("fit", "; try --robust", "")[0].contains("try --robust"));

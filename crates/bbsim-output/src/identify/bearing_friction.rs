@@ -54,8 +54,8 @@ pub fn identify_bearing_friction(a: &BearingFrictionInput) -> Result<Identified>
     let ip_rotor = ip_rotor.unwrap_or(ip);
     let known = move |w: f64| drag.torque(ip_rotor, w).torque / ip;
     let terms = CoastTerms { fit, transition_speed: 0.1 };
-    let f =
-        fit_coast_down(&rec, terms, Some(&known), window(&a.speed, &rec)?).map_err(|e| anyhow::anyhow!("{source}: {e}"))?;
+    let f = fit_coast_down(&rec, terms, Some(&known), window(&a.speed, &rec)?)
+        .map_err(|e| anyhow::anyhow!("{source}: {e}"))?;
     let mut warnings = rec.warnings.clone();
     warnings.extend(f.warnings.iter().cloned());
     let (lo, hi) = f.range;
@@ -134,7 +134,7 @@ pub fn identify_bearing_friction(a: &BearingFrictionInput) -> Result<Identified>
             "coefficients_std": { "a_n_m": sa, "b_n_m_s_rad": sb, "c_n_m_s2_rad2": sc },
             "breakaway_n_m": ta, "range_rad_s": [lo, hi], "window_s": [f.window.0, f.window.1],
             "rms_residual_n_m": rms, "rms_residual_rad_s": f.rms_speed, "windage": wdesc, "inertia_kg_m2": ip,
-            "rotor_inertia_kg_m2": ip_rotor,
+            "rotor_inertia_kg_m2": ip_rotor, "residual_check": super::residual_check_json(&f.check),
             "per_race": per_race_json,
         }),
         keys,

@@ -113,7 +113,7 @@ pub fn identify_clearance(a: &ClearanceInput) -> Result<Identified> {
         "points": f.points,
         "rejected": f.rejected,
         "arc_deg": f.arc_deg,
-        "robust": a.robust,
+        "robust": a.robust, "residual_check": super::residual_check_json(&f.check),
         "algebraic": { "centre_m": [f.algebraic[0], f.algebraic[1]], "radius_m": f.algebraic[2] },
     });
     let i = a.bearing_index;

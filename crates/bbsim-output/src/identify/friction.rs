@@ -109,7 +109,7 @@ pub fn identify_friction(a: &FrictionInput) -> Result<Identified> {
             "mu": f.mu, "mu_std": f.mu_std, "mu_method_std": f.mu_method_std,
             "mu_total_std": f.mu_total_std, "window_s": [t0, t1], "deceleration_rad_s2": s.deceleration,
             "deceleration_std_rad_s2": s.std, "readings": s.points.len(), "friction_torque_n_m": f.torque,
-            "weight_n": weight, "rms_residual_rad_s": s.rms, "noise_rad_s": s.noise,
+            "weight_n": weight, "rms_residual_rad_s": s.rms, "noise_rad_s": s.noise, "residual_check": super::residual_check_json(&s.check),
         }),
         keys,
         plots: fit_plots("friction", "Steady deceleration (4.1)", "t (s)", "speed (rad/s)", &s.points, &line),

@@ -48,6 +48,25 @@ pub use speed_record::SpeedInput;
 pub use unbalance::{identify_unbalance, UnbalanceInput};
 pub use windage::{identify_windage, WindageInput};
 
+/// What a fit's residuals say (bbsim_core::identify::ResidualCheck), unit-free, for the JSON
+/// document: `null` when there were too few residuals to judge.
+pub fn residual_check_json(c: &bbsim_core::identify::ResidualCheck) -> serde_json::Value {
+    if c.points == 0 {
+        return serde_json::Value::Null;
+    }
+    serde_json::json!({
+        "points": c.points,
+        "rms_over_robust_scale": c.rms / c.robust_scale.max(f64::MIN_POSITIVE),
+        "outliers": c.outliers(),
+        "lag1_correlation": c.lag1,
+        "durbin_watson": c.durbin_watson,
+        "runs_test_z": c.runs_z,
+        "correlated": c.correlated(),
+        "ar1_rho": c.rho,
+        "sigma_widening": c.widening,
+    })
+}
+
 /// The column `name` of `rec` in SI units of `dim`: the unit its name states (`x_um`,
 /// `t [ms]`), or SI when it states none.
 pub fn column_si(rec: &Record, name: &str, dim: Dim) -> Result<Vec<f64>> {

@@ -115,7 +115,7 @@ pub fn identify_windage(a: &WindageInput) -> Result<Identified> {
             "torque_coefficients_n_m": { "a": ip * ca, "b": ip * cb, "c": ip * cc },
             "transition_speed_rad_s": terms.transition_speed,
             "range_rad_s": [lo, hi], "window_s": [f.window.0, f.window.1],
-            "rms_residual_n_m": rms, "rms_residual_rad_s": f.rms_speed, "inertia_kg_m2": ip,
+            "rms_residual_n_m": rms, "rms_residual_rad_s": f.rms_speed, "inertia_kg_m2": ip, "residual_check": super::residual_check_json(&f.check),
         }),
         keys: vec![ModelKey { key: "drag.windage".into(), value, comment }],
         plots: fit_plots(
