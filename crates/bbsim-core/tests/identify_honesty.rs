@@ -192,7 +192,7 @@ fn friction_honesty() {
 
 const TS: f64 = 0.1;
 
-fn coast(seed: u64, law: [f64; 3], known: &dyn Fn(f64) -> f64, w0: f64, duration: f64, noise: f64) -> SpeedRecord {
+fn coast(seed: u64, law: [f64; 3], known: &dyn Fn(f64) -> f64, w0: f64, duration: f64, noise: &dyn Fn(f64) -> f64) -> SpeedRecord {
     let [a, b, c] = law;
     let rhs = |w: f64| -(a + b * w + c * w * w) * bbsim_core::contact::smooth_sign(w, TS) + known(w);
     let mut g = Gauss(seed * 15_485_863 + 5);
@@ -203,7 +203,7 @@ fn coast(seed: u64, law: [f64; 3], known: &dyn Fn(f64) -> f64, w0: f64, duration
     for k in 0..=steps {
         if k % per == 0 {
             t.push(k as f64 * h);
-            om.push(w + noise * g.next());
+            om.push(w + noise(w) * g.next());
         }
         let k1 = rhs(w);
         let k2 = rhs(w + 0.5 * h * k1);
@@ -214,7 +214,8 @@ fn coast(seed: u64, law: [f64; 3], known: &dyn Fn(f64) -> f64, w0: f64, duration
     SpeedRecord { t, omega: om, warnings: Vec::new() }
 }
 
-/// z of each fitted term against the truth; a term left out is not judged.
+/// z of each fitted term against the truth; a term left out is not judged. White noise of
+/// 0.05 rad/s.
 fn coast_case(
     name: &str,
     clean: bool,
@@ -224,13 +225,27 @@ fn coast_case(
     w0: f64,
     duration: f64,
 ) {
+    coast_noise_case(name, clean, law, fit, known, w0, duration, &|_| 0.05)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn coast_noise_case(
+    name: &str,
+    clean: bool,
+    law: [f64; 3],
+    fit: [bool; 3],
+    known: &dyn Fn(f64) -> f64,
+    w0: f64,
+    duration: f64,
+    noise: &dyn Fn(f64) -> f64,
+) {
     for (k, term) in ["a", "b", "c"].iter().enumerate() {
         if !fit[k] {
             continue;
         }
         let out: Vec<Outcome> = (1..=SEEDS)
             .map(|seed| {
-                let rec = coast(seed, law, known, w0, duration, 0.05);
+                let rec = coast(seed, law, known, w0, duration, noise);
                 let terms = CoastTerms { fit, transition_speed: TS };
                 let f = fit_coast_down(&rec, terms, Some(known), None).unwrap();
                 Outcome {
@@ -267,6 +282,17 @@ fn windage_honesty() {
         &none,
         1000.0,
         60.0,
+    );    // a once-per-revolution pickup's trigger jitter: the speed's error grows as ω² (0.01 rad/s
+    // at 50 rad/s, 4 rad/s at 1 000)
+    coast_noise_case(
+        "windage, quadratic form, a pickup's jitter (noise ∝ ω²)",
+        false,
+        [2.0, 0.02, 2e-5],
+        [true, true, true],
+        &none,
+        1000.0,
+        60.0,
+        &|w| 4e-6 * w * w,
     );
 }
 

@@ -301,7 +301,10 @@ pub fn steady_deceleration(
     };
     let (mut f, tm) = line(a, b)?;
     let rows: Vec<f64> = t[a..b].iter().flat_map(|&x| [1.0, x - tm]).collect();
-    let check = f.check_residuals(&rows);
+    let plain = f.std[1];
+    let mut check = f.check_residuals(&rows);
+    // the widening stated is the slope's (the intercept's is a nuisance)
+    check.widening = if plain > 0.0 { f.std[1] / plain } else { 1.0 };
     let mut warnings = check.warnings(
         WHAT,
         "",
@@ -511,8 +514,11 @@ pub fn fit_coast_down(
     let fit_subset = |cols: &[usize]| linear_least_squares(WHAT, &design(cols), cols.len() + 1, &y);
     let active: Vec<usize> = (0..3).filter(|&k| terms.fit[k]).collect();
     let mut full = fit_subset(&active)?;
-    // σ from the unconstrained fit, widened for its residuals' correlation
-    let widened = full.check_residuals(&design(&active));
+    // σ from the unconstrained fit, widened for what its residuals show; the widening stated
+    // is the drag terms' (ω₀'s is a nuisance)
+    let plain = full.std.clone();
+    full.check_residuals(&design(&active));
+    let widening = (1..plain.len()).filter(|&j| plain[j] > 0.0).map(|j| full.std[j] / plain[j]).fold(1.0, f64::max);
     // non-negative least squares by enumeration of the subsets of the active terms
     let mut best: Option<(f64, Vec<usize>, super::LeastSquares)> = None;
     for mask in 1u32..(1 << active.len()) {
@@ -552,7 +558,7 @@ pub fn fit_coast_down(
         }
     }
     // the law kept, judged by its own residuals
-    let check = ResidualCheck { widening: widened.widening, rho: widened.rho, ..ResidualCheck::of(&f.residuals) };
+    let check = ResidualCheck { widening, ..ResidualCheck::of(&f.residuals) };
     let missing = if terms.fit.iter().all(|&f| f) {
         "; the law a + b·ω + c·ω² misses the record: look at the fit plot, narrow the window (--from/--to)"
     } else {

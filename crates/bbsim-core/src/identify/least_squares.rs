@@ -24,7 +24,7 @@ impl LeastSquares {
     /// correlation ([`ResidualCheck::widen`]); `a` is the m×n design the fit was made with.
     pub fn check_residuals(&mut self, a: &[f64]) -> ResidualCheck {
         let mut c = ResidualCheck::of(&self.residuals);
-        c.widen(a, self.coefficients.len(), &mut self.covariance, &mut self.std);
+        c.widen(a, &self.residuals, &mut self.covariance, &mut self.std);
         c
     }
 }

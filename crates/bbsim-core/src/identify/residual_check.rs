@@ -14,6 +14,9 @@
 //!   (AᵀA)⁻¹·AᵀΣA·(AᵀA)⁻¹ (for a mean: σ²/m·(1 + ρ)/(1 − ρ), the effective sample size
 //!   m·(1 − ρ)/(1 + ρ)). A regressor that oscillates fast (a 1× cos θ) averages a slow
 //!   correlation out, and the sandwich keeps that; a constant does not.
+//! - **σ for a noise of changing size** (heavy tails, no correlation): White's sandwich
+//!   (AᵀA)⁻¹·Aᵀdiag(rᵢ²)·A·(AᵀA)⁻¹, never narrower than the plain σ (a pickup's trigger jitter gives a
+//!   speed error ∝ ω², hundreds of times larger at the top of a coast-down than at its end).
 //!
 //! The residuals must be in record (time) order.
 
@@ -112,54 +115,82 @@ impl ResidualCheck {
     }
 
     /// Widens `covariance` (n×n, row-major: σ²·(AᵀA)⁻¹ of the rows `a`, m×n, whose residuals
-    /// these are) to the AR(1) sandwich with [`ResidualCheck::rho`]; `std` gets the new square
-    /// roots and [`ResidualCheck::widening`] the largest ratio. Nothing changes when ρ = 0.
-    pub fn widen(&mut self, a: &[f64], n: usize, covariance: &mut [f64], std: &mut [f64]) {
+    /// these are) for what the residuals show; `std` gets the new square roots and
+    /// [`ResidualCheck::widening`] the largest ratio:
+    /// - correlated ([`ResidualCheck::rho`] > 0): the AR(1) sandwich (module docs);
+    /// - else, heavy-tailed ([`ResidualCheck::outliers`]): White's heteroscedasticity-consistent
+    ///   sandwich (AᵀA)⁻¹·Aᵀdiag(rᵢ²)·A·(AᵀA)⁻¹ (a noise whose size changes along the record,
+    ///   or outliers).
+    ///
+    /// No σ comes out narrower than the plain one: where the sandwich's diagonal is smaller, the
+    /// plain variance is kept (the sandwich plus a non-negative diagonal, still positive
+    /// semi-definite). Nothing changes for white residuals of one scale.
+    pub fn widen(&mut self, a: &[f64], residuals: &[f64], covariance: &mut [f64], std: &mut [f64]) {
         let m = self.points;
-        if self.rho <= 0.0 || n == 0 || a.len() != m * n || covariance.len() != n * n || std.len() != n {
+        let n = std.len();
+        if n == 0 || a.len() != m * n || residuals.len() != m || covariance.len() != n * n {
             return;
         }
         let sigma2 = self.rms * self.rms * m as f64 / (m as f64 - n as f64).max(1.0);
         if !(sigma2 > 0.0) {
             return;
         }
-        // R·A column by column: (R·x)ᵢ = fᵢ + bᵢ − xᵢ, fᵢ = xᵢ + ρ·fᵢ₋₁, bᵢ = xᵢ + ρ·bᵢ₊₁
-        let rho = self.rho;
-        let mut ata_r = vec![0.0; n * n]; // Aᵀ·R·A
-        let mut f = vec![0.0; m];
-        let mut b = vec![0.0; m];
-        for j in 0..n {
-            let col = |i: usize| a[i * n + j];
-            for i in 0..m {
-                f[i] = col(i) + if i > 0 { rho * f[i - 1] } else { 0.0 };
+        // the middle of the sandwich, Aᵀ·Σ·A / σ² (Σ its model of the residuals' covariance)
+        let mut middle = vec![0.0; n * n];
+        if self.rho > 0.0 {
+            // R·A column by column: (R·x)ᵢ = fᵢ + bᵢ − xᵢ, fᵢ = xᵢ + ρ·fᵢ₋₁, bᵢ = xᵢ + ρ·bᵢ₊₁
+            let rho = self.rho;
+            let (mut f, mut b) = (vec![0.0; m], vec![0.0; m]);
+            for j in 0..n {
+                let col = |i: usize| a[i * n + j];
+                for i in 0..m {
+                    f[i] = col(i) + if i > 0 { rho * f[i - 1] } else { 0.0 };
+                }
+                for i in (0..m).rev() {
+                    b[i] = col(i) + if i + 1 < m { rho * b[i + 1] } else { 0.0 };
+                }
+                for k in 0..n {
+                    middle[k * n + j] = (0..m).map(|i| a[i * n + k] * (f[i] + b[i] - col(i))).sum();
+                }
             }
-            for i in (0..m).rev() {
-                b[i] = col(i) + if i + 1 < m { rho * b[i + 1] } else { 0.0 };
-            }
+        } else if self.outliers() {
             for k in 0..n {
-                ata_r[k * n + j] = (0..m).map(|i| a[i * n + k] * (f[i] + b[i] - col(i))).sum();
+                for j in 0..n {
+                    middle[k * n + j] =
+                        (0..m).map(|i| a[i * n + k] * a[i * n + j] * residuals[i] * residuals[i]).sum::<f64>() / sigma2;
+                }
             }
+        } else {
+            return;
         }
-        // (AᵀA)⁻¹ = C/σ²: the sandwich σ²·(AᵀA)⁻¹·AᵀRA·(AᵀA)⁻¹ = C·AᵀRA·C/σ²
+        // (AᵀA)⁻¹ = C/σ²: the sandwich (AᵀA)⁻¹·AᵀΣA·(AᵀA)⁻¹ = C·(AᵀΣA/σ²)·C/σ²
         let c = covariance.to_vec();
-        let mut widening = 1.0f64;
-        for p in 0..n {
-            for q in 0..n {
+        let wide: Vec<f64> = (0..n * n)
+            .map(|pq| {
+                let (p, q) = (pq / n, pq % n);
                 let mut s = 0.0;
                 for k in 0..n {
                     for l in 0..n {
-                        s += c[p * n + k] * ata_r[k * n + l] * c[l * n + q];
+                        s += c[p * n + k] * middle[k * n + l] * c[l * n + q];
                     }
                 }
-                covariance[p * n + q] = s / sigma2;
-            }
+                s / sigma2
+            })
+            .collect();
+        if wide.iter().any(|v| !v.is_finite()) {
+            return;
         }
+        // never narrower than the plain σ: the sandwich plus the diagonal it falls short by
+        // (a non-negative diagonal keeps the matrix positive semi-definite)
+        let mut widening = 1.0f64;
+        covariance.copy_from_slice(&wide);
         for p in 0..n {
-            let new = covariance[p * n + p].max(0.0).sqrt();
-            if std[p] > 0.0 && new.is_finite() {
-                widening = widening.max(new / std[p]);
+            let d = p * n + p;
+            covariance[d] = wide[d].max(c[d]);
+            if c[d] > 0.0 {
+                widening = widening.max((covariance[d] / c[d]).sqrt());
             }
-            std[p] = new;
+            std[p] = covariance[d].max(0.0).sqrt();
         }
         self.widening = widening;
     }
@@ -169,16 +200,24 @@ impl ResidualCheck {
     pub fn warnings(&self, what: &str, outlier_advice: &str, misfit_advice: &str) -> Vec<String> {
         let mut out = Vec::new();
         if self.outliers() {
+            let widened = if self.rho == 0.0 && self.widening >= 1.05 {
+                format!(
+                    "; σ is widened ×{:.1} to White's heteroscedasticity-consistent covariance",
+                    self.widening
+                )
+            } else {
+                String::new()
+            };
             out.push(format!(
                 "{what}: the residuals have heavier tails than Gaussian noise: their RMS is {:.1}× their robust \
                  scale (1.4826·MAD), where Gaussian noise gives 1 (± {:.2}). Outliers pull the estimate, and a noise \
-                 whose size changes along the record makes the least-squares σ approximate{outlier_advice}",
+                 whose size changes along the record makes the least-squares σ approximate{widened}{outlier_advice}",
                 self.rms / self.robust_scale.max(f64::MIN_POSITIVE),
                 1.36 / (self.points as f64).sqrt()
             ));
         }
         if self.correlated() {
-            let widened = if self.widening > 1.0 {
+            let widened = if self.rho > 0.0 && self.widening >= 1.05 {
                 format!(
                     "; σ is widened ×{:.1} for residuals correlated as AR(1) with ρ = {:.3} (an effective sample \
                      size of {:.0} of {})",
@@ -283,7 +322,7 @@ mod tests {
         let s2 = r.iter().map(|v| v * v).sum::<f64>() / (m - 1.0);
         let mut cov = [s2 / m];
         let mut std = [cov[0].sqrt()];
-        c2.widen(&vec![1.0; r.len()], 1, &mut cov, &mut std);
+        c2.widen(&vec![1.0; r.len()], &r, &mut cov, &mut std);
         let expect = (1.9f64 / 0.1).sqrt();
         assert!((c2.widening / expect - 1.0).abs() < 0.1, "{} vs {expect}", c2.widening);
         // the widened σ is the finite-sample variance of a mean of AR(1) to rounding
@@ -292,8 +331,35 @@ mod tests {
         // Σᵢⱼ ρ^|i−j| = n + 2·Σₖ (n − k)·ρᵏ
         let exact = n as f64 + 2.0 * (1..n).map(|k| (n - k) as f64 * rho.powi(k as i32)).sum::<f64>();
         assert!((std[0] / (s2 * exact / (m * m)).sqrt() - 1.0).abs() < 1e-9, "{} {}", std[0], exact);
-        c.widen(&[], 1, &mut [1.0], &mut [1.0]);
+        c.widen(&[], &[], &mut [1.0], &mut [1.0]);
         assert_eq!(c.widening, 1.0, "mismatched rows leave it alone");
+    }
+
+    /// A line through noise whose σ grows 30× along the record (a pickup's jitter on a
+    /// coast-down): flagged as heavy-tailed, and the slope's σ widened to the exact
+    /// heteroscedastic covariance (AᵀA)⁻¹·Aᵀdiag(σᵢ²)·A·(AᵀA)⁻¹ within 10 % (White's estimate
+    /// from 4 000 residuals).
+    #[test]
+    fn a_noise_of_growing_size_widens_to_the_exact_covariance() {
+        let mut seed = 5;
+        let m = 4000;
+        let x: Vec<f64> = (0..m).map(|i| i as f64 / m as f64).collect();
+        let sd: Vec<f64> = x.iter().map(|&x| 0.01 + 0.3 * x.powi(4)).collect();
+        let a: Vec<f64> = x.iter().flat_map(|&x| [1.0, x]).collect();
+        let b: Vec<f64> = x.iter().zip(&sd).map(|(&x, &s)| 1.0 + 2.0 * x + s * gauss(&mut seed)).collect();
+        let mut f = crate::identify::linear_least_squares("line", &a, 2, &b).unwrap();
+        let plain = f.std[1];
+        let c = f.check_residuals(&a);
+        assert!(c.outliers() && !c.correlated(), "{c:?}");
+        // the exact covariance of the slope
+        let (s0, s1, s2) = x.iter().fold((0.0, 0.0, 0.0), |(p, q, r), &x| (p + 1.0, q + x, r + x * x));
+        let det = s0 * s2 - s1 * s1;
+        let inv = [s2 / det, -s1 / det, -s1 / det, s0 / det];
+        let g: Vec<f64> = x.iter().map(|&x| inv[2] + inv[3] * x).collect();
+        let exact = g.iter().zip(&sd).map(|(g, s)| g * g * s * s).sum::<f64>().sqrt();
+        assert!((f.std[1] / exact - 1.0).abs() < 0.1, "{} vs exact {exact} (plain {plain})", f.std[1]);
+        assert!(c.widening > 1.3 && (c.widening - f.std[1] / plain).abs() < 1e-9, "{c:?}");
+        assert!(c.warnings("line", "", "")[0].contains("White's"), "{:?}", c.warnings("line", "", ""));
     }
 
     /// 5 % of points 20σ out are outliers; a sine's residuals (a misfit) run long.
