@@ -693,6 +693,8 @@ fn read_shaft(
         issues.extend(ShaftElement::DIAMETER.check(r, od.1).filter(|_| r != l));
         issues.extend(ShaftElement::AXIAL_FORCE.check("axial_force", axial_force.abs()));
         issues.extend(ShaftElement::TORQUE.check("torque", torque.abs()));
+        issues.extend(alpha.and_then(|a| ShaftElement::RAYLEIGH_ALPHA.check("rayleigh_alpha", a)));
+        issues.extend(beta.and_then(|b| ShaftElement::RAYLEIGH_BETA.check("rayleigh_beta", b)));
         if t.report(issues) {
             return None;
         }
@@ -826,6 +828,11 @@ fn read_masses(t: &Table<'_>) -> Option<(f64, f64)> {
             t.key_error("mass", "give either `mass` or both `mass_x` and `mass_y`");
             return None;
         }
+    })
+    .filter(|&(mx, my)| {
+        let key = if t.get("mass").is_some() { "mass" } else { "mass_x" };
+        let issues = [PointMass::MASS.check(key, mx), PointMass::MASS.check("mass_y", my).filter(|_| key != "mass")];
+        !t.report(issues.into_iter().flatten().collect())
     })
 }
 
@@ -1027,9 +1034,12 @@ fn read_damping(t: &Table<'_>) -> Option<ShaftDamping> {
         K::Rayleigh => {
             not_here("zeta", "rayleigh");
             not_here("default_zeta", "rayleigh");
-            let alpha = t.non_negative_or("alpha", Dim::FREQUENCY, 0.0);
-            let beta = t.non_negative_or("beta", Dim::TIME, 0.0);
-            Some(ShaftDamping::Rayleigh { alpha: alpha?, beta: beta? })
+            let (alpha, beta) = (t.non_negative_or("alpha", Dim::FREQUENCY, 0.0)?, t.non_negative_or("beta", Dim::TIME, 0.0)?);
+            let issues = [ShaftElement::RAYLEIGH_ALPHA.check("alpha", alpha), ShaftElement::RAYLEIGH_BETA.check("beta", beta)];
+            if t.report(issues.into_iter().flatten().collect()) {
+                return None;
+            }
+            Some(ShaftDamping::Rayleigh { alpha, beta })
         }
         K::Modal => {
             not_here("alpha", "modal");

@@ -145,6 +145,14 @@ impl<'a> Elem<'a> {
         }
     }
 
+    /// [`opt_f64`](Self::opt_f64), which must not be negative when given.
+    fn opt_non_negative(&self, key: &str, what: &str) -> Result<Option<f64>, RossImportError> {
+        match self.opt_f64(key)? {
+            Some(v) if v < 0.0 => Err(err(&self.key, format!("`{key}` = {v}: expected a {what} that is not negative"))),
+            v => Ok(v),
+        }
+    }
+
     /// [`f64`](Self::f64), which must not be negative.
     fn non_negative(&self, key: &str, what: &str) -> Result<f64, RossImportError> {
         let v = self.f64(key)?;
@@ -214,6 +222,8 @@ impl<'a> Elem<'a> {
 #[derive(Clone, PartialEq)]
 struct Mat {
     name: String,
+    /// The ROSS table it was first read from (`<element>.material`), for the messages.
+    from: String,
     e: f64,
     g: f64,
     rho: f64,
@@ -295,7 +305,10 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
         table: p,
     });
     let (a, b) = match &params {
-        Some(p) => (p.opt_f64("alpha")?.unwrap_or(0.0), p.opt_f64("beta")?.unwrap_or(0.0)),
+        Some(p) => (
+            p.opt_non_negative("alpha", "mass-proportional damping (1/s)")?.unwrap_or(0.0),
+            p.opt_non_negative("beta", "stiffness-proportional damping (s)")?.unwrap_or(0.0),
+        ),
         None => (0.0, 0.0),
     };
     let modal = params.as_ref().is_some_and(|p| p.table.contains_key("modal_damping_ratio"));
@@ -328,6 +341,7 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
         let base = me.str("name").unwrap_or("material").to_string();
         let mat = Mat {
             name: base.clone(),
+            from: me.key.clone(),
             e: me.positive("E", "Young's modulus (Pa)")?,
             g: me.positive("G_s", "shear modulus (Pa)")?,
             rho: me.positive("rho", "density (kg/m³)")?,
@@ -394,7 +408,10 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
                 not_converted.push(format!("{}: shear_method_calc = \"{other}\" is unknown; Cowper used", s.tag()))
             }
         }
-        let (a, b) = (s.opt_f64("alpha")?.unwrap_or(0.0), s.opt_f64("beta")?.unwrap_or(0.0));
+        let (a, b) = (
+            s.opt_non_negative("alpha", "mass-proportional damping (1/s)")?.unwrap_or(0.0),
+            s.opt_non_negative("beta", "stiffness-proportional damping (s)")?.unwrap_or(0.0),
+        );
         if (a != 0.0 || b != 0.0) && ross_damping == RossDamping::Elemental {
             let _ = writeln!(shaft_text, "rayleigh_alpha = {}  # 1/s\nrayleigh_beta = {}  # s", num(a), num(b));
         }
@@ -487,7 +504,7 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     let mut damping_text = String::new();
     match ross_damping {
         RossDamping::Global(a, b) => {
-            let _ = writeln!(damping_text, "\n[shaft_damping]  # C = alpha*M + beta*K of shaft, couplings, disks and point masses\ntype = \"rayleigh\"\nalpha = {}  # 1/s\nbeta = {}  # s", num(a), num(b));
+            let _ = writeln!(damping_text, "\n[shaft_damping]  # ROSS [parameters] `alpha`, `beta`: C = alpha*M + beta*K of shaft, couplings, disks and point masses\ntype = \"rayleigh\"\nalpha = {}  # 1/s\nbeta = {}  # s", num(a), num(b));
             if elemental || modal {
                 notes.push("parameters: rotor alpha/beta given with element damping or modal_damping_ratio: ROSS uses alpha/beta alone, and so does the import".into());
             }
@@ -498,7 +515,7 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
         RossDamping::Modal | RossDamping::Elemental | RossDamping::None => {}
     }
     if let (Some(p), false) = (&params, ross_damping == RossDamping::Modal) {
-        if p.opt_f64("default_damping_ratio")?.unwrap_or(0.0) != 0.0 {
+        if p.opt_non_negative("default_damping_ratio", "damping ratio")?.unwrap_or(0.0) != 0.0 {
             notes.push("parameters: default_damping_ratio is not used by bbsim's modal analysis".into());
         }
     }
@@ -517,7 +534,8 @@ pub fn import_ross(text: &str, source_name: &str) -> Result<RossImport, RossImpo
     for m in &materials {
         let _ = writeln!(
             out,
-            "\n[[materials]]\nname = {}\nyoungs_modulus = {}  # Pa\nshear_modulus = {}  # Pa\ndensity = {}  # kg/m^3",
+            "\n[[materials]]  # {}\nname = {}\nyoungs_modulus = {}  # Pa\nshear_modulus = {}  # Pa\ndensity = {}  # kg/m^3",
+            m.from,
             quote(&m.name),
             num(m.e),
             num(m.g),
@@ -753,15 +771,17 @@ fn coupling(e: &Elem<'_>, damped: bool, notes: &mut Vec<String>) -> Result<Strin
     if l <= 0.0 {
         return Err(err(&e.key, format!("coupling length L = {l}: bbsim needs its two nodes apart (L > 0)")));
     }
-    let (ipl, ipr) = (e.f64("Ip_l")?, e.f64("Ip_r")?);
+    let inertia = "polar inertia (kg·m²)";
+    let (ipl, ipr) = (e.non_negative("Ip_l", inertia)?, e.non_negative("Ip_r", inertia)?);
     // ROSS: Id = Ip/2 when Id is 0 or not given
     let id = |key: &str, ip: f64| -> Result<f64, RossImportError> {
-        Ok(e.opt_f64(key)?.filter(|v| *v != 0.0).unwrap_or(ip / 2.0))
+        Ok(e.opt_non_negative(key, "diametral inertia (kg·m²)")?.filter(|v| *v != 0.0).unwrap_or(ip / 2.0))
     };
     let mut t = String::new();
-    let _ = writeln!(t, "\n[[shaft]]  # ROSS CouplingElement\ntype = \"coupling\"\nname = {}", quote(&tag));
+    let _ = writeln!(t, "\n[[shaft]]  # ROSS CouplingElement {tag}\ntype = \"coupling\"\nname = {}", quote(&tag));
     let _ = writeln!(t, "length = {}  # m (places the nodes)", num(l));
-    let _ = writeln!(t, "mass_left = {}  # kg\nmass_right = {}  # kg", num(e.f64("m_l")?), num(e.f64("m_r")?));
+    let (ml, mr) = (e.non_negative("m_l", "mass (kg)")?, e.non_negative("m_r", "mass (kg)")?);
+    let _ = writeln!(t, "mass_left = {}  # kg\nmass_right = {}  # kg", num(ml), num(mr));
     let _ = writeln!(t, "polar_inertia_left = {}  # kg*m^2\npolar_inertia_right = {}  # kg*m^2", num(ipl), num(ipr));
     let _ = writeln!(
         t,

@@ -10,3 +10,15 @@ pub struct PointMass {
     /// Mass acting in y, kg.
     pub mass_y: f64,
 }
+
+impl PointMass {
+    /// A lumped mass (a point mass, a pedestal, a coupling's hub): up to 10⁷ kg (a generator
+    /// stator's frame); above 10⁵ kg is unusual. 1e300 kg is a typing slip.
+    pub const MASS: crate::plausible::Plausible = crate::plausible::Plausible {
+        what: "a lumped mass",
+        unit: ("kg", 1.0),
+        min: 0.0,
+        max: 1e7,
+        typical: (0.0, 1e5),
+    };
+}

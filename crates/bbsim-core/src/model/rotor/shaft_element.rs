@@ -121,6 +121,24 @@ impl ShaftElement {
     /// A shaft or disk diameter: 0.1 mm … 10 m; typically 2 mm … 2 m.
     pub const DIAMETER: Plausible =
         Plausible { what: "a diameter", unit: ("mm", 1e-3), min: 1e-4, max: 10.0, typical: (2e-3, 2.0) };
+    /// Rayleigh damping's mass-proportional α (C = α·M + β·K): up to 10⁴ 1/s (ζ = α/(2ω) = 80 at
+    /// 10 Hz); above 100 1/s (ζ 0.8 at 10 Hz) is unusual. ROSS's examples use 1–3 1/s.
+    pub const RAYLEIGH_ALPHA: Plausible = Plausible {
+        what: "a mass-proportional damping α",
+        unit: ("1/s", 1.0),
+        min: 0.0,
+        max: 1e4,
+        typical: (0.0, 100.0),
+    };
+    /// Rayleigh damping's stiffness-proportional β: up to 0.01 s (ζ = β·ω/2 = 3 at 100 Hz);
+    /// above 10⁻⁴ s (ζ 0.9 at 3 kHz) is unusual. ROSS's examples use 1e-5–2e-5 s.
+    pub const RAYLEIGH_BETA: Plausible = Plausible {
+        what: "a stiffness-proportional damping β",
+        unit: ("s", 1.0),
+        min: 0.0,
+        max: 1e-2,
+        typical: (0.0, 1e-4),
+    };
     /// Magnitude of an element's axial force: up to 1 GN (the thrust of the largest turbine
     /// trains is ~10 MN); above 10 MN is unusual.
     pub const AXIAL_FORCE: Plausible = Plausible {
