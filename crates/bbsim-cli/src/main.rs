@@ -306,6 +306,11 @@ struct AnalyzeCmd {
     /// table and the trend across them.
     #[arg(required = true)]
     data: Vec<PathBuf>,
+    /// Write each record's full-spectrum cascade (full_spectrum_<record>.png/.svg: forward and
+    /// backward whirl against time, with the 1×, ½× and −1× lines when the record has a speed)
+    /// into this folder.
+    #[arg(long, value_name = "DIR")]
+    plots: Option<PathBuf>,
     /// Radial clearance of the backup bearing, e.g. "290 um".
     #[arg(long, allow_hyphen_values = true)]
     clearance: String,
@@ -388,6 +393,7 @@ impl AnalyzeCmd {
     fn into_args(self) -> bbsim_output::analyze::AnalyzeArgs {
         bbsim_output::analyze::AnalyzeArgs {
             files: self.data,
+            plots: self.plots,
             clearance: self.clearance,
             fs: self.fs,
             t: self.t,

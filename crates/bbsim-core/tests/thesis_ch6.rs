@@ -33,6 +33,7 @@
 
 use std::sync::OnceLock;
 
+use bbsim_core::metrics::{FullSpectrum, SpectrumSettings};
 use bbsim_core::io::parse_model;
 use bbsim_core::metrics::{BearingOutcome, Expectation, Regime, WhirlSummary};
 use bbsim_core::model::Failure;
@@ -54,6 +55,10 @@ struct Drop {
     failure_s: f64,
     whirl: [WhirlSummary; 2],
     vval: [f64; 2],
+    /// Per bearing, the full spectrum's strongest line away from the 1× (|f| < 0.9×) in each
+    /// segment from 0.5 s after the failure on, as a fraction of the running speed, signed
+    /// (forward > 0).
+    subsynchronous: [Vec<f64>; 2],
 }
 
 /// The 24 drops, run once on two threads for all the tests of this file.
@@ -70,7 +75,32 @@ fn drops() -> &'static [Drop] {
             model.event.failure = Failure::AtTime(tf);
             model.event.end_time = tf + 6.0;
             let mut sim = Simulation::new(&model).unwrap();
-            let s = sim.run(|_| {}, |_, _| {}).unwrap_or_else(|e| panic!("{rpm} rpm, failure at {tf} s: {e}"));
+            let ch = sim.channels();
+            let col = |n: &str| ch.iter().position(|c| c == n).unwrap();
+            let cols = [col("t_s"), col("rotor_speed_rpm"), col("bb1_x_m"), col("bb1_y_m"), col("bb2_x_m"), col("bb2_y_m")];
+            let mut rec: Vec<Vec<f64>> = vec![Vec::new(); cols.len()];
+            let s = sim
+                .run(
+                    |r| {
+                        if r[0] >= tf + 0.5 {
+                            cols.iter().zip(&mut rec).for_each(|(&c, v)| v.push(r[c]));
+                        }
+                    },
+                    |_, _| {},
+                )
+                .unwrap_or_else(|e| panic!("{rpm} rpm, failure at {tf} s: {e}"));
+            let lines = |b: usize| -> Vec<f64> {
+                let fs = FullSpectrum::of(&rec[0], &rec[2 + 2 * b], &rec[3 + 2 * b], model.spin_direction.sign(), &SpectrumSettings::default())
+                    .unwrap();
+                let dt = rec[0][1] - rec[0][0];
+                (0..fs.times.len())
+                    .filter_map(|i| {
+                        let k = (((fs.times[i] - rec[0][0]) / dt).round() as usize).min(rec[1].len() - 1);
+                        let run = rec[1][k].abs() / 60.0;
+                        fs.peak(i, 0.9 * run).map(|(f, _)| f / run)
+                    })
+                    .collect()
+            };
             let sv = |i: usize| s.bearings[i].severity.as_ref().expect("severity");
             Drop {
                 rpm,
@@ -78,6 +108,7 @@ fn drops() -> &'static [Drop] {
                 failure_s: tf,
                 whirl: [sv(0).whirl.clone(), sv(1).whirl.clone()],
                 vval: [sv(0).vval.vval, sv(1).vval.vval],
+                subsynchronous: [lines(0), lines(1)],
             }
         };
         let (even, odd): (Vec<_>, Vec<_>) = cases.iter().enumerate().partition(|(i, _)| i % 2 == 0);
@@ -100,6 +131,22 @@ fn at(rpm: f64) -> impl Iterator<Item = &'static Drop> {
 /// of issue 11 were written and measured on.
 fn original(rpm: f64) -> impl Iterator<Item = &'static Drop> {
     at(rpm).filter(|d| d.instant % 2 == 0)
+}
+
+/// Issue 26, part 2: the full spectrum of the 4 589 r/min drops shows their bouncing as lines
+/// near ½× (the issue measured ±34–55 Hz, 0.44–0.72 of the 76.5 Hz running speed). In 90 % of
+/// the segments of every drop or more, the strongest line below 0.9× lies within 0.3–0.8 of
+/// the running speed, forward or backward (measured: 48–50 of the 50 segments, both bearings,
+/// all 8 failure instants).
+#[test]
+fn bouncing_at_4589_rpm_shows_near_half_x_in_the_full_spectrum() {
+    for d in at(4589.0) {
+        for (b, lines) in d.subsynchronous.iter().enumerate() {
+            let near_half = lines.iter().filter(|r| (0.3..=0.8).contains(&r.abs())).count();
+            eprintln!("4589 rpm, failure {:.4} s, bb{}: {near_half} of {} segments near ½×", d.failure_s, b + 1, lines.len());
+            assert!(near_half * 10 >= lines.len() * 9, "bb{}: {lines:?}", b + 1);
+        }
+    }
 }
 
 fn whirl_windows(w: &WhirlSummary) -> f64 {

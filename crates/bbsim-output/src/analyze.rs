@@ -53,6 +53,9 @@ pub struct AnalyzeArgs {
     pub window: usize,
     pub window_a: usize,
     pub from: Option<String>,
+    /// Write each record's full-spectrum cascade (`full_spectrum_<record>.png/.svg`) into this
+    /// folder.
+    pub plots: Option<PathBuf>,
 }
 
 /// The figures of one record.
@@ -305,7 +308,24 @@ fn read_samples(a: &AnalyzeArgs, path: &Path) -> Result<Samples> {
 }
 
 fn analyze_one(a: &AnalyzeArgs, path: &Path, clearance: f64) -> Result<Analysis> {
-    analyze_samples(a, clearance, &read_samples(a, path)?)
+    let s = read_samples(a, path)?;
+    let mut r = analyze_samples(a, clearance, &s)?;
+    if let Some(dir) = &a.plots {
+        crate::files::create_dir_all(dir)?;
+        let stem = path.file_stem().map(|f| f.to_string_lossy().into_owned()).unwrap_or_else(|| "record".into());
+        let name = match &a.bearing {
+            Some(b) => format!("{stem}_{b}"),
+            None => stem,
+        };
+        let rpm: Option<Vec<f64>> = s.speed.as_ref().map(|w| w.iter().map(|v| v / bbsim_core::units::RPM).collect());
+        let spin = if a.spin == Spin::Cw { -1.0 } else { 1.0 };
+        let title = format!("Full spectrum of {}", path.display());
+        // a record that is not evenly sampled still gets its figures, with a note
+        if let Err(e) = crate::drop::write_full_spectrum(&title, &s.t, &s.x, &s.y, rpm.as_deref(), spin, dir, &name) {
+            r.warnings.push(format!("no full spectrum: {e:#}"));
+        }
+    }
+    Ok(r)
 }
 
 /// The figures of one record's samples, with the settings of `a` (its column names aside).

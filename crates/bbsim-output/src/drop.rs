@@ -228,7 +228,7 @@ pub fn finish_drop(
     if plots {
         let timed: Vec<(String, Vec<(f64, f64)>)> =
             samples.timed_channels.iter().zip(samples.timed).map(|(&c, d)| (channels[c].clone(), d.finish())).collect();
-        write_plots(sim, &channels, &samples.kept, &timed, out)?;
+        write_plots(sim, &channels, &samples.kept, &timed, model.spin_direction.sign(), out)?;
     }
     let doc = summary_document(model, sim, summary, error, wall);
     crate::files::write(&out.join("summary.json"), serde_json::to_string_pretty(&doc)?)?;
@@ -416,6 +416,7 @@ fn write_plots(
     channels: &[String],
     kept: &[Vec<f64>],
     timed: &[(String, Vec<(f64, f64)>)],
+    spin_sign: f64,
     out: &Path,
 ) -> Result<()> {
     let timed = |name: &str| timed.iter().find(|(c, _)| c == name).map(|(_, p)| p.clone());
@@ -474,6 +475,13 @@ fn write_plots(
     if !p.series.is_empty() {
         jobs.push((p, TEMPERATURE_PLOT.into()));
     }
+    // the full-spectrum cascade of each bearing's orbit, with the running speed's lines
+    if let (Some(t), Some(rpm)) = (col("t_s"), col("rotor_speed_rpm")) {
+        for b in &sim.system.bearings {
+            let (Some(x), Some(y)) = (col(&format!("{}_x_m", b.name)), col(&format!("{}_y_m", b.name))) else { continue };
+            write_full_spectrum(&format!("Full spectrum at {}", b.name), t, x, y, Some(rpm), spin_sign, out, &b.name)?;
+        }
+    }
     // the plots are independent: drawn on all cores
     use rayon::prelude::*;
     // each PNG and each SVG is a job of its own, so that two cores share eight similar jobs
@@ -488,4 +496,38 @@ fn write_plots(
         })
         .collect::<Result<Vec<()>>>()?;
     Ok(())
+}
+
+/// Writes `full_spectrum_<name>.png/.svg` of the orbit (`t`, `x`, `y`), with the 1×, ½× and
+/// −1× lines of the rotor speed `rpm` when given; a record too short for a spectrum writes
+/// nothing. Shared by `bbsim run` and `bbsim analyze`.
+#[allow(clippy::too_many_arguments)]
+pub fn write_full_spectrum(
+    title: &str,
+    t: &[f64],
+    x: &[f64],
+    y: &[f64],
+    rpm: Option<&[f64]>,
+    spin_sign: f64,
+    out: &Path,
+    name: &str,
+) -> Result<()> {
+    use bbsim_core::metrics::{FullSpectrum, SpectrumError, SpectrumSettings};
+    let s = match FullSpectrum::of(t, x, y, spin_sign, &SpectrumSettings::default()) {
+        Ok(s) => s,
+        Err(SpectrumError::TooShort { .. }) => return Ok(()),
+        Err(e) => return Err(anyhow::anyhow!("the full spectrum at {name}: {e}")),
+    };
+    // the running speed at each segment's centre (the samples are uniform: the nearest one)
+    let running_hz = rpm.map(|w| {
+        let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+        s.times.iter().map(|&tc| w[(((tc - t[0]) / dt).round() as usize).min(w.len() - 1)].abs() / 60.0).collect::<Vec<f64>>()
+    });
+    let f_max = crate::plot::full_spectrum::Cascade::default_range(&s, running_hz.as_deref());
+    let c = crate::plot::full_spectrum::Cascade { title: title.to_string(), spectrum: &s, running_hz, f_max };
+    crate::plot::full_spectrum::write_cascade(
+        &c,
+        &out.join(format!("full_spectrum_{name}.png")),
+        &out.join(format!("full_spectrum_{name}.svg")),
+    )
 }

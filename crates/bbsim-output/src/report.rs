@@ -396,6 +396,19 @@ window.addEventListener('load', function () {{
         let band = bearings.get(i).map(regime_band).unwrap_or_default();
         h += &format!("<div class=\"orbit\">{}{band}</div>", image(out, file, label)?);
     }
+    // the full-spectrum cascades, when the run drew them
+    let cascades: Vec<String> = orbit_files
+        .iter()
+        .map(|(file, _)| file.replacen("orbit_", "full_spectrum_", 1))
+        .filter(|f| out.join(f).exists())
+        .collect();
+    if !cascades.is_empty() {
+        h += "\n<h2>Full spectrum</h2>\n<p class=\"note\">The short-time spectrum of the orbit x + i·y against time: forward whirl (with the spin) at positive frequencies, backward at negative ones; dashed: the running speed's 1×, ½× and −1×. A subsynchronous line near ½× is bouncing or a rub locked to half the speed.</p>\n";
+        for f in &cascades {
+            let name = f.trim_start_matches("full_spectrum_").trim_end_matches(".png");
+            h += &image(out, f, &format!("full spectrum at {name} (dB re 1 µm)"))?;
+        }
+    }
     h += "\n<h2>Speeds and contact forces</h2>\n";
     h += &image(out, "speeds.png", "rotor and inner-race speeds")?;
     h += &image(out, "contact_forces.png", "backup-bearing contact forces")?;

@@ -551,6 +551,7 @@ fn analyze_json(
     };
     let args = AnalyzeArgs {
         files: Vec::new(),
+        plots: None,
         clearance: quantity_text("clearance", clearance, Dim::LENGTH, "m")?,
         fs,
         t: None,

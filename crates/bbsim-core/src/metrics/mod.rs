@@ -10,6 +10,7 @@
 
 mod class_check;
 mod expectation;
+mod full_spectrum;
 mod impulse;
 mod rdq;
 mod severity;
@@ -19,6 +20,7 @@ mod whirl;
 
 pub use class_check::{observed_regime, rdq_level, vval_level, ClassCheck};
 pub use expectation::{ends_rocking, forward_whirl_then_settles, median, BearingOutcome, Expectation, Verdict};
+pub use full_spectrum::{FullSpectrum, SpectrumError, SpectrumSettings};
 pub use impulse::Impulse;
 pub use rdq::{bouncing_weight, sector_angle, Rdq, RdqClass, RdqParams, RdqResult};
 pub use severity::{

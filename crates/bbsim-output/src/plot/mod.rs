@@ -11,6 +11,7 @@
 //! with a viewBox (half-pixel precision).
 
 pub mod campbell;
+pub mod full_spectrum;
 pub mod heatmap;
 
 use std::path::Path;
