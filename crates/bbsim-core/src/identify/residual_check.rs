@@ -201,10 +201,7 @@ impl ResidualCheck {
         let mut out = Vec::new();
         if self.outliers() {
             let widened = if self.rho == 0.0 && self.widening >= 1.05 {
-                format!(
-                    "; σ is widened ×{:.1} to White's heteroscedasticity-consistent covariance",
-                    self.widening
-                )
+                format!("; σ is widened ×{:.1} to White's heteroscedasticity-consistent covariance", self.widening)
             } else {
                 String::new()
             };

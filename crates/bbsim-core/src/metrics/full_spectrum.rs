@@ -103,7 +103,8 @@ impl FullSpectrum {
         if let Some(i) = (0..n).find(|&i| !(t[i].is_finite() && x[i].is_finite() && y[i].is_finite())) {
             return Err(SpectrumError::NotFinite { index: i });
         }
-        let (lo, hi) = t[..n].windows(2).map(|w| w[1] - w[0]).fold((f64::INFINITY, 0.0f64), |(a, b), d| (a.min(d), b.max(d)));
+        let (lo, hi) =
+            t[..n].windows(2).map(|w| w[1] - w[0]).fold((f64::INFINITY, 0.0f64), |(a, b), d| (a.min(d), b.max(d)));
         let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
         if !(dt > 0.0) || lo <= 0.0 || (hi - lo) > UNIFORM * dt {
             return Err(SpectrumError::NotUniform { min: lo, max: hi });
@@ -122,7 +123,10 @@ impl FullSpectrum {
                 return Err(SpectrumError::Invalid {
                     what: "segment",
                     value: format!("{s} samples"),
-                    expected: format!("a power of two from {MIN_SEGMENT} to {} (the record's length)", n.min(MAX_SEGMENT)),
+                    expected: format!(
+                        "a power of two from {MIN_SEGMENT} to {} (the record's length)",
+                        n.min(MAX_SEGMENT)
+                    ),
                 })
             }
             None => SpectrumSettings::segment_for(n, fs),
@@ -220,10 +224,16 @@ mod tests {
         assert!((pf - 32.0).abs() < 1e-9, "{pf}");
         let bin = |f: f64| s.frequencies.iter().position(|&g| (g - f).abs() < 1e-9).unwrap();
         assert!((s.amplitude[0][bin(64.0)] / 20e-6 - 1.0).abs() < 1e-3);
-        assert!(matches!(FullSpectrum::of(&t[..10], &x, &y, 1.0, &SpectrumSettings::default()), Err(SpectrumError::TooShort { .. })));
+        assert!(matches!(
+            FullSpectrum::of(&t[..10], &x, &y, 1.0, &SpectrumSettings::default()),
+            Err(SpectrumError::TooShort { .. })
+        ));
         let mut bent = t.clone();
         bent[100] += 1e-4;
-        assert!(matches!(FullSpectrum::of(&bent, &x, &y, 1.0, &SpectrumSettings::default()), Err(SpectrumError::NotUniform { .. })));
+        assert!(matches!(
+            FullSpectrum::of(&bent, &x, &y, 1.0, &SpectrumSettings::default()),
+            Err(SpectrumError::NotUniform { .. })
+        ));
         let odd = SpectrumSettings { segment: Some(1000), ..Default::default() };
         assert!(matches!(FullSpectrum::of(&t, &x, &y, 1.0, &odd), Err(SpectrumError::Invalid { .. })));
     }

@@ -62,9 +62,7 @@ where
     let (hi, lo) = (db(top).ceil(), db(top).ceil() - RANGE_DB);
     let (main, bar) = root.split_horizontally((root.dim_in_pixel().0 as f64 * 0.87) as u32);
     let (caption, body) = main.split_vertically(70);
-    caption
-        .draw(&Text::new(c.title.clone(), (20, 8), font(24.0)))
-        .map_err(draw_err)?;
+    caption.draw(&Text::new(c.title.clone(), (20, 8), font(24.0))).map_err(draw_err)?;
     let sub = format!(
         "Hann window of {} samples ({:.3} s), {:.0} % overlap, resolution {:.2} Hz, fs {:.0} Hz; forward (with the spin) > 0",
         s.segment,
@@ -95,7 +93,10 @@ where
             let a = col.iter().map(|&j| row[j]).fold(0.0f64, f64::max);
             let f = s.frequencies[col[0]];
             let colour = viridis((db(a) - lo) / (hi - lo));
-            Rectangle::new([(f - 0.5 * s.resolution, t - half_slice), (f - 0.5 * s.resolution + fw, t + half_slice)], colour.filled())
+            Rectangle::new(
+                [(f - 0.5 * s.resolution, t - half_slice), (f - 0.5 * s.resolution + fw, t + half_slice)],
+                colour.filled(),
+            )
         })
     });
     chart.draw_series(cells).map_err(draw_err)?;
