@@ -306,9 +306,10 @@ fn run_writes_summary_timeseries_and_plots() {
     assert!(!csv.contains("NaN") && !csv.contains("inf"));
     let pq = std::fs::read(d.join("timeseries.parquet")).unwrap();
     assert!(pq.len() > 1000 && &pq[..4] == b"PAR1" && &pq[pq.len() - 4..] == b"PAR1", "a Parquet file");
-    for f in ["orbit_bb1.png", "orbit_bb2.svg", "speeds.png", "contact_forces.svg"] {
+    for f in ["orbit_bb1.png", "orbit_bb2.svg", "full_spectrum_bb1.png", "full_spectrum_bb2.svg", "speeds.png", "contact_forces.svg"] {
         assert!(d.join(f).exists(), "{f}");
     }
+    assert!(std::fs::read_to_string(d.join("report.html")).unwrap().contains("<h2>Full spectrum</h2>"));
     // a bad override names the key
     let o = bbsim(&["run", "--set", "backup_bearings[0].stiffness=\"-5 N/m\"", "--out", d.to_str().unwrap()]);
     assert!(!o.status.success());
@@ -573,7 +574,7 @@ fn run_writes_a_self_contained_report_that_renders() {
     assert!(o.status.success(), "{}", stderr(&o));
     let html = std::fs::read_to_string(d.join("report.html")).unwrap();
     assert!(!html.contains("http://") && !html.contains("https://"), "no network references");
-    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 4, "two orbits, speeds, forces");
+    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 6, "two orbits, two full spectra, speeds, forces");
     for s in ["bb1", "bb2", "RDQ (5.9)", "Vval class (Table 6)", "Table 8 mode 13", "lever rule"] {
         assert!(html.contains(s), "report lacks {s}");
     }
@@ -591,7 +592,7 @@ fn run_writes_a_self_contained_report_that_renders() {
         .output()
         .expect("run the browser");
     let dom = stdout(&o);
-    assert!(dom.contains("data-report-check=\"ok images=4/4\""), "the browser saw: {}", &dom[..dom.len().min(400)]);
+    assert!(dom.contains("data-report-check=\"ok images=6/6\""), "the browser saw: {}", &dom[..dom.len().min(400)]);
     assert!(!dom.contains("data-report-error=\""), "script error: {}", &dom[..dom.len().min(400)]);
     // a broken image is caught: corrupt one and look again
     let broken = html.replacen("src=\"data:image/png;base64,", "src=\"data:image/png;base64,AAAA", 1);
@@ -602,7 +603,7 @@ fn run_writes_a_self_contained_report_that_renders() {
         .output()
         .unwrap();
     assert!(
-        stdout(&o).contains("data-report-check=\"broken images=3/4\""),
+        stdout(&o).contains("data-report-check=\"broken images=5/6\""),
         "{}",
         &stdout(&o)[..400.min(stdout(&o).len())]
     );
@@ -1038,4 +1039,25 @@ fn check_compares_race_drag_with_the_friction_torque() {
         "{err}"
     );
     assert!(!err.contains("backup_bearings[0]"), "{err}");
+}
+
+/// `analyze --plots DIR` draws each record's full-spectrum cascade (issue 26, part 2): a
+/// measured forward orbit gets `full_spectrum_<record>.png/.svg`.
+#[test]
+fn analyze_draws_the_full_spectrum_of_a_record() {
+    let d = tmp("analyze-spectrum");
+    let mut even = String::from("t_s,x_m,y_m,rotor_speed_rpm\n");
+    for k in 0..4000 {
+        let t = k as f64 / 2000.0;
+        let a = std::f64::consts::TAU * 25.0 * t;
+        even += &format!("{t},{},{},1500\n", 100e-6 * a.cos(), 100e-6 * a.sin());
+    }
+    let e = d.join("forward.csv");
+    std::fs::write(&e, even).unwrap();
+    let plots = d.join("plots");
+    let o = bbsim(&["analyze", e.to_str().unwrap(), "--clearance", "250 um", "--plots", plots.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let png = std::fs::read(plots.join("full_spectrum_forward.png")).unwrap();
+    assert!(png.len() > 10_000 && png.starts_with(b"\x89PNG"));
+    assert!(plots.join("full_spectrum_forward.svg").exists());
 }
