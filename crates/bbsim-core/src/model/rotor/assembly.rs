@@ -320,17 +320,30 @@ fn modal_sum(m: &Mat<f64>, phi: &Mat<f64>, d: impl Iterator<Item = f64>) -> Mat<
     let n = m.nrows();
     let mut c = Mat::<f64>::zeros(n, n);
     let mp = m * phi; // M Φ
-    for (i, di) in d.enumerate() {
-        if di == 0.0 {
-            continue;
-        }
-        for r in 0..n {
-            let a = mp[(r, i)] * di;
-            if a == 0.0 {
+    let d: Vec<f64> = d.collect();
+    // Cᵣₛ = Σᵢ (MΦ)ᵣᵢ dᵢ (MΦ)ₛᵢ, summed over the modes i in ascending order for every entry, as
+    // the loop over i, r, s it replaces did, bit for bit. Here by blocks of columns of C (faer's
+    // matrices are column-major), which stay in the cache while every mode adds to them; the
+    // loop over s innermost strode through C by rows and took 5× as long (4.8 s against 1.0 s
+    // at 1 348 DOF). A product with a zero factor adds ±0 to an entry, which leaves it unchanged
+    // (it is finite, and never −0: it starts at +0), so zero factors need no skip, and the
+    // innermost loop, without a branch, is vectorised.
+    const BLOCK: usize = 16;
+    let mut a = vec![0.0; n];
+    for s0 in (0..n).step_by(BLOCK) {
+        for (i, &di) in d.iter().enumerate() {
+            if di == 0.0 {
                 continue;
             }
-            for s in 0..n {
-                c[(r, s)] += a * mp[(s, i)];
+            let col = mp.col_as_slice(i);
+            for (a, &mr) in a.iter_mut().zip(col) {
+                *a = mr * di;
+            }
+            for s in s0..(s0 + BLOCK).min(n) {
+                let b = col[s];
+                for (cr, &ar) in c.col_as_slice_mut(s).iter_mut().zip(&a) {
+                    *cr += ar * b;
+                }
             }
         }
     }
