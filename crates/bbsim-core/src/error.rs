@@ -77,4 +77,12 @@ pub enum AnalysisError {
     /// A setting is out of range.
     #[error("{0}")]
     Invalid(String),
+    /// The rotor's dense matrices need more memory than can be allocated
+    /// ([`SetupCost::reserve`](crate::model::rotor::SetupCost::reserve)).
+    #[error(
+        "the rotor's {elements} shaft elements ({dof} degrees of freedom) need about {:.1} GB at once for their \
+         dense matrices (∝ DOF²), more than can be allocated here; use fewer [[shaft]] `elements`",
+        bytes / 1e9
+    )]
+    TooLarge { dof: usize, elements: usize, bytes: f64 },
 }

@@ -20,6 +20,7 @@ pub mod linalg;
 pub mod metrics;
 pub mod model;
 pub mod plausible;
+pub mod progress;
 pub mod simulation;
 pub mod sweep;
 pub mod thermal;

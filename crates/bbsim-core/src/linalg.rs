@@ -4,6 +4,7 @@ use faer::linalg::solvers::Llt;
 use faer::{Mat, MatRef, Side};
 
 use crate::error::AnalysisError;
+use crate::progress::Progress;
 
 /// Cholesky factor of a mass matrix; a failure names the first DOF without positive mass.
 pub fn mass_cholesky(m: MatRef<'_, f64>) -> Result<Llt<f64>, AnalysisError> {
@@ -24,6 +25,21 @@ pub fn symmetric_generalized_eigen(
     k: MatRef<'_, f64>,
     m: MatRef<'_, f64>,
 ) -> Result<(Vec<f64>, Mat<f64>), AnalysisError> {
+    crate::progress::unreported(|p| symmetric_generalized_eigen_with(k, m, p))
+}
+
+/// Shares of [`symmetric_generalized_eigen`]'s time done after its factorisation and
+/// triangular solves, and after the symmetric eigenproblem (the rest: the back-substitution),
+/// measured with `model::rotor::setup_cost`'s times: 0.29 and 0.91 at 708 DOF, 0.13–0.15 and
+/// 0.94–0.96 from 2 308 to 4 068 DOF, where the time is long enough to show.
+const EIGEN_STEPS: [f64; 2] = [0.15, 0.95];
+
+/// [`symmetric_generalized_eigen`], reporting the fraction done to `progress` between its steps.
+pub fn symmetric_generalized_eigen_with(
+    k: MatRef<'_, f64>,
+    m: MatRef<'_, f64>,
+    progress: &mut Progress<'_>,
+) -> Result<(Vec<f64>, Mat<f64>), AnalysisError> {
     let n = m.nrows();
     let mass_llt = mass_cholesky(m)?;
     let ratio = (0..n).map(|i| k[(i, i)].abs() / m[(i, i)]).fold(0.0f64, f64::max);
@@ -36,7 +52,9 @@ pub fn symmetric_generalized_eigen(
         let mut a = x.transpose().to_owned();
         l.solve_lower_triangular_in_place(a.as_mut());
         symmetrise(&mut a);
+        progress.set(EIGEN_STEPS[0]);
         let (mu, u) = symmetric_eigen(a.as_ref())?;
+        progress.set(EIGEN_STEPS[1]);
         // μ ascending ⇒ ω² = 1/μ − σ descending: reverse
         let mut phi = u;
         l.transpose().solve_upper_triangular_in_place(phi.as_mut());
@@ -51,6 +69,7 @@ pub fn symmetric_generalized_eigen(
                 out[(r, col)] = phi[(r, i)] * s;
             }
         }
+        progress.set(1.0);
         return Ok((w2, out));
     }
     let l = mass_llt.L();
@@ -60,8 +79,11 @@ pub fn symmetric_generalized_eigen(
     let mut a = x.transpose().to_owned();
     l.solve_lower_triangular_in_place(a.as_mut());
     symmetrise(&mut a);
+    progress.set(EIGEN_STEPS[0]);
     let (w, mut phi) = symmetric_eigen(a.as_ref())?;
+    progress.set(EIGEN_STEPS[1]);
     l.transpose().solve_upper_triangular_in_place(phi.as_mut());
+    progress.set(1.0);
     Ok((w, phi))
 }
 

@@ -56,4 +56,7 @@ pub mod codes {
     pub const DRAG_GUARD: &str = "drag-guard";
     /// The run ended before `event.end_time`.
     pub const CUT_SHORT: &str = "cut-short";
+    /// The drop's setup (the rotor's dense assembly and modal reduction) is estimated to take
+    /// seconds: many shaft elements.
+    pub const SLOW_SETUP: &str = "slow-setup";
 }

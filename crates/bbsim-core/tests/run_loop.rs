@@ -222,3 +222,36 @@ fn an_interrupted_run_stops_cleanly_where_it_was_told() {
     assert!(summary.warnings.iter().any(|w| w.code == "cut-short"));
     assert!(!part.is_empty() && part.len() < full.len() && part[..] == full[..part.len()]);
 }
+
+/// The setup reports its progress as a fraction that only rises, from the start to 1, and
+/// reporting it changes nothing: the system is the one `Simulation::new` sets up, bit for bit.
+/// A rig cut finer (the modal damping's eigenproblem and sum, then the reduction's) reports
+/// from each step; the estimate it splits the work by grows as about DOF³.
+#[test]
+fn the_setup_reports_a_rising_fraction_and_its_cost_estimate_grows_as_dof_cubed() {
+    use bbsim_core::model::rotor::SetupCost;
+    use bbsim_core::progress::Progress;
+    let model = rig(&["shaft[0].elements=40"]);
+    let mut seen = Vec::new();
+    let mut record = |f: f64| seen.push(f);
+    let sim = Simulation::new_with_progress(&model, &mut Progress::new(&mut record)).unwrap();
+    assert!(seen.len() > 10, "{seen:?}");
+    assert!(seen.windows(2).all(|w| w[0] <= w[1]), "{seen:?}");
+    assert!(seen[0] == 0.0 && *seen.last().unwrap() == 1.0, "{seen:?}");
+    let plain = Simulation::new(&model).unwrap();
+    assert_eq!(sim.y0, plain.y0);
+    assert_eq!(sim.system.rotor.frequencies, plain.system.rotor.frequencies);
+    assert_eq!(sim.system.rotor.probe_forces, plain.system.rotor.probe_forces);
+    // the estimate: 4 DOF per node, time ∝ about n³, memory ∝ n², modal damping its own part
+    let cost = |sets: &[&str]| SetupCost::of(&rig(sets).rotor);
+    let (a, b) = (cost(&["shaft[0].elements=40"]), cost(&["shaft[0].elements=240"]));
+    assert_eq!((a.dof, b.dof), (4 * (model.rotor.n_nodes()), 4 * (model.rotor.n_nodes() + 200)));
+    let ratio = (b.dof as f64 / a.dof as f64).ln();
+    assert!(((b.seconds() / a.seconds()).ln() / ratio - 3.3).abs() < 0.1, "{a:?} {b:?}");
+    let base = bbsim_core::model::rotor::setup_cost::BASE_BYTES;
+    assert!((((b.bytes - base) / (a.bytes - base)).ln() / ratio - 2.0).abs() < 1e-9, "{a:?} {b:?}");
+    let mut rotor = rig(&["shaft[0].elements=240"]).rotor;
+    rotor.damping = bbsim_core::model::rotor::ShaftDamping::None;
+    let undamped = SetupCost::of(&rotor);
+    assert!(undamped.damping_eigen_s == 0.0 && undamped.seconds() < 0.5 * b.seconds(), "{undamped:?}");
+}

@@ -11,8 +11,9 @@
 use faer::Mat;
 
 use crate::error::AnalysisError;
-use crate::linalg::symmetric_generalized_eigen;
+use crate::linalg::symmetric_generalized_eigen_with;
 use crate::model::rotor::RotorMatrices;
+use crate::progress::Progress;
 
 use super::row_matrix::{dot, RowMatrix};
 
@@ -66,6 +67,18 @@ impl ModalRotor {
         gravity: [f64; 3],
         speed: f64,
     ) -> Result<ModalRotor, AnalysisError> {
+        crate::progress::unreported(|p| Self::new_with(matrices, probes, settings, (gravity, speed), p))
+    }
+
+    /// [`ModalRotor::new`] (with `gravity` and `speed` as a pair), reporting the fraction done
+    /// to `progress` (the eigenproblem is the part that takes time).
+    pub fn new_with(
+        matrices: &RotorMatrices,
+        probes: &[usize],
+        settings: &ReductionSettings,
+        (gravity, speed): ([f64; 3], f64),
+        progress: &mut Progress<'_>,
+    ) -> Result<ModalRotor, AnalysisError> {
         let k_full = matrices.stiffness_at(speed);
         let n_full = matrices.n_dof();
         let rigid = matrices.basis.is_some() && n_full <= 4 + 2 * matrices.n_pedestals;
@@ -73,7 +86,8 @@ impl ModalRotor {
             (matrices.clone(), vec![0.0; n_full])
         } else {
             let ksym = Mat::from_fn(n_full, n_full, |i, j| 0.5 * (k_full[(i, j)] + k_full[(j, i)]));
-            let (w2, phi) = symmetric_generalized_eigen(ksym.as_ref(), matrices.mass_at(speed).as_ref())?;
+            let (w2, phi) =
+                symmetric_generalized_eigen_with(ksym.as_ref(), matrices.mass_at(speed).as_ref(), progress)?;
             let wmax = 2.0 * std::f64::consts::PI * settings.max_frequency_hz;
             let keep = w2.iter().filter(|w| **w <= wmax * wmax).count().max(settings.min_modes).min(n_full);
             let freqs: Vec<f64> = w2[..keep].iter().map(|w| w.max(0.0).sqrt()).collect();
@@ -115,6 +129,7 @@ impl ModalRotor {
             probe_forces.push([(0..n).map(|i| fx[(i, 0)]).collect(), (0..n).map(|i| fy[(i, 0)]).collect()]);
             probe_rows.push([rx, ry]);
         }
+        progress.set(1.0);
         Ok(ModalRotor {
             n,
             mk: RowMatrix::new(&mk),

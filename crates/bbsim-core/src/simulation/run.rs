@@ -8,6 +8,7 @@ use crate::metrics::{RdqParams, SeverityParams};
 use crate::model::load::ExternalLoad;
 use crate::model::rotor::RotorMatrices;
 use crate::model::{Event, Failure, MassShare, Method, Model, Solver, Unbalance};
+use crate::progress::Progress;
 use crate::units::RPM;
 use crate::warning::{codes, Warning};
 
@@ -47,7 +48,16 @@ impl Simulation {
     /// Prepares the model's event: reduces the rotor, places AMBs and backup bearings, sets
     /// the initial state (centred and levitated, or at `event.initial_position` without AMBs).
     pub fn new(model: &Model) -> Result<Simulation, SimError> {
-        let mats = RotorMatrices::assemble(&model.rotor)?;
+        crate::progress::unreported(|p| Self::new_with_progress(model, p))
+    }
+
+    /// [`Simulation::new`], reporting the fraction of the setup done to `progress`: the shares
+    /// of the rotor's assembly (its modal damping) and modal reduction are those
+    /// [`SetupCost`](crate::model::rotor::SetupCost) estimates, from measured times.
+    pub fn new_with_progress(model: &Model, progress: &mut Progress<'_>) -> Result<Simulation, SimError> {
+        progress.set(0.0);
+        let assembled = crate::model::rotor::SetupCost::of(&model.rotor).shares()[1];
+        let mats = RotorMatrices::assemble_with(&model.rotor, &mut progress.part(0.0, assembled))?;
         // probes: every node where something acts or is read
         let mut probes: Vec<usize> = Vec::new();
         let mut probe = |node: usize| -> usize {
@@ -70,7 +80,13 @@ impl Simulation {
         let spin0 = spin_sign * model.initial_speed();
         let reduction =
             ReductionSettings { max_frequency_hz: model.solver.max_mode_frequency, ..ReductionSettings::default() };
-        let rotor = ModalRotor::new(&mats, &probes, &reduction, model.gravity, spin0)?;
+        let rotor = ModalRotor::new_with(
+            &mats,
+            &probes,
+            &reduction,
+            (model.gravity, spin0),
+            &mut progress.part(assembled, 1.0),
+        )?;
         let mut system = DropSystem::new(rotor, model.rotor_drag, model.rotor.polar_inertia(), spin0);
         system.speed.drive = model.drive.signed(spin_sign);
         for ((_, b), &p) in model.backup_bearings.iter().zip(&bearing_probes) {

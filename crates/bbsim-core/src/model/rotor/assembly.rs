@@ -9,9 +9,11 @@
 
 use faer::Mat;
 
+use super::SetupCost;
 use super::{Attachment, LinearSupport, Rotor, RotorKind, ShaftDamping};
 use crate::error::AnalysisError;
-use crate::linalg::{congruence, symmetric_generalized_eigen};
+use crate::linalg::{congruence, symmetric_generalized_eigen_with};
+use crate::progress::Progress;
 
 /// Lateral DOF per node: x, y, θx, θy.
 pub const DOF_PER_NODE: usize = 4;
@@ -51,6 +53,18 @@ fn add_block(target: &mut Mat<f64>, dofs: &[usize], block: &[[f64; 8]; 8]) {
 impl RotorMatrices {
     /// Assembles the rotor (and reduces it to rigid-body motion if `rotor.kind` is `Rigid`).
     pub fn assemble(rotor: &Rotor) -> Result<RotorMatrices, AnalysisError> {
+        crate::progress::unreported(|p| Self::assemble_with(rotor, p))
+    }
+
+    /// [`RotorMatrices::assemble`], reporting the fraction done to `progress` (the shaft's
+    /// modal damping is the part that takes time). A rotor whose matrices need more memory than
+    /// can be allocated is refused first ([`SetupCost::reserve`]).
+    pub fn assemble_with(rotor: &Rotor, progress: &mut Progress<'_>) -> Result<RotorMatrices, AnalysisError> {
+        let cost = SetupCost::of(rotor);
+        cost.reserve()?;
+        // the modal damping's eigenproblem, then its sum: their shares of this assembly's time
+        let [eigen_end, sum_end] = cost.shares();
+        let eigen_share = if sum_end > 0.0 { eigen_end / sum_end } else { 0.5 };
         let nn = rotor.n_nodes();
         let ns = nn * DOF_PER_NODE;
         let np = rotor.pedestals.len();
@@ -107,7 +121,7 @@ impl RotorMatrices {
         let rotor_damping = match &rotor.damping {
             ShaftDamping::None => Mat::zeros(ns, ns),
             ShaftDamping::Rayleigh { alpha, beta } => Mat::from_fn(ns, ns, |i, j| alpha * m[(i, j)] + beta * k[(i, j)]),
-            ShaftDamping::Modal { zeta } => modal_damping(&m, &k, zeta)?,
+            ShaftDamping::Modal { zeta } => modal_damping(&m, &k, zeta, eigen_share, progress)?,
             ShaftDamping::Supported { .. } => Mat::zeros(ns, ns), // below, with the supports
         };
         let embed = |a: &Mat<f64>| Mat::from_fn(n, n, |i, j| if i < ns && j < ns { a[(i, j)] } else { 0.0 });
@@ -144,8 +158,10 @@ impl RotorMatrices {
                     "shaft_damping type = \"modal-supported\" needs a symmetric support stiffness at speed 0 (kxy = kyx)".into(),
                 ));
             }
-            full.damping = &full.damping + supported_modal_damping(&full.mass_at(0.0), &ks, zeta, *default)?;
+            full.damping = &full.damping
+                + supported_modal_damping(&full.mass_at(0.0), &ks, (zeta, *default), eigen_share, progress)?;
         }
+        progress.set(1.0);
         Ok(match rotor.kind {
             RotorKind::Flexible => full,
             RotorKind::Rigid => {
@@ -306,17 +322,24 @@ pub fn rigid_body_basis(node_z: &[f64], zc: f64) -> Mat<f64> {
 const ONE_RPM: f64 = std::f64::consts::PI / 30.0;
 
 /// [`ShaftDamping::Supported`]: C = M Φ diag(2 ζᵢ ωᵢ) Φᵀ M over the modes of (K, M).
-fn supported_modal_damping(m: &Mat<f64>, k: &Mat<f64>, zeta: &[f64], default: f64) -> Result<Mat<f64>, AnalysisError> {
-    let (w2, phi) = symmetric_generalized_eigen(k.as_ref(), m.as_ref())?;
+fn supported_modal_damping(
+    m: &Mat<f64>,
+    k: &Mat<f64>,
+    (zeta, default): (&[f64], f64),
+    eigen_share: f64,
+    progress: &mut Progress<'_>,
+) -> Result<Mat<f64>, AnalysisError> {
+    let (w2, phi) = symmetric_generalized_eigen_with(k.as_ref(), m.as_ref(), &mut progress.part(0.0, eigen_share))?;
     let w: Vec<f64> = w2.iter().map(|v| v.max(0.0).sqrt()).collect();
     let counted = w.iter().filter(|v| **v >= ONE_RPM);
     let d: Vec<f64> = counted.enumerate().map(|(i, wi)| 2.0 * zeta.get(i).copied().unwrap_or(default) * wi).collect();
     let below = w.len() - d.len();
-    Ok(modal_sum(m, &phi, (0..w.len()).map(|i| if i < below { 0.0 } else { d[i - below] })))
+    let d = (0..w.len()).map(|i| if i < below { 0.0 } else { d[i - below] });
+    Ok(modal_sum(m, &phi, d, &mut progress.part(eigen_share, 1.0)))
 }
 
-/// M Φ diag(d) Φᵀ M.
-fn modal_sum(m: &Mat<f64>, phi: &Mat<f64>, d: impl Iterator<Item = f64>) -> Mat<f64> {
+/// M Φ diag(d) Φᵀ M, reporting the share of the modes summed to `progress`.
+fn modal_sum(m: &Mat<f64>, phi: &Mat<f64>, d: impl Iterator<Item = f64>, progress: &mut Progress<'_>) -> Mat<f64> {
     let n = m.nrows();
     let mut c = Mat::<f64>::zeros(n, n);
     let mp = m * phi; // M Φ
@@ -331,6 +354,7 @@ fn modal_sum(m: &Mat<f64>, phi: &Mat<f64>, d: impl Iterator<Item = f64>) -> Mat<
     const BLOCK: usize = 16;
     let mut a = vec![0.0; n];
     for s0 in (0..n).step_by(BLOCK) {
+        progress.set(s0 as f64 / n as f64);
         for (i, &di) in d.iter().enumerate() {
             if di == 0.0 {
                 continue;
@@ -347,12 +371,19 @@ fn modal_sum(m: &Mat<f64>, phi: &Mat<f64>, d: impl Iterator<Item = f64>) -> Mat<
             }
         }
     }
+    progress.set(1.0);
     c
 }
 
 /// C = M Φ diag(2 ζᵢ ωᵢ) Φᵀ M over the free–free shaft modes (Φᵀ M Φ = I).
-fn modal_damping(m: &Mat<f64>, k: &Mat<f64>, zeta: &[f64]) -> Result<Mat<f64>, AnalysisError> {
-    let (w2, phi) = symmetric_generalized_eigen(k.as_ref(), m.as_ref())?;
+fn modal_damping(
+    m: &Mat<f64>,
+    k: &Mat<f64>,
+    zeta: &[f64],
+    eigen_share: f64,
+    progress: &mut Progress<'_>,
+) -> Result<Mat<f64>, AnalysisError> {
+    let (w2, phi) = symmetric_generalized_eigen_with(k.as_ref(), m.as_ref(), &mut progress.part(0.0, eigen_share))?;
     let wmax = w2.last().copied().unwrap_or(0.0).max(0.0);
     // rigid-body modes: ω² below 1e-10 of the largest
     let mut flexible = 0usize;
@@ -364,5 +395,5 @@ fn modal_damping(m: &Mat<f64>, k: &Mat<f64>, zeta: &[f64]) -> Result<Mat<f64>, A
         flexible += 1;
         2.0 * z * w2i.sqrt()
     });
-    Ok(modal_sum(m, &phi, d))
+    Ok(modal_sum(m, &phi, d, &mut progress.part(eigen_share, 1.0)))
 }

@@ -6,6 +6,7 @@ mod coupling;
 mod disk;
 mod material;
 mod point_mass;
+pub mod setup_cost;
 mod shaft_element;
 mod support;
 
@@ -14,6 +15,7 @@ pub use coupling::{Coupling, CouplingMatrices};
 pub use disk::Disk;
 pub use material::Material;
 pub use point_mass::PointMass;
+pub use setup_cost::SetupCost;
 pub use shaft_element::{ElementMatrices, ShaftElement, ShearCoefficient};
 pub use support::{Attachment, Extrapolation, Interpolation, LinearSupport, SupportTables};
 
