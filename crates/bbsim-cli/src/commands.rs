@@ -17,9 +17,9 @@ fn whirl_str(w: Whirl) -> &'static str {
 
 pub fn check(model_path: Option<&Path>, set: &[String], allow_large: bool) -> Result<()> {
     let model = load_with(model_path, set)?;
-    let setup = phase_spinner("setting up the drop: assembly and modal reduction");
-    let c = bbsim_output::check::check(&model, &model_label(model_path), allow_large);
-    setup.finish_and_clear();
+    let setup = setup_bar(&model);
+    let c = bbsim_output::check::check(&model, &model_label(model_path), allow_large, &mut |f| setup.set(f));
+    setup.finish();
     let c = c?;
     out!("{}", c.text);
     for w in c.warnings {
@@ -218,17 +218,41 @@ pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
     bar
 }
 
-/// A spinner for a phase without a measure of its progress (the drop's setup: assembly and
-/// modal reduction, which takes seconds for a rotor of hundreds of elements), ticking on its
-/// own; hidden when stderr is not a terminal.
-pub fn phase_spinner(what: &str) -> indicatif::ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return indicatif::ProgressBar::hidden();
+/// The progress bar of a drop's setup (the rotor's assembly and modal reduction, which takes
+/// seconds for a rotor of hundreds of elements): the fraction the core reports, in thousandths.
+pub struct SetupBar(indicatif::ProgressBar);
+
+impl SetupBar {
+    /// A fraction 0 … 1 of the setup done.
+    pub fn set(&self, fraction: f64) {
+        self.0.set_position((fraction * 1000.0).round() as u64);
     }
-    let s = indicatif::ProgressBar::new_spinner();
-    s.set_message(what.to_string());
-    s.enable_steady_tick(std::time::Duration::from_millis(120));
-    s
+
+    /// Removes the bar.
+    pub fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}
+
+/// The bar of `model`'s setup, shown when stderr is a terminal and the setup is estimated to
+/// take more than a second ([`bbsim_core::model::rotor::SetupCost`]); ticking on its own, so
+/// that its elapsed time moves while a long step of the reduction runs.
+pub fn setup_bar(model: &bbsim_core::Model) -> SetupBar {
+    let cost = bbsim_core::model::rotor::SetupCost::of(&model.rotor);
+    if !std::io::stderr().is_terminal() || cost.seconds() < 1.0 {
+        return SetupBar(indicatif::ProgressBar::hidden());
+    }
+    let bar = indicatif::ProgressBar::new(1000);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(&format!(
+            "{{bar:40}} {{percent:>3}} % setting up the drop ({} DOF: assembly, modal reduction) \
+             [{{elapsed_precise}} < {{eta_precise}}]",
+            cost.dof
+        ))
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    SetupBar(bar)
 }
 
 /// `bbsim bench --drops`: whole thesis-rig drops (1 s levitated, 6 s of drop) at the chapter 6

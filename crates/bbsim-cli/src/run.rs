@@ -16,19 +16,29 @@ pub fn run(model_path: Option<&Path>, set: &[String], out: &Path, outputs: RunOu
     for w in &model.warnings {
         eprintln!("warning: {w}");
     }
-    // the setup (assembly, modal reduction) shows a spinner until the run's first progress
-    let setup = crate::commands::phase_spinner("setting up the drop: assembly and modal reduction");
+    // a setup too large is refused by run_drop, by the model's name
+    if let Ok((_, Some(w))) = bbsim_output::drop::check_setup(&model, outputs.allow_large) {
+        eprintln!("warning: {w}");
+    }
+    // the setup (assembly, modal reduction) shows its bar until the run's first progress
+    let setup = crate::commands::setup_bar(&model);
     let bar = progress_bar((model.event.end_time * 1000.0) as u64, "ms simulated");
     let mut started = false;
-    let done = run_drop(&model, &model_label(model_path), out, outputs, |t, rpm| {
-        if !started {
-            setup.finish_and_clear();
-            started = true;
-        }
-        bar.set_position((t * 1000.0) as u64);
-        bar.set_message(format!("{rpm:.0} rpm"));
-    });
-    setup.finish_and_clear();
+    let done = run_drop(
+        &model,
+        &model_label(model_path),
+        out,
+        outputs,
+        (&mut |f| setup.set(f), |t, rpm| {
+            if !started {
+                setup.finish();
+                started = true;
+            }
+            bar.set_position((t * 1000.0) as u64);
+            bar.set_message(format!("{rpm:.0} rpm"));
+        }),
+    );
+    setup.finish();
     bar.finish_and_clear();
     let done = done?;
     print_summary(&model.name, &done.summary, done.wall_s, out, outputs);

@@ -99,3 +99,134 @@ fn typed_counts_are_bounded_and_output_errors_are_errors() {
         assert!(!dir.join("out").join("validation.csv").exists(), "{first}: ran");
     }
 }
+
+/// The thesis rig with each of its eight [[shaft]] entries cut into `elements` elements (or the
+/// first entry alone, `all = false`).
+fn rig_cut(elements: usize, all: bool) -> String {
+    let mut text = String::new();
+    let mut first = true;
+    for block in bbsim_core::THESIS_RIG_TOML.split("\n\n") {
+        let cut = block.trim_start().starts_with("[[shaft]]") && (all || first);
+        if block.trim_start().starts_with("[[shaft]]") {
+            first = false;
+        }
+        if cut {
+            for line in block.lines().filter(|l| !l.starts_with("elements")) {
+                text += line;
+                text += "\n";
+            }
+            text += &format!("elements = {elements}\n\n");
+        } else {
+            text += block;
+            text += "\n\n";
+        }
+    }
+    text
+}
+
+/// Issue 25, part 2's table, under a memory cap (the address space limited to 2 GB, as
+/// `ulimit -v 2000000`): each command that aborted, panicked, hung or ran for minutes exits
+/// non-zero, by itself (no signal), in seconds, with an error naming its flag or key, never a
+/// panic. The rig with 8 × 1 000 shaft elements panicked in faer (`AllocError` unwrapped) and a
+/// single 1 000-element entry made `check` take 268 s; both are refused by their estimate, and
+/// past it (`--allow-large`) the 32 004 DOF rig is refused by the memory it would need.
+#[cfg(unix)]
+#[test]
+fn the_resource_corpus_fails_cleanly_under_a_memory_cap() {
+    use std::os::unix::process::CommandExt;
+    use std::time::{Duration, Instant};
+    let dir = std::env::temp_dir().join(format!("bbsim-limits-corpus-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let big = file("rig_8x1000.toml", &rig_cut(1000, true));
+    let one = file("rig_1x1000.toml", &rig_cut(1000, false));
+    let head = "version = 1\nname = \"t\"\nbase = \"thesis_rig\"\n";
+    let axis = "[[axes]]\nkey = \"event.drop_speed\"\nfrom = \"1 rpm\"\nto = \"2 rpm\"\n";
+    let steps = file("steps.toml", &format!("{head}{axis}steps = 1000000000\n"));
+    let samples =
+        file("samples.toml", &format!("{head}[design]\nkind = \"monte_carlo\"\nsamples = 1000000000000\n{axis}"));
+    let study = |first: &str| {
+        format!(
+            "version = 1\nname = \"long\"\nbase = \"thesis_rig\"\ninstants = 1\nfirst_failure = \"{first}\"\ndrop = \"6 s\"\n\
+             [[speeds]]\nspeed = \"1173 rpm\"\nfigure = \"Figure 34\"\nthesis = \"rocking\"\n"
+        )
+    };
+    let (v700, v1e300) = (file("v700.toml", &study("700 s")), file("v1e300.toml", &study("1e300 s")));
+    let csv = file("x.csv", "t_s,x_m,y_m\n0,0,0\n");
+    let out: Vec<String> = (0..6).map(|i| dir.join(format!("out{i}")).to_str().unwrap().to_string()).collect();
+    let max = "18446744073709551615";
+    let cases: Vec<(Vec<&str>, &[&str])> = vec![
+        (vec!["sweep", &steps, "--out", &out[0]], &["steps"]),
+        (vec!["sweep", &samples, "--out", &out[1]], &["samples"]),
+        (vec!["campbell", "--steps", "1000000000", "-o", &out[2]], &["--steps"]),
+        (vec!["campbell", "--steps", max, "-o", &out[2]], &["--steps"]),
+        (vec!["campbell", "--steps", "100000", "-o", &out[2]], &["--steps"]),
+        (vec!["identify", "runout", &csv, "--bins", "100000000"], &["--bins"]),
+        (vec!["identify", "runout", &csv, "--bins", max], &["--bins"]),
+        (vec!["identify", "bearing-friction", &csv, "--windage", "0", "--per-race", "1000000000"], &["--per-race"]),
+        (vec!["identify", "bearing-friction", &csv, "--windage", "0", "--per-race", "1000000"], &["--per-race"]),
+        (vec!["check", &big], &["[[shaft]] elements", "8000 elements", "32004 degrees of freedom", "--allow-large"]),
+        (vec!["run", &big, "--out", &out[3]], &["[[shaft]] elements", "--allow-large"]),
+        (vec!["check", &big, "--allow-large"], &["8000 shaft elements", "more than can be allocated"]),
+        (vec!["run", &big, "--allow-large", "--out", &out[3]], &["8000 shaft elements", "more than can be allocated"]),
+        (vec!["check", &one], &["[[shaft]] elements", "1016 elements", "--allow-large"]),
+        (vec!["validate", &v700, "--out", &out[4]], &["first_failure", "600 s"]),
+        (vec!["validate", &v1e300, "--out", &out[5]], &["first_failure", "600 s"]),
+    ];
+    for (args, expected) in cases {
+        let t0 = Instant::now();
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_bbsim"));
+        cmd.args(&args).stdout(std::process::Stdio::piped()).stderr(std::process::Stdio::piped());
+        // SAFETY: setrlimit is async-signal-safe; nothing else runs between fork and exec
+        unsafe {
+            cmd.pre_exec(|| {
+                let cap = libc::rlimit { rlim_cur: 2_000_000 * 1024, rlim_max: 2_000_000 * 1024 };
+                if libc::setrlimit(libc::RLIMIT_AS, &cap) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+        let mut child = cmd.spawn().unwrap();
+        // a hang is a failure, not a wait (every case ends in well under a second)
+        while child.try_wait().unwrap().is_none() && t0.elapsed() < Duration::from_secs(60) {
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        let hung = child.try_wait().unwrap().is_none();
+        if hung {
+            child.kill().ok();
+        }
+        let o = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!hung, "{args:?}: still running after 60 s under the cap");
+        assert!(o.status.code().is_some_and(|c| c != 0), "{args:?}: {:?} (a signal, or success): {err}", o.status);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        for e in expected {
+            assert!(err.contains(e), "{args:?}: `{e}` not in {err}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The setup's estimate, before anything is set up: a rotor cut fine enough to take more than
+/// 10 s is warned of (`slow-setup`, at `shaft`), one over 60 s or 2 GB refused with the
+/// elements, the DOF, the estimate and `--allow-large`, which lifts it.
+#[test]
+fn the_setup_is_estimated_warned_of_and_refused_by_its_size() {
+    use bbsim_output::drop::check_setup;
+    let model = |text: &str| bbsim_core::io::parse_model(text, "rig").unwrap();
+    let (cost, warning) = check_setup(&model(bbsim_core::THESIS_RIG_TOML), false).unwrap();
+    assert!(cost.dof == 84 && cost.seconds() < 0.01 && warning.is_none(), "{cost:?}");
+    let (cost, warning) = check_setup(&model(&rig_cut(520, false)), false).unwrap();
+    let w = warning.expect("a warning");
+    assert!(cost.dof == 2148 && (10.0..60.0).contains(&cost.seconds()), "{cost:?}");
+    assert!(w.code == "slow-setup" && w.key.as_deref() == Some("shaft") && w.message.contains("2148 degrees"), "{w}");
+    let big = model(&rig_cut(1000, false));
+    let err = check_setup(&big, false).unwrap_err().to_string();
+    assert!(err.contains("1016 elements in all (4068 degrees of freedom)") && err.contains("--allow-large"), "{err}");
+    assert!(check_setup(&big, true).is_ok());
+}

@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 use anyhow::Result;
 use bbsim_core::model::rotor::{Attachment, RotorKind};
 use bbsim_core::model::SpinDirection;
+use bbsim_core::progress::Progress;
 use bbsim_core::Model;
 
 use crate::number::fixed;
@@ -16,16 +17,22 @@ pub struct Checked {
     pub warnings: Vec<String>,
 }
 
-/// The summary of `model`; `label` names it (a path, or the built-in rig).
-pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
+/// The summary of `model`; `label` names it (a path, or the built-in rig). `setup(fraction)`
+/// is called as the drop's setup advances (the rotor's assembly and modal reduction, the part
+/// that takes time; refused first when its estimate is too large, [`crate::drop::check_setup`]).
+pub fn check(model: &Model, label: &str, allow_large: bool, setup: &mut dyn FnMut(f64)) -> Result<Checked> {
+    let mut warnings: Vec<String> = model.warnings.iter().map(|w| format!("warning: {w}")).collect();
     // what `run` would refuse, refused here first: the drop's setup and its size
     let record = if model.backup_bearings.is_empty() {
         None
     } else {
-        let sim = bbsim_core::simulation::Simulation::new(model).map_err(|e| anyhow::anyhow!("{}: {e}", label))?;
+        let (cost, slow) = crate::drop::check_setup(model, allow_large).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
+        warnings.extend(slow.map(|w| format!("warning: {w}")));
+        let sim = bbsim_core::simulation::Simulation::new_with_progress(model, &mut Progress::new(setup))
+            .map_err(|e| anyhow::anyhow!("{}: {e}", label))?;
         let channels = sim.channels().len();
         crate::drop::check_size(model, channels, allow_large).map_err(|e| anyhow::anyhow!("{}: {e}", label))?;
-        Some((crate::drop::record_size(model, channels), channels, sim.figures()))
+        Some((crate::drop::record_size(model, channels), channels, sim.figures(), cost))
     };
     let mut out = String::new();
     let r = &model.rotor;
@@ -284,7 +291,14 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
         let _ = writeln!(out, "    {:<12} node {:>3} (z {:>7.1} mm)  {}", s.name, s.node, s.z * 1e3, s.kind);
     }
     let _ = writeln!(out, "  gravity      ({}, {}, {}) m/s²", model.gravity[0], model.gravity[1], model.gravity[2]);
-    if let Some(((samples, bytes), channels, figures)) = record {
+    if let Some(((samples, bytes), channels, figures, cost)) = record {
+        let _ = writeln!(
+            out,
+            "  drop setup   {} degrees of freedom: {} and {:.0} MB estimated (assembly and modal reduction)",
+            cost.dof,
+            crate::drop::duration(cost.seconds()),
+            cost.bytes / 1e6
+        );
         let _ = writeln!(
             out,
             "  drop record  {samples:.0} samples × {channels} channels ({:.1} MB of time series), {} s simulated",
@@ -298,5 +312,5 @@ pub fn check(model: &Model, label: &str, allow_large: bool) -> Result<Checked> {
         );
         out.push_str(&crate::figures::describe(&figures));
     }
-    Ok(Checked { text: out, warnings: model.warnings.iter().map(|w| format!("warning: {w}")).collect() })
+    Ok(Checked { text: out, warnings })
 }

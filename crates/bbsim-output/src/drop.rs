@@ -10,9 +10,11 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use bbsim_core::figures::{Figures, Owner};
 use bbsim_core::metrics::{severity_figures, Severity};
+use bbsim_core::model::rotor::SetupCost;
 use bbsim_core::model::Model;
+use bbsim_core::progress::Progress;
 use bbsim_core::simulation::{RunSummary, SimError, Simulation};
-use bbsim_core::warning::Warning;
+use bbsim_core::warning::{codes, Warning};
 use serde_json::json;
 
 use crate::plot::{write_png_plot, write_svg_plot, LinePlot, LineStyle, PixelDecimator, PlotColor, Series, WIDTH};
@@ -37,6 +39,62 @@ pub const MAX_RECORD_BYTES: f64 = 2e9;
 /// Longest simulated time without `--allow-large`, s: at the rig's ~10× real time, about a
 /// minute of wall time.
 pub const MAX_SIMULATED_S: f64 = 600.0;
+
+/// Longest estimated setup of a drop (the rotor's dense assembly and modal reduction,
+/// [`SetupCost`]) without `--allow-large`, s: a minute, as [`MAX_SIMULATED_S`]'s drop.
+pub const MAX_SETUP_S: f64 = 60.0;
+/// A setup estimated to take longer than this is warned of (`slow-setup`), s.
+pub const WARN_SETUP_S: f64 = 10.0;
+/// Largest estimated peak memory of a drop's setup without `--allow-large`, bytes.
+pub const MAX_SETUP_BYTES: f64 = 2e9;
+
+/// The cost of setting `model`'s drop up (before anything is allocated), refused over
+/// [`MAX_SETUP_S`] or [`MAX_SETUP_BYTES`] unless `allow_large`, naming the shaft's elements,
+/// the degrees of freedom and the estimate; over [`WARN_SETUP_S`], with a `slow-setup` warning.
+pub fn check_setup(model: &Model, allow_large: bool) -> Result<(SetupCost, Option<Warning>)> {
+    let cost = SetupCost::of(&model.rotor);
+    let (t, gb) = (cost.seconds(), cost.bytes / 1e9);
+    let what = format!(
+        "{} elements in all ({} degrees of freedom): setting the drop up (the dense assembly and modal reduction, \
+         time ∝ DOF³, memory ∝ DOF²) would take {} and {gb:.2} GB",
+        cost.elements,
+        cost.dof,
+        duration(t)
+    );
+    if !allow_large && (t > MAX_SETUP_S || cost.bytes > MAX_SETUP_BYTES) {
+        anyhow::bail!(
+            "[[shaft]] elements: {what}, more than the {MAX_SETUP_S} s and {:.0} GB allowed; use fewer `elements` in \
+             the [[shaft]] entries, or pass --allow-large",
+            MAX_SETUP_BYTES / 1e9
+        );
+    }
+    let warning = (t > WARN_SETUP_S).then(|| {
+        Warning::at(
+            codes::SLOW_SETUP,
+            "shaft",
+            format!("{what} (fewer `elements` make it quicker)").replace(" would take", " takes"),
+        )
+    });
+    Ok((cost, warning))
+}
+
+/// `under 1 ms`, `about 4 ms`, `about 45.0 s`, `about 3.2 min`, `about 33 h`, `about 1.2e5 h`:
+/// an estimated duration in the unit that reads best.
+pub fn duration(s: f64) -> String {
+    if s < 1e-3 {
+        "under 1 ms".into()
+    } else if s < 0.1 {
+        format!("about {:.0} ms", s * 1e3)
+    } else if s < 100.0 {
+        format!("about {s:.1} s")
+    } else if s < 6000.0 {
+        format!("about {:.1} min", s / 60.0)
+    } else if s < 3.6e7 {
+        format!("about {:.0} h", s / 3600.0)
+    } else {
+        format!("about {:.1e} h", s / 3600.0)
+    }
+}
 
 /// The size of a run's record, from the keys that set it: (samples, bytes), the time series
 /// of `channels` columns at `solver.sample_rate` over `event.end_time`.
@@ -169,16 +227,19 @@ pub struct DropOutcome {
 }
 
 /// Runs the drop of `model` and writes its files in `out` (`bbsim run`); `label` names the
-/// model in errors; `progress(t, rpm)` is called as the simulated time advances. A drop cut
-/// short writes its files and is then an error naming the folder.
+/// model in errors; `setup(fraction)` is called as the setup (assembly, modal reduction)
+/// advances ([`check_setup`] refuses one too large first), `progress(t, rpm)` as the simulated
+/// time does. A drop cut short writes its files and is then an error naming the folder.
 pub fn run_drop(
     model: &Model,
     label: &str,
     out: &Path,
     outputs: RunOutputs,
-    progress: impl FnMut(f64, f64),
+    (setup, progress): (&mut dyn FnMut(f64), impl FnMut(f64, f64)),
 ) -> Result<DropOutcome> {
-    let mut sim = Simulation::new(model).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
+    check_setup(model, outputs.allow_large).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
+    let mut sim =
+        Simulation::new_with_progress(model, &mut Progress::new(setup)).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
     let channels = sim.channels();
     check_size(model, channels.len(), outputs.allow_large).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
     let mut sink = DropSink::create(out, model, &channels, outputs.csv)?;

@@ -163,6 +163,7 @@ fn set_up(task: &Task) -> Result<()> {
         bbsim_core::campaign::Campaign::new(&model, params).map_err(anyhow::Error::msg)?;
         return Ok(());
     }
+    crate::drop::check_setup(&model, false)?;
     let sim = Simulation::new(&model).map_err(|e| anyhow::anyhow!("{e}"))?;
     crate::drop::check_size(&model, sim.channels().len(), false)
 }
@@ -194,8 +195,9 @@ pub fn run_task_until(task: &Task, stop: &AtomicBool) -> Option<Value> {
             }
             return Ok(Some(crate::figures::flat(&c.figures(&drops))));
         }
-        let mut sim = Simulation::new(&model).map_err(|e| anyhow::anyhow!("{e}"))?;
         // a run of a sweep is bounded like `bbsim run` (the limits of `--allow-large`)
+        crate::drop::check_setup(&model, false)?;
+        let mut sim = Simulation::new(&model).map_err(|e| anyhow::anyhow!("{e}"))?;
         crate::drop::check_size(&model, sim.channels().len(), false)?;
         let (summary, error) = match ts_dir {
             Some(dir) => {

@@ -206,11 +206,12 @@ impl Model {
     }
 
     /// The `bbsim check` summary, as text. Raises ModelError if a drop of it would be refused
-    /// (`allow_large` accepts one past the 2 GB / 600 s limits). Warnings (race drag) follow the
+    /// (`allow_large` accepts one past the 2 GB / 600 s limits and the setup's 60 s / 2 GB). Warnings (race drag) follow the
     /// summary, each on a line of its own.
     #[pyo3(signature = (allow_large = false))]
     fn check(&self, allow_large: bool) -> PyResult<String> {
-        let c = bbsim_output::check::check(&self.model, &self.label(), allow_large).map_err(output_error)?;
+        let c =
+            bbsim_output::check::check(&self.model, &self.label(), allow_large, &mut |_| {}).map_err(output_error)?;
         let mut text = c.text;
         for w in c.warnings {
             text += &w;
@@ -418,10 +419,14 @@ fn run(py: Python<'_>, model: &Model, progress: Option<PyObject>, allow_large: b
     let stopped = || raised.lock().unwrap_or_else(|p| p.into_inner()).is_some();
     type Ran = (Simulation, Vec<String>, Vec<f64>, f64, RunSummary, Option<SimError>);
     let result = py.allow_threads(|| -> anyhow::Result<Ran> {
+        bbsim_output::drop::check_setup(&m, allow_large).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
         let mut sim = Simulation::new(&m).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
         let channels = sim.channels();
         bbsim_output::drop::check_size(&m, channels.len(), allow_large).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
-        let mut samples = Vec::with_capacity(
+        // the whole record at once when it can be had (past the limits, with allow_large, it
+        // may not: it then grows as the drop runs)
+        let mut samples = Vec::new();
+        let _ = samples.try_reserve_exact(
             (bbsim_output::drop::record_size(&m, channels.len()).0 as usize).saturating_mul(channels.len()),
         );
         let t0 = Instant::now();
