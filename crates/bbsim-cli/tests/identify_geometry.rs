@@ -324,9 +324,11 @@ fn identify_checks_the_column_units() {
     let o = bbsim(&["identify", "clearance", &bare, "--x", "x", "--y", "y"]);
     assert!(!o.status.success() && err(&o).contains("--length-unit um"), "{}", err(&o));
     // the way out works, and the stated unit given again is no contradiction
-    let o = bbsim(&["identify", "clearance", &bare, "--x", "x", "--y", "y", "--length-unit", "um"]);
+    // (into the test's folder: the default bbsim-out/ would land in the source tree)
+    let out = d.to_str().unwrap();
+    let o = bbsim(&["identify", "clearance", &bare, "--x", "x", "--y", "y", "--length-unit", "um", "--no-plots", "-o", out]);
     assert!(o.status.success(), "{}", err(&o));
-    let o = bbsim(&["identify", "clearance", um.to_str().unwrap(), "--length-unit", "um"]);
+    let o = bbsim(&["identify", "clearance", um.to_str().unwrap(), "--length-unit", "um", "--no-plots", "-o", out]);
     assert!(o.status.success(), "{}", err(&o));
 }
 
