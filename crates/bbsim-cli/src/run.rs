@@ -98,7 +98,7 @@ fn print_summary(name: &str, s: &RunSummary, wall: f64, out: &Path, outputs: Run
         files.push("timeseries.csv");
     }
     if outputs.plots {
-        files.extend(["orbit_*.png/svg", "full_spectrum_*.png/svg", "speeds.png/svg", "contact_forces.png/svg", "report.html"]);
+        files.extend(["orbit_*.png/svg", "orbit_spans_*.png/svg", "full_spectrum_*.png/svg", "speeds.png/svg", "contact_forces.png/svg", "report.html"]);
     }
     outln!("wrote {} in {}", files.join(", "), out.display());
 }

@@ -306,7 +306,7 @@ fn run_writes_summary_timeseries_and_plots() {
     assert!(!csv.contains("NaN") && !csv.contains("inf"));
     let pq = std::fs::read(d.join("timeseries.parquet")).unwrap();
     assert!(pq.len() > 1000 && &pq[..4] == b"PAR1" && &pq[pq.len() - 4..] == b"PAR1", "a Parquet file");
-    for f in ["orbit_bb1.png", "orbit_bb2.svg", "full_spectrum_bb1.png", "full_spectrum_bb2.svg", "speeds.png", "contact_forces.svg"] {
+    for f in ["orbit_bb1.png", "orbit_bb2.svg", "full_spectrum_bb1.png", "full_spectrum_bb2.svg", "orbit_spans_bb1.png", "orbit_spans_bb2.svg", "speeds.png", "contact_forces.svg"] {
         assert!(d.join(f).exists(), "{f}");
     }
     assert!(std::fs::read_to_string(d.join("report.html")).unwrap().contains("<h2>Full spectrum</h2>"));
@@ -574,7 +574,7 @@ fn run_writes_a_self_contained_report_that_renders() {
     assert!(o.status.success(), "{}", stderr(&o));
     let html = std::fs::read_to_string(d.join("report.html")).unwrap();
     assert!(!html.contains("http://") && !html.contains("https://"), "no network references");
-    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 6, "two orbits, two full spectra, speeds, forces");
+    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 8, "two orbits, their small multiples, two full spectra, speeds, forces");
     for s in ["bb1", "bb2", "RDQ (5.9)", "Vval class (Table 6)", "Table 8 mode 13", "lever rule"] {
         assert!(html.contains(s), "report lacks {s}");
     }
@@ -592,7 +592,7 @@ fn run_writes_a_self_contained_report_that_renders() {
         .output()
         .expect("run the browser");
     let dom = stdout(&o);
-    assert!(dom.contains("data-report-check=\"ok images=6/6\""), "the browser saw: {}", &dom[..dom.len().min(400)]);
+    assert!(dom.contains("data-report-check=\"ok images=8/8\""), "the browser saw: {}", &dom[..dom.len().min(400)]);
     assert!(!dom.contains("data-report-error=\""), "script error: {}", &dom[..dom.len().min(400)]);
     // a broken image is caught: corrupt one and look again
     let broken = html.replacen("src=\"data:image/png;base64,", "src=\"data:image/png;base64,AAAA", 1);
@@ -603,7 +603,7 @@ fn run_writes_a_self_contained_report_that_renders() {
         .output()
         .unwrap();
     assert!(
-        stdout(&o).contains("data-report-check=\"broken images=5/6\""),
+        stdout(&o).contains("data-report-check=\"broken images=7/8\""),
         "{}",
         &stdout(&o)[..400.min(stdout(&o).len())]
     );

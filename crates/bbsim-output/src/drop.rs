@@ -289,7 +289,7 @@ pub fn finish_drop(
     if plots {
         let timed: Vec<(String, Vec<(f64, f64)>)> =
             samples.timed_channels.iter().zip(samples.timed).map(|(&c, d)| (channels[c].clone(), d.finish())).collect();
-        write_plots(sim, &channels, &samples.kept, &timed, model.spin_direction.sign(), out)?;
+        write_plots(sim, &channels, &samples.kept, &timed, model.spin_direction.sign(), summary, out)?;
     }
     let doc = summary_document(model, sim, summary, error, wall);
     crate::files::write(&out.join("summary.json"), serde_json::to_string_pretty(&doc)?)?;
@@ -478,8 +478,10 @@ fn write_plots(
     kept: &[Vec<f64>],
     timed: &[(String, Vec<(f64, f64)>)],
     spin_sign: f64,
+    summary: &RunSummary,
     out: &Path,
 ) -> Result<()> {
+    let failure_s = summary.failure_s;
     let timed = |name: &str| timed.iter().find(|(c, _)| c == name).map(|(_, p)| p.clone());
     let col = |name: &str| channels.iter().position(|c| c == name).map(|i| &kept[i]);
     if col("t_s").is_none() {
@@ -496,13 +498,48 @@ fn write_plots(
             "x (µm)",
             "y (µm)",
         );
-        p.series.push(Series::new("rotor centre", series(x, y, 1e6, 1e6), PlotColor::Palette(i)));
+        // coloured by time: the levitated part grey, the drop in ORBIT_SPANS spans of equal
+        // time on the viridis scale (dark first, yellow last), each span named in the legend
+        match col("t_s") {
+            Some(t) if t.len() > 1 => p.series.extend(orbit_in_time(t, x, y, failure_s)),
+            _ => p.series.push(Series::new("rotor centre", series(x, y, 1e6, 1e6), PlotColor::Palette(i))),
+        }
         p.circles.push(((0.0, 0.0), b.params.contact.clearance * 1e6));
         p.equal_axes = true;
         let reach = x.iter().zip(y).map(|(a, b)| a.abs().max(b.abs())).fold(0.0f64, f64::max) * 1e6;
         let c = (b.params.contact.clearance * 1e6 * 1.15).max(reach * 1.05);
         p.x_range = Some((-c, c));
         p.y_range = Some((-c, c));
+        // small multiples: one panel per span of time, the whole orbit faint behind it
+        if let Some(t) = col("t_s") {
+            let timeline = summary
+                .bearings
+                .get(i)
+                .and_then(|s| s.severity.as_ref())
+                .map(|s| s.whirl.timeline.clone())
+                .unwrap_or_default();
+            let panels: Vec<LinePlot> = orbit_in_time(t, x, y, failure_s)
+                .into_iter()
+                .filter(|s| s.label != "levitated")
+                .map(|span| {
+                    let (t0, t1) = span_times(&span.label);
+                    let mut q = LinePlot { title: format!("{} {}: {}", b.name, span.label, regimes_in(&timeline, t0, t1)), legend: false, ..p.clone() };
+                    q.series = vec![
+                        Series::new("", series(x, y, 1e6, 1e6), PlotColor::Rgb(225, 225, 225)),
+                        Series { label: String::new(), ..span },
+                    ];
+                    q
+                })
+                .collect();
+            if !panels.is_empty() {
+                crate::plot::write_grid_plot(
+                    &panels,
+                    3,
+                    &out.join(format!("orbit_spans_{}.png", b.name)),
+                    &out.join(format!("orbit_spans_{}.svg", b.name)),
+                )?;
+            }
+        }
         jobs.push((p, format!("orbit_{}", b.name)));
     }
     let mut p = LinePlot::new("Rotor and inner-race speeds", "time (s)", "speed (rpm)");
@@ -559,6 +596,66 @@ fn write_plots(
     Ok(())
 }
 
+/// Spans of time an orbit is coloured in (the drop's, after the levitated part).
+pub const ORBIT_SPANS: usize = 6;
+
+/// The orbit (`x`, `y` in m, at times `t`) as series coloured by time, µm: before `failure_s`
+/// one grey series ("levitated"), after it [`ORBIT_SPANS`] spans of equal time on the viridis
+/// scale, each labelled with its times; consecutive spans share their joining point.
+pub fn orbit_in_time(t: &[f64], x: &[f64], y: &[f64], failure_s: Option<f64>) -> Vec<Series> {
+    let n = t.len().min(x.len()).min(y.len());
+    let pt = |i: usize| (x[i] * 1e6, y[i] * 1e6);
+    let start = failure_s.map_or(0, |f| t[..n].partition_point(|&v| v < f)).min(n.saturating_sub(1));
+    let mut out = Vec::new();
+    if start > 0 {
+        out.push(Series::new("levitated", (0..=start).map(pt).collect(), PlotColor::Gray));
+    }
+    let (t0, t1) = (t[start], t[n - 1]);
+    if t1 <= t0 {
+        return out;
+    }
+    let mut i = start;
+    for k in 0..ORBIT_SPANS {
+        let end_t = t0 + (t1 - t0) * (k + 1) as f64 / ORBIT_SPANS as f64;
+        let j = if k + 1 == ORBIT_SPANS { n - 1 } else { (t[..n].partition_point(|&v| v < end_t)).max(i + 1).min(n - 1) };
+        // viridis up to 0.85: its last yellow reads poorly on white
+        let c = crate::plot::heatmap::viridis(0.85 * k as f64 / (ORBIT_SPANS - 1) as f64);
+        out.push(Series::new(
+            format!("{:.2}–{:.2} s", t[i], t[j]),
+            (i..=j).map(pt).collect(),
+            PlotColor::Rgb(c.0, c.1, c.2),
+        ));
+        if j >= n - 1 {
+            break;
+        }
+        i = j;
+    }
+    out
+}
+
+/// The times of an [`orbit_in_time`] span's label ("1.00–2.00 s").
+fn span_times(label: &str) -> (f64, f64) {
+    let mut it = label.trim_end_matches(" s").split('–').map(|v| v.trim().parse::<f64>().unwrap_or(f64::NAN));
+    (it.next().unwrap_or(f64::NAN), it.next().unwrap_or(f64::NAN))
+}
+
+/// The regimes of `timeline` over [t0, t1], longest overlap first ("bouncing, rocking").
+fn regimes_in(timeline: &[bbsim_core::metrics::RegimeSpan], t0: f64, t1: f64) -> String {
+    let mut overlap: Vec<(String, f64)> = Vec::new();
+    for s in timeline {
+        let o = s.end_s.min(t1) - s.start_s.max(t0);
+        if o > 0.0 {
+            let key = s.regime.key().replace('_', " ");
+            match overlap.iter_mut().find(|(k, _)| *k == key) {
+                Some(e) => e.1 += o,
+                None => overlap.push((key, o)),
+            }
+        }
+    }
+    overlap.sort_by(|a, b| b.1.total_cmp(&a.1));
+    overlap.iter().take(2).map(|(k, _)| k.as_str()).collect::<Vec<_>>().join(", ")
+}
+
 /// Writes `full_spectrum_<name>.png/.svg` of the orbit (`t`, `x`, `y`), with the 1×, ½× and
 /// −1× lines of the rotor speed `rpm` when given; a record too short for a spectrum writes
 /// nothing. Shared by `bbsim run` and `bbsim analyze`.
@@ -591,4 +688,31 @@ pub fn write_full_spectrum(
         &out.join(format!("full_spectrum_{name}.png")),
         &out.join(format!("full_spectrum_{name}.svg")),
     )
+}
+
+#[cfg(test)]
+mod orbit_tests {
+    use super::*;
+
+    /// The orbit in time: grey before the failure, then six spans of equal time that join
+    /// end to end, dark to light, named by their times; every sample is drawn.
+    #[test]
+    fn orbit_in_time_covers_the_record_in_six_joined_spans() {
+        let t: Vec<f64> = (0..=700).map(|k| k as f64 * 0.01).collect();
+        let x: Vec<f64> = t.iter().map(|v| 1e-4 * v.cos()).collect();
+        let y: Vec<f64> = t.iter().map(|v| 1e-4 * v.sin()).collect();
+        let s = orbit_in_time(&t, &x, &y, Some(1.0));
+        assert_eq!(s.len(), 1 + ORBIT_SPANS);
+        assert_eq!((s[0].label.as_str(), s[0].color), ("levitated", PlotColor::Gray));
+        assert_eq!(s[1].label, "1.00–2.00 s");
+        assert_eq!(s[ORBIT_SPANS].label, "6.00–7.00 s");
+        for w in s.windows(2) {
+            assert_eq!(w[0].points.last(), w[1].points.first(), "joined");
+        }
+        let drawn: usize = s.iter().map(|p| p.points.len()).sum::<usize>() - ORBIT_SPANS;
+        assert_eq!(drawn, t.len());
+        assert_eq!(span_times(&s[2].label), (2.0, 3.0));
+        // no failure: the whole record in spans
+        assert_eq!(orbit_in_time(&t, &x, &y, None).len(), ORBIT_SPANS);
+    }
 }

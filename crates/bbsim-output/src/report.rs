@@ -391,10 +391,15 @@ window.addEventListener('load', function () {{
     }
 
     // plots
-    h += "<h2>Orbits</h2>\n<p class=\"note\">Under each orbit, the regime timeline from the failure on (windows of 0.1 s; hover a segment for its times, its net revolutions in the spin direction and its whirl frequency).</p>\n";
+    h += "<h2>Orbits</h2>\n<p class=\"note\">Each orbit is coloured by time (grey: levitated; dark to light: the drop in six spans, named in its legend) and drawn again as six small multiples, one per span with its regime. Under each orbit, the regime timeline from the failure on (windows of 0.1 s; hover a segment for its times, its net revolutions in the spin direction and its whirl frequency).</p>\n";
     for (i, (file, label)) in orbit_files.iter().enumerate() {
         let band = bearings.get(i).map(regime_band).unwrap_or_default();
         h += &format!("<div class=\"orbit\">{}{band}</div>", image(out, file, label)?);
+        // the same orbit as small multiples, one panel per sixth of the drop
+        let spans = file.replacen("orbit_", "orbit_spans_", 1);
+        if out.join(&spans).exists() {
+            h += &image(out, &spans, &format!("{label}, in six spans of time (colour: time, as above)"))?;
+        }
     }
     // the full-spectrum cascades, when the run drew them
     let cascades: Vec<String> = orbit_files

@@ -22,7 +22,7 @@ pub struct HeatMap {
 }
 
 /// Viridis at t ∈ [0, 1] (9 stops of matplotlib's table, linearly interpolated).
-pub(super) fn viridis(t: f64) -> RGBColor {
+pub fn viridis(t: f64) -> RGBColor {
     const STOPS: [(u8, u8, u8); 9] = [
         (68, 1, 84),
         (71, 44, 122),

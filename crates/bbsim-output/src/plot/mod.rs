@@ -78,6 +78,8 @@ pub enum PlotColor {
     Palette(usize),
     Black,
     Gray,
+    /// Any colour (a colour map's, e.g. [`heatmap::viridis`] for time).
+    Rgb(u8, u8, u8),
 }
 
 const PALETTE: [(u8, u8, u8); 7] =
@@ -93,6 +95,7 @@ impl PlotColor {
             PlotColor::Palette(i) => PALETTE[i % PALETTE.len()],
             PlotColor::Black => (0, 0, 0),
             PlotColor::Gray => (120, 120, 120),
+            PlotColor::Rgb(r, g, b) => (r, g, b),
         }
     }
 
@@ -304,12 +307,20 @@ pub fn write_svg_plot(plot: &LinePlot, svg_path: &Path) -> anyhow::Result<()> {
 
 /// The plot as RGB8 pixels, [`WIDTH`]×[`HEIGHT`], row-major.
 pub fn render_png(plot: &LinePlot) -> anyhow::Result<Vec<u8>> {
+    render_png_with(|area, s| render(plot, area, s, false))
+}
+
+/// Pixels of what `draw(area, scale)` draws at [`SS`]× on a [`WIDTH`]×[`HEIGHT`] canvas,
+/// box-filtered down.
+fn render_png_with(
+    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>, f64) -> anyhow::Result<()>,
+) -> anyhow::Result<Vec<u8>> {
     register_fonts()?;
     let (w, h) = (WIDTH * SS, HEIGHT * SS);
     let mut big = vec![255u8; (w * h * 3) as usize];
     {
         let area = BitMapBackend::with_buffer(&mut big, (w, h)).into_drawing_area();
-        render(plot, &area, SS as f64, false)?;
+        draw(&area, SS as f64)?;
         area.present().map_err(draw_err)?;
     }
     // box filter SS×SS → 1 pixel
@@ -333,16 +344,52 @@ pub fn render_png(plot: &LinePlot) -> anyhow::Result<Vec<u8>> {
 
 /// The plot as an SVG document.
 pub fn render_svg(plot: &LinePlot) -> anyhow::Result<String> {
+    render_svg_with(|area, s| render(plot, area, s, true))
+}
+
+/// The SVG document of what `draw(area, scale)` draws at [`SS`]×, shown at the nominal size.
+fn render_svg_with(
+    draw: impl FnOnce(&DrawingArea<SVGBackend<'_>, Shift>, f64) -> anyhow::Result<()>,
+) -> anyhow::Result<String> {
     register_fonts()?;
     let (w, h) = (WIDTH * SS, HEIGHT * SS);
     let mut buf = String::new();
     {
         let area = SVGBackend::with_string(&mut buf, (w, h)).into_drawing_area();
-        render(plot, &area, SS as f64, true)?;
+        draw(&area, SS as f64)?;
         area.present().map_err(draw_err)?;
     }
     // drawn at SS× for sub-pixel coordinates; shown at the nominal size through the viewBox
     Ok(buf.replacen(&format!("width=\"{w}\" height=\"{h}\""), &format!("width=\"{WIDTH}\" height=\"{HEIGHT}\""), 1))
+}
+
+/// Text and line sizes of a small multiple's panel against a full plot's.
+pub const PANEL_SCALE: f64 = 0.6;
+
+/// Small multiples: `plots` in a grid `columns` across, each panel at [`PANEL_SCALE`] of a full
+/// plot's text and line sizes, written as PNG (`png_path`) and SVG (`svg_path`).
+pub fn write_grid_plot(plots: &[LinePlot], columns: usize, png_path: &Path, svg_path: &Path) -> anyhow::Result<()> {
+    let px = render_png_with(|area, s| render_grid(plots, columns, area, s, false))?;
+    image::save_buffer_with_format(png_path, &px, WIDTH, HEIGHT, image::ColorType::Rgb8, image::ImageFormat::Png)
+        .with_context(|| format!("cannot write {}", png_path.display()))?;
+    let svg = render_svg_with(|area, s| render_grid(plots, columns, area, s, true))?;
+    std::fs::write(svg_path, svg).with_context(|| format!("cannot write {}", svg_path.display()))
+}
+
+fn render_grid<DB: DrawingBackend>(
+    plots: &[LinePlot],
+    columns: usize,
+    area: &DrawingArea<DB, Shift>,
+    s: f64,
+    svg: bool,
+) -> anyhow::Result<()> {
+    let columns = columns.max(1);
+    let rows = plots.len().div_ceil(columns).max(1);
+    area.fill(&WHITE).map_err(draw_err)?;
+    for (panel, plot) in area.split_evenly((rows, columns)).iter().zip(plots) {
+        render(plot, panel, s * PANEL_SCALE, svg)?;
+    }
+    Ok(())
 }
 
 fn draw_err<E: std::fmt::Display>(e: E) -> anyhow::Error {
