@@ -488,6 +488,7 @@ fn write_plots(
         return Ok(());
     }
     let mut jobs: Vec<(LinePlot, String)> = Vec::new();
+    let mut grids: Vec<(Vec<LinePlot>, String)> = Vec::new();
     let series = |x: &[f64], y: &[f64], sx: f64, sy: f64| -> Vec<(f64, f64)> {
         x.iter().zip(y).map(|(a, b)| (a * sx, b * sy)).collect()
     };
@@ -510,7 +511,8 @@ fn write_plots(
         let c = (b.params.contact.clearance * 1e6 * 1.15).max(reach * 1.05);
         p.x_range = Some((-c, c));
         p.y_range = Some((-c, c));
-        // small multiples: one panel per span of time, the whole orbit faint behind it
+        // small multiples: one panel per span of time, the whole orbit faint behind it (every
+        // fourth sample: it is only the background)
         if let Some(t) = col("t_s") {
             let timeline = summary
                 .bearings
@@ -518,26 +520,23 @@ fn write_plots(
                 .and_then(|s| s.severity.as_ref())
                 .map(|s| s.whirl.timeline.clone())
                 .unwrap_or_default();
+            let faint: Vec<(f64, f64)> = x.iter().zip(y).step_by(4).map(|(a, b)| (a * 1e6, b * 1e6)).collect();
             let panels: Vec<LinePlot> = orbit_in_time(t, x, y, failure_s)
                 .into_iter()
                 .filter(|s| s.label != "levitated")
                 .map(|span| {
                     let (t0, t1) = span_times(&span.label);
-                    let mut q = LinePlot { title: format!("{} {}: {}", b.name, span.label, regimes_in(&timeline, t0, t1)), legend: false, ..p.clone() };
+                    let title = format!("{} {}: {}", b.name, span.label, regimes_in(&timeline, t0, t1));
+                    let mut q = LinePlot { title, legend: false, ..p.clone() };
                     q.series = vec![
-                        Series::new("", series(x, y, 1e6, 1e6), PlotColor::Rgb(225, 225, 225)),
+                        Series::new("", faint.clone(), PlotColor::Rgb(225, 225, 225)),
                         Series { label: String::new(), ..span },
                     ];
                     q
                 })
                 .collect();
             if !panels.is_empty() {
-                crate::plot::write_grid_plot(
-                    &panels,
-                    3,
-                    &out.join(format!("orbit_spans_{}.png", b.name)),
-                    &out.join(format!("orbit_spans_{}.svg", b.name)),
-                )?;
+                grids.push((panels, format!("orbit_spans_{}", b.name)));
             }
         }
         jobs.push((p, format!("orbit_{}", b.name)));
@@ -574,23 +573,41 @@ fn write_plots(
         jobs.push((p, TEMPERATURE_PLOT.into()));
     }
     // the full-spectrum cascade of each bearing's orbit, with the running speed's lines
-    if let (Some(t), Some(rpm)) = (col("t_s"), col("rotor_speed_rpm")) {
-        for b in &sim.system.bearings {
-            let (Some(x), Some(y)) = (col(&format!("{}_x_m", b.name)), col(&format!("{}_y_m", b.name))) else { continue };
-            write_full_spectrum(&format!("Full spectrum at {}", b.name), t, x, y, Some(rpm), spin_sign, out, &b.name)?;
-        }
+    let cascades: Vec<(&str, &[f64], &[f64])> = sim
+        .system
+        .bearings
+        .iter()
+        .filter_map(|b| Some((b.name.as_str(), col(&format!("{}_x_m", b.name))?.as_slice(), col(&format!("{}_y_m", b.name))?.as_slice())))
+        .collect();
+    let (t, rpm) = (col("t_s"), col("rotor_speed_rpm"));
+    // the plots are independent: drawn on all cores, each PNG and each SVG a job of its own
+    // where it can be, so that two cores share the similar jobs
+    enum Job<'a> {
+        Line(&'a LinePlot, &'a str, bool),
+        Grid(&'a [LinePlot], &'a str, bool),
+        Cascade(&'a str, &'a [f64], &'a [f64]),
     }
-    // the plots are independent: drawn on all cores
+    let mut all: Vec<Job<'_>> = Vec::new();
+    for (q, name) in &grids {
+        all.extend([Job::Grid(q, name, false), Job::Grid(q, name, true)]);
+    }
+    all.extend(cascades.iter().map(|&(n, x, y)| Job::Cascade(n, x, y)));
+    for (q, name) in &jobs {
+        all.extend([Job::Line(q, name, false), Job::Line(q, name, true)]);
+    }
     use rayon::prelude::*;
-    // each PNG and each SVG is a job of its own, so that two cores share eight similar jobs
-    jobs.par_iter()
-        .flat_map(|(p, name)| [(p, name, false), (p, name, true)])
-        .map(|(p, name, svg)| {
-            if svg {
-                write_svg_plot(p, &out.join(format!("{name}.svg")))
-            } else {
-                write_png_plot(p, &out.join(format!("{name}.png")))
-            }
+    all.par_iter()
+        .map(|job| match *job {
+            Job::Line(q, name, true) => write_svg_plot(q, &out.join(format!("{name}.svg"))),
+            Job::Line(q, name, false) => write_png_plot(q, &out.join(format!("{name}.png"))),
+            Job::Grid(q, name, true) => crate::plot::write_grid_svg(q, 3, &out.join(format!("{name}.svg"))),
+            Job::Grid(q, name, false) => crate::plot::write_grid_png(q, 3, &out.join(format!("{name}.png"))),
+            Job::Cascade(name, x, y) => match (t, rpm) {
+                (Some(t), Some(rpm)) => {
+                    write_full_spectrum(&format!("Full spectrum at {name}"), t, x, y, Some(rpm), spin_sign, out, name)
+                }
+                _ => Ok(()),
+            },
         })
         .collect::<Result<Vec<()>>>()?;
     Ok(())

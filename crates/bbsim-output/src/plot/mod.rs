@@ -367,11 +367,15 @@ fn render_svg_with(
 pub const PANEL_SCALE: f64 = 0.6;
 
 /// Small multiples: `plots` in a grid `columns` across, each panel at [`PANEL_SCALE`] of a full
-/// plot's text and line sizes, written as PNG (`png_path`) and SVG (`svg_path`).
-pub fn write_grid_plot(plots: &[LinePlot], columns: usize, png_path: &Path, svg_path: &Path) -> anyhow::Result<()> {
+/// plot's text and line sizes, as PNG.
+pub fn write_grid_png(plots: &[LinePlot], columns: usize, png_path: &Path) -> anyhow::Result<()> {
     let px = render_png_with(|area, s| render_grid(plots, columns, area, s, false))?;
     image::save_buffer_with_format(png_path, &px, WIDTH, HEIGHT, image::ColorType::Rgb8, image::ImageFormat::Png)
-        .with_context(|| format!("cannot write {}", png_path.display()))?;
+        .with_context(|| format!("cannot write {}", png_path.display()))
+}
+
+/// The SVG of [`write_grid_png`].
+pub fn write_grid_svg(plots: &[LinePlot], columns: usize, svg_path: &Path) -> anyhow::Result<()> {
     let svg = render_svg_with(|area, s| render_grid(plots, columns, area, s, true))?;
     std::fs::write(svg_path, svg).with_context(|| format!("cannot write {}", svg_path.display()))
 }
