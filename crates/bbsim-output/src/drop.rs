@@ -420,6 +420,10 @@ pub fn summary_json(
         "bearings": s.bearings.iter().map(|b| {
             let mut o = serde_json::Map::new();
             o.insert("name".into(), json!(b.name));
+            // the clearance circle of the orbit plot
+            if let Some(c) = sim.system.bearings.iter().find(|x| x.name == b.name).map(|x| x.params.contact.clearance) {
+                o.insert("clearance_m".into(), json!(c));
+            }
             o.extend(crate::figures::of_owner(&figures, &Owner::bearing(&b.name)));
             o.extend(severity_json(b, sim));
             if let Some(l) = &b.load_sharing {
@@ -635,19 +639,20 @@ pub fn orbit_in_time(t: &[f64], x: &[f64], y: &[f64], failure_s: Option<f64>) ->
     for k in 0..ORBIT_SPANS {
         let end_t = t0 + (t1 - t0) * (k + 1) as f64 / ORBIT_SPANS as f64;
         let j = if k + 1 == ORBIT_SPANS { n - 1 } else { (t[..n].partition_point(|&v| v < end_t)).max(i + 1).min(n - 1) };
-        // viridis up to 0.85: its last yellow reads poorly on white
-        let c = crate::plot::heatmap::viridis(0.85 * k as f64 / (ORBIT_SPANS - 1) as f64);
-        out.push(Series::new(
-            format!("{:.2}–{:.2} s", t[i], t[j]),
-            (i..=j).map(pt).collect(),
-            PlotColor::Rgb(c.0, c.1, c.2),
-        ));
+        out.push(Series::new(format!("{:.2}–{:.2} s", t[i], t[j]), (i..=j).map(pt).collect(), span_colour(k)));
         if j >= n - 1 {
             break;
         }
         i = j;
     }
     out
+}
+
+/// The colour of span `k` of [`ORBIT_SPANS`]: viridis from dark to 0.85 (its last yellow reads
+/// poorly on white).
+pub fn span_colour(k: usize) -> PlotColor {
+    let c = crate::plot::heatmap::viridis(0.85 * k as f64 / (ORBIT_SPANS - 1) as f64);
+    PlotColor::Rgb(c.0, c.1, c.2)
 }
 
 /// The times of an [`orbit_in_time`] span's label ("1.00–2.00 s").

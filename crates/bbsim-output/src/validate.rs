@@ -19,7 +19,7 @@ use rayon::prelude::*;
 use serde::Deserialize;
 use serde_json::json;
 
-use crate::plot::{render_png, LinePlot, PlotColor, Series, HEIGHT, WIDTH};
+use crate::plot::{render_png, LinePlot, Series, HEIGHT, WIDTH};
 use crate::report::{esc, regime_band};
 
 #[derive(Debug, Deserialize)]
@@ -409,8 +409,16 @@ fn write_outputs(study: &StudyFile, speeds: &[f64], drops: &[Drop], out: &Path) 
                 d.bearings.get(b).map_or((format!("bearing {}", b + 1), f64::NAN), |(n, c, _)| (n.clone(), *c));
             let mut p = LinePlot::new(format!("{} · {} · {name}", sp.speed, sp.figure), "x (µm)", "y (µm)");
             p.legend = false;
+            // coloured by time as `run`'s orbits: the drop's samples (uniform in time) in
+            // ORBIT_SPANS spans, dark to light
             if let Some(o) = d.orbits.get(b) {
-                p.series.push(Series::new("", o.clone(), PlotColor::Palette(b)));
+                let per = o.len().div_ceil(crate::drop::ORBIT_SPANS).max(1);
+                for k in 0..crate::drop::ORBIT_SPANS {
+                    let (i, j) = ((k * per).min(o.len()), ((k + 1) * per + 1).min(o.len()));
+                    if j > i {
+                        p.series.push(Series::new("", o[i..j].to_vec(), crate::drop::span_colour(k)));
+                    }
+                }
             }
             if c.is_finite() {
                 p.circles.push(((0.0, 0.0), c * 1e6));
@@ -470,6 +478,7 @@ img {{ max-width: 100%; border: 1px solid #eee; }}
 <h1>Validation: {title}</h1>
 <p class="note">bbsim {version}. {n} drops: {ns} speeds × {ni} failure instants evenly spaced over one revolution (one run is one outcome). The thesis' words are for its simulation and experiment alike (§6.2). Regimes per 0.1 s window: whirl needs the rotor in contact while it goes round; bouncing that goes round is "bouncing" with its lean in revolutions (hover a band).</p>
 {checks}<h2>Orbits, speed by bearing (first failure instant)</h2>
+<p class="note">Each orbit from the failure on, coloured by time in six equal spans, dark to light (viridis), as `bbsim run`'s orbits.</p>
 <img alt="orbit grid" src="data:image/png;base64,{b64}">
 <h2>Regimes, run by run, beside the thesis</h2>
 <table><tr><th>speed</th><th>thesis (§6.2)</th><th>failure (s)</th>"#,

@@ -514,6 +514,34 @@ fn floats(key: &str, b: Option<&[u8]>) -> PyResult<Option<Vec<f64>>> {
     Ok(Some(b.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8]))).collect()))
 }
 
+/// The full spectrum of an orbit (`bbsim_core::metrics::FullSpectrum`, the one `bbsim run`
+/// draws): the columns as little-endian float64; returns (times, frequencies, amplitude as
+/// little-endian float64 bytes, row-major segments × bins, the settings as JSON).
+#[pyfunction]
+#[pyo3(signature = (t, x, y, spin_sign))]
+fn full_spectrum<'py>(
+    py: Python<'py>,
+    t: &[u8],
+    x: &[u8],
+    y: &[u8],
+    spin_sign: f64,
+) -> PyResult<(Vec<f64>, Vec<f64>, Bound<'py, PyBytes>, String)> {
+    use bbsim_core::metrics::{FullSpectrum, SpectrumSettings};
+    let (t, x, y) = (
+        floats("t", Some(t))?.unwrap_or_default(),
+        floats("x", Some(x))?.unwrap_or_default(),
+        floats("y", Some(y))?.unwrap_or_default(),
+    );
+    let s = FullSpectrum::of(&t, &x, &y, spin_sign, &SpectrumSettings::default())
+        .map_err(|e| PyValueError::new_err(format!("full spectrum: {e}")))?;
+    let bytes: Vec<u8> = s.amplitude.iter().flatten().flat_map(|v| v.to_le_bytes()).collect();
+    let settings = serde_json::json!({
+        "window": "Hann", "segment": s.segment, "overlap": s.overlap,
+        "resolution_hz": s.resolution, "sample_rate_hz": s.sample_rate, "spin_sign": s.spin_sign,
+    });
+    Ok((s.times, s.frequencies, PyBytes::new(py, &bytes), settings.to_string()))
+}
+
 /// One record's figures, `bbsim analyze --json`'s keys; the columns as little-endian float64.
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
@@ -754,6 +782,7 @@ fn _bbsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(modes_json, m)?)?;
     m.add_function(wrap_pyfunction!(analyze_json, m)?)?;
+    m.add_function(wrap_pyfunction!(full_spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(run_task, m)?)?;
     Ok(())
 }

@@ -195,3 +195,25 @@ def test_analyze_refuses_bad_arrays():
     with pytest.raises(bbsim.ModelError) as e:
         bbsim.analyze(x, x, fs=10_000, clearance="290 kg")
     assert e.value.key == "clearance"
+
+
+def test_the_result_in_a_notebook(short_run):
+    """Issue 26, part 5: the Result's HTML (summary, badges, an inline orbit per bearing), its
+    full spectrum (the core's, as `bbsim run` draws it: a forward whirl of the rig, which
+    turns clockwise, at positive frequencies), and the matplotlib figures."""
+    r, py, _ = short_run
+    h = r._repr_html_()
+    assert "bbsim drop" in h and h.count("<svg") == len(r.summary["bearings"])
+    assert all(b["name"] in h for b in r.summary["bearings"])
+    s = r.full_spectrum("bb1")
+    assert s["amplitude"].shape == (len(s["times"]), len(s["frequencies"]))
+    assert s["window"] == "Hann" and s["resolution_hz"] == pytest.approx(s["sample_rate_hz"] / s["segment"])
+    assert (s["running_hz"] > 0).all()
+    with pytest.raises(ValueError, match="bearing 'bb9'"):
+        r.full_spectrum("bb9")
+    plt = pytest.importorskip("matplotlib.pyplot")
+    for fig in [r.plot_orbit("bb1"), r.plot_full_spectrum("bb1"), r.plot_speeds()]:
+        assert fig.axes
+        plt.close(fig)
+    # the files of run: the full spectrum and the small multiples too
+    assert (py / "full_spectrum_bb1.png").exists() and (py / "orbit_spans_bb2.svg").exists()

@@ -141,6 +141,171 @@ class Result:
         s = self.summary
         return f"<bbsim.Result {s['model']}: {s['simulated_s']:.3f} s simulated, {len(s['bearings'])} bearings>"
 
+    # -- in a notebook -------------------------------------------------------------------------
+
+    def _bearing(self, bearing: str) -> dict:
+        names = [b["name"] for b in self.summary["bearings"]]
+        if bearing not in names:
+            raise ValueError(f"bearing {bearing!r}: expected one of {names}")
+        return self.summary["bearings"][names.index(bearing)]
+
+    def _spin_sign(self) -> float:
+        return -1.0 if self.summary.get("spin_direction") == "cw" else 1.0
+
+    def full_spectrum(self, bearing: str) -> dict:
+        """The full spectrum of the orbit at ``bearing`` (the one ``bbsim run`` draws as
+        full_spectrum_<bearing>.png, docs/severity.md#full-spectrum): a dict with ``times`` (s),
+        ``frequencies`` (Hz, signed: forward with the spin > 0), ``amplitude`` (segments × bins,
+        m: the radius of a circular whirl at that frequency), ``running_hz`` (the rotor speed at
+        each segment) and the settings (``window``, ``segment``, ``overlap``, ``resolution_hz``,
+        ``sample_rate_hz``)."""
+        import numpy as np
+
+        self._bearing(bearing)
+        ts = self.timeseries
+        col = lambda n: np.ascontiguousarray(ts[n].to_numpy(dtype="<f8")).tobytes()
+        times, freqs, amp, settings = _bbsim.full_spectrum(
+            col("t_s"), col(f"{bearing}_x_m"), col(f"{bearing}_y_m"), self._spin_sign()
+        )
+        out = json.loads(settings)
+        times = np.asarray(times)
+        t = ts["t_s"].to_numpy()
+        rpm = np.abs(ts["rotor_speed_rpm"].to_numpy())
+        out.update(
+            times=times,
+            frequencies=np.asarray(freqs),
+            amplitude=np.frombuffer(amp, dtype="<f8").reshape(len(times), len(freqs)),
+            running_hz=np.interp(times, t, rpm) / 60.0,
+        )
+        return out
+
+    def plot_orbit(self, bearing: str):
+        """The orbit at ``bearing`` as a matplotlib Figure (matplotlib is an optional extra):
+        the rotor centre in µm, coloured by time (grey while levitated), with the clearance
+        circle, as ``bbsim run``'s orbit_<bearing>.png."""
+        import matplotlib.pyplot as plt
+        import numpy as np
+        from matplotlib.collections import LineCollection
+
+        b = self._bearing(bearing)
+        ts = self.timeseries
+        t = ts["t_s"].to_numpy()
+        x, y = ts[f"{bearing}_x_m"].to_numpy() * 1e6, ts[f"{bearing}_y_m"].to_numpy() * 1e6
+        fail = self.summary.get("failure_s") or t[0]
+        fig, ax = plt.subplots(figsize=(6, 6))
+        lev = t <= fail
+        ax.plot(x[lev], y[lev], color="0.6", lw=0.8, label="levitated")
+        seg = np.stack([np.column_stack([x[:-1], y[:-1]]), np.column_stack([x[1:], y[1:]])], axis=1)[~lev[1:]]
+        lc = LineCollection(seg, array=t[1:][~lev[1:]], cmap="viridis", linewidths=0.8)
+        ax.add_collection(lc)
+        fig.colorbar(lc, ax=ax, label="time (s)", shrink=0.8)
+        c = self._clearance_um(b)
+        if c:
+            phi = np.linspace(0, 2 * np.pi, 361)
+            ax.plot(c * np.cos(phi), c * np.sin(phi), color="0.4", lw=1.0, ls="--", label="clearance")
+        ax.set_aspect("equal")
+        reach = max(np.abs(x).max(), np.abs(y).max(), c or 0.0) * 1.1
+        ax.set_xlim(-reach, reach)
+        ax.set_ylim(-reach, reach)
+        ax.set(xlabel="x (µm)", ylabel="y (µm)", title=f"Orbit at {bearing}")
+        ax.legend(loc="upper right")
+        return fig
+
+    def _clearance_um(self, b: dict) -> float | None:
+        c = b.get("clearance_m")
+        return c * 1e6 if isinstance(c, (int, float)) else None
+
+    def plot_full_spectrum(self, bearing: str):
+        """The full-spectrum cascade at ``bearing`` as a matplotlib Figure: frequency (forward
+        > 0) against time, dB re 1 µm over the 60 dB below the peak, viridis, with the 1×, ½×
+        and −1× lines; the window, overlap and resolution in the title."""
+        import matplotlib.pyplot as plt
+        import numpy as np
+
+        s = self.full_spectrum(bearing)
+        f, t, a = s["frequencies"], s["times"], s["amplitude"]
+        top = 2.5 * max(float(s["running_hz"].max()), 8.0)
+        keep = np.abs(f) <= min(top, 0.5 * s["sample_rate_hz"])
+        db = 20 * np.log10(np.maximum(a[:, keep], 1e-30) / 1e-6)
+        hi = np.ceil(db.max())
+        fig, ax = plt.subplots(figsize=(9, 6))
+        m = ax.pcolormesh(f[keep], t, db, cmap="viridis", vmin=hi - 60, vmax=hi, shading="nearest")
+        fig.colorbar(m, ax=ax, label="amplitude (dB re 1 µm)")
+        for k, style, label in [(1.0, "w--", "1×"), (0.5, "--", "½×"), (-1.0, ":", "−1× (backward)")]:
+            ax.plot(k * s["running_hz"], t, style, lw=1.2, label=label)
+        ax.set(
+            xlabel="frequency (Hz): backward < 0 < forward",
+            ylabel="time (s)",
+            title=f"Full spectrum at {bearing}: Hann {s['segment']} samples, {100 * s['overlap']:.0f} % overlap, "
+            f"{s['resolution_hz']:.2f} Hz",
+        )
+        ax.legend(loc="upper left")
+        return fig
+
+    def plot_speeds(self):
+        """The rotor's and the inner races' speeds against time as a matplotlib Figure."""
+        import matplotlib.pyplot as plt
+
+        ts = self.timeseries
+        fig, ax = plt.subplots(figsize=(9, 4.5))
+        ax.plot(ts["t_s"], ts["rotor_speed_rpm"].abs(), color="k", label="rotor")
+        for b in self.summary["bearings"]:
+            c = f"{b['name']}_race_speed_rpm"
+            if c in ts:
+                ax.plot(ts["t_s"], ts[c].abs(), label=f"{b['name']} inner race")
+        ax.set(xlabel="time (s)", ylabel="speed (rpm)", title="Rotor and inner-race speeds")
+        ax.legend()
+        return fig
+
+    def _repr_html_(self) -> str:
+        """The summary table, the class badges and the orbits, as report.html shows them."""
+        import html
+
+        import numpy as np
+
+        s = self.summary
+        esc = html.escape
+        rows = [
+            ("simulated", f"{s['simulated_s']:.3f} s"),
+            ("speed", f"{s['initial_speed_rpm']:.0f} → {s['final_speed_rpm']:.0f} rpm"),
+            ("AMB failure", f"{s['failure_s']:.4f} s" if s.get("failure_s") is not None else "—"),
+            ("wall time", f"{s['wall_s']:.2f} s"),
+        ]
+        if s.get("error"):
+            rows.append(("cut short", s["error"]))
+        h = [f"<div class='bbsim-result'><h3>bbsim drop: {esc(str(s['model']))}</h3><table>"]
+        h += [f"<tr><th style='text-align:left'>{esc(k)}</th><td>{esc(v)}</td></tr>" for k, v in rows]
+        h.append("</table><table><tr><th>bearing</th><th>regime</th><th>Vval</th><th>Vval class</th><th>RDQ</th><th>RDQ class</th><th>peak force</th></tr>")
+        badge = lambda text: (
+            f"<span style='background:#2c7fb8;color:white;border-radius:4px;padding:1px 6px'>{esc(str(text))}</span>"
+            if text
+            else "—"
+        )
+        num = lambda v, d: f"{v:.{d}f}" if isinstance(v, (int, float)) else "—"
+        for b in s["bearings"]:
+            h.append(
+                f"<tr><td>{esc(b['name'])}</td><td>{badge((b.get('dominant_regime') or '').replace('_', ' '))}</td>"
+                f"<td>{num(b.get('vval'), 1)}</td><td>{badge(b.get('vval_class'))}</td><td>{num(b.get('rdq'), 1)}</td>"
+                f"<td>{badge(b.get('rdq_class'))}</td><td>{num(b.get('peak_contact_force_n'), 0)} N</td></tr>"
+            )
+        h.append("</table><div style='display:flex;gap:12px;flex-wrap:wrap'>")
+        ts = self.timeseries
+        for b in s["bearings"]:
+            name = b["name"]
+            x, y = ts[f"{name}_x_m"].to_numpy() * 1e6, ts[f"{name}_y_m"].to_numpy() * 1e6
+            step = max(1, len(x) // 4000)
+            c = self._clearance_um(b) or float(max(np.abs(x).max(), np.abs(y).max()))
+            r = 1.1 * max(c, float(np.abs(x).max()), float(np.abs(y).max()))
+            pts = " ".join(f"{u:.1f},{-v:.1f}" for u, v in zip(x[::step], y[::step]))
+            h.append(
+                f"<figure style='margin:0'><svg viewBox='{-r:.1f} {-r:.1f} {2 * r:.1f} {2 * r:.1f}' width='260' height='260'>"
+                f"<circle cx='0' cy='0' r='{c:.1f}' fill='none' stroke='#888' stroke-dasharray='4' vector-effect='non-scaling-stroke'/>"
+                f"<polyline points='{pts}' fill='none' stroke='#2c7fb8' stroke-width='1' vector-effect='non-scaling-stroke'/></svg>"
+                f"<figcaption>orbit at {esc(name)} (µm, clearance circle)</figcaption></figure>"
+            )
+        h.append("</div></div>")
+        return "".join(h)
+
 
 def run(model: Model, *, progress: bool | Callable[[float, float], None] | None = None, allow_large: bool = False) -> Result:
     """Runs the drop of ``model`` and keeps its samples in memory.

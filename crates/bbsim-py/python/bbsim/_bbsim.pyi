@@ -89,6 +89,10 @@ def run(model: Model, progress: Callable[[float, float], Any] | None = None, all
 def modes_json(model: Model, speeds: Sequence[Quantity], num_modes: int, full: bool) -> str:
     """``bbsim modes --json`` at the speeds (strings with units, or rad/s)."""
 
+def full_spectrum(t: bytes, x: bytes, y: bytes, spin_sign: float) -> tuple[list[float], list[float], bytes, str]:
+    """The full spectrum of an orbit (columns as little-endian float64): segment times,
+    signed frequencies, the amplitude (segments × bins, float64 bytes) and the settings as JSON."""
+
 def analyze_json(
     x: bytes,
     y: bytes,
