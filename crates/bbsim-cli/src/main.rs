@@ -306,9 +306,9 @@ struct AnalyzeCmd {
     /// table and the trend across them.
     #[arg(required = true)]
     data: Vec<PathBuf>,
-    /// Write each record's full-spectrum cascade (full_spectrum_<record>.png/.svg: forward and
-    /// backward whirl against time, with the 1×, ½× and −1× lines when the record has a speed)
-    /// into this folder.
+    /// Write each record's orbit coloured by time (orbit_<record>.png/.svg) and full-spectrum
+    /// cascade (full_spectrum_<record>.png/.svg: forward and backward whirl against time, with
+    /// the 1×, ½× and −1× lines when the record has a speed) into this folder.
     #[arg(long, value_name = "DIR")]
     plots: Option<PathBuf>,
     /// Radial clearance of the backup bearing, e.g. "290 um".

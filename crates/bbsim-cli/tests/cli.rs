@@ -1060,4 +1060,5 @@ fn analyze_draws_the_full_spectrum_of_a_record() {
     let png = std::fs::read(plots.join("full_spectrum_forward.png")).unwrap();
     assert!(png.len() > 10_000 && png.starts_with(b"\x89PNG"));
     assert!(plots.join("full_spectrum_forward.svg").exists());
+    assert!(plots.join("orbit_forward.png").exists() && plots.join("orbit_forward.svg").exists());
 }

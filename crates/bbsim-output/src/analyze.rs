@@ -53,8 +53,8 @@ pub struct AnalyzeArgs {
     pub window: usize,
     pub window_a: usize,
     pub from: Option<String>,
-    /// Write each record's full-spectrum cascade (`full_spectrum_<record>.png/.svg`) into this
-    /// folder.
+    /// Write each record's orbit coloured by time (`orbit_<record>.png/.svg`) and full-spectrum
+    /// cascade (`full_spectrum_<record>.png/.svg`) into this folder.
     pub plots: Option<PathBuf>,
 }
 
@@ -319,11 +319,23 @@ fn analyze_one(a: &AnalyzeArgs, path: &Path, clearance: f64) -> Result<Analysis>
         };
         let rpm: Option<Vec<f64>> = s.speed.as_ref().map(|w| w.iter().map(|v| v / bbsim_core::units::RPM).collect());
         let spin = if a.spin == Spin::Cw { -1.0 } else { 1.0 };
-        let title = format!("Full spectrum of {}", path.display());
+        let title = format!("Full spectrum of {}", path.file_name().map_or_else(|| name.clone(), |f| f.to_string_lossy().into_owned()));
         // a record that is not evenly sampled still gets its figures, with a note
         if let Err(e) = crate::drop::write_full_spectrum(&title, &s.t, &s.x, &s.y, rpm.as_deref(), spin, dir, &name) {
             r.warnings.push(format!("no full spectrum: {e:#}"));
         }
+        // the orbit coloured by time, grey before --from (the figures' start), with the
+        // clearance circle
+        let file = path.file_name().map_or_else(|| name.clone(), |f| f.to_string_lossy().into_owned());
+        let mut p = crate::plot::LinePlot::new(format!("Orbit of {file} (rotor centre, µm)"), "x (µm)", "y (µm)");
+        let from = a.from.as_deref().map(|f| quantity(f, Dim::TIME, "--from")).transpose()?;
+        p.series = crate::drop::orbit_in_time(&s.t, &s.x, &s.y, from);
+        p.circles.push(((0.0, 0.0), clearance * 1e6));
+        p.equal_axes = true;
+        let reach = s.x.iter().zip(&s.y).map(|(a, b)| a.abs().max(b.abs())).fold(0.0f64, f64::max) * 1e6;
+        let c = (clearance * 1e6 * 1.15).max(reach * 1.05).min(clearance * 1e6 * GLITCH_RADII);
+        (p.x_range, p.y_range) = (Some((-c, c)), Some((-c, c)));
+        crate::plot::write_line_plot(&p, &dir.join(format!("orbit_{name}.png")), &dir.join(format!("orbit_{name}.svg")))?;
     }
     Ok(r)
 }
