@@ -749,17 +749,19 @@ fn sweep_killed_and_resumed_equals_uninterrupted() {
         .spawn()
         .unwrap();
     let journal = part.join("runs.jsonl");
-    // the complete records: a line the kill cut can end in a nested `}` but does not parse
-    let complete = |l: &&str| serde_json::from_str::<serde_json::Value>(l).is_ok();
+    // the complete records, as the journal reader counts them: a line that parses and has its
+    // newline (the kill can cut a line after a nested `}`, or before its newline)
+    let complete =
+        |l: &&str| l.ends_with('\n') && serde_json::from_str::<serde_json::Value>(l.trim_end()).is_ok();
     let t0 = std::time::Instant::now();
-    while std::fs::read_to_string(&journal).map(|s| s.lines().filter(complete).count()).unwrap_or(0) < 2 {
+    while std::fs::read_to_string(&journal).map(|s| s.split_inclusive('\n').filter(complete).count()).unwrap_or(0) < 2 {
         assert!(t0.elapsed().as_secs() < 120, "the sweep did not start");
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
     child.kill().unwrap();
     child.wait().unwrap();
     let before = std::fs::read_to_string(&journal).unwrap();
-    let n_before = before.lines().filter(complete).count();
+    let n_before = before.split_inclusive('\n').filter(complete).count();
     assert!((2..8).contains(&n_before), "killed after {n_before} of 8 runs");
     // a kill while a line was being written: simulate the worst case as well
     std::fs::write(&journal, format!("{before}{{\"run\": 7, \"status\": \"o")).unwrap();
@@ -771,7 +773,7 @@ fn sweep_killed_and_resumed_equals_uninterrupted() {
     assert!(stdout(&o).contains(&format!("{n_before} done before, {} to run", 8 - n_before)), "{}", stdout(&o));
     // the runs finished before the kill are kept as they were (their wall times too)
     let after = std::fs::read_to_string(&journal).unwrap();
-    for l in before.lines().filter(complete) {
+    for l in before.split_inclusive('\n').filter(complete) {
         assert!(after.contains(l), "a finished run was recomputed or lost");
     }
     assert_eq!(after.lines().count(), 8, "no duplicated row");

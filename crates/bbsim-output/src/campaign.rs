@@ -12,7 +12,6 @@
 //!   the limit) and `campaign_rdq.png/svg` (each bearing's RDQ per drop).
 
 use std::fs::OpenOptions;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
@@ -215,9 +214,7 @@ impl CampaignRun {
             || false,
             |d| {
                 let line = drop_line(c, &d);
-                let wrote = writeln!(file, "{}", journal_lines::seal(&line))
-                    .and_then(|_| file.flush())
-                    .and_then(|_| file.sync_data());
+                let wrote = journal_lines::append_sealed(&mut file, &line);
                 if let Err(e) = wrote {
                     failed = Some(anyhow::Error::new(e).context(format!("writing {}", path.display())));
                     return false;

@@ -44,6 +44,16 @@ pub struct JournalLines {
 /// The opening of a sealed line: `{"crc32":"` (the key sorts first among a record's keys).
 const SEAL_OPEN: &str = "{\"crc32\":\"";
 
+/// Appends `v` sealed, newline included, in one write (a file opened without a buffer would
+/// take the line and its newline in two, and a kill between them leaves a whole record that
+/// the reader drops as cut short), then flushes and syncs it to disk.
+pub fn append_sealed(f: &mut std::fs::File, v: &Value) -> std::io::Result<()> {
+    use std::io::Write as _;
+    f.write_all((seal(v) + "\n").as_bytes())?;
+    f.flush()?;
+    f.sync_data()
+}
+
 /// The record as one line of text (without the newline), sealed with its checksum: the
 /// record's compact JSON `{…}` without a `crc32` key, with `"crc32":"<8 hex digits>",` put
 /// after its `{`, the CRC-32 of that compact JSON (so the check covers every byte as written).

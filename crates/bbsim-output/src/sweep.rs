@@ -386,7 +386,7 @@ impl Journal {
     /// Appends one run's line, flushed and synced to disk before it returns.
     pub fn append(&self, line: &Value) -> std::io::Result<()> {
         let mut f = self.0.lock().unwrap_or_else(|p| p.into_inner());
-        writeln!(f, "{}", crate::journal_lines::seal(line)).and_then(|_| f.flush()).and_then(|_| f.sync_data())
+        crate::journal_lines::append_sealed(&mut f, line)
     }
 }
 
