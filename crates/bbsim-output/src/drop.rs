@@ -525,16 +525,18 @@ fn write_plots(
                 .map(|s| s.whirl.timeline.clone())
                 .unwrap_or_default();
             let faint: Vec<(f64, f64)> = x.iter().zip(y).step_by(4).map(|(a, b)| (a * 1e6, b * 1e6)).collect();
-            let panels: Vec<LinePlot> = orbit_in_time(t, x, y, failure_s)
+            let pt = |i: usize| (x[i] * 1e6, y[i] * 1e6);
+            let panels: Vec<LinePlot> = orbit_spans(&t[..t.len().min(x.len()).min(y.len())], failure_s)
+                .1
                 .into_iter()
-                .filter(|s| s.label != "levitated")
-                .map(|span| {
-                    let (t0, t1) = span_times(&span.label);
-                    let title = format!("{} {}: {}", b.name, span.label, regimes_in(&timeline, t0, t1));
+                .enumerate()
+                .map(|(k, (i0, i1))| {
+                    let (t0, t1) = (t[i0], t[i1]);
+                    let title = format!("{} {t0:.2}–{t1:.2} s: {}", b.name, regimes_in(&timeline, t0, t1));
                     let mut q = LinePlot { title, legend: false, ..p.clone() };
                     q.series = vec![
                         Series::new("", faint.clone(), PlotColor::Rgb(225, 225, 225)),
-                        Series { label: String::new(), ..span },
+                        Series::new("", (i0..=i1).map(pt).collect(), span_colour(k)),
                     ];
                     q
                 })
@@ -626,26 +628,42 @@ pub const ORBIT_SPANS: usize = 6;
 pub fn orbit_in_time(t: &[f64], x: &[f64], y: &[f64], failure_s: Option<f64>) -> Vec<Series> {
     let n = t.len().min(x.len()).min(y.len());
     let pt = |i: usize| (x[i] * 1e6, y[i] * 1e6);
-    let start = failure_s.map_or(0, |f| t[..n].partition_point(|&v| v < f)).min(n.saturating_sub(1));
+    let (start, spans) = orbit_spans(&t[..n], failure_s);
     let mut out = Vec::new();
     if start > 0 {
         out.push(Series::new("levitated", (0..=start).map(pt).collect(), PlotColor::Gray));
     }
+    for (k, &(i, j)) in spans.iter().enumerate() {
+        out.push(Series::new(format!("{:.2}–{:.2} s", t[i], t[j]), (i..=j).map(pt).collect(), span_colour(k)));
+    }
+    out
+}
+
+/// The samples of [`orbit_in_time`]'s spans: the index of the failure (0 without one) and, from
+/// it, up to [`ORBIT_SPANS`] index ranges [i, j] of equal time, each starting where the one
+/// before ends.
+pub fn orbit_spans(t: &[f64], failure_s: Option<f64>) -> (usize, Vec<(usize, usize)>) {
+    let n = t.len();
+    if n == 0 {
+        return (0, Vec::new());
+    }
+    let start = failure_s.map_or(0, |f| t.partition_point(|&v| v < f)).min(n - 1);
     let (t0, t1) = (t[start], t[n - 1]);
+    let mut spans = Vec::new();
     if t1 <= t0 {
-        return out;
+        return (start, spans);
     }
     let mut i = start;
     for k in 0..ORBIT_SPANS {
         let end_t = t0 + (t1 - t0) * (k + 1) as f64 / ORBIT_SPANS as f64;
-        let j = if k + 1 == ORBIT_SPANS { n - 1 } else { (t[..n].partition_point(|&v| v < end_t)).max(i + 1).min(n - 1) };
-        out.push(Series::new(format!("{:.2}–{:.2} s", t[i], t[j]), (i..=j).map(pt).collect(), span_colour(k)));
+        let j = if k + 1 == ORBIT_SPANS { n - 1 } else { t.partition_point(|&v| v < end_t).max(i + 1).min(n - 1) };
+        spans.push((i, j));
         if j >= n - 1 {
             break;
         }
         i = j;
     }
-    out
+    (start, spans)
 }
 
 /// The colour of span `k` of [`ORBIT_SPANS`]: viridis from dark to 0.85 (its last yellow reads
@@ -653,12 +671,6 @@ pub fn orbit_in_time(t: &[f64], x: &[f64], y: &[f64], failure_s: Option<f64>) ->
 pub fn span_colour(k: usize) -> PlotColor {
     let c = crate::plot::heatmap::viridis(0.85 * k as f64 / (ORBIT_SPANS - 1) as f64);
     PlotColor::Rgb(c.0, c.1, c.2)
-}
-
-/// The times of an [`orbit_in_time`] span's label ("1.00–2.00 s").
-fn span_times(label: &str) -> (f64, f64) {
-    let mut it = label.trim_end_matches(" s").split('–').map(|v| v.trim().parse::<f64>().unwrap_or(f64::NAN));
-    (it.next().unwrap_or(f64::NAN), it.next().unwrap_or(f64::NAN))
 }
 
 /// The regimes of `timeline` over [t0, t1], longest overlap first ("bouncing, rocking").
@@ -733,7 +745,8 @@ mod orbit_tests {
         }
         let drawn: usize = s.iter().map(|p| p.points.len()).sum::<usize>() - ORBIT_SPANS;
         assert_eq!(drawn, t.len());
-        assert_eq!(span_times(&s[2].label), (2.0, 3.0));
+        let (_, spans) = orbit_spans(&t, Some(1.0));
+        assert_eq!((t[spans[1].0], t[spans[1].1]), (2.0, 3.0));
         // no failure: the whole record in spans
         assert_eq!(orbit_in_time(&t, &x, &y, None).len(), ORBIT_SPANS);
     }

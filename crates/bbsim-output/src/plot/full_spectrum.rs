@@ -123,28 +123,7 @@ where
             .draw()
             .map_err(draw_err)?;
     }
-    // colour bar
-    let mut cb = ChartBuilder::on(&bar)
-        .margin_top(90)
-        .margin_bottom(74)
-        .margin_right(10)
-        .right_y_label_area_size(80)
-        .build_cartesian_2d(0.0f64..1.0, lo..hi)
-        .map_err(draw_err)?
-        .set_secondary_coord(0.0f64..1.0, lo..hi);
-    cb.configure_mesh().disable_mesh().disable_x_axis().disable_y_axis().draw().map_err(draw_err)?;
-    cb.configure_secondary_axes()
-        .y_desc("amplitude (dB re 1 µm)")
-        .label_style(font(15.0))
-        .axis_desc_style(font(17.0))
-        .draw()
-        .map_err(draw_err)?;
-    let n = 100;
-    cb.draw_series((0..n).map(|k| {
-        let (a, b) = (lo + (hi - lo) * k as f64 / n as f64, lo + (hi - lo) * (k + 1) as f64 / n as f64);
-        Rectangle::new([(0.0, a), (1.0, b)], viridis((k as f64 + 0.5) / n as f64).filled())
-    }))
-    .map_err(draw_err)?;
+    super::heatmap::colour_bar(&bar, lo, hi, "amplitude (dB re 1 µm)", 90.0, 1.0)?;
     root.present().map_err(draw_err)?;
     Ok(())
 }

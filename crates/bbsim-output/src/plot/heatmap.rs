@@ -177,33 +177,47 @@ where
             }
         }
     }
-    // colour bar
-    let mut cb = ChartBuilder::on(&bar)
-        .margin_top((50.0 * scale) as i32)
+    colour_bar(&bar, lo, hi, &value_label, 50.0 * scale, scale)?;
+    root.present().map_err(draw_err)?;
+    Ok(())
+}
+
+/// A vertical viridis colour bar over [lo, hi] in `bar`, labelled `label` on its right; its top
+/// `top` pixels below the area's. Shared by the heat maps and the full-spectrum cascade.
+pub(super) fn colour_bar<DB: DrawingBackend>(
+    bar: &DrawingArea<DB, plotters::coord::Shift>,
+    lo: f64,
+    hi: f64,
+    label: &str,
+    top: f64,
+    scale: f64,
+) -> anyhow::Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let font = |s: f64| (FAMILY, s * scale).into_font();
+    let mut cb = ChartBuilder::on(bar)
+        .margin_top(top as i32)
         .margin_bottom((74.0 * scale) as i32)
         .margin_right((10.0 * scale) as i32)
-        .y_label_area_size((0.0) as i32)
+        .y_label_area_size(0)
         .right_y_label_area_size((80.0 * scale) as i32)
         .build_cartesian_2d(0.0f64..1.0, lo..hi)
         .map_err(draw_err)?
         .set_secondary_coord(0.0f64..1.0, lo..hi);
     cb.configure_mesh().disable_mesh().disable_x_axis().disable_y_axis().draw().map_err(draw_err)?;
     cb.configure_secondary_axes()
-        .y_desc(&value_label)
+        .y_desc(label)
         .label_style(font(15.0))
         .axis_desc_style(font(17.0))
         .draw()
         .map_err(draw_err)?;
     let n = 100;
-    for k in 0..n {
+    cb.draw_series((0..n).map(|k| {
         let (a, b) = (lo + (hi - lo) * k as f64 / n as f64, lo + (hi - lo) * (k + 1) as f64 / n as f64);
-        cb.draw_series(std::iter::once(Rectangle::new(
-            [(0.0, a), (1.0, b)],
-            viridis((k as f64 + 0.5) / n as f64).filled(),
-        )))
-        .map_err(draw_err)?;
-    }
-    root.present().map_err(draw_err)?;
+        Rectangle::new([(0.0, a), (1.0, b)], viridis((k as f64 + 0.5) / n as f64).filled())
+    }))
+    .map_err(draw_err)?;
     Ok(())
 }
 
