@@ -114,7 +114,7 @@ pub(crate) fn timeline_text(spans: &[bbsim_core::metrics::RegimeSpan], max: usiz
             } else {
                 String::new()
             };
-            format!("{} {:.2}–{:.2} s{lean}", s.regime.key().replace('_', " "), s.start_s, s.end_s)
+            format!("{} {:.2}–{:.2} s{lean}", s.label(), s.start_s, s.end_s)
         })
         .collect();
     if spans.len() > max {

@@ -29,8 +29,8 @@ fn print_table(s: &Study) {
     let (study, drops) = (&s.file, &s.drops);
     outln!("{}: {} drops", study.name, drops.len());
     outln!(
-        "{:>9} {:>10}  {:<6} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7}",
-        "speed", "failure", "bearing", "rock %", "bounce %", "fwd %", "bwd %", "lean", "Vval", "Vvala"
+        "{:>9} {:>10}  {:<6} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7}",
+        "speed", "failure", "bearing", "rock %", "bounce %", "rub %", "fwd %", "bwd %", "lean", "Vval", "Vvala"
     );
     for d in drops {
         let sp = &study.speeds[d.speed].speed;
@@ -39,9 +39,9 @@ fn print_table(s: &Study) {
             continue;
         }
         for (name, _, sv) in &d.bearings {
-            let [r, b, fw, bw] = regime_shares(sv).map(|x| 100.0 * x);
+            let [r, b, pr, fw, bw] = regime_shares(sv).map(|x| 100.0 * x);
             outln!(
-                "{sp:>9} {:>10.6}  {name:<6} {r:>7.0} {b:>7.0} {fw:>7.0} {bw:>7.0} {:>+7.1} {:>7.0} {:>7.0}",
+                "{sp:>9} {:>10.6}  {name:<6} {r:>7.0} {b:>7.0} {pr:>7.0} {fw:>7.0} {bw:>7.0} {:>+7.1} {:>7.0} {:>7.0}",
                 d.failure_s,
                 lean(sv),
                 sv.vval.vval,

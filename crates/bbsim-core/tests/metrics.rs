@@ -266,6 +266,81 @@ fn bounces_across_the_centre_and_hops_along_the_clearance_are_not_whirl() {
     assert!((rolling.max_whirl_frequency_hz - 15.0).abs() < 1e-6);
 }
 
+/// 1 s of a rub orbit at FS under a clockwise spin of 50 Hz: the orbit goes round at
+/// `ratio(t)` of the spin (> 0 with it), its radius swelling from 0.58·c to the clearance once
+/// per orbit period, at the same place (at the clearance for a fifth of it). The rotor speed is
+/// pushed when `with_speed`.
+fn rub(ratio: &dyn Fn(f64) -> f64, with_speed: bool) -> bbsim_core::metrics::WhirlSummary {
+    let (spin, f_spin) = (-1.0, 50.0);
+    let mut w = Whirl::new(WhirlParams::new(C, FS, spin));
+    let mut phase: f64 = 0.0;
+    for i in 0..10_000 {
+        let t = i as f64 / FS;
+        let r = C * (0.8 + 0.22 * phase.cos()).min(1.0);
+        let a = spin * phase;
+        w.push_sample(t, r * a.cos(), r * a.sin(), spin * TAU * f_spin * if with_speed { 1.0 } else { 0.0 }, None);
+        phase += TAU * ratio(t) * f_spin / FS;
+    }
+    w.summary()
+}
+
+/// Issue 26, part 3: an orbit that touches once per period and goes round locked to 1×, ½× or
+/// ⅓× of the spin, forward or backward, is a partial rub named with its locking ratio, from
+/// its second window on (the first has no window before it to confirm the lock); its touches
+/// per spin revolution are the ratio. Locked to nothing (0.7×) it stays bouncing, and so does
+/// a locked orbit when the rotor speed is not known.
+#[test]
+fn partial_rub_is_named_with_its_locking_ratio() {
+    for (ratio, label) in [
+        (1.0, "partial rub, forward, 1×"),
+        (0.5, "partial rub, forward, ½×"),
+        (1.0 / 3.0, "partial rub, forward, ⅓×"),
+        (-0.5, "partial rub, backward, ½×"),
+        (-1.0, "partial rub, backward, 1×"),
+    ] {
+        let s = rub(&|_| ratio, true);
+        let what = format!("{label}: {:?}", s.timeline);
+        assert_eq!(s.dominant, Regime::PartialRub, "{what}");
+        assert!((s.fraction(Regime::PartialRub) - 0.9).abs() < 1e-12, "{what}");
+        let last = s.timeline.last().unwrap();
+        assert_eq!(last.label(), label, "{what}");
+        assert_eq!(s.timeline.len(), 2, "{what}");
+        assert!((last.start_s - 0.1).abs() < 1e-9 && (last.end_s - 1.0).abs() < 1e-9, "{what}");
+        let lock = last.lock.unwrap();
+        assert!((lock.ratio() - ratio.abs()).abs() < 1e-12, "{what}");
+        // one touch per orbit period: 45 spin revolutions hold 45·|ratio| touches, ± one
+        let tpr = last.touches_per_revolution().unwrap();
+        assert!((tpr - ratio.abs()).abs() <= 1.0 / 45.0 + 1e-9, "{tpr}: {what}");
+        assert!((last.spin_revolutions - 45.0).abs() < 1e-6, "{what}");
+    }
+    let unlocked = rub(&|_| 0.7, true);
+    assert_eq!(unlocked.dominant, Regime::Bouncing, "{unlocked:?}");
+    assert_eq!(unlocked.fraction(Regime::PartialRub), 0.0);
+    let tpr = unlocked.timeline[0].touches_per_revolution().unwrap();
+    assert!((tpr - 0.7).abs() < 0.03, "{tpr}");
+    let blind = rub(&|_| 0.5, false);
+    assert_eq!(blind.fraction(Regime::PartialRub), 0.0, "{blind:?}");
+    assert_eq!(blind.timeline[0].touches_per_revolution(), None);
+}
+
+/// One window alone locked (a ratio passing ½× for 0.1 s between windows at 0.7×) is not a
+/// partial rub; two in a row are, and a change of the ratio (½× to ⅓×) starts a new span.
+#[test]
+fn partial_rub_needs_two_windows_locked_alike() {
+    let once = rub(&|t| if (0.4..0.5).contains(&t) { 0.5 } else { 0.7 }, true);
+    assert_eq!(once.fraction(Regime::PartialRub), 0.0, "{:?}", once.timeline);
+    let twice = rub(&|t| if (0.4..0.6).contains(&t) { 0.5 } else { 0.7 }, true);
+    assert!((twice.fraction(Regime::PartialRub) - 0.1).abs() < 1e-12, "{:?}", twice.timeline);
+    let change = rub(&|t| if t < 0.5 { 0.5 } else { 1.0 / 3.0 }, true);
+    let labels: Vec<String> = change.timeline.iter().map(|s| s.label()).collect();
+    assert_eq!(
+        labels,
+        ["bouncing", "partial rub, forward, ½×", "bouncing", "partial rub, forward, ⅓×"],
+        "{:?}",
+        change.timeline
+    );
+}
+
 /// The timeline merges windows of one regime and keeps their times: 0.3 s rocking, 0.2 s
 /// forward whirl, 0.5 s rocking, sampled from t = 2 s (the orbit is continuous at the joins).
 #[test]
@@ -356,7 +431,7 @@ fn whip_is_a_fast_backward_whirl_and_its_force_growth_is_fitted() {
             let t = i as f64 / FS;
             // one force pulse per revolution, peaking at 1 kN·e^{λt}
             let pulse = (0.5 + 0.5 * (TAU * f * t).cos()).powi(8);
-            w.push_with_force(t, x[i], y[i], Some(1e3 * (lambda * t).exp() * pulse));
+            w.push_sample(t, x[i], y[i], 0.0, Some(1e3 * (lambda * t).exp() * pulse));
         }
         let s = w.summary();
         assert_eq!(s.dominant, expected, "{f} Hz, spin {spin}, f_c {with_fc}");
@@ -387,7 +462,7 @@ fn whip_is_a_fast_backward_whirl_and_its_force_growth_is_fitted() {
     let (x, y) = circle(C, 310.0, 2000, 0.0);
     for i in 0..x.len() {
         let t = i as f64 / FS;
-        w.push_with_force(t, x[i], y[i], Some(1e3 * (-3.0 * t).exp() * (1.0 + (TAU * 310.0 * t).cos())));
+        w.push_sample(t, x[i], y[i], 0.0, Some(1e3 * (-3.0 * t).exp() * (1.0 + (TAU * 310.0 * t).cos())));
     }
     assert!(w.growing_backward_whirl().is_none());
 }

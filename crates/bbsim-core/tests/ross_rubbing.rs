@@ -122,3 +122,24 @@ fn rub_whirls_forward_at_running_speed() {
     assert_eq!(s.metrics_span.basis, bbsim_core::simulation::MetricsBasis::WholeRecord);
     assert!((s.bearings[0].contact_fraction - in_contact).abs() < 1e-12 && in_contact > 0.1, "{in_contact}");
 }
+
+/// Issue 26, part 3: the whirl classifier names ROSS's case as the trade does, a partial rub
+/// locked forward to 1×: from the second 0.1 s window on (the first has nothing before it to
+/// confirm the lock) every window goes round at 1× ± 10 % of the spin while touching part of
+/// the time (measured 0.94–1.02 of the spin, in contact 23–36 % of each window). It bounces
+/// along the stator as it goes: 2.5 touches a revolution (measured 20 in 8 revolutions; one
+/// touch more or fewer is ±0.125).
+#[test]
+fn rub_reads_partial_rub_forward_1x() {
+    let w = &run().2.bearings[0].severity.as_ref().expect("severity").whirl;
+    let labels: Vec<String> = w.timeline.iter().map(|s| s.label()).collect();
+    assert_eq!(labels, ["bouncing", "partial rub, forward, 1×"], "{:?}", w.timeline);
+    assert_eq!(w.dominant, bbsim_core::metrics::Regime::PartialRub);
+    assert!((w.fraction(bbsim_core::metrics::Regime::PartialRub) - 0.8).abs() < 1e-12);
+    let rub = &w.timeline[1];
+    assert!((rub.start_s - 0.1).abs() < 1e-9 && (rub.end_s - 0.5).abs() < 1e-9, "{rub:?}");
+    assert!((rub.spin_revolutions - 8.0).abs() < 1e-6, "{rub:?}");
+    let tpr = rub.touches_per_revolution().unwrap();
+    eprintln!("ROSS rubbing: {} touches in {} revolutions, {tpr:.3} a revolution", rub.touches, rub.spin_revolutions);
+    assert!((tpr - 2.5).abs() <= 0.2, "{rub:?}");
+}

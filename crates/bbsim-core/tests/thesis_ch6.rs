@@ -149,6 +149,28 @@ fn bouncing_at_4589_rpm_shows_near_half_x_in_the_full_spectrum() {
     }
 }
 
+/// Issue 26, part 3: the rig's bouncing locks to nothing. Its cascade's line near ½×
+/// (above) is a forward and a backward component of about one size, a bounce that does not go
+/// round, drifting over 34–55 Hz, so no window of the 48 drops, at either bearing, is a partial
+/// rub (the orbit goes round at −0.32 … +0.43 of the spin per window, measured at the default
+/// failure instant at 1 173, 4 589 and 5 883 r/min). Over a bouncing or rocking span the orbit
+/// goes round at most 0.244 of the spin (measured), below the ½× band (0.45–0.55).
+#[test]
+fn the_rigs_bouncing_locks_to_nothing() {
+    let mut lean = 0.0f64;
+    for d in drops() {
+        for (b, w) in d.whirl.iter().enumerate() {
+            let what = format!("{} rpm, failure at {:.6} s, bearing {}: {:?}", d.rpm, d.failure_s, b + 1, w.timeline);
+            assert_eq!(w.fraction(Regime::PartialRub), 0.0, "{what}");
+            for s in w.timeline.iter().filter(|s| matches!(s.regime, Regime::Bouncing | Regime::Rocking)) {
+                lean = lean.max((s.net_revolutions / s.spin_revolutions).abs());
+            }
+        }
+    }
+    eprintln!("the largest |orbit revolutions / spin revolutions| of a bouncing or rocking span: {lean:.3}");
+    assert!(lean < 0.45, "{lean}");
+}
+
 fn whirl_windows(w: &WhirlSummary) -> f64 {
     w.fraction(Regime::ForwardWhirl) + w.fraction(Regime::BackwardWhirl)
 }

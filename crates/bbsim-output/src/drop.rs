@@ -346,17 +346,28 @@ pub fn severity_details(sv: &Severity) -> serde_json::Map<String, serde_json::Va
         "whirl".into(),
         json!({
             "windows": w.windows,
-            "timeline": w.timeline.iter().map(|s| json!({
-                "regime": s.regime.key(),
-                "start_s": s.start_s,
-                "end_s": s.end_s,
-                "max_whirl_frequency_hz": s.max_whirl_frequency_hz,
-                "net_revolutions": s.net_revolutions,
-                "max_growth_rate_per_s": s.max_growth_rate_per_s,
-            })).collect::<Vec<_>>(),
+            "timeline": w.timeline.iter().map(span_json).collect::<Vec<_>>(),
         }),
     );
     m
+}
+
+/// One span of a regime timeline in summary.json (`whirl.timeline`): its regime, its name as
+/// the trade says it (`partial rub, forward, 1×`), times, whirl figures and locking ratio.
+pub(crate) fn span_json(s: &bbsim_core::metrics::RegimeSpan) -> serde_json::Value {
+    json!({
+        "regime": s.regime.key(),
+        "label": s.label(),
+        "start_s": s.start_s,
+        "end_s": s.end_s,
+        "max_whirl_frequency_hz": s.max_whirl_frequency_hz,
+        "net_revolutions": s.net_revolutions,
+        "max_growth_rate_per_s": s.max_growth_rate_per_s,
+        "locked_to": s.lock.map(|l| l.ratio()),
+        "direction": s.lock.map(|l| if l.forward { "forward" } else { "backward" }),
+        "touches": s.touches,
+        "touches_per_revolution": s.touches_per_revolution(),
+    })
 }
 
 /// A record's severity figures by key and their details: `bbsim analyze`'s per record, named
@@ -679,7 +690,7 @@ fn regimes_in(timeline: &[bbsim_core::metrics::RegimeSpan], t0: f64, t1: f64) ->
     for s in timeline {
         let o = s.end_s.min(t1) - s.start_s.max(t0);
         if o > 0.0 {
-            let key = s.regime.key().replace('_', " ");
+            let key = s.label();
             match overlap.iter_mut().find(|(k, _)| *k == key) {
                 Some(e) => e.1 += o,
                 None => overlap.push((key, o)),

@@ -55,6 +55,7 @@ fn regime_colour(key: &str) -> &'static str {
         "free" => "#bdbdbd",
         "rocking" => "#43a047",
         "bouncing" => "#fdd835",
+        "partial_rub" => "#00897b",
         "forward_whirl" => "#fb8c00",
         "backward_whirl" => "#c62828",
         "whip" => "#6a1b9a",
@@ -79,14 +80,18 @@ pub(crate) fn regime_band(b: &Value) -> String {
         let key = s["regime"].as_str().unwrap_or("");
         let (a, e) = (s["start_s"].as_f64().unwrap_or(t0), s["end_s"].as_f64().unwrap_or(t0));
         let title = format!(
-            "{} {:.2}–{:.2} s, {:+.1} revolutions{}",
-            key.replace('_', " "),
+            "{} {:.2}–{:.2} s, {:+.1} revolutions{}{}",
+            s["label"].as_str().map_or_else(|| key.replace('_', " "), str::to_string),
             a,
             e,
             s["net_revolutions"].as_f64().unwrap_or(0.0),
             match s["max_whirl_frequency_hz"].as_f64() {
                 Some(f) if f > 0.0 => format!(", up to {f:.0} Hz"),
                 _ => String::new(),
+            },
+            match s["touches_per_revolution"].as_f64() {
+                Some(r) => format!(", {r:.2} touches a revolution"),
+                None => String::new(),
             }
         );
         let _ = write!(

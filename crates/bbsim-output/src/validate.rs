@@ -305,15 +305,13 @@ fn run_one(base: &bbsim_core::Model, speed: usize, instant: usize, w: f64, tf: f
 }
 
 fn timeline_json(sv: &Severity) -> serde_json::Value {
-    json!({ "whirl": { "timeline": sv.whirl.timeline.iter().map(|s| json!({
-        "regime": s.regime.key(), "start_s": s.start_s, "end_s": s.end_s,
-        "max_whirl_frequency_hz": s.max_whirl_frequency_hz, "net_revolutions": s.net_revolutions,
-    })).collect::<Vec<_>>() } })
+    json!({ "whirl": { "timeline": sv.whirl.timeline.iter().map(crate::drop::span_json).collect::<Vec<_>>() } })
 }
 
-/// The shares of the windows rocking, bouncing, in forward and in backward whirl.
-pub fn regime_shares(sv: &Severity) -> [f64; 4] {
-    [Regime::Rocking, Regime::Bouncing, Regime::ForwardWhirl, Regime::BackwardWhirl].map(|r| sv.whirl.fraction(r))
+/// The shares of the windows rocking, bouncing, in partial rub, in forward and in backward whirl.
+pub fn regime_shares(sv: &Severity) -> [f64; 5] {
+    [Regime::Rocking, Regime::Bouncing, Regime::PartialRub, Regime::ForwardWhirl, Regime::BackwardWhirl]
+        .map(|r| sv.whirl.fraction(r))
 }
 
 /// Net revolutions of the bouncing spans, in the spin direction.
@@ -324,23 +322,23 @@ pub fn lean(sv: &Severity) -> f64 {
 fn write_outputs(study: &StudyFile, speeds: &[f64], drops: &[Drop], out: &Path) -> Result<()> {
     // validation.csv and validation.json: one row per run and bearing
     let mut csv = String::from(
-        "speed_rpm,failure_s,bearing,dominant,rocking,bouncing,forward_whirl,backward_whirl,bouncing_lean_rev,vval,vvala,rdq,final_speed_rpm,wall_s,error\n",
+        "speed_rpm,failure_s,bearing,dominant,rocking,bouncing,partial_rub,forward_whirl,backward_whirl,bouncing_lean_rev,vval,vvala,rdq,final_speed_rpm,wall_s,error\n",
     );
     let mut rows = Vec::new();
     for d in drops {
         let rpm = speeds[d.speed] / RPM;
         if let Some(e) = &d.error {
-            let _ = writeln!(csv, "{rpm},{},,,,,,,,,,,,{},\"{}\"", d.failure_s, d.wall_s, e.replace('"', "'"));
+            let _ = writeln!(csv, "{rpm},{},,,,,,,,,,,,,{},\"{}\"", d.failure_s, d.wall_s, e.replace('"', "'"));
             rows.push(json!({ "speed_rpm": rpm, "failure_s": d.failure_s, "error": e }));
             continue;
         }
         for (name, _, sv) in &d.bearings {
             let f = |r: Regime| sv.whirl.fraction(r);
             let rdq = sv.rdq.map_or(f64::NAN, |r| r.rdq);
-            let [r, b, fw, bw] = regime_shares(sv);
+            let [r, b, pr, fw, bw] = regime_shares(sv);
             let _ = writeln!(
                 csv,
-                "{rpm},{},{name},{},{r},{b},{fw},{bw},{},{},{},{},{},{},",
+                "{rpm},{},{name},{},{r},{b},{pr},{fw},{bw},{},{},{},{},{},{},",
                 d.failure_s,
                 sv.whirl.dominant.key(),
                 lean(sv),

@@ -6,11 +6,13 @@
 use super::{RdqClass, Regime, Severity, VvalClass, WhirlSummary};
 
 /// The motions a class level of Tables 5 and 6 names (levels 0–4, same words in both tables).
+/// A partial rub is a bounce that goes round locked to the spin: level 1's "minor bouncing" and
+/// level 2's "low speed forward whirl" both name it.
 fn named(level: usize) -> &'static [Regime] {
     match level {
         0 => &[Regime::Free, Regime::Rocking],
-        1 => &[Regime::Rocking, Regime::Bouncing],
-        2 => &[Regime::ForwardWhirl],
+        1 => &[Regime::Rocking, Regime::Bouncing, Regime::PartialRub],
+        2 => &[Regime::PartialRub, Regime::ForwardWhirl],
         3 => &[Regime::ForwardWhirl, Regime::BackwardWhirl],
         _ => &[Regime::BackwardWhirl, Regime::Whip],
     }
@@ -39,9 +41,10 @@ pub fn vval_level(c: VvalClass) -> usize {
 }
 
 /// The motion of a record for the class check: the most severe regime of at least 10 % of the
-/// windows (whip, backward whirl, forward whirl, bouncing, rocking), else the dominant one.
+/// windows (whip, backward whirl, forward whirl, partial rub, bouncing, rocking), else the
+/// dominant one.
 pub fn observed_regime(w: &WhirlSummary) -> Regime {
-    [Regime::Whip, Regime::BackwardWhirl, Regime::ForwardWhirl, Regime::Bouncing, Regime::Rocking]
+    [Regime::Whip, Regime::BackwardWhirl, Regime::ForwardWhirl, Regime::PartialRub, Regime::Bouncing, Regime::Rocking]
         .into_iter()
         .find(|r| w.fraction(*r) >= 0.1)
         .unwrap_or(w.dominant)

@@ -196,7 +196,7 @@ mod tests {
     use crate::metrics::RegimeSpan;
 
     fn summary(regimes: &[Regime]) -> WhirlSummary {
-        let mut fractions = [0.0; 6];
+        let mut fractions = [0.0; crate::metrics::REGIMES];
         for r in regimes {
             fractions[*r as usize] += 1.0 / regimes.len() as f64;
         }
@@ -215,6 +215,9 @@ mod tests {
                     max_whirl_frequency_hz: 0.0,
                     net_revolutions: 0.0,
                     max_growth_rate_per_s: None,
+                    lock: None,
+                    spin_revolutions: 0.0,
+                    touches: 0,
                 })
                 .collect(),
         }

@@ -29,4 +29,4 @@ pub use severity::{
 };
 pub use trend::trend;
 pub use vval::{vval, Vval, VvalClass, VvalResult};
-pub use whirl::{Regime, RegimeSpan, Whirl, WhirlDiagnosis, WhirlParams, WhirlSummary};
+pub use whirl::{Lock, Regime, RegimeSpan, Whirl, WhirlDiagnosis, WhirlParams, WhirlSummary, REGIMES};

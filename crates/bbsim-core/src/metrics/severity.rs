@@ -3,7 +3,7 @@
 use crate::figures::{Figure, Figures};
 
 use super::{
-    Impulse, Regime, Rdq, RdqParams, RdqResult, Vval, VvalClass, VvalResult, Whirl, WhirlDiagnosis, WhirlParams, WhirlSummary,
+    Impulse, Regime, REGIMES, Rdq, RdqParams, RdqResult, Vval, VvalClass, VvalResult, Whirl, WhirlDiagnosis, WhirlParams, WhirlSummary,
 };
 
 /// Settings of the severity figures of one bearing.
@@ -94,7 +94,7 @@ impl BearingSeverity {
         }
         self.vval.push(x, y);
         self.vvala.push(x, y);
-        self.whirl.push_with_force(t, x, y, normal_force);
+        self.whirl.push_sample(t, x, y, speed, normal_force);
         self.samples += 1;
     }
 
@@ -137,10 +137,11 @@ pub const VVALA: Figure = Figure::number("vvala", "1/s", "Vvala, n = 60 000", 1)
 /// The regime of the most whirl windows.
 pub const DOMINANT_REGIME: Figure = Figure::class("dominant_regime", "whirl (dominant regime)");
 /// The fraction of the whirl windows in each regime, in the order of [`Regime::ALL`].
-pub const REGIME_FRACTIONS: [Figure; 6] = [
+pub const REGIME_FRACTIONS: [Figure; REGIMES] = [
     Figure::number("free_fraction", "", "free (share of the windows)", 3).shown(100.0, "%", 0),
     Figure::number("rocking_fraction", "", "rocking (share of the windows)", 3).shown(100.0, "%", 0),
     Figure::number("bouncing_fraction", "", "bouncing (share of the windows)", 3).shown(100.0, "%", 0),
+    Figure::number("partial_rub_fraction", "", "partial rub (share of the windows)", 3).shown(100.0, "%", 0),
     Figure::number("forward_whirl_fraction", "", "forward whirl (share of the windows)", 3).shown(100.0, "%", 0),
     Figure::number("backward_whirl_fraction", "", "backward whirl (share of the windows)", 3).shown(100.0, "%", 0),
     Figure::number("whip_fraction", "", "whip (share of the windows)", 3).shown(100.0, "%", 0),
@@ -184,7 +185,7 @@ mod tests {
     fn names_without_a_record() {
         let mut f = Figures::new();
         severity_figures(None, &mut f);
-        assert_eq!(f.len(), 15);
+        assert_eq!(f.len(), 16);
         assert!(f.iter().all(|e| e.value == crate::figures::Value::None));
     }
 }

@@ -8,7 +8,10 @@
 //!   angle turned by a full revolution or more, in (or against) the spin direction, and the rotor
 //!   was at the clearance for at least `whirl_contact_share` of the window; the whirl frequency
 //!   is the net angle over the window's time;
-//! - **bouncing**: not a whirl, and two or more impacts (arrivals at the clearance);
+//! - **partial rub**: not a whirl, touching, and the orbit goes round locked to the spin: at
+//!   1×, ½× or ⅓× of it, forward or backward (see below);
+//! - **bouncing**: not a whirl nor a partial rub, and two or more impacts (arrivals at the
+//!   clearance): impacts that lock to nothing;
 //! - **rocking**: not a whirl, at most one impact (the rotor swings in the bottom).
 //!
 //! "At the clearance" is a radius of at least `contact_fraction`·c (default 0.98: measured
@@ -34,8 +37,30 @@
 //! i.e. at 0.71·ω_c, so a rolling whirl that drives the rotor through the bearing passes this
 //! threshold on its way. Without `contact_frequency_hz` (a measured record) no window is whip.
 //!
+//! **Partial rub and the locking ratio.** The locking ratio of a window is its orbit's net
+//! revolutions (the angle counted as for whirl) over the spin's (the integral of the rotor
+//! speed), signed positive with the spin. A window that is not a whirl but touches is *locked*
+//! to 1/k× (k = 1, 2, 3) when k·|ratio| is within `lock_tolerance` (default 0.1) of 1, and it
+//! is a **partial rub** when the window before it was locked to the same k in the same
+//! direction too (one window alone can be a drifting ratio passing by; a locked orbit stays).
+//! A touch is an arrival at the clearance more than `touch_gap_rev` (default 0.1) spin
+//! revolutions after the last contact (closer arrivals are the chatter of one touch); every
+//! span reports its touches per spin revolution ([`RegimeSpan::touches_per_revolution`]).
+//!
+//! Measured (`tests/ross_rubbing.rs`, `tests/thesis_ch6.rs`): ROSS's rubbing case (1 200 r/min
+//! held) goes round at 0.94, 1.016, 1.020, 0.999 and 0.935 of the spin in its five windows, touching 2.5 times a
+//! revolution (it bounces along the stator while it whirls synchronously), and reads "partial
+//! rub, forward, 1×" from 0.1 s on. The rig's bouncing drops at 1 173–5 883 r/min go round at
+//! −0.32 to +0.43 of the spin per window (default failure instant), over a bouncing span at
+//! most 0.24 (48 drops): their cascade's line near ½× is a forward and a backward component of
+//! about one size, a bounce that does not go round, and it drifts over 34–55 Hz; they stay
+//! bouncing. 0.1 is above the worst error of a window of two revolutions on ROSS's orbit
+//! (6.5 %: its angle is lost while the radius dips below 0.5·c) and keeps ½× (0.45–0.55) and
+//! ⅓× (0.30–0.37) apart. Without a rotor speed (a measured record
+//! without `--speed`) no window is a partial rub.
+//!
 //! **Growth of the force.** In whirl windows the peak normal force of each whirl revolution is
-//! kept (when forces are pushed, [`Whirl::push_with_force`]); the slope of ln(peak force)
+//! kept (when forces are pushed, [`Whirl::push_sample`]); the slope of ln(peak force)
 //! against time (least squares, 3 revolutions or more) is the window's growth rate,
 //! [`RegimeSpan::max_growth_rate_per_s`]. [`Whirl::growing_backward_whirl`] fits the
 //! last backward revolutions in a row (up to 64, across windows), for the diagnosis of a run
@@ -69,6 +94,11 @@ pub struct WhirlParams {
     pub contact_frequency_hz: Option<f64>,
     /// A backward whirl at `whip_ratio`·f_c or more is whip. Default 0.6 (the module notes).
     pub whip_ratio: f64,
+    /// Arrivals closer than this many spin revolutions after the last contact are one touch.
+    /// Default 0.1.
+    pub touch_gap_rev: f64,
+    /// A window is locked to 1/k× when k·|locking ratio| is within this of 1. Default 0.1.
+    pub lock_tolerance: f64,
 }
 
 impl WhirlParams {
@@ -83,6 +113,8 @@ impl WhirlParams {
             spin_sign,
             contact_frequency_hz: None,
             whip_ratio: 0.6,
+            touch_gap_rev: 0.1,
+            lock_tolerance: 0.1,
         }
     }
 }
@@ -93,15 +125,28 @@ pub enum Regime {
     Free,
     Rocking,
     Bouncing,
+    /// An orbit that touches and goes round at 1×, ½× or ⅓× of the spin (the module notes;
+    /// [`RegimeSpan::lock`]).
+    PartialRub,
     ForwardWhirl,
     BackwardWhirl,
     /// A backward whirl at `whip_ratio`·f_c or more (the module notes).
     Whip,
 }
 
+/// The number of regimes.
+pub const REGIMES: usize = 7;
+
 impl Regime {
-    pub const ALL: [Regime; 6] =
-        [Regime::Free, Regime::Rocking, Regime::Bouncing, Regime::ForwardWhirl, Regime::BackwardWhirl, Regime::Whip];
+    pub const ALL: [Regime; REGIMES] = [
+        Regime::Free,
+        Regime::Rocking,
+        Regime::Bouncing,
+        Regime::PartialRub,
+        Regime::ForwardWhirl,
+        Regime::BackwardWhirl,
+        Regime::Whip,
+    ];
 
     /// A short machine-readable name.
     pub fn key(self) -> &'static str {
@@ -109,6 +154,7 @@ impl Regime {
             Regime::Free => "free",
             Regime::Rocking => "rocking",
             Regime::Bouncing => "bouncing",
+            Regime::PartialRub => "partial_rub",
             Regime::ForwardWhirl => "forward_whirl",
             Regime::BackwardWhirl => "backward_whirl",
             Regime::Whip => "whip",
@@ -118,6 +164,32 @@ impl Regime {
     /// Backward whirl or whip.
     pub fn is_backward(self) -> bool {
         matches!(self, Regime::BackwardWhirl | Regime::Whip)
+    }
+}
+
+/// What a partial rub locks to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Lock {
+    /// The orbit goes round once every `revolutions` spin revolutions (1, 2 or 3): locked to
+    /// 1/`revolutions` ×.
+    pub revolutions: u8,
+    /// It goes round with the spin.
+    pub forward: bool,
+}
+
+impl Lock {
+    /// `1×`, `½×`, `⅓×`.
+    pub fn ratio_text(self) -> &'static str {
+        match self.revolutions {
+            1 => "1×",
+            2 => "½×",
+            _ => "⅓×",
+        }
+    }
+
+    /// The nominal locking ratio, orbit revolutions per spin revolution: 1, 0.5, 0.333.
+    pub fn ratio(self) -> f64 {
+        1.0 / f64::from(self.revolutions)
     }
 }
 
@@ -137,6 +209,28 @@ pub struct RegimeSpan {
     /// Largest growth rate d ln(peak normal force)/dt of its whirl windows, 1/s (`None` without
     /// forces, or with fewer than 3 whirl revolutions in contact in every window).
     pub max_growth_rate_per_s: Option<f64>,
+    /// What a partial rub locks to (`None` for every other regime).
+    pub lock: Option<Lock>,
+    /// Spin revolutions in the span (0 without a rotor speed).
+    pub spin_revolutions: f64,
+    /// Touches that began in the span.
+    pub touches: u64,
+}
+
+impl RegimeSpan {
+    /// The regime as the trade names it: `bouncing`, `partial rub, forward, 1×`.
+    pub fn label(&self) -> String {
+        match self.lock {
+            Some(l) => format!("partial rub, {}, {}", if l.forward { "forward" } else { "backward" }, l.ratio_text()),
+            None => self.regime.key().replace('_', " "),
+        }
+    }
+
+    /// Touches over spin revolutions in the span (`None` without a rotor speed, or without a
+    /// touch).
+    pub fn touches_per_revolution(&self) -> Option<f64> {
+        (self.touches > 0 && self.spin_revolutions > 0.0).then(|| self.touches as f64 / self.spin_revolutions)
+    }
 }
 
 /// A backward whirl or whip in contact whose normal force grows, at the end of a record
@@ -182,7 +276,7 @@ pub struct WhirlSummary {
     /// Windows classed (complete ones; a record shorter than one window is one window).
     pub windows: u64,
     /// Fraction of the windows in each regime, in the order of [`Regime::ALL`].
-    pub fractions: [f64; 6],
+    pub fractions: [f64; REGIMES],
     /// The regime of the most windows (the more severe one on a tie); `Free` for no windows.
     pub dominant: Regime,
     /// Largest whirl frequency of a whirl window, Hz (0 without whirl).
@@ -212,6 +306,16 @@ pub struct Whirl {
     turned: f64,
     touching: usize,
     impacts: usize,
+    /// Touches that began in the window.
+    touches: u64,
+    /// Spin revolutions in the window.
+    window_spin: f64,
+    /// Spin revolutions since the start (the integral of |Ω|).
+    spin: f64,
+    /// Spin revolutions at the last touching sample.
+    last_contact: Option<f64>,
+    /// What the last complete window was locked to.
+    prev_lock: Option<Lock>,
     /// Orbit angle turned since the start (all windows), rad.
     orbit: f64,
     /// Orbit angle at the last whirl-revolution boundary, rad.
@@ -225,7 +329,7 @@ pub struct Whirl {
     /// The regime of the last complete window.
     prev_regime: Option<Regime>,
     // totals
-    counts: [u64; 6],
+    counts: [u64; REGIMES],
     max_freq: f64,
     timeline: Vec<RegimeSpan>,
 }
@@ -242,13 +346,18 @@ impl Whirl {
             turned: 0.0,
             touching: 0,
             impacts: 0,
+            touches: 0,
+            window_spin: 0.0,
+            spin: 0.0,
+            last_contact: None,
+            prev_lock: None,
             orbit: 0.0,
             rev_mark: 0.0,
             rev_peak: (0.0, 0.0),
             revs: Vec::new(),
             recent: std::collections::VecDeque::new(),
             prev_regime: None,
-            counts: [0; 6],
+            counts: [0; REGIMES],
             max_freq: 0.0,
             timeline: Vec::new(),
         }
@@ -262,16 +371,20 @@ impl Whirl {
 
     /// Adds the rotor centre (x, y), m, at time `t`, s (for the timeline).
     pub fn push_at(&mut self, t: f64, x: f64, y: f64) {
-        self.push_with_force(t, x, y, None);
+        self.push_sample(t, x, y, 0.0, None);
     }
 
-    /// As [`Whirl::push_at`], with the normal contact force (N) when it is known: the peak
-    /// force of each whirl revolution gives the growth rate.
-    pub fn push_with_force(&mut self, t: f64, x: f64, y: f64, normal_force: Option<f64>) {
+    /// As [`Whirl::push_at`], with the rotor speed Ω (rad/s, either sign; 0 when unknown: no
+    /// partial rub is named) and the normal contact force (N) when it is known: the peak force
+    /// of each whirl revolution gives the growth rate.
+    pub fn push_sample(&mut self, t: f64, x: f64, y: f64, speed: f64, normal_force: Option<f64>) {
         if self.n == 0 {
             self.start_s = t;
         }
         self.clock = t + 1.0 / self.p.fs;
+        let turn = if speed.is_finite() { speed.abs() / (std::f64::consts::TAU * self.p.fs) } else { 0.0 };
+        self.spin += turn;
+        self.window_spin += turn;
         let radius = x.hypot(y);
         if radius >= self.p.centre_fraction * self.p.clearance {
             let raw = y.atan2(x);
@@ -288,7 +401,11 @@ impl Whirl {
             self.touching += 1;
             if !self.was_touching {
                 self.impacts += 1;
+                if self.last_contact.is_none_or(|c| self.spin - c >= self.p.touch_gap_rev) {
+                    self.touches += 1;
+                }
             }
+            self.last_contact = Some(self.spin);
         }
         self.was_touching = touching;
         if let Some(nf) = normal_force {
@@ -317,10 +434,13 @@ impl Whirl {
             self.max_freq = self.max_freq.max(f);
             let span = self.span(r, f);
             push_span(&mut self.timeline, span);
+            self.prev_lock = self.locked();
             self.n = 0;
             self.turned = 0.0;
             self.touching = 0;
             self.impacts = 0;
+            self.touches = 0;
+            self.window_spin = 0.0;
             self.revs.clear();
             self.prev_regime = Some(r);
         }
@@ -361,6 +481,23 @@ impl Whirl {
         })
     }
 
+    /// What the window in progress is locked to (the module notes): it touches, and its orbit
+    /// goes round at 1/k of the spin, k = 1, 2, 3.
+    fn locked(&self) -> Option<Lock> {
+        if self.touching == 0 || self.window_spin <= 0.0 {
+            return None;
+        }
+        let ratio = self.turned * self.p.spin_sign / (std::f64::consts::TAU * self.window_spin);
+        (1u8..=3)
+            .find(|&k| (f64::from(k) * ratio.abs() - 1.0).abs() <= self.p.lock_tolerance)
+            .map(|k| Lock { revolutions: k, forward: ratio > 0.0 })
+    }
+
+    /// A partial rub's lock: the window in progress and the one before locked alike.
+    fn lock(&self) -> Option<Lock> {
+        self.locked().filter(|l| self.prev_lock == Some(*l))
+    }
+
     /// The regime of the window in progress and its whirl frequency (Hz, 0 if not whirl).
     fn classify(&self) -> (Regime, f64) {
         if self.touching == 0 {
@@ -376,6 +513,9 @@ impl Whirl {
             }
             let whip = self.p.contact_frequency_hz.is_some_and(|fc| f >= self.p.whip_ratio * fc);
             return (if whip { Regime::Whip } else { Regime::BackwardWhirl }, f);
+        }
+        if self.lock().is_some() {
+            return (Regime::PartialRub, 0.0);
         }
         if self.impacts >= 2 {
             (Regime::Bouncing, 0.0)
@@ -393,6 +533,9 @@ impl Whirl {
             max_whirl_frequency_hz: f,
             net_revolutions: self.turned * self.p.spin_sign / std::f64::consts::TAU,
             max_growth_rate_per_s: if f > 0.0 { growth_rate(self.revs.iter()) } else { None },
+            lock: if regime == Regime::PartialRub { self.lock() } else { None },
+            spin_revolutions: self.window_spin,
+            touches: self.touches,
         }
     }
 
@@ -416,11 +559,14 @@ impl Whirl {
     }
 }
 
-/// Appends a window's span, merging it into the last one when the regime is the same.
+/// Appends a window's span, merging it into the last one when the regime (and a partial rub's
+/// lock) is the same.
 fn push_span(timeline: &mut Vec<RegimeSpan>, w: RegimeSpan) {
     match timeline.last_mut() {
-        Some(last) if last.regime == w.regime => {
+        Some(last) if last.regime == w.regime && last.lock == w.lock => {
             last.end_s = w.end_s;
+            last.touches += w.touches;
+            last.spin_revolutions += w.spin_revolutions;
             last.max_whirl_frequency_hz = last.max_whirl_frequency_hz.max(w.max_whirl_frequency_hz);
             last.net_revolutions += w.net_revolutions;
             last.max_growth_rate_per_s = match (last.max_growth_rate_per_s, w.max_growth_rate_per_s) {
