@@ -74,6 +74,7 @@ fn print_table(rs: &[Analysis], clearance: f64) {
             line += &format!("; {} {:.2} °C", f.label, t - bbsim_core::units::ZERO_CELSIUS);
         }
         outln!("{line}");
+        outln!("    regimes {}", crate::run::timeline_text(&s.whirl.timeline, 6));
         for n in notes {
             outln!("    note: {n}");
         }

@@ -476,6 +476,38 @@ fn analyze_reads_bbsims_own_time_series() {
     assert_eq!(r["whirl"], b["whirl"]);
 }
 
+/// `analyze` names a partial rub as `run` does: ROSS's rubbing case, run and then analysed
+/// from its own time series (the speed from its rotor_speed_rpm column), reads "partial rub,
+/// forward, 1×" in the printed regimes and in the JSON timeline; with its speed column hidden
+/// (no rotor speed) the same orbit is bouncing, since the locking ratio needs the spin.
+#[test]
+fn analyze_names_rosss_rub_a_partial_rub_locked_to_1x() {
+    let d = tmp("analyze-rub");
+    let model = format!("{}/../../examples/ross/rubbing.toml", env!("CARGO_MANIFEST_DIR"));
+    let o = bbsim(&["run", &model, "--no-plots", "--csv", "--out", d.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("partial rub, forward, 1× 0.10–0.50 s"), "{}", stdout(&o));
+    let pq = d.join("timeseries.parquet");
+    let args = ["analyze", pq.to_str().unwrap(), "--bearing", "rub", "--clearance", "79.5 um"];
+    let o = bbsim(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("regimes bouncing 0.00–0.10 s (+2 rev), partial rub, forward, 1× 0.10–0.50 s"), "{}", stdout(&o));
+    let o = bbsim(&[&args[..], &["--json"]].concat());
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let span = &doc["files"][0]["whirl"]["timeline"][1];
+    assert_eq!(span["label"], "partial rub, forward, 1×", "{span}");
+    assert_eq!(span["locked_to"], 1.0);
+    assert_eq!(span["direction"], "forward");
+    // the CSV without its speed column: no spin, no lock
+    let csv = std::fs::read_to_string(d.join("timeseries.csv")).unwrap();
+    let header = csv.lines().next().unwrap().replace("rotor_speed_rpm", "unused");
+    let blind = d.join("no_speed.csv");
+    std::fs::write(&blind, format!("{header}\n{}", csv.split_once('\n').unwrap().1)).unwrap();
+    let o = bbsim(&["analyze", blind.to_str().unwrap(), "--bearing", "rub", "--clearance", "79.5 um"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("regimes bouncing 0.00–0.50 s"), "{}", stdout(&o));
+}
+
 /// Several records: a table, and an upward trend flagged when the figures rise.
 #[test]
 fn analyze_several_records_flags_an_upward_trend() {
