@@ -306,7 +306,16 @@ fn run_writes_summary_timeseries_and_plots() {
     assert!(!csv.contains("NaN") && !csv.contains("inf"));
     let pq = std::fs::read(d.join("timeseries.parquet")).unwrap();
     assert!(pq.len() > 1000 && &pq[..4] == b"PAR1" && &pq[pq.len() - 4..] == b"PAR1", "a Parquet file");
-    for f in ["orbit_bb1.png", "orbit_bb2.svg", "full_spectrum_bb1.png", "full_spectrum_bb2.svg", "orbit_spans_bb1.png", "orbit_spans_bb2.svg", "speeds.png", "contact_forces.svg"] {
+    for f in [
+        "orbit_bb1.png",
+        "orbit_bb2.svg",
+        "full_spectrum_bb1.png",
+        "full_spectrum_bb2.svg",
+        "orbit_spans_bb1.png",
+        "orbit_spans_bb2.svg",
+        "speeds.png",
+        "contact_forces.svg",
+    ] {
         assert!(d.join(f).exists(), "{f}");
     }
     assert!(std::fs::read_to_string(d.join("report.html")).unwrap().contains("<h2>Full spectrum</h2>"));
@@ -399,7 +408,12 @@ fn analyze_reads_temperature_columns_in_any_unit() {
         let a = std::f64::consts::TAU * 50.0 * t;
         // the race peaks at 212 °F at the end; the journal's 400 K lies before --from
         let journal = if i == 10 { 400.0 } else { 300.0 + 50.0 * t / 2.0 };
-        s += &format!("{t:.6},{:.6},{:.6},{:.6},{journal:.6}\n", 290.0 * a.cos(), 290.0 * a.sin(), 68.0 + 144.0 * t / 1.9999);
+        s += &format!(
+            "{t:.6},{:.6},{:.6},{:.6},{journal:.6}\n",
+            290.0 * a.cos(),
+            290.0 * a.sin(),
+            68.0 + 144.0 * t / 1.9999
+        );
     }
     std::fs::write(&f, s).unwrap();
     let o = bbsim(&["analyze", f.to_str().unwrap(), "--clearance", "290 um", "--from", "0.5 s", "--json"]);
@@ -553,10 +567,51 @@ fn browser() -> Option<String> {
     })
 }
 
-/// `report.html` is self-contained (no network, plots embedded) and renders in a real headless
-/// browser with every image decoded and no script error. CI installs chromium and sets
-/// BBSIM_REQUIRE_BROWSER=1, so there the browser check cannot be skipped; elsewhere it is
-/// skipped, loudly, when no browser is installed.
+/// The page `url` as a headless chromium sees it once its scripts have run (`--dump-dom`), in
+/// a fresh profile, with nothing of the browser's own that would go to the network.
+fn browser_dom(browser: &str, url: &str) -> String {
+    let profile = tmp(&format!("chromium-profile-{}", url.len()));
+    let o = Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+            &format!("--user-data-dir={}", profile.display()),
+            "--virtual-time-budget=10000",
+            "--dump-dom",
+            url,
+        ])
+        .output()
+        .expect("run the browser");
+    let _ = std::fs::remove_dir_all(&profile);
+    stdout(&o)
+}
+
+/// The value of attribute `name` on the first element that has it in `dom`, if any.
+fn attribute<'a>(dom: &'a str, element_id: Option<&str>, name: &str) -> Option<&'a str> {
+    let from = match element_id {
+        Some(id) => dom.find(&format!("id=\"{id}\""))?,
+        None => 0,
+    };
+    let tag = &dom[from..from + dom[from..].find('>')?];
+    let at = tag.find(&format!(" {name}=\""))? + name.len() + 3;
+    tag[at..].find('"').map(|e| &tag[at..at + e])
+}
+
+/// The start of a page, for assertion messages.
+fn head_of(dom: &str) -> &str {
+    &dom[..dom.char_indices().nth(600).map_or(dom.len(), |(i, _)| i)]
+}
+
+/// `report.html` is self-contained (no network, plots embedded, the plotting library inline) and
+/// renders in a real headless browser with every image decoded, the interactive plots up and no
+/// script error or `console.error`. CI installs chromium and sets BBSIM_REQUIRE_BROWSER=1, so
+/// there the browser check cannot be skipped; elsewhere it is skipped, loudly, when no browser is
+/// installed.
 #[test]
 fn run_writes_a_self_contained_report_that_renders() {
     let d = tmp("report");
@@ -573,10 +628,25 @@ fn run_writes_a_self_contained_report_that_renders() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let html = std::fs::read_to_string(d.join("report.html")).unwrap();
+    // no address of any kind: the embedded uPlot's banner URL is replaced when it is embedded
     assert!(!html.contains("http://") && !html.contains("https://"), "no network references");
-    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 8, "two orbits, their small multiples, two full spectra, speeds, forces");
+    assert_eq!(
+        html.matches("src=\"data:image/png;base64,").count(),
+        8,
+        "two orbits, their small multiples, two full spectra, speeds, forces"
+    );
     for s in ["bb1", "bb2", "RDQ (5.9)", "Vval class (Table 6)", "Table 8 mode 13", "lever rule"] {
         assert!(html.contains(s), "report lacks {s}");
+    }
+    for s in [
+        "var uPlot=",
+        "id=\"bbsim-data\"",
+        "id=\"orbit-0\"",
+        "id=\"orbit-1\"",
+        "id=\"plot-speeds\"",
+        "id=\"plot-forces\"",
+    ] {
+        assert!(html.contains(s), "the interactive part lacks {s}");
     }
     let Some(b) = browser() else {
         assert!(
@@ -587,35 +657,121 @@ fn run_writes_a_self_contained_report_that_renders() {
         return;
     };
     let url = format!("file://{}", d.join("report.html").display());
-    let o = Command::new(&b)
-        .args(["--headless", "--no-sandbox", "--disable-gpu", "--virtual-time-budget=10000", "--dump-dom", &url])
-        .output()
-        .expect("run the browser");
-    let dom = stdout(&o);
-    assert!(dom.contains("data-report-check=\"ok images=8/8\""), "the browser saw: {}", &dom[..dom.len().min(400)]);
-    assert!(!dom.contains("data-report-error=\""), "script error: {}", &dom[..dom.len().min(400)]);
+    let dom = browser_dom(&b, &url);
+    assert!(dom.contains("data-report-check=\"ok images=8/8\""), "the browser saw: {}", head_of(&dom));
+    assert!(dom.contains("data-report-interactive=\"ok orbits=2 plots=2\""), "the browser saw: {}", head_of(&dom));
+    assert!(!dom.contains("data-report-error=\""), "script error: {}", head_of(&dom));
     // a broken image is caught: corrupt one and look again
     let broken = html.replacen("src=\"data:image/png;base64,", "src=\"data:image/png;base64,AAAA", 1);
     std::fs::write(d.join("broken.html"), broken).unwrap();
-    let url = format!("file://{}", d.join("broken.html").display());
-    let o = Command::new(&b)
-        .args(["--headless", "--no-sandbox", "--disable-gpu", "--virtual-time-budget=10000", "--dump-dom", &url])
-        .output()
-        .unwrap();
-    assert!(
-        stdout(&o).contains("data-report-check=\"broken images=7/8\""),
-        "{}",
-        &stdout(&o)[..400.min(stdout(&o).len())]
-    );
-    // and so is a script error
-    let failing = html.replacen("<body>", "<body><script>undefined_function();</script>", 1);
-    std::fs::write(d.join("failing.html"), failing).unwrap();
-    let url = format!("file://{}", d.join("failing.html").display());
-    let o = Command::new(&b)
-        .args(["--headless", "--no-sandbox", "--disable-gpu", "--virtual-time-budget=10000", "--dump-dom", &url])
-        .output()
-        .unwrap();
-    assert!(stdout(&o).contains("data-report-error=\""), "{}", &stdout(&o)[..400.min(stdout(&o).len())]);
+    let dom = browser_dom(&b, &format!("file://{}", d.join("broken.html").display()));
+    assert!(dom.contains("data-report-check=\"broken images=7/8\""), "{}", head_of(&dom));
+    // and so are a script error and a console.error
+    for (file, script, expected) in [
+        ("failing.html", "undefined_function();", "data-report-error=\""),
+        ("console.html", "console.error('the plots failed');", "data-report-error=\"console.error: the plots failed\""),
+    ] {
+        let page = html.replacen("<body>", &format!("<body><script>{script}</script>"), 1);
+        std::fs::write(d.join(file), page).unwrap();
+        let dom = browser_dom(&b, &format!("file://{}", d.join(file).display()));
+        assert!(dom.contains(expected), "{file}: {}", head_of(&dom));
+    }
+}
+
+/// The time-range control of report.html redraws the orbits for the range picked: with
+/// `#range=t0,t1` in the address (applied as a drag on a time plot is) and with a drag across
+/// the force plot, every orbit draws exactly the samples it keeps in that range (the test counts
+/// them in timeseries.csv), fewer than the whole record's, and the range is said in words.
+#[test]
+fn report_time_range_redraws_the_orbits() {
+    let d = tmp("report-range");
+    let o = bbsim(&[
+        "run",
+        "--set",
+        "event.end_time=0.06",
+        "--set",
+        "event.failure_time=0.03",
+        "--set",
+        "rotor.kind=\"rigid\"",
+        "--csv",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let html = std::fs::read_to_string(d.join("report.html")).unwrap();
+    // the orbits keep every stride-th sample (the page's data say which); a sample on the
+    // range's edge is in it (the page's times are rounded to 1 µs, the file's are not)
+    let stride: usize = {
+        let at = html.find("\"stride\":").expect("the orbit data's stride") + 9;
+        html[at..].split(|c: char| !c.is_ascii_digit()).next().unwrap().parse().unwrap()
+    };
+    let csv = std::fs::read_to_string(d.join("timeseries.csv")).unwrap();
+    let times: Vec<f64> = csv.lines().skip(1).map(|l| l.split(',').next().unwrap().parse().unwrap()).collect();
+    let kept_in = |t0: f64, t1: f64| {
+        times
+            .iter()
+            .enumerate()
+            .filter(|(k, &t)| k % stride == 0 && t >= t0 - 1e-9 && t <= t1 + 1e-9)
+            .count()
+            .to_string()
+    };
+    let whole = times.len().div_ceil(stride).to_string();
+    let Some(b) = browser() else {
+        assert!(
+            std::env::var_os("BBSIM_REQUIRE_BROWSER").is_none(),
+            "BBSIM_REQUIRE_BROWSER is set but no chromium is installed"
+        );
+        eprintln!("SKIPPED: the browser check of report.html's time range (no chromium on PATH)");
+        return;
+    };
+    let url = format!("file://{}", d.join("report.html").display());
+    // on load: the whole record
+    let dom = browser_dom(&b, &url);
+    assert!(!dom.contains("data-report-error=\""), "script error: {}", head_of(&dom));
+    for orbit in ["orbit-0", "orbit-1"] {
+        assert_eq!(attribute(&dom, Some(orbit), "data-points"), Some(whole.as_str()), "{}", head_of(&dom));
+    }
+    assert!(dom.contains("orbit of the whole record, from 0.0000 s to 0.0600 s"), "{}", head_of(&dom));
+    // a range in the address: between samples, so that the count cannot hinge on rounding
+    let (t0, t1) = (0.04003, 0.05003);
+    let dom = browser_dom(&b, &format!("{url}#range={t0},{t1}"));
+    assert!(!dom.contains("data-report-error=\""), "script error: {}", head_of(&dom));
+    let expected = kept_in(t0, t1);
+    let n: usize = expected.parse().unwrap();
+    assert!(n > 0 && n < whole.parse().unwrap(), "{n} samples of {whole}");
+    for orbit in ["orbit-0", "orbit-1"] {
+        assert_eq!(attribute(&dom, Some(orbit), "data-points"), Some(expected.as_str()), "{orbit}");
+        assert_eq!(attribute(&dom, Some(orbit), "data-range"), Some("0.04003,0.05003"), "{orbit}");
+    }
+    assert!(dom.contains(&format!("orbit from 0.0400 s to 0.0500 s ({n} samples per bearing)")), "{}", head_of(&dom));
+    // a range outside the record, or not numbers, leaves the whole record
+    for bad in ["#range=5,9", "#range=abc,0.01"] {
+        let dom = browser_dom(&b, &format!("{url}{bad}"));
+        assert!(!dom.contains("data-report-error=\""), "{bad}: {}", head_of(&dom));
+        assert_eq!(attribute(&dom, Some("orbit-0"), "data-points"), Some(whole.as_str()), "{bad}");
+    }
+    // a drag across the force plot, from a quarter to a half of its width, as the mouse does it
+    let drag = r#"<script>
+window.addEventListener('load', function () {
+  var over = document.querySelector('#plot-forces .u-over'), r = over.getBoundingClientRect(), y = r.top + r.height / 2;
+  function ev(type, f, target) {
+    (target || over).dispatchEvent(new MouseEvent(type, { bubbles: true, cancelable: true, view: window, button: 0,
+      buttons: 1, movementX: 5, movementY: 1, clientX: r.left + f * r.width, clientY: y }));
+  }
+  ev('mouseenter', 0.25); ev('mousemove', 0.25); ev('mousedown', 0.25); ev('mousemove', 0.4); ev('mousemove', 0.5);
+  ev('mouseup', 0.5, document);
+});
+</script>
+</body>"#;
+    std::fs::write(d.join("drag.html"), html.replacen("</body>", drag, 1)).unwrap();
+    let dom = browser_dom(&b, &format!("file://{}", d.join("drag.html").display()));
+    assert!(!dom.contains("data-report-error=\""), "script error: {}", head_of(&dom));
+    let range = attribute(&dom, Some("orbit-0"), "data-range").expect("the orbit's range");
+    let (a, e) = range.split_once(',').unwrap();
+    let (a, e): (f64, f64) = (a.parse().unwrap(), e.parse().unwrap());
+    assert!((a - 0.015).abs() < 0.002 && (e - 0.03).abs() < 0.002, "dragged over {range}, not about 0.015–0.030 s");
+    assert_eq!(attribute(&dom, Some("orbit-1"), "data-points"), Some(kept_in(a, e).as_str()), "{range}");
+    assert!(dom.contains("orbit from 0.01"), "{}", head_of(&dom));
 }
 
 /// A small sweep over the thesis rig: rigid rotor, 30 ms levitated and 30 ms of drop per run.
@@ -751,8 +907,7 @@ fn sweep_killed_and_resumed_equals_uninterrupted() {
     let journal = part.join("runs.jsonl");
     // the complete records, as the journal reader counts them: a line that parses and has its
     // newline (the kill can cut a line after a nested `}`, or before its newline)
-    let complete =
-        |l: &&str| l.ends_with('\n') && serde_json::from_str::<serde_json::Value>(l.trim_end()).is_ok();
+    let complete = |l: &&str| l.ends_with('\n') && serde_json::from_str::<serde_json::Value>(l.trim_end()).is_ok();
     let t0 = std::time::Instant::now();
     while std::fs::read_to_string(&journal).map(|s| s.split_inclusive('\n').filter(complete).count()).unwrap_or(0) < 2 {
         assert!(t0.elapsed().as_secs() < 120, "the sweep did not start");

@@ -286,10 +286,12 @@ pub fn finish_drop(
     plots: bool,
 ) -> Result<DropOutcome> {
     let channels = sim.channels();
+    let mut interactive = serde_json::Value::Null;
     if plots {
         let timed: Vec<(String, Vec<(f64, f64)>)> =
             samples.timed_channels.iter().zip(samples.timed).map(|(&c, d)| (channels[c].clone(), d.finish())).collect();
         write_plots(sim, &channels, &samples.kept, &timed, model.spin_direction.sign(), summary, out)?;
+        interactive = interactive_data(sim, &channels, &samples.kept, samples.stride, &timed, model, summary);
     }
     let doc = summary_document(model, sim, summary, error, wall);
     crate::files::write(&out.join("summary.json"), serde_json::to_string_pretty(&doc)?)?;
@@ -300,9 +302,63 @@ pub fn finish_drop(
         .map(|b| (format!("orbit_{}.png", b.name), format!("orbit at {} (µm, clearance circle)", b.name)))
         .collect();
     if plots {
-        crate::report::write_report(out, &doc, &summary.figures(), model, &orbits)?;
+        crate::report::write_report(out, &doc, &summary.figures(), model, &orbits, &interactive)?;
     }
     Ok(DropOutcome { summary: summary.clone(), wall_s: wall, doc })
+}
+
+/// report.html's interactive plots' data ([`crate::interactive`]): the orbits from the plots'
+/// kept samples, the speeds and contact forces from their pixel-column envelopes.
+fn interactive_data(
+    sim: &Simulation,
+    channels: &[String],
+    kept: &[Vec<f64>],
+    stride: usize,
+    timed: &[(String, Vec<(f64, f64)>)],
+    model: &Model,
+    summary: &RunSummary,
+) -> serde_json::Value {
+    use crate::interactive::{OrbitData, TimePlot};
+    let col = |name: &str| channels.iter().position(|c| c == name).map(|i| kept[i].as_slice());
+    let timed = |name: &str| timed.iter().find(|(c, _)| c == name).map(|(_, p)| p.as_slice());
+    let bearings = &sim.system.bearings;
+    let orbits: Vec<OrbitData<'_>> = bearings
+        .iter()
+        .enumerate()
+        .filter_map(|(i, b)| {
+            let timeline = summary.bearings.get(i).and_then(|s| s.severity.as_ref()).map(|s| &s.whirl.timeline);
+            Some(OrbitData {
+                name: &b.name,
+                clearance: b.params.contact.clearance,
+                x: col(&format!("{}_x_m", b.name))?,
+                y: col(&format!("{}_y_m", b.name))?,
+                timeline: timeline.map(|t| t.iter().map(|s| (s.start_s, s.end_s)).collect()).unwrap_or_default(),
+            })
+        })
+        .collect();
+    let mut speeds =
+        TimePlot { id: "speeds", title: "Rotor and inner-race speeds", unit: "speed (rpm)", series: vec![] };
+    if let Some(w) = timed("rotor_speed_rpm") {
+        speeds.series.push(("rotor".into(), PlotColor::Black, w));
+    }
+    let mut forces =
+        TimePlot { id: "forces", title: "Backup-bearing contact forces", unit: "normal force (N)", series: vec![] };
+    for (i, b) in bearings.iter().enumerate() {
+        if let Some(w) = timed(&format!("{}_race_speed_rpm", b.name)) {
+            speeds.series.push((format!("{} inner race", b.name), PlotColor::Palette(i), w));
+        }
+        if let Some(f) = timed(&format!("{}_normal_force_n", b.name)) {
+            forces.series.push((b.name.clone(), PlotColor::Palette(i), f));
+        }
+    }
+    crate::interactive::data(
+        col("t_s").unwrap_or(&[]),
+        stride,
+        model.solver.sample_rate,
+        summary.failure_s,
+        &orbits,
+        &[speeds, forces],
+    )
 }
 
 pub fn opt(v: Option<f64>) -> serde_json::Value {
@@ -583,7 +639,13 @@ fn write_plots(
         .system
         .bearings
         .iter()
-        .filter_map(|b| Some((b.name.as_str(), col(&format!("{}_x_m", b.name))?.as_slice(), col(&format!("{}_y_m", b.name))?.as_slice())))
+        .filter_map(|b| {
+            Some((
+                b.name.as_str(),
+                col(&format!("{}_x_m", b.name))?.as_slice(),
+                col(&format!("{}_y_m", b.name))?.as_slice(),
+            ))
+        })
         .collect();
     let (t, rpm) = (col("t_s"), col("rotor_speed_rpm"));
     // the plots are independent: drawn on all cores, each PNG and each SVG a job of its own
@@ -713,7 +775,10 @@ pub fn write_full_spectrum(
     // the running speed at each segment's centre (the samples are uniform: the nearest one)
     let running_hz = rpm.map(|w| {
         let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
-        s.times.iter().map(|&tc| w[(((tc - t[0]) / dt).round() as usize).min(w.len() - 1)].abs() / 60.0).collect::<Vec<f64>>()
+        s.times
+            .iter()
+            .map(|&tc| w[(((tc - t[0]) / dt).round() as usize).min(w.len() - 1)].abs() / 60.0)
+            .collect::<Vec<f64>>()
     });
     let f_max = crate::plot::full_spectrum::Cascade::default_range(&s, running_hz.as_deref());
     let c = crate::plot::full_spectrum::Cascade { title: title.to_string(), spectrum: &s, running_hz, f_max };

@@ -34,6 +34,7 @@ pub mod drop;
 pub mod figures;
 pub mod files;
 pub mod identify;
+pub mod interactive;
 pub mod journal_lines;
 pub mod model_input;
 pub mod modes;

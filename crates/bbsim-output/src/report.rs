@@ -1,10 +1,12 @@
-//! `report.html` beside a run's outputs: one self-contained page (the plots embedded as PNG
-//! data, no network, opens from disk) with the model and event, the figures of each bearing with
-//! their classes, and the orbit, speed and force plots.
+//! `report.html` beside a run's outputs: one self-contained page (no network, opens from disk)
+//! with the model and event, the figures of each bearing with their classes, the interactive
+//! orbit, speed and force plots ([`crate::interactive`]: uPlot and the data embedded) and the
+//! static plots (embedded as PNG data; they print and need no script).
 //!
 //! A small inline script checks the page as it loads and marks the result on `<html>`:
 //! `data-report-check="ok images=N/N"` when every plot decoded, `data-report-error` on a script
-//! error, so a headless browser can verify it (the CLI tests do, with Debian's chromium).
+//! error or a `console.error`, and the interactive plots `data-report-interactive`, so a
+//! headless browser can verify it (the CLI tests do, with Debian's chromium).
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -132,6 +134,7 @@ pub fn write_report(
     figures: &Figures,
     model: &bbsim_core::Model,
     orbit_files: &[(String, String)],
+    interactive: &Value,
 ) -> Result<()> {
     let mut h = String::new();
     let name = summary["model"].as_str().unwrap_or("model");
@@ -157,8 +160,15 @@ figcaption {{ font-size: .85em; color: #555; }} .note {{ color: #555; font-size:
 .legend span {{ font-size: .8em; margin-right: .8em; }} .legend i {{ display: inline-block; width: .8em; height: .8em; margin-right: .3em; vertical-align: middle; }}
 .warn {{ color: #8a4b00; font-size: .9em; }}
 </style>
-<script>
+{interactive_style}<script>
 window.addEventListener('error', function (e) {{ document.documentElement.setAttribute('data-report-error', String(e.message)); }});
+(function () {{
+  var error = console.error;
+  console.error = function () {{
+    document.documentElement.setAttribute('data-report-error', 'console.error: ' + Array.prototype.join.call(arguments, ' '));
+    return error.apply(console, arguments);
+  }};
+}})();
 window.addEventListener('load', function () {{
   var imgs = document.images, ok = 0;
   for (var i = 0; i < imgs.length; i++) {{ if (imgs[i].complete && imgs[i].naturalWidth > 0) ok++; }}
@@ -174,6 +184,7 @@ window.addEventListener('load', function () {{
         version = esc(summary["bbsim_version"].as_str().unwrap_or("")),
         simulated = num(&summary["simulated_s"], 3),
         wall = num(&summary["wall_s"], 2),
+        interactive_style = if interactive.is_null() { String::new() } else { crate::interactive::style() },
     );
 
     // the warnings of the model and of the run, first: they qualify every figure below
@@ -390,7 +401,11 @@ window.addEventListener('load', function () {{
         h += "</table>\n";
     }
 
-    // plots
+    // the interactive plots, then the static ones
+    if !interactive.is_null() {
+        let bands: Vec<String> = bearings.iter().map(regime_band).collect();
+        h += &crate::interactive::section(interactive, &bands);
+    }
     h += "<h2>Orbits</h2>\n<p class=\"note\">Each orbit is coloured by time (grey: levitated; dark to light: the drop in six spans, named in its legend) and drawn again as six small multiples, one per span with its regime. Under each orbit, the regime timeline from the failure on (windows of 0.1 s; hover a segment for its times, its net revolutions in the spin direction and its whirl frequency).</p>\n";
     for (i, (file, label)) in orbit_files.iter().enumerate() {
         let band = bearings.get(i).map(regime_band).unwrap_or_default();
@@ -422,7 +437,11 @@ window.addEventListener('load', function () {{
         h += "\n<h2>Temperatures</h2>\n";
         h += &image(out, &temperatures, "journal (solid) and inner-race (dashed) temperatures of the backup bearings")?;
     }
-    h += "\n<p class=\"note\">Data: summary.json, timeseries.parquet (pandas: <code>pd.read_parquet</code>; MATLAB: <code>parquetread</code>).</p>\n</body>\n</html>\n";
+    h += "\n<p class=\"note\">Data: summary.json, timeseries.parquet (pandas: <code>pd.read_parquet</code>; MATLAB: <code>parquetread</code>).</p>\n";
+    if !interactive.is_null() {
+        h += &crate::interactive::scripts(interactive);
+    }
+    h += "</body>\n</html>\n";
     std::fs::write(out.join("report.html"), h).context("writing report.html")?;
     Ok(())
 }
