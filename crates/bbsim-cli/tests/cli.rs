@@ -567,6 +567,32 @@ fn browser() -> Option<String> {
     })
 }
 
+/// The browser, or None after saying that `what` is skipped; with BBSIM_REQUIRE_BROWSER set
+/// (CI), no browser is a failure.
+fn browser_or_skip(what: &str) -> Option<String> {
+    let b = browser();
+    if b.is_none() {
+        assert!(
+            std::env::var_os("BBSIM_REQUIRE_BROWSER").is_none(),
+            "BBSIM_REQUIRE_BROWSER is set but no chromium is installed"
+        );
+        eprintln!("SKIPPED: {what} (no chromium on PATH; apt install chromium)");
+    }
+    b
+}
+
+/// `bbsim run` of a short rigid drop (30 ms levitated, 30 ms dropped) into a new folder `name`,
+/// with `extra` arguments.
+fn short_rigid_drop(name: &str, extra: &[&str]) -> PathBuf {
+    let d = tmp(name);
+    let mut args = vec!["run", "--set", "event.end_time=0.06", "--set", "event.failure_time=0.03"];
+    args.extend(["--set", "rotor.kind=\"rigid\"", "--out", d.to_str().unwrap()]);
+    args.extend(extra);
+    let o = bbsim(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    d
+}
+
 /// The page `url` as a headless chromium sees it once its scripts have run (`--dump-dom`), in
 /// a fresh profile, with nothing of the browser's own that would go to the network.
 fn browser_dom(browser: &str, url: &str) -> String {
@@ -614,19 +640,7 @@ fn head_of(dom: &str) -> &str {
 /// installed.
 #[test]
 fn run_writes_a_self_contained_report_that_renders() {
-    let d = tmp("report");
-    let o = bbsim(&[
-        "run",
-        "--set",
-        "event.end_time=0.06",
-        "--set",
-        "event.failure_time=0.03",
-        "--set",
-        "rotor.kind=\"rigid\"",
-        "--out",
-        d.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let d = short_rigid_drop("report", &[]);
     let html = std::fs::read_to_string(d.join("report.html")).unwrap();
     // no address of any kind: the embedded uPlot's banner URL is replaced when it is embedded
     assert!(!html.contains("http://") && !html.contains("https://"), "no network references");
@@ -648,14 +662,7 @@ fn run_writes_a_self_contained_report_that_renders() {
     ] {
         assert!(html.contains(s), "the interactive part lacks {s}");
     }
-    let Some(b) = browser() else {
-        assert!(
-            std::env::var_os("BBSIM_REQUIRE_BROWSER").is_none(),
-            "BBSIM_REQUIRE_BROWSER is set but no chromium is installed"
-        );
-        eprintln!("SKIPPED: the browser check of report.html (no chromium on PATH; apt install chromium)");
-        return;
-    };
+    let Some(b) = browser_or_skip("the browser check of report.html") else { return };
     let url = format!("file://{}", d.join("report.html").display());
     let dom = browser_dom(&b, &url);
     assert!(dom.contains("data-report-check=\"ok images=8/8\""), "the browser saw: {}", head_of(&dom));
@@ -684,20 +691,7 @@ fn run_writes_a_self_contained_report_that_renders() {
 /// them in timeseries.csv), fewer than the whole record's, and the range is said in words.
 #[test]
 fn report_time_range_redraws_the_orbits() {
-    let d = tmp("report-range");
-    let o = bbsim(&[
-        "run",
-        "--set",
-        "event.end_time=0.06",
-        "--set",
-        "event.failure_time=0.03",
-        "--set",
-        "rotor.kind=\"rigid\"",
-        "--csv",
-        "--out",
-        d.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let d = short_rigid_drop("report-range", &["--csv"]);
     let html = std::fs::read_to_string(d.join("report.html")).unwrap();
     // the orbits keep every stride-th sample (the page's data say which); a sample on the
     // range's edge is in it (the page's times are rounded to 1 µs, the file's are not)
@@ -716,14 +710,7 @@ fn report_time_range_redraws_the_orbits() {
             .to_string()
     };
     let whole = times.len().div_ceil(stride).to_string();
-    let Some(b) = browser() else {
-        assert!(
-            std::env::var_os("BBSIM_REQUIRE_BROWSER").is_none(),
-            "BBSIM_REQUIRE_BROWSER is set but no chromium is installed"
-        );
-        eprintln!("SKIPPED: the browser check of report.html's time range (no chromium on PATH)");
-        return;
-    };
+    let Some(b) = browser_or_skip("the browser check of report.html's time range") else { return };
     let url = format!("file://{}", d.join("report.html").display());
     // on load: the whole record
     let dom = browser_dom(&b, &url);
