@@ -318,7 +318,7 @@ fn interactive_data(
     model: &Model,
     summary: &RunSummary,
 ) -> serde_json::Value {
-    use crate::interactive::{OrbitData, TimePlot};
+    use crate::interactive::{Curve, OrbitData, TimePlot};
     let col = |name: &str| channels.iter().position(|c| c == name).map(|i| kept[i].as_slice());
     let timed = |name: &str| timed.iter().find(|(c, _)| c == name).map(|(_, p)| p.as_slice());
     let bearings = &sim.system.bearings;
@@ -339,16 +339,20 @@ fn interactive_data(
     let mut speeds =
         TimePlot { id: "speeds", title: "Rotor and inner-race speeds", unit: "speed (rpm)", series: vec![] };
     if let Some(w) = timed("rotor_speed_rpm") {
-        speeds.series.push(("rotor".into(), PlotColor::Black, w));
+        speeds.series.push(Curve { label: "rotor".into(), colour: PlotColor::Black, points: w });
     }
     let mut forces =
         TimePlot { id: "forces", title: "Backup-bearing contact forces", unit: "normal force (N)", series: vec![] };
     for (i, b) in bearings.iter().enumerate() {
         if let Some(w) = timed(&format!("{}_race_speed_rpm", b.name)) {
-            speeds.series.push((format!("{} inner race", b.name), PlotColor::Palette(i), w));
+            speeds.series.push(Curve {
+                label: format!("{} inner race", b.name),
+                colour: PlotColor::Palette(i),
+                points: w,
+            });
         }
         if let Some(f) = timed(&format!("{}_normal_force_n", b.name)) {
-            forces.series.push((b.name.clone(), PlotColor::Palette(i), f));
+            forces.series.push(Curve { label: b.name.clone(), colour: PlotColor::Palette(i), points: f });
         }
     }
     crate::interactive::data(

@@ -80,12 +80,19 @@ pub struct OrbitData<'a> {
     pub timeline: Vec<(f64, f64)>,
 }
 
-/// A time plot for the page: `series` are (label, colour, points (t s, value)).
+/// A curve of a time plot: its points are (t s, value).
+pub struct Curve<'a> {
+    pub label: String,
+    pub colour: PlotColor,
+    pub points: &'a [(f64, f64)],
+}
+
+/// A time plot for the page.
 pub struct TimePlot<'a> {
     pub id: &'a str,
     pub title: &'a str,
     pub unit: &'a str,
-    pub series: Vec<(String, PlotColor, &'a [(f64, f64)])>,
+    pub series: Vec<Curve<'a>>,
 }
 
 /// The page's data: the orbits at times `t` (every `stride`-th sample at `sample_rate_hz`,
@@ -109,7 +116,7 @@ pub fn data(
     let end = t.iter().rev().find(finite).copied().unwrap_or(start);
     let end = plots
         .iter()
-        .flat_map(|p| p.series.iter().filter_map(|s| s.2.iter().rev().map(|q| q.0).find(|v| v.is_finite())))
+        .flat_map(|p| p.series.iter().filter_map(|s| s.points.iter().rev().map(|q| q.0).find(|v| v.is_finite())))
         .fold(end, f64::max);
     let bearings: Vec<Value> = orbits
         .iter()
@@ -152,11 +159,11 @@ pub fn data(
             "id": p.id,
             "title": p.title,
             "unit": p.unit,
-            "series": p.series.iter().map(|(label, colour, points)| json!({
-                "label": label,
-                "colour": hex(colour.rgb()),
-                "t": rounded_all(points.iter().map(|q| q.0), t_digits),
-                "y": rounded_all(points.iter().map(|q| q.1), 1),
+            "series": p.series.iter().map(|c| json!({
+                "label": c.label,
+                "colour": hex(c.colour.rgb()),
+                "t": rounded_all(c.points.iter().map(|q| q.0), t_digits),
+                "y": rounded_all(c.points.iter().map(|q| q.1), 1),
             })).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
     })
@@ -262,7 +269,7 @@ mod tests {
                 id: "forces",
                 title: "f",
                 unit: "N",
-                series: vec![("bb1".into(), PlotColor::Palette(0), &force)],
+                series: vec![Curve { label: "bb1".into(), colour: PlotColor::Palette(0), points: &force }],
             }],
         );
         let s = serde_json::to_string(&d).unwrap();
