@@ -658,7 +658,7 @@ fn run_writes_a_self_contained_report_that_renders() {
         "id=\"orbit-0\"",
         "id=\"orbit-1\"",
         "id=\"plot-speeds\"",
-        "id=\"plot-forces\"",
+        "id=\"plot-contact_forces\"",
     ] {
         assert!(html.contains(s), "the interactive part lacks {s}");
     }
@@ -740,7 +740,7 @@ fn report_time_range_redraws_the_orbits() {
     // a drag across the force plot, from a quarter to a half of its width, as the mouse does it
     let drag = r#"<script>
 window.addEventListener('load', function () {
-  var over = document.querySelector('#plot-forces .u-over'), r = over.getBoundingClientRect(), y = r.top + r.height / 2;
+  var over = document.querySelector('#plot-contact_forces .u-over'), r = over.getBoundingClientRect(), y = r.top + r.height / 2;
   function ev(type, f, target) {
     (target || over).dispatchEvent(new MouseEvent(type, { bubbles: true, cancelable: true, view: window, button: 0,
       buttons: 1, movementX: 5, movementY: 1, clientX: r.left + f * r.width, clientY: y }));

@@ -115,8 +115,8 @@
     var data = tables.length ? uPlot.join(tables) : [[]];
     var series = [{ label: 'time (s)', value: function (u, v) { return v == null ? '—' : v.toFixed(4); } }];
     p.series.forEach(function (s) {
-      series.push({ label: s.label, stroke: s.colour, width: 1, spanGaps: true,
-        value: function (u, v) { return v == null ? '—' : v.toFixed(1); } });
+      series.push({ label: s.label, stroke: s.colour, width: 1, spanGaps: true, dash: s.dashed ? [6, 4] : undefined,
+        value: function (u, v) { return v == null ? '—' : v.toFixed(s.digits); } });
     });
     var u = new uPlot({
       width: el.clientWidth || 1040,

@@ -336,32 +336,30 @@ fn interactive_data(
             })
         })
         .collect();
-    let mut speeds =
-        TimePlot { id: "speeds", title: "Rotor and inner-race speeds", unit: "speed (rpm)", series: vec![] };
-    if let Some(w) = timed("rotor_speed_rpm") {
-        speeds.series.push(Curve { label: "rotor".into(), colour: PlotColor::Black, points: w });
-    }
-    let mut forces =
-        TimePlot { id: "forces", title: "Backup-bearing contact forces", unit: "normal force (N)", series: vec![] };
-    for (i, b) in bearings.iter().enumerate() {
-        if let Some(w) = timed(&format!("{}_race_speed_rpm", b.name)) {
-            speeds.series.push(Curve {
-                label: format!("{} inner race", b.name),
-                colour: PlotColor::Palette(i),
-                points: w,
-            });
-        }
-        if let Some(f) = timed(&format!("{}_normal_force_n", b.name)) {
-            forces.series.push(Curve { label: b.name.clone(), colour: PlotColor::Palette(i), points: f });
-        }
-    }
+    let plots: Vec<TimePlot<'_>> = time_plots(sim)
+        .into_iter()
+        .map(|spec| TimePlot {
+            id: spec.file,
+            title: spec.title,
+            unit: spec.unit,
+            series: spec
+                .curves
+                .into_iter()
+                .filter_map(|c| {
+                    let points = timed(&c.channel)?;
+                    Some(Curve { label: c.label, colour: c.colour, dashed: c.line == LineStyle::Dashed, points })
+                })
+                .collect(),
+        })
+        .filter(|p| !p.series.is_empty())
+        .collect();
     crate::interactive::data(
         col("t_s").unwrap_or(&[]),
         stride,
         model.solver.sample_rate,
         summary.failure_s,
         &orbits,
-        &[speeds, forces],
+        &plots,
     )
 }
 
@@ -532,6 +530,78 @@ pub fn summary_json(
     doc
 }
 
+/// A curve of a time plot: the channel, its label, colour and line.
+struct TimeCurve {
+    channel: String,
+    label: String,
+    colour: PlotColor,
+    line: LineStyle,
+}
+
+/// A time plot of a drop (the PNG/SVG plot and report.html's interactive one): its file name
+/// (without extension), title, y-axis label and curves; drawn even without a curve if `always`.
+struct TimePlotSpec {
+    file: &'static str,
+    title: &'static str,
+    unit: &'static str,
+    curves: Vec<TimeCurve>,
+    always: bool,
+}
+
+/// The time plots of a drop of `sim`: the rotor and inner-race speeds, the contact forces, and
+/// the thermal networks' journal (solid) and inner-race (dashed) temperatures (drawn when a
+/// bearing has a network).
+fn time_plots(sim: &Simulation) -> [TimePlotSpec; 3] {
+    let curve = |channel: String, label: String, colour, line| TimeCurve { channel, label, colour, line };
+    let bearings = || sim.system.bearings.iter().enumerate();
+    let mut speeds = vec![curve("rotor_speed_rpm".into(), "rotor".into(), PlotColor::Black, LineStyle::Solid)];
+    speeds.extend(bearings().map(|(i, b)| {
+        curve(
+            format!("{}_race_speed_rpm", b.name),
+            format!("{} inner race", b.name),
+            PlotColor::Palette(i),
+            LineStyle::Solid,
+        )
+    }));
+    let forces = bearings()
+        .map(|(i, b)| {
+            curve(format!("{}_normal_force_n", b.name), b.name.clone(), PlotColor::Palette(i), LineStyle::Solid)
+        })
+        .collect();
+    let temperatures = bearings()
+        .flat_map(|(i, b)| {
+            [("journal_temp_c", "journal", LineStyle::Solid), ("race_temp_c", "inner race", LineStyle::Dashed)].map(
+                |(node, what, line)| {
+                    curve(format!("{}_{node}", b.name), format!("{} {what}", b.name), PlotColor::Palette(i), line)
+                },
+            )
+        })
+        .collect();
+    [
+        TimePlotSpec {
+            file: "speeds",
+            title: "Rotor and inner-race speeds",
+            unit: "speed (rpm)",
+            curves: speeds,
+            always: true,
+        },
+        TimePlotSpec {
+            file: "contact_forces",
+            title: "Backup-bearing contact forces",
+            unit: "normal force (N)",
+            curves: forces,
+            always: true,
+        },
+        TimePlotSpec {
+            file: TEMPERATURE_PLOT,
+            title: "Backup-bearing temperatures",
+            unit: "temperature (°C)",
+            curves: temperatures,
+            always: false,
+        },
+    ]
+}
+
 /// The temperature plot's file name (without extension), drawn when a bearing has a thermal
 /// network.
 pub const TEMPERATURE_PLOT: &str = "temperatures";
@@ -607,36 +677,17 @@ fn write_plots(
         }
         jobs.push((p, format!("orbit_{}", b.name)));
     }
-    let mut p = LinePlot::new("Rotor and inner-race speeds", "time (s)", "speed (rpm)");
-    if let Some(w) = timed("rotor_speed_rpm") {
-        p.series.push(Series::new("rotor", w, PlotColor::Black));
-    }
-    for (i, b) in sim.system.bearings.iter().enumerate() {
-        if let Some(w) = timed(&format!("{}_race_speed_rpm", b.name)) {
-            p.series.push(Series::new(format!("{} inner race", b.name), w, PlotColor::Palette(i)));
-        }
-    }
-    jobs.push((p, "speeds".into()));
-    let mut p = LinePlot::new("Backup-bearing contact forces", "time (s)", "normal force (N)");
-    for (i, b) in sim.system.bearings.iter().enumerate() {
-        if let Some(f) = timed(&format!("{}_normal_force_n", b.name)) {
-            p.series.push(Series::new(b.name.clone(), f, PlotColor::Palette(i)));
-        }
-    }
-    jobs.push((p, "contact_forces".into()));
-    // the thermal networks' journal and inner-race temperatures, when a bearing has one
-    let mut p = LinePlot::new("Backup-bearing temperatures", "time (s)", "temperature (°C)");
-    for (i, b) in sim.system.bearings.iter().enumerate() {
-        for (node, what, line) in
-            [("journal_temp_c", "journal", LineStyle::Solid), ("race_temp_c", "inner race", LineStyle::Dashed)]
-        {
-            if let Some(w) = timed(&format!("{}_{node}", b.name)) {
-                p.series.push(Series { line, ..Series::new(format!("{} {what}", b.name), w, PlotColor::Palette(i)) });
+    // the speeds, the contact forces and (when a bearing has a thermal network) the temperatures
+    for spec in time_plots(sim) {
+        let mut p = LinePlot::new(spec.title, "time (s)", spec.unit);
+        for c in &spec.curves {
+            if let Some(w) = timed(&c.channel) {
+                p.series.push(Series { line: c.line, ..Series::new(c.label.clone(), w, c.colour) });
             }
         }
-    }
-    if !p.series.is_empty() {
-        jobs.push((p, TEMPERATURE_PLOT.into()));
+        if spec.always || !p.series.is_empty() {
+            jobs.push((p, spec.file.into()));
+        }
     }
     // the full-spectrum cascade of each bearing's orbit, with the running speed's lines
     let cascades: Vec<(&str, &[f64], &[f64])> = sim

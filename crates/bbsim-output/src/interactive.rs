@@ -7,8 +7,8 @@
 //! read back: the orbits every `stride`-th sample (at most 20 001 per bearing, the
 //! stride chosen for it), the time plots the pixel-column envelope of every sample (first, lowest, highest
 //! and last sample of each of the 2 400 columns: impact peaks are kept). Values are rounded to
-//! what a plot can show (times to a hundredth of the sample interval, µm to 0.01, N and rpm to
-//! 0.1); a non-finite value is `null` (a gap).
+//! what a plot can show (times to a hundredth of the sample interval, µm to 0.01, a time plot's
+//! values to four digits of their span, [`value_digits`]); a non-finite value is `null` (a gap).
 
 use serde_json::{json, Value};
 
@@ -64,6 +64,19 @@ fn rounded_all(v: impl Iterator<Item = f64>, decimals: i32) -> Value {
     Value::Array(v.map(|x| rounded(x, decimals)).collect())
 }
 
+/// The decimals a curve's values are written with: four digits of its span of values (a force
+/// of 0–900 N to 0.1 N, a temperature rising by 0.05 K to 1e-5 K), at least one.
+fn value_digits(points: &[(f64, f64)]) -> i32 {
+    let finite = points.iter().map(|q| q.1).filter(|v| v.is_finite());
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let span = if hi > lo { hi - lo } else { hi.abs() };
+    if span > 0.0 && span.is_finite() {
+        (4 - span.log10().ceil() as i32).clamp(1, 9)
+    } else {
+        1
+    }
+}
+
 fn hex((r, g, b): (u8, u8, u8)) -> String {
     format!("#{r:02x}{g:02x}{b:02x}")
 }
@@ -84,6 +97,7 @@ pub struct OrbitData<'a> {
 pub struct Curve<'a> {
     pub label: String,
     pub colour: PlotColor,
+    pub dashed: bool,
     pub points: &'a [(f64, f64)],
 }
 
@@ -162,8 +176,10 @@ pub fn data(
             "series": p.series.iter().map(|c| json!({
                 "label": c.label,
                 "colour": hex(c.colour.rgb()),
+                "dashed": c.dashed,
                 "t": rounded_all(c.points.iter().map(|q| q.0), t_digits),
-                "y": rounded_all(c.points.iter().map(|q| q.1), 1),
+                "y": rounded_all(c.points.iter().map(|q| q.1), value_digits(c.points)),
+                "digits": value_digits(c.points),
             })).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
     })
@@ -269,7 +285,12 @@ mod tests {
                 id: "forces",
                 title: "f",
                 unit: "N",
-                series: vec![Curve { label: "bb1".into(), colour: PlotColor::Palette(0), points: &force }],
+                series: vec![Curve {
+                    label: "bb1".into(),
+                    colour: PlotColor::Palette(0),
+                    dashed: false,
+                    points: &force,
+                }],
             }],
         );
         let s = serde_json::to_string(&d).unwrap();
@@ -279,7 +300,10 @@ mod tests {
         assert_eq!(b["y"][2], json!(0.0));
         assert_eq!(d["orbit"]["t"][3], json!(0.0003));
         assert_eq!(d["record"]["end_s"], json!(0.0004));
-        assert_eq!(d["plots"][0]["series"][0]["y"], json!([1.3, null]));
+        assert_eq!(d["plots"][0]["series"][0]["y"], json!([1.26, null]));
+        assert_eq!(value_digits(&[(0.0, 0.0), (1.0, 900.0)]), 1);
+        assert_eq!(value_digits(&[(0.0, 20.0), (1.0, 20.05)]), 5);
+        assert_eq!(value_digits(&[(0.0, f64::NAN)]), 1);
         assert_eq!(b["clearance_um"], json!(290.0));
         let page = scripts(&d);
         assert!(page.contains("bb\\u003c1>") && !page.contains("bb<1>"));
