@@ -193,7 +193,7 @@ pub(crate) fn section(data: &Value, bands: &[String]) -> String {
     let o = &data["orbit"];
     let mut h = String::from(
         "<h2>Interactive plots</h2>\n\
-         <p class=\"note\">Drag across the speed or force plot to pick a time range: both time plots zoom to it \
+         <p class=\"note\">Drag across a time plot to pick a time range: the time plots zoom to it \
          and every orbit is drawn for that range only. Shift-drag pans the range; a double-click, or <i>whole \
          record</i>, brings back the whole drop; a segment of a regime band picks its times. On an orbit, drag a \
          box to zoom (the axes stay equal), shift-drag to pan, double-click for the clearance circle again. \
