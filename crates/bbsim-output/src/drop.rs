@@ -286,10 +286,12 @@ pub fn finish_drop(
     plots: bool,
 ) -> Result<DropOutcome> {
     let channels = sim.channels();
+    let mut interactive = serde_json::Value::Null;
     if plots {
         let timed: Vec<(String, Vec<(f64, f64)>)> =
             samples.timed_channels.iter().zip(samples.timed).map(|(&c, d)| (channels[c].clone(), d.finish())).collect();
         write_plots(sim, &channels, &samples.kept, &timed, model.spin_direction.sign(), summary, out)?;
+        interactive = interactive_data(sim, &channels, &samples.kept, samples.stride, &timed, model, summary);
     }
     let doc = summary_document(model, sim, summary, error, wall);
     crate::files::write(&out.join("summary.json"), serde_json::to_string_pretty(&doc)?)?;
@@ -300,9 +302,65 @@ pub fn finish_drop(
         .map(|b| (format!("orbit_{}.png", b.name), format!("orbit at {} (µm, clearance circle)", b.name)))
         .collect();
     if plots {
-        crate::report::write_report(out, &doc, &summary.figures(), model, &orbits)?;
+        crate::report::write_report(out, &doc, &summary.figures(), model, &orbits, &interactive)?;
     }
     Ok(DropOutcome { summary: summary.clone(), wall_s: wall, doc })
+}
+
+/// report.html's interactive plots' data ([`crate::interactive`]): the orbits from the plots'
+/// kept samples, the speeds and contact forces from their pixel-column envelopes.
+fn interactive_data(
+    sim: &Simulation,
+    channels: &[String],
+    kept: &[Vec<f64>],
+    stride: usize,
+    timed: &[(String, Vec<(f64, f64)>)],
+    model: &Model,
+    summary: &RunSummary,
+) -> serde_json::Value {
+    use crate::interactive::{Curve, OrbitData, TimePlot};
+    let col = |name: &str| channels.iter().position(|c| c == name).map(|i| kept[i].as_slice());
+    let timed = |name: &str| timed.iter().find(|(c, _)| c == name).map(|(_, p)| p.as_slice());
+    let bearings = &sim.system.bearings;
+    let orbits: Vec<OrbitData<'_>> = bearings
+        .iter()
+        .enumerate()
+        .filter_map(|(i, b)| {
+            let timeline = summary.bearings.get(i).and_then(|s| s.severity.as_ref()).map(|s| &s.whirl.timeline);
+            Some(OrbitData {
+                name: &b.name,
+                clearance: b.params.contact.clearance,
+                x: col(&format!("{}_x_m", b.name))?,
+                y: col(&format!("{}_y_m", b.name))?,
+                timeline: timeline.map(|t| t.iter().map(|s| (s.start_s, s.end_s)).collect()).unwrap_or_default(),
+            })
+        })
+        .collect();
+    let plots: Vec<TimePlot<'_>> = time_plots(sim)
+        .into_iter()
+        .map(|spec| TimePlot {
+            id: spec.file,
+            title: spec.title,
+            unit: spec.unit,
+            series: spec
+                .curves
+                .into_iter()
+                .filter_map(|c| {
+                    let points = timed(&c.channel)?;
+                    Some(Curve { label: c.label, colour: c.colour, dashed: c.line == LineStyle::Dashed, points })
+                })
+                .collect(),
+        })
+        .filter(|p| !p.series.is_empty())
+        .collect();
+    crate::interactive::data(
+        col("t_s").unwrap_or(&[]),
+        stride,
+        model.solver.sample_rate,
+        summary.failure_s,
+        &orbits,
+        &plots,
+    )
 }
 
 pub fn opt(v: Option<f64>) -> serde_json::Value {
@@ -483,6 +541,78 @@ pub fn summary_json(
     doc
 }
 
+/// A curve of a time plot: the channel, its label, colour and line.
+struct TimeCurve {
+    channel: String,
+    label: String,
+    colour: PlotColor,
+    line: LineStyle,
+}
+
+/// A time plot of a drop (the PNG/SVG plot and report.html's interactive one): its file name
+/// (without extension), title, y-axis label and curves; drawn even without a curve if `always`.
+struct TimePlotSpec {
+    file: &'static str,
+    title: &'static str,
+    unit: &'static str,
+    curves: Vec<TimeCurve>,
+    always: bool,
+}
+
+/// The time plots of a drop of `sim`: the rotor and inner-race speeds, the contact forces, and
+/// the thermal networks' journal (solid) and inner-race (dashed) temperatures (drawn when a
+/// bearing has a network).
+fn time_plots(sim: &Simulation) -> [TimePlotSpec; 3] {
+    let curve = |channel: String, label: String, colour, line| TimeCurve { channel, label, colour, line };
+    let bearings = || sim.system.bearings.iter().enumerate();
+    let mut speeds = vec![curve("rotor_speed_rpm".into(), "rotor".into(), PlotColor::Black, LineStyle::Solid)];
+    speeds.extend(bearings().map(|(i, b)| {
+        curve(
+            format!("{}_race_speed_rpm", b.name),
+            format!("{} inner race", b.name),
+            PlotColor::Palette(i),
+            LineStyle::Solid,
+        )
+    }));
+    let forces = bearings()
+        .map(|(i, b)| {
+            curve(format!("{}_normal_force_n", b.name), b.name.clone(), PlotColor::Palette(i), LineStyle::Solid)
+        })
+        .collect();
+    let temperatures = bearings()
+        .flat_map(|(i, b)| {
+            [("journal_temp_c", "journal", LineStyle::Solid), ("race_temp_c", "inner race", LineStyle::Dashed)].map(
+                |(node, what, line)| {
+                    curve(format!("{}_{node}", b.name), format!("{} {what}", b.name), PlotColor::Palette(i), line)
+                },
+            )
+        })
+        .collect();
+    [
+        TimePlotSpec {
+            file: "speeds",
+            title: "Rotor and inner-race speeds",
+            unit: "speed (rpm)",
+            curves: speeds,
+            always: true,
+        },
+        TimePlotSpec {
+            file: "contact_forces",
+            title: "Backup-bearing contact forces",
+            unit: "normal force (N)",
+            curves: forces,
+            always: true,
+        },
+        TimePlotSpec {
+            file: TEMPERATURE_PLOT,
+            title: "Backup-bearing temperatures",
+            unit: "temperature (°C)",
+            curves: temperatures,
+            always: false,
+        },
+    ]
+}
+
 /// The temperature plot's file name (without extension), drawn when a bearing has a thermal
 /// network.
 pub const TEMPERATURE_PLOT: &str = "temperatures";
@@ -558,43 +688,30 @@ fn write_plots(
         }
         jobs.push((p, format!("orbit_{}", b.name)));
     }
-    let mut p = LinePlot::new("Rotor and inner-race speeds", "time (s)", "speed (rpm)");
-    if let Some(w) = timed("rotor_speed_rpm") {
-        p.series.push(Series::new("rotor", w, PlotColor::Black));
-    }
-    for (i, b) in sim.system.bearings.iter().enumerate() {
-        if let Some(w) = timed(&format!("{}_race_speed_rpm", b.name)) {
-            p.series.push(Series::new(format!("{} inner race", b.name), w, PlotColor::Palette(i)));
-        }
-    }
-    jobs.push((p, "speeds".into()));
-    let mut p = LinePlot::new("Backup-bearing contact forces", "time (s)", "normal force (N)");
-    for (i, b) in sim.system.bearings.iter().enumerate() {
-        if let Some(f) = timed(&format!("{}_normal_force_n", b.name)) {
-            p.series.push(Series::new(b.name.clone(), f, PlotColor::Palette(i)));
-        }
-    }
-    jobs.push((p, "contact_forces".into()));
-    // the thermal networks' journal and inner-race temperatures, when a bearing has one
-    let mut p = LinePlot::new("Backup-bearing temperatures", "time (s)", "temperature (°C)");
-    for (i, b) in sim.system.bearings.iter().enumerate() {
-        for (node, what, line) in
-            [("journal_temp_c", "journal", LineStyle::Solid), ("race_temp_c", "inner race", LineStyle::Dashed)]
-        {
-            if let Some(w) = timed(&format!("{}_{node}", b.name)) {
-                p.series.push(Series { line, ..Series::new(format!("{} {what}", b.name), w, PlotColor::Palette(i)) });
+    // the speeds, the contact forces and (when a bearing has a thermal network) the temperatures
+    for spec in time_plots(sim) {
+        let mut p = LinePlot::new(spec.title, "time (s)", spec.unit);
+        for c in &spec.curves {
+            if let Some(w) = timed(&c.channel) {
+                p.series.push(Series { line: c.line, ..Series::new(c.label.clone(), w, c.colour) });
             }
         }
-    }
-    if !p.series.is_empty() {
-        jobs.push((p, TEMPERATURE_PLOT.into()));
+        if spec.always || !p.series.is_empty() {
+            jobs.push((p, spec.file.into()));
+        }
     }
     // the full-spectrum cascade of each bearing's orbit, with the running speed's lines
     let cascades: Vec<(&str, &[f64], &[f64])> = sim
         .system
         .bearings
         .iter()
-        .filter_map(|b| Some((b.name.as_str(), col(&format!("{}_x_m", b.name))?.as_slice(), col(&format!("{}_y_m", b.name))?.as_slice())))
+        .filter_map(|b| {
+            Some((
+                b.name.as_str(),
+                col(&format!("{}_x_m", b.name))?.as_slice(),
+                col(&format!("{}_y_m", b.name))?.as_slice(),
+            ))
+        })
         .collect();
     let (t, rpm) = (col("t_s"), col("rotor_speed_rpm"));
     // the plots are independent: drawn on all cores, each PNG and each SVG a job of its own
@@ -724,7 +841,10 @@ pub fn write_full_spectrum(
     // the running speed at each segment's centre (the samples are uniform: the nearest one)
     let running_hz = rpm.map(|w| {
         let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
-        s.times.iter().map(|&tc| w[(((tc - t[0]) / dt).round() as usize).min(w.len() - 1)].abs() / 60.0).collect::<Vec<f64>>()
+        s.times
+            .iter()
+            .map(|&tc| w[(((tc - t[0]) / dt).round() as usize).min(w.len() - 1)].abs() / 60.0)
+            .collect::<Vec<f64>>()
     });
     let f_max = crate::plot::full_spectrum::Cascade::default_range(&s, running_hz.as_deref());
     let c = crate::plot::full_spectrum::Cascade { title: title.to_string(), spectrum: &s, running_hz, f_max };
