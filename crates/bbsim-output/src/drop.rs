@@ -801,7 +801,8 @@ pub fn span_colour(k: usize) -> PlotColor {
     PlotColor::Rgb(c.0, c.1, c.2)
 }
 
-/// The regimes of `timeline` over [t0, t1], longest overlap first ("bouncing, rocking").
+/// The regimes of `timeline` over [t0, t1], longest overlap first ("bouncing, rocking"); the
+/// second only when both fit [`REGIMES_IN_TITLE`].
 fn regimes_in(timeline: &[bbsim_core::metrics::RegimeSpan], t0: f64, t1: f64) -> String {
     let mut overlap: Vec<(String, f64)> = Vec::new();
     for s in timeline {
@@ -815,8 +816,16 @@ fn regimes_in(timeline: &[bbsim_core::metrics::RegimeSpan], t0: f64, t1: f64) ->
         }
     }
     overlap.sort_by(|a, b| b.1.total_cmp(&a.1));
-    overlap.iter().take(2).map(|(k, _)| k.as_str()).collect::<Vec<_>>().join(", ")
+    // the second regime only where both fit a panel's title ("partial rub, forward, 1×" is long)
+    match overlap.as_slice() {
+        [] => String::new(),
+        [(a, _), (b, _), ..] if a.chars().count() + b.chars().count() <= REGIMES_IN_TITLE => format!("{a}, {b}"),
+        [(a, _), ..] => a.clone(),
+    }
 }
+
+/// Characters of regime names a small multiple's title holds beside its name and times.
+const REGIMES_IN_TITLE: usize = 28;
 
 /// Writes `full_spectrum_<name>.png/.svg` of the orbit (`t`, `x`, `y`), with the 1×, ½× and
 /// −1× lines of the rotor speed `rpm` when given; a record too short for a spectrum writes

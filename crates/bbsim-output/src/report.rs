@@ -259,7 +259,8 @@ window.addEventListener('load', function () {{
                 "{} rtol {:e}, {} steps, {} contact events, {} samples at {} Hz",
                 solver["method"].as_str().unwrap_or(""),
                 solver["rtol"].as_f64().unwrap_or(f64::NAN),
-                summary["steps"],
+                // a count, written as a number figure (109462.0)
+                summary["steps"].as_f64().map_or_else(|| "—".into(), |n| format!("{n:.0}")),
                 solver["contact_events"],
                 solver["samples"],
                 num(&solver["sample_rate_hz"], 0)
