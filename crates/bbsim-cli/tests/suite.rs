@@ -21,7 +21,9 @@ mod identify_unbalance;
 mod identify_walkthrough;
 #[path = "limits.rs"]
 mod limits;
-#[path = "ross_values.rs"]
-mod ross_values;
 #[path = "no_nonsense.rs"]
 mod no_nonsense;
+#[path = "readme_figures.rs"]
+mod readme_figures;
+#[path = "ross_values.rs"]
+mod ross_values;
