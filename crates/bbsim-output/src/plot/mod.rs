@@ -789,6 +789,9 @@ impl<DB: DrawingBackend> Canvas<'_, DB> {
         let s = self.s;
         let r = match style {
             LineStyle::None => Ok(()),
+            LineStyle::Solid if !self.svg && st.stroke_width > 1 && color.3 >= 1.0 => {
+                self.thick_line(&ip, color, st.stroke_width)
+            }
             LineStyle::Solid => {
                 // a thick path is filled as one polygon with mitred joins, whose spikes at sharp
                 // reversals (a noisy force record) reach far outside the frame: break the path
@@ -812,6 +815,55 @@ impl<DB: DrawingBackend> Canvas<'_, DB> {
             LineStyle::Dotted => self.area.draw(&DashedPathElement::new(ip, (2.0 * s) as i32, (4.0 * s) as i32, st)),
         };
         r.map_err(draw_err)
+    }
+
+    /// An opaque polyline `w` pixels wide on a bitmap: each segment filled as its rectangle
+    /// (the segment widened by w/2 on each side), row by row as horizontal spans, and a w×w
+    /// square at each vertex for the joins. plotters fills a thick path as one polygon, pixel
+    /// by pixel: 4.4 of the 16.1 G instructions of the default `bbsim run` (callgrind), most of
+    /// its plots' cost (issue 23). The pixels differ from the polygon's only at the joins
+    /// (square, not mitred), which the box filter of [`SS`]× smooths.
+    fn thick_line(
+        &self,
+        ip: &[(i32, i32)],
+        color: RGBAColor,
+        w: u32,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        let fill = ShapeStyle { color, filled: true, stroke_width: 1 };
+        let half = 0.5 * w as f64;
+        // `ip` has no two equal points in a row: every segment has a length
+        for seg in ip.windows(2) {
+            let (a, b) = ((seg[0].0 as f64, seg[0].1 as f64), (seg[1].0 as f64, seg[1].1 as f64));
+            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+            let len = dx.hypot(dy);
+            let (nx, ny) = (-dy / len * half, dx / len * half);
+            let quad = [(a.0 + nx, a.1 + ny), (b.0 + nx, b.1 + ny), (b.0 - nx, b.1 - ny), (a.0 - nx, a.1 - ny)];
+            let (y0, y1) =
+                quad.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.1), hi.max(p.1)));
+            for y in y0.round() as i32..y1.round() as i32 {
+                // the span of the row's centre line inside the (convex) quad
+                let yc = y as f64 + 0.5;
+                let (mut xl, mut xr) = (f64::INFINITY, f64::NEG_INFINITY);
+                for k in 0..4 {
+                    let (p, q) = (quad[k], quad[(k + 1) % 4]);
+                    if (p.1 <= yc) != (q.1 <= yc) {
+                        let x = p.0 + (yc - p.1) / (q.1 - p.1) * (q.0 - p.0);
+                        (xl, xr) = (xl.min(x), xr.max(x));
+                    }
+                }
+                // the pixels whose centres are inside: [l, r) (a filled rectangle's far corner is
+                // exclusive)
+                let (l, r) = (xl.round() as i32, xr.round() as i32);
+                if r > l {
+                    self.area.draw(&Rectangle::new([(l, y), (r, y + 1)], fill))?;
+                }
+            }
+        }
+        let (lo, hi) = (-((w as i32 - 1) / 2), w as i32 / 2);
+        for &(x, y) in ip {
+            self.area.draw(&Rectangle::new([(x + lo, y + lo), (x + hi + 1, y + hi + 1)], fill))?;
+        }
+        Ok(())
     }
 
     fn rect(&self, r: Rect, color: RGBAColor, filled: bool, width: f64) -> anyhow::Result<()> {
