@@ -14,7 +14,7 @@ use serde_json::{json, Value};
 
 use crate::plot::PlotColor;
 
-/// uPlot's minified IIFE build (npm `uplot` 1.6.32, assets/uplot/README.md).
+/// uPlot's minified IIFE build (npm `uplot`; its version in assets/uplot/README.md).
 const UPLOT_JS: &str = include_str!("../assets/uplot/uPlot.iife.min.js");
 /// uPlot's style sheet.
 const UPLOT_CSS: &str = include_str!("../assets/uplot/uPlot.min.css");
@@ -28,11 +28,14 @@ const TIME_COLOURS: usize = 32;
 /// replaced by one with the version and licence and no URL, so that the page names no network
 /// address; the code is as published.
 pub(crate) fn uplot_js() -> String {
-    let code = match UPLOT_JS.strip_prefix("/*!") {
-        Some(rest) => rest.split_once("*/").map_or(UPLOT_JS, |(_, code)| code),
-        None => UPLOT_JS,
+    let (banner, code) = match UPLOT_JS.strip_prefix("/*!").and_then(|rest| rest.split_once("*/")) {
+        Some((banner, code)) => (banner, code),
+        None => ("", UPLOT_JS),
     };
-    format!("/*! uPlot v1.6.32 (npm `uplot`), MIT licence, Copyright (c) 2022 Leon Sorokin */{code}")
+    // the version as the vendored file's own banner gives it ("(v1.6.32)"), so that a refreshed
+    // file cannot leave a stale one here
+    let version = banner.split_once("(v").and_then(|(_, v)| v.split_once(')')).map_or("?", |(v, _)| v);
+    format!("/*! uPlot v{version} (npm `uplot`), MIT licence, Copyright (c) 2022 Leon Sorokin */{code}")
 }
 
 /// The `<style>` of the interactive plots (uPlot's and the page's).
