@@ -3,14 +3,18 @@
 //! interface, and [`Switching`], which runs whichever of the two does less work; event
 //! location on the dense output.
 
+mod bordered_lu;
 mod dopri5;
 mod rosw;
+mod second_order_block;
 mod small_lu;
 mod step_control;
 mod switching;
 
 pub use dopri5::Dopri5;
+pub use bordered_lu::{BorderedInputs, BorderedLu};
 pub use rosw::RosW;
+pub use second_order_block::SecondOrderBlock;
 pub use small_lu::{SingularPivot, SmallLu};
 pub use switching::Switching;
 
@@ -126,6 +130,14 @@ pub trait LinearlyImplicit: OdeSystem {
     /// Writes the approximate Jacobian ∂f/∂y at (t, y) restricted to the implicit states,
     /// row-major k×k (k = `implicit_states().len()`), into `jac`. `f` is f(t, y).
     fn jacobian(&mut self, t: f64, y: &[f64], f: &[f64], jac: &mut [f64]);
+    /// The velocity rows of the last [`jacobian`](Self::jacobian) at the position and velocity
+    /// columns in structured form, when the system offers one: the integrator then solves
+    /// with it (a different approximation of the same Jacobian, [`SecondOrderBlock`]) and does
+    /// not read those entries of `jac`, which `jacobian` need not write. Default `None`: the
+    /// dense `jac` alone.
+    fn second_order_block(&self) -> Option<&SecondOrderBlock> {
+        None
+    }
 }
 
 /// What a run loop needs from an integrator: steps, dense output, restarts.

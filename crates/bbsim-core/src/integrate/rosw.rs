@@ -28,7 +28,9 @@
 #![allow(clippy::excessive_precision)]
 
 use super::step_control::{check_finite, error_norm, Trial, Verdict};
-use super::{LinearlyImplicit, SmallLu, StepEnd, StepError, StepSettings, StepStats, Stepper};
+use super::{
+    BorderedLu, LinearlyImplicit, SecondOrderBlock, SmallLu, StepEnd, StepError, StepSettings, StepStats, Stepper,
+};
 
 /// γ, the diagonal of Γ.
 const GAMMA: f64 = 0.435_866_521_508_459;
@@ -144,6 +146,11 @@ pub struct RosW {
     m: usize,
     jac: Vec<f64>,
     lu: SmallLu,
+    /// The system's structured velocity rows of the last Jacobian, when it offered them.
+    block: Option<SecondOrderBlock>,
+    bordered: BorderedLu,
+    /// The current factorisation is `bordered`'s, not `lu`'s.
+    structured: bool,
     u: [Vec<f64>; 4],
     /// f(t, y) at the current point.
     f: Vec<f64>,
@@ -152,6 +159,8 @@ pub struct RosW {
     y_new: Vec<f64>,
     f_new: Vec<f64>,
     small: Vec<f64>,
+    /// Scratch of the velocity rows' length (the structured solve).
+    block_product: Vec<f64>,
     // dense output of the last accepted step [t_old, t_old + h_old]
     t_old: f64,
     h_old: f64,
@@ -181,6 +190,9 @@ impl RosW {
             tab: Tableau::ros34pw2(),
             jac: vec![0.0; k * k],
             lu: SmallLu::new(k - m),
+            block: None,
+            bordered: BorderedLu::default(),
+            structured: false,
             implicit,
             m,
             u: [z(), z(), z(), z()],
@@ -190,6 +202,7 @@ impl RosW {
             y_new: z(),
             f_new: z(),
             small: vec![0.0; k],
+            block_product: Vec::new(),
             t_old: t0,
             h_old: 0.0,
             y_old: y0.to_vec(),
@@ -223,11 +236,16 @@ impl RosW {
         self.jac_valid = false;
     }
 
-    /// Forms I/(hγ) − A (positions eliminated) and factors it.
+    /// Forms I/(hγ) − A (positions eliminated) and factors it: by blocks when the system
+    /// offers its structured velocity rows, densely otherwise.
     fn factor(&mut self, h: f64) -> bool {
         let (k, m) = (self.implicit.len(), self.m);
         let kr = k - m;
         let hg = h * GAMMA;
+        self.structured = self.block.as_ref().is_some_and(|b| b.rows() == m && m > 0);
+        if self.structured {
+            return self.factor_structured(hg);
+        }
         let mat = self.lu.matrix_mut();
         for r in 0..kr {
             let src = &self.jac[(m + r) * k..(m + r + 1) * k];
@@ -245,10 +263,54 @@ impl RosW {
         self.lu.factor().is_ok()
     }
 
+    /// The block form of I/(hγ) − Ã with the velocity rows of Ã from the structured block
+    /// ([`BorderedLu`]: D = 1/(hγ) − dv − hγ·dq, w_j = −p_j at the velocity columns and −hγ·p_j
+    /// at the position columns) and the border (the other implicit states' rows and columns)
+    /// from the dense Jacobian.
+    fn factor_structured(&mut self, hg: f64) -> bool {
+        let (k, m) = (self.implicit.len(), self.m);
+        let Some(block) = self.block.as_ref() else { return false };
+        let (n, o, r) = (m, k - 2 * m, block.terms());
+        let jac = &self.jac;
+        let inp = self.bordered.inputs(n, o, r);
+        for i in 0..n {
+            inp.d[i] = 1.0 / hg - block.dv[i] - hg * block.dq[i];
+        }
+        for j in 0..r {
+            let (u, p, velocity) = block.term(j);
+            let scale = if velocity { -1.0 } else { -hg };
+            inp.u[j * n..(j + 1) * n].copy_from_slice(u);
+            for (w, pi) in inp.w[j * n..(j + 1) * n].iter_mut().zip(p) {
+                *w = scale * pi;
+            }
+        }
+        // rotor rows at the border columns; border rows at every column (as in `factor`)
+        for c in 0..o {
+            for i in 0..n {
+                inp.b[c * n + i] = -jac[(m + i) * k + 2 * m + c];
+            }
+        }
+        for i in 0..o {
+            let src = &jac[(2 * m + i) * k..(2 * m + i + 1) * k];
+            for j in 0..n {
+                inp.c[i * n + j] = -src[m + j] - hg * src[j];
+            }
+            for c in 0..o {
+                inp.e[i * o + c] = -src[2 * m + c] + if i == c { 1.0 / hg } else { 0.0 };
+            }
+        }
+        self.stats.factorisations += 1;
+        self.bordered.factor().is_ok()
+    }
+
     /// Solves (I/(hγ) − A)·u = r on the implicit states; `small` holds r (length k) on entry
     /// and u on exit.
     fn solve(&mut self, hg: f64) {
         let (k, m) = (self.implicit.len(), self.m);
+        if self.structured {
+            self.solve_structured(hg);
+            return;
+        }
         if m > 0 {
             let (rp, rs) = self.small.split_at_mut(m);
             for (r, x) in rs.iter_mut().enumerate() {
@@ -267,6 +329,37 @@ impl RosW {
         }
     }
 
+    /// [`solve`](Self::solve) with the factorisation of [`factor_structured`](Self::factor_structured):
+    /// the position columns' term hγ·Ã_sp·r_p of the velocity rows from the block.
+    fn solve_structured(&mut self, hg: f64) {
+        let (k, m) = (self.implicit.len(), self.m);
+        let Some(block) = self.block.as_ref() else { return };
+        let (rp, rs) = self.small.split_at_mut(m);
+        let (rv, ro) = rs.split_at_mut(m);
+        // hγ·Ã_vq·r_p into the velocity rows
+        let mut acc = std::mem::take(&mut self.block_product);
+        acc.clear();
+        acc.resize(m, 0.0);
+        block.add_position_product(rp, &mut acc);
+        for (x, a) in rv.iter_mut().zip(&acc) {
+            *x += hg * a;
+        }
+        self.block_product = acc;
+        for (r, x) in ro.iter_mut().enumerate() {
+            let row = &self.jac[(2 * m + r) * k..(2 * m + r) * k + m];
+            let mut s = 0.0;
+            for (a, b) in row.iter().zip(rp.iter()) {
+                s += a * b;
+            }
+            *x += hg * s;
+        }
+        self.bordered.solve_in_place(&mut self.small[m..]);
+        let (rp, rs) = self.small.split_at_mut(m);
+        for (p, v) in rp.iter_mut().zip(rs.iter()) {
+            *p = hg * (*p + v);
+        }
+    }
+
     /// Takes one accepted step of at most `t_limit − t`; says where it ended.
     pub fn step<S: LinearlyImplicit>(&mut self, sys: &mut S, t_limit: f64) -> Result<StepEnd, StepError> {
         let n = self.y.len();
@@ -278,6 +371,11 @@ impl RosW {
         }
         if !self.jac_valid {
             sys.jacobian(self.t, &self.y, &self.f, &mut self.jac);
+            match (sys.second_order_block(), &mut self.block) {
+                (Some(b), Some(mine)) => mine.clone_from(b),
+                (Some(b), mine) => *mine = Some(b.clone()),
+                (None, mine) => *mine = None,
+            }
             self.stats.jacobians += 1;
             let k = self.implicit.len().max(1);
             check_finite(self.t, &self.jac, |p| self.implicit[p / k])?;
@@ -628,6 +726,108 @@ mod tests {
             .collect();
         let (p1, p2) = ((e[0] / e[1]).log2(), (e[1] / e[2]).log2());
         assert!((2.7..3.4).contains(&p1) && (2.7..3.4).contains(&p2), "orders {p1}, {p2} (errors {e:?})");
+    }
+
+    /// Two modes q (stiff, 300 and 3 000 rad/s) with a contact-like rank-one coupling
+    /// u·(p_q·q + p_v·v), a coupling `g` between their velocities (a gyroscopic term, which the
+    /// structured block may leave out), and one border state z (a race): z' = −λz + a·q + b·v.
+    struct Modal {
+        g: f64,
+        /// Offer the structured block (which leaves out `g`).
+        offer: bool,
+        block: SecondOrderBlock,
+    }
+    const W2: [f64; 2] = [9e4, 9e6];
+    const CD: [f64; 2] = [3.0, 30.0];
+    const U: [f64; 2] = [1.0, -0.5];
+    const PQ: [f64; 2] = [-2e6, 1e6];
+    const PV: [f64; 2] = [-40.0, 20.0];
+    impl OdeSystem for Modal {
+        fn dim(&self) -> usize {
+            5
+        }
+        fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+            let (q, v, z) = ([y[0], y[1]], [y[2], y[3]], y[4]);
+            let s = PQ[0] * q[0] + PQ[1] * q[1] + PV[0] * v[0] + PV[1] * v[1];
+            dy[0] = v[0];
+            dy[1] = v[1];
+            dy[2] = -W2[0] * q[0] - CD[0] * v[0] + U[0] * s + self.g * v[1] + 50.0 * z;
+            dy[3] = -W2[1] * q[1] - CD[1] * v[1] + U[1] * s - self.g * v[0] - 20.0 * z;
+            dy[4] = -1e4 * z + 3.0 * q[0] - 2.0 * v[1] + 1.0;
+        }
+    }
+    impl LinearlyImplicit for Modal {
+        fn implicit_states(&self) -> Vec<usize> {
+            (0..5).collect()
+        }
+        fn second_order(&self) -> usize {
+            2
+        }
+        fn jacobian(&mut self, _t: f64, _y: &[f64], _f: &[f64], jac: &mut [f64]) {
+            let rows = [
+                [0.0, 0.0, 1.0, 0.0, 0.0],
+                [0.0, 0.0, 0.0, 1.0, 0.0],
+                [-W2[0] + U[0] * PQ[0], U[0] * PQ[1], -CD[0] + U[0] * PV[0], U[0] * PV[1] + self.g, 50.0],
+                [U[1] * PQ[0], -W2[1] + U[1] * PQ[1], U[1] * PV[0] - self.g, -CD[1] + U[1] * PV[1], -20.0],
+                [3.0, 0.0, 0.0, -2.0, -1e4],
+            ];
+            for i in 0..5 {
+                jac[i * 5..(i + 1) * 5].copy_from_slice(&rows[i]);
+            }
+            self.block.clear(2);
+            self.block.dq.copy_from_slice(&[-W2[0], -W2[1]]);
+            self.block.dv.copy_from_slice(&[-CD[0], -CD[1]]);
+            self.block.push(&U, false, &PQ);
+            self.block.push(&U, true, &PV);
+        }
+        fn second_order_block(&self) -> Option<&SecondOrderBlock> {
+            self.offer.then_some(&self.block)
+        }
+    }
+
+    fn run_modal(sys: &mut Modal, settings: StepSettings, t_end: f64) -> (Vec<f64>, StepStats) {
+        let mut ig = RosW::new(settings, 0.0, &[1e-4, -2e-5, 0.0, 0.01, 0.0], (0..5).collect(), 2);
+        while ig.t < t_end {
+            ig.step(sys, t_end).unwrap();
+        }
+        (ig.y.clone(), ig.stats)
+    }
+
+    /// With nothing left out the block is the Jacobian itself: the structured solve takes the
+    /// same adaptive steps as the dense one, to round-off.
+    #[test]
+    fn structured_solve_is_the_dense_solve_of_the_same_jacobian() {
+        let settings = StepSettings { rtol: 1e-6, atol: vec![1e-9; 5], h_max: 1e-3, ..Default::default() };
+        let mut dense = Modal { g: 0.0, offer: false, block: SecondOrderBlock::default() };
+        let mut structured = Modal { g: 0.0, offer: true, block: SecondOrderBlock::default() };
+        let (yd, sd) = run_modal(&mut dense, settings.clone(), 0.02);
+        let (ys, ss) = run_modal(&mut structured, settings, 0.02);
+        assert_eq!((sd.accepted, sd.rejected), (ss.accepted, ss.rejected));
+        assert!(sd.accepted > 20, "{sd:?}");
+        for i in 0..5 {
+            assert!((yd[i] - ys[i]).abs() <= 1e-9 * yd[i].abs().max(1e-6), "state {i}: {} against {}", yd[i], ys[i]);
+        }
+    }
+
+    /// With the velocity coupling left out of the block (a W-method's other approximation of
+    /// the Jacobian), fixed steps keep third order.
+    #[test]
+    fn a_block_that_leaves_out_a_coupling_keeps_third_order() {
+        let reference = {
+            let settings = StepSettings { rtol: 1e-12, atol: vec![1e-16; 5], h_min: 1e-16, ..Default::default() };
+            run_modal(&mut Modal { g: 300.0, offer: false, block: SecondOrderBlock::default() }, settings, 0.01).0
+        };
+        let fixed = |h: f64| StepSettings { rtol: 1e9, atol: vec![1e9; 5], h_max: h, h_initial: h, ..Default::default() };
+        let e: Vec<f64> = [2e-4, 1e-4, 5e-5]
+            .iter()
+            .map(|&h| {
+                let mut sys = Modal { g: 300.0, offer: true, block: SecondOrderBlock::default() };
+                let y = run_modal(&mut sys, fixed(h), 0.01).0;
+                (0..4).map(|i| (y[i] - reference[i]).abs() / reference[i].abs().max(1e-7)).fold(0.0, f64::max)
+            })
+            .collect();
+        let (p1, p2) = ((e[0] / e[1]).log2(), (e[1] / e[2]).log2());
+        assert!((2.6..3.5).contains(&p1) && (2.6..3.5).contains(&p2), "orders {p1}, {p2} (errors {e:?})");
     }
 
     impl RosW {

@@ -93,10 +93,19 @@ impl SubModel for Forcing {
         if at.spin_free && !self.unbalance.is_empty() {
             let (head, tail) = jm.a.split_at_mut(si * k);
             let spin_row = &tail[..k];
+            // p·(spin row): at the rotor's columns a rank-one term of the structured rows when
+            // the system offers them
+            let first = if let Some(b) = jm.block.as_deref_mut() {
+                b.push(p, false, &spin_row[..n]);
+                b.push(p, true, &spin_row[n..2 * n]);
+                2 * n
+            } else {
+                0
+            };
             for (i, w) in p.iter().enumerate() {
                 if *w != 0.0 {
-                    let row = &mut head[(vi + i) * k..(vi + i + 1) * k];
-                    for (x, s) in row.iter_mut().zip(spin_row) {
+                    let row = &mut head[(vi + i) * k + first..(vi + i + 1) * k];
+                    for (x, s) in row.iter_mut().zip(&spin_row[first..]) {
                         *x += w * s;
                     }
                 }

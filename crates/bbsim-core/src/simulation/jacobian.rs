@@ -17,13 +17,29 @@
 //!
 //! Left out (not stiff): the unbalance force's dependence on θ, which is explicit. The
 //! integrator is a W-method, so this omission and the differencing error cost nothing in order.
+//!
+//! A rotor of [`STRUCTURED_MIN_MODES`] modes or more also offers its velocity rows in
+//! structured form ([`SecondOrderBlock`]): the diagonals of −M⁻¹K and −M⁻¹(C + ΩG) and the
+//! sub-models' rank-one terms, leaving out the rotor's own off-diagonal coupling (gyroscopic,
+//! seals, supports) while it is not stiff. The integrator then factors the iteration matrix
+//! by blocks ([`crate::integrate::BorderedLu`]) instead of densely.
 
-use crate::integrate::LinearlyImplicit;
+use crate::integrate::{LinearlyImplicit, SecondOrderBlock};
 
 use super::submodel::{Jac, SubModel, EXPLICIT};
 use super::system::DropSystem;
 
+/// The fewest modes at which the Jacobian offers its structured velocity rows. Below it the
+/// dense LU of the iteration matrix (order n + 3 after the failure) is a small part of a step.
+pub const STRUCTURED_MIN_MODES: usize = 24;
+
 impl DropSystem {
+    /// Offers the structured velocity rows to the implicit integrator, or stops offering them
+    /// (the default: offered from [`STRUCTURED_MIN_MODES`] modes).
+    pub fn set_structured_jacobian(&mut self, on: bool) {
+        self.block = on.then(SecondOrderBlock::default);
+    }
+
     /// The implicit states (see the module docs) and, per state, its position among them.
     pub(super) fn implicit_layout(&self) -> (Vec<usize>, Vec<usize>) {
         let n = self.rotor.n;
@@ -49,6 +65,10 @@ impl LinearlyImplicit for DropSystem {
         self.rotor.n
     }
 
+    fn second_order_block(&self) -> Option<&SecondOrderBlock> {
+        self.block.as_ref()
+    }
+
     /// The stages, in this order: the rotor (exact); the rotor speed's drag; the backup
     /// bearings; the unbalance (it reads the spin row the bearings complete); the AMBs.
     fn jacobian(&mut self, t: f64, y: &[f64], _f: &[f64], jac: &mut [f64]) {
@@ -67,19 +87,38 @@ impl LinearlyImplicit for DropSystem {
         p.resize(n, 0.0);
         let r = &self.rotor;
         let vi = n; // first velocity index
-        {
+        let mut block = self.block.take();
+        for i in 0..n {
+            // ∂q̈/∂Ω = −M⁻¹G·q̇, a border column
+            jac[(vi + i) * k + 2 * n] = -r.mg.row_dot(i, &y[vi..vi + n]);
+        }
+        if let Some(b) = block.as_mut() {
+            // the rotor's own rows by their diagonals (the sub-models add the rank-one terms)
+            b.clear(n);
+            for i in 0..n {
+                r.mk.for_row(i, |j, a| if j == i { b.dq[i] = -a });
+                r.mc.for_row(i, |j, a| if j == i { b.dv[i] -= a });
+                r.mg.for_row(i, |j, a| if j == i { b.dv[i] -= spin * a });
+            }
+        } else {
             // rotor: q̇ = v, q̈ = −MK q − (MC + Ω MG) q̇ + ...
             for i in 0..n {
-                let row = &mut jac[(vi + i) * k..(vi + i) * k + 2 * n + 1];
+                let row = &mut jac[(vi + i) * k..(vi + i) * k + 2 * n];
                 r.mk.for_row(i, |j, a| row[j] = -a);
                 r.mc.for_row(i, |j, a| row[n + j] = -a);
                 r.mg.for_row(i, |j, a| row[n + j] -= spin * a);
-                row[2 * n] = -r.mg.row_dot(i, &y[vi..vi + n]);
             }
         }
         let at = self.point(t, y);
-        let mut jm =
-            Jac { k, n, pos: &self.pos, a: jac, p: &mut p, inverse_polar_inertia: 1.0 / self.speed.polar_inertia };
+        let mut jm = Jac {
+            k,
+            n,
+            pos: &self.pos,
+            a: jac,
+            p: &mut p,
+            inverse_polar_inertia: 1.0 / self.speed.polar_inertia,
+            block: block.as_mut(),
+        };
         self.speed.jacobian(&at, &mut jm);
         for b in &self.bearings {
             b.jacobian(&at, &mut jm);
@@ -91,6 +130,7 @@ impl LinearlyImplicit for DropSystem {
         for m in &self.later {
             m.jacobian(&at, &mut jm);
         }
+        self.block = block;
         self.jac_scratch = p;
     }
 }
@@ -100,6 +140,66 @@ mod tests {
     use super::*;
     use crate::integrate::OdeSystem;
     use crate::simulation::Simulation;
+
+    /// The structured velocity rows against the dense Jacobian on the rig pressed into both
+    /// bearings (the rank-one terms of two contacts and of the unbalance through Ω̇): they
+    /// differ by the rotor's own off-diagonal −M⁻¹K and −M⁻¹(C + ΩG) alone (to 1e-12 of the
+    /// row), and the rest of the Jacobian (the border) is the same.
+    #[test]
+    fn structured_rows_are_the_dense_rows_without_the_rotors_own_coupling() {
+        let model = crate::io::parse_model(crate::THESIS_RIG_TOML, "rig").unwrap();
+        let mut sim = Simulation::new(&model).unwrap();
+        let sys = &mut sim.system;
+        assert!(sys.second_order_block().is_none(), "12 modes: dense");
+        sys.set_failed(true);
+        let n = sys.rotor.n;
+        let mut y = sim.y0.clone();
+        for i in 0..n {
+            y[i] = 300e-6 * (0.8 * sys.rotor.translation[0][i] - 0.6 * sys.rotor.translation[1][i]);
+            y[n + i] = 0.001 * sys.rotor.translation[0][i];
+        }
+        let mut f = vec![0.0; sys.dim()];
+        sys.rhs(0.0, &y, &mut f);
+        assert!(sys.last_contacts().iter().all(|c| c.normal_force > 0.0));
+        let k = sys.implicit.len();
+        let mut dense = vec![0.0; k * k];
+        sys.jacobian(0.0, &y, &f, &mut dense);
+        sys.set_structured_jacobian(true);
+        let mut jac = vec![f64::NAN; k * k];
+        sys.jacobian(0.0, &y, &f, &mut jac);
+        let b = sys.second_order_block().unwrap().clone();
+        assert!(b.rows() == n && b.terms() >= 8, "four terms per bearing in contact: {}", b.terms());
+        let spin = y[2 * n];
+        let r = &sys.rotor;
+        for i in 0..n {
+            let row = &dense[(n + i) * k..(n + i + 1) * k];
+            let scale = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for j in 0..n {
+                let own_q = if i == j { 0.0 } else { -r.mk.get(i, j) };
+                let own_v = if i == j { 0.0 } else { -(r.mc.get(i, j) + spin * r.mg.get(i, j)) };
+                let (mut bq, mut bv) = if i == j { (b.dq[i], b.dv[i]) } else { (0.0, 0.0) };
+                for t in 0..b.terms() {
+                    let (u, p, velocity) = b.term(t);
+                    if velocity {
+                        bv += u[i] * p[j];
+                    } else {
+                        bq += u[i] * p[j];
+                    }
+                }
+                assert!((row[j] - bq - own_q).abs() <= 1e-12 * scale, "position column: row {i}, col {j}");
+                assert!((row[n + j] - bv - own_v).abs() <= 1e-12 * scale, "velocity column: row {i}, col {j}");
+            }
+        }
+        // the border: the rotor rows at the other columns, and the other rows, as dense
+        for ri in n..k {
+            for cj in 0..k {
+                if ri < 2 * n && cj < 2 * n {
+                    continue;
+                }
+                assert_eq!(jac[ri * k + cj], dense[ri * k + cj], "row {ri}, column {cj}");
+            }
+        }
+    }
 
     /// The assembled Jacobian against central differences of the whole right-hand side, on
     /// the thesis rig (flexible rotor, controller AMBs) with the rotor pressed into both

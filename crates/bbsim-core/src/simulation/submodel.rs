@@ -14,6 +14,7 @@ use std::ops::Range;
 use super::ModalRotor;
 use crate::contact::BearingHeat;
 use crate::figures::Figures;
+use crate::integrate::SecondOrderBlock;
 
 /// Hands out the states of the flat state vector: q (n), q̇ (n), Ω, θ first, then each
 /// sub-model's states in the order they are taken.
@@ -163,6 +164,10 @@ pub struct Jac<'a> {
     pub p: &'a mut Vec<f64>,
     /// 1/Ip, 1/(kg·m²): the scale of the spin row (torques) after the failure.
     pub inverse_polar_inertia: f64,
+    /// The structured velocity rows, when the system offers them: the rank-one terms of
+    /// [`add_rotor_outer`](Self::add_rotor_outer) are kept there instead of in `a`, whose
+    /// rotor rows at the rotor's columns are then not read.
+    pub block: Option<&'a mut SecondOrderBlock>,
 }
 
 impl Jac<'_> {
@@ -185,6 +190,10 @@ impl Jac<'_> {
     /// (`velocity` false) or q̇ (true).
     #[inline]
     pub fn add_rotor_outer(&mut self, u: &[f64], velocity: bool, p: &[f64]) {
+        if let Some(b) = self.block.as_deref_mut() {
+            b.push(u, velocity, p);
+            return;
+        }
         let (k, n) = (self.k, self.n);
         let c0 = if velocity { n } else { 0 };
         for (i, ui) in u.iter().enumerate() {

@@ -10,7 +10,7 @@
 
 use crate::contact::ContactForces;
 use crate::figures::Figures;
-use crate::integrate::OdeSystem;
+use crate::integrate::{OdeSystem, SecondOrderBlock};
 use crate::model::amb::AmbSwitches;
 use crate::model::backup_bearing::BackupBearing;
 use crate::model::drag::RotorDrag;
@@ -19,6 +19,7 @@ use crate::model::runout::RunoutProfile;
 use crate::model::Unbalance;
 
 use super::forcing::Forcing;
+use super::jacobian::STRUCTURED_MIN_MODES;
 use super::placed_amb::{PlacedAmb, ReadingRunout};
 use super::placed_bearing::PlacedBearing;
 use super::rotor_speed::RotorSpeed;
@@ -62,6 +63,9 @@ pub struct DropSystem {
     pub(super) implicit: Vec<usize>,
     pub(super) pos: Vec<usize>,
     pub(super) jac_scratch: Vec<f64>,
+    /// The structured velocity rows the Jacobian offers the implicit integrator (see
+    /// `jacobian.rs`), `None` when it offers none.
+    pub(super) block: Option<SecondOrderBlock>,
     adjust_scratch: Vec<BearingAdjustment>,
 }
 
@@ -87,8 +91,10 @@ impl DropSystem {
             implicit: Vec::new(),
             pos: Vec::new(),
             jac_scratch: Vec::new(),
+            block: None,
             adjust_scratch: Vec::new(),
         };
+        sys.set_structured_jacobian(sys.rotor.n >= STRUCTURED_MIN_MODES);
         sys.relayout();
         sys
     }
