@@ -329,6 +329,31 @@ impl RosW {
         }
     }
 
+    /// `Err(NotFinite)` for a NaN or infinity among the entries of the Jacobian the step reads
+    /// (the velocity and other rows; with the structured block, its terms and the border
+    /// instead of the rotor rows at the rotor's columns), naming the row's state.
+    fn check_jacobian(&self) -> Result<(), StepError> {
+        let (k, m) = (self.implicit.len(), self.m);
+        let t = self.t;
+        match self.block.as_ref().filter(|b| b.rows() == m && m > 0) {
+            None => check_finite(t, &self.jac[m * k..], |p| self.implicit[m + p / k]),
+            Some(b) => {
+                for r in m..2 * m {
+                    check_finite(t, &self.jac[r * k + 2 * m..(r + 1) * k], |_| self.implicit[r])?;
+                }
+                check_finite(t, &self.jac[2 * m * k..], |p| self.implicit[2 * m + p / k])?;
+                check_finite(t, &b.dq, |i| self.implicit[m + i])?;
+                check_finite(t, &b.dv, |i| self.implicit[m + i])?;
+                for j in 0..b.terms() {
+                    let (u, p, _) = b.term(j);
+                    check_finite(t, u, |i| self.implicit[m + i])?;
+                    check_finite(t, p, |i| self.implicit[m + i])?;
+                }
+                Ok(())
+            }
+        }
+    }
+
     /// [`solve`](Self::solve) with the factorisation of [`factor_structured`](Self::factor_structured):
     /// the position columns' term hγ·Ã_sp·r_p of the velocity rows from the block.
     fn solve_structured(&mut self, hg: f64) {
@@ -377,8 +402,7 @@ impl RosW {
                 (None, mine) => *mine = None,
             }
             self.stats.jacobians += 1;
-            let k = self.implicit.len().max(1);
-            check_finite(self.t, &self.jac, |p| self.implicit[p / k])?;
+            self.check_jacobian()?;
             self.jac_valid = true;
         }
         loop {

@@ -18,24 +18,22 @@
 //! Left out (not stiff): the unbalance force's dependence on θ, which is explicit. The
 //! integrator is a W-method, so this omission and the differencing error cost nothing in order.
 //!
-//! A rotor of [`STRUCTURED_MIN_MODES`] modes or more also offers its velocity rows in
-//! structured form ([`SecondOrderBlock`]): the diagonals of −M⁻¹K and −M⁻¹(C + ΩG) and the
-//! sub-models' rank-one terms, leaving out the rotor's own off-diagonal coupling (gyroscopic,
-//! seals, supports) while it is not stiff. The integrator then factors the iteration matrix
-//! by blocks ([`crate::integrate::BorderedLu`]) instead of densely.
+//! A rotor of [`STRUCTURED_MIN_MODES`](super::system::STRUCTURED_MIN_MODES) modes or more
+//! offers its velocity rows in structured form ([`SecondOrderBlock`]): the diagonals of −M⁻¹K
+//! and −M⁻¹(C + ΩG) and the sub-models' rank-one terms, leaving out the rotor's own
+//! off-diagonal coupling (gyroscopic, seals, supports), and does not write those rows at the
+//! rotor's columns. The integrator then factors the iteration matrix by blocks
+//! ([`crate::integrate::BorderedLu`]) instead of densely.
 
 use crate::integrate::{LinearlyImplicit, SecondOrderBlock};
 
 use super::submodel::{Jac, SubModel, EXPLICIT};
 use super::system::DropSystem;
 
-/// The fewest modes at which the Jacobian offers its structured velocity rows. Below it the
-/// dense LU of the iteration matrix (order n + 3 after the failure) is a small part of a step.
-pub const STRUCTURED_MIN_MODES: usize = 24;
-
 impl DropSystem {
     /// Offers the structured velocity rows to the implicit integrator, or stops offering them
-    /// (the default: offered from [`STRUCTURED_MIN_MODES`] modes).
+    /// (the default: offered from [`STRUCTURED_MIN_MODES`](super::system::STRUCTURED_MIN_MODES)
+    /// modes).
     pub fn set_structured_jacobian(&mut self, on: bool) {
         self.block = on.then(SecondOrderBlock::default);
     }
@@ -81,8 +79,16 @@ impl LinearlyImplicit for DropSystem {
             "the integrator's implicit states are those of the system (reset after set_failed)"
         );
         debug_assert!(self.implicit[..2 * n + 1].iter().enumerate().all(|(i, &s)| i == s));
-        // the integrator eliminates the position rows (q̇ = v is known): only rows n.. are read
-        jac[n * k..].fill(0.0);
+        // the integrator eliminates the position rows (q̇ = v is known): only rows n.. are read,
+        // and with the structured block not the rotor's columns of the rotor rows
+        if self.block.is_some() {
+            for i in n..2 * n {
+                jac[i * k + 2 * n..(i + 1) * k].fill(0.0);
+            }
+            jac[2 * n * k..].fill(0.0);
+        } else {
+            jac[n * k..].fill(0.0);
+        }
         let mut p = std::mem::take(&mut self.jac_scratch);
         p.resize(n, 0.0);
         let r = &self.rotor;
@@ -96,9 +102,8 @@ impl LinearlyImplicit for DropSystem {
             // the rotor's own rows by their diagonals (the sub-models add the rank-one terms)
             b.clear(n);
             for i in 0..n {
-                r.mk.for_row(i, |j, a| if j == i { b.dq[i] = -a });
-                r.mc.for_row(i, |j, a| if j == i { b.dv[i] -= a });
-                r.mg.for_row(i, |j, a| if j == i { b.dv[i] -= spin * a });
+                b.dq[i] = -r.mk.diagonal(i);
+                b.dv[i] = -r.mc.diagonal(i) - spin * r.mg.diagonal(i);
             }
         } else {
             // rotor: q̇ = v, q̈ = −MK q − (MC + Ω MG) q̇ + ...

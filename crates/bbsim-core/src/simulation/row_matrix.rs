@@ -84,6 +84,15 @@ impl RowMatrix {
         }
     }
 
+    /// Diagonal entry (i, i) (0 where left out): by index when dense.
+    #[inline]
+    pub fn diagonal(&self, i: usize) -> f64 {
+        match &self.storage {
+            Storage::Dense(a) => a[i * self.cols + i],
+            Storage::Sparse { .. } => self.get(i, i),
+        }
+    }
+
     /// Entry (i, j) (0 where left out).
     pub fn get(&self, i: usize, j: usize) -> f64 {
         let mut v = 0.0;

@@ -19,7 +19,6 @@ use crate::model::runout::RunoutProfile;
 use crate::model::Unbalance;
 
 use super::forcing::Forcing;
-use super::jacobian::STRUCTURED_MIN_MODES;
 use super::placed_amb::{PlacedAmb, ReadingRunout};
 use super::placed_bearing::PlacedBearing;
 use super::rotor_speed::RotorSpeed;
@@ -33,6 +32,11 @@ pub enum ProbeRunout {
     Surface(usize),
     Trace(usize),
 }
+
+/// The fewest modes at which the Jacobian offers the implicit integrator its structured
+/// velocity rows (`jacobian.rs`). Below it the dense LU of the iteration matrix (order n + 3
+/// after the failure) is a small part of a step.
+pub const STRUCTURED_MIN_MODES: usize = 24;
 
 /// The drop equations.
 pub struct DropSystem {
