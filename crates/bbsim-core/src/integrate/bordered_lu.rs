@@ -10,6 +10,7 @@
 //! R⁻¹B·x₂. Factoring costs O(n·r² + n·r·o + n·o² + r³ + o³) instead of the dense LU's
 //! (n + o)³/3, a solve O(n·(r + o)).
 
+use super::small_lu::dot;
 use super::{SingularPivot, SmallLu};
 
 /// The factorisation, on buffers it owns; fill them through [`inputs`](Self::inputs).
@@ -166,24 +167,6 @@ impl BorderedLu {
     }
 }
 
-/// Dot product with four partial sums (a fixed order, so deterministic).
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut s = [0.0; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        for l in 0..4 {
-            s[l] += x[l] * y[l];
-        }
-    }
-    let mut t = (s[0] + s[1]) + (s[2] + s[3]);
-    for (x, y) in ra.iter().zip(rb) {
-        t += x * y;
-    }
-    t
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -250,7 +233,12 @@ mod tests {
             lu.solve_in_place(&mut x);
             let size = x_dense.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             for i in 0..k {
-                assert!((x[i] - x_dense[i]).abs() <= 1e-11 * size, "n {n}, o {o}, r {r}, entry {i}: {} against {}", x[i], x_dense[i]);
+                assert!(
+                    (x[i] - x_dense[i]).abs() <= 1e-11 * size,
+                    "n {n}, o {o}, r {r}, entry {i}: {} against {}",
+                    x[i],
+                    x_dense[i]
+                );
             }
             // a second right-hand side on the same factorisation
             let mut x2 = rhs.iter().map(|v| 2.0 * v).collect::<Vec<_>>();

@@ -841,7 +841,8 @@ mod tests {
             let settings = StepSettings { rtol: 1e-12, atol: vec![1e-16; 5], h_min: 1e-16, ..Default::default() };
             run_modal(&mut Modal { g: 300.0, offer: false, block: SecondOrderBlock::default() }, settings, 0.01).0
         };
-        let fixed = |h: f64| StepSettings { rtol: 1e9, atol: vec![1e9; 5], h_max: h, h_initial: h, ..Default::default() };
+        let fixed =
+            |h: f64| StepSettings { rtol: 1e9, atol: vec![1e9; 5], h_max: h, h_initial: h, ..Default::default() };
         let e: Vec<f64> = [2e-4, 1e-4, 5e-5]
             .iter()
             .map(|&h| {

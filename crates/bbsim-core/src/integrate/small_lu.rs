@@ -96,7 +96,7 @@ impl SmallLu {
 
 /// Dot product with four partial sums (vectorisable; a fixed order, so deterministic).
 #[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
+pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);
     let mut s = [0.0; 4];
