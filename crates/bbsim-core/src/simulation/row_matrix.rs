@@ -111,14 +111,16 @@ pub fn dot(a: &[f64], x: &[f64]) -> f64 {
     let n = a.len().min(x.len());
     let (a, x) = (&a[..n], &x[..n]);
     let mut s = [0.0; 4];
-    let m = n - n % 4;
-    for i in (0..m).step_by(4) {
+    // chunks of one length: no bounds checks, the same sums in the same order
+    let (ca, cx) = (a.chunks_exact(4), x.chunks_exact(4));
+    let (ra, rx) = (ca.remainder(), cx.remainder());
+    for (p, q) in ca.zip(cx) {
         for k in 0..4 {
-            s[k] += a[i + k] * x[i + k];
+            s[k] += p[k] * q[k];
         }
     }
-    for i in m..n {
-        s[0] += a[i] * x[i];
+    for (p, q) in ra.iter().zip(rx) {
+        s[0] += p * q;
     }
     (s[0] + s[1]) + (s[2] + s[3])
 }
