@@ -5,7 +5,10 @@ The rotor of test_rubbing.py (33 elements, 34 nodes, 204 DOF; disks at nodes 12 
 bearings at 4 and 31), rub at node 12: gap 79.5 um, 1.1e6 N/m, 40 N*s/m, mu 0.3, 1200 r/min,
 5e-4 kg*m unbalance at node 12 (phase -90 deg), no gravity.
 
-Usage (ROSS 3.1 needs Python >= 3.13; the venv lives outside the repo):
+Usage (ROSS 3.1 and 3.2 need Python >= 3.13; the venv lives outside the repo; on the project's
+machine pyenv has one: `/root/.pyenv/versions/3.13.0/bin/python -m venv /work/rossenv &&
+/work/rossenv/bin/pip install ross-rotordynamics`, which installed ROSS 3.2.0 on 2026-12-25;
+the fixtures below were written by ROSS 3.1.0; 3.2.0 reproduces rubbing.json to the bit):
 
     /work/rossenv/bin/python tools/ross/rubbing.py fixture   # writes the fixtures below
     /work/rossenv/bin/python tools/ross/rubbing.py bench --bbsim target/release/bbsim --save /tmp/ross_full.csv
