@@ -56,6 +56,7 @@ mod identify;
 mod run;
 mod sweep;
 mod validate;
+mod value_parsers;
 
 use bbsim_output::drop::RunOutputs;
 
@@ -332,7 +333,7 @@ struct AnalyzeCmd {
     #[arg(long)]
     bearing: Option<String>,
     /// Spin direction, looking along −z with y up.
-    #[arg(long, value_enum, default_value = "ccw")]
+    #[arg(long, value_parser = value_parsers::spin(), default_value = "ccw")]
     spin: bbsim_output::analyze::Spin,
     /// Unit of the x and y columns when their names do not say it, e.g. "um" (default m).
     #[arg(long)]

@@ -18,7 +18,6 @@ use bbsim_core::units::ZERO_CELSIUS;
 
 /// Spin direction of the rotor in the record's frame (x right, y up, looking along −z).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum Spin {
     /// Clockwise (the thesis rig).
     Cw,

@@ -16,7 +16,7 @@ pub struct Args {
     #[arg(value_name = "REC")]
     pub record: PathBuf,
     /// The probe: the table's `probe = "x"|"y"` (the trace adds to that probe's reading only).
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = crate::value_parsers::probe())]
     pub probe: Probe,
     /// Column of the keyphasor (one pulse per revolution; a pulse is a rising edge through
     /// half the signal's height).
@@ -39,7 +39,7 @@ pub struct Args {
     #[arg(long, required = true, value_name = "NAME")]
     pub station: Vec<String>,
     /// Spin direction, looking along −z with y up [default: the --apply model's].
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = crate::value_parsers::spin())]
     pub spin: Option<Spin>,
     /// The rotor angle θ at a keyphasor pulse (the mark's angle from the rotor's zero mark).
     #[arg(long, default_value = "0 deg", value_name = "ANGLE")]

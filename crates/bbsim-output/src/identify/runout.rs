@@ -16,7 +16,6 @@ use crate::record::Record;
 
 /// Which probe the trace is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum Probe {
     X,
     Y,
