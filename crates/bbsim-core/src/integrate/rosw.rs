@@ -313,20 +313,10 @@ impl RosW {
         }
         if m > 0 {
             let (rp, rs) = self.small.split_at_mut(m);
-            for (r, x) in rs.iter_mut().enumerate() {
-                let row = &self.jac[(m + r) * k..(m + r) * k + m];
-                let mut s = 0.0;
-                for (a, b) in row.iter().zip(rp.iter()) {
-                    s += a * b;
-                }
-                *x += hg * s;
-            }
+            add_position_columns(&self.jac, k, m, rp, rs, hg);
         }
         self.lu.solve_in_place(&mut self.small[m..]);
-        let (rp, rs) = self.small.split_at_mut(m);
-        for (p, v) in rp.iter_mut().zip(rs.iter()) {
-            *p = hg * (*p + v);
-        }
+        positions_from_velocities(&mut self.small, m, hg);
     }
 
     /// `Err(NotFinite)` for a NaN or infinity among the entries of the Jacobian the step reads
@@ -370,19 +360,9 @@ impl RosW {
             *x += hg * a;
         }
         self.block_product = acc;
-        for (r, x) in ro.iter_mut().enumerate() {
-            let row = &self.jac[(2 * m + r) * k..(2 * m + r) * k + m];
-            let mut s = 0.0;
-            for (a, b) in row.iter().zip(rp.iter()) {
-                s += a * b;
-            }
-            *x += hg * s;
-        }
+        add_position_columns(&self.jac, k, 2 * m, rp, ro, hg);
         self.bordered.solve_in_place(&mut self.small[m..]);
-        let (rp, rs) = self.small.split_at_mut(m);
-        for (p, v) in rp.iter_mut().zip(rs.iter()) {
-            *p = hg * (*p + v);
-        }
+        positions_from_velocities(&mut self.small, m, hg);
     }
 
     /// Takes one accepted step of at most `t_limit − t`; says where it ended.
@@ -516,6 +496,30 @@ impl RosW {
     /// Start of the last accepted step.
     pub fn last_step_start(&self) -> f64 {
         self.t_old
+    }
+}
+
+/// The position columns' term of the rows after the positions: `rows[r] += hγ·J[first + r, ..m]·r_p`
+/// (`jac` row-major with `k` columns, the positions its first `m`), summed in column order.
+#[inline]
+fn add_position_columns(jac: &[f64], k: usize, first: usize, rp: &[f64], rows: &mut [f64], hg: f64) {
+    let m = rp.len();
+    for (r, x) in rows.iter_mut().enumerate() {
+        let row = &jac[(first + r) * k..(first + r) * k + m];
+        let mut s = 0.0;
+        for (a, b) in row.iter().zip(rp) {
+            s += a * b;
+        }
+        *x += hg * s;
+    }
+}
+
+/// The positions from the solved velocities: `k_p = hγ·(r_p + k_v)` for the first `m` entries.
+#[inline]
+fn positions_from_velocities(small: &mut [f64], m: usize, hg: f64) {
+    let (rp, rs) = small.split_at_mut(m);
+    for (p, v) in rp.iter_mut().zip(rs.iter()) {
+        *p = hg * (*p + v);
     }
 }
 
